@@ -1,0 +1,137 @@
+# bezkick - one entry point: make, make check, make demo, make nao, make bench.
+#
+# Layout of build/ (git-ignored):
+#   build/host/      host engine library libbezkick.a (+ loader, objects)
+#   build/asan/      the same with AddressSanitizer + UBSan, used by the host unit tests
+#   build/nao-v5/    32-bit Nao V3-V5 build (-m32 -march=bonnell), also runs the unit tests
+#   build/nao-v6/    x86-64 Nao V6 build (-march=silvermont)
+#   build/gen/       generated code (lcm-gen, idlc): never committed
+#   build/bin/       host programs
+# Parts owned by later subsystems live in mk/*.mk and add themselves to the target lists.
+
+SHELL := /bin/bash
+.DEFAULT_GOAL := all
+# Debian's interpreter (numpy, scipy, matplotlib, jsonschema come from its packages).
+PYTHON := /usr/bin/python3
+BUILD := build
+BIN := $(BUILD)/bin
+
+# The dependency check runs tools/install-deps.sh by itself when something is missing.
+DEPS_STAMP := $(BUILD)/.deps-ok
+$(DEPS_STAMP): tools/install-deps.sh
+	@mkdir -p $(BUILD)
+	@tools/install-deps.sh --check || tools/install-deps.sh
+	@touch $@
+deps: $(DEPS_STAMP)
+
+# ---------------------------------------------------------------------------- engine
+ENGINE_DIR := firmware/engine
+ENGINE_SRC := $(sort $(wildcard $(ENGINE_DIR)/*.c))
+ENGINE_HDR := $(wildcard $(ENGINE_DIR)/*.h)
+ENGINE_WARN := -std=c99 -Wall -Wextra -Wpedantic -Wdouble-promotion -Wshadow -Werror
+OPT := -O2 -g
+# -ffp-contract=off: no fused multiply-add, so the host, V5 and V6 builds and the golden traces
+# round alike.
+FP := -ffp-contract=off
+CFLAGS_host := $(OPT) $(FP)
+CFLAGS_asan := -O1 -g $(FP) -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+CFLAGS_nao-v5 := $(OPT) $(FP) -m32 -march=bonnell -mtune=bonnell -mfpmath=sse
+CFLAGS_nao-v6 := $(OPT) $(FP) -march=silvermont -mtune=silvermont
+LDFLAGS_asan := -fsanitize=address,undefined
+LDFLAGS_nao-v5 := -m32
+VARIANTS := host asan nao-v5 nao-v6
+
+# Loader (cJSON; outside the pure engine) and the tools' shared C code.
+LOADER_DIR := firmware/loader
+LOADER_SRC := $(sort $(wildcard $(LOADER_DIR)/*.c))
+LOADER_WARN := -std=c99 -Wall -Wextra -Wpedantic -Wshadow -Werror -D_POSIX_C_SOURCE=200809L
+
+define variant_rules
+$(BUILD)/$(1)/engine/%.o: $(ENGINE_DIR)/%.c $(ENGINE_HDR) | $(DEPS_STAMP)
+	@mkdir -p $$(@D)
+	$$(CC) $$(ENGINE_WARN) $$(CFLAGS_$(1)) -c $$< -o $$@
+$(BUILD)/$(1)/libbezkick.a: $(patsubst $(ENGINE_DIR)/%.c,$(BUILD)/$(1)/engine/%.o,$(ENGINE_SRC))
+	@rm -f $$@
+	$$(AR) rcs $$@ $$^
+$(BUILD)/$(1)/loader/%.o: $(LOADER_DIR)/%.c $(wildcard $(LOADER_DIR)/*.h) $(ENGINE_HDR) | $(DEPS_STAMP)
+	@mkdir -p $$(@D)
+	$$(CC) $$(LOADER_WARN) $$(CFLAGS_$(1)) -I$(ENGINE_DIR) -c $$< -o $$@
+$(BUILD)/$(1)/libbezkick_loader.a: $(patsubst $(LOADER_DIR)/%.c,$(BUILD)/$(1)/loader/%.o,$(LOADER_SRC))
+	@rm -f $$@
+	$$(AR) rcs $$@ $$^
+endef
+$(foreach v,$(VARIANTS),$(eval $(call variant_rules,$(v))))
+
+lib: $(BUILD)/host/libbezkick.a $(BUILD)/host/libbezkick_loader.a
+nao: $(BUILD)/nao-v5/libbezkick.a $(BUILD)/nao-v6/libbezkick.a
+
+# ---------------------------------------------------------------------------- unit tests
+# Every tests/unit/test_*.c is one cmocka program linked with the engine, the loader, cJSON
+# and libm. Tests find their data relative to the repository root (they run from there).
+UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
+UNIT_NAMES := $(patsubst tests/unit/%.c,%,$(UNIT_SRC))
+UNIT_HELPERS := $(sort $(wildcard tests/unit/support/*.c))
+TEST_CFLAGS := -std=c99 -Wall -Wextra -Wshadow -Werror -D_POSIX_C_SOURCE=200809L \
+	-I$(ENGINE_DIR) -I$(LOADER_DIR) -Itests/unit/support
+TEST_LIBS := -lcmocka -lcjson -lm
+
+define unit_rules
+$(BUILD)/$(1)/tests/%: tests/unit/%.c $(UNIT_HELPERS) $(wildcard tests/unit/support/*.h) $(BUILD)/$(1)/libbezkick_loader.a $(BUILD)/$(1)/libbezkick.a
+	@mkdir -p $$(@D)
+	$$(CC) $$(TEST_CFLAGS) $$(CFLAGS_$(1)) $$< $(UNIT_HELPERS) $(BUILD)/$(1)/libbezkick_loader.a $(BUILD)/$(1)/libbezkick.a $$(LDFLAGS_$(1)) $(TEST_LIBS) -o $$@
+endef
+$(foreach v,host asan nao-v5,$(eval $(call unit_rules,$(v))))
+
+UNIT_BINS_asan := $(addprefix $(BUILD)/asan/tests/,$(UNIT_NAMES))
+UNIT_BINS_32 := $(addprefix $(BUILD)/nao-v5/tests/,$(UNIT_NAMES))
+
+# Run each test program; print cmocka's own summary; fail on the first failure at the end.
+define run_tests
+	@fail=0; for t in $(1); do echo "== $$t"; \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  $$t || { echo "FAILED: $$t"; fail=1; }; done; exit $$fail
+endef
+
+check-unit-asan: $(UNIT_BINS_asan)
+	$(call run_tests,$(UNIT_BINS_asan))
+check-unit-32: $(UNIT_BINS_32)
+	$(call run_tests,$(UNIT_BINS_32))
+
+# The engine references no allocator, no stdio and no double-precision libm routine.
+check-nm: $(BUILD)/host/libbezkick.a $(BUILD)/nao-v5/libbezkick.a $(BUILD)/nao-v6/libbezkick.a
+	@tools/check-engine-symbols.sh $^
+
+# ---------------------------------------------------------------------------- programs
+$(BIN):
+	@mkdir -p $@
+
+# Subsystem fragments add to these.
+ALL_TARGETS := lib nao
+CHECK_TARGETS := check-nm check-unit-asan check-unit-32
+BENCH_TARGETS :=
+include $(sort $(wildcard mk/*.mk))
+
+all: $(ALL_TARGETS)
+
+# The README's test command: builds everything, runs every test. Stops at the first failure.
+check: all
+	@for t in $(CHECK_TARGETS); do echo "==== make $$t"; $(MAKE) --no-print-directory $$t || exit 1; done
+	@echo "==== make check: all passed"
+
+bench: all
+	@for t in $(BENCH_TARGETS); do $(MAKE) --no-print-directory $$t || exit 1; done
+
+clean:
+	rm -rf $(BUILD)
+
+.PHONY: all deps lib nao check bench clean check-nm check-unit-asan check-unit-32
+.DELETE_ON_ERROR:
+
+# The symbol check must be able to fail: an object that calls sin() and malloc() is rejected.
+check-nm-selftest: | $(DEPS_STAMP)
+	@mkdir -p $(BUILD)/nmtest
+	@printf '#include <math.h>\n#include <stdlib.h>\ndouble f(double x){void *p=malloc(4);free(p);return sin(x);}\n' > $(BUILD)/nmtest/bad.c
+	@$(CC) -c $(BUILD)/nmtest/bad.c -o $(BUILD)/nmtest/bad.o && rm -f $(BUILD)/nmtest/bad.a && $(AR) rcs $(BUILD)/nmtest/bad.a $(BUILD)/nmtest/bad.o
+	@if tools/check-engine-symbols.sh $(BUILD)/nmtest/bad.a 2>/dev/null; then echo "check-nm-selftest: the check accepted sin/malloc" >&2; exit 1; else echo "check-nm-selftest: ok (sin and malloc rejected)"; fi
+.PHONY: check-nm-selftest
+CHECK_TARGETS += check-nm-selftest

@@ -1,0 +1,85 @@
+/* bk_engine.h - the motion engine: the paper's Algorithm 1 plus the balancers of section 4.
+ * All state is in a caller-owned bk_engine (no heap, no globals): several engines can run side
+ * by side. One bk_engine_step per 20 ms frame. */
+#ifndef BK_ENGINE_H
+#define BK_ENGINE_H
+
+#include <stdint.h>
+
+#include "bk_kick_planner.h"
+#include "bk_kinematics.h"
+#include "bk_trajectory.h"
+
+#define BK_FRAME_DT_S BK_R(0.02)
+
+/* What the robot measured this frame (SI units; the torso frame of bk_limb.h). */
+typedef struct {
+    bk_real time_s;
+    bk_real joints[BK_NUM_JOINTS]; /* rad, LoLA order */
+    bk_vec3 gyro;                  /* rad/s about torso x (roll), y (pitch), z (yaw) */
+    bk_vec3 accel;                 /* m/s^2 */
+    bk_real torso_roll, torso_pitch; /* rad, from the IMU */
+    bk_real fsr[8];                /* kg: L FL, FR, RL, RR, then R FL, FR, RL, RR */
+} bk_sensors;
+
+typedef struct {
+    bk_real position[BK_NUM_JOINTS];  /* rad, inside the joint limits */
+    bk_real stiffness[BK_NUM_JOINTS]; /* 0..1 */
+} bk_joint_command;
+
+/* A request to start (or update) a motion. */
+typedef struct {
+    const bk_motion *motion; /* as authored; the engine mirrors it if needed. Must outlive the
+                                motion's run (the engine keeps a copy of what it needs). */
+    int kicking_foot;        /* enum bk_foot */
+    int use_ball;            /* 1: plan dynamic points from ball + direction */
+    bk_vec3 ball;            /* robot frame, m */
+    bk_real direction_rad;   /* target direction, robot frame, 0 = forward */
+    int num_points;          /* explicit dynamic points (applied after planned ones) */
+    bk_dynamic_point points[BK_MAX_DYNAMIC_POINTS];
+    int com_balance;         /* 1: COM PID on (section 4.1) */
+    int gyro_balance;        /* 1: gyro PID on (section 4.2) */
+} bk_kick_request;
+
+enum bk_engine_state { BK_ENGINE_STAND = 0, BK_ENGINE_RUNNING = 1, BK_ENGINE_DONE = 2 };
+
+enum bk_status_flags {
+    BK_STATUS_UNREACHABLE = 1 << 0,    /* an IK target was out of reach and was clamped */
+    BK_STATUS_JOINT_LIMIT = 1 << 1,    /* a joint target was clamped to its limit */
+    BK_STATUS_BAD_SENSORS = 1 << 2,    /* this frame's sensors were rejected */
+    BK_STATUS_BALL_CLAMPED = 1 << 3,   /* the requested ball was out of reach */
+    BK_STATUS_REQUEST_REJECTED = 1 << 4,/* the last request was refused (see engine.h docs) */
+    BK_STATUS_YAW_RESIDUAL = 1 << 5    /* shared HipYawPitch left a foot-yaw error */
+};
+
+typedef struct {
+    int state;            /* enum bk_engine_state */
+    int phase;            /* current phase index, -1 when standing */
+    bk_real phase_time_s; /* time into the phase */
+    bk_real motion_time_s;
+    uint32_t flags;       /* enum bk_status_flags, for this frame */
+    bk_vec3 com_error;    /* desired - measured COM in the standing sole frame, m */
+    bk_real com_tilt[2];  /* equation 9 angles (x, y), rad */
+    bk_real gyro_offset[2]; /* equation 13 offsets (hip roll, hip pitch), rad */
+    bk_real yaw_residual_rad;
+    uint32_t bad_sensor_frames; /* counter */
+} bk_engine_status;
+
+/* Return codes of bk_engine_start. */
+enum bk_start_result {
+    BK_START_OK = 0,
+    BK_START_UPDATED = 1,      /* same motion running: dynamic points of later phases updated */
+    BK_START_BUSY = -1,        /* another motion is running: refused */
+    BK_START_INVALID = -2      /* bad request (NULL motion, bad foot, non-finite values) */
+};
+
+#include "bk_engine_state.h" /* the struct bk_engine itself */
+
+void bk_engine_init(bk_engine *e, const bk_robot_model *rm);
+int bk_engine_start(bk_engine *e, const bk_kick_request *req);
+void bk_engine_abort(bk_engine *e);
+/* One frame: sensors in, command and status out. dt_s is the frame length (normally 0.02). */
+void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_command *cmd,
+                    bk_engine_status *st);
+
+#endif /* BK_ENGINE_H */

@@ -1,0 +1,49 @@
+/* bk_motion.h - a motion as the paper defines it (sections 2 and 3): a sequence of phases,
+ * each with six cubic Bezier curves (bk_limb.h), joined with continuous velocity (equation 6).
+ *
+ * This is the static part (MuJoCo's mjModel side): loaded once from a motion file, never
+ * changed by running it. The running copy that dynamic points bend is bk_trajectory.
+ *
+ * Per curve a phase stores only P2 and P3. P0 is the previous phase's P3; P1 is derived by
+ * equation 6 (bk_bezier_eq6_p1). Phase 0 starts from the start pose: P0 = P1 = start. */
+#ifndef BK_MOTION_H
+#define BK_MOTION_H
+
+#include <stdint.h>
+
+#include "bk_balance_params.h"
+#include "bk_limb.h"
+#include "bk_vec3.h"
+
+#define BK_MAX_PHASES 16
+#define BK_NAME_LEN 32 /* including the terminating NUL */
+#define BK_MIN_PHASE_DURATION_S BK_R(0.001)
+#define BK_MAX_PHASE_DURATION_S BK_R(10.0)
+
+typedef struct {
+    char name[BK_NAME_LEN];
+    bk_real duration_s;                 /* (0, 10] s */
+    int stand;                          /* enum bk_stand_case */
+    bk_vec3 p2[BK_NUM_LIMBS];           /* third control point of each curve */
+    bk_vec3 p3[BK_NUM_LIMBS];           /* fourth control point (end point) of each curve */
+    uint8_t dynamic_limbs;              /* bit (1 << limb): the kick planner bends this curve */
+} bk_phase;
+
+typedef struct {
+    char name[BK_NAME_LEN];
+    int kicking_foot;    /* enum bk_foot the motion was authored for */
+    bk_vec3 nominal_ball; /* ball centre (robot frame, m) the dynamic phases were designed for */
+    int num_phases;       /* 1..BK_MAX_PHASES */
+    bk_phase phases[BK_MAX_PHASES];
+    bk_balance_params balance;
+} bk_motion;
+
+/* Mirror a motion for the other kicking foot: left and right limbs swapped, y of positions
+ * negated, roll and yaw of rotations negated, stand cases swapped, nominal ball y negated.
+ * Mirroring twice gives the original bit for bit. out and in may not alias. */
+void bk_motion_mirror(bk_motion *out, const bk_motion *in);
+
+/* Total duration, the sum of the phase durations (s). */
+bk_real bk_motion_duration(const bk_motion *m);
+
+#endif /* BK_MOTION_H */

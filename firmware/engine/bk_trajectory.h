@@ -1,0 +1,44 @@
+/* bk_trajectory.h - the running copy of a motion: its curves after the start pose and the
+ * dynamic points are applied (paper section 3.2). Caller-owned, no heap. */
+#ifndef BK_TRAJECTORY_H
+#define BK_TRAJECTORY_H
+
+#include "bk_motion.h"
+
+typedef struct {
+    int num_phases;
+    bk_real duration_s[BK_MAX_PHASES];
+    int stand[BK_MAX_PHASES];
+    bk_vec3 start[BK_NUM_LIMBS];              /* P0 = P1 of phase 0 */
+    bk_vec3 p2[BK_MAX_PHASES][BK_NUM_LIMBS];
+    bk_vec3 p3[BK_MAX_PHASES][BK_NUM_LIMBS];
+} bk_trajectory;
+
+/* A dynamic point (section 3.2): moves P3 of (phase, limb) to target, translates P2 by the
+ * same offset, then rotates P2 about P3 by direction_rad about the vertical axis (ground
+ * plane). The next phase's P1 follows from equation 6, so continuity holds. */
+typedef struct {
+    int phase;
+    int limb;            /* enum bk_limb */
+    bk_vec3 target;      /* robot frame, m (rad for a rotation curve) */
+    bk_real direction_rad;
+} bk_dynamic_point;
+
+/* Copy the motion's curves and set the start pose (one point per limb). */
+void bk_trajectory_init(bk_trajectory *tr, const bk_motion *m, const bk_vec3 start[BK_NUM_LIMBS]);
+/* The four control points of (phase, limb), P0 and P1 derived (equation 6). */
+void bk_trajectory_control_points(const bk_trajectory *tr, int phase, int limb, bk_vec3 p[4]);
+/* Apply one dynamic point; returns 0, or -1 (nothing changed) for a bad phase, limb or a
+ * non-finite value. */
+int bk_trajectory_apply_dynamic_point(bk_trajectory *tr, const bk_dynamic_point *dp);
+/* Position and velocity (units per s) of all limbs at time t_s into `phase`
+ * (0 <= t_s <= duration; clamped). pos or vel may be NULL. */
+void bk_trajectory_sample_phase(const bk_trajectory *tr, int phase, bk_real t_s,
+                                bk_vec3 pos[BK_NUM_LIMBS], bk_vec3 vel[BK_NUM_LIMBS]);
+/* Same at time t_s since the motion's start; returns the phase index (the last phase past the
+ * end). */
+int bk_trajectory_sample(const bk_trajectory *tr, bk_real t_s, bk_vec3 pos[BK_NUM_LIMBS],
+                         bk_vec3 vel[BK_NUM_LIMBS]);
+bk_real bk_trajectory_duration(const bk_trajectory *tr);
+
+#endif /* BK_TRAJECTORY_H */

@@ -1,0 +1,94 @@
+/* bk_vec3.h - 3-vectors and 3x3 rotation matrices on bk_real (header-only, pure). */
+#ifndef BK_VEC3_H
+#define BK_VEC3_H
+
+#include "bk_real.h"
+
+typedef struct { bk_real x, y, z; } bk_vec3;
+/* Row-major 3x3 matrix: m[row][col]. Rotations map child-frame vectors to parent frame. */
+typedef struct { bk_real m[3][3]; } bk_mat3;
+
+static inline bk_vec3 bk_v3(bk_real x, bk_real y, bk_real z) { bk_vec3 v = {x, y, z}; return v; }
+static inline bk_vec3 bk_v3_add(bk_vec3 a, bk_vec3 b) { return bk_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
+static inline bk_vec3 bk_v3_sub(bk_vec3 a, bk_vec3 b) { return bk_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
+static inline bk_vec3 bk_v3_scale(bk_vec3 a, bk_real s) { return bk_v3(a.x * s, a.y * s, a.z * s); }
+static inline bk_real bk_v3_dot(bk_vec3 a, bk_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline bk_vec3 bk_v3_cross(bk_vec3 a, bk_vec3 b)
+{
+    return bk_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+static inline bk_real bk_v3_norm(bk_vec3 a) { return bk_sqrt(bk_v3_dot(a, a)); }
+static inline int bk_v3_is_sane(bk_vec3 a) { return bk_is_sane(a.x) && bk_is_sane(a.y) && bk_is_sane(a.z); }
+
+static inline bk_mat3 bk_m3_identity(void)
+{
+    bk_mat3 r = {{{BK_R(1.0), BK_R(0.0), BK_R(0.0)},
+                  {BK_R(0.0), BK_R(1.0), BK_R(0.0)},
+                  {BK_R(0.0), BK_R(0.0), BK_R(1.0)}}};
+    return r;
+}
+static inline bk_vec3 bk_m3_mul_v3(const bk_mat3 *a, bk_vec3 v)
+{
+    return bk_v3(a->m[0][0] * v.x + a->m[0][1] * v.y + a->m[0][2] * v.z,
+                 a->m[1][0] * v.x + a->m[1][1] * v.y + a->m[1][2] * v.z,
+                 a->m[2][0] * v.x + a->m[2][1] * v.y + a->m[2][2] * v.z);
+}
+static inline bk_vec3 bk_m3_tmul_v3(const bk_mat3 *a, bk_vec3 v) /* a^T v */
+{
+    return bk_v3(a->m[0][0] * v.x + a->m[1][0] * v.y + a->m[2][0] * v.z,
+                 a->m[0][1] * v.x + a->m[1][1] * v.y + a->m[2][1] * v.z,
+                 a->m[0][2] * v.x + a->m[1][2] * v.y + a->m[2][2] * v.z);
+}
+static inline bk_mat3 bk_m3_mul(const bk_mat3 *a, const bk_mat3 *b)
+{
+    bk_mat3 r;
+    int i, j;
+    for (i = 0; i < 3; ++i)
+        for (j = 0; j < 3; ++j)
+            r.m[i][j] = a->m[i][0] * b->m[0][j] + a->m[i][1] * b->m[1][j] + a->m[i][2] * b->m[2][j];
+    return r;
+}
+static inline bk_mat3 bk_m3_transpose(const bk_mat3 *a)
+{
+    bk_mat3 r;
+    int i, j;
+    for (i = 0; i < 3; ++i)
+        for (j = 0; j < 3; ++j)
+            r.m[i][j] = a->m[j][i];
+    return r;
+}
+static inline bk_mat3 bk_m3_rot_x(bk_real a)
+{
+    bk_real c = bk_cos(a), s = bk_sin(a);
+    bk_mat3 r = {{{BK_R(1.0), BK_R(0.0), BK_R(0.0)}, {BK_R(0.0), c, -s}, {BK_R(0.0), s, c}}};
+    return r;
+}
+static inline bk_mat3 bk_m3_rot_y(bk_real a)
+{
+    bk_real c = bk_cos(a), s = bk_sin(a);
+    bk_mat3 r = {{{c, BK_R(0.0), s}, {BK_R(0.0), BK_R(1.0), BK_R(0.0)}, {-s, BK_R(0.0), c}}};
+    return r;
+}
+static inline bk_mat3 bk_m3_rot_z(bk_real a)
+{
+    bk_real c = bk_cos(a), s = bk_sin(a);
+    bk_mat3 r = {{{c, -s, BK_R(0.0)}, {s, c, BK_R(0.0)}, {BK_R(0.0), BK_R(0.0), BK_R(1.0)}}};
+    return r;
+}
+/* Rotation convention for every (roll, pitch, yaw) triple in the engine, the motion files and
+ * the wire: R = Rz(yaw) * Ry(pitch) * Rx(roll) (extrinsic x, then y, then z). */
+static inline bk_mat3 bk_m3_from_rpy(bk_vec3 rpy)
+{
+    bk_mat3 rz = bk_m3_rot_z(rpy.z), ry = bk_m3_rot_y(rpy.y), rx = bk_m3_rot_x(rpy.x);
+    bk_mat3 t = bk_m3_mul(&rz, &ry);
+    return bk_m3_mul(&t, &rx);
+}
+static inline bk_vec3 bk_m3_to_rpy(const bk_mat3 *r)
+{
+    bk_real pitch = bk_asin(-r->m[2][0]);
+    bk_real roll = bk_atan2(r->m[2][1], r->m[2][2]);
+    bk_real yaw = bk_atan2(r->m[1][0], r->m[0][0]);
+    return bk_v3(roll, pitch, yaw);
+}
+
+#endif /* BK_VEC3_H */

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Prove that the engine libraries reference no allocator, no stdio and no double-precision
+# libm routine (the float build may use the ...f routines only). Usage: check-engine-symbols.sh LIB.a...
+set -euo pipefail
+forbidden='^(malloc|calloc|realloc|free|aligned_alloc|posix_memalign|printf|fprintf|sprintf|snprintf|vprintf|vfprintf|puts|fputs|putchar|fopen|fclose|fread|fwrite|fgets|open|read|write|sin|cos|tan|asin|acos|atan|atan2|sinh|cosh|tanh|exp|exp2|expm1|log|log2|log10|log1p|pow|sqrt|cbrt|hypot|fabs|floor|ceil|round|lround|trunc|fmod|remainder|modf|frexp|ldexp|sincos|fmin|fmax|nearbyint|rint)$'
+status=0
+for lib in "$@"; do
+    [ -f "$lib" ] || { echo "check-engine-symbols: $lib: no such library" >&2; exit 2; }
+    # nm -u lists the undefined (referenced) symbols; strip any @GLIBC version suffix.
+    bad=$(nm -u "$lib" | awk '{print $NF}' | sed 's/@.*//' | grep -E "$forbidden" | sort -u || true)
+    if [ -n "$bad" ]; then
+        echo "check-engine-symbols: $lib references forbidden symbols:" $bad >&2
+        status=1
+    else
+        echo "check-engine-symbols: $lib: ok ($(nm -u "$lib" | awk '{print $NF}' | sort -u | tr '\n' ' '))"
+    fi
+done
+exit $status

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Install the Debian 12 packages bezkick needs, only those that are missing.
+#   tools/install-deps.sh          install what is missing (root), or print the apt-get line
+#   tools/install-deps.sh --check  exit 0 when everything is there, 1 otherwise (no changes)
+set -euo pipefail
+
+# amd64 packages: compiler and 32-bit multilib, test framework, wire (LCM, Cyclone DDS),
+# JSON, simulator (MuJoCo 2.2 and its sample programs, which ship mujoco-simulate), Eigen,
+# the Python used by oracles and tools, valgrind for instruction counts, iproute2 for netns.
+PKGS=(build-essential gcc-multilib g++-multilib pkg-config
+      libcmocka-dev libcjson-dev
+      liblcm-dev liblcm-bin
+      cyclonedds-dev cyclonedds-tools
+      libmujoco-dev libmujoco-samples libeigen3-dev
+      python3 python3-numpy python3-scipy python3-matplotlib python3-jsonschema
+      valgrind iproute2 util-linux)
+# i386 packages: the 32-bit (Nao V3-V5) unit tests link cmocka and cJSON.
+PKGS_I386=(libcmocka-dev:i386 libcjson-dev:i386)
+
+missing=()
+for p in "${PKGS[@]}" "${PKGS_I386[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing+=("$p")
+    fi
+done
+
+if [ "${1:-}" = "--check" ]; then
+    if [ ${#missing[@]} -eq 0 ]; then exit 0; fi
+    echo "install-deps: missing: ${missing[*]}" >&2
+    exit 1
+fi
+
+if [ ${#missing[@]} -eq 0 ]; then
+    echo "install-deps: all packages present"
+    exit 0
+fi
+
+need_i386=0
+for p in "${missing[@]}"; do case "$p" in *:i386) need_i386=1 ;; esac; done
+
+if [ "$(id -u)" -ne 0 ]; then
+    echo "install-deps: not root; run this once, then make again:" >&2
+    if [ $need_i386 -eq 1 ]; then
+        echo "  sudo dpkg --add-architecture i386 && sudo apt-get update && sudo apt-get install -y ${missing[*]}" >&2
+    else
+        echo "  sudo apt-get update && sudo apt-get install -y ${missing[*]}" >&2
+    fi
+    exit 1
+fi
+
+if [ $need_i386 -eq 1 ] && ! dpkg --print-foreign-architectures | grep -qx i386; then
+    dpkg --add-architecture i386
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q --no-install-recommends "${missing[@]}"
