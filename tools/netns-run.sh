@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Run a command in a private network namespace with only loopback, multicast routed to lo,
+# so LCM's multicast and Cyclone DDS never leave this machine and parallel runs cannot hear
+# each other. Needs root (or unprivileged user namespaces).
+#   tools/netns-run.sh CMD [ARGS...]
+set -euo pipefail
+if [ $# -eq 0 ]; then echo "usage: $0 CMD [ARGS...]" >&2; exit 2; fi
+if [ "${BEZKICK_IN_NETNS:-}" = "1" ]; then exec "$@"; fi
+unshare_flags=(-n)
+[ "$(id -u)" -ne 0 ] && unshare_flags=(-r -n)
+# Cyclone DDS: loopback only, multicast on (see DESIGN.md).
+: "${CYCLONEDDS_URI:=<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General>}"
+export CYCLONEDDS_URI
+# LCM: multicast on the loopback route above (LCM's default URL uses 239.255.76.67:7667).
+exec unshare "${unshare_flags[@]}" -- env BEZKICK_IN_NETNS=1 bash -c '
+  ip link set lo up
+  ip link set lo multicast on
+  ip route add 224.0.0.0/4 dev lo
+  exec "$@"' netns-run "$@"
