@@ -1,0 +1,25 @@
+# SIL experiments (issue 7): make demo, make experiments, and the SIL checks in make check.
+# Owned by the experiments part. Python is Debian's interpreter ($(PYTHON)).
+SIL_TOOLS := tools/sil_run.py tools/sil_stats.py tools/plot_results.py tools/experiments.py \
+	tools/demo.py
+SIL_BINS := $(BIN)/bezkickd $(BIN)/nao_sim
+
+# Pure parts (statistics, deviation, report writing, the runner against fake processes).
+check-sil-unit: | $(DEPS_STAMP)
+	$(PYTHON) -m unittest discover -s tests/sil/unit -t . -p 'test_*.py'
+
+# The short SIL test: one kick and one pendulum trial against the real firmware and sim.
+check-sil: $(SIL_BINS) | $(DEPS_STAMP)
+	$(PYTHON) tests/sil/sil_short.py
+
+# The README's first command: build everything, kick once, print one line, draw the kick.
+demo: all
+	$(PYTHON) tools/demo.py
+
+# The paper's section 5: writes docs/results.md, docs/results.json and the plots in docs/.
+# ONLY=name runs one experiment (straight, side, mirrored, pendulum).
+experiments: all
+	$(PYTHON) tools/experiments.py $(if $(ONLY),--only $(ONLY))
+
+CHECK_TARGETS += check-sil-unit
+.PHONY: check-sil-unit check-sil demo experiments

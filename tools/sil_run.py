@@ -1,0 +1,386 @@
+#!/usr/bin/python3
+"""Run SIL trials: bezkickd (the firmware) and nao_sim (the simulated Nao) inside a private
+network namespace, so all LCM / DDS traffic stays on loopback (tools/netns-run.sh).
+
+    tools/sil_run.py [--scenario kick|pendulum|stand] [--motion NAME] [--foot left|right]
+                     [--ball X,Y] [--target-angle DEG] [--balance on|off] [--seed N]
+                     [--duration S] [--transport lcm|dds] [--out DIR]
+
+prints the outcome JSON of one trial. As a module: run_batch(specs, out_dir) runs several
+trials against one bezkickd in one namespace and returns their outcomes.
+
+Process layout: this process starts `tools/netns-run.sh python3 sil_run.py --inner PLAN` in a
+new session (its own process group). The inner launcher, already inside the namespace, starts
+bezkickd once, then one nao_sim per trial, and reports each finished trial as one JSON line on
+stdout. Every exit path kills the whole process group: normal end, an exception, Ctrl-C,
+SIGTERM, a trial timeout and the batch timeout. Children also get PR_SET_PDEATHSIG, so even a
+SIGKILL of the launcher leaves nothing behind.
+"""
+
+import argparse
+import ctypes
+import json
+import os
+import selectors
+import signal
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PYTHON = "/usr/bin/python3"
+NETNS = os.path.join(ROOT, "tools", "netns-run.sh")
+SIM_BIN = os.path.join(ROOT, "build", "bin", "nao_sim")
+FIRMWARE_BIN = os.path.join(ROOT, "build", "bin", "bezkickd")
+MOTIONS_DIR = os.path.join(ROOT, "motions")
+
+PR_SET_PDEATHSIG = 1
+
+
+class SilError(RuntimeError):
+    """A trial could not be run (missing binary, crash, timeout): the message says which."""
+
+
+class Terminated(Exception):
+    """SIGTERM / SIGHUP turned into an exception so that finally blocks clean up."""
+
+
+def _raise_terminated(signum, _frame):
+    raise Terminated("signal %d" % signum)
+
+
+def install_signal_handlers():
+    """SIGTERM and SIGHUP end the program through its finally blocks (Ctrl-C already does)."""
+    signal.signal(signal.SIGTERM, _raise_terminated)
+    signal.signal(signal.SIGHUP, _raise_terminated)
+
+
+def _set_pdeathsig(sig):
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, int(sig), 0, 0, 0)
+    except (OSError, AttributeError):
+        pass  # not Linux: the process-group kill still applies
+
+
+def _child_preexec():
+    # The child dies with its parent, whatever killed the parent.
+    _set_pdeathsig(signal.SIGKILL)
+
+
+def _kill_group(proc, grace_s=2.0):
+    """SIGTERM the process group proc leads (started with start_new_session), then SIGKILL
+    whatever is left after grace_s; reap proc."""
+    if proc is None:
+        return
+    pgid = proc.pid
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(pgid, sig)
+        except ProcessLookupError:
+            break
+        deadline = time.monotonic() + grace_s
+        gone = False
+        while time.monotonic() < deadline:
+            proc.poll()  # reap the leader so a zombie does not keep the group alive
+            if not _group_alive(pgid):
+                gone = True
+                break
+            time.sleep(0.02)
+        if gone:
+            break
+    try:
+        proc.wait(timeout=grace_s)
+    except subprocess.TimeoutExpired:
+        pass
+
+
+def _group_alive(pgid):
+    try:
+        os.killpg(pgid, 0)
+        return True
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+
+
+def _kill_one(proc, grace_s=2.0):
+    if proc is None or proc.poll() is not None:
+        return
+    try:
+        proc.terminate()
+        proc.wait(timeout=grace_s)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+    except ProcessLookupError:
+        pass
+
+
+# --------------------------------------------------------------------------- trial specs
+
+def sim_argv(spec, json_path, trace_path, sim_bin=SIM_BIN):
+    """nao_sim's command line for one trial spec (issue 6's CLI)."""
+    a = [sim_bin, "--scenario", spec.get("scenario", "kick"), "--lockstep"]
+    if spec.get("motion"):
+        a += ["--motion", spec["motion"]]
+    if spec.get("foot"):
+        a += ["--foot", spec["foot"]]
+    if spec.get("ball") is not None:
+        x, y = spec["ball"]
+        a += ["--ball", "%.6f,%.6f" % (x, y)]
+    if spec.get("target_angle_deg") is not None:
+        a += ["--target-angle", "%.6f" % spec["target_angle_deg"]]
+    if spec.get("balance") is not None:
+        a += ["--balance", "on" if spec["balance"] else "off"]
+    if spec.get("seed") is not None:
+        a += ["--seed", str(int(spec["seed"]))]
+    if spec.get("duration") is not None:
+        a += ["--duration", "%g" % spec["duration"]]
+    a += ["--transport", spec.get("transport", "lcm")]
+    a += list(spec.get("sim_args", []))
+    a += ["--json", json_path, "--trace", trace_path]
+    return a
+
+
+def firmware_argv(transport="lcm", firmware_bin=FIRMWARE_BIN, motions_dir=MOTIONS_DIR, extra=()):
+    a = [firmware_bin, "--motions", motions_dir]
+    if transport != "lcm":
+        a += ["--transport", transport]
+    return a + list(extra)
+
+
+# --------------------------------------------------------------------------- inner launcher
+
+def _inner_main(plan_path):
+    """Runs inside the namespace: one firmware, trials one after the other."""
+    _set_pdeathsig(signal.SIGTERM)  # the outer runner died: clean up and go
+    install_signal_handlers()
+    with open(plan_path) as f:
+        plan = json.load(f)
+    fw = None
+    fw_log = open(plan["firmware_log"], "ab")
+    restarts = 0
+
+    def start_fw():
+        p = subprocess.Popen(plan["firmware"], stdout=fw_log, stderr=subprocess.STDOUT,
+                             stdin=subprocess.DEVNULL, preexec_fn=_child_preexec)
+        time.sleep(float(plan.get("settle_s", 0.3)))
+        if p.poll() is not None:
+            raise SilError("bezkickd exited at start with code %d (log: %s)"
+                           % (p.returncode, plan["firmware_log"]))
+        return p
+
+    try:
+        if plan.get("firmware"):
+            fw = start_fw()
+        for i, t in enumerate(plan["trials"]):
+            if fw is not None and fw.poll() is not None:
+                restarts += 1
+                fw = start_fw()
+            t0 = time.monotonic()
+            with open(t["log"], "wb") as log:
+                sim = subprocess.Popen(t["argv"], stdout=log, stderr=subprocess.STDOUT,
+                                       stdin=subprocess.DEVNULL, preexec_fn=_child_preexec)
+                timed_out = False
+                try:
+                    rc = sim.wait(timeout=float(t["timeout"]))
+                except subprocess.TimeoutExpired:
+                    timed_out = True
+                    _kill_one(sim)
+                    rc = sim.returncode
+                finally:
+                    _kill_one(sim)
+            line = {"index": i, "rc": rc, "timed_out": timed_out,
+                    "wall_s": time.monotonic() - t0, "firmware_restarts": restarts}
+            sys.stdout.write(json.dumps(line) + "\n")
+            sys.stdout.flush()
+    except (KeyboardInterrupt, Terminated) as e:
+        sys.stderr.write("sil_run inner: stopped (%s)\n" % e)
+        return 130
+    except SilError as e:
+        sys.stderr.write("sil_run inner: %s\n" % e)
+        return 3
+    finally:
+        _kill_one(fw)
+        fw_log.close()
+    return 0
+
+
+# --------------------------------------------------------------------------- outer runner
+
+def _check_binaries(sim_bin, fw_cmd):
+    for b in [sim_bin] + ([fw_cmd[0]] if fw_cmd else []):
+        if not (os.path.isfile(b) and os.access(b, os.X_OK)):
+            raise SilError("%s is missing or not executable (run make first)" % b)
+
+
+def run_batch(specs, out_dir, transport="lcm", sim_bin=SIM_BIN, firmware_cmd=None,
+              trial_timeout_s=120.0, progress=None, netns=NETNS, settle_s=0.3):
+    """Run trials against one bezkickd inside one private network namespace.
+
+    specs: list of dicts (see sim_argv) each with a unique "name". Returns a list (same order)
+    of dicts: name, spec, outcome (parsed --json, or None), json, trace, log, rc, timed_out,
+    wall_s, error (None or text). progress(k, n, result) is called after each trial.
+    Raises SilError when nothing could run at all; a failing single trial is reported in its
+    result instead."""
+    if firmware_cmd is None:
+        firmware_cmd = firmware_argv(transport)
+    _check_binaries(sim_bin, firmware_cmd)
+    if not os.access(netns, os.X_OK):
+        raise SilError("%s is missing or not executable" % netns)
+    names = [s["name"] for s in specs]
+    if len(set(names)) != len(names):
+        raise SilError("trial names are not unique")
+    os.makedirs(out_dir, exist_ok=True)
+    trials, results = [], []
+    for s in specs:
+        s = dict(s)
+        s.setdefault("transport", transport)
+        base = os.path.join(out_dir, s["name"])
+        jp, tp, lp = base + ".json", base + ".csv", base + ".log"
+        for p in (jp, tp):
+            if os.path.exists(p):
+                os.remove(p)  # a stale file must not pass for this trial's result
+        trials.append({"argv": sim_argv(s, jp, tp, sim_bin), "json": jp, "trace": tp,
+                       "log": lp, "timeout": float(s.get("timeout", trial_timeout_s))})
+        results.append({"name": s["name"], "spec": s, "outcome": None, "json": jp, "trace": tp,
+                        "log": lp, "rc": None, "timed_out": False, "wall_s": None,
+                        "error": "not run"})
+    plan = {"firmware": firmware_cmd, "trials": trials, "settle_s": settle_s,
+            "firmware_log": os.path.join(out_dir, "bezkickd.log")}
+    plan_path = os.path.join(out_dir, "plan.json")
+    with open(plan_path, "w") as f:
+        json.dump(plan, f, indent=1)
+    deadline = time.monotonic() + sum(t["timeout"] for t in trials) + 10.0 * (1 + len(trials) / 10)
+    inner_err = open(os.path.join(out_dir, "runner.log"), "wb")
+    proc = None
+    sel = None
+    try:
+        proc = subprocess.Popen([netns, PYTHON, os.path.abspath(__file__), "--inner", plan_path],
+                                stdout=subprocess.PIPE, stderr=inner_err,
+                                stdin=subprocess.DEVNULL, start_new_session=True,
+                                preexec_fn=_child_preexec, cwd=ROOT)
+        sel = selectors.DefaultSelector()
+        sel.register(proc.stdout, selectors.EVENT_READ)
+        buf = b""
+        done = 0
+        eof = False
+        while not eof and done < len(trials):
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise SilError("batch timed out after %d of %d trials" % (done, len(trials)))
+            for _key, _ev in sel.select(timeout=min(left, 1.0)):
+                chunk = os.read(proc.stdout.fileno(), 65536)
+                if not chunk:
+                    eof = True
+                    break
+                buf += chunk
+                while b"\n" in buf:
+                    line, buf = buf.split(b"\n", 1)
+                    msg = json.loads(line.decode())
+                    r = results[msg["index"]]
+                    _collect(r, msg)
+                    done += 1
+                    if progress:
+                        progress(done, len(trials), r)
+        rc = proc.wait(timeout=15)
+        if done < len(trials):
+            raise SilError("runner ended (code %s) after %d of %d trials; see %s"
+                           % (rc, done, len(trials), os.path.join(out_dir, "runner.log")))
+    finally:
+        if sel is not None:
+            sel.close()
+        _kill_group(proc)
+        if proc is not None and proc.stdout:
+            proc.stdout.close()
+        inner_err.close()
+    return results
+
+
+def _collect(r, msg):
+    r["rc"] = msg["rc"]
+    r["timed_out"] = msg["timed_out"]
+    r["wall_s"] = msg["wall_s"]
+    r["error"] = None
+    if msg["timed_out"]:
+        r["error"] = "nao_sim timed out (log %s)" % r["log"]
+    elif msg["rc"] != 0:
+        r["error"] = "nao_sim exited with code %s (log %s)" % (msg["rc"], r["log"])
+    try:
+        with open(r["json"]) as f:
+            r["outcome"] = json.load(f)
+    except (OSError, ValueError) as e:
+        if r["error"] is None:
+            r["error"] = "no outcome file: %s" % e
+
+
+def read_trace(path):
+    """The --trace CSV as a dict of column name -> list of floats (non-numbers become nan)."""
+    import csv
+    with open(path, newline="") as f:
+        rd = csv.reader(f)
+        header = next(rd)
+        cols = {h.strip(): [] for h in header}
+        keys = [h.strip() for h in header]
+        for row in rd:
+            if not row:
+                continue
+            for k, v in zip(keys, row):
+                try:
+                    cols[k].append(float(v))
+                except ValueError:
+                    cols[k].append(float("nan"))
+    return cols
+
+
+# --------------------------------------------------------------------------- CLI
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--inner", help=argparse.SUPPRESS)
+    ap.add_argument("--scenario", default="kick", choices=["kick", "pendulum", "stand"])
+    ap.add_argument("--motion", default="kick_forward")
+    ap.add_argument("--foot", default="right", choices=["left", "right"])
+    ap.add_argument("--ball", help="X,Y ball position (m)")
+    ap.add_argument("--target-angle", type=float, default=0.0, help="deg")
+    ap.add_argument("--balance", default="on", choices=["on", "off"])
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--duration", type=float)
+    ap.add_argument("--transport", default="lcm", choices=["lcm", "dds"])
+    ap.add_argument("--timeout", type=float, default=120.0, help="per trial, wall seconds")
+    ap.add_argument("--out", default=os.path.join(ROOT, "build", "sil", "run"))
+    a = ap.parse_args(argv)
+    if a.inner:
+        return _inner_main(a.inner)
+    install_signal_handlers()
+    spec = {"name": "trial", "scenario": a.scenario, "motion": a.motion, "foot": a.foot,
+            "target_angle_deg": a.target_angle, "balance": a.balance == "on", "seed": a.seed,
+            "duration": a.duration}
+    if a.scenario == "pendulum":
+        spec.pop("target_angle_deg")
+    if a.ball:
+        try:
+            x, y = (float(v) for v in a.ball.split(","))
+        except ValueError:
+            ap.error("--ball wants X,Y in metres, got %r" % a.ball)
+        spec["ball"] = (x, y)
+    try:
+        r = run_batch([spec], a.out, transport=a.transport, trial_timeout_s=a.timeout)[0]
+    except SilError as e:
+        print("sil_run: %s" % e, file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, Terminated):
+        print("sil_run: interrupted", file=sys.stderr)
+        return 130
+    if r["error"]:
+        print("sil_run: %s" % r["error"], file=sys.stderr)
+    if r["outcome"] is not None:
+        print(json.dumps(r["outcome"], indent=2))
+    print("trace: %s" % r["trace"], file=sys.stderr)
+    return 0 if r["error"] is None else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
