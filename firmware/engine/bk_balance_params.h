@@ -18,7 +18,16 @@ typedef struct {
 
 #define BK_MAX_PREVIEW 50
 
+/* Upper bound of every PID gain and limit a motion file may set: far above any useful value
+ * (1 m of COM error -> 100 m of balance) yet small enough that products stay finite. */
+#define BK_BALANCE_MAX_GAIN BK_R(100.0)
+
 /* The documented defaults (values and reasons in bk_balance_params.c and motions/README). */
 void bk_balance_params_default(bk_balance_params *p);
+/* 1 when every gain and limit is finite and in [0, BK_BALANCE_MAX_GAIN], gyro_alpha is in
+ * (0, 1] and com_preview_frames in 1..BK_MAX_PREVIEW; 0 otherwise (also for NULL). */
+int bk_balance_params_valid(const bk_balance_params *p);
+/* 1 when one PID gain set is in the range above. */
+int bk_balance_gains_valid(const bk_pid_gains *g);
 
 #endif /* BK_BALANCE_PARAMS_H */

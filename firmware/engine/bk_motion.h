@@ -19,6 +19,10 @@
 #define BK_NAME_LEN 32 /* including the terminating NUL */
 #define BK_MIN_PHASE_DURATION_S BK_R(0.001)
 #define BK_MAX_PHASE_DURATION_S BK_R(10.0)
+/* Bounds of control points: every Nao limb target lies well within 1 m of the hip midpoint;
+ * rotation angles within one turn either way. */
+#define BK_MOTION_MAX_POS_M BK_R(1.0)
+#define BK_MOTION_MAX_ANGLE_RAD BK_PI
 
 typedef struct {
     char name[BK_NAME_LEN];
@@ -40,10 +44,22 @@ typedef struct {
 
 /* Mirror a motion for the other kicking foot: left and right limbs swapped, y of positions
  * negated, roll and yaw of rotations negated, stand cases swapped, nominal ball y negated.
- * Mirroring twice gives the original bit for bit. out and in may not alias. */
+ * Mirroring twice gives the original bit for bit. out may equal in. NULL: nothing happens. */
 void bk_motion_mirror(bk_motion *out, const bk_motion *in);
 
-/* Total duration, the sum of the phase durations (s). */
+/* Total duration, the sum of the phase durations (s); 0 for NULL or a bad phase count. */
 bk_real bk_motion_duration(const bk_motion *m);
+
+/* 1 when m can run: 1..BK_MAX_PHASES phases, durations in [BK_MIN_PHASE_DURATION_S,
+ * BK_MAX_PHASE_DURATION_S], known stand cases and kicking foot, NUL-terminated names, control
+ * points and nominal ball finite and inside the bounds above, no dynamic bit on a rotation
+ * curve or above the six limbs, valid balancing parameters. 0 otherwise (also for NULL). The
+ * loader gives per-field messages; this is the engine's own backstop. */
+int bk_motion_valid(const bk_motion *m);
+
+/* 1 for the two foot-rotation curves (angles, rad), 0 for the position curves (m). */
+int bk_limb_is_rotation(int limb);
+/* The same curve on the other side (left <-> right), or -1 for an unknown limb. */
+int bk_limb_mirror(int limb);
 
 #endif /* BK_MOTION_H */

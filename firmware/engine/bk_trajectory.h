@@ -24,19 +24,25 @@ typedef struct {
     bk_real direction_rad;
 } bk_dynamic_point;
 
-/* Copy the motion's curves and set the start pose (one point per limb). */
-void bk_trajectory_init(bk_trajectory *tr, const bk_motion *m, const bk_vec3 start[BK_NUM_LIMBS]);
-/* The four control points of (phase, limb), P0 and P1 derived (equation 6). */
-void bk_trajectory_control_points(const bk_trajectory *tr, int phase, int limb, bk_vec3 p[4]);
+/* Copy the motion's curves and set the start pose (one point per limb). Returns 0, or -1 with
+ * *tr untouched for a NULL argument, a motion that fails bk_motion_valid or a non-finite
+ * start pose. */
+int bk_trajectory_init(bk_trajectory *tr, const bk_motion *m, const bk_vec3 start[BK_NUM_LIMBS]);
+/* The four control points of (phase, limb), P0 and P1 derived (equation 6). Returns 0, or -1
+ * with p set to zeros for a bad phase or limb. */
+int bk_trajectory_control_points(const bk_trajectory *tr, int phase, int limb, bk_vec3 p[4]);
 /* Apply one dynamic point; returns 0, or -1 (nothing changed) for a bad phase, limb or a
- * non-finite value. */
+ * non-finite value, or a non-zero direction on a rotation curve (turning an angle triple about
+ * z has no meaning). */
 int bk_trajectory_apply_dynamic_point(bk_trajectory *tr, const bk_dynamic_point *dp);
 /* Position and velocity (units per s) of all limbs at time t_s into `phase`
- * (0 <= t_s <= duration; clamped). pos or vel may be NULL. */
-void bk_trajectory_sample_phase(const bk_trajectory *tr, int phase, bk_real t_s,
+ * (0 <= t_s <= duration; clamped, NaN counts as 0). pos or vel may be NULL. Returns 0, or -1
+ * with the outputs zeroed for a bad phase. */
+int bk_trajectory_sample_phase(const bk_trajectory *tr, int phase, bk_real t_s,
                                 bk_vec3 pos[BK_NUM_LIMBS], bk_vec3 vel[BK_NUM_LIMBS]);
-/* Same at time t_s since the motion's start; returns the phase index (the last phase past the
- * end). */
+/* Same at time t_s since the motion's start; returns the phase index (phase k covers
+ * [start_k, start_k + duration_k); t < 0 or NaN gives phase 0 at its start, past the end the
+ * last phase at its end), or -1 with the outputs zeroed for an uninitialised trajectory. */
 int bk_trajectory_sample(const bk_trajectory *tr, bk_real t_s, bk_vec3 pos[BK_NUM_LIMBS],
                          bk_vec3 vel[BK_NUM_LIMBS]);
 bk_real bk_trajectory_duration(const bk_trajectory *tr);
