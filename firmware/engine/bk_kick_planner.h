@@ -4,7 +4,17 @@
  * For every (phase, limb) that the motion marks dynamic, the planner computes where that curve
  * must end so the kicking foot meets the ball and moves along the target direction, and the
  * direction by which P2 turns about P3. Targets the leg cannot reach are clamped into the
- * reachable region and reported. */
+ * reachable region and reported.
+ *
+ * Geometry in short (full text in bk_kick_planner.c and motions/README.md): the nominal ball
+ * is in the robot frame of the reference pose (the end of the last phase); each dynamic end
+ * point's offset from the nominal ball (in that phase's frame, shifted with the standing foot)
+ * is turned by the direction about z and attached to the actual ball; a foot's along-direction
+ * offset is corrected by h(0) - h(theta), h the support distance of the sole outline (front
+ * 114, back 48, inner 38, outer 48 mm); P2 turns about P3 by the direction; z stays as
+ * authored. The ball offset is clamped into a box (back 6, forward 4, outward 5, inward 2 cm)
+ * and foot targets into the leg's reach (BK_PLAN_BALL_CLAMPED). Rotation curves are never
+ * bent. */
 #ifndef BK_KICK_PLANNER_H
 #define BK_KICK_PLANNER_H
 
@@ -14,7 +24,9 @@
 
 enum bk_plan_flags {
     BK_PLAN_BALL_CLAMPED = 1 << 0, /* the ball was out of reach: targets were clamped */
-    BK_PLAN_BAD_INPUT = 1 << 1     /* non-finite ball or direction: no points produced */
+    BK_PLAN_BAD_INPUT = 1 << 1     /* NULL or invalid motion (bk_motion_valid), non-finite ball
+                                      or direction, more dynamic curves than
+                                      BK_MAX_DYNAMIC_POINTS: no points produced, *count = 0 */
 };
 
 /* ball: ball centre in the robot frame (m); direction_rad: the direction the ball should go,
