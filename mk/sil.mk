@@ -6,7 +6,7 @@ SIL_BINS := $(BIN)/bezkickd $(BIN)/nao_sim
 
 # Pure parts (statistics, deviation, report writing, the runner against fake processes).
 check-sil-unit: | $(DEPS_STAMP)
-	$(PYTHON) -m unittest discover -s tests/sil/unit -t . -p 'test_*.py'
+	$(PYTHON) -m unittest discover -s tests/sil/unit -p 'test_*.py'
 
 # The short SIL test: one kick and one pendulum trial against the real firmware and sim.
 check-sil: $(SIL_BINS) | $(DEPS_STAMP)

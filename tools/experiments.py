@@ -1,0 +1,535 @@
+#!/usr/bin/python3
+"""The paper's section 5 in SIL: bezkickd against nao_sim, trials in a private network namespace.
+
+    tools/experiments.py [--only straight|side|mirrored|pendulum] [--trials N] [--out DIR]
+
+Writes DIR/results.md, DIR/results.json and DIR/results_*.png (DIR = docs by default). With
+--only, the other experiments' sections of an existing results.json are kept. Every trial is
+seeded (CONFIG below), so a second run writes the same files; wall-clock figures (real-time
+factor, duration) go to build/experiments/timing.json only. Keys: docs/experiments.md.
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import numpy as np  # noqa: E402
+
+import sil_run  # noqa: E402
+import sil_stats  # noqa: E402
+import sil_trace  # noqa: E402
+
+ROOT = sil_run.ROOT
+SCHEMA = "bezkick-results/1"
+EXPERIMENTS = ("straight", "side", "mirrored", "pendulum")
+
+CONFIG = {
+    "motion": "kick_forward",
+    "kick_trials": 25,
+    "pendulum_trials": 10,
+    # Seeds: the ball box draws and each trial's nao_sim --seed (base + trial index).
+    "seeds": {"straight": 1000, "side": 2000, "mirrored": 3000,
+              "pendulum_balance_on": 4000, "pendulum_balance_off": 5000},
+    # Kick position box around the motion's nominal ball (robot frame, m): uniform in
+    # [-dx, dx] x [-dy, dy], as where a robot ends up after walking to the ball.
+    "ball_box_m": {"dx": 0.02, "dy": 0.02},
+    # Pendulum: trial length and the band the gyro error must stay inside to count as
+    # compensated (rad/s, about the torso y axis: the hit comes from behind).
+    "pendulum_duration_s": 6.0,
+    "gyro_band_rad_s": 0.1,
+    "gyro_axis": "y",
+    "trial_timeout_s": 180.0,
+}
+
+# Fallback when the motion file cannot be read: ball in front of the right foot (m).
+DEFAULT_NOMINAL_BALL = (0.15, -0.05)
+
+
+# --------------------------------------------------------------------------- trial specs
+
+def nominal_ball(motion_name, foot):
+    """The motion file's nominal ball (x, y), mirrored (y negated) for the left foot."""
+    path = os.path.join(ROOT, "motions", motion_name + ".json")
+    xy = DEFAULT_NOMINAL_BALL
+    source = "default"
+    try:
+        with open(path) as f:
+            m = json.load(f)
+        for key in ("nominal_ball", "nominal_ball_position", "ball"):
+            v = m.get(key)
+            if isinstance(v, dict):
+                v = [v.get("x"), v.get("y")]
+            if isinstance(v, list) and len(v) >= 2 and all(isinstance(c, (int, float)) for c in v[:2]):
+                xy = (float(v[0]), float(v[1]))
+                source = "%s:%s" % (os.path.relpath(path, ROOT), key)
+                break
+    except (OSError, ValueError, AttributeError):
+        pass
+    if foot == "left":
+        xy = (xy[0], -xy[1])
+    return xy, source
+
+
+def kick_specs(name, n, seed, foot, target_deg, nominal, box, motion, timeout):
+    """n kick trials with ball positions drawn uniformly from the box around nominal."""
+    rng = np.random.RandomState(seed)
+    specs = []
+    for k in range(n):
+        dx = float(rng.uniform(-box["dx"], box["dx"]))
+        dy = float(rng.uniform(-box["dy"], box["dy"]))
+        specs.append({"name": "%s_%02d" % (name, k), "scenario": "kick", "motion": motion,
+                      "foot": foot, "ball": (round(nominal[0] + dx, 6), round(nominal[1] + dy, 6)),
+                      "target_angle_deg": float(target_deg), "balance": True, "seed": seed + k,
+                      "timeout": timeout})
+    return specs
+
+
+def pendulum_specs(n, seed, balance, duration, timeout):
+    tag = "on" if balance else "off"
+    return [{"name": "pendulum_%s_%02d" % (tag, k), "scenario": "pendulum", "balance": balance,
+             "seed": seed + k, "duration": duration, "timeout": timeout} for k in range(n)]
+
+
+# --------------------------------------------------------------------------- analysis
+
+def kick_trial_record(r):
+    o = r["outcome"] or {}
+    rec = {"name": r["name"], "seed": r["spec"]["seed"], "ball_true_m": list(r["spec"]["ball"]),
+           "error": r["error"], "fell": o.get("fell"),
+           "ball_direction_deg": o.get("ball_direction_deg"),
+           "target_direction_deg": o.get("target_direction_deg"),
+           "ball_distance_m": o.get("ball_distance_m"),
+           "max_torso_tilt_deg": o.get("max_torso_tilt_deg")}
+    for k in ("ball_perceived", "perceived_ball", "ball_perceived_m"):
+        if k in o:
+            rec["ball_perceived_m"] = o[k]
+    try:
+        rec["signed_deviation_deg"] = sil_stats.signed_deviation_deg(o)
+    except (KeyError, ValueError):
+        rec["signed_deviation_deg"] = None
+    return rec
+
+
+def analyze_kick(results):
+    ok = [r for r in results if r["error"] is None and r["outcome"] is not None]
+    s = sil_stats.kick_summary([r["outcome"] for r in ok])
+    s["errors"] = len(results) - len(ok)
+    s["per_trial"] = [kick_trial_record(r) for r in results]
+    return s
+
+
+def gyro_error_series(trace, axis):
+    """Measured gyro about the axis minus the reference. The robot stands on one leg with no
+    motion running, so the reference angular velocity is 0 (as in the paper's 5.2)."""
+    g = sil_trace.find(trace, "gyro_meas_" + axis)
+    if g is None:
+        raise ValueError("trace has no measured gyro about %s (columns: %s)"
+                         % (axis, ", ".join(sorted(trace))))
+    return [0.0 if math.isnan(v) else v for v in g]
+
+
+def impact_index(outcome, trace):
+    """The frame of the hit: from the outcome (impact_time_s / impact_frame) or the trace's
+    contact column; None when neither says (then the first frame outside the band is used)."""
+    t = sil_trace.find(trace, "t")
+    if isinstance(outcome.get("impact_frame"), int):
+        return outcome["impact_frame"]
+    it = outcome.get("impact_time_s", outcome.get("pendulum_impact_time_s"))
+    if isinstance(it, (int, float)) and t is not None:
+        return int(np.argmin(np.abs(np.asarray(t) - it)))
+    c = sil_trace.find(trace, "pendulum_contact")
+    if c is not None:
+        return sil_trace.first_index(c, lambda v: v > 0.5)
+    return None
+
+
+def analyze_pendulum_trial(r, band, axis):
+    o = r["outcome"] or {}
+    rec = {"name": r["name"], "seed": r["spec"]["seed"], "balance": r["spec"]["balance"],
+           "error": r["error"], "fell": o.get("fell"), "max_torso_tilt_deg": o.get("max_torso_tilt_deg"),
+           "compensation_frames": None, "impact_frame": None, "fall_frame": None}
+    series = None
+    if r["error"] is None and os.path.exists(r["trace"]):
+        tr = sil_run.read_trace(r["trace"])
+        err = gyro_error_series(tr, axis)
+        imp = impact_index(o, tr)
+        frames, imp = sil_stats.compensation_frames(err, band, imp)
+        rec["impact_frame"] = imp
+        if not o.get("fell"):
+            rec["compensation_frames"] = frames
+        else:
+            ft = o.get("fall_time_s")
+            t = sil_trace.find(tr, "t")
+            if isinstance(ft, (int, float)) and t is not None:
+                fi = int(np.argmin(np.abs(np.asarray(t) - ft)))
+            else:
+                tilt = sil_trace.find(tr, "torso_tilt_deg")
+                fi = sil_trace.first_index(tilt, lambda v: v > 45.0) if tilt is not None else None
+            if fi is not None and imp is not None:
+                rec["fall_frame"] = fi - imp
+        off = sil_trace.find(tr, "gyro_offset_pitch" if axis == "y" else "gyro_offset_roll")
+        start = imp if imp is not None else 0
+        lo = max(0, start - 10)
+        series = {"frames": list(range(lo - start, len(err) - start)), "error": err[lo:],
+                  "joint": off[lo:] if off is not None else None, "fell": bool(o.get("fell")),
+                  "label": r["name"]}
+    return rec, series
+
+
+def analyze_pendulum(results, band, axis):
+    recs, series = [], []
+    for r in results:
+        rec, s = analyze_pendulum_trial(r, band, axis)
+        recs.append(rec)
+        if s is not None:
+            series.append(s)
+    ok = [x for x in recs if x["error"] is None]
+    out = sil_stats.pendulum_summary(ok)
+    out["errors"] = len(recs) - len(ok)
+    out["per_trial"] = recs
+    return out, series
+
+
+# --------------------------------------------------------------------------- the table
+
+def _fmt(v, nd=2):
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, int):
+        return str(v)
+    return "%.*f" % (nd, v)
+
+
+def comparison(res):
+    """Rows: key, label, paper, ours (text), target (text), met (True/False/None = no target)."""
+    P = sil_stats.PAPER
+    rows = []
+
+    def row(key, label, paper, ours, target, met):
+        rows.append({"key": key, "label": label, "paper": paper, "ours": ours, "target": target,
+                     "met": met})
+
+    st = res.get("straight")
+    if st:
+        dm, ds = st["deviation_deg"]["mean"], st["deviation_deg"]["std"]
+        row("straight.deviation_deg.mean", "straight kick: mean deviation (deg)",
+            "%.2f" % P["straight_deviation_mean_deg"], _fmt(dm), "<= 3.32",
+            None if dm is None else dm <= P["straight_deviation_mean_deg"])
+        row("straight.deviation_deg.std", "straight kick: std of deviation (deg)",
+            "%.2f" % P["straight_deviation_std_deg"], _fmt(ds), "<= 2.11",
+            None if ds is None else ds <= P["straight_deviation_std_deg"])
+        row("straight.within_one_sigma", "straight kick: trials within mean +/- std",
+            "16/25", "%s/%d" % (_fmt(st["within_one_sigma"]), st["deviation_deg"]["n"]), "-", None)
+        ks = st["ks"]
+        row("straight.ks.normal", "straight kick: KS normality at 0.05 (p)", "normal",
+            "-" if ks["normal"] is None else "%s (p %.3f)" % ("normal" if ks["normal"] else "not normal",
+                                                              ks["p_value"]), "-", None)
+        row("straight.distance_m.mean", "straight kick: mean distance (m)",
+            "%.3f" % P["straight_distance_mean_m"], _fmt(st["distance_m"]["mean"], 3), "-", None)
+        row("straight.distance_m.std", "straight kick: std of distance (m)",
+            "%.3f" % P["straight_distance_std_m"], _fmt(st["distance_m"]["std"], 3), "-", None)
+        row("straight.falls", "straight kick: falls", "-", "%d/%d" % (st["falls"], st["trials"]),
+            "0", st["falls"] == 0 and st["trials"] > 0)
+    sd = res.get("side")
+    if sd:
+        m = sd["deviation_deg"]["mean"]
+        row("side.deviation_deg.mean", "side kick (90 deg): mean deviation (deg)", "-", _fmt(m),
+            "< 10", None if m is None else m < 10.0)
+        row("side.deviation_deg.std", "side kick (90 deg): std of deviation (deg)", "-",
+            _fmt(sd["deviation_deg"]["std"]), "-", None)
+        row("side.distance_m.mean", "side kick (90 deg): mean distance (m)", "-",
+            _fmt(sd["distance_m"]["mean"], 3), "-", None)
+        row("side.falls", "side kick: falls", "-", "%d/%d" % (sd["falls"], sd["trials"]), "0",
+            sd["falls"] == 0 and sd["trials"] > 0)
+    mi = res.get("mirrored")
+    if mi:
+        m = mi["deviation_deg"]["mean"]
+        ref = st["deviation_deg"]["mean"] if st else None
+        met = None
+        if m is not None and ref is not None:
+            met = abs(m - ref) <= 1.0 and mi["falls"] <= st["falls"]
+        row("mirrored.deviation_deg.mean", "mirrored (left foot): mean deviation (deg)", "-",
+            _fmt(m), "straight +/- 1" if ref is None else "%.2f +/- 1" % ref, met)
+        row("mirrored.deviation_deg.std", "mirrored (left foot): std of deviation (deg)", "-",
+            _fmt(mi["deviation_deg"]["std"]), "-", None)
+        row("mirrored.distance_m.mean", "mirrored (left foot): mean distance (m)", "-",
+            _fmt(mi["distance_m"]["mean"], 3), "-", None)
+        row("mirrored.falls", "mirrored: falls", "-", "%d/%d" % (mi["falls"], mi["trials"]), "0",
+            mi["falls"] == 0 and mi["trials"] > 0)
+    pe = res.get("pendulum")
+    if pe:
+        on, off = pe["with_balance"], pe["without_balance"]
+        row("pendulum.with_balance.falls", "pendulum with balancing: falls", "0/10",
+            "%d/%d" % (on["falls"], on["trials"]), "0", on["falls"] == 0 and on["trials"] > 0)
+        row("pendulum.without_balance.falls", "pendulum without balancing: falls", "10/10",
+            "%d/%d" % (off["falls"], off["trials"]), "report", None)
+        c = on["compensation_frames"]
+        row("pendulum.with_balance.compensation_frames.mean",
+            "pendulum with balancing: frames to compensate", "125",
+            "-" if c["mean"] is None else "%.1f +/- %s (%d of %d)" % (
+                c["mean"], _fmt(c["std"], 1), c["n"], on["trials"]), "report", None)
+        row("pendulum.with_balance.max_torso_tilt_deg.mean",
+            "pendulum with balancing: max torso tilt (deg)", "-",
+            _fmt(on["max_torso_tilt_deg"]["mean"]), "-", None)
+        row("pendulum.without_balance.max_torso_tilt_deg.mean",
+            "pendulum without balancing: max torso tilt (deg)", "-",
+            _fmt(off["max_torso_tilt_deg"]["mean"]), "-", None)
+        if off["fall_frame"]["n"]:
+            row("pendulum.without_balance.fall_frame.mean",
+                "pendulum without balancing: frames from hit to fall", "75",
+                _fmt(off["fall_frame"]["mean"], 1), "-", None)
+    return rows
+
+
+def _lookup(res, dotted):
+    v = res
+    for part in dotted.split("."):
+        v = v[part]
+    return v
+
+
+# --------------------------------------------------------------------------- report
+
+def markdown(res):
+    """docs/results.md from the results dict (pure: unit-tested)."""
+    cfg = res["config"]
+    L = ["# bezkick SIL results (paper section 5)", "",
+         "Generated by `make experiments` (tools/experiments.py); do not edit by hand. Every "
+         "trial is seeded, so a second run gives the same figures. The figures are explained in "
+         "docs/experiments.md; every number here is also in docs/results.json under the key "
+         "shown.", "",
+         "Motion `%s`; kick position: uniform in +/- %.0f mm (x) by +/- %.0f mm (y) around the "
+         "nominal ball %s (%s); the ball position the firmware is told is nao_sim's perceived "
+         "position (its noise model). Deviation = |ball direction - target direction|, the "
+         "ball direction being nao_sim's least-squares line through the ball's path."
+         % (cfg["motion"], 1000 * cfg["ball_box_m"]["dx"], 1000 * cfg["ball_box_m"]["dy"],
+            "(%.3f, %.3f) m" % tuple(cfg["nominal_ball_m"]), cfg["nominal_ball_source"]), "",
+         "| figure | paper | bezkick SIL | target | met | key |", "|---|---|---|---|---|---|"]
+    for r in res["comparison"]:
+        met = {True: "yes", False: "**no**", None: ""}[r["met"]]
+        L.append("| %s | %s | %s | %s | %s | `%s` |" % (r["label"], r["paper"], r["ours"], r["target"],
+                                                        met, r["key"]))
+    L.append("")
+    for name, title, fig in (("straight", "Straight kick, target 0 deg, right foot (paper 5.1)",
+                              "results_straight.png"),
+                             ("side", "Side kick, target 90 deg, same motion", "results_side.png"),
+                             ("mirrored", "Straight kick with the left foot (mirrored motion)",
+                              "results_mirrored.png")):
+        s = res.get(name)
+        if not s:
+            continue
+        d, sg, ds, ks = s["deviation_deg"], s["signed_deviation_deg"], s["distance_m"], s["ks"]
+        L += ["## " + title, "",
+              "%d trials, %d falls, %d without a ball direction, %d runner errors. "
+              % (s["trials"], s["falls"], s["no_direction"], s.get("errors", 0)),
+              "Deviation mean %s deg, std %s deg (min %s, max %s); signed (left of target "
+              "positive) mean %s deg, std %s deg. Distance mean %s m, std %s m."
+              % (_fmt(d["mean"]), _fmt(d["std"]), _fmt(d["min"]), _fmt(d["max"]),
+                 _fmt(sg["mean"]), _fmt(sg["std"]), _fmt(ds["mean"], 3), _fmt(ds["std"], 3)), ""]
+        if ks["statistic"] is not None:
+            L += ["KS test of the deviations against N(mean, std) of the sample: D = %.3f, "
+                  "p = %.3f (Lilliefors-corrected p = %.3f), critical D at %.2f = %.3f: %s."
+                  % (ks["statistic"], ks["p_value"], ks["p_value_lilliefors"], ks["alpha"],
+                     ks["critical_d"], "normality not rejected" if ks["normal"] else
+                     "normality rejected"), ""]
+        L += ["![%s](%s)" % (name, fig), "",
+              "| trial | seed | ball x, y (m) | direction (deg) | deviation (deg) | distance (m) | fell |",
+              "|---|---|---|---|---|---|---|"]
+        for t in s["per_trial"]:
+            L.append("| %s | %d | %.3f, %.3f | %s | %s | %s | %s |" % (
+                t["name"], t["seed"], t["ball_true_m"][0], t["ball_true_m"][1],
+                _fmt(t["ball_direction_deg"]), _fmt(t["signed_deviation_deg"]),
+                _fmt(t["ball_distance_m"], 3),
+                t["error"] if t["error"] else _fmt(t["fell"])))
+        L.append("")
+    pe = res.get("pendulum")
+    if pe:
+        L += ["## Pendulum (paper 5.2)", "",
+              "Robot on one leg, 500 g on a 45 cm rope released from 90 deg, hit from behind. "
+              "Time to compensate: frames from the hit until the gyro error about %s stays "
+              "inside +/- %.2f rad/s to the end of the %.1f s trial (reference angular velocity "
+              "0: no motion runs)." % (cfg["gyro_axis"], cfg["gyro_band_rad_s"],
+                                       cfg["pendulum_duration_s"]), "",
+              "![pendulum](results_pendulum.png)", "",
+              "| trial | seed | balancing | fell | max tilt (deg) | hit frame | frames to compensate | frames to fall |",
+              "|---|---|---|---|---|---|---|---|"]
+        for arm in ("with_balance", "without_balance"):
+            for t in pe[arm]["per_trial"]:
+                L.append("| %s | %d | %s | %s | %s | %s | %s | %s |" % (
+                    t["name"], t["seed"], "on" if t["balance"] else "off",
+                    t["error"] if t["error"] else _fmt(t["fell"]), _fmt(t["max_torso_tilt_deg"]),
+                    _fmt(t["impact_frame"]),
+                    "not compensated" if (t["compensation_frames"] is None and not t["fell"]
+                                          and not t["error"]) else _fmt(t["compensation_frames"]),
+                    _fmt(t["fall_frame"])))
+        L.append("")
+    return "\n".join(L)
+
+
+def write_outputs(res, out_dir):
+    os.makedirs(out_dir, exist_ok=True)
+    with open(os.path.join(out_dir, "results.json"), "w") as f:
+        json.dump(res, f, indent=1, sort_keys=True)
+        f.write("\n")
+    with open(os.path.join(out_dir, "results.md"), "w") as f:
+        f.write(markdown(res))
+
+
+# --------------------------------------------------------------------------- progress
+
+class Progress:
+    def __init__(self, total):
+        self.total = total
+        self.done = 0
+        self.t0 = time.monotonic()
+
+    def __call__(self, exp, k, n, r):
+        self.done += 1
+        el = time.monotonic() - self.t0
+        left = el / self.done * (self.total - self.done)
+        o = r["outcome"] or {}
+        if r["error"]:
+            what = "ERROR " + r["error"]
+        elif r["spec"]["scenario"] == "kick":
+            try:
+                what = "%.1f deg off, %.2f m" % (sil_stats.signed_deviation_deg(o),
+                                                o.get("ball_distance_m", float("nan")))
+            except (KeyError, ValueError):
+                what = "no ball direction"
+            what += ", fell" if o.get("fell") else ""
+        else:
+            what = "fell" if o.get("fell") else "stayed up (max tilt %.1f deg)" % o.get(
+                "max_torso_tilt_deg", float("nan"))
+        sys.stderr.write("[%s] trial %d of %d: %s  | %d/%d done, %s elapsed, ~%s left\n"
+                         % (exp, k, n, what, self.done, self.total, _hms(el), _hms(left)))
+        sys.stderr.flush()
+
+
+def _hms(s):
+    s = int(round(s))
+    return "%d:%02d" % (s // 60, s % 60)
+
+
+# --------------------------------------------------------------------------- main
+
+def run(only, trials_override, out_dir, transport, work_dir, runner_kwargs=None):
+    """Run the selected experiments; runner_kwargs go to sil_run.run_batch (tests pass fake
+    programs there). Returns (results, number of trials that failed to run)."""
+    runner_kwargs = runner_kwargs or {}
+    import plot_results
+    cfg = dict(CONFIG)
+    n_kick = trials_override or cfg["kick_trials"]
+    n_pend = trials_override or cfg["pendulum_trials"]
+    nominal_r, src = nominal_ball(cfg["motion"], "right")
+    nominal_l, _ = nominal_ball(cfg["motion"], "left")
+    cfg["nominal_ball_m"] = list(nominal_r)
+    cfg["nominal_ball_source"] = src
+    cfg["kick_trials"], cfg["pendulum_trials"] = n_kick, n_pend
+    selected = [only] if only else list(EXPERIMENTS)
+    os.makedirs(out_dir, exist_ok=True)
+    total = sum(2 * n_pend if e == "pendulum" else n_kick for e in selected)
+    prog = Progress(total)
+    res_path = os.path.join(out_dir, "results.json")
+    res = {}
+    if only and os.path.exists(res_path):
+        with open(res_path) as f:
+            res = json.load(f)
+        if res.get("schema") != SCHEMA:
+            res = {}
+    res["schema"] = SCHEMA
+    res["config"] = cfg
+    res["paper"] = sil_stats.PAPER
+    timing = {}
+    errors = 0
+    kick_defs = {"straight": ("right", 0.0, nominal_r, "Straight kick, right foot, target 0 deg"),
+                 "side": ("right", 90.0, nominal_r, "Side kick, right foot, target 90 deg"),
+                 "mirrored": ("left", 0.0, nominal_l, "Straight kick, left foot (mirrored), target 0 deg")}
+    for exp in selected:
+        t0 = time.monotonic()
+        if exp in kick_defs:
+            foot, tgt, nom, title = kick_defs[exp]
+            specs = kick_specs(exp, n_kick, cfg["seeds"][exp], foot, tgt, nom, cfg["ball_box_m"],
+                               cfg["motion"], cfg["trial_timeout_s"])
+            rs = sil_run.run_batch(specs, os.path.join(work_dir, exp), transport=transport,
+                                   progress=lambda k, n, r, e=exp: prog(e, k, n, r),
+                                   **runner_kwargs)
+            s = analyze_kick(rs)
+            errors += s["errors"]
+            res[exp] = s
+            plot_results.plot_kick_experiment(s, title, os.path.join(out_dir, "results_%s.png" % exp))
+            timing[exp] = _timing(rs)
+        else:
+            arms = {}
+            series = {}
+            for bal in (True, False):
+                key = "pendulum_balance_%s" % ("on" if bal else "off")
+                specs = pendulum_specs(n_pend, cfg["seeds"][key], bal, cfg["pendulum_duration_s"],
+                                       cfg["trial_timeout_s"])
+                rs = sil_run.run_batch(specs, os.path.join(work_dir, key), transport=transport,
+                                       progress=lambda k, n, r, e=key: prog(e, k, n, r),
+                                       **runner_kwargs)
+                arm, ser = analyze_pendulum(rs, cfg["gyro_band_rad_s"], cfg["gyro_axis"])
+                errors += arm["errors"]
+                arms["with_balance" if bal else "without_balance"] = arm
+                series[bal] = ser
+                timing[key] = _timing(rs)
+            res["pendulum"] = arms
+            plot_results.plot_pendulum(series[True], series[False], cfg["gyro_band_rad_s"],
+                                       os.path.join(out_dir, "results_pendulum.png"))
+        timing[exp + "_wall_s"] = time.monotonic() - t0
+    res["comparison"] = comparison(res)
+    write_outputs(res, out_dir)
+    os.makedirs(work_dir, exist_ok=True)
+    with open(os.path.join(work_dir, "timing.json"), "w") as f:
+        json.dump(timing, f, indent=1, sort_keys=True)
+    return res, errors
+
+
+def _timing(rs):
+    rtf = [r["outcome"].get("realtime_factor") for r in rs if r["outcome"]]
+    rtf = [v for v in rtf if isinstance(v, (int, float))]
+    return {"trials": len(rs), "wall_s": sum(r["wall_s"] or 0.0 for r in rs),
+            "realtime_factor": sil_stats.summary(rtf)}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--only", choices=EXPERIMENTS, help="run one experiment alone")
+    ap.add_argument("--trials", type=int, help="trials per experiment arm (default: the paper's)")
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs"))
+    ap.add_argument("--work", default=os.path.join(ROOT, "build", "experiments"),
+                    help="per-trial outcome, trace and log files")
+    ap.add_argument("--transport", default="lcm", choices=["lcm", "dds"])
+    a = ap.parse_args(argv)
+    if a.trials is not None and a.trials < 1:
+        ap.error("--trials must be at least 1")
+    sil_run.install_signal_handlers()
+    try:
+        res, errors = run(a.only, a.trials, a.out, a.transport, a.work)
+    except sil_run.SilError as e:
+        print("experiments: %s" % e, file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, sil_run.Terminated):
+        print("experiments: interrupted; nothing written for the unfinished experiment",
+              file=sys.stderr)
+        return 130
+    for r in res["comparison"]:
+        flag = {True: "met", False: "MISSED", None: ""}[r["met"]]
+        print("%-55s paper %-8s ours %-28s %s" % (r["label"], r["paper"], r["ours"], flag))
+    print("wrote %s and %s" % (os.path.join(a.out, "results.md"), os.path.join(a.out, "results.json")))
+    if errors:
+        print("experiments: %d trials failed to run (see the per-trial error column)" % errors,
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
