@@ -46,33 +46,38 @@ CONFIG = {
     "trial_timeout_s": 180.0,
 }
 
-# Fallback when the motion file cannot be read: ball in front of the right foot (m).
-DEFAULT_NOMINAL_BALL = (0.15, -0.05)
+# Fallback when the motion file cannot be read: ball in front of the right foot, centre one
+# radius above the ground, the standing sole being 230 mm below the hip midpoint (NAO_FACTS.md).
+DEFAULT_NOMINAL_BALL = (0.15, -0.05, -0.23 + 0.0325)
 
 
-# --------------------------------------------------------------------------- trial specs
-
-def nominal_ball(motion_name, foot):
-    """The motion file's nominal ball (x, y), mirrored (y negated) for the left foot."""
+def _nominal_ball_xyz(motion_name):
+    """(x, y, z) of the motion file's nominal ball and where it came from."""
     path = os.path.join(ROOT, "motions", motion_name + ".json")
-    xy = DEFAULT_NOMINAL_BALL
-    source = "default"
     try:
         with open(path) as f:
             m = json.load(f)
         for key in ("nominal_ball", "nominal_ball_position", "ball"):
             v = m.get(key)
             if isinstance(v, dict):
-                v = [v.get("x"), v.get("y")]
+                v = [v.get("x"), v.get("y"), v.get("z")]
             if isinstance(v, list) and len(v) >= 2 and all(isinstance(c, (int, float)) for c in v[:2]):
-                xy = (float(v[0]), float(v[1]))
-                source = "%s:%s" % (os.path.relpath(path, ROOT), key)
-                break
+                z = float(v[2]) if len(v) > 2 and isinstance(v[2], (int, float)) else DEFAULT_NOMINAL_BALL[2]
+                return (float(v[0]), float(v[1]), z), "%s:%s" % (os.path.relpath(path, ROOT), key)
     except (OSError, ValueError, AttributeError):
         pass
-    if foot == "left":
-        xy = (xy[0], -xy[1])
+    return DEFAULT_NOMINAL_BALL, "default"
+
+
+def nominal_ball(motion_name, foot):
+    """The motion file's nominal ball (x, y), mirrored (y negated) for the left foot."""
+    xyz, source = _nominal_ball_xyz(motion_name)
+    xy = (xyz[0], xyz[1]) if foot != "left" else (xyz[0], -xyz[1])
     return xy, source
+
+
+def nominal_ball_z(motion_name):
+    return _nominal_ball_xyz(motion_name)[0][2]
 
 
 def kick_specs(name, n, seed, foot, target_deg, nominal, box, motion, timeout):

@@ -1,0 +1,69 @@
+#!/usr/bin/python3
+"""The short SIL test in make check (target check-sil): the real bezkickd against the real
+nao_sim in a private network namespace, one straight kick and one pendulum trial with balancing.
+
+Asserts (tools/sil_stats.check_kick / check_pendulum, unit-tested to fail on each violation):
+- kick: the robot stays up, the ball moves at least 1 m, within 15 deg of the target;
+- pendulum: the robot stays up.
+Exit 0 when all hold, 1 with one line per failure otherwise, 2 when the trials could not run.
+Files: build/sil/short/ (outcome JSON, trace CSV and logs of both trials).
+"""
+
+import os
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+
+import experiments  # noqa: E402
+import sil_run  # noqa: E402
+import sil_stats  # noqa: E402
+
+SEED = 7
+TIME_BUDGET_S = 180.0
+
+
+def main():
+    sil_run.install_signal_handlers()
+    ball, _ = experiments.nominal_ball(experiments.CONFIG["motion"], "right")
+    specs = [{"name": "kick", "scenario": "kick", "motion": experiments.CONFIG["motion"],
+              "foot": "right", "ball": ball, "target_angle_deg": 0.0, "balance": True,
+              "seed": SEED, "timeout": 120.0},
+             {"name": "pendulum", "scenario": "pendulum", "balance": True, "seed": SEED,
+              "duration": experiments.CONFIG["pendulum_duration_s"], "timeout": 120.0}]
+    t0 = time.monotonic()
+    try:
+        res = sil_run.run_batch(specs, os.path.join(ROOT, "build", "sil", "short"))
+    except sil_run.SilError as e:
+        print("sil_short: could not run: %s" % e)
+        return 2
+    wall = time.monotonic() - t0
+    fails = []
+    for r in res:
+        if r["error"] or r["outcome"] is None:
+            fails.append("%s: %s" % (r["name"], r["error"]))
+            continue
+        o = r["outcome"]
+        check = sil_stats.check_kick if r["name"] == "kick" else sil_stats.check_pendulum
+        for f in check(o):
+            fails.append("%s: %s" % (r["name"], f))
+        if r["name"] == "kick":
+            dev = o.get("ball_direction_deg", float("nan"))
+            print("sil_short: kick: ball %.2f m, direction %.2f deg (target %.1f), fell %s, "
+                  "max tilt %.1f deg" % (o.get("ball_distance_m", float("nan")), dev,
+                                         o.get("target_direction_deg", float("nan")), o.get("fell"),
+                                         o.get("max_torso_tilt_deg", float("nan"))))
+        else:
+            print("sil_short: pendulum (balancing on): fell %s, max tilt %.1f deg"
+                  % (o.get("fell"), o.get("max_torso_tilt_deg", float("nan"))))
+    if wall > TIME_BUDGET_S:
+        fails.append("took %.0f s, budget %.0f s" % (wall, TIME_BUDGET_S))
+    for f in fails:
+        print("sil_short: FAIL %s" % f)
+    print("sil_short: %s in %.1f s" % ("FAILED" if fails else "passed", wall))
+    return 1 if fails else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,141 @@
+#!/usr/bin/python3
+"""make demo: kick the ball forward once in SIL and say what happened in one line.
+
+    tools/demo.py [--foot right|left] [--target-angle DEG] [--seed N] [--transport lcm|dds]
+
+Starts bezkickd and nao_sim in a private network namespace (tools/sil_run.py), kicks once,
+prints e.g. `kick_forward (right foot): ball 5.1 m at 1.3 deg off target; robot stayed up;
+34x real time`, and draws build/demo/kick.png: the commanded sole targets of the kick
+(bezkick-motion sample, with the dynamic points for the ball the firmware was told), the true
+and measured gyro, and the balancing offsets from the trace. Exit 0 when the robot stayed up and
+the ball went at least 1 m within 15 deg of the target, 1 otherwise, 2 when it could not run.
+"""
+
+import argparse
+import csv
+import io
+import math
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import sil_run  # noqa: E402
+import sil_stats  # noqa: E402
+import sil_trace  # noqa: E402
+
+ROOT = sil_run.ROOT
+MOTION_TOOL = os.path.join(ROOT, "build", "bin", "bezkick-motion")
+OUT_DIR = os.path.join(ROOT, "build", "demo")
+BALL_RADIUS_M = 0.0325
+
+
+def summary_line(motion, foot, outcome):
+    """The demo's one line from a nao_sim outcome."""
+    parts = []
+    d = outcome.get("ball_distance_m")
+    try:
+        dev = sil_stats.signed_deviation_deg(outcome)
+        dev_txt = "at %.1f deg off target" % abs(dev)
+    except (KeyError, ValueError):
+        dev_txt = "with no direction"
+    parts.append("ball %s m %s" % ("?" if not isinstance(d, (int, float)) else "%.1f" % d, dev_txt))
+    if outcome.get("fell") is False:
+        parts.append("robot stayed up")
+    else:
+        parts.append("robot FELL (max torso tilt %s deg)" % outcome.get("max_torso_tilt_deg"))
+    rtf = outcome.get("realtime_factor")
+    if isinstance(rtf, (int, float)) and math.isfinite(rtf):
+        parts.append("%.0fx real time" % rtf)
+    return "%s (%s foot): %s" % (motion, foot, "; ".join(parts))
+
+
+def sample_motion(motion, ball_xyz, direction_rad, mirror):
+    """Commanded limb targets of the kick from bezkick-motion sample: dict of column lists."""
+    path = os.path.join(ROOT, "motions", motion + ".json")
+    cmd = [MOTION_TOOL, "sample", path, "--ball", "%.6f,%.6f,%.6f" % tuple(ball_xyz),
+           "--direction", "%.6f" % direction_rad]
+    if mirror:
+        cmd.append("--mirror")
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+    if p.returncode != 0:
+        raise sil_run.SilError("%s failed: %s" % (" ".join(cmd), p.stderr.strip()))
+    rd = csv.reader(io.StringIO(p.stdout))
+    header = [h.strip() for h in next(rd)]
+    cols = {h: [] for h in header}
+    for row in rd:
+        for h, v in zip(header, row):
+            try:
+                cols[h].append(float(v))
+            except ValueError:
+                cols[h].append(float("nan"))
+    return _foot_columns(cols)
+
+
+def _foot_columns(cols):
+    """Map bezkick-motion's limb columns to lfoot_x.. / rfoot_x.. (sole positions)."""
+    out = {"t": cols.get("t", [])}
+    for side, names in (("lfoot", ("left_foot_pos", "lfoot", "left_foot", "l_foot_pos")),
+                        ("rfoot", ("right_foot_pos", "rfoot", "right_foot", "r_foot_pos"))):
+        for n in names:
+            if n + "_x" in cols:
+                for ax in "xyz":
+                    out[side + "_" + ax] = cols[n + "_" + ax]
+                break
+    return out
+
+
+def perceived_ball(outcome, spec_ball, nominal_z):
+    """The ball position the firmware was told (robot frame, m), if the outcome says it;
+    otherwise the true position on the ground."""
+    for k in ("ball_perceived", "perceived_ball", "ball_perceived_m", "ball_request_m"):
+        v = outcome.get(k)
+        if isinstance(v, list) and len(v) >= 2:
+            return (float(v[0]), float(v[1]), float(v[2]) if len(v) > 2 else nominal_z)
+    return (spec_ball[0], spec_ball[1], nominal_z)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--motion", default="kick_forward")
+    ap.add_argument("--foot", default="right", choices=["left", "right"])
+    ap.add_argument("--target-angle", type=float, default=0.0, help="deg")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--transport", default="lcm", choices=["lcm", "dds"])
+    ap.add_argument("--out", default=OUT_DIR)
+    a = ap.parse_args(argv)
+    sil_run.install_signal_handlers()
+    import experiments
+    import plot_results
+    nominal, _src = experiments.nominal_ball(a.motion, a.foot)
+    nominal_z = experiments.nominal_ball_z(a.motion)
+    spec = {"name": "kick", "scenario": "kick", "motion": a.motion, "foot": a.foot,
+            "ball": nominal, "target_angle_deg": a.target_angle, "balance": True, "seed": a.seed}
+    try:
+        r = sil_run.run_batch([spec], a.out, transport=a.transport)[0]
+        if r["error"] or r["outcome"] is None:
+            print("demo: the kick did not run: %s" % r["error"], file=sys.stderr)
+            return 2
+        o = r["outcome"]
+        print(summary_line(a.motion, a.foot, o))
+        png = os.path.join(a.out, "kick.png")
+        ball = perceived_ball(o, nominal, nominal_z)
+        sample = sample_motion(a.motion, ball, math.radians(a.target_angle), a.foot == "left")
+        tr = sil_run.read_trace(r["trace"])
+        named = {k: sil_trace.find(tr, k) for k in sil_trace.COLUMNS}
+        plot_results.plot_demo(sample, named, png,
+                               "%s, %s foot, target %.0f deg: commanded sole targets"
+                               % (a.motion, a.foot, a.target_angle))
+        print("picture: %s" % os.path.relpath(png, ROOT))
+    except sil_run.SilError as e:
+        print("demo: %s" % e, file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, sil_run.Terminated):
+        print("demo: interrupted", file=sys.stderr)
+        return 130
+    return 0 if not sil_stats.check_kick(o) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
