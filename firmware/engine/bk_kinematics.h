@@ -1,6 +1,22 @@
 /* bk_kinematics.h - forward kinematics, the coupled leg IK (Graf, Haertl, Roefer, Laue 2009,
  * cited by the paper for section 2), the arm IK, and the centre of mass (equation 7).
- * All in the robot frame of bk_limb.h: hip midpoint, torso axes, metres, radians. */
+ *
+ * Robot frame (every input and output here): origin at the hip midpoint, the point halfway
+ * between the two HipYawPitch joint origins, which is HipOffsetZ (85 mm) below the Aldebaran
+ * torso origin; axes of the torso: x forward, y left, z up. Metres, radians.
+ *
+ * Sole point: the ankle (the crossing of the AnklePitch and AnkleRoll axes) moved FootHeight
+ * (45.19 mm, V3.3 and later) along the foot's own -z. The sole frame has the ankle-roll link's
+ * orientation (the URDF's l_ankle/r_ankle; parallel to the torso in the zero posture). Note the
+ * URDF's l_sole/r_sole frames sit 45.11 mm below the ankle (the V3.2 foot height): our sole
+ * point is 0.08 mm lower than theirs, on purpose, everywhere (IK, FK, oracle).
+ * Straight legs, zero posture: soles at (0, +/-50, -248.09) mm.
+ *
+ * Hand point: HandOffsetX (57.75 mm) beyond the WristYaw joint along the wrist's x axis, i.e.
+ * the LHand/RHand joint origin of the URDF without its HandOffsetZ (12.31 mm) drop. Keeping it on
+ * the WristYaw axis makes it independent of WristYaw, so four arm joints place it.
+ *
+ * Mass model: the torso plus the 24 bodies of bk_link, URDF masses and COMs (bk_robot_model.h). */
 #ifndef BK_KINEMATICS_H
 #define BK_KINEMATICS_H
 
@@ -20,11 +36,18 @@ typedef struct {
 } bk_fk_result;
 
 /* Forward kinematics from 25 joint angles (LoLA order). Non-finite input angles are treated
- * as 0 (the result stays finite). */
-void bk_fk(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_fk_result *out);
+ * as 0 (the result stays finite); angles outside the limits are used as given (measured
+ * joints). Returns 0, or -1 (out untouched) when an argument is NULL. */
+int bk_fk(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_fk_result *out);
 
-/* Equation 7: com = sum(part_i * m_i) / m_total over all bodies, robot frame. */
+/* The HipYawPitch rotation of one side (enum bk_foot) by q rad, about the URDF's axis. */
+bk_mat3 bk_hip_yaw_pitch_rot(int side, bk_real q);
+
+/* Equation 7: com = sum(part_i * m_i) / m_total over all bodies, robot frame. The origin for
+ * a NULL argument. */
 bk_vec3 bk_com_eq7(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS]);
+/* Equation 7 itself, from the bodies' COMs (robot frame) that bk_fk computed. */
+bk_vec3 bk_com_eq7_links(const bk_robot_model *rm, const bk_vec3 link_com[BK_NUM_LINKS]);
 /* A robot-frame point expressed in a sole frame (for the COM relative to the standing foot). */
 bk_vec3 bk_point_in_sole(const bk_pose *sole, bk_vec3 p_robot);
 
@@ -36,6 +59,9 @@ enum bk_ik_flags {
     BK_IK_YAW_RESIDUAL = 1 << 3    /* shared HipYawPitch: this foot's yaw is not exact */
 };
 
+/* A foot yaw error above this sets BK_IK_YAW_RESIDUAL (the IK tests' rotation tolerance). */
+#define BK_IK_YAW_RESIDUAL_THRESHOLD_RAD BK_R(1e-3)
+
 typedef struct {
     int flags[4];            /* [0] left leg, [1] right leg, [2] left arm, [3] right arm */
     bk_real yaw_residual_rad;/* kicking (non-master) foot's yaw error from the shared joint */
@@ -46,17 +72,42 @@ typedef struct {
 #define BK_IK_LIMB_LEFT_ARM 2
 #define BK_IK_LIMB_RIGHT_ARM 3
 
-/* Both legs from two sole poses, with one shared HipYawPitch. yaw_master (enum bk_foot) is
- * the leg whose foot yaw is met exactly (the standing leg); the other foot's remaining yaw
- * error is reported in rep->yaw_residual_rad. Writes the 11 leg joints of q (HipYawPitch and
- * both legs' five others); other entries untouched. Output always finite and inside limits. */
-void bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose *right_sole,
-               int yaw_master, bk_real q[BK_NUM_JOINTS], bk_ik_report *rep);
+/* Both legs from two sole poses, with one shared HipYawPitch. Closed form, geometric.
+ *
+ * HipYawPitch policy: the yaw_master leg (enum bk_foot; the standing leg) fixes HipYawPitch
+ * so that its sole pose is met exactly. The other leg uses the same HipYawPitch; with it, five
+ * joints cannot meet a full 6-D pose, so its sole POSITION and its roll/pitch are met exactly
+ * and its rotation becomes Rz(d) * R_target: the target turned about the robot's vertical
+ * axis by the smallest d that makes the pose reachable. In rpy terms its roll and pitch are
+ * exact and its yaw is off by exactly d = rep->yaw_residual_rad (BK_IK_YAW_RESIDUAL set on
+ * that leg when |d| > BK_IK_YAW_RESIDUAL_THRESHOLD_RAD). If HipYawPitch itself must be clamped
+ * to its limits, the master foot gets the same yaw treatment (flags JOINT_LIMIT|YAW_RESIDUAL).
+ *
+ * Reach: a sole whose ankle is farther from (or closer to) the hip than the leg can be is
+ * moved along the hip-ankle line to the nearest reachable distance (OUT_OF_REACH); joints are
+ * clamped into the limits (JOINT_LIMIT); a target with NaN/inf or a non-rotation matrix is
+ * replaced by the straight-down safe pose of that leg (BAD_INPUT). The knee always bends
+ * forward (KneePitch >= 0); the hyper-extended mirror solution is never chosen.
+ *
+ * Writes the 11 leg joints of q (HipYawPitch and both legs' five others); other entries
+ * untouched. Overwrites rep->flags[0], rep->flags[1] and rep->yaw_residual_rad (rep may be
+ * NULL). Output always finite and inside the limits. Returns 0, or -1 with nothing written
+ * when rm, a pose or q is NULL or yaw_master is not a bk_foot. */
+int bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose *right_sole,
+              int yaw_master, bk_real q[BK_NUM_JOINTS], bk_ik_report *rep);
 
 /* One arm (enum bk_foot used as the side) from the hand point: writes ShoulderPitch,
- * ShoulderRoll, ElbowYaw, ElbowRoll of that side (WristYaw and Hand untouched). Sets
- * rep->flags[2 + side]. */
-void bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM_JOINTS],
-               bk_ik_report *rep);
+ * ShoulderRoll, ElbowYaw, ElbowRoll of that side (WristYaw and Hand untouched).
+ *
+ * Redundancy: ElbowYaw is fixed at -pi/2 (left) / +pi/2 (right). The forearm then bends in
+ * the plane of the upper arm and the bicep's z axis: with ShoulderRoll 0 that is the sagittal
+ * plane, and a hanging arm bends its forearm forward. ElbowRoll then
+ * follows from the shoulder-hand distance, ShoulderRoll and ShoulderPitch from the direction
+ * (of the two ShoulderRoll solutions the one needing less clamping is taken).
+ * Same reach and limit rules as the legs (OUT_OF_REACH, JOINT_LIMIT, BAD_INPUT -> arm hanging
+ * down). Overwrites rep->flags[2 + side] (rep may be NULL). Returns 0, or -1 with nothing
+ * written for a NULL rm/q or a bad side. */
+int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM_JOINTS],
+              bk_ik_report *rep);
 
 #endif /* BK_KINEMATICS_H */

@@ -58,7 +58,8 @@ extern const bk_robot_model bk_robot_nao_v33;
 /* By name ("nao_v5", "v5", ...); NULL when unknown. */
 const bk_robot_model *bk_robot_model_by_name(const char *name);
 
-/* Clamp a joint vector into the model's limits; returns how many joints were clamped. */
+/* Clamp a joint vector into the model's limits; returns how many joints were clamped (a NaN or
+ * inf angle counts and becomes 0 clamped into its range), or -1 for a NULL argument. */
 int bk_robot_clamp_joints(const bk_robot_model *rm, bk_real q[BK_NUM_JOINTS]);
 
 #endif /* BK_ROBOT_MODEL_H */

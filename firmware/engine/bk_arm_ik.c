@@ -1,0 +1,105 @@
+/* bk_arm_ik.c - closed-form IK of one Nao arm for the hand point (bk_kinematics.h).
+ *
+ * ElbowYaw is fixed (-pi/2 left, +pi/2 right), which leaves three joints for three
+ * coordinates: the shoulder-hand distance fixes ElbowRoll, the hand's y in the shoulder frame
+ * fixes ShoulderRoll (ShoulderPitch turns about y and cannot change it), and the angle in the
+ * x-z plane that is left fixes ShoulderPitch. */
+#include "bk_kinematics.h"
+
+#include <stddef.h>
+
+#define ARM_REACH_TOL_M BK_R(1e-5)
+#define ARM_LIMIT_TOL_RAD BK_R(1e-5)
+
+static bk_real limit_excess(const bk_robot_model *rm, int j, bk_real v)
+{
+    return v < rm->joint_min[j] ? rm->joint_min[j] - v : (v > rm->joint_max[j] ? v - rm->joint_max[j] : BK_R(0.0));
+}
+
+/* Angle of a vector in the x-z plane as Ry sees it: Ry(a) adds a to atan2(-z, x). */
+static bk_real xz_angle(bk_vec3 v) { return bk_atan2(-v.z, v.x); }
+
+int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM_JOINTS],
+              bk_ik_report *rep)
+{
+    bk_real sy, ey, lu, e, lf, mag_lo, mag_hi, dmin, dmax, n, er, rho, psi, s_arg, asn;
+    bk_real best_sr = BK_R(0.0), best_sp = BK_R(0.0), best_excess = BK_R(0.0);
+    bk_vec3 shoulder, t, v;
+    int j0, flags = 0, k;
+
+    if (rm == NULL || q == NULL || (side != BK_FOOT_LEFT && side != BK_FOOT_RIGHT))
+        return -1;
+    j0 = side == BK_FOOT_LEFT ? BK_J_L_SHOULDER_PITCH : BK_J_R_SHOULDER_PITCH;
+    sy = side == BK_FOOT_LEFT ? BK_R(1.0) : BK_R(-1.0);
+    ey = -sy * BK_PI / BK_R(2.0);
+
+    if (!bk_v3_is_sane(hand)) {
+        /* Safe pose: arm hanging down, elbow as straight as the limits allow. */
+        q[j0] = bk_clamp(BK_PI / BK_R(2.0), rm->joint_min[j0], rm->joint_max[j0]);
+        q[j0 + 1] = bk_clamp(BK_R(0.0), rm->joint_min[j0 + 1], rm->joint_max[j0 + 1]);
+        q[j0 + 2] = bk_clamp(ey, rm->joint_min[j0 + 2], rm->joint_max[j0 + 2]);
+        q[j0 + 3] = bk_clamp(BK_R(0.0), rm->joint_min[j0 + 3], rm->joint_max[j0 + 3]);
+        if (rep != NULL)
+            rep->flags[BK_IK_LIMB_LEFT_ARM + side] = BK_IK_BAD_INPUT;
+        return 0;
+    }
+
+    shoulder = bk_v3(BK_R(0.0), sy * rm->shoulder_offset_y, rm->hip_offset_z + rm->shoulder_offset_z);
+    t = bk_v3_sub(hand, shoulder);
+    lu = rm->upper_arm_length;
+    e = rm->elbow_offset_y;
+    lf = rm->lower_arm_length + rm->hand_offset_x; /* elbow to hand point, along the forearm */
+
+    /* ElbowRoll magnitude range from its limits (they do not straddle 0); distance shrinks as
+     * |ElbowRoll| grows: d^2 = lu^2 + e^2 + lf^2 + 2 lu lf cos(er) (ElbowYaw +-90 deg puts the
+     * forearm's bend orthogonal to the elbow offset). */
+    mag_lo = bk_min(bk_fabs(rm->joint_min[j0 + 3]), bk_fabs(rm->joint_max[j0 + 3]));
+    mag_hi = bk_max(bk_fabs(rm->joint_min[j0 + 3]), bk_fabs(rm->joint_max[j0 + 3]));
+    dmax = bk_sqrt(lu * lu + e * e + lf * lf + BK_R(2.0) * lu * lf * bk_cos(mag_lo));
+    dmin = bk_sqrt(lu * lu + e * e + lf * lf + BK_R(2.0) * lu * lf * bk_cos(mag_hi));
+    n = bk_v3_norm(t);
+    if (n > dmax + ARM_REACH_TOL_M || n < dmin - ARM_REACH_TOL_M)
+        flags |= BK_IK_OUT_OF_REACH;
+    if (n < BK_EPS)
+        t = bk_v3(dmin, BK_R(0.0), BK_R(0.0)); /* no direction: reach forward */
+    else
+        t = bk_v3_scale(t, bk_clamp(n, dmin, dmax) / n);
+    n = bk_clamp(n, dmin, dmax);
+
+    /* Left ElbowRoll is negative, right positive (URDF limits). */
+    er = -sy * bk_acos((n * n - lu * lu - e * e - lf * lf) / (BK_R(2.0) * lu * lf));
+
+    /* Hand in the bicep frame (after ShoulderPitch and ShoulderRoll), as FK builds it. */
+    v = bk_v3(lu + lf * bk_cos(er), sy * e + lf * bk_sin(er) * bk_cos(ey), lf * bk_sin(er) * bk_sin(ey));
+    rho = bk_sqrt(v.x * v.x + v.y * v.y); /* >= lu - e > 0: never singular */
+    psi = bk_atan2(v.y, v.x);
+    if (bk_fabs(t.y) > rho + ARM_REACH_TOL_M)
+        flags |= BK_IK_OUT_OF_REACH; /* too far sideways for this elbow plane */
+    s_arg = bk_clamp(t.y / rho, BK_R(-1.0), BK_R(1.0));
+    asn = bk_asin(s_arg);
+
+    /* (Rz(sr) v).y = rho sin(sr + psi) = t.y: two roots; keep the one needing less clamping. */
+    for (k = 0; k < 2; ++k) {
+        bk_real sr = bk_wrap_angle(k == 0 ? asn - psi : BK_PI - asn - psi);
+        bk_mat3 rz = bk_m3_rot_z(sr);
+        bk_vec3 w = bk_m3_mul_v3(&rz, v);
+        bk_real sp = bk_wrap_angle(xz_angle(t) - xz_angle(w));
+        bk_real excess = limit_excess(rm, j0, sp) + limit_excess(rm, j0 + 1, sr);
+        if (k == 0 || excess < best_excess) {
+            best_excess = excess;
+            best_sr = sr;
+            best_sp = sp;
+        }
+    }
+    if (best_excess > ARM_LIMIT_TOL_RAD || limit_excess(rm, j0 + 3, er) > ARM_LIMIT_TOL_RAD ||
+        limit_excess(rm, j0 + 2, ey) > ARM_LIMIT_TOL_RAD)
+        flags |= BK_IK_JOINT_LIMIT;
+
+    q[j0] = bk_clamp(best_sp, rm->joint_min[j0], rm->joint_max[j0]);
+    q[j0 + 1] = bk_clamp(best_sr, rm->joint_min[j0 + 1], rm->joint_max[j0 + 1]);
+    q[j0 + 2] = bk_clamp(ey, rm->joint_min[j0 + 2], rm->joint_max[j0 + 2]);
+    q[j0 + 3] = bk_clamp(er, rm->joint_min[j0 + 3], rm->joint_max[j0 + 3]);
+    if (rep != NULL)
+        rep->flags[BK_IK_LIMB_LEFT_ARM + side] = flags;
+    return 0;
+}
