@@ -176,7 +176,10 @@ def _inner_main(plan_path):
         if plan.get("firmware"):
             fw = start_fw()
         for i, t in enumerate(plan["trials"]):
-            if fw is not None and fw.poll() is not None:
+            if fw is not None and i > 0 and plan.get("fresh_firmware", True):
+                _kill_one(fw)  # each trial starts from a fresh firmware: independent trials
+                fw = start_fw()
+            elif fw is not None and fw.poll() is not None:
                 restarts += 1
                 fw = start_fw()
             t0 = time.monotonic()
@@ -217,12 +220,15 @@ def _check_binaries(sim_bin, fw_cmd):
 
 
 def run_batch(specs, out_dir, transport="lcm", sim_bin=SIM_BIN, firmware_cmd=None,
-              trial_timeout_s=120.0, progress=None, netns=NETNS, settle_s=0.3):
+              trial_timeout_s=120.0, progress=None, netns=NETNS, settle_s=0.3,
+              fresh_firmware=True):
     """Run trials against one bezkickd inside one private network namespace.
 
     specs: list of dicts (see sim_argv) each with a unique "name". Returns a list (same order)
     of dicts: name, spec, outcome (parsed --json, or None), json, trace, log, rc, timed_out,
     wall_s, error (None or text). progress(k, n, result) is called after each trial.
+    fresh_firmware: restart bezkickd before every trial, so no engine state (balancer
+    integrals, sequence numbers, counters) carries from one trial into the next.
     Raises SilError when nothing could run at all; a failing single trial is reported in its
     result instead."""
     if firmware_cmd is None:
@@ -249,6 +255,7 @@ def run_batch(specs, out_dir, transport="lcm", sim_bin=SIM_BIN, firmware_cmd=Non
                         "log": lp, "rc": None, "timed_out": False, "wall_s": None,
                         "error": "not run"})
     plan = {"firmware": firmware_cmd, "trials": trials, "settle_s": settle_s,
+            "fresh_firmware": bool(fresh_firmware),
             "firmware_log": os.path.join(out_dir, "bezkickd.log")}
     plan_path = os.path.join(out_dir, "plan.json")
     with open(plan_path, "w") as f:

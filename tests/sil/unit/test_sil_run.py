@@ -42,7 +42,10 @@ FAKE_SIM = textwrap.dedent("""\
 FAKE_FW = textwrap.dedent("""\
     #!/usr/bin/python3
     # Fake bezkickd: runs until killed; with --stubborn it ignores SIGTERM.
-    import signal, sys, time
+    import os, signal, sys, time
+    if "--log" in sys.argv:
+        with open(sys.argv[sys.argv.index("--log") + 1], "a") as f:
+            f.write("%d\n" % os.getpid())
     if "--stubborn" in sys.argv:
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
     while True:
@@ -110,6 +113,16 @@ class SilRunTest(unittest.TestCase):
         self.assertEqual(argv[argv.index("--ball") + 1], "0.150000,-0.050000")
         self.assertEqual(argv[argv.index("--balance") + 1], "on")
         self.assertEqual(_procs_with(self.dir), [])
+
+    def test_fresh_firmware_per_trial_or_one_for_all(self):
+        for fresh, starts in ((True, 3), (False, 1)):
+            log = os.path.join(self.dir, "fw_%s.log" % fresh)
+            res = sil_run.run_batch(self._specs([1, 2, 3]), os.path.join(self.dir, "out"),
+                                    sim_bin=self.sim, firmware_cmd=[self.fw, "--log", log],
+                                    settle_s=0.05, fresh_firmware=fresh)
+            self.assertTrue(all(r["error"] is None for r in res))
+            with open(log) as f:
+                self.assertEqual(len(f.read().split()), starts)
 
     def test_traffic_stays_in_a_private_namespace(self):
         # The fake sim records the interfaces it sees: only loopback.
