@@ -1,0 +1,159 @@
+/* bk_com_balancer.c - centre-of-mass balancing, equations 7 to 9 (what and why: header). */
+#include "bk_com_balancer.h"
+
+#include <stddef.h>
+
+#include "bk_bezier.h"
+
+void bk_com_balancer_reset(bk_com_balancer *b)
+{
+    if (b == NULL)
+        return;
+    bk_pid_reset(&b->pid[0]);
+    bk_pid_reset(&b->pid[1]);
+    b->error = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    b->balance[0] = b->balance[1] = BK_R(0.0);
+    b->tilt[0] = b->tilt[1] = BK_R(0.0);
+}
+
+bk_vec3 bk_com_foot_centre(const bk_pose *sole, int foot)
+{
+    bk_real out = foot == BK_FOOT_RIGHT ? -BK_FOOT_CENTRE_Y_OUT_M : BK_FOOT_CENTRE_Y_OUT_M;
+    bk_vec3 off = bk_v3(BK_FOOT_CENTRE_X_M, out, BK_R(0.0));
+    return bk_v3_add(sole->pos, bk_m3_mul_v3(&sole->rot, off));
+}
+
+bk_vec3 bk_com_support_centre(int stand, const bk_pose soles[2], int ref_foot)
+{
+    bk_vec3 c, rel;
+    const bk_pose *ref = &soles[ref_foot == BK_FOOT_RIGHT ? BK_FOOT_RIGHT : BK_FOOT_LEFT];
+    if (stand == BK_STAND_LEFT)
+        c = bk_com_foot_centre(&soles[BK_FOOT_LEFT], BK_FOOT_LEFT);
+    else if (stand == BK_STAND_RIGHT)
+        c = bk_com_foot_centre(&soles[BK_FOOT_RIGHT], BK_FOOT_RIGHT);
+    else
+        c = bk_v3_scale(bk_v3_add(bk_com_foot_centre(&soles[BK_FOOT_LEFT], BK_FOOT_LEFT),
+                                  bk_com_foot_centre(&soles[BK_FOOT_RIGHT], BK_FOOT_RIGHT)),
+                        BK_R(0.5));
+    rel = bk_m3_tmul_v3(&ref->rot, bk_v3_sub(c, ref->pos));
+    rel.z = BK_R(0.0); /* a ground-plane target */
+    return rel;
+}
+
+/* Both sole poses and the stand case at motion time t_s. Only the four foot curves are
+ * evaluated (the preview runs n times a frame, the hands are not needed). */
+static int bk_com_sample_feet(const bk_trajectory *tr, bk_real t_s, bk_pose soles[2])
+{
+    static const int pos_limb[2] = {BK_LIMB_LEFT_FOOT_POS, BK_LIMB_RIGHT_FOOT_POS};
+    static const int rot_limb[2] = {BK_LIMB_LEFT_FOOT_ROT, BK_LIMB_RIGHT_FOOT_ROT};
+    bk_vec3 cp[4];
+    bk_real start = BK_R(0.0), u;
+    int phase = tr->num_phases - 1, stand = BK_STAND_BOTH, i, f;
+
+    u = BK_R(1.0); /* past the end: the last phase's end point, both feet standing */
+    for (i = 0; i < tr->num_phases && i < BK_MAX_PHASES; ++i) {
+        bk_real d = tr->duration_s[i];
+        if (t_s < start + d) {
+            phase = i;
+            stand = tr->stand[i];
+            u = d > BK_EPS ? (t_s - start) / d : BK_R(1.0);
+            break;
+        }
+        start += d;
+    }
+    u = bk_clamp(u, BK_R(0.0), BK_R(1.0));
+    for (f = 0; f < 2; ++f) {
+        bk_vec3 rpy;
+        bk_trajectory_control_points(tr, phase, pos_limb[f], cp);
+        soles[f].pos = bk_bezier_eq1_value(cp, u);
+        bk_trajectory_control_points(tr, phase, rot_limb[f], cp);
+        rpy = bk_bezier_eq1_value(cp, u);
+        soles[f].rot = bk_m3_from_rpy(rpy);
+    }
+    return stand;
+}
+
+bk_vec3 bk_com_balancer_desired(const bk_trajectory *tr, bk_real t_s, int n, bk_real dt_s,
+                                int ref_foot)
+{
+    bk_vec3 sum = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    bk_pose soles[2];
+    int k, stand;
+
+    if (tr == NULL || tr->num_phases < 1 || tr->num_phases > BK_MAX_PHASES)
+        return sum;
+    if (!bk_is_sane(t_s))
+        t_s = BK_R(0.0);
+    if (!(dt_s > BK_EPS) || !bk_is_sane(dt_s)) {
+        n = 1;
+        dt_s = BK_R(0.0);
+    }
+    if (n < 1)
+        n = 1;
+    if (n > BK_MAX_PREVIEW)
+        n = BK_MAX_PREVIEW;
+    for (k = 1; k <= n; ++k) {
+        stand = bk_com_sample_feet(tr, t_s + dt_s * (bk_real)k, soles);
+        sum = bk_v3_add(sum, bk_com_support_centre(stand, soles, ref_foot));
+    }
+    return bk_v3_scale(sum, BK_R(1.0) / (bk_real)n);
+}
+
+bk_vec3 bk_com_balancer_measured(const bk_fk_result *fk_measured, int ref_foot)
+{
+    const bk_pose *sole;
+    if (fk_measured == NULL)
+        return bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    sole = &fk_measured->sole[ref_foot == BK_FOOT_RIGHT ? BK_FOOT_RIGHT : BK_FOOT_LEFT];
+    return bk_point_in_sole(sole, fk_measured->com);
+}
+
+void bk_com_balancer_eq8(bk_com_balancer *b, const bk_balance_params *p, bk_vec3 error,
+                         bk_real dt_s, bk_real balance[2])
+{
+    b->balance[0] = bk_pid_update(&b->pid[0], &p->com_x, error.x, dt_s);
+    b->balance[1] = bk_pid_update(&b->pid[1], &p->com_y, error.y, dt_s);
+    balance[0] = b->balance[0];
+    balance[1] = b->balance[1];
+}
+
+void bk_com_balancer_eq9(const bk_real balance[2], bk_real com_z_m, bk_real tilt[2])
+{
+    bk_real h = bk_is_sane(com_z_m) ? bk_max(com_z_m, BK_COM_MIN_HEIGHT_M) : BK_COM_MIN_HEIGHT_M;
+    tilt[0] = bk_atan2(balance[0], h);
+    tilt[1] = bk_atan2(balance[1], h);
+}
+
+void bk_com_balancer_apply_tilt(const bk_real tilt[2], bk_real hip_offset_y_m, bk_pose soles[2])
+{
+    bk_mat3 ry = bk_m3_rot_y(tilt[0]), rx = bk_m3_rot_x(-tilt[1]);
+    bk_mat3 r = bk_m3_mul(&ry, &rx);
+    int f;
+    for (f = 0; f < 2; ++f) {
+        bk_vec3 hip = bk_v3(BK_R(0.0), f == BK_FOOT_LEFT ? hip_offset_y_m : -hip_offset_y_m,
+                            BK_R(0.0));
+        soles[f].pos = bk_v3_add(hip, bk_m3_mul_v3(&r, bk_v3_sub(soles[f].pos, hip)));
+    }
+}
+
+int bk_com_balancer_update(bk_com_balancer *b, const bk_balance_params *p, bk_vec3 desired,
+                           bk_vec3 measured, bk_real dt_s, bk_real tilt[2])
+{
+    bk_vec3 err;
+    bk_real balance[2];
+    if (b == NULL || tilt == NULL)
+        return -1;
+    if (p == NULL || !bk_v3_is_sane(desired) || !bk_v3_is_sane(measured) || !(dt_s > BK_EPS) ||
+        !bk_is_sane(dt_s)) {
+        tilt[0] = b->tilt[0];
+        tilt[1] = b->tilt[1];
+        return -1;
+    }
+    err = bk_v3(desired.x - measured.x, desired.y - measured.y, BK_R(0.0));
+    b->error = err;
+    bk_com_balancer_eq8(b, p, err, dt_s, balance);
+    bk_com_balancer_eq9(balance, measured.z, b->tilt);
+    tilt[0] = b->tilt[0];
+    tilt[1] = b->tilt[1];
+    return 0;
+}

@@ -1,0 +1,98 @@
+/* bk_com_balancer.h - centre-of-mass balancing, paper section 4.1 (equations 7, 8, 9).
+ *
+ * Reference foot: all COM quantities are expressed in the frame of one sole that is on the
+ * ground (the standing foot; in double support the motion's support foot, i.e. the
+ * non-kicking one). While that sole is flat on the ground its frame is the ground frame, so
+ * the (x, y) of a point in it is the point's ground projection.
+ *
+ * Desired COM (what we compute, and why): for each of the next n frames (times t + k dt,
+ * k = 1..n) the centre of the support area is taken from the trajectory - the standing foot's
+ * centre for a one-leg stand case, the midpoint of both foot centres for "both" - and
+ * expressed in the reference sole's pose at that same time. The desired COM is the
+ * ARITHMETIC mean of these n points. The paper says "harmonic mean"; a harmonic mean of
+ * signed coordinates is undefined at 0 and flips sign around it (a foot centre at y = 0.001 m
+ * and one at -0.001 m have no finite harmonic mean), so it cannot be what was meant for
+ * positions. The arithmetic mean keeps the intended effect: the desired COM starts moving
+ * towards the next stand case n frames before the feet do. Past the motion's end the last
+ * phase's end pose with both feet standing is used (the engine stands after a motion).
+ *
+ * Measured COM: equation 7 from the MEASURED joint angles (forward kinematics of the sensor
+ * frame), expressed in the measured reference sole frame. The IMU torso orientation is NOT
+ * included: the COM relative to the standing sole follows from the joints alone, and with
+ * the sole flat on the ground this already is the ground projection. Adding the IMU would
+ * count the torso tilt twice. (It would matter only when the sole itself tips over its
+ * edge; that disturbance is the gyro balancer's job, section 4.2.)
+ *
+ * Foot centre: the middle of the Nao sole outline (NAO_FACTS.md, from the ankle projection:
+ * front 114, back 48, inner 38, outer 48 mm), i.e. 33 mm forward of the ankle and 5 mm
+ * outwards.
+ *
+ * Control (eq. 8): error = desired - measured (sole frame, m); two bounded PIDs (gains
+ * com_x, com_y of bk_balance_params) give balance_x, balance_y (m). Eq. 9 turns them into
+ * angles with the measured COM height above the sole: theta = atan2(balance, com_z).
+ *
+ * Application (signs): the angles turn each foot's target POSITION about the origin of its
+ * leg (its hip joint, y = +/- hip_offset_y) and keep the foot's orientation. With the sole
+ * flat on the ground and the torso's orientation unchanged, the leg then leans over the foot
+ * and the whole body moves by about hip height * sin(theta) over the sole: turning the feet
+ * backwards under the hips moves the body forwards. So a positive theta_x (COM must go
+ * forward, +x error) turns the feet by +theta_x about +y (a sole at z = -h moves to
+ * x = -h sin theta), and a positive theta_y (COM must go left, +y error) turns them by
+ * -theta_y about +x (the sole moves to -y). (Turning the orientations too would instead tilt
+ * only the torso about the hips, and move the upper body's COM the other way.) Each foot
+ * turns about its own hip, so in double support both soles rise and shift alike and stay on
+ * one plane.
+ * The closed-loop test (test_balance_com.c) proves the sign. */
+#ifndef BK_COM_BALANCER_H
+#define BK_COM_BALANCER_H
+
+#include "bk_balance_params.h"
+#include "bk_kinematics.h"
+#include "bk_trajectory.h"
+
+#define BK_FOOT_CENTRE_X_M BK_R(0.033)     /* forward of the ankle projection */
+#define BK_FOOT_CENTRE_Y_OUT_M BK_R(0.005) /* outwards (left foot +y, right foot -y) */
+/* Eq. 9 uses at least this COM height, so a corrupt height cannot turn a small balance into
+ * a right-angle tilt. A Nao's COM is about 0.26 m above its soles. */
+#define BK_COM_MIN_HEIGHT_M BK_R(0.10)
+
+typedef struct {
+    bk_pid_state pid[2]; /* eq. 8, [0] x, [1] y */
+    bk_vec3 error;       /* last desired - measured, sole frame, m (z = 0) */
+    bk_real balance[2];  /* last eq. 8 output, m */
+    bk_real tilt[2];     /* last eq. 9 output, rad (theta_x, theta_y) */
+} bk_com_balancer;
+
+void bk_com_balancer_reset(bk_com_balancer *b);
+
+/* Centre of one foot (robot frame) from its sole pose; foot is enum bk_foot. */
+bk_vec3 bk_com_foot_centre(const bk_pose *sole, int foot);
+/* Centre of the support area for a stand case (enum bk_stand_case) from both sole poses,
+ * expressed in the reference sole's frame (ref_foot, enum bk_foot). */
+bk_vec3 bk_com_support_centre(int stand, const bk_pose soles[2], int ref_foot);
+
+/* Desired COM (sole frame of ref_foot, m; z = 0): mean support centre over the next n frames
+ * of the trajectory from motion time t_s (see the header comment). n is clamped into
+ * 1..BK_MAX_PREVIEW; a bad dt or t gives the support centre at t_s. */
+bk_vec3 bk_com_balancer_desired(const bk_trajectory *tr, bk_real t_s, int n, bk_real dt_s,
+                                int ref_foot);
+/* Measured COM (equation 7 via bk_fk of the measured joints) in ref_foot's measured sole
+ * frame, m; z is the COM height above the sole. */
+bk_vec3 bk_com_balancer_measured(const bk_fk_result *fk_measured, int ref_foot);
+
+/* Equation 8: PIDs on the (x, y) error, writes balance (m). */
+void bk_com_balancer_eq8(bk_com_balancer *b, const bk_balance_params *p, bk_vec3 error,
+                         bk_real dt_s, bk_real balance[2]);
+/* Equation 9: theta = atan2(balance, com_z), com_z clamped to >= BK_COM_MIN_HEIGHT_M. */
+void bk_com_balancer_eq9(const bk_real balance[2], bk_real com_z_m, bk_real tilt[2]);
+/* Turn both sole target positions about their hip joints (0, +/-hip_offset_y_m, 0) by
+ * R = Ry(theta_x) Rx(-theta_y); orientations unchanged (header). */
+void bk_com_balancer_apply_tilt(const bk_real tilt[2], bk_real hip_offset_y_m, bk_pose soles[2]);
+
+/* One frame: error = desired - measured, eq. 8, eq. 9 with measured.z as the height. Writes
+ * tilt and returns 0; for bad input (NULL, non-finite, dt <= 0) returns -1, leaves b
+ * untouched and writes the last tilt. */
+int bk_com_balancer_update(bk_com_balancer *b, const bk_balance_params *p, bk_vec3 desired,
+                           bk_vec3 measured, bk_real dt_s, bk_real tilt[2]);
+
+#endif /* BK_COM_BALANCER_H */

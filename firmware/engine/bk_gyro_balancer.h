@@ -1,0 +1,65 @@
+/* bk_gyro_balancer.h - gyro-feedback balancing, paper section 4.2 (equations 10 to 13).
+ *
+ * Per frame: the reference torso angular velocity comes from the standing leg's commanded hip
+ * roll and hip pitch BEFORE this balancer's offset is added (eq. 10); the gyro is smoothed
+ * exponentially (eq. 11); the error is smoothed gyro minus reference (eq. 12); two bounded PIDs
+ * turn the error into offsets added to the standing leg's hip roll and hip pitch (eq. 13).
+ * Gains and alpha come from bk_balance_params (the motion file).
+ *
+ * Signs (the paper's equations are written without a frame; ours are fixed here):
+ * - Gyro: rad/s about the torso x axis (roll, positive = right side down) and y axis (pitch,
+ *   positive = nose down / falling forward).
+ * - Nao HipRoll and HipPitch turn about +x and +y for both legs (URDF axes). With the sole fixed
+ *   on the ground and the rest of the leg rigid, a hip angle change d on the standing leg turns
+ *   the leg by +d relative to the torso, so the torso turns by -d relative to the ground:
+ *   torso rate = -(d hip / dt). Equation 10 therefore carries a minus sign here, so that the
+ *   reference is in the gyro's units and sign: ref = -(theta_t - theta_{t-1}) / dt.
+ * - Correction: a positive rate error (the torso turns forward / to the right faster than
+ *   planned) needs a torso turn the other way, i.e. a positive hip offset (which turns the
+ *   torso by -offset and moves the upper body's mass back against the fall). So the offset is
+ *   +PID(error) with positive gains; the closed-loop pendulum test (test_balance_gyro.c)
+ *   proves it: with this sign an impulse dies out faster than without feedback, with the
+ *   opposite sign slower. */
+#ifndef BK_GYRO_BALANCER_H
+#define BK_GYRO_BALANCER_H
+
+#include "bk_balance_params.h"
+#include "bk_vec3.h"
+
+/* Axis indices of the two-element arrays below. */
+#define BK_GYRO_ROLL 0  /* about torso x, acts on HipRoll */
+#define BK_GYRO_PITCH 1 /* about torso y, acts on HipPitch */
+
+typedef struct {
+    bk_real smoothed[2];     /* eq. 11 state, rad/s */
+    bk_real prev_hip_cmd[2]; /* standing leg's hip roll, pitch commanded last frame (before
+                                the offset), rad, for eq. 10 */
+    int has_prev_hip;        /* 0 until the first frame seeded the state */
+    bk_pid_state pid[2];     /* eq. 13, roll and pitch */
+    bk_real offset[2];       /* last output, rad */
+} bk_gyro_balancer;
+
+void bk_gyro_balancer_reset(bk_gyro_balancer *b);
+
+/* Equation 10: reference torso rate (rad/s, gyro sign) from two successive commanded hip
+ * angles (rad) of the standing leg, before the gyro offset. dt_s > 0, else 0. */
+bk_real bk_gyro_balancer_eq10(bk_real hip_prev_rad, bk_real hip_now_rad, bk_real dt_s);
+/* Equation 11: exponential smoothing, g~_t = alpha g_t + (1 - alpha) g~_{t-1}; alpha is
+ * clamped into (0, 1]. */
+bk_real bk_gyro_balancer_eq11(bk_real smoothed_prev, bk_real gyro, bk_real alpha);
+/* Equation 12: error = smoothed gyro - reference (rad/s). */
+bk_real bk_gyro_balancer_eq12(bk_real smoothed, bk_real ref);
+/* Equation 13: offsets (rad) for hip roll and hip pitch from the two errors via the bounded
+ * PIDs with the params' gyro_roll / gyro_pitch gains. Updates b->pid and b->offset. */
+void bk_gyro_balancer_eq13(bk_gyro_balancer *b, const bk_balance_params *p,
+                           const bk_real error[2], bk_real dt_s, bk_real offset[2]);
+
+/* One frame of equations 10-13. hip_cmd: the standing leg's commanded (hip roll, hip pitch)
+ * before the offset, rad; gyro: measured, rad/s (x = roll, y = pitch). Writes the offsets to add
+ * to the standing leg's hip roll and pitch (rad) and returns 0; returns -1 for bad input
+ * (NULL, non-finite, dt <= 0), leaving b untouched and writing the last offsets. */
+int bk_gyro_balancer_update(bk_gyro_balancer *b, const bk_balance_params *p,
+                            const bk_real hip_cmd[2], bk_vec3 gyro, bk_real dt_s,
+                            bk_real offset[2]);
+
+#endif /* BK_GYRO_BALANCER_H */
