@@ -45,7 +45,7 @@ FAKE_FW = textwrap.dedent("""\
     import os, signal, sys, time
     if "--log" in sys.argv:
         with open(sys.argv[sys.argv.index("--log") + 1], "a") as f:
-            f.write("%d\n" % os.getpid())
+            f.write("%d\\n" % os.getpid())
     if "--stubborn" in sys.argv:
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
     while True:
