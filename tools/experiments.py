@@ -40,7 +40,7 @@ CONFIG = {
     "ball_box_m": {"dx": 0.02, "dy": 0.02},
     # Pendulum: trial length and the band the gyro error must stay inside to count as
     # compensated (rad/s, about the torso y axis: the hit comes from behind).
-    "pendulum_duration_s": 6.0,
+    "pendulum_duration_s": 12.0,
     "gyro_band_rad_s": 0.1,
     "gyro_axis": "y",
     "trial_timeout_s": 180.0,
@@ -142,8 +142,12 @@ def impact_index(outcome, trace):
     """The frame of the hit: from the outcome (impact_time_s / impact_frame) or the trace's
     contact column; None when neither says (then the first frame outside the band is used)."""
     t = sil_trace.find(trace, "t")
-    if isinstance(outcome.get("impact_frame"), int):
-        return outcome["impact_frame"]
+    fr = trace.get("frame")
+    imp = outcome.get("impact_frame")
+    if isinstance(imp, int) and imp >= 0:
+        if fr is not None and imp in fr:
+            return fr.index(imp)  # the trace's frame column is the sensor sequence number
+        return imp
     it = outcome.get("impact_time_s", outcome.get("pendulum_impact_time_s"))
     if isinstance(it, (int, float)) and t is not None:
         return int(np.argmin(np.abs(np.asarray(t) - it)))

@@ -321,6 +321,15 @@ def _collect(r, msg):
     except (OSError, ValueError) as e:
         if r["error"] is None:
             r["error"] = "no outcome file: %s" % e
+        return
+    o = r["outcome"]
+    if not isinstance(o, dict):
+        r["outcome"] = None
+        r["error"] = r["error"] or "outcome file is not a JSON object"
+    elif o.get("error"):
+        r["error"] = "nao_sim: %s" % o["error"]
+    elif o.get("request_error"):
+        r["error"] = "the firmware did not start the motion: %s" % o["request_error"]
 
 
 def read_trace(path):

@@ -38,6 +38,10 @@ PAPER = {
 
 KS_ALPHA = 0.05
 
+# A ball that moved less than this has no meaningful direction (nao_sim reports 0 deg when its
+# line fit has no points), so such a trial counts under no_direction, not as a perfect kick.
+MIN_DIRECTION_DISTANCE_M = 0.10
+
 
 def wrap_deg(a):
     """Angle in degrees wrapped to [-180, 180)."""
@@ -47,7 +51,11 @@ def wrap_deg(a):
 
 
 def signed_deviation_deg(outcome):
-    """Ball direction minus target direction from one nao_sim outcome, wrapped, in degrees."""
+    """Ball direction minus target direction from one nao_sim outcome, wrapped, in degrees.
+    ValueError when the ball moved less than MIN_DIRECTION_DISTANCE_M (no direction)."""
+    d = outcome.get("ball_distance_m")
+    if isinstance(d, (int, float)) and d < MIN_DIRECTION_DISTANCE_M:
+        raise ValueError("ball moved only %.3f m: no direction" % d)
     for key in ("ball_direction_deg", "target_direction_deg"):
         if key not in outcome:
             raise KeyError("outcome lacks %s" % key)

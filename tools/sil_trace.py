@@ -9,7 +9,7 @@ import re
 
 # Candidate names, first match wins (case-insensitive, exact).
 COLUMNS = {
-    "t": ["t", "time", "time_s", "sim_time", "sim_time_s"],
+    "t": ["time_s", "t", "time", "sim_time", "sim_time_s"],
     "gyro_meas_x": ["gyro_meas_x", "gyro_measured_x", "gyro_x", "meas_gyro_x"],
     "gyro_meas_y": ["gyro_meas_y", "gyro_measured_y", "gyro_y", "meas_gyro_y"],
     "gyro_true_x": ["gyro_true_x", "true_gyro_x"],

@@ -30,6 +30,9 @@ FAKE_SIM = textwrap.dedent("""\
         time.sleep(600)
     if seed == 98:
         sys.exit(4)
+    if seed == 97:
+        json.dump({"error": None, "request_error": "unknown motion"}, open(opt("--json"), "w"))
+        sys.exit(0)
     out = {"scenario": opt("--scenario"), "seed": seed, "fell": False,
            "ball_direction_deg": float(opt("--target-angle", "0")) + seed * 0.5,
            "target_direction_deg": float(opt("--target-angle", "0")),
@@ -153,6 +156,11 @@ class SilRunTest(unittest.TestCase):
         self.assertIn("timed out", res[1]["error"])
         self.assertIsNone(res[2]["error"])
         self.assertEqual(res[2]["outcome"]["seed"], 5)
+
+    def test_refused_request_is_an_error(self):
+        res = sil_run.run_batch(self._specs([97]), os.path.join(self.dir, "out"), sim_bin=self.sim,
+                                firmware_cmd=[self.fw], settle_s=0.05)
+        self.assertIn("unknown motion", res[0]["error"])
 
     def test_stale_outcome_is_not_reused(self):
         out = os.path.join(self.dir, "out")

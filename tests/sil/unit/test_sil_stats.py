@@ -37,6 +37,15 @@ class DeviationTest(unittest.TestCase):
         self.assertAlmostEqual(S.signed_deviation_deg(kick(85.0, 90.0)), -5.0)
         self.assertAlmostEqual(S.signed_deviation_deg(kick(-178.0, 178.0)), 4.0)
 
+    def test_ball_that_did_not_move_has_no_direction(self):
+        # nao_sim writes 0 deg when the ball never moved: that must not pass as a perfect kick.
+        with self.assertRaises(ValueError):
+            S.signed_deviation_deg(kick(0.0, dist=0.05))
+        self.assertEqual(S.signed_deviation_deg(kick(1.0, dist=0.1)), 1.0)
+        s = S.kick_summary([kick(0.0, dist=0.0), kick(2.0)])
+        self.assertEqual(s["no_direction"], 1)
+        self.assertEqual(s["deviations_deg"], [2.0])
+
     def test_bad_outcomes(self):
         with self.assertRaises(KeyError):
             S.signed_deviation_deg({"target_direction_deg": 0.0})
