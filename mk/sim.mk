@@ -1,0 +1,58 @@
+# mk/sim.mk - the MuJoCo sim host nao_sim (issue 6), its model and its tests. Owner: sim.
+#
+#   build/sim/libnaosim.a   physics core: model, servos, sensors, scenarios' measurements
+#   build/bin/nao_sim       the simulated Nao on the bus (LCM or DDS through bk_bus)
+#   build/sim/tests/        test programs (tests/sim/test_*.cpp)
+
+SIM_DIR := sim_host
+SIM_BUILD := $(BUILD)/sim
+SIM_CXXFLAGS := -std=c++17 -O2 -g -Wall -Wextra -Wshadow -Werror -isystem /usr/include/eigen3 -I$(SIM_DIR)
+SIM_LIBS := -lmujoco -lpthread
+# The core knows no transport; nao_sim.cpp and sim_bus.cpp add the bus.
+SIM_APP_SRC := $(SIM_DIR)/nao_sim.cpp $(SIM_DIR)/sim_bus.cpp
+SIM_CORE_SRC := $(filter-out $(SIM_APP_SRC),$(sort $(wildcard $(SIM_DIR)/*.cpp)))
+SIM_HDR := $(wildcard $(SIM_DIR)/*.hpp)
+SIM_CORE_LIB := $(SIM_BUILD)/libnaosim.a
+SIM_MODEL := $(SIM_DIR)/models/scene.xml
+
+$(SIM_BUILD)/core/%.o: $(SIM_DIR)/%.cpp $(SIM_HDR) | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CXX) $(SIM_CXXFLAGS) -c $< -o $@
+$(SIM_CORE_LIB): $(patsubst $(SIM_DIR)/%.cpp,$(SIM_BUILD)/core/%.o,$(SIM_CORE_SRC))
+	@rm -f $@
+	$(AR) rcs $@ $^
+
+# nao_sim needs the transport library of mk/runtime.mk (BUS_LIB, BUS_CFLAGS, BUS_LIBS, BUS_GEN).
+$(SIM_BUILD)/app/%.o: $(SIM_DIR)/%.cpp $(SIM_HDR) $(wildcard lcmtypes/bus/*.h) | $(DEPS_STAMP) $(BUS_GEN)
+	@mkdir -p $(@D)
+	$(CXX) $(SIM_CXXFLAGS) $(BUS_CFLAGS) -c $< -o $@
+$(BIN)/nao_sim: $(patsubst $(SIM_DIR)/%.cpp,$(SIM_BUILD)/app/%.o,$(SIM_APP_SRC)) $(SIM_CORE_LIB) $(BUS_LIB) | $(BIN)
+	$(CXX) $^ $(SIM_LIBS) $(BUS_LIBS) -o $@
+nao_sim: $(BIN)/nao_sim
+ALL_TARGETS += nao_sim
+
+# ---------------------------------------------------------------------------- model
+# The committed MJCF must be exactly what tools/gen_mjcf.py makes of the URDF copy.
+check-sim-mjcf: | $(DEPS_STAMP)
+	@rm -rf $(SIM_BUILD)/mjcf && mkdir -p $(SIM_BUILD)/mjcf
+	$(PYTHON) tools/gen_mjcf.py --out $(SIM_BUILD)/mjcf
+	diff -u $(SIM_DIR)/models/nao_v5.xml $(SIM_BUILD)/mjcf/nao_v5.xml
+	diff -u $(SIM_DIR)/models/scene.xml $(SIM_BUILD)/mjcf/scene.xml
+	mujoco-compile $(SIM_MODEL) $(SIM_BUILD)/mjcf/scene.mjb
+	@echo "check-sim-mjcf: committed model = generator output; mujoco-compile ok"
+CHECK_TARGETS += check-sim-mjcf
+
+# ---------------------------------------------------------------------------- tests
+# Physics tests: one program per tests/sim/test_*.cpp, linked with the core (and, for the
+# model-agreement test, the engine's host library). Run from the repository root.
+SIM_TEST_SRC := $(sort $(wildcard tests/sim/test_*.cpp))
+SIM_TEST_BINS := $(patsubst tests/sim/%.cpp,$(SIM_BUILD)/tests/%,$(SIM_TEST_SRC))
+$(SIM_BUILD)/tests/%: tests/sim/%.cpp tests/sim/sim_check.hpp $(SIM_CORE_LIB) $(BUILD)/host/libbezkick.a
+	@mkdir -p $(@D)
+	$(CXX) $(SIM_CXXFLAGS) -I$(ENGINE_DIR) -Itests/sim $< $(SIM_CORE_LIB) $(BUILD)/host/libbezkick.a $(SIM_LIBS) -lm -o $@
+
+check-sim-physics: $(SIM_TEST_BINS)
+	@fail=0; for t in $(SIM_TEST_BINS); do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; exit $$fail
+CHECK_TARGETS += check-sim-physics
+
+.PHONY: nao_sim check-sim-mjcf check-sim-physics

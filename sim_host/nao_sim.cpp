@@ -1,0 +1,275 @@
+// nao_sim.cpp - the simulated Nao: command line, model loading, trials, outcome and trace files.
+// docs/sim.md describes every option; `nao_sim --help` prints them.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <unistd.h>
+
+#include "scenario.hpp"
+#include "sim_bus.hpp"
+
+using namespace naosim;
+
+namespace {
+
+const char kUsage[] =
+    "usage: nao_sim --scenario stand|kick|pendulum [options]\n"
+    "  --motion NAME            motion to request (kick: kick_forward; pendulum: stand_left\n"
+    "                           when --foot right is lifted, stand_right for --foot left)\n"
+    "  --foot left|right        kicking foot / foot lifted for the pendulum (default right)\n"
+    "  --ball X,Y               ball centre in the robot frame, m (default 0.15,-/+0.055)\n"
+    "  --target-angle DEG       requested kick direction, 0 = straight ahead (default 0)\n"
+    "  --balance on|off         COM and gyro balancing in the request (default on)\n"
+    "  --seed N                 seed of every noise source (default 1)\n"
+    "  --lockstep | --realtime  wait for each command (default) | 50 Hz wall clock\n"
+    "  --duration S             sim time limit (stand 10, kick 20, pendulum 12)\n"
+    "  --transport lcm|dds      bus (default lcm)\n"
+    "  --lcm-url URL            LCM URL (default: LCM_DEFAULT_URL or LCM's default)\n"
+    "  --dds-domain N           DDS domain id (default 0)\n"
+    "  --json FILE              outcome (one JSON object; an array with --trials > 1)\n"
+    "  --trace FILE             per-frame CSV (trial number appended with --trials > 1)\n"
+    "  --trials N               N trials in a row, the robot reset between them (default 1)\n"
+    "  --pendulum-direction D   back|front|left|right or DEG of swing direction in the robot\n"
+    "                           frame (0 = from behind, 90 = from the right side)\n"
+    "  --pendulum-wait S        one-leg stand time before the release (default 3)\n"
+    "  --command-delay N        frames before a command acts (default 1, as the DCM)\n"
+    "  --gyro-delay S           gyro transport delay (default 0.02)\n"
+    "  --gyro-lag S             gyro first-order lag (default 0.01)\n"
+    "  --no-noise               all sensor and perception noise and gyro bias off\n"
+    "  --timeout S              lockstep: longest wait for one command (default 2)\n"
+    "  --model FILE             scene (default sim_host/models/scene.xml)\n"
+    "  --help\n";
+
+bool parse_double(const char *s, double *v)
+{
+    char *end = nullptr;
+    errno = 0;
+    *v = std::strtod(s, &end);
+    return errno == 0 && end != s && *end == 0 && std::isfinite(*v);
+}
+
+bool parse_int(const char *s, long long lo, long long hi, long long *v)
+{
+    char *end = nullptr;
+    errno = 0;
+    *v = std::strtoll(s, &end, 10);
+    return errno == 0 && end != s && *end == 0 && *v >= lo && *v <= hi;
+}
+
+std::string default_model(const char *argv0)
+{
+    const std::string local = "sim_host/models/scene.xml";
+    if (access(local.c_str(), R_OK) == 0)
+        return local;
+    // build/bin/nao_sim -> the repository root two levels up.
+    std::string exe = argv0;
+    const size_t slash = exe.rfind('/');
+    if (slash != std::string::npos) {
+        const std::string rel = exe.substr(0, slash) + "/../../" + local;
+        if (access(rel.c_str(), R_OK) == 0)
+            return rel;
+    }
+    return local;
+}
+
+int fail(const std::string &msg)
+{
+    std::fprintf(stderr, "nao_sim: %s\n", msg.c_str());
+    return 2;
+}
+
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    ScenarioConfig sc;
+    SimParams params;
+    BusLinkConfig bus;
+    std::string json_path, trace_path, model;
+    long long trials = 1;
+    bool scenario_given = false, no_noise = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto val = [&](const char **v) {
+            if (i + 1 >= argc)
+                return false;
+            *v = argv[++i];
+            return true;
+        };
+        const char *v = nullptr;
+        double d;
+        long long n;
+        if (a == "--help" || a == "-h") {
+            std::fputs(kUsage, stdout);
+            return 0;
+        } else if (a == "--lockstep") {
+            sc.realtime = false;
+        } else if (a == "--realtime") {
+            sc.realtime = true;
+        } else if (a == "--no-noise") {
+            no_noise = true;
+        } else if (!val(&v)) {
+            return fail(a.rfind("--", 0) == 0 ? "option " + a + " needs a value (or is unknown); see --help"
+                                               : "unexpected argument '" + a + "'; see --help");
+        } else if (a == "--scenario") {
+            sc.scenario = v;
+            scenario_given = true;
+            if (sc.scenario != "stand" && sc.scenario != "kick" && sc.scenario != "pendulum")
+                return fail("--scenario wants stand, kick or pendulum, got '" + sc.scenario + "'");
+        } else if (a == "--motion") {
+            sc.motion = v;
+            if (sc.motion.empty() || sc.motion.size() > 31)
+                return fail("--motion wants a name of 1..31 bytes");
+        } else if (a == "--foot") {
+            if (std::strcmp(v, "left") == 0)
+                sc.foot = 0;
+            else if (std::strcmp(v, "right") == 0)
+                sc.foot = 1;
+            else
+                return fail(std::string("--foot wants left or right, got '") + v + "'");
+        } else if (a == "--ball") {
+            const char *comma = std::strchr(v, ',');
+            if (!comma || !parse_double(std::string(v, comma).c_str(), &sc.ball_x) ||
+                !parse_double(comma + 1, &sc.ball_y) || std::fabs(sc.ball_x) > 5 || std::fabs(sc.ball_y) > 5)
+                return fail(std::string("--ball wants X,Y in metres (|X|,|Y| <= 5), got '") + v + "'");
+            sc.ball_given = true;
+        } else if (a == "--target-angle") {
+            if (!parse_double(v, &d) || std::fabs(d) > 180)
+                return fail(std::string("--target-angle wants degrees in [-180, 180], got '") + v + "'");
+            sc.target_deg = d;
+        } else if (a == "--balance") {
+            if (std::strcmp(v, "on") == 0)
+                sc.balance = true;
+            else if (std::strcmp(v, "off") == 0)
+                sc.balance = false;
+            else
+                return fail(std::string("--balance wants on or off, got '") + v + "'");
+        } else if (a == "--seed") {
+            if (!parse_int(v, 0, (1LL << 62), &n))
+                return fail(std::string("--seed wants a non-negative integer, got '") + v + "'");
+            params.seed = static_cast<uint64_t>(n);
+        } else if (a == "--duration") {
+            if (!parse_double(v, &d) || d <= 0 || d > 3600)
+                return fail(std::string("--duration wants seconds in (0, 3600], got '") + v + "'");
+            sc.duration_s = d;
+        } else if (a == "--transport") {
+            bus.transport = v;
+            if (bus.transport != "lcm" && bus.transport != "dds")
+                return fail("--transport wants lcm or dds, got '" + bus.transport + "'");
+        } else if (a == "--lcm-url") {
+            bus.lcm_url = v;
+        } else if (a == "--dds-domain") {
+            if (!parse_int(v, 0, 232, &n))
+                return fail(std::string("--dds-domain wants 0..232, got '") + v + "'");
+            bus.dds_domain = static_cast<int>(n);
+        } else if (a == "--json") {
+            json_path = v;
+        } else if (a == "--trace") {
+            trace_path = v;
+        } else if (a == "--trials") {
+            if (!parse_int(v, 1, 100000, &trials))
+                return fail(std::string("--trials wants 1..100000, got '") + v + "'");
+        } else if (a == "--pendulum-direction") {
+            const std::string s = v;
+            if (s == "back")
+                sc.pendulum_dir_deg = 0;
+            else if (s == "front")
+                sc.pendulum_dir_deg = 180;
+            else if (s == "left")
+                sc.pendulum_dir_deg = -90;  // comes from the left, swings towards -y
+            else if (s == "right")
+                sc.pendulum_dir_deg = 90;
+            else if (parse_double(v, &d) && std::fabs(d) <= 360)
+                sc.pendulum_dir_deg = d;
+            else
+                return fail("--pendulum-direction wants back, front, left, right or degrees, got '" + s + "'");
+        } else if (a == "--pendulum-wait") {
+            if (!parse_double(v, &d) || d < 0 || d > 60)
+                return fail(std::string("--pendulum-wait wants seconds in [0, 60], got '") + v + "'");
+            sc.pendulum_wait_s = d;
+        } else if (a == "--command-delay") {
+            if (!parse_int(v, 0, 10, &n))
+                return fail(std::string("--command-delay wants 0..10 frames, got '") + v + "'");
+            params.command_delay_frames = static_cast<int>(n);
+        } else if (a == "--gyro-delay") {
+            if (!parse_double(v, &d) || d < 0 || d > 0.5)
+                return fail(std::string("--gyro-delay wants seconds in [0, 0.5], got '") + v + "'");
+            params.sensors.gyro_delay_s = d;
+        } else if (a == "--gyro-lag") {
+            if (!parse_double(v, &d) || d < 0 || d > 0.5)
+                return fail(std::string("--gyro-lag wants seconds in [0, 0.5], got '") + v + "'");
+            params.sensors.gyro_lag_s = d;
+        } else if (a == "--timeout") {
+            if (!parse_double(v, &d) || d <= 0 || d > 600)
+                return fail(std::string("--timeout wants seconds in (0, 600], got '") + v + "'");
+            bus.timeout_s = d;
+        } else if (a == "--model") {
+            model = v;
+        } else {
+            return fail("unknown option " + a + "; see --help");
+        }
+    }
+    if (!scenario_given)
+        return fail("--scenario is required (stand, kick or pendulum); see --help");
+    if (no_noise) {
+        SensorParams &s = params.sensors;
+        s.gyro_noise_rad_s = s.gyro_bias_rad_s = s.accel_noise_m_s2 = s.angle_noise_rad = s.fsr_noise_kg = 0;
+        params.perception.ball_noise_m = params.perception.ball_noise_per_m = 0;
+    }
+    sc.transport = bus.transport;
+    bus.realtime = sc.realtime;
+    if (model.empty())
+        model = default_model(argv[0]);
+
+    std::string err;
+    auto world = SimWorld::load(model, params, &err);
+    if (!world)
+        return fail(err);
+    auto link = BusLink::open(bus, &err);
+    if (!link)
+        return fail(err);
+
+    std::string json = trials > 1 ? "[\n" : "";
+    int rc = 0;
+    for (long long t = 0; t < trials; ++t) {
+        FILE *trace = nullptr;
+        if (!trace_path.empty()) {
+            const std::string p = trials > 1 ? trace_path + "." + std::to_string(t) : trace_path;
+            trace = std::fopen(p.c_str(), "w");
+            if (!trace)
+                return fail("cannot write " + p + ": " + std::strerror(errno));
+        }
+        sc.request_id = t + 1;
+        Outcome o;
+        const bool ok = run_scenario(*world, *link, sc, trace, &o);
+        if (trace)
+            std::fclose(trace);
+        if (t > 0)
+            json += ",\n";
+        json += outcome_json(o);
+        std::fprintf(stderr, "nao_sim: trial %lld: %s fell=%s max_tilt=%.2f deg", t, o.scenario.c_str(),
+                     o.fell ? "yes" : "no", o.max_torso_tilt_deg);
+        if (o.has_ball)
+            std::fprintf(stderr, " ball %.3f m at %.2f deg", o.ball_distance_m, o.ball_direction_deg);
+        std::fprintf(stderr, " frames=%lld rtf=%.1f%s%s\n", static_cast<long long>(o.frames),
+                     o.wall_seconds > 0 ? o.sim_seconds / o.wall_seconds : 0.0,
+                     ok ? "" : " error: ", ok ? "" : o.error.c_str());
+        if (!ok) {
+            rc = 1;
+            break;
+        }
+    }
+    if (trials > 1)
+        json += "]\n";
+    if (!json_path.empty()) {
+        FILE *f = std::fopen(json_path.c_str(), "w");
+        if (!f || std::fputs(json.c_str(), f) < 0 || std::fclose(f) != 0)
+            return fail("cannot write " + json_path + ": " + std::strerror(errno));
+    } else {
+        std::fputs(json.c_str(), stdout);
+    }
+    return rc;
+}

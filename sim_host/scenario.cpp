@@ -1,0 +1,381 @@
+// scenario.cpp - the stand, kick and pendulum scenarios, the outcome and the per-frame trace.
+#include "scenario.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace naosim {
+
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+constexpr double kSettleMin_s = 1.0;      // stand at least this long before a kick / lift
+constexpr double kSettleMax_s = 5.0;      // then kick anyway (outcome "settled": false)
+constexpr double kStillGyro = 0.05;       // rad/s: "stands still" below this...
+constexpr double kStillSpeed = 0.01;      // m/s torso speed...
+constexpr int kStillFrames = 25;          // ...for 0.5 s
+constexpr double kBallStopped = 0.005;    // m/s
+constexpr double kBallMoved = 0.02;       // m: path points closer to the start are not fitted
+constexpr double kBobRadius = 0.03;       // m, scene.xml pendulum_bob
+constexpr double kAfterFall_s = 1.0;      // keep simulating this long after a fall
+
+double wrap_deg(double a)
+{
+    a = std::fmod(a + 180.0, 360.0);
+    if (a < 0)
+        a += 360.0;
+    return a - 180.0;
+}
+
+double yaw_of(const Eigen::Matrix3d &R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+void trace_header(FILE *f)
+{
+    std::fprintf(f, "frame,time_s,gyro_true_x,gyro_true_y,gyro_true_z,gyro_meas_x,gyro_meas_y,"
+                    "gyro_meas_z,torso_roll,torso_pitch,torso_tilt_deg,com_tilt_x,com_tilt_y,"
+                    "gyro_offset_roll,gyro_offset_pitch,state,phase,ball_x,ball_y,pendulum_contact");
+    for (const char *n : kJointNames)
+        std::fprintf(f, ",cmd_%s", n);
+    for (const char *n : kJointNames)
+        std::fprintf(f, ",meas_%s", n);
+    std::fprintf(f, "\n");
+}
+
+bool bob_touches_robot(SimWorld &w)
+{
+    const mjModel *m = w.model();
+    const mjData *d = w.data();
+    const int bob = mj_name2id(m, mjOBJ_GEOM, "pendulum_bob");
+    const int torso = mj_name2id(m, mjOBJ_BODY, "torso");
+    for (int i = 0; i < d->ncon; ++i) {
+        const int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
+        if (g1 != bob && g2 != bob)
+            continue;
+        const int other = g1 == bob ? g2 : g1;
+        // Any body of the robot: the robot's bodies are the torso and its descendants.
+        int b = m->geom_bodyid[other];
+        while (b > 0 && b != torso)
+            b = m->body_parentid[b];
+        if (b == torso)
+            return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+bool fit_direction(const std::vector<Eigen::Vector2d> &path, double *angle_rad)
+{
+    if (path.size() < 2)
+        return false;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto &p : path)
+        mean += p;
+    mean /= static_cast<double>(path.size());
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (const auto &p : path)
+        cov += (p - mean) * (p - mean).transpose();
+    if (cov.trace() < 1e-12)
+        return false;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+    Eigen::Vector2d dir = es.eigenvectors().col(1);  // largest eigenvalue: the line's direction
+    if (dir.dot(path.back() - path.front()) < 0)
+        dir = -dir;
+    *angle_rad = std::atan2(dir.y(), dir.x());
+    return true;
+}
+
+bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE *trace,
+                  Outcome *out)
+{
+    Outcome &o = *out;
+    o = Outcome{};
+    o.scenario = c.scenario;
+    o.seed = w.params().seed;
+    o.realtime = c.realtime;
+    o.transport = c.transport;
+    o.target_direction_deg = c.target_deg;
+    const bool kick = c.scenario == "kick", pendulum = c.scenario == "pendulum";
+    if (!kick && !pendulum && c.scenario != "stand") {
+        o.error = "unknown scenario '" + c.scenario + "' (stand, kick, pendulum)";
+        return false;
+    }
+    o.motion = !c.motion.empty() ? c.motion : kick ? "kick_forward" : pendulum
+        ? (c.foot == 1 ? "stand_left" : "stand_right") : "";
+    const double duration = c.duration_s > 0 ? c.duration_s : kick ? 20.0 : pendulum ? 12.0 : 10.0;
+
+    w.reset(rest_pose());
+    if (kick) {
+        // Robot frame at reset: hip midpoint above the origin, axes = world axes.
+        const double bx = c.ball_given ? c.ball_x : 0.15;
+        const double by = c.ball_given ? c.ball_y : (c.foot == 1 ? -0.055 : 0.055);
+        const Eigen::Vector3d hip = w.hip_mid_pos();
+        w.place_ball(hip.x() + bx, hip.y() + by);
+        o.has_ball = true;
+    }
+    o.has_pendulum = pendulum;
+    o.pendulum_dir_deg = c.pendulum_dir_deg;
+    if (trace)
+        trace_header(trace);
+
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double phys0 = w.mj_step_wall_seconds();
+    int still = 0, request_tries = 0;
+    bool requested = false, accepted = false, saw_running = false, motion_done = false;
+    bool released = false, hit = false;
+    int ball_still = 0;
+    double request_time = -1, fall_time = -1;
+    Eigen::Vector2d ball_start(0, 0);
+    std::vector<Eigen::Vector2d> path;
+    KickRequest req;
+    double kick_yaw = 0;
+
+    for (;;) {
+        const double t = w.time();
+        if (t >= duration - 1e-9)
+            break;
+        if (fall_time >= 0 && t > fall_time + kAfterFall_s)
+            break;
+        SensorFrame s = w.sensor_frame();
+        JointCommand cmd;
+        bool fresh = false;
+        std::string err;
+        if (!link.exchange(s, &cmd, &fresh, &err)) {
+            o.error = err;
+            break;
+        }
+        if (cmd.sequence >= 0 && !w.push_command(cmd))
+            o.error = "frame " + std::to_string(s.sequence) + ": non-finite joint command refused";
+        const FirmwareStatus &st = link.status();
+
+        // Truth for the outcome, measured at the frame's start.
+        const double tilt = w.torso_tilt() * kDeg;
+        o.max_torso_tilt_deg = std::max(o.max_torso_tilt_deg, tilt);
+        if (fall_time < 0 && (tilt > w.params().fall_tilt_deg || w.torso_height() < w.params().fall_height_m)) {
+            o.fell = true;
+            fall_time = t;
+        }
+        const bool contact = pendulum && released && bob_touches_robot(w);
+        if (contact && !hit) {
+            hit = true;
+            o.impact_frame = w.frame();
+            o.impact_speed_m_s = w.pendulum_bob_vel().norm();
+        }
+        if (trace) {
+            const Eigen::Vector3d g = w.true_gyro();
+            const Eigen::Vector3d b = w.ball_pos();
+            const Eigen::Matrix3d R = w.torso_rot();
+            std::fprintf(trace, "%lld,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.5g,%.6g,%.6g,%.6g,%.6g,%d,%d,%.6g,%.6g,%d",
+                         static_cast<long long>(s.sequence), t, g.x(), g.y(), g.z(), s.gyro[0],
+                         s.gyro[1], s.gyro[2], std::atan2(R(2, 1), R(2, 2)),
+                         std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), tilt, st.com_tilt[0],
+                         st.com_tilt[1], st.gyro_offset[0], st.gyro_offset[1], st.state, st.phase,
+                         b.x(), b.y(), contact ? 1 : 0);
+            const JointCommand &a = cmd.sequence >= 0 ? cmd : w.active_command();
+            for (int j = 0; j < kNumJoints; ++j)
+                std::fprintf(trace, ",%.6g", a.position[j]);
+            for (int j = 0; j < kNumJoints; ++j)
+                std::fprintf(trace, ",%.6g", s.joint_position[j]);
+            std::fprintf(trace, "\n");
+        }
+
+        // Scenario logic.
+        if (!requested && (kick || pendulum)) {
+            const bool calm = w.true_gyro().norm() < kStillGyro &&
+                Eigen::Vector3d(w.data()->qvel[0], w.data()->qvel[1], w.data()->qvel[2]).norm() < kStillSpeed;
+            still = calm ? still + 1 : 0;
+            if ((t >= kSettleMin_s && still >= kStillFrames) || t >= kSettleMax_s) {
+                o.settled = still >= kStillFrames;
+                req.request_id = c.request_id;
+                req.motion = o.motion;
+                req.kicking_foot = c.foot;
+                req.com_balance = req.gyro_balance = c.balance;
+                req.target_direction = c.target_deg / kDeg;
+                if (kick) {
+                    // What the robot would perceive: true centre in the robot frame plus noise.
+                    const Eigen::Vector3d p = w.to_robot_frame(w.ball_pos());
+                    const double sigma = w.params().perception.ball_noise_m +
+                        w.params().perception.ball_noise_per_m * p.head<2>().norm();
+                    req.ball[0] = p.x() + w.rng().gauss(sigma);
+                    req.ball[1] = p.y() + w.rng().gauss(sigma);
+                    req.ball[2] = p.z();
+                    req.use_ball = true;
+                    for (int i = 0; i < 3; ++i)
+                        o.ball_perceived[i] = req.ball[i];
+                    o.ball_start[0] = p.x();
+                    o.ball_start[1] = p.y();
+                    ball_start = w.ball_pos().head<2>();
+                    kick_yaw = yaw_of(w.torso_rot());
+                }
+                requested = true;
+                request_time = t;
+                o.kick_frame = w.frame();
+            }
+        }
+        if (requested && !accepted) {
+            if (st.valid && st.request_id == req.request_id && st.last_request_result != 0) {
+                accepted = true;
+                o.request_result = st.last_request_result;
+                if (st.last_request_result < 0)
+                    o.request_error = st.last_error.empty() ? "request refused" : st.last_error;
+            } else if (request_tries < 10) {
+                // Re-send until the status echoes it (a datagram can be lost at start-up).
+                if (!link.send_kick_request(req, &err)) {
+                    o.error = err;
+                    break;
+                }
+                ++request_tries;
+            } else {
+                o.request_error = "the firmware never acknowledged the request";
+                accepted = true;
+            }
+        }
+        if (accepted && st.valid) {
+            if (st.state == 1)
+                saw_running = true;
+            else if (saw_running)
+                motion_done = true;
+        }
+        if (pendulum && requested && !released && t >= request_time + c.pendulum_wait_s) {
+            // Stand the rig so the hanging bob just touches the torso shell on the side it
+            // comes from, at 0.35 m height; hold the rope horizontal for one frame, release.
+            const Eigen::Matrix3d R = w.torso_rot();
+            const double yaw = yaw_of(R) + c.pendulum_dir_deg / kDeg;
+            const Eigen::Vector2d dir(std::cos(yaw), std::sin(yaw));  // swing direction
+            // Torso box (nao_v5.xml torso_box): centre (-0.01, 0, 0.04), half (0.045, 0.06).
+            const Eigen::Vector3d centre = w.torso_pos() + R * Eigen::Vector3d(-0.01, 0, 0.04);
+            const Eigen::Vector2d dl = (R.transpose() * Eigen::Vector3d(dir.x(), dir.y(), 0)).head<2>();
+            const double reach = std::min(std::fabs(dl.x()) > 1e-9 ? 0.045 / std::fabs(dl.x()) : 1e9,
+                                          std::fabs(dl.y()) > 1e-9 ? 0.06 / std::fabs(dl.y()) : 1e9);
+            const Eigen::Vector2d at = centre.head<2>() - dir * (reach + kBobRadius + 0.002);
+            w.place_pendulum(at.x(), at.y(), yaw);
+            w.hold_pendulum(M_PI / 2);
+            w.step_physics();  // one held step so the rig's pose is consistent
+            w.release_pendulum();
+            released = true;
+            o.release_frame = w.frame();
+        }
+
+        w.step_frame();
+
+        if (kick && requested) {
+            const Eigen::Vector2d b = w.ball_pos().head<2>();
+            const double v = w.ball_vel().head<2>().norm();
+            o.ball_speed_max_m_s = std::max(o.ball_speed_max_m_s, v);
+            if ((b - ball_start).norm() > kBallMoved)
+                path.push_back(b);
+            ball_still = v < kBallStopped ? ball_still + 1 : 0;
+            // Done: the motion has ended and the ball has stopped (or never moved 1 s after).
+            if (motion_done && ball_still >= 10 && (!path.empty() || w.time() > request_time + 6.0))
+                break;
+        }
+    }
+
+    const auto wall = std::chrono::steady_clock::now() - wall0;
+    o.wall_seconds = std::chrono::duration<double>(wall).count();
+    o.physics_wall_seconds = w.mj_step_wall_seconds() - phys0;
+    o.frames = w.frame();
+    o.sim_seconds = w.time();
+    o.missed_deadlines = link.missed_deadlines();
+    o.final_torso_tilt_deg = w.torso_tilt() * kDeg;
+    o.fall_time_s = fall_time;
+    o.coupling_error_max_rad = w.max_coupling_error();
+    if (kick) {
+        const Eigen::Vector2d b = w.ball_pos().head<2>();
+        const Eigen::Vector3d pr = w.to_robot_frame(w.ball_pos());
+        o.ball_final[0] = pr.x();
+        o.ball_final[1] = pr.y();
+        o.ball_distance_m = (b - ball_start).norm();
+        double a = 0;
+        if (fit_direction(path, &a))
+            o.ball_direction_deg = wrap_deg((a - kick_yaw) * kDeg);
+    }
+    if (!requested && (kick || pendulum) && o.error.empty())
+        o.error = "the scenario ended before the request was sent";
+    return o.error.empty();
+}
+
+namespace {
+
+std::string num(double v, int prec = 6)
+{
+    if (!std::isfinite(v))
+        return "null";
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*f", prec, v);
+    return b;
+}
+
+std::string str(const std::string &s)
+{
+    std::string r = "\"";
+    for (char ch : s) {
+        if (ch == '"' || ch == '\\')
+            r += '\\', r += ch;
+        else if (static_cast<unsigned char>(ch) < 0x20)
+            r += ' ';
+        else
+            r += ch;
+    }
+    return r + "\"";
+}
+
+}  // namespace
+
+std::string outcome_json(const Outcome &o)
+{
+    std::ostringstream j;
+    auto key = [&](const char *k, const std::string &v, bool last = false) {
+        j << "  \"" << k << "\": " << v << (last ? "\n" : ",\n");
+    };
+    j << "{\n";
+    key("scenario", str(o.scenario));
+    key("seed", std::to_string(o.seed));
+    key("motion", o.motion.empty() ? "null" : str(o.motion));
+    key("transport", str(o.transport));
+    key("mode", str(o.realtime ? "realtime" : "lockstep"));
+    key("error", o.error.empty() ? "null" : str(o.error));
+    key("fell", o.fell ? "true" : "false");
+    key("fall_time_s", o.fall_time_s >= 0 ? num(o.fall_time_s, 3) : "null");
+    key("max_torso_tilt_deg", num(o.max_torso_tilt_deg, 4));
+    key("final_torso_tilt_deg", num(o.final_torso_tilt_deg, 4));
+    key("settled", o.settled ? "true" : "false");
+    key("request_result", std::to_string(o.request_result));
+    key("request_error", o.request_error.empty() ? "null" : str(o.request_error));
+    key("kick_frame", o.kick_frame >= 0 ? std::to_string(o.kick_frame) : "null");
+    if (o.has_ball) {
+        key("ball_start_m", "[" + num(o.ball_start[0]) + ", " + num(o.ball_start[1]) + "]");
+        key("ball_perceived_m", "[" + num(o.ball_perceived[0]) + ", " + num(o.ball_perceived[1]) +
+            ", " + num(o.ball_perceived[2]) + "]");
+        key("ball_final_m", "[" + num(o.ball_final[0]) + ", " + num(o.ball_final[1]) + "]");
+        key("ball_distance_m", num(o.ball_distance_m));
+        key("ball_direction_deg", num(o.ball_direction_deg, 4));
+        key("ball_speed_max_m_s", num(o.ball_speed_max_m_s, 4));
+    } else {
+        key("ball_distance_m", "null");
+        key("ball_direction_deg", "null");
+    }
+    key("target_direction_deg", num(o.target_direction_deg, 4));
+    if (o.has_pendulum) {
+        key("pendulum_direction_deg", num(o.pendulum_dir_deg, 2));
+        key("release_frame", o.release_frame >= 0 ? std::to_string(o.release_frame) : "null");
+        key("impact_frame", o.impact_frame >= 0 ? std::to_string(o.impact_frame) : "null");
+        key("impact_time_s", o.impact_frame >= 0 ? num(o.impact_frame * kFrameDt, 3) : "null");
+        key("impact_speed_m_s", o.impact_frame >= 0 ? num(o.impact_speed_m_s, 4) : "null");
+    }
+    key("hip_yaw_pitch_coupling_error_max_rad", num(o.coupling_error_max_rad, 8));
+    key("frames", std::to_string(o.frames));
+    key("missed_deadlines", std::to_string(o.missed_deadlines));
+    key("sim_seconds", num(o.sim_seconds, 3));
+    // Wall-clock keys last (they differ between otherwise identical runs).
+    key("wall_seconds", num(o.wall_seconds, 4));
+    key("realtime_factor", o.wall_seconds > 0 ? num(o.sim_seconds / o.wall_seconds, 3) : "null");
+    key("outside_physics_share", o.wall_seconds > 0
+        ? num(std::clamp(1.0 - o.physics_wall_seconds / o.wall_seconds, 0.0, 1.0), 4) : "null", true);
+    j << "}\n";
+    return j.str();
+}
+
+}  // namespace naosim

@@ -1,0 +1,96 @@
+// scenario.hpp - what nao_sim does with the simulated robot: stand, kick, pendulum. The
+// firmware is reached through FirmwareLink (nao_sim puts the bus behind it; tests can put a
+// local controller behind it), so the scenarios know no transport.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "sim_world.hpp"
+
+namespace naosim {
+
+// The firmware's status, as much as the scenarios and the trace use (engine_status_t).
+struct FirmwareStatus {
+    bool valid = false;
+    int64_t sequence = -1;
+    int state = 0;                 // 0 stand, 1 running, 2 done, 3 hold
+    int phase = -1;
+    int64_t request_id = 0;
+    int last_request_result = 0;   // REQUEST_* of engine_status_t
+    double com_tilt[2] = {0, 0};   // rad
+    double gyro_offset[2] = {0, 0};// rad: hip roll, hip pitch
+    std::string motion, last_error;
+};
+
+struct KickRequest {
+    int64_t request_id = 0;
+    std::string motion;
+    int kicking_foot = 1;          // 0 left, 1 right
+    double ball[3] = {0, 0, 0};    // robot frame, m
+    double target_direction = 0;   // rad
+    bool use_ball = false, com_balance = true, gyro_balance = true;
+};
+
+class FirmwareLink {
+public:
+    virtual ~FirmwareLink() = default;
+    // Send this frame's sensors and get the command to act on. Lockstep: blocks for the answer
+    // with the frame's sequence number; real time: waits for the next 20 ms tick and returns
+    // the newest command (*fresh false when the answer to this frame was late). Returns false
+    // with a message on a fatal error (timeout, transport failure).
+    virtual bool exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, std::string *err) = 0;
+    virtual bool send_kick_request(const KickRequest &r, std::string *err) = 0;
+    virtual const FirmwareStatus &status() const = 0;
+    virtual int64_t missed_deadlines() const { return 0; }
+};
+
+struct ScenarioConfig {
+    std::string scenario = "stand";  // stand | kick | pendulum
+    std::string motion;              // default per scenario (docs/sim.md)
+    int foot = 1;                    // kicking foot (kick) / lifted foot (pendulum): 0 L, 1 R
+    bool ball_given = false;
+    double ball_x = 0, ball_y = 0;   // robot frame, m
+    double target_deg = 0;
+    bool balance = true;
+    double duration_s = -1;          // <0: scenario default
+    double pendulum_dir_deg = 0;     // swing direction in the robot frame: 0 = from behind
+    double pendulum_wait_s = 3.0;    // after the one-leg request, before the release
+    bool realtime = false;
+    std::string transport = "lcm";
+    int64_t request_id = 1;          // distinct per trial, so the status echo is unambiguous
+};
+
+struct Outcome {
+    std::string scenario, motion, error, request_error;
+    uint64_t seed = 0;
+    bool fell = false, settled = false, realtime = false;
+    double fall_time_s = -1, max_torso_tilt_deg = 0, final_torso_tilt_deg = 0;
+    double ball_distance_m = 0, ball_direction_deg = 0, target_direction_deg = 0;
+    double ball_start[2] = {0, 0}, ball_perceived[3] = {0, 0, 0}, ball_final[2] = {0, 0};
+    double ball_speed_max_m_s = 0;
+    int request_result = 0;
+    bool has_ball = false, has_pendulum = false;
+    int64_t impact_frame = -1, release_frame = -1, kick_frame = -1;
+    double impact_speed_m_s = 0, pendulum_dir_deg = 0;
+    int64_t frames = 0, missed_deadlines = 0;
+    double sim_seconds = 0, wall_seconds = 0, physics_wall_seconds = 0;
+    double coupling_error_max_rad = 0;
+    std::string transport;
+};
+
+// Run one scenario from a reset. Writes one trace row per frame when trace != nullptr.
+// Returns false (and sets out->error) when the run could not be completed.
+bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE *trace,
+                  Outcome *out);
+
+// Least-squares line through the ball's ground path (total least squares, Eigen), oriented
+// along the net displacement; angle in the world, rad. Needs >= 2 distinct points.
+bool fit_direction(const std::vector<Eigen::Vector2d> &path, double *angle_rad);
+
+// The outcome as JSON, one key per line, in a fixed order (wall-clock keys last: wall_seconds,
+// realtime_factor, outside_physics_share).
+std::string outcome_json(const Outcome &o);
+
+}  // namespace naosim

@@ -1,0 +1,28 @@
+// servo.cpp - reference model and PD of one joint servo.
+#include "servo.hpp"
+
+#include <algorithm>
+
+namespace naosim {
+
+void servo_reference_step(const ServoParams &p, double u, double dt, ServoState *s)
+{
+    const double T = p.time_constant_s;
+    // T^2 r'' + 2 D T r' + r = u
+    const double acc = (u - s->ref - 2.0 * p.damping * T * s->ref_vel) / (T * T);
+    s->ref_vel = std::clamp(s->ref_vel + acc * dt, -p.vel_cap_rad_s, p.vel_cap_rad_s);
+    s->ref += s->ref_vel * dt;
+}
+
+double servo_torque(const ServoParams &p, const ServoState &s, double q, double qd,
+                    double stiffness)
+{
+    // Stiffness scales the current limit on the Nao; here it scales gains and limit alike, so
+    // 0 is limp and 1 is the full servo.
+    const double k = std::clamp(stiffness, 0.0, 1.0);
+    const double tau = k * (p.kp_nm_rad * (s.ref - q) + p.kd_nm_s_rad * (s.ref_vel - qd));
+    const double lim = k * p.tau_max_nm;
+    return std::clamp(tau, -lim, lim);
+}
+
+}  // namespace naosim

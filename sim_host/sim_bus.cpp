@@ -1,0 +1,198 @@
+// sim_bus.cpp - conversions between the sim's frames and the lcmtypes, and the two timing
+// modes on top of bk_bus.
+#include "sim_bus.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "bk_bus.h"
+
+namespace naosim {
+
+namespace {
+
+void cb_command(void *ctx, const bezkick_joint_command_t *m)
+{
+    JointCommand c;
+    c.sequence = m->sequence;
+    for (int j = 0; j < kNumJoints; ++j) {
+        c.position[j] = m->joint_position[j];
+        c.stiffness[j] = m->joint_stiffness[j];
+    }
+    static_cast<BusLink *>(ctx)->on_command(c);
+}
+
+std::string fixed_string(const int8_t *s, size_t n)
+{
+    size_t len = 0;
+    while (len < n && s[len] != 0)
+        ++len;
+    return std::string(reinterpret_cast<const char *>(s), len);
+}
+
+void cb_status(void *ctx, const bezkick_engine_status_t *m)
+{
+    FirmwareStatus s;
+    s.valid = true;
+    s.sequence = m->sequence;
+    s.state = m->state;
+    s.phase = m->phase;
+    s.request_id = m->request_id;
+    s.last_request_result = m->last_request_result;
+    for (int i = 0; i < 2; ++i) {
+        s.com_tilt[i] = m->com_tilt[i];
+        s.gyro_offset[i] = m->gyro_offset[i];
+    }
+    s.motion = fixed_string(m->motion, sizeof m->motion);
+    s.last_error = fixed_string(m->last_error, sizeof m->last_error);
+    static_cast<BusLink *>(ctx)->on_status(s);
+}
+
+void cb_drop(void *ctx, int, int) { static_cast<BusLink *>(ctx)->on_drop(); }
+
+}  // namespace
+
+std::unique_ptr<BusLink> BusLink::open(const BusLinkConfig &c, std::string *err)
+{
+    std::unique_ptr<BusLink> l(new BusLink(c));
+    bk_bus_config cfg{};
+    if (c.transport == "lcm")
+        cfg.transport = BK_BUS_LCM;
+    else if (c.transport == "dds")
+        cfg.transport = BK_BUS_DDS;
+    else {
+        *err = "unknown transport '" + c.transport + "' (lcm, dds)";
+        return nullptr;
+    }
+    cfg.lcm_url = c.lcm_url.empty() ? nullptr : c.lcm_url.c_str();
+    cfg.dds_domain = c.dds_domain;
+    bk_bus_handlers h{};
+    h.ctx = l.get();
+    h.on_command = cb_command;
+    h.on_status = cb_status;
+    h.on_drop = cb_drop;
+    char buf[256] = "";
+    l->bus_ = bk_bus_open(&cfg, &h, buf, sizeof buf);
+    if (!l->bus_) {
+        *err = std::string("cannot open the ") + c.transport + " bus: " + buf;
+        return nullptr;
+    }
+    return l;
+}
+
+BusLink::~BusLink() { bk_bus_close(bus_); }
+
+bool BusLink::publish(const SensorFrame &s, std::string *err)
+{
+    bezkick_sensor_frame_t m;
+    std::memset(&m, 0, sizeof m);
+    m.timestamp_us = s.timestamp_us;
+    m.sequence = s.sequence;
+    for (int j = 0; j < kNumJoints; ++j) {
+        m.joint_position[j] = static_cast<float>(s.joint_position[j]);
+        m.joint_current[j] = static_cast<float>(s.joint_current[j]);
+        m.joint_stiffness[j] = static_cast<float>(s.joint_stiffness[j]);
+    }
+    for (int i = 0; i < 3; ++i) {
+        m.gyro[i] = static_cast<float>(s.gyro[i]);
+        m.accel[i] = static_cast<float>(s.accel[i]);
+    }
+    for (int i = 0; i < 2; ++i)
+        m.torso_angle[i] = static_cast<float>(s.torso_angle[i]);
+    for (int i = 0; i < 8; ++i)
+        m.fsr[i] = static_cast<float>(s.fsr[i]);
+    if (bk_bus_publish_sensors(bus_, &m) != 0) {
+        *err = "publishing sensor frame " + std::to_string(s.sequence) + " failed";
+        return false;
+    }
+    return true;
+}
+
+bool BusLink::exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, std::string *err)
+{
+    using clock = std::chrono::steady_clock;
+    if (frames_++ == 0)
+        t0_ = clock::now();
+    if (!publish(s, err))
+        return false;
+    if (!c_.realtime) {
+        const double limit = s.sequence == 0 ? c_.first_timeout_s : c_.timeout_s;
+        const auto start = clock::now();
+        auto last_pub = start;
+        while (!(have_cmd_ && newest_.sequence == s.sequence)) {
+            const auto now = clock::now();
+            const double waited = std::chrono::duration<double>(now - start).count();
+            if (waited > limit) {
+                *err = "lockstep: no joint command for sensor frame " + std::to_string(s.sequence) +
+                    " within " + std::to_string(limit).substr(0, 4) + " s; is bezkickd running on the " +
+                    c_.transport + " transport" + (c_.lcm_url.empty() ? "" : " with URL " + c_.lcm_url) +
+                    " (and in the same network namespace)?";
+                return false;
+            }
+            // The very first frame may go out before the firmware subscribed: repeat it.
+            if (s.sequence == 0 && std::chrono::duration<double>(now - last_pub).count() > 0.2) {
+                if (!publish(s, err))
+                    return false;
+                last_pub = now;
+            }
+            const int rc = bk_bus_wait(bus_, 50);
+            if (rc < 0 && errno != EINTR) {
+                *err = "bus wait failed";
+                return false;
+            }
+        }
+        *cmd = newest_;
+        *fresh = true;
+        return true;
+    }
+    // Real time: the tick after this frame's is the deadline for its answer.
+    const auto deadline = t0_ + std::chrono::microseconds(static_cast<int64_t>(frames_) * 20000);
+    for (;;) {
+        const auto now = clock::now();
+        if (now >= deadline)
+            break;
+        const int ms = static_cast<int>(std::ceil(std::chrono::duration<double, std::milli>(deadline - now).count()));
+        const int rc = bk_bus_wait(bus_, std::max(1, ms));
+        if (rc < 0 && errno != EINTR) {
+            *err = "bus wait failed";
+            return false;
+        }
+    }
+    *fresh = have_cmd_ && newest_.sequence == s.sequence;
+    if (!*fresh)
+        ++missed_;
+    if (have_cmd_)
+        *cmd = newest_;
+    else
+        cmd->sequence = -1;  // nothing yet: the sim keeps its rest pose
+    return true;
+}
+
+bool BusLink::send_kick_request(const KickRequest &r, std::string *err)
+{
+    bezkick_kick_request_t m;
+    std::memset(&m, 0, sizeof m);
+    m.request_id = r.request_id;
+    if (r.motion.size() > 31) {
+        *err = "motion name longer than 31 bytes: " + r.motion;
+        return false;
+    }
+    std::memcpy(m.motion, r.motion.data(), r.motion.size());
+    m.kicking_foot = static_cast<int8_t>(r.kicking_foot);
+    for (int i = 0; i < 3; ++i)
+        m.ball_position[i] = static_cast<float>(r.ball[i]);
+    m.target_direction = static_cast<float>(r.target_direction);
+    m.use_ball = r.use_ball;
+    m.com_balance = r.com_balance;
+    m.gyro_balance = r.gyro_balance;
+    m.num_points = 0;
+    if (bk_bus_publish_kick_request(bus_, &m) != 0) {
+        *err = "publishing the kick request failed";
+        return false;
+    }
+    return true;
+}
+
+}  // namespace naosim

@@ -1,0 +1,40 @@
+// sim_params.cpp - default servo parameters per motor class (docs/sim.md "Servo model").
+#include "sim_params.hpp"
+
+namespace naosim {
+
+const std::array<const char *, kNumJoints> kJointNames = {
+    "HeadYaw", "HeadPitch", "LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll",
+    "LWristYaw", "LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch",
+    "LAnkleRoll", "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch", "RAnkleRoll",
+    "RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw", "LHand", "RHand"};
+
+ServoParams default_servo(int j)
+{
+    // Time constants, damping and velocity caps inside the identified ranges (19-31 ms,
+    // 0.64-0.97, 4.1-8.4 rad/s; B-Human's PT2 model of the leg servos): the 201.3:1 roll
+    // motors are the slowest, the 130.85:1 pitch motors faster, the arm motors fastest.
+    // kp saturates the stall torque at 0.05 rad of error; kd makes the PD about critically
+    // damped on the armature plus the link (docs/sim.md).
+    switch (j) {
+    case kHipYawPitch: case kLHipRoll: case kRHipRoll: case kLAnkleRoll: case kRAnkleRoll:
+        return {0.031, 0.80, 4.1, 240.0, 2.0, 11.97};
+    case kLHipPitch: case kRHipPitch: case kLKneePitch: case kRKneePitch:
+    case kLAnklePitch: case kRAnklePitch:
+        return {0.022, 0.70, 6.4, 155.0, 1.6, 7.78};
+    case kLWristYaw: case kRWristYaw:
+        return {0.019, 0.64, 8.0, 52.0, 0.6, 2.61};
+    case kLHand: case kRHand:
+        return {0.031, 0.97, 4.0, 10.0, 0.3, 0.5};
+    default:  // head and arms, the 150.27:1 motors
+        return {0.019, 0.64, 8.0, 45.0, 0.6, 2.27};
+    }
+}
+
+SimParams::SimParams()
+{
+    for (int j = 0; j < kNumJoints; ++j)
+        servo[j] = default_servo(j);
+}
+
+}  // namespace naosim

@@ -1,0 +1,415 @@
+// sim_world.cpp - MuJoCo scene, servos and sensor models of the simulated Nao.
+#include "sim_world.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace naosim {
+
+namespace {
+
+constexpr double kThigh = 0.100, kTibia = 0.1029, kFootHeight = 0.04519;  // m, NAO_FACTS
+constexpr double kRestSoleZ = -0.230;  // sole below the hip midpoint in the rest pose, m
+
+Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> mat3(const mjtNum *p)
+{
+    return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p);
+}
+
+}  // namespace
+
+JointVec rest_pose()
+{
+    // Thigh angle a from vertical (forward) and tibia angle b (backward) with the ankle under
+    // the hip: thigh sin a = tibia sin b, thigh cos a + tibia cos b = hip-to-ankle height.
+    const double h = -kRestSoleZ - kFootHeight;
+    double lo = 0, hi = 1.2;
+    for (int i = 0; i < 60; ++i) {  // bisection: the height falls monotonically with a
+        const double a = 0.5 * (lo + hi);
+        const double b = std::asin(kThigh * std::sin(a) / kTibia);
+        if (kThigh * std::cos(a) + kTibia * std::cos(b) > h)
+            lo = a;
+        else
+            hi = a;
+    }
+    const double a = 0.5 * (lo + hi);
+    const double b = std::asin(kThigh * std::sin(a) / kTibia);
+    JointVec q{};
+    q[kLHipPitch] = q[kRHipPitch] = -a;
+    q[kLKneePitch] = q[kRKneePitch] = a + b;
+    q[kLAnklePitch] = q[kRAnklePitch] = -b;
+    q[kLShoulderPitch] = q[kRShoulderPitch] = 1.45;  // arms hanging, slightly forward
+    q[kLShoulderRoll] = 0.2;
+    q[kRShoulderRoll] = -0.2;
+    q[kLElbowRoll] = -0.1;
+    q[kRElbowRoll] = 0.1;
+    return q;
+}
+
+std::unique_ptr<SimWorld> SimWorld::load(const std::string &scene_xml, const SimParams &p,
+                                         std::string *err)
+{
+    char buf[1024] = "";
+    mjModel *m = mj_loadXML(scene_xml.c_str(), nullptr, buf, sizeof buf);
+    if (!m) {
+        *err = "cannot load " + scene_xml + ": " + buf;
+        return nullptr;
+    }
+    mjData *d = mj_makeData(m);
+    if (!d) {
+        mj_deleteModel(m);
+        *err = "mj_makeData failed";
+        return nullptr;
+    }
+    std::unique_ptr<SimWorld> w(new SimWorld(m, d, p));
+    if (!w->resolve(err))
+        return nullptr;
+    w->reset(rest_pose());
+    return w;
+}
+
+SimWorld::SimWorld(mjModel *m, mjData *d, const SimParams &p) : m_(m), d_(d), p_(p), rng_(p.seed)
+{
+}
+
+SimWorld::~SimWorld()
+{
+    mj_deleteData(d_);
+    mj_deleteModel(m_);
+}
+
+bool SimWorld::resolve(std::string *err)
+{
+    const double steps = kFrameDt / m_->opt.timestep;
+    steps_per_frame_ = static_cast<int>(std::lround(steps));
+    if (steps_per_frame_ < 1 || std::fabs(steps - steps_per_frame_) > 1e-9) {
+        *err = "timestep must divide the 20 ms frame";
+        return false;
+    }
+    auto need = [&](int type, const char *name, int *id) {
+        *id = mj_name2id(m_, type, name);
+        if (*id < 0)
+            *err = std::string("model lacks ") + name;
+        return *id >= 0;
+    };
+    for (int j = 0; j < kNumJoints; ++j) {
+        if (!need(mjOBJ_JOINT, kJointNames[j], &jnt_[j]) ||
+            !need(mjOBJ_ACTUATOR, kJointNames[j], &act_[j]))
+            return false;
+        qadr_[j] = m_->jnt_qposadr[jnt_[j]];
+        dadr_[j] = m_->jnt_dofadr[jnt_[j]];
+    }
+    int id;
+    if (!need(mjOBJ_JOINT, "RHipYawPitch", &id))
+        return false;
+    r_hyp_qadr_ = m_->jnt_qposadr[id];
+    if (!need(mjOBJ_JOINT, "root", &id))
+        return false;
+    root_qadr_ = m_->jnt_qposadr[id];
+    root_dadr_ = m_->jnt_dofadr[id];
+    if (!need(mjOBJ_BODY, "torso", &torso_body_) || !need(mjOBJ_SITE, "hip_mid", &hip_mid_site_))
+        return false;
+    if (!need(mjOBJ_SENSOR, "gyro", &id))
+        return false;
+    gyro_adr_ = m_->sensor_adr[id];
+    if (!need(mjOBJ_SENSOR, "accel", &id))
+        return false;
+    accel_adr_ = m_->sensor_adr[id];
+    if (!need(mjOBJ_JOINT, "ball_free", &id))
+        return false;
+    ball_qadr_ = m_->jnt_qposadr[id];
+    ball_dadr_ = m_->jnt_dofadr[id];
+    if (!need(mjOBJ_JOINT, "pendulum_swing", &id))
+        return false;
+    pend_qadr_ = m_->jnt_qposadr[id];
+    pend_dadr_ = m_->jnt_dofadr[id];
+    if (!need(mjOBJ_BODY, "pendulum_rig", &rig_body_) ||
+        !need(mjOBJ_GEOM, "pendulum_bob", &bob_geom_))
+        return false;
+    const char *feet[2] = {"l_ankle", "r_ankle"}, *soles[2] = {"l_ankle_box", "r_ankle_box"};
+    for (int f = 0; f < 2; ++f)
+        if (!need(mjOBJ_BODY, feet[f], &foot_body_[f]) || !need(mjOBJ_GEOM, soles[f], &sole_geom_[f]) ||
+            !need(mjOBJ_SITE, f == 0 ? "l_sole" : "r_sole", &sole_site_[f]))
+            return false;
+    const char *fsr[8] = {"LFsrFL", "LFsrFR", "LFsrRL", "LFsrRR",
+                          "RFsrFL", "RFsrFR", "RFsrRL", "RFsrRR"};
+    for (int i = 0; i < 8; ++i) {
+        if (!need(mjOBJ_SITE, fsr[i], &id))
+            return false;
+        fsr_xy_[i] = Eigen::Vector2d(m_->site_pos[3 * id], m_->site_pos[3 * id + 1]);
+    }
+    return true;
+}
+
+void SimWorld::reset(const JointVec &pose)
+{
+    mj_resetData(m_, d_);
+    frame_ = 0;
+    max_coupling_error_ = 0;
+    JointVec q = pose;
+    for (int j = 0; j < kNumJoints; ++j) {
+        const int jid = jnt_[j];
+        q[j] = std::clamp(q[j], m_->jnt_range[2 * jid], m_->jnt_range[2 * jid + 1]);
+        d_->qpos[qadr_[j]] = q[j];
+        servo_[j] = ServoState{q[j], 0.0};
+    }
+    d_->qpos[r_hyp_qadr_] = q[kHipYawPitch];
+    // Torso upright at the origin; lift it so the lower sole touches the floor.
+    mjtNum *root = d_->qpos + root_qadr_;
+    root[0] = root[1] = 0;
+    root[2] = 1.0;
+    root[3] = 1;
+    root[4] = root[5] = root[6] = 0;
+    park_pendulum();
+    place_ball(-3.0, 3.0);  // out of the way until a scenario places it
+    mj_kinematics(m_, d_);
+    double lowest = 1e9;
+    for (int f = 0; f < 2; ++f) {
+        const int s = sole_site_[f];
+        lowest = std::min(lowest, d_->site_xpos[3 * s + 2]);
+    }
+    root[2] += -lowest;
+    mj_forward(m_, d_);
+
+    active_.sequence = -1;
+    active_.position = q;
+    active_.stiffness.fill(1.0);
+    queue_.clear();
+    gyro_hist_.clear();
+    gyro_lag_.setZero();
+    for (int i = 0; i < 3; ++i)
+        gyro_bias_[i] = rng_.gauss(p_.sensors.gyro_bias_rad_s);
+}
+
+bool SimWorld::push_command(const JointCommand &c)
+{
+    JointCommand k = c;
+    for (int j = 0; j < kNumJoints; ++j) {
+        if (!std::isfinite(c.position[j]) || !std::isfinite(c.stiffness[j]))
+            return false;
+        const int jid = jnt_[j];
+        k.position[j] = std::clamp(c.position[j], m_->jnt_range[2 * jid], m_->jnt_range[2 * jid + 1]);
+        k.stiffness[j] = std::clamp(c.stiffness[j], 0.0, 1.0);
+    }
+    queue_.push_back(k);
+    return true;
+}
+
+void SimWorld::step_physics()
+{
+    const double dt = m_->opt.timestep;
+    for (int j = 0; j < kNumJoints; ++j) {
+        servo_reference_step(p_.servo[j], active_.position[j], dt, &servo_[j]);
+        d_->ctrl[act_[j]] = servo_torque(p_.servo[j], servo_[j], d_->qpos[qadr_[j]],
+                                         d_->qvel[dadr_[j]], active_.stiffness[j]);
+    }
+    if (pend_hold_) {
+        d_->qpos[pend_qadr_] = pend_hold_angle_;
+        d_->qvel[pend_dadr_] = 0;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    mj_step(m_, d_);
+    mj_wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // The gyro sensor was evaluated at the start of this step's state; after mj_step the
+    // sensordata belong to the previous state, so sample the angular velocity afresh.
+    gyro_hist_.push_back(true_gyro());
+    const size_t keep = static_cast<size_t>(std::lround(p_.sensors.gyro_delay_s / dt)) + 1;
+    while (gyro_hist_.size() > keep)
+        gyro_hist_.pop_front();
+    // Delayed sample (the oldest kept), then the first-order lag (exact discretisation).
+    const double tau = p_.sensors.gyro_lag_s;
+    const double alpha = tau > 0 ? 1.0 - std::exp(-dt / tau) : 1.0;
+    gyro_lag_ += alpha * (gyro_hist_.front() - gyro_lag_);
+    max_coupling_error_ = std::max(max_coupling_error_, hip_yaw_pitch_coupling_error());
+}
+
+void SimWorld::step_frame()
+{
+    const size_t delay = static_cast<size_t>(std::max(0, p_.command_delay_frames));
+    while (queue_.size() > delay) {
+        active_ = queue_.front();
+        queue_.pop_front();
+    }
+    for (int i = 0; i < steps_per_frame_; ++i)
+        step_physics();
+    ++frame_;
+}
+
+SensorFrame SimWorld::sensor_frame()
+{
+    SensorFrame s;
+    s.timestamp_us = static_cast<int64_t>(std::llround(d_->time * 1e6));
+    s.sequence = frame_;
+    const double res = 2.0 * M_PI / std::pow(2.0, p_.sensors.encoder_bits);
+    for (int j = 0; j < kNumJoints; ++j) {
+        // Hands report 0..1 on the same 12-bit scale of their range.
+        const double r = (j == kLHand || j == kRHand) ? 1.0 / std::pow(2.0, p_.sensors.encoder_bits) : res;
+        s.joint_position[j] = std::round(d_->qpos[qadr_[j]] / r) * r;
+        s.joint_current[j] = 0;  // not modelled (the contract allows 0 where not measured)
+        s.joint_stiffness[j] = active_.stiffness[j];
+    }
+    // Until the delay line has filled (just after reset), the filter holds the first sample.
+    const Eigen::Vector3d g = gyro_hist_.empty() ? true_gyro() : gyro_lag_;
+    for (int i = 0; i < 3; ++i) {
+        s.gyro[i] = g[i] + gyro_bias_[i] + rng_.gauss(p_.sensors.gyro_noise_rad_s);
+        s.accel[i] = d_->sensordata[accel_adr_ + i] + rng_.gauss(p_.sensors.accel_noise_m_s2);
+    }
+    const Eigen::Matrix3d R = torso_rot();
+    s.torso_angle[0] = std::atan2(R(2, 1), R(2, 2)) + rng_.gauss(p_.sensors.angle_noise_rad);
+    s.torso_angle[1] = std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) + rng_.gauss(p_.sensors.angle_noise_rad);
+    read_fsr(&s.fsr);
+    for (double &f : s.fsr)
+        f = std::clamp(f + rng_.gauss(p_.sensors.fsr_noise_kg), 0.0, p_.sensors.fsr_max_kg);
+    return s;
+}
+
+void SimWorld::read_fsr(std::array<double, 8> *kg) const
+{
+    kg->fill(0);
+    for (int c = 0; c < d_->ncon; ++c) {
+        const mjContact &con = d_->contact[c];
+        for (int f = 0; f < 2; ++f) {
+            if (con.geom1 != sole_geom_[f] && con.geom2 != sole_geom_[f])
+                continue;
+            mjtNum force[6];
+            mj_contactForce(m_, d_, c, force);
+            const double n = std::fabs(force[0]);  // normal component, N
+            const int b = foot_body_[f];
+            const Eigen::Vector3d p = mat3(d_->xmat + 9 * b).transpose() *
+                (Eigen::Vector3d(con.pos[0], con.pos[1], con.pos[2]) -
+                 Eigen::Vector3d(d_->xpos[3 * b], d_->xpos[3 * b + 1], d_->xpos[3 * b + 2]));
+            // Bilinear split over the four sensors of this foot (FL, FR, RL, RR): the contact
+            // point's place in the rectangle spanned by the mean front/rear x and left/right y.
+            const Eigen::Vector2d *s = &fsr_xy_[4 * f];
+            const double xf = 0.5 * (s[0].x() + s[1].x()), xr = 0.5 * (s[2].x() + s[3].x());
+            const double yl = 0.5 * (s[0].y() + s[2].y()), yr = 0.5 * (s[1].y() + s[3].y());
+            const double u = std::clamp((p.x() - xr) / (xf - xr), 0.0, 1.0);
+            const double v = std::clamp((p.y() - yr) / (yl - yr), 0.0, 1.0);
+            double *o = kg->data() + 4 * f;
+            o[0] += n * u * v / kGravity;
+            o[1] += n * u * (1 - v) / kGravity;
+            o[2] += n * (1 - u) * v / kGravity;
+            o[3] += n * (1 - u) * (1 - v) / kGravity;
+        }
+    }
+}
+
+void SimWorld::place_ball(double x, double y, double vx, double vy)
+{
+    const double r = m_->geom_size[3 * mj_name2id(m_, mjOBJ_GEOM, "ball")];
+    mjtNum *q = d_->qpos + ball_qadr_;
+    q[0] = x;
+    q[1] = y;
+    q[2] = r;
+    q[3] = 1;
+    q[4] = q[5] = q[6] = 0;
+    mjtNum *v = d_->qvel + ball_dadr_;
+    v[0] = vx;
+    v[1] = vy;
+    v[2] = 0;
+    // Rolling without slipping: omega = z x v / r... with z up: omega = (-vy, vx, 0) / r.
+    v[3] = -vy / r;
+    v[4] = vx / r;
+    v[5] = 0;
+}
+
+Eigen::Vector3d SimWorld::ball_pos() const
+{
+    return Eigen::Vector3d(d_->qpos[ball_qadr_], d_->qpos[ball_qadr_ + 1], d_->qpos[ball_qadr_ + 2]);
+}
+
+Eigen::Vector3d SimWorld::ball_vel() const
+{
+    return Eigen::Vector3d(d_->qvel[ball_dadr_], d_->qvel[ball_dadr_ + 1], d_->qvel[ball_dadr_ + 2]);
+}
+
+void SimWorld::place_pendulum(double x, double y, double yaw)
+{
+    mjtNum *p = m_->body_pos + 3 * rig_body_, *q = m_->body_quat + 4 * rig_body_;
+    p[0] = x;
+    p[1] = y;
+    p[2] = 0;
+    q[0] = std::cos(yaw / 2);
+    q[1] = q[2] = 0;
+    q[3] = std::sin(yaw / 2);
+    d_->qpos[pend_qadr_] = 0;
+    d_->qvel[pend_dadr_] = 0;
+    pend_hold_ = false;
+    mj_kinematics(m_, d_);
+}
+
+void SimWorld::park_pendulum()
+{
+    // Far from everything, hanging still; the bob never meets the robot or the ball.
+    place_pendulum(20.0, 20.0, 0.0);
+}
+
+void SimWorld::hold_pendulum(double angle)
+{
+    pend_hold_ = true;
+    pend_hold_angle_ = angle;
+    d_->qpos[pend_qadr_] = angle;
+    d_->qvel[pend_dadr_] = 0;
+}
+
+void SimWorld::release_pendulum() { pend_hold_ = false; }
+
+Eigen::Vector3d SimWorld::pendulum_bob_pos() const
+{
+    const mjtNum *x = d_->geom_xpos + 3 * bob_geom_;
+    return Eigen::Vector3d(x[0], x[1], x[2]);
+}
+
+Eigen::Vector3d SimWorld::pendulum_bob_vel() const
+{
+    mjtNum v[6];
+    mj_objectVelocity(m_, d_, mjOBJ_GEOM, bob_geom_, v, 0);  // world frame: angular, linear
+    return Eigen::Vector3d(v[3], v[4], v[5]);
+}
+
+double SimWorld::time() const { return d_->time; }
+
+Eigen::Matrix3d SimWorld::torso_rot() const { return mat3(d_->xmat + 9 * torso_body_); }
+
+Eigen::Vector3d SimWorld::torso_pos() const
+{
+    const mjtNum *x = d_->xpos + 3 * torso_body_;
+    return Eigen::Vector3d(x[0], x[1], x[2]);
+}
+
+Eigen::Vector3d SimWorld::hip_mid_pos() const
+{
+    const mjtNum *x = d_->site_xpos + 3 * hip_mid_site_;
+    return Eigen::Vector3d(x[0], x[1], x[2]);
+}
+
+double SimWorld::torso_tilt() const
+{
+    return std::acos(std::clamp(torso_rot()(2, 2), -1.0, 1.0));
+}
+
+double SimWorld::torso_height() const { return torso_pos().z(); }
+
+Eigen::Vector3d SimWorld::true_gyro() const
+{
+    // Free joint angular velocity is in the body (torso) frame; the IMU is rigid on the torso.
+    const mjtNum *w = d_->qvel + root_dadr_ + 3;
+    return Eigen::Vector3d(w[0], w[1], w[2]);
+}
+
+double SimWorld::joint_angle(int j) const { return d_->qpos[qadr_[j]]; }
+double SimWorld::joint_velocity(int j) const { return d_->qvel[dadr_[j]]; }
+
+double SimWorld::hip_yaw_pitch_coupling_error() const
+{
+    return std::fabs(d_->qpos[r_hyp_qadr_] - d_->qpos[qadr_[kHipYawPitch]]);
+}
+
+Eigen::Vector3d SimWorld::to_robot_frame(const Eigen::Vector3d &world) const
+{
+    return torso_rot().transpose() * (world - hip_mid_pos());
+}
+
+}  // namespace naosim
