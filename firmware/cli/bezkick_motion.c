@@ -1,0 +1,333 @@
+/* bezkick_motion.c - build/bin/bezkick-motion: check, describe and sample motion files.
+ *
+ *   bezkick-motion check FILE...        exit 0 when all are valid, else one line per error, exit 1
+ *   bezkick-motion describe FILE        the motion's and phases' descriptions
+ *   bezkick-motion sample FILE [--dt S] [--ball X,Y,Z] [--direction RAD] [--mirror] [--velocity]
+ *                                       CSV of every limb's curve every S seconds
+ * Usage errors exit 2.
+ *
+ * Sampling starts from the motion's reference pose (the end of its last phase: P0 = P1 = that
+ * pose in phase 0), i.e. the robot stands as the kick will leave it. --mirror runs the motion
+ * for the other foot; --ball (robot frame, m) plans the dynamic points with the kick planner
+ * for --direction (rad, default 0); without --ball the authored curves are sampled.
+ *
+ * The CSV writer is one header function and one row function over a column option set, so a
+ * new column group (e.g. --joints) is one flag plus a few lines in each. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bk_kick_planner.h"
+#include "bk_motion_loader.h"
+#include "bk_trajectory.h"
+
+#define EXIT_USAGE 2
+#define MAX_ROWS 1000000L /* keeps a mistyped --dt from writing gigabytes */
+
+static const char usage_text[] =
+    "usage: bezkick-motion check FILE...\n"
+    "       bezkick-motion describe FILE\n"
+    "       bezkick-motion sample FILE [--dt S] [--ball X,Y,Z] [--direction RAD] [--mirror]\n"
+    "                                  [--velocity]\n"
+    "       bezkick-motion --help\n"
+    "\n"
+    "check     validate motion files (JSON, motions/README.md); prints one line per file,\n"
+    "          errors as FILE: JSON.PATH: message; exit 0 when all are valid, 1 otherwise.\n"
+    "          Files named *.schema.json are JSON Schemas, not motions, and are skipped.\n"
+    "describe  print the motion's and every phase's description.\n"
+    "sample    CSV on stdout: t, phase, then each limb's x,y,z (m; rotation curves\n"
+    "          roll,pitch,yaw in rad), robot frame (hip midpoint, x forward, y left, z up).\n"
+    "          Starts from the reference pose (end of the last phase).\n"
+    "  --dt S          sample period in s (default 0.02; 1e-4 .. 1)\n"
+    "  --ball X,Y,Z    ball centre in the robot frame, m: apply the kick planner's dynamic\n"
+    "                  points (without it: the authored curves)\n"
+    "  --direction R   target direction, rad, 0 = forward, +pi/2 = left (needs --ball)\n"
+    "  --mirror        run the motion mirrored, for the other kicking foot\n"
+    "  --velocity      append each limb's velocity (units per s) after the positions\n";
+
+static int usage_error(const char *msg)
+{
+    fprintf(stderr, "bezkick-motion: %s\n%s", msg, usage_text);
+    return EXIT_USAGE;
+}
+
+/* ------------------------------------------------------------------ CSV writer */
+
+typedef struct {
+    int velocity; /* append velocity columns */
+} csv_opts;
+
+static void csv_header(FILE *f, const csv_opts *o)
+{
+    static const char *const pos_axes[3] = {"x", "y", "z"};
+    static const char *const rot_axes[3] = {"roll", "pitch", "yaw"};
+    int l, a;
+    fputs("t,phase", f);
+    for (l = 0; l < BK_NUM_LIMBS; ++l)
+        for (a = 0; a < 3; ++a)
+            fprintf(f, ",%s_%s", bk_limb_name(l), bk_limb_is_rotation(l) ? rot_axes[a] : pos_axes[a]);
+    if (o->velocity)
+        for (l = 0; l < BK_NUM_LIMBS; ++l)
+            for (a = 0; a < 3; ++a)
+                fprintf(f, ",%s_v%s", bk_limb_name(l),
+                        bk_limb_is_rotation(l) ? rot_axes[a] : pos_axes[a]);
+    fputc('\n', f);
+}
+
+static void csv_vec(FILE *f, bk_vec3 v)
+{
+    fprintf(f, ",%.7f,%.7f,%.7f", (double)v.x, (double)v.y, (double)v.z);
+}
+
+static void csv_row(FILE *f, const csv_opts *o, double t, int phase,
+                    const bk_vec3 pos[BK_NUM_LIMBS], const bk_vec3 vel[BK_NUM_LIMBS])
+{
+    int l;
+    fprintf(f, "%.6f,%d", t, phase);
+    for (l = 0; l < BK_NUM_LIMBS; ++l)
+        csv_vec(f, pos[l]);
+    if (o->velocity)
+        for (l = 0; l < BK_NUM_LIMBS; ++l)
+            csv_vec(f, vel[l]);
+    fputc('\n', f);
+}
+
+/* ------------------------------------------------------------------ commands */
+
+static int cmd_check(int argc, char **argv)
+{
+    int i, bad = 0;
+    char err[512];
+    if (argc < 1)
+        return usage_error("check: no FILE given");
+    for (i = 0; i < argc; ++i) {
+        bk_motion_file *mf;
+        if (bk_motion_is_schema_path(argv[i])) {
+            printf("%s: skipped (a JSON Schema, not a motion)\n", argv[i]);
+            continue;
+        }
+        mf = malloc(sizeof *mf);
+        if (mf == NULL) {
+            fprintf(stderr, "bezkick-motion: out of memory\n");
+            return 1;
+        }
+        if (bk_motion_file_load(argv[i], mf, err, sizeof err) != 0) {
+            printf("%s\n", err);
+            bad = 1;
+        } else {
+            printf("%s: ok (%s, %d phases, %.3f s)\n", argv[i], mf->motion.name,
+                   mf->motion.num_phases, (double)bk_motion_duration(&mf->motion));
+        }
+        free(mf);
+    }
+    return bad;
+}
+
+static int cmd_describe(int argc, char **argv)
+{
+    bk_motion_file *mf;
+    char err[512];
+    int i;
+    if (argc != 1)
+        return usage_error("describe: exactly one FILE expected");
+    mf = malloc(sizeof *mf);
+    if (mf == NULL)
+        return 1;
+    if (bk_motion_file_load(argv[0], mf, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        free(mf);
+        return 1;
+    }
+    printf("%s (kicking foot %s, %.3f s): %s\n", mf->motion.name,
+           mf->motion.kicking_foot == BK_FOOT_LEFT ? "left" : "right",
+           (double)bk_motion_duration(&mf->motion), mf->description);
+    for (i = 0; i < mf->motion.num_phases; ++i) {
+        const bk_phase *ph = &mf->motion.phases[i];
+        int l, first = 1;
+        printf("  %d %s (%.3f s, stand %s", i, ph->name, (double)ph->duration_s,
+               bk_stand_case_name(ph->stand));
+        for (l = 0; l < BK_NUM_LIMBS; ++l)
+            if (ph->dynamic_limbs & (1u << l)) {
+                printf("%s%s", first ? ", dynamic " : " ", bk_limb_name(l));
+                first = 0;
+            }
+        printf("): %s\n", mf->phase_description[i]);
+    }
+    free(mf);
+    return 0;
+}
+
+/* Strict number: the whole string, finite. */
+static int parse_double(const char *s, double *out)
+{
+    char *end;
+    double v;
+    if (s == NULL || *s == '\0')
+        return -1;
+    v = strtod(s, &end);
+    if (*end != '\0' || !isfinite(v))
+        return -1;
+    *out = v;
+    return 0;
+}
+
+static int parse_vec3(const char *s, double out[3])
+{
+    char buf[128], *parts[3], *p;
+    int n = 0;
+    if (s == NULL || strlen(s) >= sizeof buf)
+        return -1;
+    strcpy(buf, s);
+    parts[0] = buf;
+    for (p = buf; *p != '\0'; ++p)
+        if (*p == ',') {
+            if (n == 2)
+                return -1;
+            *p = '\0';
+            parts[++n] = p + 1;
+        }
+    if (n != 2)
+        return -1;
+    for (n = 0; n < 3; ++n)
+        if (parse_double(parts[n], &out[n]) != 0)
+            return -1;
+    return 0;
+}
+
+static int cmd_sample(int argc, char **argv)
+{
+    const char *file = NULL;
+    double dt = 0.02, dir = 0.0, ball[3] = {0.0, 0.0, 0.0};
+    int have_ball = 0, have_dir = 0, mirror = 0, i, rc = 0;
+    csv_opts opts = {0};
+    char err[512];
+    bk_motion_file *mf = NULL;
+    bk_motion *run = NULL;
+    bk_trajectory *tr = NULL;
+
+    for (i = 0; i < argc; ++i) {
+        const char *a = argv[i];
+        if (strcmp(a, "--dt") == 0) {
+            if (++i >= argc || parse_double(argv[i], &dt) != 0)
+                return usage_error("--dt needs a number");
+            if (!(dt >= 1e-4 && dt <= 1.0))
+                return usage_error("--dt must be within [0.0001, 1] s");
+        } else if (strcmp(a, "--ball") == 0) {
+            if (++i >= argc || parse_vec3(argv[i], ball) != 0)
+                return usage_error("--ball needs X,Y,Z (three finite numbers, m)");
+            have_ball = 1;
+        } else if (strcmp(a, "--direction") == 0) {
+            if (++i >= argc || parse_double(argv[i], &dir) != 0)
+                return usage_error("--direction needs a finite number (rad)");
+            have_dir = 1;
+        } else if (strcmp(a, "--mirror") == 0) {
+            mirror = 1;
+        } else if (strcmp(a, "--velocity") == 0) {
+            opts.velocity = 1;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "bezkick-motion: sample: unknown option %s\n", a);
+            return usage_error("see above");
+        } else if (file == NULL) {
+            file = a;
+        } else {
+            return usage_error("sample: only one FILE");
+        }
+    }
+    if (file == NULL)
+        return usage_error("sample: no FILE given");
+    if (have_dir && !have_ball)
+        return usage_error("--direction needs --ball (the planner needs a ball to aim from)");
+
+    mf = malloc(sizeof *mf);
+    run = malloc(sizeof *run);
+    tr = malloc(sizeof *tr);
+    if (mf == NULL || run == NULL || tr == NULL) {
+        fprintf(stderr, "bezkick-motion: out of memory\n");
+        rc = 1;
+        goto done;
+    }
+    if (bk_motion_file_load(file, mf, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        rc = 1;
+        goto done;
+    }
+    if (mirror)
+        bk_motion_mirror(run, &mf->motion);
+    else
+        *run = mf->motion;
+    /* Reference pose: the end of the last phase (the robot stands as the kick leaves it). */
+    if (bk_trajectory_init(tr, run, run->phases[run->num_phases - 1].p3) != 0) {
+        fprintf(stderr, "%s: cannot start the trajectory\n", file);
+        rc = 1;
+        goto done;
+    }
+    if (have_ball) {
+        bk_dynamic_point pts[BK_MAX_DYNAMIC_POINTS];
+        int n = 0, k;
+        const int flags = bk_kick_plan(run, bk_v3((bk_real)ball[0], (bk_real)ball[1], (bk_real)ball[2]),
+                                       (bk_real)dir, pts, &n);
+        if (flags & BK_PLAN_BAD_INPUT) {
+            fprintf(stderr, "%s: the kick planner rejected the ball or direction\n", file);
+            rc = 1;
+            goto done;
+        }
+        if (flags & BK_PLAN_BALL_CLAMPED)
+            fprintf(stderr, "bezkick-motion: note: ball out of reach, dynamic targets clamped\n");
+        for (k = 0; k < n; ++k)
+            if (bk_trajectory_apply_dynamic_point(tr, &pts[k]) != 0) {
+                fprintf(stderr, "%s: dynamic point %d rejected\n", file, k);
+                rc = 1;
+                goto done;
+            }
+    }
+    {
+        const double total = (double)bk_trajectory_duration(tr);
+        long rows = (long)floor(total / dt + 1e-9) + 1, r;
+        if (rows > MAX_ROWS) {
+            fprintf(stderr, "bezkick-motion: --dt %g gives more than %ld rows\n", dt, MAX_ROWS);
+            rc = EXIT_USAGE;
+            goto done;
+        }
+        csv_header(stdout, &opts);
+        for (r = 0; r <= rows; ++r) {
+            bk_vec3 pos[BK_NUM_LIMBS], vel[BK_NUM_LIMBS];
+            double t = (double)r * dt;
+            int phase;
+            if (r == rows) { /* close with the exact end unless the grid hit it */
+                if (total - (double)(rows - 1) * dt <= 1e-9)
+                    break;
+                t = total;
+            }
+            phase = bk_trajectory_sample(tr, (bk_real)t, pos, vel);
+            csv_row(stdout, &opts, t, phase, pos, vel);
+        }
+        if (fflush(stdout) != 0 || ferror(stdout)) {
+            fprintf(stderr, "bezkick-motion: write error\n");
+            rc = 1;
+        }
+    }
+done:
+    free(mf);
+    free(run);
+    free(tr);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2)
+        return usage_error("no command");
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
+        fputs(usage_text, stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "check") == 0)
+        return cmd_check(argc - 2, argv + 2);
+    if (strcmp(argv[1], "describe") == 0)
+        return cmd_describe(argc - 2, argv + 2);
+    if (strcmp(argv[1], "sample") == 0)
+        return cmd_sample(argc - 2, argv + 2);
+    fprintf(stderr, "bezkick-motion: unknown command %s\n", argv[1]);
+    return usage_error("see above");
+}

@@ -1,0 +1,789 @@
+/* bk_motion_loader.c - strict motion file loader (bk_motion_loader.h). */
+#include "bk_motion_loader.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <cjson/cJSON.h>
+
+#include "bk_kick_planner.h" /* BK_MAX_DYNAMIC_POINTS */
+
+#define BK_JPATH_LEN 192 /* longest JSON path in a message: phases[15].curves.right_hand_pos.p2[2] */
+
+typedef struct {
+    const char *label;
+    char *err;
+    size_t errlen;
+} bk_load_ctx;
+
+static int bk_fail(bk_load_ctx *c, const char *jpath, const char *fmt, ...)
+{
+    char msg[320];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (c->err != NULL && c->errlen > 0) {
+        if (jpath != NULL && jpath[0] != '\0')
+            snprintf(c->err, c->errlen, "%s: %s: %s", c->label, jpath, msg);
+        else
+            snprintf(c->err, c->errlen, "%s: %s", c->label, msg);
+    }
+    return -1;
+}
+
+/* Append src to out (capacity BK_JPATH_LEN), truncating; paths are at most ~50 bytes in a
+ * valid file, so truncation only shortens messages about absurd keys. */
+static void bk_jpath_append(char out[BK_JPATH_LEN], const char *src)
+{
+    size_t n = strlen(out), k = strlen(src);
+    if (k > BK_JPATH_LEN - 1 - n)
+        k = BK_JPATH_LEN - 1 - n;
+    memcpy(out + n, src, k);
+    out[n + k] = '\0';
+}
+
+static void bk_jpath_key(char out[BK_JPATH_LEN], const char *parent, const char *key)
+{
+    out[0] = '\0';
+    if (parent != NULL && parent[0] != '\0') {
+        bk_jpath_append(out, parent);
+        bk_jpath_append(out, ".");
+    }
+    bk_jpath_append(out, key);
+}
+
+static void bk_jpath_index(char out[BK_JPATH_LEN], const char *parent, int i)
+{
+    char num[16];
+    snprintf(num, sizeof num, "[%d]", i);
+    out[0] = '\0';
+    bk_jpath_append(out, parent);
+    bk_jpath_append(out, num);
+}
+
+/* ------------------------------------------------------------------ raw bytes */
+
+/* Strict UTF-8 (RFC 3629): returns the offset of the first bad byte, or len when all good. */
+static size_t bk_utf8_bad_offset(const unsigned char *s, size_t len)
+{
+    size_t i = 0;
+    while (i < len) {
+        const unsigned char b = s[i];
+        size_t n, k;
+        unsigned long cp;
+        if (b < 0x80) {
+            ++i;
+            continue;
+        } else if (b >= 0xC2 && b <= 0xDF) {
+            n = 1;
+            cp = b & 0x1Fu;
+        } else if (b >= 0xE0 && b <= 0xEF) {
+            n = 2;
+            cp = b & 0x0Fu;
+        } else if (b >= 0xF0 && b <= 0xF4) {
+            n = 3;
+            cp = b & 0x07u;
+        } else {
+            return i; /* continuation byte, overlong lead C0/C1, or F5..FF */
+        }
+        if (len - i <= n)
+            return i; /* truncated sequence */
+        for (k = 1; k <= n; ++k) {
+            if ((s[i + k] & 0xC0u) != 0x80u)
+                return i;
+            cp = (cp << 6) | (s[i + k] & 0x3Fu);
+        }
+        if ((n == 2 && cp < 0x800u) || (n == 3 && cp < 0x10000u) || cp > 0x10FFFFu ||
+            (cp >= 0xD800u && cp <= 0xDFFFu))
+            return i; /* overlong, out of range or a surrogate */
+        i += n + 1;
+    }
+    return len;
+}
+
+/* Offset of an escaped NUL (\u0000) inside a string, or len. cJSON would cut the string
+ * there silently, so a name could differ from what the file shows. */
+static size_t bk_escaped_nul_offset(const char *s, size_t len)
+{
+    size_t i;
+    for (i = 0; i + 6 <= len; ++i) {
+        if (s[i] == '\\' && (s[i + 1] == 'u' || s[i + 1] == 'U') && s[i + 2] == '0' &&
+            s[i + 3] == '0' && s[i + 4] == '0' && s[i + 5] == '0') {
+            size_t back = 0, j = i;
+            while (j > 0 && s[j - 1] == '\\') {
+                ++back;
+                --j;
+            }
+            if (back % 2 == 0) /* this backslash is not itself escaped */
+                return i;
+        }
+    }
+    return len;
+}
+
+static void bk_line_col(const char *s, size_t off, int *line, int *col)
+{
+    size_t i;
+    *line = 1;
+    *col = 1;
+    for (i = 0; i < off; ++i) {
+        if (s[i] == '\n') {
+            ++*line;
+            *col = 1;
+        } else {
+            ++*col;
+        }
+    }
+}
+
+/* ------------------------------------------------------------------ JSON helpers */
+
+static const char *bk_type_name(const cJSON *v)
+{
+    if (cJSON_IsObject(v))
+        return "an object";
+    if (cJSON_IsArray(v))
+        return "an array";
+    if (cJSON_IsString(v))
+        return "a string";
+    if (cJSON_IsNumber(v))
+        return "a number";
+    if (cJSON_IsBool(v))
+        return "a boolean";
+    if (cJSON_IsNull(v))
+        return "null";
+    return "invalid";
+}
+
+/* The object at jpath has only keys from allowed[] (NULL-terminated), each once. */
+static int bk_check_keys(bk_load_ctx *c, const cJSON *obj, const char *jpath,
+                         const char *const allowed[])
+{
+    const cJSON *a, *b;
+    char p[BK_JPATH_LEN];
+    for (a = obj->child; a != NULL; a = a->next) {
+        int i, known = 0;
+        for (i = 0; allowed[i] != NULL; ++i)
+            if (strcmp(a->string, allowed[i]) == 0)
+                known = 1;
+        bk_jpath_key(p, jpath, a->string);
+        if (!known)
+            return bk_fail(c, p, "unknown key");
+        for (b = obj->child; b != a; b = b->next)
+            if (strcmp(a->string, b->string) == 0)
+                return bk_fail(c, p, "duplicate key");
+    }
+    return 0;
+}
+
+/* Member `key` of obj; required: a missing key is an error. *out NULL when absent. */
+static int bk_member(bk_load_ctx *c, const cJSON *obj, const char *jpath, const char *key,
+                     int required, const cJSON **out)
+{
+    char p[BK_JPATH_LEN];
+    *out = cJSON_GetObjectItemCaseSensitive(obj, key);
+    if (*out == NULL && required) {
+        bk_jpath_key(p, jpath, key);
+        return bk_fail(c, p, "missing (required)");
+    }
+    return 0;
+}
+
+static int bk_need_object(bk_load_ctx *c, const cJSON *v, const char *jpath)
+{
+    if (!cJSON_IsObject(v))
+        return bk_fail(c, jpath, "must be an object, not %s", bk_type_name(v));
+    return 0;
+}
+
+static int bk_get_number(bk_load_ctx *c, const cJSON *v, const char *jpath, double lo, double hi,
+                         const char *unit, double *out)
+{
+    if (!cJSON_IsNumber(v))
+        return bk_fail(c, jpath, "must be a number, not %s", bk_type_name(v));
+    if (!isfinite(v->valuedouble))
+        return bk_fail(c, jpath, "must be a finite number");
+    if (v->valuedouble < lo || v->valuedouble > hi)
+        return bk_fail(c, jpath, "must be within [%g, %g]%s%s", lo, hi, unit[0] ? " " : "", unit);
+    *out = v->valuedouble;
+    return 0;
+}
+
+static int bk_get_string(bk_load_ctx *c, const cJSON *v, const char *jpath, size_t cap,
+                         char *out)
+{
+    size_t n;
+    if (!cJSON_IsString(v) || v->valuestring == NULL)
+        return bk_fail(c, jpath, "must be a string, not %s", bk_type_name(v));
+    n = strlen(v->valuestring);
+    if (n >= cap)
+        return bk_fail(c, jpath, "too long (%zu bytes, max %zu)", n, cap - 1);
+    memcpy(out, v->valuestring, n + 1);
+    return 0;
+}
+
+static int bk_get_name(bk_load_ctx *c, const cJSON *v, const char *jpath, char out[BK_NAME_LEN])
+{
+    const char *s;
+    if (bk_get_string(c, v, jpath, BK_NAME_LEN, out) != 0)
+        return -1;
+    if (out[0] == '\0')
+        return bk_fail(c, jpath, "must not be empty");
+    for (s = out; *s != '\0'; ++s) {
+        const char ch = *s;
+        if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+              ch == '_' || ch == '-'))
+            return bk_fail(c, jpath, "may contain only letters, digits, '_' and '-'");
+    }
+    return 0;
+}
+
+/* A [x, y, z] array; lim bounds every element (m or rad). */
+static int bk_get_vec3(bk_load_ctx *c, const cJSON *v, const char *jpath, double lim,
+                       const char *unit, bk_vec3 *out)
+{
+    double e[3];
+    int i;
+    char p[BK_JPATH_LEN];
+    if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 3)
+        return bk_fail(c, jpath, "must be an array of 3 numbers");
+    for (i = 0; i < 3; ++i) {
+        bk_jpath_index(p, jpath, i);
+        if (bk_get_number(c, cJSON_GetArrayItem(v, i), p, -lim, lim, unit, &e[i]) != 0)
+            return -1;
+    }
+    out->x = (bk_real)e[0];
+    out->y = (bk_real)e[1];
+    out->z = (bk_real)e[2];
+    return 0;
+}
+
+/* ------------------------------------------------------------------ sections */
+
+static int bk_parse_pid(bk_load_ctx *c, const cJSON *v, const char *jpath, bk_pid_gains *g)
+{
+    static const char *const keys[] = {"kp", "ki", "kd", "integral_limit", "output_limit", NULL};
+    bk_real *dst[5];
+    int i;
+    if (bk_need_object(c, v, jpath) != 0 || bk_check_keys(c, v, jpath, keys) != 0)
+        return -1;
+    dst[0] = &g->kp;
+    dst[1] = &g->ki;
+    dst[2] = &g->kd;
+    dst[3] = &g->integral_limit;
+    dst[4] = &g->output_limit;
+    for (i = 0; keys[i] != NULL; ++i) {
+        const cJSON *m;
+        char p[BK_JPATH_LEN];
+        double d;
+        (void)bk_member(c, v, jpath, keys[i], 0, &m);
+        if (m == NULL)
+            continue; /* keeps the default */
+        bk_jpath_key(p, jpath, keys[i]);
+        if (bk_get_number(c, m, p, 0.0, (double)BK_BALANCE_MAX_GAIN, "", &d) != 0)
+            return -1;
+        *dst[i] = (bk_real)d;
+    }
+    return 0;
+}
+
+static int bk_parse_balance(bk_load_ctx *c, const cJSON *v, bk_balance_params *b)
+{
+    static const char *const keys[] = {"com_x", "com_y", "com_preview_frames", "gyro_alpha",
+                                       "gyro_roll", "gyro_pitch", NULL};
+    const char *jp = "balance";
+    const cJSON *m;
+    double d;
+    if (bk_need_object(c, v, jp) != 0 || bk_check_keys(c, v, jp, keys) != 0)
+        return -1;
+    if ((m = cJSON_GetObjectItemCaseSensitive(v, "com_x")) != NULL &&
+        bk_parse_pid(c, m, "balance.com_x", &b->com_x) != 0)
+        return -1;
+    if ((m = cJSON_GetObjectItemCaseSensitive(v, "com_y")) != NULL &&
+        bk_parse_pid(c, m, "balance.com_y", &b->com_y) != 0)
+        return -1;
+    if ((m = cJSON_GetObjectItemCaseSensitive(v, "gyro_roll")) != NULL &&
+        bk_parse_pid(c, m, "balance.gyro_roll", &b->gyro_roll) != 0)
+        return -1;
+    if ((m = cJSON_GetObjectItemCaseSensitive(v, "gyro_pitch")) != NULL &&
+        bk_parse_pid(c, m, "balance.gyro_pitch", &b->gyro_pitch) != 0)
+        return -1;
+    if ((m = cJSON_GetObjectItemCaseSensitive(v, "com_preview_frames")) != NULL) {
+        if (bk_get_number(c, m, "balance.com_preview_frames", 1.0, (double)BK_MAX_PREVIEW, "frames",
+                          &d) != 0)
+            return -1;
+        if (d != floor(d))
+            return bk_fail(c, "balance.com_preview_frames", "must be a whole number");
+        b->com_preview_frames = (int)d;
+    }
+    if ((m = cJSON_GetObjectItemCaseSensitive(v, "gyro_alpha")) != NULL) {
+        if (bk_get_number(c, m, "balance.gyro_alpha", 0.0, 1.0, "", &d) != 0)
+            return -1;
+        if (!(d > 0.0))
+            return bk_fail(c, "balance.gyro_alpha", "must be > 0");
+        b->gyro_alpha = (bk_real)d;
+    }
+    return 0;
+}
+
+static int bk_parse_curves(bk_load_ctx *c, const cJSON *v, const char *jpath, bk_phase *ph)
+{
+    static const char *const keys[] = {"left_foot_pos", "right_foot_pos", "left_foot_rot",
+                                       "right_foot_rot", "left_hand_pos", "right_hand_pos", NULL};
+    static const char *const pkeys[] = {"p2", "p3", NULL};
+    int l;
+    if (bk_need_object(c, v, jpath) != 0 || bk_check_keys(c, v, jpath, keys) != 0)
+        return -1;
+    for (l = 0; l < BK_NUM_LIMBS; ++l) {
+        const char *name = bk_limb_name(l);
+        const int rot = bk_limb_is_rotation(l);
+        const double lim = rot ? (double)BK_MOTION_MAX_ANGLE_RAD : (double)BK_MOTION_MAX_POS_M;
+        const char *unit = rot ? "rad" : "m";
+        const cJSON *cv, *p2, *p3;
+        char p[BK_JPATH_LEN], pp[BK_JPATH_LEN];
+        if (bk_member(c, v, jpath, name, 1, &cv) != 0)
+            return -1;
+        bk_jpath_key(p, jpath, name);
+        if (bk_need_object(c, cv, p) != 0 || bk_check_keys(c, cv, p, pkeys) != 0 ||
+            bk_member(c, cv, p, "p2", 1, &p2) != 0 || bk_member(c, cv, p, "p3", 1, &p3) != 0)
+            return -1;
+        bk_jpath_key(pp, p, "p2");
+        if (bk_get_vec3(c, p2, pp, lim, unit, &ph->p2[l]) != 0)
+            return -1;
+        bk_jpath_key(pp, p, "p3");
+        if (bk_get_vec3(c, p3, pp, lim, unit, &ph->p3[l]) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+static int bk_parse_dynamic(bk_load_ctx *c, const cJSON *v, const char *jpath, bk_phase *ph)
+{
+    int i, n;
+    char p[BK_JPATH_LEN];
+    if (!cJSON_IsArray(v))
+        return bk_fail(c, jpath, "must be an array of limb names, not %s", bk_type_name(v));
+    n = cJSON_GetArraySize(v);
+    for (i = 0; i < n; ++i) {
+        const cJSON *e = cJSON_GetArrayItem(v, i);
+        int limb;
+        bk_jpath_index(p, jpath, i);
+        if (!cJSON_IsString(e) || e->valuestring == NULL)
+            return bk_fail(c, p, "must be a string, not %s", bk_type_name(e));
+        limb = bk_limb_from_name(e->valuestring);
+        if (limb < 0)
+            return bk_fail(c, p, "unknown limb \"%.40s\" (expected left_foot_pos, right_foot_pos, "
+                                 "left_hand_pos or right_hand_pos)", e->valuestring);
+        if (bk_limb_is_rotation(limb))
+            return bk_fail(c, p, "rotation curves cannot be dynamic");
+        if (ph->dynamic_limbs & (1u << limb))
+            return bk_fail(c, p, "duplicate limb \"%s\"", e->valuestring);
+        ph->dynamic_limbs = (uint8_t)(ph->dynamic_limbs | (1u << limb));
+    }
+    return 0;
+}
+
+static int bk_parse_phase(bk_load_ctx *c, const cJSON *v, const char *jpath, bk_phase *ph,
+                          char desc[BK_MOTION_DESC_LEN])
+{
+    static const char *const keys[] = {"name", "description", "duration", "stand", "dynamic",
+                                       "curves", NULL};
+    const cJSON *name, *dsc, *dur, *stand, *dyn, *curves;
+    char p[BK_JPATH_LEN];
+    double d;
+    if (bk_need_object(c, v, jpath) != 0 || bk_check_keys(c, v, jpath, keys) != 0)
+        return -1;
+    if (bk_member(c, v, jpath, "name", 1, &name) != 0 ||
+        bk_member(c, v, jpath, "description", 1, &dsc) != 0 ||
+        bk_member(c, v, jpath, "duration", 1, &dur) != 0 ||
+        bk_member(c, v, jpath, "stand", 1, &stand) != 0 ||
+        bk_member(c, v, jpath, "dynamic", 0, &dyn) != 0 ||
+        bk_member(c, v, jpath, "curves", 1, &curves) != 0)
+        return -1;
+    bk_jpath_key(p, jpath, "name");
+    if (bk_get_name(c, name, p, ph->name) != 0)
+        return -1;
+    bk_jpath_key(p, jpath, "description");
+    if (bk_get_string(c, dsc, p, BK_MOTION_DESC_LEN, desc) != 0)
+        return -1;
+    bk_jpath_key(p, jpath, "duration");
+    if (!cJSON_IsNumber(dur))
+        return bk_fail(c, p, "must be a number, not %s", bk_type_name(dur));
+    if (!isfinite(dur->valuedouble))
+        return bk_fail(c, p, "must be a finite number");
+    d = dur->valuedouble;
+    if (!(d > 0.0))
+        return bk_fail(c, p, "must be > 0");
+    if (d < (double)BK_MIN_PHASE_DURATION_S)
+        return bk_fail(c, p, "must be at least %g s", (double)BK_MIN_PHASE_DURATION_S);
+    if (d > (double)BK_MAX_PHASE_DURATION_S)
+        return bk_fail(c, p, "must be at most %g s", (double)BK_MAX_PHASE_DURATION_S);
+    ph->duration_s = (bk_real)d;
+    bk_jpath_key(p, jpath, "stand");
+    if (!cJSON_IsString(stand) || stand->valuestring == NULL)
+        return bk_fail(c, p, "must be a string, not %s", bk_type_name(stand));
+    ph->stand = bk_stand_case_from_name(stand->valuestring);
+    if (ph->stand < 0)
+        return bk_fail(c, p, "unknown stand case \"%.40s\" (expected both, left or right)",
+                       stand->valuestring);
+    bk_jpath_key(p, jpath, "dynamic");
+    ph->dynamic_limbs = 0;
+    if (dyn != NULL && bk_parse_dynamic(c, dyn, p, ph) != 0)
+        return -1;
+    bk_jpath_key(p, jpath, "curves");
+    return bk_parse_curves(c, curves, p, ph);
+}
+
+static int bk_parse_root(bk_load_ctx *c, const cJSON *root, bk_motion_file *mf)
+{
+    static const char *const keys[] = {"$schema", "name", "description", "kicking_foot",
+                                       "nominal_ball", "balance", "phases", NULL};
+    const cJSON *sch, *name, *dsc, *foot, *ball, *bal, *phases;
+    bk_motion *m = &mf->motion;
+    int i, j, n, dyn_total = 0;
+    char p[BK_JPATH_LEN];
+    if (!cJSON_IsObject(root))
+        return bk_fail(c, "(root)", "must be an object, not %s", bk_type_name(root));
+    if (bk_check_keys(c, root, "", keys) != 0 ||
+        bk_member(c, root, "", "$schema", 0, &sch) != 0 ||
+        bk_member(c, root, "", "name", 1, &name) != 0 ||
+        bk_member(c, root, "", "description", 1, &dsc) != 0 ||
+        bk_member(c, root, "", "kicking_foot", 1, &foot) != 0 ||
+        bk_member(c, root, "", "nominal_ball", 1, &ball) != 0 ||
+        bk_member(c, root, "", "balance", 0, &bal) != 0 ||
+        bk_member(c, root, "", "phases", 1, &phases) != 0)
+        return -1;
+    if (sch != NULL && !cJSON_IsString(sch))
+        return bk_fail(c, "$schema", "must be a string, not %s", bk_type_name(sch));
+    if (bk_get_name(c, name, "name", m->name) != 0 ||
+        bk_get_string(c, dsc, "description", BK_MOTION_DESC_LEN, mf->description) != 0)
+        return -1;
+    if (!cJSON_IsString(foot) || foot->valuestring == NULL)
+        return bk_fail(c, "kicking_foot", "must be a string, not %s", bk_type_name(foot));
+    if (strcmp(foot->valuestring, "left") == 0)
+        m->kicking_foot = BK_FOOT_LEFT;
+    else if (strcmp(foot->valuestring, "right") == 0)
+        m->kicking_foot = BK_FOOT_RIGHT;
+    else
+        return bk_fail(c, "kicking_foot", "unknown foot \"%.40s\" (expected left or right)",
+                       foot->valuestring);
+    if (bk_get_vec3(c, ball, "nominal_ball", (double)BK_MOTION_MAX_POS_M, "m", &m->nominal_ball) != 0)
+        return -1;
+    bk_balance_params_default(&m->balance);
+    if (bal != NULL && bk_parse_balance(c, bal, &m->balance) != 0)
+        return -1;
+    if (!cJSON_IsArray(phases))
+        return bk_fail(c, "phases", "must be an array, not %s", bk_type_name(phases));
+    n = cJSON_GetArraySize(phases);
+    if (n == 0)
+        return bk_fail(c, "phases", "must not be empty");
+    if (n > BK_MAX_PHASES)
+        return bk_fail(c, "phases", "too many phases (%d, max %d)", n, BK_MAX_PHASES);
+    m->num_phases = n;
+    for (i = 0; i < n; ++i) {
+        bk_jpath_index(p, "phases", i);
+        if (bk_parse_phase(c, cJSON_GetArrayItem(phases, i), p, &m->phases[i],
+                           mf->phase_description[i]) != 0)
+            return -1;
+        for (j = 0; j < i; ++j)
+            if (strcmp(m->phases[i].name, m->phases[j].name) == 0) {
+                char q[BK_JPATH_LEN];
+                bk_jpath_key(q, p, "name");
+                return bk_fail(c, q, "duplicate phase name \"%s\" (also phases[%d])",
+                               m->phases[i].name, j);
+            }
+        for (j = 0; j < BK_NUM_LIMBS; ++j)
+            dyn_total += (m->phases[i].dynamic_limbs >> j) & 1;
+    }
+    if (dyn_total > BK_MAX_DYNAMIC_POINTS)
+        return bk_fail(c, "phases", "too many dynamic curves (%d, max %d)", dyn_total,
+                       BK_MAX_DYNAMIC_POINTS);
+    if (!bk_motion_valid(m)) /* the engine's own check; reaching this is a loader bug */
+        return bk_fail(c, "(root)", "rejected by bk_motion_valid");
+    return 0;
+}
+
+/* ------------------------------------------------------------------ entry points */
+
+int bk_motion_file_parse(const char *label, const char *data, size_t len, bk_motion_file *out,
+                         char *err, size_t errlen)
+{
+    bk_load_ctx c;
+    bk_motion_file *tmp;
+    char *buf;
+    const char *end = NULL;
+    cJSON *root;
+    size_t off;
+    int rc;
+    c.label = label != NULL ? label : "<motion>";
+    c.err = err;
+    c.errlen = errlen;
+    if (err != NULL && errlen > 0)
+        err[0] = '\0';
+    if (data == NULL || out == NULL)
+        return bk_fail(&c, NULL, "no data");
+    if (len > BK_MOTION_MAX_FILE_BYTES)
+        return bk_fail(&c, NULL, "file too large (%zu bytes, max %d)", len, BK_MOTION_MAX_FILE_BYTES);
+    if (len >= 3 && (unsigned char)data[0] == 0xEF && (unsigned char)data[1] == 0xBB &&
+        (unsigned char)data[2] == 0xBF) { /* RFC 8259 lets a parser ignore a byte order mark */
+        data += 3;
+        len -= 3;
+    }
+    {
+        const char *nul = memchr(data, '\0', len);
+        if (nul != NULL)
+            return bk_fail(&c, NULL, "contains a NUL byte at offset %zu (not a text file)",
+                           (size_t)(nul - data));
+    }
+    off = bk_utf8_bad_offset((const unsigned char *)data, len);
+    if (off < len)
+        return bk_fail(&c, NULL, "invalid UTF-8 at byte offset %zu", off);
+    off = bk_escaped_nul_offset(data, len);
+    if (off < len)
+        return bk_fail(&c, NULL, "escaped NUL (\\u0000) at byte offset %zu not allowed", off);
+    for (off = 0; off < len && strchr(" \t\r\n", data[off]) != NULL; ++off) {
+    }
+    if (off == len)
+        return bk_fail(&c, NULL, "empty file");
+
+    buf = malloc(len + 1);
+    tmp = malloc(sizeof *tmp);
+    if (buf == NULL || tmp == NULL) {
+        free(buf);
+        free(tmp);
+        return bk_fail(&c, NULL, "out of memory");
+    }
+    memcpy(buf, data, len);
+    buf[len] = '\0';
+    /* Length len + 1 and require_null_terminated: trailing garbage after the value fails. */
+    root = cJSON_ParseWithLengthOpts(buf, len + 1, &end, 1);
+    if (root == NULL) {
+        int line, col;
+        size_t pos = end != NULL && end >= buf ? (size_t)(end - buf) : 0;
+        if (pos > len)
+            pos = len;
+        bk_line_col(buf, pos, &line, &col);
+        /* Skip trailing whitespace: a parse that stops there ran out of input. */
+        for (off = pos; off < len && strchr(" \t\r\n", buf[off]) != NULL; ++off) {
+        }
+        if (off >= len)
+            rc = bk_fail(&c, NULL, "invalid JSON: unexpected end of file at line %d, column %d "
+                                   "(truncated?)", line, col);
+        else
+            rc = bk_fail(&c, NULL, "invalid JSON at line %d, column %d", line, col);
+        free(buf);
+        free(tmp);
+        return rc;
+    }
+    memset(tmp, 0, sizeof *tmp);
+    rc = bk_parse_root(&c, root, tmp);
+    cJSON_Delete(root);
+    free(buf);
+    if (rc == 0)
+        *out = *tmp;
+    free(tmp);
+    return rc;
+}
+
+/* Read at most BK_MOTION_MAX_FILE_BYTES + 1 bytes, so a huge file (or /dev/zero) stops early. */
+static int bk_read_file(bk_load_ctx *c, const char *path, char **data, size_t *len)
+{
+    FILE *f;
+    struct stat st;
+    size_t cap = (size_t)BK_MOTION_MAX_FILE_BYTES + 1, n = 0;
+    char *buf;
+    *data = NULL;
+    *len = 0;
+    if (stat(path, &st) != 0)
+        return bk_fail(c, NULL, "cannot open: %s", strerror(errno));
+    if (S_ISDIR(st.st_mode))
+        return bk_fail(c, NULL, "cannot read: is a directory");
+    if (S_ISREG(st.st_mode) && st.st_size > (off_t)BK_MOTION_MAX_FILE_BYTES)
+        return bk_fail(c, NULL, "file too large (%lld bytes, max %d)", (long long)st.st_size,
+                       BK_MOTION_MAX_FILE_BYTES);
+    f = fopen(path, "rb");
+    if (f == NULL)
+        return bk_fail(c, NULL, "cannot open: %s", strerror(errno));
+    buf = malloc(cap);
+    if (buf == NULL) {
+        fclose(f);
+        return bk_fail(c, NULL, "out of memory");
+    }
+    while (n < cap) {
+        size_t got = fread(buf + n, 1, cap - n, f);
+        if (got == 0)
+            break;
+        n += got;
+    }
+    if (ferror(f)) {
+        int e = errno;
+        fclose(f);
+        free(buf);
+        return bk_fail(c, NULL, "cannot read: %s", strerror(e));
+    }
+    fclose(f);
+    if (n > (size_t)BK_MOTION_MAX_FILE_BYTES) {
+        free(buf);
+        return bk_fail(c, NULL, "file too large (more than %d bytes)", BK_MOTION_MAX_FILE_BYTES);
+    }
+    *data = buf;
+    *len = n;
+    return 0;
+}
+
+int bk_motion_file_load(const char *path, bk_motion_file *out, char *err, size_t errlen)
+{
+    bk_load_ctx c;
+    char *data;
+    size_t len;
+    int rc;
+    c.label = path != NULL ? path : "(null)";
+    c.err = err;
+    c.errlen = errlen;
+    if (path == NULL || out == NULL)
+        return bk_fail(&c, NULL, "no file");
+    if (bk_read_file(&c, path, &data, &len) != 0)
+        return -1;
+    {
+        bk_motion_file *tmp = malloc(sizeof *tmp);
+        if (tmp == NULL) {
+            free(data);
+            return bk_fail(&c, NULL, "out of memory");
+        }
+        rc = bk_motion_file_parse(path, data, len, tmp, err, errlen);
+        if (rc == 0) {
+            snprintf(tmp->path, sizeof tmp->path, "%s", path);
+            *out = *tmp;
+        }
+        free(tmp);
+    }
+    free(data);
+    return rc;
+}
+
+int bk_motion_load_mem(const char *label, const char *data, size_t len, bk_motion *out,
+                       char *err, size_t errlen)
+{
+    bk_motion_file *tmp;
+    int rc;
+    if (out == NULL)
+        return bk_motion_file_parse(label, data, len, NULL, err, errlen);
+    tmp = malloc(sizeof *tmp);
+    if (tmp == NULL) {
+        bk_load_ctx c = {label != NULL ? label : "<motion>", err, errlen};
+        return bk_fail(&c, NULL, "out of memory");
+    }
+    rc = bk_motion_file_parse(label, data, len, tmp, err, errlen);
+    if (rc == 0)
+        *out = tmp->motion;
+    free(tmp);
+    return rc;
+}
+
+int bk_motion_load_file(const char *path, bk_motion *out, char *err, size_t errlen)
+{
+    bk_motion_file *tmp;
+    int rc;
+    if (out == NULL)
+        return bk_motion_file_load(path, NULL, err, errlen);
+    tmp = malloc(sizeof *tmp);
+    if (tmp == NULL) {
+        bk_load_ctx c = {path != NULL ? path : "(null)", err, errlen};
+        return bk_fail(&c, NULL, "out of memory");
+    }
+    rc = bk_motion_file_load(path, tmp, err, errlen);
+    if (rc == 0)
+        *out = tmp->motion;
+    free(tmp);
+    return rc;
+}
+
+static int bk_ends_with(const char *s, const char *suffix)
+{
+    const size_t n = strlen(s), k = strlen(suffix);
+    return n >= k && strcmp(s + n - k, suffix) == 0;
+}
+
+int bk_motion_is_schema_path(const char *path)
+{
+    return path != NULL && bk_ends_with(path, ".schema.json");
+}
+
+static int bk_motion_dir_filter(const struct dirent *d)
+{
+    return d->d_name[0] != '.' && bk_ends_with(d->d_name, ".json") &&
+           !bk_motion_is_schema_path(d->d_name);
+}
+
+int bk_motion_set_load_dir(bk_motion_set *set, const char *dir, char *err, size_t errlen)
+{
+    bk_load_ctx c;
+    struct dirent **list = NULL;
+    bk_motion_set *tmp;
+    int i, j, n, rc = 0;
+    c.label = dir != NULL ? dir : "(null)";
+    c.err = err;
+    c.errlen = errlen;
+    if (err != NULL && errlen > 0)
+        err[0] = '\0';
+    if (set == NULL || dir == NULL)
+        return bk_fail(&c, NULL, "no directory");
+    n = scandir(dir, &list, bk_motion_dir_filter, alphasort);
+    if (n < 0)
+        return bk_fail(&c, NULL, "cannot read directory: %s", strerror(errno));
+    tmp = malloc(sizeof *tmp);
+    if (tmp == NULL)
+        rc = bk_fail(&c, NULL, "out of memory");
+    else if (n == 0)
+        rc = bk_fail(&c, NULL, "no motion files (*.json)");
+    else if (n > BK_MOTION_SET_MAX)
+        rc = bk_fail(&c, NULL, "too many motion files (%d, max %d)", n, BK_MOTION_SET_MAX);
+    if (rc == 0) {
+        memset(tmp, 0, sizeof *tmp);
+        for (i = 0; i < n && rc == 0; ++i) {
+            char path[BK_MOTION_PATH_LEN];
+            const size_t dl = strlen(dir);
+            const int slash = dl > 0 && dir[dl - 1] == '/';
+            if (snprintf(path, sizeof path, "%s%s%s", dir, slash ? "" : "/", list[i]->d_name) >=
+                (int)sizeof path) {
+                rc = bk_fail(&c, NULL, "path of %s too long (max %d bytes)", list[i]->d_name,
+                             BK_MOTION_PATH_LEN - 1);
+                break;
+            }
+            rc = bk_motion_file_load(path, &tmp->entries[i], err, errlen);
+            for (j = 0; j < i && rc == 0; ++j)
+                if (strcmp(tmp->entries[i].motion.name, tmp->entries[j].motion.name) == 0) {
+                    c.label = tmp->entries[i].path;
+                    rc = bk_fail(&c, "name", "duplicate motion name \"%s\" (also in %s)",
+                                 tmp->entries[i].motion.name, tmp->entries[j].path);
+                }
+        }
+        if (rc == 0) {
+            tmp->count = n;
+            *set = *tmp; /* the only write to *set */
+        }
+    }
+    for (i = 0; i < n; ++i)
+        free(list[i]);
+    free(list);
+    free(tmp);
+    return rc;
+}
+
+const bk_motion_file *bk_motion_set_find(const bk_motion_set *set, const char *name)
+{
+    int i;
+    if (set == NULL || name == NULL)
+        return NULL;
+    for (i = 0; i < set->count && i < BK_MOTION_SET_MAX; ++i)
+        if (strcmp(set->entries[i].motion.name, name) == 0)
+            return &set->entries[i];
+    return NULL;
+}

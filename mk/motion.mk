@@ -1,0 +1,34 @@
+# mk/motion.mk - the motion part: bezkick-motion tool and the motion-file checks.
+#   build/bin/bezkick-motion   check / describe / sample motion files (firmware/cli)
+#   make check-motion          schema-validate motions/*.json (Debian python3-jsonschema), run
+#                              `bezkick-motion check motions/*.json`, and prove the sampled
+#                              kick_forward (authored, planned, mirrored) continuous in
+#                              position and velocity (tests/motion/check_continuity.py).
+
+MOTION_TOOL := $(BIN)/bezkick-motion
+MOTION_FILES := $(filter-out %.schema.json,$(wildcard motions/*.json))
+
+$(MOTION_TOOL): firmware/cli/bezkick_motion.c $(wildcard $(LOADER_DIR)/*.h) $(ENGINE_HDR) \
+		$(BUILD)/host/libbezkick_loader.a $(BUILD)/host/libbezkick.a | $(BIN) $(DEPS_STAMP)
+	$(CC) $(LOADER_WARN) $(CFLAGS_host) -I$(ENGINE_DIR) -I$(LOADER_DIR) $< \
+		$(BUILD)/host/libbezkick_loader.a $(BUILD)/host/libbezkick.a -lcjson -lm -o $@
+
+MOTION_SAMPLE_DIR := $(BUILD)/motion-check
+
+check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
+	@$(PYTHON) tests/motion/validate_schema.py motions/motion.schema.json $(MOTION_FILES)
+	$(MOTION_TOOL) check motions/*.json
+	@mkdir -p $(MOTION_SAMPLE_DIR)
+	@set -e; for f in $(MOTION_FILES); do \
+	  b=$(MOTION_SAMPLE_DIR)/$$(basename $$f .json); \
+	  $(MOTION_TOOL) sample $$f > $$b.csv; \
+	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity > $$b.fine.csv; \
+	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror > $$b.mirror.csv; \
+	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball 0.19,-0.03,-0.1925 --direction 0.4 > $$b.planned.csv; \
+	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror --ball 0.16,0.07,-0.1925 --direction -0.6 2>/dev/null > $$b.planned-mirror.csv; \
+	  $(PYTHON) tests/motion/check_continuity.py $$f $$b.csv $$b.fine.csv $$b.mirror.csv $$b.planned.csv $$b.planned-mirror.csv; \
+	done
+
+ALL_TARGETS += $(MOTION_TOOL)
+CHECK_TARGETS += check-motion
+.PHONY: check-motion
