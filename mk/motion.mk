@@ -2,8 +2,9 @@
 #   build/bin/bezkick-motion   check / describe / sample motion files (firmware/cli)
 #   make check-motion          schema-validate motions/*.json (Debian python3-jsonschema), run
 #                              `bezkick-motion check motions/*.json`, and prove the sampled
-#                              kick_forward (authored, planned, mirrored) continuous in
-#                              position and velocity (tests/motion/check_continuity.py).
+#                              kick_forward (authored, planned in reach, mirrored, mirrored
+#                              and planned with a clamped ball) continuous in position and
+#                              velocity (tests/motion/check_continuity.py).
 
 MOTION_TOOL := $(BIN)/bezkick-motion
 MOTION_FILES := $(filter-out %.schema.json,$(wildcard motions/*.json))
@@ -24,8 +25,8 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	  $(MOTION_TOOL) sample $$f > $$b.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity > $$b.fine.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror > $$b.mirror.csv; \
-	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball 0.19,-0.03,-0.1925 --direction 0.4 > $$b.planned.csv; \
-	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror --ball 0.16,0.07,-0.1925 --direction -0.6 2>/dev/null > $$b.planned-mirror.csv; \
+	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball 0.16,-0.04,-0.1925 --direction 0.3 > $$b.planned.csv; \
+	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror --ball 0.15,0.06,-0.1925 --direction 0.3 > $$b.planned-mirror.csv; \
 	  $(PYTHON) tests/motion/check_continuity.py $$f $$b.csv $$b.fine.csv $$b.mirror.csv $$b.planned.csv $$b.planned-mirror.csv; \
 	done
 
