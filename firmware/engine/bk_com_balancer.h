@@ -23,9 +23,11 @@
  * count the torso tilt twice. (It would matter only when the sole itself tips over its
  * edge; that disturbance is the gyro balancer's job, section 4.2.)
  *
- * Foot centre: the middle of the Nao sole outline (NAO_FACTS.md, from the ankle projection:
- * front 114, back 48, inner 38, outer 48 mm), i.e. 33 mm forward of the ankle and 5 mm
- * outwards.
+ * Foot centre: the centroid of the foot's four FSRs (NAO_FACTS.md, ankle frame: x 70.25,
+ * 70.25, -30.25, -29.65 mm; left y 29.9, -23.1, 29.9, -19.1 mm), i.e. 20 mm forward of the
+ * sole point and 4 mm outwards: the middle of where the robot itself measures its support.
+ * (The sole outline's middle, 33 mm forward, would lean a standing Nao - whose COM is about
+ * 8 mm ahead of the sole point in the stand pose - forward by ~6 deg for no gain in margin.)
  *
  * Control (eq. 8): error = desired - measured (sole frame, m); two bounded PIDs (gains
  * com_x, com_y of bk_balance_params) give balance_x, balance_y (m). Eq. 9 turns them into
@@ -50,8 +52,8 @@
 #include "bk_kinematics.h"
 #include "bk_trajectory.h"
 
-#define BK_FOOT_CENTRE_X_M BK_R(0.033)     /* forward of the ankle projection */
-#define BK_FOOT_CENTRE_Y_OUT_M BK_R(0.005) /* outwards (left foot +y, right foot -y) */
+#define BK_FOOT_CENTRE_X_M BK_R(0.020)     /* forward of the sole point */
+#define BK_FOOT_CENTRE_Y_OUT_M BK_R(0.004) /* outwards (left foot +y, right foot -y) */
 /* Eq. 9 uses at least this COM height, so a corrupt height cannot turn a small balance into
  * a right-angle tilt. A Nao's COM is about 0.26 m above its soles. */
 #define BK_COM_MIN_HEIGHT_M BK_R(0.10)
