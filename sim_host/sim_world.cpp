@@ -225,13 +225,18 @@ void SimWorld::step_physics()
     max_coupling_error_ = std::max(max_coupling_error_, hip_yaw_pitch_coupling_error());
 }
 
-void SimWorld::step_frame()
+void SimWorld::take_due_command()
 {
     const size_t delay = static_cast<size_t>(std::max(0, p_.command_delay_frames));
     while (queue_.size() > delay) {
         active_ = queue_.front();
         queue_.pop_front();
     }
+}
+
+void SimWorld::step_frame()
+{
+    take_due_command();
     for (int i = 0; i < steps_per_frame_; ++i)
         step_physics();
     ++frame_;

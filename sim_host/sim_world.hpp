@@ -59,8 +59,10 @@ public:
     // Out-of-range targets are clamped to the joint limits, stiffness to 0..1, and a command
     // with a non-finite value is refused (returns false, nothing queued).
     bool push_command(const JointCommand &c);
-    // Advance one frame (20 ms) under the command now due.
+    // Advance one frame (20 ms) under the command now due (take_due_command, then the steps).
     void step_frame();
+    // Make the command that is due at this frame boundary the one in force.
+    void take_due_command();
     // One physics step under the command in force (for tests and the frame loop).
     void step_physics();
     // The measured sensor frame at the current time (noise drawn now).

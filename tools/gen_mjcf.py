@@ -28,10 +28,10 @@ MODEL_JOINTS = set(LOLA) | {"RHipYawPitch"}
 # FootHeight of the V3.3+ Nao (NAO_FACTS "Lengths"); the URDF's sole frame sits at -45.11 mm,
 # the V3.2 value, so the sole sites and the sole boxes use this instead.
 FOOT_HEIGHT = 0.04519
-# Hand point (HandOffsetX 57.75 mm along the wrist, HandOffsetZ 12.31 mm down), the same point
-# as bk_fk's hand (firmware/engine/bk_kinematics.h). The URDF's RHand origin says 12.13 mm, a
-# typo in Aldebaran's data (the left side and the links page say 12.31).
-HAND_X, HAND_Z = 0.05775, -0.01231
+# Hand point, the same as bk_fk's (firmware/engine/bk_kinematics.h): HandOffsetX 57.75 mm
+# beyond WristYaw along the wrist's x axis, without the HandOffsetZ drop, so it lies on the
+# WristYaw axis. (The URDF's LHand/RHand origins add -12.31 / -12.13 mm in z.)
+HAND_X, HAND_Z = 0.05775, 0.0
 # Sole outline from the ankle projection (NAO_FACTS, B-Human): front, back, inner, outer, m.
 SOLE_FRONT, SOLE_BACK, SOLE_INNER, SOLE_OUTER = 0.114, 0.048, 0.038, 0.048
 SOLE_THICK = 0.030  # box height above the sole plane: the foot's front face up to the toes
@@ -300,12 +300,13 @@ def scene():
       % (fmt(BALL_RADIUS), fmt(BALL_MASS), ct, ca, fmt(BALL_MU_ROLL)))
     w("    </body>")
     # Pendulum rig: the frame 'pendulum_rig' stands where the bob, hanging, touches the robot;
-    # its x axis is the swing direction. Rack post and beam are visual only.
+    # its x axis is the swing direction. Rack post and beam are visual only (no contacts; their
+    # nominal masses only let MuJoCo compute the static body's inertia).
     w('    <body name="pendulum_rig" pos="%s 0">' % vec(*PARK))
     w('      <geom name="rack_post" type="box" pos="0 0.35 %s" size="0.015 0.015 %s" rgba="0.5 0.5 0.5 1" '
-      'contype="0" conaffinity="0" mass="0"/>' % (fmt(PEND_RACK / 2), fmt(PEND_RACK / 2)))
+      'contype="0" conaffinity="0" mass="2"/>' % (fmt(PEND_RACK / 2), fmt(PEND_RACK / 2)))
     w('      <geom name="rack_beam" type="box" pos="0 0.175 %s" size="0.015 0.175 0.015" rgba="0.5 0.5 0.5 1" '
-      'contype="0" conaffinity="0" mass="0"/>' % fmt(PEND_RACK))
+      'contype="0" conaffinity="0" mass="0.5"/>' % fmt(PEND_RACK))
     w('      <body name="pendulum" pos="0 0 %s">' % fmt(PEND_RACK))
     w('        <joint name="pendulum_swing" type="hinge" axis="0 1 0" damping="0"/>')
     w('        <geom name="rope" type="capsule" fromto="0 0 0 0 0 %s" size="0.002" mass="0.001" '

@@ -102,7 +102,7 @@
                 <inertial pos="0.03434 -0.00088 0.00308" mass="0.18533" fullinertia="6.86477e-05 0.000135756 0.000133228 1.15465e-07 -2.87254e-06 2.67539e-06"/>
                 <joint name="LWristYaw" type="hinge" axis="1 0 0" range="-1.82387 1.82387" armature="0.00300051684" damping="0.02" frictionloss="0.01"/>
                 <geom name="l_wrist_capsule" type="capsule" fromto="0 0 0 0.055 0 -0.01" size="0.02" contype="4" conaffinity="0" mass="0"/>
-                <site name="l_hand" pos="0.05775 0 -0.01231" size="0.004"/>
+                <site name="l_hand" pos="0.05775 0 0" size="0.004"/>
                 <body name="l_gripper" pos="0.05775 0 -0.01231">
                   <inertial pos="0 0 0" mass="2e-06" fullinertia="1.1e-09 1.1e-09 1.1e-09 0 0 0"/>
                   <joint name="LHand" type="hinge" axis="1 0 0" range="0 1" armature="0.00300051684" damping="0.01" frictionloss="0.005"/>
@@ -130,7 +130,7 @@
                 <inertial pos="0.03434 0.00088 0.00308" mass="0.18533" fullinertia="6.86477e-05 0.000135756 0.000133228 1.13165e-05 -2.87254e-06 3.68003e-06"/>
                 <joint name="RWristYaw" type="hinge" axis="1 0 0" range="-1.82387 1.82387" armature="0.00300051684" damping="0.02" frictionloss="0.01"/>
                 <geom name="r_wrist_capsule" type="capsule" fromto="0 0 0 0.055 0 -0.01" size="0.02" contype="4" conaffinity="0" mass="0"/>
-                <site name="r_hand" pos="0.05775 0 -0.01231" size="0.004"/>
+                <site name="r_hand" pos="0.05775 0 0" size="0.004"/>
                 <body name="r_gripper" pos="0.05775 0 -0.01213">
                   <inertial pos="0 0 0" mass="2e-06" fullinertia="1.1e-09 1.1e-09 1.1e-09 0 0 0"/>
                   <joint name="RHand" type="hinge" axis="1 0 0" range="0 1" armature="0.00300051684" damping="0.01" frictionloss="0.005"/>

@@ -17,8 +17,8 @@
       <geom name="ball" type="sphere" size="0.0325" mass="0.055" rgba="1 0.4 0 1" contype="1" conaffinity="7" condim="6" friction="0.5 0.005 0.00162334353"/>
     </body>
     <body name="pendulum_rig" pos="20 20 0">
-      <geom name="rack_post" type="box" pos="0 0.35 0.4" size="0.015 0.015 0.4" rgba="0.5 0.5 0.5 1" contype="0" conaffinity="0" mass="0"/>
-      <geom name="rack_beam" type="box" pos="0 0.175 0.8" size="0.015 0.175 0.015" rgba="0.5 0.5 0.5 1" contype="0" conaffinity="0" mass="0"/>
+      <geom name="rack_post" type="box" pos="0 0.35 0.4" size="0.015 0.015 0.4" rgba="0.5 0.5 0.5 1" contype="0" conaffinity="0" mass="2"/>
+      <geom name="rack_beam" type="box" pos="0 0.175 0.8" size="0.015 0.175 0.015" rgba="0.5 0.5 0.5 1" contype="0" conaffinity="0" mass="0.5"/>
       <body name="pendulum" pos="0 0 0.8">
         <joint name="pendulum_swing" type="hinge" axis="0 1 0" damping="0"/>
         <geom name="rope" type="capsule" fromto="0 0 0 0 0 -0.42" size="0.002" mass="0.001" rgba="0.8 0.8 0.6 1" contype="0" conaffinity="0"/>
