@@ -19,6 +19,9 @@
  * reachable target must not raise a flag. */
 #define LEG_REACH_TOL_M BK_R(1e-5)
 #define LEG_LIMIT_TOL_RAD BK_R(1e-5)
+/* A hip->ankle vector (<= 0.2 m) this close to the pitch plane is in it: a few float ulps.
+ * Without it, a pose where det(d) is tangent to 0 would get a yaw of sqrt(round-off). */
+#define LEG_COPLANAR_TOL_M BK_R(1e-7)
 /* A target rotation whose columns are off orthonormal by more than this is rejected. */
 #define LEG_ORTHO_TOL BK_R(1e-2)
 /* Safe pose for bad input: the sole straight below the hip, the hip-ankle distance this
@@ -71,52 +74,79 @@ static bk_real limit_excess(const bk_robot_model *rm, int j, bk_real v)
     return v < rm->joint_min[j] ? rm->joint_min[j] - v : (v > rm->joint_max[j] ? v - rm->joint_max[j] : BK_R(0.0));
 }
 
-/* HipYawPitch that makes the master's pose reachable: a(q) . (f x p) = 0, |q| <= pi/2 (the
- * other root turns the hip roll axis around). a(q) = (cos q, -/+ sin q / sqrt2, -sin q / sqrt2)
- * is the HipRoll axis after HipYawPitch (left/right), the first column of bk_hip_yaw_pitch_rot. */
-static bk_real master_hip_yaw_pitch(const bk_robot_model *rm, int side, const bk_pose *sole)
+/* det[a(q), f, p] = cos q * v.x + sin q * v.y for one leg's target: a(q) = (cos q, -/+ sin q
+ * / sqrt2, -sin q / sqrt2) is the HipRoll axis after HipYawPitch (left/right; the first
+ * column of bk_hip_yaw_pitch_rot), f the foot's x axis, p the hip->ankle vector. */
+static bk_vec3 hyp_constraint(const bk_robot_model *rm, int side, const bk_pose *sole)
 {
-    const bk_real sqrt2 = BK_R(1.41421356237309505);
+    const bk_real inv_sqrt2 = BK_R(0.70710678118654752);
     bk_vec3 p = bk_v3_sub(ankle_of(rm, sole), hip_origin(rm, side));
     bk_vec3 m = bk_v3_cross(col(&sole->rot, 0), p);
-    bk_real num = sqrt2 * m.x;
-    bk_real den = side == BK_FOOT_LEFT ? m.y + m.z : m.z - m.y;
-    if (den < BK_R(0.0)) {
-        num = -num;
-        den = -den;
-    }
-    return bk_atan2(num, den);
+    return bk_v3(m.x, (side == BK_FOOT_LEFT ? -(m.y + m.z) : m.y - m.z) * inv_sqrt2, BK_R(0.0));
+}
+
+/* The shared HipYawPitch: the unit (cos q, sin q) that minimises
+ * det_master^2 + LEG_OTHER_WEIGHT * det_other^2, |q| <= pi/2 (the other root turns the hip roll
+ * axis around). With the weight this small the master's det is 0 to float precision, i.e. its
+ * pose is met; only where the master's foot x axis lies along its hip-ankle line (det_master
+ * ~ 0 for every q: any HipYawPitch reaches it) does the other leg decide. Closed form: the
+ * minor eigenvector of the 2x2 matrix sum w v v^T. */
+#define LEG_OTHER_WEIGHT BK_R(1e-6)
+static bk_real shared_hip_yaw_pitch(const bk_robot_model *rm, int master, const bk_pose target[2])
+{
+    bk_vec3 vm = hyp_constraint(rm, master, &target[master]);
+    bk_vec3 vo = hyp_constraint(rm, 1 - master, &target[1 - master]);
+    bk_real a = vm.x * vm.x + LEG_OTHER_WEIGHT * vo.x * vo.x;
+    bk_real b = vm.x * vm.y + LEG_OTHER_WEIGHT * vo.x * vo.y;
+    bk_real c = vm.y * vm.y + LEG_OTHER_WEIGHT * vo.y * vo.y;
+    /* Major axis at 0.5 atan2(2b, a - c); the minor one is a quarter turn from it. */
+    bk_real q = BK_R(0.5) * bk_atan2(BK_R(2.0) * b, a - c) + BK_PI / BK_R(2.0);
+    if (q > BK_PI / BK_R(2.0))
+        q -= BK_PI;
+    return q;
 }
 
 /* Smallest d with det[a, Rz(d) f, d_hip + FootHeight * Rz(d) z] = 0 for HipYawPitch q (see the
- * file comment). Sets *unsolvable when no d exists (then d minimises |det|). */
+ * file comment). Sets *unsolvable when no d exists (then d minimises |det| near 0).
+ *
+ * det(d) = F0 + A (cos d - 1) + B sin d, with F0 = det(0) computed directly: the root near 0 then
+ * depends on the large coefficients A, B only through the small d, which keeps float round-off
+ * out of it even where the two roots nearly coincide. With u = tan(d/2):
+ * (F0 - 2A) u^2 + 2B u + F0 = 0, solved for its small root in the cancellation-free form. */
 static bk_real yaw_fit(const bk_robot_model *rm, int side, bk_real q, const bk_pose *sole, int *unsolvable)
 {
     bk_mat3 hyp = bk_hip_yaw_pitch_rot(side, q);
     bk_vec3 a = col(&hyp, 0), f = col(&sole->rot, 0), y = col(&sole->rot, 1);
     bk_vec3 d = bk_v3_sub(sole->pos, hip_origin(rm, side));
+    bk_vec3 p = bk_v3_sub(ankle_of(rm, sole), hip_origin(rm, side));
     bk_vec3 g = bk_v3_cross(d, a);
     bk_real fh = rm->foot_height;
-    /* det = g . Rz(d) f - fh a . Rz(d) y, and u . Rz(d) v = cos d (ux vx + uy vy)
+    /* det(d) = g . Rz(d) f - fh a . Rz(d) y, and u . Rz(d) v = cos d (ux vx + uy vy)
      * + sin d (uy vx - ux vy) + uz vz. */
     bk_real A = g.x * f.x + g.y * f.y - fh * (a.x * y.x + a.y * y.y);
     bk_real B = g.y * f.x - g.x * f.y - fh * (a.y * y.x - a.x * y.y);
-    bk_real C = g.z * f.z - fh * a.z * y.z;
-    bk_real rho = bk_sqrt(A * A + B * B), c, phi, k, d1, d2;
+    bk_real F0 = bk_v3_dot(a, bk_v3_cross(f, p));
+    bk_real qa = F0 - BK_R(2.0) * A, qb = BK_R(2.0) * B, qc = F0;
+    bk_real disc = qb * qb - BK_R(4.0) * qa * qc, den, u;
     *unsolvable = 0;
-    if (!(rho > BK_R(1e-9))) {
-        /* Yaw does not change det (foot x axis vertical): nothing to gain by turning. */
-        *unsolvable = bk_fabs(C) > BK_R(1e-9);
-        return BK_R(0.0);
-    }
-    c = -C / rho;
-    if (c > BK_R(1.0) || c < BK_R(-1.0))
+    if (bk_fabs(F0) <= LEG_COPLANAR_TOL_M)
+        return BK_R(0.0); /* reachable as it is */
+    if (disc < BK_R(0.0)) {
+        /* No root: the parabola's vertex is the u with the smallest |det|. */
         *unsolvable = 1;
-    phi = bk_atan2(B, A);
-    k = bk_acos(c); /* clamped argument: the |det|-minimising d when unsolvable */
-    d1 = bk_wrap_angle(phi + k);
-    d2 = bk_wrap_angle(phi - k);
-    return bk_fabs(d1) <= bk_fabs(d2) ? d1 : d2;
+        if (!(bk_fabs(qa) > BK_R(1e-12)))
+            return BK_R(0.0);
+        u = -qb / (BK_R(2.0) * qa);
+    } else {
+        den = qb + (qb < BK_R(0.0) ? -bk_sqrt(disc) : bk_sqrt(disc));
+        if (!(bk_fabs(den) > BK_R(1e-12))) {
+            /* Yaw does not change det (foot x axis vertical): nothing to gain by turning. */
+            *unsolvable = bk_fabs(F0) > BK_R(1e-9);
+            return BK_R(0.0);
+        }
+        u = BK_R(-2.0) * qc / den;
+    }
+    return BK_R(2.0) * bk_atan2(u, BK_R(1.0));
 }
 
 /* Five joints of one leg for a given HipYawPitch q; returns OUT_OF_REACH / JOINT_LIMIT flags.
@@ -131,7 +161,7 @@ static int leg_solve(const bk_robot_model *rm, int side, bk_real q, const bk_pos
     bk_real dmax = t + b;
     bk_real dmin = bk_sqrt(t * t + b * b + BK_R(2.0) * t * b * bk_cos(rm->joint_max[j0 + 2]));
     bk_real kp, ar, ar2, hz, ap, beta, hr, hp;
-    bk_vec3 w;
+    bk_vec3 w, bv;
     bk_mat3 hyp, tmp, rx, qm;
     int flags = 0, i;
 
@@ -147,9 +177,16 @@ static int leg_solve(const bk_robot_model *rm, int side, bk_real q, const bk_pos
     /* Knee from the hip-ankle distance (law of cosines); bent forward, KneePitch >= 0. */
     kp = bk_acos((n * n - t * t - b * b) / (BK_R(2.0) * t * b));
 
-    /* AnkleRoll turns h into the ankle-pitch plane (y = 0). Of the two roots (ar, ar + pi)
-     * take the one inside, or nearer to, the limits. */
-    ar = bk_atan2(h.y, h.z);
+    /* AnkleRoll turns the pitch axis normal to both h and the HipRoll axis b (foot frame):
+     * from h's y-z part, or from b's where the hip lies nearly on the foot's x axis and h
+     * cannot tell (there b is far from x). Of the two roots (ar, ar + pi) take the one
+     * inside, or nearer to, the limits. */
+    hyp = bk_hip_yaw_pitch_rot(side, q);
+    bv = bk_m3_tmul_v3(&sole->rot, col(&hyp, 0));
+    if (bk_sqrt(h.y * h.y + h.z * h.z) >= n * bk_sqrt(bv.y * bv.y + bv.z * bv.z))
+        ar = bk_atan2(h.y, h.z);
+    else
+        ar = bk_atan2(bv.y, bv.z);
     ar2 = bk_wrap_angle(ar + BK_PI);
     if (limit_excess(rm, j0 + 4, ar2) < limit_excess(rm, j0 + 4, ar))
         ar = ar2;
@@ -161,7 +198,6 @@ static int leg_solve(const bk_robot_model *rm, int side, bk_real q, const bk_pos
     ap = bk_wrap_angle(bk_atan2(-w.z, w.x) - bk_atan2(-hz, h.x));
 
     /* Q = HYP^T R Rx(-ar) = Rx(hr) Ry(hp + kp + ap). */
-    hyp = bk_hip_yaw_pitch_rot(side, q);
     rx = bk_m3_rot_x(-ar);
     tmp = bk_m3_transpose(&hyp);
     qm = bk_m3_mul(&tmp, &sole->rot);
@@ -212,7 +248,7 @@ int bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose 
         }
 
     /* The master fixes the shared joint; if the joint limit bites, the master's yaw gives. */
-    hyp = master_hip_yaw_pitch(rm, yaw_master, &target[yaw_master]);
+    hyp = shared_hip_yaw_pitch(rm, yaw_master, target);
     hyp_c = bk_clamp(hyp, rm->joint_min[BK_J_HIP_YAW_PITCH], rm->joint_max[BK_J_HIP_YAW_PITCH]);
     if (bk_fabs(hyp_c - hyp) > LEG_LIMIT_TOL_RAD) {
         bk_real dm = yaw_fit(rm, yaw_master, hyp_c, &target[yaw_master], &unsolvable);
