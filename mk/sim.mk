@@ -56,3 +56,15 @@ check-sim-physics: $(SIM_TEST_BINS)
 CHECK_TARGETS += check-sim-physics
 
 .PHONY: nao_sim check-sim-mjcf check-sim-physics
+
+# ---------------------------------------------------------------------------- lockstep
+# A stand-in firmware (tests/sim/stand_responder.cpp) so the transport loop is tested on its own.
+$(SIM_BUILD)/stand_responder: tests/sim/stand_responder.cpp $(SIM_CORE_LIB) $(BUS_LIB) | $(BUS_GEN)
+	@mkdir -p $(@D)
+	$(CXX) $(SIM_CXXFLAGS) $(BUS_CFLAGS) $< $(SIM_CORE_LIB) $(BUS_LIB) $(SIM_LIBS) $(BUS_LIBS) -o $@
+
+# Same seed, same outcome file (wall-clock keys aside), over LCM and DDS, in a private netns.
+check-sim-lockstep: $(BIN)/nao_sim $(SIM_BUILD)/stand_responder
+	tools/netns-run.sh tests/sim/lockstep_repeat.sh $(BIN)/nao_sim "$(SIM_BUILD)/stand_responder --idle 30" $(SIM_BUILD)/lockstep
+CHECK_TARGETS += check-sim-lockstep
+.PHONY: check-sim-lockstep

@@ -289,8 +289,10 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
         o.ball_final[1] = pr.y();
         o.ball_distance_m = (b - ball_start).norm();
         double a = 0;
-        if (fit_direction(path, &a))
+        if (fit_direction(path, &a)) {
             o.ball_direction_deg = wrap_deg((a - kick_yaw) * kDeg);
+            o.has_direction = true;
+        }
     }
     if (!requested && (kick || pendulum) && o.error.empty())
         o.error = "the scenario ended before the request was sent";
@@ -351,7 +353,7 @@ std::string outcome_json(const Outcome &o)
             ", " + num(o.ball_perceived[2]) + "]");
         key("ball_final_m", "[" + num(o.ball_final[0]) + ", " + num(o.ball_final[1]) + "]");
         key("ball_distance_m", num(o.ball_distance_m));
-        key("ball_direction_deg", num(o.ball_direction_deg, 4));
+        key("ball_direction_deg", o.has_direction ? num(o.ball_direction_deg, 4) : "null");
         key("ball_speed_max_m_s", num(o.ball_speed_max_m_s, 4));
     } else {
         key("ball_distance_m", "null");

@@ -71,7 +71,7 @@ struct Outcome {
     double ball_start[2] = {0, 0}, ball_perceived[3] = {0, 0, 0}, ball_final[2] = {0, 0};
     double ball_speed_max_m_s = 0;
     int request_result = 0;
-    bool has_ball = false, has_pendulum = false;
+    bool has_ball = false, has_pendulum = false, has_direction = false;
     int64_t impact_frame = -1, release_frame = -1, kick_frame = -1;
     double impact_speed_m_s = 0, pendulum_dir_deg = 0;
     int64_t frames = 0, missed_deadlines = 0;

@@ -10,7 +10,7 @@ namespace naosim {
 namespace {
 
 constexpr double kThigh = 0.100, kTibia = 0.1029, kFootHeight = 0.04519;  // m, NAO_FACTS
-constexpr double kRestSoleZ = -0.230;  // sole below the hip midpoint in the rest pose, m
+constexpr double kRestSoleZ = -0.225;  // sole below the hip midpoint: the motion files' stand pose, m
 
 Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> mat3(const mjtNum *p)
 {

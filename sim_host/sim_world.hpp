@@ -36,9 +36,9 @@ struct JointCommand {
     JointVec position{}, stiffness{};
 };
 
-// The sim's rest pose: knees bent so the soles are 0.23 m below the hip midpoint (NAO_FACTS
-// "Frames"), feet flat and parallel, arms hanging at the sides. Used at reset and as the
-// command in force until the firmware's first command acts.
+// The sim's rest pose: knees bent so the soles are 0.225 m below the hip midpoint (the stand
+// pose of motions/*.json; NAO_FACTS "Frames"), feet flat and parallel, arms hanging at the
+// sides. Used at reset and as the command in force until the firmware's first command acts.
 JointVec rest_pose();
 
 class SimWorld {
