@@ -1,0 +1,221 @@
+/* test_balance_com.c - centre-of-mass balancing (section 4.1, equations 7-9): the preview
+ * (desired COM), eq. 9, the tilt's geometry, bad input, and the closed loop on the real
+ * kinematics: a robot standing on its left foot with a servo lag and a COM model error (an
+ * unmodelled mass) - the COM PID drives the measured COM error to zero; with the tilt's sign
+ * flipped the error grows instead (the sign reasoning in bk_com_balancer.h). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "bk_com_balancer.h"
+
+static const bk_robot_model *rm = &bk_robot_nao_v5;
+
+/* A one-phase trajectory holding a pose: left sole (0, 0, -0.215), right foot lifted. */
+static void hold_trajectory(bk_trajectory *tr, int stand, bk_vec3 left, bk_vec3 right)
+{
+    int l;
+    memset(tr, 0, sizeof *tr);
+    tr->num_phases = 1;
+    tr->duration_s[0] = 10.0f;
+    tr->stand[0] = stand;
+    for (l = 0; l < BK_NUM_LIMBS; ++l)
+        tr->start[l] = tr->p2[0][l] = tr->p3[0][l] = bk_v3(0.0f, 0.0f, 0.0f);
+    tr->start[BK_LIMB_LEFT_FOOT_POS] = tr->p2[0][BK_LIMB_LEFT_FOOT_POS] =
+        tr->p3[0][BK_LIMB_LEFT_FOOT_POS] = left;
+    tr->start[BK_LIMB_RIGHT_FOOT_POS] = tr->p2[0][BK_LIMB_RIGHT_FOOT_POS] =
+        tr->p3[0][BK_LIMB_RIGHT_FOOT_POS] = right;
+    tr->start[BK_LIMB_LEFT_HAND_POS] = tr->p2[0][BK_LIMB_LEFT_HAND_POS] =
+        tr->p3[0][BK_LIMB_LEFT_HAND_POS] = bk_v3(0.04f, 0.12f, -0.01f);
+    tr->start[BK_LIMB_RIGHT_HAND_POS] = tr->p2[0][BK_LIMB_RIGHT_HAND_POS] =
+        tr->p3[0][BK_LIMB_RIGHT_HAND_POS] = bk_v3(0.04f, -0.12f, -0.01f);
+}
+
+static void test_desired_and_preview(void **st)
+{
+    bk_trajectory tr;
+    bk_vec3 d;
+    (void)st;
+    /* One-leg stand on the left foot: the FSR centre of the left foot. */
+    hold_trajectory(&tr, BK_STAND_LEFT, bk_v3(0.0f, 0.0f, -0.215f), bk_v3(0.0f, -0.1f, -0.18f));
+    d = bk_com_balancer_desired(&tr, 0.0f, 10, 0.02f, BK_FOOT_LEFT);
+    assert_float_equal(d.x, BK_FOOT_CENTRE_X_M, 1e-6);
+    assert_float_equal(d.y, BK_FOOT_CENTRE_Y_OUT_M, 1e-6);
+    assert_float_equal(d.z, 0.0f, 0.0);
+    /* Both feet, 10 cm apart: the midpoint, seen from the left sole. */
+    hold_trajectory(&tr, BK_STAND_BOTH, bk_v3(0.0f, 0.05f, -0.225f), bk_v3(0.0f, -0.05f, -0.225f));
+    d = bk_com_balancer_desired(&tr, 0.0f, 10, 0.02f, BK_FOOT_LEFT);
+    assert_float_equal(d.x, BK_FOOT_CENTRE_X_M, 1e-6);
+    assert_float_equal(d.y, -0.05f, 1e-6);
+    /* Preview: 0.1 s before the end of a "both" phase followed by a left stand, with n = 10
+     * frames (0.2 s), half of the samples fall in the next stand case: the mean is halfway
+     * between the midpoint and the left foot's centre. */
+    tr.num_phases = 2;
+    tr.duration_s[0] = 1.0f;
+    tr.duration_s[1] = 1.0f;
+    tr.stand[1] = BK_STAND_LEFT;
+    tr.p2[1][BK_LIMB_LEFT_FOOT_POS] = tr.p3[1][BK_LIMB_LEFT_FOOT_POS] = bk_v3(0.0f, 0.05f, -0.225f);
+    tr.p2[1][BK_LIMB_RIGHT_FOOT_POS] = tr.p3[1][BK_LIMB_RIGHT_FOOT_POS] = bk_v3(0.0f, -0.05f, -0.225f);
+    d = bk_com_balancer_desired(&tr, 0.9f - 0.001f, 10, 0.02f, BK_FOOT_LEFT);
+    assert_float_equal(d.y, 0.5f * (-0.05f + BK_FOOT_CENTRE_Y_OUT_M), 1e-4);
+    d = bk_com_balancer_desired(&tr, 0.5f, 10, 0.02f, BK_FOOT_LEFT); /* not yet */
+    assert_float_equal(d.y, -0.05f, 1e-6);
+    /* Bad input: NULL trajectory, NaN time or dt, n out of range - no crash, finite. */
+    d = bk_com_balancer_desired(NULL, 0.0f, 10, 0.02f, BK_FOOT_LEFT);
+    assert_float_equal(d.x, 0.0f, 0.0);
+    d = bk_com_balancer_desired(&tr, NAN, 1000, NAN, BK_FOOT_LEFT);
+    assert_true(isfinite(d.x) && isfinite(d.y));
+    d = bk_com_balancer_desired(&tr, 0.0f, -5, 0.02f, BK_FOOT_RIGHT);
+    assert_true(isfinite(d.x) && isfinite(d.y));
+}
+
+static void test_eq9_and_tilt_geometry(void **st)
+{
+    bk_real bal[2] = {0.01f, -0.02f}, tilt[2];
+    bk_pose soles[2];
+    (void)st;
+    bk_com_balancer_eq9(bal, 0.25f, tilt);
+    assert_float_equal(tilt[0], atan2f(0.01f, 0.25f), 1e-7);
+    assert_float_equal(tilt[1], atan2f(-0.02f, 0.25f), 1e-7);
+    bk_com_balancer_eq9(bal, 0.0f, tilt); /* height clamped */
+    assert_float_equal(tilt[0], atan2f(0.01f, BK_COM_MIN_HEIGHT_M), 1e-7);
+    bk_com_balancer_eq9(bal, NAN, tilt);
+    assert_true(isfinite(tilt[0]));
+    /* +theta_x (COM forward): feet go back under the hips; +theta_y (COM left): feet go
+     * right. Orientation kept, each foot about its own hip. */
+    soles[0].pos = bk_v3(0.0f, 0.05f, -0.2f);
+    soles[1].pos = bk_v3(0.0f, -0.05f, -0.2f);
+    soles[0].rot = soles[1].rot = bk_m3_identity();
+    tilt[0] = 0.1f;
+    tilt[1] = 0.0f;
+    bk_com_balancer_apply_tilt(tilt, 0.05f, soles);
+    assert_float_equal(soles[0].pos.x, -0.2f * sinf(0.1f), 1e-6);
+    assert_float_equal(soles[1].pos.x, -0.2f * sinf(0.1f), 1e-6);
+    assert_float_equal(soles[0].pos.y, 0.05f, 1e-6);
+    assert_float_equal(soles[0].rot.m[0][0], 1.0f, 0.0);
+    soles[0].pos = bk_v3(0.0f, 0.05f, -0.2f);
+    soles[1].pos = bk_v3(0.0f, -0.05f, -0.2f);
+    tilt[0] = 0.0f;
+    tilt[1] = 0.1f;
+    bk_com_balancer_apply_tilt(tilt, 0.05f, soles);
+    assert_float_equal(soles[0].pos.y, 0.05f - 0.2f * sinf(0.1f), 1e-6);
+    assert_float_equal(soles[1].pos.y, -0.05f - 0.2f * sinf(0.1f), 1e-6);
+    assert_float_equal(soles[0].pos.z, soles[1].pos.z, 1e-7); /* coplanar */
+}
+
+static void test_update_bad_input(void **st)
+{
+    bk_com_balancer b, before;
+    bk_balance_params p;
+    bk_real tilt[2];
+    (void)st;
+    bk_balance_params_default(&p);
+    bk_com_balancer_reset(&b);
+    assert_int_equal(bk_com_balancer_update(&b, &p, bk_v3(0.02f, 0.0f, 0.0f),
+                                            bk_v3(0.0f, 0.0f, 0.25f), 0.02f, tilt), 0);
+    assert_true(tilt[0] > 0.0f);
+    before = b;
+    assert_int_equal(bk_com_balancer_update(&b, &p, bk_v3(NAN, 0.0f, 0.0f),
+                                            bk_v3(0.0f, 0.0f, 0.25f), 0.02f, tilt), -1);
+    assert_int_equal(bk_com_balancer_update(&b, &p, bk_v3(0.0f, 0.0f, 0.0f),
+                                            bk_v3(0.0f, INFINITY, 0.25f), 0.02f, tilt), -1);
+    assert_int_equal(bk_com_balancer_update(&b, &p, bk_v3(0.0f, 0.0f, 0.0f),
+                                            bk_v3(0.0f, 0.0f, 0.25f), 0.0f, tilt), -1);
+    assert_int_equal(bk_com_balancer_update(&b, NULL, bk_v3(0.0f, 0.0f, 0.0f),
+                                            bk_v3(0.0f, 0.0f, 0.25f), 0.02f, tilt), -1);
+    assert_memory_equal(&b, &before, sizeof b);
+    assert_float_equal(tilt[0], before.tilt[0], 0.0);
+}
+
+/* Closed loop: returns |error| (m) at the start and at the end; sign = +1 applies the tilt as
+ * designed, -1 flipped. */
+static void closed_loop(float sign, double *e_start, double *e_end, double *e_max)
+{
+    bk_trajectory tr;
+    bk_balance_params p;
+    bk_com_balancer b;
+    bk_real q_cmd[BK_NUM_JOINTS] = {0}, q_meas[BK_NUM_JOINTS] = {0}, q_prev[BK_NUM_JOINTS];
+    /* An unmodelled 0.2 kg mass on the back of the torso, 8 cm behind and 4 cm to the left
+     * of the hip midpoint: the true COM is off the model's. */
+    const double extra_m = 0.2, extra[3] = {-0.08, 0.04, 0.10};
+    int frame, j;
+    hold_trajectory(&tr, BK_STAND_LEFT, bk_v3(0.0f, 0.0f, -0.215f), bk_v3(0.0f, -0.1f, -0.18f));
+    /* Test gains: the motion file's defaults limit the integral to 1 cm, which cannot cancel
+     * the ~2 cm static offset of this pose plus the extra mass. */
+    bk_balance_params_default(&p);
+    p.com_x.kp = p.com_y.kp = 0.5f;
+    p.com_x.ki = p.com_y.ki = 2.0f;
+    p.com_x.kd = p.com_y.kd = 0.0f;
+    p.com_x.integral_limit = p.com_y.integral_limit = 0.06f;
+    p.com_x.output_limit = p.com_y.output_limit = 0.06f;
+    bk_com_balancer_reset(&b);
+    *e_max = 0.0;
+    for (frame = 0; frame < 250; ++frame) {
+        bk_fk_result fk;
+        bk_vec3 desired, measured, com;
+        bk_pose soles[2];
+        bk_real tilt[2];
+        double err;
+        /* Sensors: the measured joints; the true COM includes the extra mass. */
+        (void)bk_fk(rm, q_meas, &fk);
+        com = bk_v3((float)((fk.com.x * rm->total_mass + extra[0] * extra_m) / (rm->total_mass + extra_m)),
+                    (float)((fk.com.y * rm->total_mass + extra[1] * extra_m) / (rm->total_mass + extra_m)),
+                    (float)((fk.com.z * rm->total_mass + extra[2] * extra_m) / (rm->total_mass + extra_m)));
+        fk.com = com;
+        desired = bk_com_balancer_desired(&tr, 0.02f * (float)frame, p.com_preview_frames, 0.02f,
+                                          BK_FOOT_LEFT);
+        measured = bk_com_balancer_measured(&fk, BK_FOOT_LEFT);
+        assert_int_equal(bk_com_balancer_update(&b, &p, desired, measured, 0.02f, tilt), 0);
+        err = hypot(b.error.x, b.error.y);
+        if (frame == 0)
+            *e_start = err;
+        if (err > *e_max)
+            *e_max = err;
+        *e_end = err;
+        /* Command: the pose, tilted, through the IK. */
+        soles[0].pos = tr.p3[0][BK_LIMB_LEFT_FOOT_POS];
+        soles[1].pos = tr.p3[0][BK_LIMB_RIGHT_FOOT_POS];
+        soles[0].rot = soles[1].rot = bk_m3_identity();
+        tilt[0] *= sign;
+        tilt[1] *= sign;
+        bk_com_balancer_apply_tilt(tilt, rm->hip_offset_y, soles);
+        (void)bk_leg_ik(rm, &soles[0], &soles[1], BK_FOOT_LEFT, q_cmd, NULL);
+        (void)bk_arm_ik(rm, BK_FOOT_LEFT, tr.p3[0][BK_LIMB_LEFT_HAND_POS], q_cmd, NULL);
+        (void)bk_arm_ik(rm, BK_FOOT_RIGHT, tr.p3[0][BK_LIMB_RIGHT_HAND_POS], q_cmd, NULL);
+        /* Servo: one frame late, then a first-order lag (half the way per frame). */
+        for (j = 0; j < BK_NUM_JOINTS; ++j) {
+            q_meas[j] = frame == 0 ? q_cmd[j] : q_meas[j] + 0.5f * (q_prev[j] - q_meas[j]);
+            q_prev[j] = q_cmd[j];
+        }
+    }
+}
+
+static void test_closed_loop_drives_error_to_zero(void **st)
+{
+    double s0, s1, smax, w0, w1, wmax;
+    (void)st;
+    closed_loop(1.0f, &s0, &s1, &smax);
+    closed_loop(-1.0f, &w0, &w1, &wmax);
+    printf("  COM error: start %.1f mm, after 5 s %.3f mm; with the tilt flipped %.1f mm -> "
+           "%.1f mm\n", s0 * 1e3, s1 * 1e3, w0 * 1e3, w1 * 1e3);
+    assert_true(s0 > 0.01);   /* a real disturbance to begin with */
+    assert_true(s1 < 2e-4);   /* driven to zero (0.2 mm) */
+    assert_true(smax < s0 * 1.5); /* no large overshoot on the way */
+    assert_true(w1 > w0);     /* the other sign makes it worse */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_desired_and_preview),
+        cmocka_unit_test(test_eq9_and_tilt_geometry),
+        cmocka_unit_test(test_update_bad_input),
+        cmocka_unit_test(test_closed_loop_drives_error_to_zero),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
