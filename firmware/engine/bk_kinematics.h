@@ -75,7 +75,9 @@ typedef struct {
 /* Both legs from two sole poses, with one shared HipYawPitch. Closed form, geometric.
  *
  * HipYawPitch policy: the yaw_master leg (enum bk_foot; the standing leg) fixes HipYawPitch
- * so that its sole pose is met exactly. The other leg uses the same HipYawPitch; with it, five
+ * so that its sole pose is met exactly. (Only where the master's pose does not determine the
+ * joint - its foot x axis along its hip-ankle line, reachable with any HipYawPitch - does the
+ * other leg's pose choose it: the master's constraint carries 10^6 times the weight.) The other leg uses the same HipYawPitch; with it, five
  * joints cannot meet a full 6-D pose, so its sole POSITION and its roll/pitch are met exactly
  * and its rotation becomes Rz(d) * R_target: the target turned about the robot's vertical
  * axis by the smallest d that makes the pose reachable. In rpy terms its roll and pitch are
