@@ -68,3 +68,18 @@ check-sim-lockstep: $(BIN)/nao_sim $(SIM_BUILD)/stand_responder
 	tools/netns-run.sh tests/sim/lockstep_repeat.sh $(BIN)/nao_sim "$(SIM_BUILD)/stand_responder --idle 30" $(SIM_BUILD)/lockstep
 CHECK_TARGETS += check-sim-lockstep
 .PHONY: check-sim-lockstep
+
+# ---------------------------------------------------------------------------- with bezkickd
+# Standing under bezkickd's stand behaviour (10 s, tilt < 2 deg) and lockstep determinism with
+# the real firmware; the speed bench. Need bezkickd (mk/runtime.mk builds it).
+BEZKICKD := $(BIN)/bezkickd
+check-sim-stand: $(BIN)/nao_sim $(BEZKICKD)
+	tools/netns-run.sh tests/sim/stand_bezkickd.sh $(BIN)/nao_sim $(BEZKICKD) $(SIM_BUILD)/stand
+bench-sim: $(BIN)/nao_sim $(BEZKICKD)
+	@tools/netns-run.sh tests/sim/bench_sim.sh $(BIN)/nao_sim $(BEZKICKD) $(SIM_BUILD)/bench
+BENCH_TARGETS += bench-sim
+# Only once the firmware exists in the tree (until then its rule is missing).
+ifneq ($(wildcard firmware/runtime/*.c),)
+CHECK_TARGETS += check-sim-stand
+endif
+.PHONY: check-sim-stand bench-sim

@@ -126,7 +126,7 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
     bool requested = false, accepted = false, saw_running = false, motion_done = false;
     bool released = false, hit = false;
     int ball_still = 0;
-    double request_time = -1, fall_time = -1;
+    double request_time = -1, fall_time = -1, bob_speed = 0;
     Eigen::Vector2d ball_start(0, 0);
     std::vector<Eigen::Vector2d> path;
     KickRequest req;
@@ -161,8 +161,10 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
         if (contact && !hit) {
             hit = true;
             o.impact_frame = w.frame();
-            o.impact_speed_m_s = w.pendulum_bob_vel().norm();
+            o.impact_speed_m_s = bob_speed;  // the frame before the contact slowed it
         }
+        if (released)
+            bob_speed = w.pendulum_bob_vel().norm();
         if (trace) {
             const Eigen::Vector3d g = w.true_gyro();
             const Eigen::Vector3d b = w.ball_pos();
@@ -251,9 +253,8 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
                                           std::fabs(dl.y()) > 1e-9 ? 0.06 / std::fabs(dl.y()) : 1e9);
             const Eigen::Vector2d at = centre.head<2>() - dir * (reach + kBobRadius + 0.002);
             w.place_pendulum(at.x(), at.y(), yaw);
-            w.hold_pendulum(M_PI / 2);
-            w.step_physics();  // one held step so the rig's pose is consistent
-            w.release_pendulum();
+            w.hold_pendulum(M_PI / 2);  // rope horizontal, at rest...
+            w.release_pendulum();       // ...and let go: it swings from the next physics step
             released = true;
             o.release_frame = w.frame();
         }

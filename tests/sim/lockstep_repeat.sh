@@ -3,10 +3,11 @@
 # the same outcome (every key but the wall-clock ones: wall_seconds, realtime_factor,
 # outside_physics_share) and byte-identical traces; another seed must change the trace.
 # Run inside tools/netns-run.sh (loopback only).
-#   tests/sim/lockstep_repeat.sh NAO_SIM FIRMWARE_CMD OUTDIR
-# FIRMWARE_CMD is started (word-split) with --transport T appended, once per run.
+#   tests/sim/lockstep_repeat.sh NAO_SIM FIRMWARE_CMD OUTDIR [kick]
+# FIRMWARE_CMD is started (word-split) with --transport T appended, once per run. With "kick",
+# only the kick scenario is repeated (the real firmware's run).
 set -euo pipefail
-sim=$1 fw=$2 out=$3
+sim=$1 fw=$2 out=$3 only=${4:-}
 mkdir -p "$out"
 fail=0
 
@@ -32,6 +33,12 @@ same() {  # same A B WHAT
     fi
 }
 
+if [ "$only" = kick ]; then
+    run kick_a lcm --scenario kick --seed 11 --ball 0.17,-0.05
+    run kick_b lcm --scenario kick --seed 11 --ball 0.17,-0.05
+    same kick_a kick_b "kick under the firmware, seed 11 twice"
+    exit $fail
+fi
 for tr in lcm dds; do
     run "stand_${tr}_a" "$tr" --scenario stand --duration 3 --seed 7
     run "stand_${tr}_b" "$tr" --scenario stand --duration 3 --seed 7
