@@ -3,6 +3,7 @@
  *   bezkick-motion check FILE...        exit 0 when all are valid, else one line per error, exit 1
  *   bezkick-motion describe FILE        the motion's and phases' descriptions
  *   bezkick-motion sample FILE [--dt S] [--ball X,Y,Z] [--direction RAD] [--mirror] [--velocity]
+ *                              [--joints]
  *                                       CSV of every limb's curve every S seconds
  * Usage errors exit 2.
  *
@@ -18,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bk_cli_joints.h"
 #include "bk_kick_planner.h"
 #include "bk_motion_loader.h"
 #include "bk_trajectory.h"
@@ -29,7 +31,7 @@ static const char usage_text[] =
     "usage: bezkick-motion check FILE...\n"
     "       bezkick-motion describe FILE\n"
     "       bezkick-motion sample FILE [--dt S] [--ball X,Y,Z] [--direction RAD] [--mirror]\n"
-    "                                  [--velocity]\n"
+    "                                  [--velocity] [--joints]\n"
     "       bezkick-motion --help\n"
     "\n"
     "check     validate motion files (JSON, motions/README.md); prints one line per file,\n"
@@ -44,7 +46,12 @@ static const char usage_text[] =
     "                  points (without it: the authored curves)\n"
     "  --direction R   target direction, rad, 0 = forward, +pi/2 = left (needs --ball)\n"
     "  --mirror        run the motion mirrored, for the other kicking foot\n"
-    "  --velocity      append each limb's velocity (units per s) after the positions\n";
+    "  --velocity      append each limb's velocity (units per s) after the positions\n"
+    "  --joints        append the 25 joint angles (LoLA names, rad) from the engine's IK\n"
+    "                  (Nao V5; yaw master = the phase's standing foot, left when both),\n"
+    "                  the kicking foot's yaw residual (rad) and the IK flags (ok, or\n"
+    "                  limb:reach+limit+bad_input+yaw); a note on stderr counts the\n"
+    "                  unreachable frames\n";
 
 static int usage_error(const char *msg)
 {
@@ -56,6 +63,9 @@ static int usage_error(const char *msg)
 
 typedef struct {
     int velocity; /* append velocity columns */
+    int joints;   /* append IK joint columns (bk_cli_joints.h) */
+    const bk_motion *motion;     /* for the phases' stand cases (joints) */
+    bk_cli_joints_stats *stats;  /* joints: counters for the closing note */
 } csv_opts;
 
 static void csv_header(FILE *f, const csv_opts *o)
@@ -72,6 +82,8 @@ static void csv_header(FILE *f, const csv_opts *o)
             for (a = 0; a < 3; ++a)
                 fprintf(f, ",%s_v%s", bk_limb_name(l),
                         bk_limb_is_rotation(l) ? rot_axes[a] : pos_axes[a]);
+    if (o->joints)
+        bk_cli_joints_header(f);
     fputc('\n', f);
 }
 
@@ -90,6 +102,8 @@ static void csv_row(FILE *f, const csv_opts *o, double t, int phase,
     if (o->velocity)
         for (l = 0; l < BK_NUM_LIMBS; ++l)
             csv_vec(f, vel[l]);
+    if (o->joints)
+        bk_cli_joints_row(f, &bk_robot_nao_v5, pos, o->motion->phases[phase].stand, t, phase, o->stats);
     fputc('\n', f);
 }
 
@@ -201,6 +215,7 @@ static int cmd_sample(int argc, char **argv)
     double dt = 0.02, dir = 0.0, ball[3] = {0.0, 0.0, 0.0};
     int have_ball = 0, have_dir = 0, mirror = 0, i, rc = 0;
     csv_opts opts = {0};
+    bk_cli_joints_stats jstats = {0};
     char err[512];
     bk_motion_file *mf = NULL;
     bk_motion *run = NULL;
@@ -225,6 +240,8 @@ static int cmd_sample(int argc, char **argv)
             mirror = 1;
         } else if (strcmp(a, "--velocity") == 0) {
             opts.velocity = 1;
+        } else if (strcmp(a, "--joints") == 0) {
+            opts.joints = 1;
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "bezkick-motion: sample: unknown option %s\n", a);
             return usage_error("see above");
@@ -289,6 +306,8 @@ static int cmd_sample(int argc, char **argv)
             rc = EXIT_USAGE;
             goto done;
         }
+        opts.motion = run;
+        opts.stats = &jstats;
         csv_header(stdout, &opts);
         for (r = 0; r <= rows; ++r) {
             bk_vec3 pos[BK_NUM_LIMBS], vel[BK_NUM_LIMBS];
@@ -305,6 +324,15 @@ static int cmd_sample(int argc, char **argv)
         if (fflush(stdout) != 0 || ferror(stdout)) {
             fprintf(stderr, "bezkick-motion: write error\n");
             rc = 1;
+        }
+        if (opts.joints) {
+            if (jstats.unreachable_rows == 0)
+                fprintf(stderr, "bezkick-motion: --joints: all %ld frames reachable (%ld with a kicking-foot yaw residual)\n",
+                        jstats.rows, jstats.yaw_residual_rows);
+            else
+                fprintf(stderr, "bezkick-motion: --joints: %ld of %ld frames unreachable, the first at t = %.3f s in phase %d (%s)\n",
+                        jstats.unreachable_rows, jstats.rows, jstats.first_unreachable_t,
+                        jstats.first_unreachable_phase, run->phases[jstats.first_unreachable_phase].name);
         }
     }
 done:
