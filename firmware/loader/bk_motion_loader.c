@@ -128,6 +128,31 @@ static size_t bk_escaped_nul_offset(const char *s, size_t len)
     return len;
 }
 
+/* 1 when the text ends inside a string or with brackets still open: a cut-off file. cJSON
+ * reports such errors where the open string began, which hides the cause. */
+static int bk_json_truncated(const char *s, size_t len)
+{
+    size_t i;
+    long depth = 0;
+    int in_string = 0;
+    for (i = 0; i < len; ++i) {
+        const char ch = s[i];
+        if (in_string) {
+            if (ch == '\\')
+                ++i; /* skip the escaped character */
+            else if (ch == '"')
+                in_string = 0;
+        } else if (ch == '"') {
+            in_string = 1;
+        } else if (ch == '{' || ch == '[') {
+            ++depth;
+        } else if (ch == '}' || ch == ']') {
+            --depth;
+        }
+    }
+    return in_string || depth > 0;
+}
+
 static void bk_line_col(const char *s, size_t off, int *line, int *col)
 {
     size_t i;
@@ -569,11 +594,13 @@ int bk_motion_file_parse(const char *label, const char *data, size_t len, bk_mot
         size_t pos = end != NULL && end >= buf ? (size_t)(end - buf) : 0;
         if (pos > len)
             pos = len;
-        bk_line_col(buf, pos, &line, &col);
         /* Skip trailing whitespace: a parse that stops there ran out of input. */
         for (off = pos; off < len && strchr(" \t\r\n", buf[off]) != NULL; ++off) {
         }
-        if (off >= len)
+        if (off >= len || bk_json_truncated(buf, len))
+            pos = len;
+        bk_line_col(buf, pos, &line, &col);
+        if (pos >= len)
             rc = bk_fail(&c, NULL, "invalid JSON: unexpected end of file at line %d, column %d "
                                    "(truncated?)", line, col);
         else
