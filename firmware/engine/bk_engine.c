@@ -350,17 +350,21 @@ static int bk_engine_advance(bk_engine *e, bk_real dt_s)
     return 0;
 }
 
-/* Stand case of the current phase, and where the gyro offsets go. */
-static void bk_engine_add_gyro(bk_engine *e, int stand, bk_real dt_s, bk_real q[BK_NUM_JOINTS])
+/* Gyro balancing (eq. 10-13) and where its offsets go: the standing leg(s) of the phase. */
+static void bk_engine_add_gyro(bk_engine *e, int stand, const bk_vec3 limbs[BK_NUM_LIMBS],
+                               bk_real dt_s, bk_real q[BK_NUM_JOINTS])
 {
     static const int roll_j[2] = {BK_J_L_HIP_ROLL, BK_J_R_HIP_ROLL};
     static const int pitch_j[2] = {BK_J_L_HIP_PITCH, BK_J_R_HIP_PITCH};
-    bk_real hip[2], off[2];
+    bk_vec3 rot = limbs[e->support_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT : BK_LIMB_RIGHT_FOOT_ROT];
+    bk_real leg[2], off[2];
     int f;
-    /* Equation 10's reference comes from the support leg's hip BEFORE the offset. */
-    hip[BK_GYRO_ROLL] = q[roll_j[e->support_foot]];
-    hip[BK_GYRO_PITCH] = q[pitch_j[e->support_foot]];
-    (void)bk_gyro_balancer_update(&e->gyro, &e->motion.balance, hip, e->meas_gyro, dt_s, off);
+    /* Equation 10's commanded angles, before the offset: the support leg's roll and pitch as
+     * its commanded sole orientation relative to the torso (bk_gyro_balancer.h says why this
+     * and not the bare HipRoll/HipPitch joint angles). */
+    leg[BK_GYRO_ROLL] = rot.x;
+    leg[BK_GYRO_PITCH] = rot.y;
+    (void)bk_gyro_balancer_update(&e->gyro, &e->motion.balance, leg, e->meas_gyro, dt_s, off);
     e->gyro_offset[0] = off[0];
     e->gyro_offset[1] = off[1];
     for (f = 0; f < 2; ++f) {
@@ -454,7 +458,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
 
     flags |= bk_engine_ik(e->rm, soles, yaw_master, limbs, q, &e->yaw_residual_rad);
     if (running && e->gyro_on)
-        bk_engine_add_gyro(e, stand_case, dt_s, q);
+        bk_engine_add_gyro(e, stand_case, limbs, dt_s, q);
 
     /* Output safety: finite and inside the limits, then no faster than the servos. */
     clamped = bk_robot_clamp_joints(e->rm, q);

@@ -1,10 +1,23 @@
 /* bk_gyro_balancer.h - gyro-feedback balancing, paper section 4.2 (equations 10 to 13).
  *
- * Per frame: the reference torso angular velocity comes from the standing leg's commanded hip
- * roll and hip pitch BEFORE this balancer's offset is added (eq. 10); the gyro is smoothed
+ * Per frame: the reference torso angular velocity comes from the standing leg's commanded roll
+ * and pitch BEFORE this balancer's offset is added (eq. 10); the gyro is smoothed
  * exponentially (eq. 11); the error is smoothed gyro minus reference (eq. 12); two bounded PIDs
  * turn the error into offsets added to the standing leg's hip roll and hip pitch (eq. 13).
  * Gains and alpha come from bk_balance_params (the motion file).
+ *
+ * What "commanded angle" eq. 10 differentiates: the paper takes the hip roll / hip pitch
+ * joint angles. Those equal the torso's tilt against the standing foot only while the rest of
+ * the leg is rigid. In a foot-flat motion the ankle compensates every hip movement (the weight
+ * shift, and the COM balancer's tilt, which moves the hips over the foot without turning the
+ * torso), so the hip joint rates are not torso rates. Worse, the COM tilt reacts to the
+ * measured joints within a frame, so a hip-joint reference closes a loop through a 1/dt
+ * derivative: in the forward kick with both balancers the offsets oscillated at 25 Hz between
+ * the +-0.15 rad output limits. The engine therefore passes the standing leg's commanded
+ * roll and pitch as the standing SOLE's orientation relative to the torso (its rpy target,
+ * before the offset; the COM tilt keeps orientations). That is exactly the hip angles when
+ * the leg below the hip is rigid, is 0 for a flat foot, and is outside the feedback loop. The
+ * functions below take the two angles as given.
  *
  * Signs (the paper's equations are written without a frame; ours are fixed here):
  * - Gyro: rad/s about the torso x axis (roll, positive = right side down) and y axis (pitch,
@@ -41,7 +54,7 @@ typedef struct {
 
 void bk_gyro_balancer_reset(bk_gyro_balancer *b);
 
-/* Equation 10: reference torso rate (rad/s, gyro sign) from two successive commanded hip
+/* Equation 10: reference torso rate (rad/s, gyro sign) from two successive commanded leg
  * angles (rad) of the standing leg, before the gyro offset. dt_s > 0, else 0. */
 bk_real bk_gyro_balancer_eq10(bk_real hip_prev_rad, bk_real hip_now_rad, bk_real dt_s);
 /* Equation 11: exponential smoothing, g~_t = alpha g_t + (1 - alpha) g~_{t-1}; alpha is
@@ -54,8 +67,8 @@ bk_real bk_gyro_balancer_eq12(bk_real smoothed, bk_real ref);
 void bk_gyro_balancer_eq13(bk_gyro_balancer *b, const bk_balance_params *p,
                            const bk_real error[2], bk_real dt_s, bk_real offset[2]);
 
-/* One frame of equations 10-13. hip_cmd: the standing leg's commanded (hip roll, hip pitch)
- * before the offset, rad; gyro: measured, rad/s (x = roll, y = pitch). Writes the offsets to add
+/* One frame of equations 10-13. hip_cmd: the standing leg's commanded (roll, pitch) before
+ * the offset, rad (see above for what the engine passes); gyro: measured, rad/s (x = roll, y = pitch). Writes the offsets to add
  * to the standing leg's hip roll and pitch (rad) and returns 0; returns -1 for bad input
  * (NULL, non-finite, dt <= 0), leaving b untouched and writing the last offsets. */
 int bk_gyro_balancer_update(bk_gyro_balancer *b, const bk_balance_params *p,

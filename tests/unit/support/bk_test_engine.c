@@ -69,3 +69,18 @@ void bk_test_run_ideal(bk_engine *e, int n, bk_real *t, bk_joint_command *cmd,
         *t += BK_FRAME_DT_S;
     }
 }
+
+void bk_test_servo_init(bk_test_servo *sv, const bk_real q[BK_NUM_JOINTS])
+{
+    memcpy(sv->meas, q, sizeof sv->meas);
+    memcpy(sv->prev_cmd, q, sizeof sv->prev_cmd);
+}
+
+void bk_test_servo_step(bk_test_servo *sv, const bk_real cmd[BK_NUM_JOINTS])
+{
+    int j;
+    for (j = 0; j < BK_NUM_JOINTS; ++j) {
+        sv->meas[j] += 0.5f * (sv->prev_cmd[j] - sv->meas[j]);
+        sv->prev_cmd[j] = cmd[j];
+    }
+}

@@ -21,4 +21,14 @@ void bk_test_request(bk_kick_request *r, const bk_motion *m, int foot);
 void bk_test_run_ideal(bk_engine *e, int n, bk_real *t, bk_joint_command *cmd,
                        bk_engine_status *st);
 
+/* A servo for closed-loop runs: the measured joints follow the command one frame late and
+ * then with a first-order lag (half the remaining way per frame; the Nao's servos have a
+ * 20-30 ms time constant). */
+typedef struct {
+    bk_real meas[BK_NUM_JOINTS], prev_cmd[BK_NUM_JOINTS];
+} bk_test_servo;
+void bk_test_servo_init(bk_test_servo *sv, const bk_real q[BK_NUM_JOINTS]);
+/* Advance one frame with the command just produced; writes the next measured joints. */
+void bk_test_servo_step(bk_test_servo *sv, const bk_real cmd[BK_NUM_JOINTS]);
+
 #endif

@@ -1,0 +1,121 @@
+/* bench_engine.c - cost of bk_engine_step over the whole forward kick (a benchmark, not a
+ * test). The kick: motions/kick_forward.json, right foot, planned ball, both balancers on,
+ * sensors echoing the last command.
+ *   bench_engine --time      many repetitions; median and 99th percentile ns per frame, and
+ *                            sizeof(bk_engine)
+ *   bench_engine --count 1   one kick with the engine stepping (for callgrind)
+ *   bench_engine --count 0   the same loop without bk_engine_step (callgrind baseline)
+ *   bench_engine --frames    number of frames of one kick */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "bk_engine.h"
+#include "bk_motion_loader.h"
+
+#define REPS 400
+#define MAX_FRAMES 400
+
+static bk_motion g_kick;
+
+static void sensors(bk_sensors *s, const bk_real q[BK_NUM_JOINTS], int frame)
+{
+    int j;
+    memset(s, 0, sizeof *s);
+    s->time_s = 0.02f * (float)frame;
+    for (j = 0; j < BK_NUM_JOINTS; ++j)
+        s->joints[j] = q[j];
+    s->accel.z = 9.81f;
+    s->gyro.y = 0.01f * (float)((frame % 7) - 3);
+    for (j = 0; j < 8; ++j)
+        s->fsr[j] = 0.66f;
+}
+
+static void start(bk_engine *e, bk_joint_command *cmd)
+{
+    bk_kick_request req;
+    bk_engine_init(e, &bk_robot_nao_v5);
+    memcpy(cmd->position, e->meas_joints, sizeof cmd->position);
+    memset(&req, 0, sizeof req);
+    req.motion = &g_kick;
+    req.kicking_foot = BK_FOOT_RIGHT;
+    req.use_ball = 1;
+    req.ball = bk_v3(0.15f, -0.045f, -0.1925f);
+    req.direction_rad = 0.1f;
+    req.com_balance = 1;
+    req.gyro_balance = 1;
+    if (bk_engine_start(e, &req) != BK_START_OK) {
+        fprintf(stderr, "bench_engine: start refused\n");
+        exit(1);
+    }
+}
+
+/* One kick; returns the frame count. step = 0: the loop without the engine. ns may be NULL. */
+static int kick(int step, long *ns)
+{
+    bk_engine e;
+    bk_joint_command cmd;
+    bk_engine_status st;
+    int frame, frames = (int)(bk_motion_duration(&g_kick) / 0.02f + 0.5f) + 1;
+    start(&e, &cmd);
+    for (frame = 0; frame < frames && frame < MAX_FRAMES; ++frame) {
+        bk_sensors s;
+        sensors(&s, cmd.position, frame);
+        if (step) {
+            struct timespec a, b;
+            if (ns != NULL)
+                clock_gettime(CLOCK_MONOTONIC, &a);
+            bk_engine_step(&e, &s, BK_FRAME_DT_S, &cmd, &st);
+            if (ns != NULL) {
+                clock_gettime(CLOCK_MONOTONIC, &b);
+                ns[frame] = (b.tv_sec - a.tv_sec) * 1000000000L + (b.tv_nsec - a.tv_nsec);
+            }
+        } else {
+            cmd.position[0] += s.joints[0] * 0.0f; /* keep the loop's data flow */
+        }
+    }
+    return frame;
+}
+
+static int cmp_long(const void *a, const void *b)
+{
+    long x = *(const long *)a, y = *(const long *)b;
+    return (x > y) - (x < y);
+}
+
+int main(int argc, char **argv)
+{
+    char err[256];
+    if (bk_motion_load_file("motions/kick_forward.json", &g_kick, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_engine: %s\n", err);
+        return 1;
+    }
+    if (argc >= 2 && strcmp(argv[1], "--frames") == 0) {
+        printf("%d\n", kick(0, NULL));
+        return 0;
+    }
+    if (argc >= 3 && strcmp(argv[1], "--count") == 0) {
+        printf("%d frames\n", kick(atoi(argv[2]) != 0, NULL));
+        return 0;
+    }
+    if (argc >= 2 && strcmp(argv[1], "--time") == 0) {
+        static long ns[REPS * MAX_FRAMES];
+        long frame_ns[MAX_FRAMES];
+        int r, i, n = 0, frames = 0;
+        kick(1, frame_ns); /* warm caches */
+        for (r = 0; r < REPS; ++r) {
+            frames = kick(1, frame_ns);
+            for (i = 0; i < frames; ++i)
+                ns[n++] = frame_ns[i];
+        }
+        qsort(ns, (size_t)n, sizeof ns[0], cmp_long);
+        printf("bench-engine: bk_engine_step over the forward kick (%d frames x %d runs, both "
+               "balancers, planned ball): median %ld ns, p99 %ld ns per frame (aim < 10000); "
+               "sizeof(bk_engine) %zu bytes\n",
+               frames, REPS, ns[n / 2], ns[(size_t)n * 99 / 100], sizeof(bk_engine));
+        return 0;
+    }
+    fprintf(stderr, "usage: bench_engine --time | --count 0|1 | --frames\n");
+    return 2;
+}
