@@ -282,7 +282,10 @@ static void test_directory_set_is_atomic(void **state)
     memcpy(snap, set, sizeof *set);
     /* More files than a set holds: refused, the old set stays. */
     assert_int_equal(bk_motion_set_load_dir(set, BAD_DIR, err, sizeof err), -1);
-    assert_true(strncmp(err, BAD_DIR ": too many motion files (", strlen(BAD_DIR) + 26) == 0);
+    {
+        static const char want[] = BAD_DIR ": too many motion files (";
+        assert_true(strncmp(err, want, sizeof want - 1) == 0);
+    }
     assert_true(memcmp(snap, set, sizeof *set) == 0);
     /* Two good files with the same motion name. */
     (void)mkdir("build", 0755);
