@@ -15,21 +15,21 @@ $(MOTION_TOOL): firmware/cli/bezkick_motion.c firmware/cli/bk_cli_joints.c firmw
 	$(CC) $(LOADER_WARN) $(CFLAGS_host) -I$(ENGINE_DIR) -I$(LOADER_DIR) $(filter %.c,$^) \
 		$(BUILD)/host/libbezkick_loader.a $(BUILD)/host/libbezkick.a -lcjson -lm -o $@
 
-MOTION_SAMPLE_DIR := $(BUILD)/motion-check
-
+# Samples go to a private directory per run (several engineers may run `make check` at once).
 check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	@$(PYTHON) tests/motion/validate_schema.py motions/motion.schema.json $(MOTION_FILES)
 	$(MOTION_TOOL) check motions/*.json
-	@mkdir -p $(MOTION_SAMPLE_DIR)
-	@set -e; for f in $(MOTION_FILES); do \
-	  b=$(MOTION_SAMPLE_DIR)/$$(basename $$f .json); \
+	@mkdir -p $(BUILD)
+	@set -e; d=$$(mktemp -d $(BUILD)/motion-check.XXXXXX); \
+	for f in $(MOTION_FILES); do \
+	  b=$$d/$$(basename $$f .json); \
 	  $(MOTION_TOOL) sample $$f > $$b.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity > $$b.fine.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror > $$b.mirror.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball 0.16,-0.04,-0.1925 --direction 0.3 > $$b.planned.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror --ball 0.15,0.06,-0.1925 --direction 0.3 > $$b.planned-mirror.csv; \
 	  $(PYTHON) tests/motion/check_continuity.py $$f $$b.csv $$b.fine.csv $$b.mirror.csv $$b.planned.csv $$b.planned-mirror.csv; \
-	done
+	done; rm -rf $$d
 
 ALL_TARGETS += $(MOTION_TOOL)
 CHECK_TARGETS += check-motion
