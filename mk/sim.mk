@@ -75,11 +75,22 @@ CHECK_TARGETS += check-sim-lockstep
 BEZKICKD := $(BIN)/bezkickd
 check-sim-stand: $(BIN)/nao_sim $(BEZKICKD)
 	tools/netns-run.sh tests/sim/stand_bezkickd.sh $(BIN)/nao_sim $(BEZKICKD) $(SIM_BUILD)/stand
-bench-sim: $(BIN)/nao_sim $(BEZKICKD)
-	@tools/netns-run.sh tests/sim/bench_sim.sh $(BIN)/nao_sim $(BEZKICKD) $(SIM_BUILD)/bench
-BENCH_TARGETS += bench-sim
-# Only once the firmware exists in the tree (until then its rule is missing).
+# The bench runs against bezkickd once the firmware exists in the tree, before that against the
+# stand-in firmware (it says which).
 ifneq ($(wildcard firmware/runtime/*.c),)
 CHECK_TARGETS += check-sim-stand
+SIM_BENCH_FW := $(BEZKICKD)
+SIM_BENCH_FW_CMD := $(BEZKICKD) --motions motions
+else
+SIM_BENCH_FW := $(SIM_BUILD)/stand_responder
+SIM_BENCH_FW_CMD := $(SIM_BUILD)/stand_responder --idle 30
 endif
+bench-sim: $(BIN)/nao_sim $(SIM_BENCH_FW)
+	@tools/netns-run.sh tests/sim/bench_sim.sh $(BIN)/nao_sim "$(SIM_BENCH_FW_CMD)" $(SIM_BUILD)/bench
+BENCH_TARGETS += bench-sim
 .PHONY: check-sim-stand bench-sim
+
+# Diagnostic (not a test): a scenario with bk_engine in-process, no transport.
+$(SIM_BUILD)/engine_inproc: tests/sim/engine_inproc.cpp $(SIM_CORE_LIB) $(BUILD)/host/libbezkick_loader.a $(BUILD)/host/libbezkick.a
+	@mkdir -p $(@D)
+	$(CXX) $(SIM_CXXFLAGS) -I$(ENGINE_DIR) -I$(LOADER_DIR) $< $(SIM_CORE_LIB) $(BUILD)/host/libbezkick_loader.a $(BUILD)/host/libbezkick.a $(SIM_LIBS) -lcjson -lm -o $@

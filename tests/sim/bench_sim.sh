@@ -2,12 +2,13 @@
 # Speed of the SIL loop: nao_sim in lockstep with bezkickd, a 20 s stand and a kick; prints the
 # real-time factor and the share of wall time spent outside mj_step (transport + firmware +
 # sensor models). Run inside tools/netns-run.sh.
-#   tests/sim/bench_sim.sh NAO_SIM BEZKICKD OUTDIR
+#   tests/sim/bench_sim.sh NAO_SIM "FIRMWARE_CMD" OUTDIR   (FIRMWARE_CMD word-split, + --transport lcm)
 set -euo pipefail
 sim=$1 fw=$2 out=$3
 mkdir -p "$out"
+echo "bench-sim: firmware: $fw"
 for sc in stand kick; do
-    "$fw" --motions motions --transport lcm >"$out/$sc.fw.log" 2>&1 &
+    $fw --transport lcm >"$out/$sc.fw.log" 2>&1 &
     fwpid=$!
     sleep 0.3
     args=(--scenario "$sc" --seed 1 --lockstep --json "$out/$sc.json")
