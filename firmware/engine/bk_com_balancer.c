@@ -40,48 +40,59 @@ bk_vec3 bk_com_support_centre(int stand, const bk_pose soles[2], int ref_foot)
     return rel;
 }
 
-/* Both sole poses and the stand case at motion time t_s. Only the four foot curves are
- * evaluated (the preview runs n times a frame, the hands are not needed). */
-static int bk_com_sample_feet(const bk_trajectory *tr, bk_real t_s, bk_pose soles[2])
+/* Phase, curve parameter u in [0, 1] and stand case at motion time t_s; past the end the
+ * last phase's end point with both feet standing. */
+static int bk_com_locate(const bk_trajectory *tr, bk_real t_s, int *phase, bk_real *u)
+{
+    bk_real start = BK_R(0.0);
+    int i;
+    *phase = tr->num_phases - 1;
+    *u = BK_R(1.0);
+    for (i = 0; i < tr->num_phases && i < BK_MAX_PHASES; ++i) {
+        bk_real d = tr->duration_s[i];
+        if (t_s < start + d) {
+            *phase = i;
+            *u = d > BK_EPS ? bk_clamp((t_s - start) / d, BK_R(0.0), BK_R(1.0)) : BK_R(1.0);
+            return tr->stand[i];
+        }
+        start += d;
+    }
+    return BK_STAND_BOTH;
+}
+
+/* Both sole poses at (phase, u). Only the four foot curves are evaluated (the preview runs n
+ * times a frame, the hands are not needed). */
+static void bk_com_sample_feet(const bk_trajectory *tr, int phase, bk_real u, bk_pose soles[2])
 {
     static const int pos_limb[2] = {BK_LIMB_LEFT_FOOT_POS, BK_LIMB_RIGHT_FOOT_POS};
     static const int rot_limb[2] = {BK_LIMB_LEFT_FOOT_ROT, BK_LIMB_RIGHT_FOOT_ROT};
     bk_vec3 cp[4];
-    bk_real start = BK_R(0.0), u;
-    int phase = tr->num_phases - 1, stand = BK_STAND_BOTH, i, f;
-
-    u = BK_R(1.0); /* past the end: the last phase's end point, both feet standing */
-    for (i = 0; i < tr->num_phases && i < BK_MAX_PHASES; ++i) {
-        bk_real d = tr->duration_s[i];
-        if (t_s < start + d) {
-            phase = i;
-            stand = tr->stand[i];
-            u = d > BK_EPS ? (t_s - start) / d : BK_R(1.0);
-            break;
-        }
-        start += d;
-    }
-    u = bk_clamp(u, BK_R(0.0), BK_R(1.0));
+    int f;
     for (f = 0; f < 2; ++f) {
-        bk_vec3 rpy;
-        bk_trajectory_control_points(tr, phase, pos_limb[f], cp);
+        (void)bk_trajectory_control_points(tr, phase, pos_limb[f], cp);
         soles[f].pos = bk_bezier_eq1_value(cp, u);
-        bk_trajectory_control_points(tr, phase, rot_limb[f], cp);
-        rpy = bk_bezier_eq1_value(cp, u);
-        soles[f].rot = bk_m3_from_rpy(rpy);
+        (void)bk_trajectory_control_points(tr, phase, rot_limb[f], cp);
+        soles[f].rot = bk_m3_from_rpy(bk_bezier_eq1_value(cp, u));
     }
-    return stand;
 }
 
 bk_vec3 bk_com_balancer_desired(const bk_trajectory *tr, bk_real t_s, int n, bk_real dt_s,
                                 int ref_foot)
 {
-    bk_vec3 sum = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    bk_vec3 sum = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0)), own;
     bk_pose soles[2];
-    int k, stand;
+    bk_real u;
+    int k, stand, phase, ref_stand;
 
     if (tr == NULL || tr->num_phases < 1 || tr->num_phases > BK_MAX_PHASES)
         return sum;
+    ref_foot = ref_foot == BK_FOOT_RIGHT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
+    ref_stand = ref_foot == BK_FOOT_RIGHT ? BK_STAND_RIGHT : BK_STAND_LEFT;
+    /* Standing on the reference foot itself, the centre in its own frame is the constant
+     * offset: no curve needs to be evaluated for those samples. */
+    own = bk_v3(BK_FOOT_CENTRE_X_M,
+                ref_foot == BK_FOOT_RIGHT ? -BK_FOOT_CENTRE_Y_OUT_M : BK_FOOT_CENTRE_Y_OUT_M,
+                BK_R(0.0));
     if (!bk_is_sane(t_s))
         t_s = BK_R(0.0);
     if (!(dt_s > BK_EPS) || !bk_is_sane(dt_s)) {
@@ -93,7 +104,12 @@ bk_vec3 bk_com_balancer_desired(const bk_trajectory *tr, bk_real t_s, int n, bk_
     if (n > BK_MAX_PREVIEW)
         n = BK_MAX_PREVIEW;
     for (k = 1; k <= n; ++k) {
-        stand = bk_com_sample_feet(tr, t_s + dt_s * (bk_real)k, soles);
+        stand = bk_com_locate(tr, t_s + dt_s * (bk_real)k, &phase, &u);
+        if (stand == ref_stand) {
+            sum = bk_v3_add(sum, own);
+            continue;
+        }
+        bk_com_sample_feet(tr, phase, u, soles);
         sum = bk_v3_add(sum, bk_com_support_centre(stand, soles, ref_foot));
     }
     return bk_v3_scale(sum, BK_R(1.0) / (bk_real)n);
