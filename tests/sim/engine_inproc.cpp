@@ -2,7 +2,7 @@
 // process instead of bezkickd over the bus, so balancing can be studied frame by frame without
 // a transport. Not a test; `make build/sim/engine_inproc`.
 //   engine_inproc [--scenario kick|pendulum] [--com on|off] [--gyro on|off] [--ball X,Y]
-//                 [--trace FILE] [--seed N]
+//                 [--trace FILE] [--seed N] [--pendulum-direction DEG]
 // The motion comes from motions/kick_forward.json or motions/stand_left.json.
 #include <cstdio>
 #include <cstdlib>
@@ -107,6 +107,8 @@ int main(int argc, char **argv)
             link.gyro_ = v == "on";
         else if (a == "--trace")
             trace_path = v;
+        else if (a == "--pendulum-direction")
+            c.pendulum_dir_deg = std::atof(v.c_str());
         else if (a == "--seed")
             p.seed = std::strtoull(v.c_str(), nullptr, 10);
         else if (a == "--ball" && std::sscanf(v.c_str(), "%lf,%lf", &c.ball_x, &c.ball_y) == 2)
