@@ -291,6 +291,8 @@ static int cmd_sample(int argc, char **argv)
         }
         if (flags & BK_PLAN_BALL_CLAMPED)
             fprintf(stderr, "bezkick-motion: note: ball out of reach, dynamic targets clamped\n");
+        if (flags & BK_PLAN_SWING_CLAMPED)
+            fprintf(stderr, "bezkick-motion: note: wind-up shortened to stay in the leg's reach\n");
         for (k = 0; k < n; ++k)
             if (bk_trajectory_apply_dynamic_point(tr, &pts[k]) != 0) {
                 fprintf(stderr, "%s: dynamic point %d rejected\n", file, k);

@@ -6,9 +6,10 @@
  *    frame has moved over the ground with the torso; since the standing foot stays on the
  *    ground, the shift is s_k = standing foot's P3 in phase k - its P3 in the reference pose
  *    (mean of both feet when both stand). Only x and y are used, torso yaw is not modelled.
- * 2. Ball offset. o = ball - nominal ball is clamped into a box in the kicking foot's frame
- *    (back 6 cm, forward 4 cm, outward 5 cm, inward 2 cm; see BK_PLAN_BOX_*), which is about
- *    what one leg can reach while the other stands; clamping sets BK_PLAN_BALL_CLAMPED.
+ * 2. Ball offset. o = ball - nominal ball is clamped into a coarse box in the kicking foot's
+ *    frame (back 6 cm, forward 4 cm, 5 cm either side; see BK_PLAN_BOX_*), which sets
+ *    BK_PLAN_BALL_CLAMPED. The per-target clamps of step 6 decide the real reach; the box only
+ *    keeps a far ball from dragging the targets around.
  * 3. Rotation. For target direction theta, d = (cos theta, sin theta). The authored end point
  *    relative to the nominal ball, r = P3 - (ball_nominal + s_k), is the kick frame for
  *    theta = 0; it is turned by theta about z and re-attached to the actual ball.
@@ -21,10 +22,15 @@
  * 5. P2 turns about P3 by theta, so the foot ends its curve moving along d. z stays as
  *    authored; only position curves are bent (rotation curves cannot be dynamic).
  * 6. Reach. A foot target is kept within the leg's reach: the ankle (sole + FootHeight, foot
- *    flat) at most BK_PLAN_LEG_REACH_M from that leg's hip joint, and the kicking foot at least
- *    BK_PLAN_FOOT_GAP_M sideways from the other foot. The lateral value is kept and x is
- *    shortened first, so the foot still meets the ball's line. Clamping sets
- *    BK_PLAN_BALL_CLAMPED. The IK reports anything that remains. */
+ *    flat) at most BK_PLAN_LEG_REACH_M from that leg's hip joint; the leg's roll angle
+ *    atan2(dy, -dz) of the hip-to-ankle line at most 0.369 rad either way (BK_PLAN_TAN_MAX_LEG_ROLL) (the
+ *    ankle roll must undo it to keep the sole flat, and both joints have limits); the kicking
+ *    foot at least BK_PLAN_FOOT_GAP_M sideways from the other foot. The lateral value is kept
+ *    where possible and x is shortened first, so the foot still meets the ball's line.
+ *    A clamped last target of a limb (the contact) sets BK_PLAN_BALL_CLAMPED; a clamped
+ *    earlier one (the wind-up: a kick turned by theta swings back along d, soon beyond the
+ *    leg's roll range) only shortens the swing and sets BK_PLAN_SWING_CLAMPED. The IK reports
+ *    anything that remains. */
 #include "bk_kick_planner.h"
 
 #include <stddef.h>
@@ -40,16 +46,21 @@
 #define BK_PLAN_HIP_OFFSET_Y_M BK_R(0.050)
 #define BK_PLAN_FOOT_HEIGHT_M BK_R(0.04519)
 #define BK_PLAN_LEG_REACH_M BK_R(0.1979)
+/* Leg roll bound: the smallest of the roll limits a flat-footed leg needs (NAO_FACTS.md: hip
+ * roll 0.379 rad inward, ankle roll 0.398 rad for an outward leg; the left leg mirrored),
+ * less 0.01 rad margin. Stored as its tangent, so the check needs no atan: tan(0.369). */
+#define BK_PLAN_TAN_MAX_LEG_ROLL BK_R(0.3868)
 /* Both inner half-widths (2 x 38 mm) plus 1 cm clearance: the feet never touch. */
 #define BK_PLAN_FOOT_GAP_M BK_R(0.086)
 /* Ball box, offsets from the nominal ball in the kicking foot's frame, m. With the forward
  * kick's end point 7 cm behind the ball and the leg's horizontal reach of about 14 cm at kick
- * height, 4 cm forward uses the reach up; 6 cm back still leaves a swing; 5 cm outward is the
- * lateral reach at kick height; 2 cm inward keeps the feet apart. */
+ * height, 4 cm forward uses the reach up; 6 cm back still leaves a swing. Sideways, a turned
+ * kick needs the ball up to ~4 cm inward or outward of the straight kick's line (the foot
+ * approaches from the side), so 5 cm either way. */
 #define BK_PLAN_BOX_BACK_M BK_R(0.06)
 #define BK_PLAN_BOX_FORWARD_M BK_R(0.04)
 #define BK_PLAN_BOX_OUTWARD_M BK_R(0.05)
-#define BK_PLAN_BOX_INWARD_M BK_R(0.02)
+#define BK_PLAN_BOX_INWARD_M BK_R(0.05)
 
 static int bk_plan_foot_of(int limb)
 {
@@ -127,8 +138,17 @@ static int bk_plan_clamp_reach(int foot, bk_vec3 *t, bk_vec3 other_foot)
         t->y = other_foot.y - BK_PLAN_FOOT_GAP_M;
         clamped = 1;
     }
-    /* Horizontal reach circle about the hip joint: keep y where possible, shorten x. */
+    /* Leg roll: |dy| <= tan(max roll) * |dz| of the hip-to-ankle line. */
     dy = t->y - hip_y;
+    {
+        const bk_real dy_max = BK_PLAN_TAN_MAX_LEG_ROLL * bk_fabs(az);
+        if (bk_fabs(dy) > dy_max) {
+            t->y = hip_y + (dy > BK_R(0.0) ? dy_max : -dy_max);
+            dy = t->y - hip_y;
+            clamped = 1;
+        }
+    }
+    /* Horizontal reach circle about the hip joint: keep y where possible, shorten x. */
     if (bk_fabs(dy) > rh) {
         t->y = hip_y + (dy > BK_R(0.0) ? rh : -rh);
         dy = t->y - hip_y;
@@ -145,7 +165,8 @@ static int bk_plan_clamp_reach(int foot, bk_vec3 *t, bk_vec3 other_foot)
 int bk_kick_plan(const bk_motion *m, bk_vec3 ball, bk_real direction_rad,
                  bk_dynamic_point out[BK_MAX_DYNAMIC_POINTS], int *count)
 {
-    int k, l, n = 0, flags = 0;
+    int k, l, i, n = 0, flags = 0;
+    int clamped[BK_MAX_DYNAMIC_POINTS];
     bk_vec3 offset, d;
     bk_real c, s, theta;
     if (count != NULL)
@@ -192,10 +213,10 @@ int bk_kick_plan(const bk_motion *m, bk_vec3 ball, bk_real direction_rad,
             }
             target = bk_v3_add(bk_v3_add(ball_nominal_k, offset), r);
             target.z = ph->p3[l].z;
+            clamped[n] = 0;
             if (foot >= 0) {
                 const int other = foot == BK_FOOT_LEFT ? BK_LIMB_RIGHT_FOOT_POS : BK_LIMB_LEFT_FOOT_POS;
-                if (bk_plan_clamp_reach(foot, &target, ph->p3[other]))
-                    flags |= BK_PLAN_BALL_CLAMPED;
+                clamped[n] = bk_plan_clamp_reach(foot, &target, ph->p3[other]);
             }
             out[n].phase = k;
             out[n].limb = l;
@@ -203,6 +224,16 @@ int bk_kick_plan(const bk_motion *m, bk_vec3 ball, bk_real direction_rad,
             out[n].direction_rad = theta;
             ++n;
         }
+    }
+    /* A clamped point matters for the ball only when it is its limb's last (the contact). */
+    for (i = 0; i < n; ++i) {
+        int j, last = 1;
+        if (!clamped[i])
+            continue;
+        for (j = i + 1; j < n; ++j)
+            if (out[j].limb == out[i].limb)
+                last = 0;
+        flags |= last ? BK_PLAN_BALL_CLAMPED : BK_PLAN_SWING_CLAMPED;
     }
     *count = n;
     return flags;

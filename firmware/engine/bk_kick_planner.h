@@ -12,9 +12,10 @@
  * is turned by the direction about z and attached to the actual ball; a foot's along-direction
  * offset is corrected by h(0) - h(theta), h the support distance of the sole outline (front
  * 114, back 48, inner 38, outer 48 mm); P2 turns about P3 by the direction; z stays as
- * authored. The ball offset is clamped into a box (back 6, forward 4, outward 5, inward 2 cm)
- * and foot targets into the leg's reach (BK_PLAN_BALL_CLAMPED). Rotation curves are never
- * bent. */
+ * authored. The ball offset is clamped into a box (back 6, forward 4, 5 cm either side)
+ * and foot targets into the leg's reach and roll range (BK_PLAN_BALL_CLAMPED for the ball and
+ * the contact target, BK_PLAN_SWING_CLAMPED for a shortened wind-up). Rotation curves are
+ * never bent. */
 #ifndef BK_KICK_PLANNER_H
 #define BK_KICK_PLANNER_H
 
@@ -23,10 +24,14 @@
 #define BK_MAX_DYNAMIC_POINTS 16
 
 enum bk_plan_flags {
-    BK_PLAN_BALL_CLAMPED = 1 << 0, /* the ball was out of reach: targets were clamped */
-    BK_PLAN_BAD_INPUT = 1 << 1     /* NULL or invalid motion (bk_motion_valid), non-finite ball
+    BK_PLAN_BALL_CLAMPED = 1 << 0, /* the ball was out of reach: the ball offset or a limb's
+                                      last dynamic target (the contact) was clamped */
+    BK_PLAN_BAD_INPUT = 1 << 1,    /* NULL or invalid motion (bk_motion_valid), non-finite ball
                                       or direction, more dynamic curves than
                                       BK_MAX_DYNAMIC_POINTS: no points produced, *count = 0 */
+    BK_PLAN_SWING_CLAMPED = 1 << 2 /* only an earlier target of a limb (the wind-up, e.g.
+                                      strike out) was shortened to stay in reach: the ball is
+                                      still met, with a shorter swing. Informational. */
 };
 
 /* ball: ball centre in the robot frame (m); direction_rad: the direction the ball should go,

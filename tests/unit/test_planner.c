@@ -91,7 +91,7 @@ static void test_moved_ball_moves_targets(void **state)
     bk_motion m;
     bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
     int n = 0;
-    const bk_vec3 ball = {0.15f, -0.07f, -0.19f}; /* 2 cm closer, 2 cm further out */
+    const bk_vec3 ball = {0.15f, -0.045f, -0.19f}; /* 2 cm closer, 5 mm further in */
     const bk_dynamic_point *dp;
     (void)state;
     kick_motion(&m, 0);
@@ -99,7 +99,7 @@ static void test_moved_ball_moves_targets(void **state)
     dp = find(p, n, 2, BK_LIMB_RIGHT_FOOT_POS);
     assert_non_null(dp);
     assert_true(fabs((double)dp->target.x - 0.08) < 1e-6);
-    assert_true(fabs((double)dp->target.y + 0.12) < 1e-6);
+    assert_true(fabs((double)dp->target.y + 0.095) < 1e-6);
     assert_true(dp->target.z == m.phases[2].p3[BK_LIMB_RIGHT_FOOT_POS].z); /* z as authored */
 }
 
@@ -138,28 +138,35 @@ static void test_contact_distance_is_kept_for_any_direction(void **state)
     /* For directions the leg can serve without clamping, the outline's reach along d past the
      * ball centre stays what it is at 0 deg: h(theta) + (target - ball) . d = const. */
     const double front = 0.114, back = 0.048, inner = 0.038, outer = 0.048;
-    /* (direction, ball x, ball y): balls the leg reaches for that direction. Kicking to the
-     * right with the right foot needs the ball further out, or the foot would have to come
-     * from beside the standing foot (the gap clamp). */
-    const double cases[][3] = {{-0.6, 0.12, -0.09}, {-0.3, 0.12, -0.09}, {0.0, 0.12, -0.05},
-                               {0.25, 0.12, -0.05}, {0.5, 0.12, -0.05}, {0.8, 0.12, -0.05},
-                               {1.5707963, 0.115, -0.05}};
+    /* For each direction, search balls (1 mm grid) the leg can serve without any clamp; one
+     * must exist, and there the contact distance is kept. The search is needed because the
+     * lateral room of the kicking foot is small (the roll range and the gap to the standing
+     * foot leave about 2.4 cm), so each direction has its own ball region. */
+    const double thetas[] = {-0.6, -0.3, -0.1, 0.0, 0.1, 0.3, 0.6, 1.0, 1.5707963};
     bk_motion m;
     size_t i;
     (void)state;
     kick_motion(&m, 1);
-    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
-        bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
-        int n = 0;
-        const double th = cases[i][0], dx = cos(th), dy = sin(th);
-        const bk_vec3 ball = {(bk_real)cases[i][1], (bk_real)cases[i][2], -0.1925f};
+    for (i = 0; i < sizeof thetas / sizeof thetas[0]; ++i) {
+        const double th = thetas[i], dx = cos(th), dy = sin(th);
         const double h = (dx >= 0 ? front * dx : -back * dx) + (dy >= 0 ? inner * dy : -outer * dy);
-        double reach;
-        /* The ball in the kick phase's frame is 5 cm further right (the mass shift). */
-        assert_int_equal(bk_kick_plan(&m, ball, (bk_real)th, p, &n), 0);
-        reach = h + ((double)p[0].target.x - cases[i][1]) * dx +
-                ((double)p[0].target.y - (cases[i][2] - 0.05)) * dy;
-        assert_true(fabs(reach - (0.114 - 0.07)) < 1e-5);
+        int found = 0, bx, by;
+        for (bx = 110; bx <= 210 && !found; bx += 1)
+            for (by = -100; by <= 0 && !found; by += 1) {
+                bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
+                int n = 0;
+                const bk_vec3 ball = {(bk_real)(bx * 1e-3), (bk_real)(by * 1e-3), -0.1925f};
+                double reach;
+                if (bk_kick_plan(&m, ball, (bk_real)th, p, &n) != 0)
+                    continue;
+                /* The ball in the kick phase's frame is 5 cm further right (the mass shift). */
+                reach = h + ((double)p[0].target.x - (double)ball.x) * dx +
+                        ((double)p[0].target.y - ((double)ball.y - 0.05)) * dy;
+                assert_true(fabs(reach - (0.114 - 0.07)) < 1e-5);
+                found = 1;
+            }
+        if (!found)
+            fail_msg("no ball the leg can serve for direction %g rad", th);
     }
 }
 
@@ -189,8 +196,30 @@ static void test_far_ball_is_clamped_and_reachable(void **state)
             assert_true((double)p[i].target.y <= -0.086 + 1e-6);
         }
     }
-    /* Inward beyond the box (towards the standing foot) is clamped too. */
+    /* Inward (towards the standing foot): the gap clamp keeps the feet apart. */
     assert_true(bk_kick_plan(&m, bk_v3(0.17f, 0.0f, -0.19f), BK_R(0.0), p, &n) & BK_PLAN_BALL_CLAMPED);
+    for (i = 0; i < n; ++i)
+        assert_true((double)p[i].target.y <= -0.086 + 1e-6);
+}
+
+static void test_shortened_wind_up_is_not_a_ball_clamp(void **state)
+{
+    /* A slightly turned kick: the strike-out point, 24 cm behind the ball along d, leaves the
+     * leg's roll range and is shortened (SWING), while the contact target is met exactly. */
+    bk_motion full, kick_only;
+    bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS], q[BK_MAX_DYNAMIC_POINTS];
+    int n = 0, nq = 0;
+    const bk_vec3 ball = {0.15f, -0.05f, -0.1925f};
+    (void)state;
+    kick_motion(&full, 0);
+    kick_motion(&kick_only, 1);
+    assert_int_equal(bk_kick_plan(&full, ball, BK_R(0.1), p, &n), BK_PLAN_SWING_CLAMPED);
+    assert_int_equal(bk_kick_plan(&kick_only, ball, BK_R(0.1), q, &nq), 0);
+    assert_int_equal(n, 2);
+    assert_true(d3(p[1].target, q[0].target) < 1e-7);
+    assert_true(leg_extension(p[0].target, BK_FOOT_RIGHT) <= 0.1979 + 1e-6);
+    /* |dy| <= tan(0.369) |dz| of the hip-to-ankle line: the flat foot's roll stays in range. */
+    assert_true(fabs((double)p[0].target.y + 0.05) <= 0.3868 * fabs((double)p[0].target.z + 0.04519) + 1e-6);
 }
 
 static void test_bad_input(void **state)
@@ -284,6 +313,7 @@ int main(void)
         cmocka_unit_test(test_side_kick_90_deg),
         cmocka_unit_test(test_contact_distance_is_kept_for_any_direction),
         cmocka_unit_test(test_far_ball_is_clamped_and_reachable),
+        cmocka_unit_test(test_shortened_wind_up_is_not_a_ball_clamp),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_mirrored_motion_kicks_with_the_left_foot),
         cmocka_unit_test(test_kick_forward_file),
