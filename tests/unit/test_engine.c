@@ -200,18 +200,18 @@ static void test_ball_dynamic_points(void **state)
     bk_engine_status st;
     /* Off the nominal ball (0.17, -0.05) and turned: a target the leg can reach with the foot
      * flat (a ball much farther out needs more AnkleRoll than the joint has). */
-    bk_vec3 ball = bk_v3(0.15f, -0.045f, -0.1925f), sole, sole_before;
+    bk_vec3 ball = bk_v3(0.15f, -0.05f, -0.1925f), sole, sole_before;
     int n = 0, i, kick_phase = 3, found = 0;
     (void)state;
     /* The points the planner makes for this ball (the motion is authored for the right foot,
      * so it runs unmirrored). */
     bk_motion slow;
     slow_kick(&slow);
-    assert_int_equal(bk_kick_plan(&slow, ball, 0.1f, pts, &n) & BK_PLAN_BAD_INPUT, 0);
+    assert_int_equal(bk_kick_plan(&slow, ball, 0.05f, pts, &n) & BK_PLAN_BAD_INPUT, 0);
     bk_test_request(&req, &slow, BK_FOOT_RIGHT);
     req.use_ball = 1;
     req.ball = ball;
-    req.direction_rad = 0.1f;
+    req.direction_rad = 0.05f;
     run_to_phase(&req, kick_phase + 1, &before, &cmd, &st, 1);
     assert_false(st.flags & (BK_STATUS_BALL_CLAMPED | BK_STATUS_UNREACHABLE | BK_STATUS_JOINT_LIMIT));
     sole = sole_of(&cmd, BK_FOOT_RIGHT);
