@@ -10,7 +10,8 @@
  * - Foot rotation: (roll, pitch, yaw) of the sole frame relative to the torso frame, radians,
  *   R = Rz(yaw) Ry(pitch) Rx(roll) (bk_m3_from_rpy). Stored in a bk_vec3 as (x=roll, y=pitch,
  *   z=yaw).
- * - Hand position: the hand point of the kinematic model (bk_robot_model.h). */
+ * - Hand position: the hand point, HandOffsetX (57.75 mm) beyond WristYaw on its axis
+ *   (exact definition in bk_kinematics.h). */
 #ifndef BK_LIMB_H
 #define BK_LIMB_H
 
