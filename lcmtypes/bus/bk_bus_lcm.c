@@ -1,0 +1,210 @@
+/* bk_bus_lcm.c - the bus over LCM 1.3.1. Channels are subscribed raw and decoded here, not by
+ * lcm-gen's typed subscribe, so a packet of the wrong size, fingerprint or content is counted
+ * and dropped instead of reaching (or crashing) the generated decoder. Every type has only
+ * fixed-size fields, so a valid packet has exactly one length: anything else is refused before
+ * decoding. */
+#define _POSIX_C_SOURCE 200809L
+#include "bk_bus_impl.h"
+
+#include <errno.h>
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <lcm/lcm.h>
+
+/* Largest encoded message of the contract is the sensor frame (< 1 KiB); room to spare. */
+#define BK_BUS_LCM_BUF 4096
+/* Messages handled per bk_bus_wait at most, so one call stays bounded under a flood. */
+#define BK_BUS_LCM_MAX_BATCH 256
+
+static const char *const channel_names[BK_BUS_NUM_CHANNELS] = {
+    "BEZKICK_SENSORS", "BEZKICK_COMMAND", "BEZKICK_KICK_REQUEST", "BEZKICK_STATUS"};
+
+struct bk_bus_lcm;
+
+typedef struct {
+    bk_bus *b;
+    int channel;
+} chan_ctx;
+
+struct bk_bus_lcm {
+    lcm_t *lcm;
+    lcm_subscription_t *sub[BK_BUS_NUM_CHANNELS];
+    chan_ctx ctx[BK_BUS_NUM_CHANNELS];
+    int size[BK_BUS_NUM_CHANNELS]; /* the one valid encoded size per channel, bytes */
+};
+
+static int encoded_size(int channel, const void *m)
+{
+    switch (channel) {
+    case BK_BUS_SENSORS: return bezkick_sensor_frame_t_encoded_size(m);
+    case BK_BUS_COMMAND: return bezkick_joint_command_t_encoded_size(m);
+    case BK_BUS_KICK_REQUEST: return bezkick_kick_request_t_encoded_size(m);
+    case BK_BUS_STATUS: return bezkick_engine_status_t_encoded_size(m);
+    default: return -1;
+    }
+}
+
+static int encode(int channel, void *buf, int len, const void *m)
+{
+    switch (channel) {
+    case BK_BUS_SENSORS: return bezkick_sensor_frame_t_encode(buf, 0, len, m);
+    case BK_BUS_COMMAND: return bezkick_joint_command_t_encode(buf, 0, len, m);
+    case BK_BUS_KICK_REQUEST: return bezkick_kick_request_t_encode(buf, 0, len, m);
+    case BK_BUS_STATUS: return bezkick_engine_status_t_encode(buf, 0, len, m);
+    default: return -1;
+    }
+}
+
+static int decode(int channel, const void *buf, int len, bk_bus_msg *m)
+{
+    switch (channel) {
+    case BK_BUS_SENSORS: return bezkick_sensor_frame_t_decode(buf, 0, len, &m->sensors);
+    case BK_BUS_COMMAND: return bezkick_joint_command_t_decode(buf, 0, len, &m->command);
+    case BK_BUS_KICK_REQUEST:
+        return bezkick_kick_request_t_decode(buf, 0, len, &m->kick_request);
+    case BK_BUS_STATUS: return bezkick_engine_status_t_decode(buf, 0, len, &m->status);
+    default: return -1;
+    }
+}
+
+static void on_raw(const lcm_recv_buf_t *rbuf, const char *channel_name, void *user)
+{
+    const chan_ctx *c = user;
+    const struct bk_bus_lcm *l = c->b->lcm;
+    bk_bus_msg m;
+    int n;
+    (void)channel_name;
+    if (rbuf->data_size > (uint32_t)l->size[c->channel]) {
+        bk_bus_drop(c->b, c->channel, BK_BUS_DROP_OVERSIZED);
+        return;
+    }
+    if (rbuf->data_size < (uint32_t)l->size[c->channel]) {
+        bk_bus_drop(c->b, c->channel, BK_BUS_DROP_UNDECODABLE);
+        return;
+    }
+    memset(&m, 0, sizeof m);
+    n = decode(c->channel, rbuf->data, (int)rbuf->data_size, &m);
+    if (n != l->size[c->channel]) { /* wrong fingerprint or short read */
+        bk_bus_drop(c->b, c->channel, BK_BUS_DROP_UNDECODABLE);
+        return;
+    }
+    bk_bus_deliver(c->b, c->channel, &m);
+}
+
+int bk_bus_lcm_open(bk_bus *b, const bk_bus_config *cfg, char *err, size_t errlen)
+{
+    struct bk_bus_lcm *l = calloc(1, sizeof *l);
+    bk_bus_msg zero;
+    int ch;
+    if (!l) {
+        snprintf(err, errlen, "lcm: out of memory");
+        return -1;
+    }
+    memset(&zero, 0, sizeof zero);
+    for (ch = 0; ch < BK_BUS_NUM_CHANNELS; ++ch) {
+        l->size[ch] = encoded_size(ch, &zero);
+        if (l->size[ch] <= 0 || l->size[ch] > BK_BUS_LCM_BUF) {
+            snprintf(err, errlen, "lcm: channel %s: encoded size %d out of range",
+                     channel_names[ch], l->size[ch]);
+            free(l);
+            return -1;
+        }
+    }
+    /* NULL lets LCM use $LCM_DEFAULT_URL or its built-in default. */
+    l->lcm = lcm_create(cfg->lcm_url);
+    if (!l->lcm) {
+        snprintf(err, errlen, "lcm: cannot open '%s' (bad URL, or no multicast route?)",
+                 cfg->lcm_url ? cfg->lcm_url : "default URL");
+        free(l);
+        return -1;
+    }
+    b->lcm = l;
+    for (ch = 0; ch < BK_BUS_NUM_CHANNELS; ++ch) {
+        if (!bk_bus_wants(b, ch))
+            continue;
+        l->ctx[ch].b = b;
+        l->ctx[ch].channel = ch;
+        l->sub[ch] = lcm_subscribe(l->lcm, channel_names[ch], on_raw, &l->ctx[ch]);
+        if (!l->sub[ch]) {
+            snprintf(err, errlen, "lcm: cannot subscribe to %s", channel_names[ch]);
+            bk_bus_lcm_close(b);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void bk_bus_lcm_close(bk_bus *b)
+{
+    struct bk_bus_lcm *l = b->lcm;
+    int ch;
+    if (!l)
+        return;
+    for (ch = 0; ch < BK_BUS_NUM_CHANNELS; ++ch)
+        if (l->sub[ch])
+            lcm_unsubscribe(l->lcm, l->sub[ch]);
+    lcm_destroy(l->lcm);
+    free(l);
+    b->lcm = NULL;
+}
+
+int bk_bus_lcm_publish(bk_bus *b, int channel, const void *m)
+{
+    unsigned char buf[BK_BUS_LCM_BUF];
+    int n;
+    if (channel < 0 || channel >= BK_BUS_NUM_CHANNELS) {
+        errno = EINVAL;
+        return -1;
+    }
+    n = encode(channel, buf, (int)sizeof buf, m);
+    if (n != b->lcm->size[channel]) {
+        errno = EINVAL;
+        return -1;
+    }
+    return lcm_publish(b->lcm->lcm, channel_names[channel], buf, (unsigned int)n) < 0 ? -1 : 0;
+}
+
+/* Readiness of LCM's notification fd without blocking past timeout_ms. 1 ready, 0 timeout,
+ * -1 error (errno kept, EINTR included). */
+static int wait_fd(int fd, int timeout_ms)
+{
+    struct pollfd p;
+    int r;
+    p.fd = fd;
+    p.events = POLLIN;
+    p.revents = 0;
+    r = poll(&p, 1, timeout_ms);
+    if (r < 0)
+        return -1;
+    if (r > 0 && (p.revents & (POLLERR | POLLNVAL))) {
+        errno = EIO;
+        return -1;
+    }
+    return r > 0;
+}
+
+int bk_bus_lcm_wait(bk_bus *b, int timeout_ms)
+{
+    int fd = lcm_get_fileno(b->lcm->lcm);
+    int r, i;
+    b->handled = 0;
+    r = wait_fd(fd, timeout_ms);
+    if (r <= 0)
+        return r;
+    /* Drain what is queued now, bounded; lcm_handle dispatches one packet per call. */
+    for (i = 0; i < BK_BUS_LCM_MAX_BATCH; ++i) {
+        if (i > 0) {
+            r = wait_fd(fd, 0);
+            if (r < 0 && errno == EINTR)
+                break; /* report what was handled; the signal is seen on the next call */
+            if (r <= 0)
+                break;
+        }
+        if (lcm_handle(b->lcm->lcm) != 0)
+            return b->handled > 0 ? b->handled : -1;
+    }
+    return b->handled;
+}

@@ -1,0 +1,92 @@
+# mk/runtime.mk - the transport library (lcmtypes/bus), bezkickd, bezkick-kick, their tests
+# and the latency bench. Owner: runtime.
+#
+# For other parts (mk/sim.mk): link $(BUS_LIB) with $(BUS_LIBS); compile with $(BUS_CFLAGS);
+# make objects that include bk_bus.h depend (order-only) on $(BUS_GEN) so the lcm-gen headers
+# exist first.
+
+GEN := $(BUILD)/gen
+LCM_TYPES := $(sort $(wildcard lcmtypes/*.lcm))
+LCM_GEN_DIR := $(GEN)/lcm
+LCM_GEN_C := $(patsubst lcmtypes/%.lcm,$(LCM_GEN_DIR)/bezkick_%.c,$(LCM_TYPES))
+LCM_GEN_STAMP := $(LCM_GEN_DIR)/.stamp
+BUS_GEN_DIR := $(GEN)/bus
+DDS_GEN_DIR := $(GEN)/dds
+DDS_GEN_STAMP := $(DDS_GEN_DIR)/.stamp
+BUS_FIELDS_STAMP := $(BUS_GEN_DIR)/.stamp
+BUS_GEN := $(LCM_GEN_STAMP) $(BUS_FIELDS_STAMP) $(DDS_GEN_STAMP)
+
+BUS_DIR := lcmtypes/bus
+BUS_SRC := $(sort $(wildcard $(BUS_DIR)/*.c))
+BUS_HDR := $(wildcard $(BUS_DIR)/*.h)
+BUS_LIB := $(BUILD)/host/libbezkick_bus.a
+BUS_CFLAGS := -I$(BUS_DIR) -I$(LCM_GEN_DIR)
+BUS_LIBS := -llcm -lddsc -lpthread
+BUS_WARN := -std=c99 -Wall -Wextra -Wpedantic -Wshadow -Werror -D_POSIX_C_SOURCE=200809L
+BUS_INC := -I$(BUS_DIR) -I$(LCM_GEN_DIR) -I$(BUS_GEN_DIR) -I$(DDS_GEN_DIR)
+# Generated code is compiled without warnings: it is not ours to fix (lcm-gen compares
+# function and object pointers, idlc output is not -Wpedantic clean).
+GEN_CFLAGS := -std=gnu99 -w
+
+# lcm-gen: the four C types, regenerated when any .lcm changes.
+$(LCM_GEN_STAMP): $(LCM_TYPES) | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	lcm-gen -c --c-cpath $(@D) --c-hpath $(@D) $(LCM_TYPES)
+	@touch $@
+$(LCM_GEN_C): $(LCM_GEN_STAMP)
+
+# tools/lcm2idl.py: the finite checks (both transports) and the DDS IDL + converters.
+$(BUS_FIELDS_STAMP): $(LCM_TYPES) tools/lcm2idl.py | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(PYTHON) tools/lcm2idl.py $(LCM_TYPES) --fields-h $(@D)/bk_bus_fields.h --fields-c $(@D)/bk_bus_fields.c
+	@touch $@
+$(BUS_GEN_DIR)/bk_bus_fields.c: $(BUS_FIELDS_STAMP)
+
+$(DDS_GEN_STAMP): $(LCM_TYPES) tools/lcm2idl.py | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(PYTHON) tools/lcm2idl.py $(LCM_TYPES) --idl $(@D)/bezkick.idl --idl-header bezkick.h \
+	  --conv-h $(@D)/bk_bus_dds_conv.h --conv-c $(@D)/bk_bus_dds_conv.c
+	cd $(@D) && idlc bezkick.idl
+	@touch $@
+$(DDS_GEN_DIR)/bezkick.c $(DDS_GEN_DIR)/bk_bus_dds_conv.c: $(DDS_GEN_STAMP)
+
+BUS_GEN_SRC := $(LCM_GEN_C) $(BUS_GEN_DIR)/bk_bus_fields.c $(DDS_GEN_DIR)/bezkick.c \
+	$(DDS_GEN_DIR)/bk_bus_dds_conv.c
+
+# One bus library per variant that links programs: host, asan (tests), nao-v6.
+define bus_rules
+$(BUILD)/$(1)/bus/%.o: $(BUS_DIR)/%.c $(BUS_HDR) | $(BUS_GEN)
+	@mkdir -p $$(@D)
+	$$(CC) $$(BUS_WARN) $$(CFLAGS_$(1)) $$(BUS_INC) -c $$< -o $$@
+$(BUILD)/$(1)/bus/gen/%.o: $(GEN)/%.c | $(BUS_GEN)
+	@mkdir -p $$(@D)
+	$$(CC) $$(GEN_CFLAGS) $$(CFLAGS_$(1)) $$(BUS_INC) -c $$< -o $$@
+$(BUILD)/$(1)/libbezkick_bus.a: $(patsubst $(BUS_DIR)/%.c,$(BUILD)/$(1)/bus/%.o,$(BUS_SRC)) \
+	  $(patsubst $(GEN)/%.c,$(BUILD)/$(1)/bus/gen/%.o,$(BUS_GEN_SRC))
+	@rm -f $$@
+	$$(AR) rcs $$@ $$^
+endef
+$(foreach v,host asan nao-v6,$(eval $(call bus_rules,$(v))))
+
+bus: $(BUS_LIB)
+ALL_TARGETS += bus
+
+# ---------------------------------------------------------------------------- runtime tests
+# Each test program is built against the asan bus library; every run is wrapped in
+# tools/netns-run.sh so no packet leaves the machine.
+RT_TEST_DIR := tests/runtime
+RT_CFLAGS := -std=c99 -Wall -Wextra -Wshadow -Werror -D_POSIX_C_SOURCE=200809L $(BUS_INC) \
+	-I$(ENGINE_DIR) -I$(LOADER_DIR) -I$(RT_TEST_DIR)
+RT_ASAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+$(BUILD)/asan/rt/test_bus: $(RT_TEST_DIR)/test_bus.c $(BUILD)/asan/libbezkick_bus.a
+	@mkdir -p $(@D)
+	$(CC) $(RT_CFLAGS) $(CFLAGS_asan) $< $(BUILD)/asan/libbezkick_bus.a $(LDFLAGS_asan) \
+	  $(BUS_LIBS) -lcmocka -o $@
+
+check-runtime-bus: $(BUILD)/asan/rt/test_bus
+	tools/netns-run.sh env $(RT_ASAN_ENV) $<
+CHECK_TARGETS += check-runtime-bus
+
+.PHONY: bus check-runtime-bus
