@@ -13,6 +13,7 @@ import argparse
 import json
 import math
 import os
+import shlex
 import sys
 import time
 
@@ -516,12 +517,15 @@ def main(argv=None):
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "experiments"),
                     help="per-trial outcome, trace and log files")
     ap.add_argument("--transport", default="lcm", choices=["lcm", "dds"])
+    ap.add_argument("--firmware", help="firmware command line instead of build/bin/bezkickd "
+                    "--motions motions (for diagnosis)")
     a = ap.parse_args(argv)
     if a.trials is not None and a.trials < 1:
         ap.error("--trials must be at least 1")
     sil_run.install_signal_handlers()
+    kw = {"firmware_cmd": shlex.split(a.firmware)} if a.firmware else {}
     try:
-        res, errors = run(a.only, a.trials, a.out, a.transport, a.work)
+        res, errors = run(a.only, a.trials, a.out, a.transport, a.work, kw)
     except sil_run.SilError as e:
         print("experiments: %s" % e, file=sys.stderr)
         return 2
