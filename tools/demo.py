@@ -16,6 +16,7 @@ import csv
 import io
 import math
 import os
+import shlex
 import subprocess
 import sys
 
@@ -104,6 +105,8 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--transport", default="lcm", choices=["lcm", "dds"])
     ap.add_argument("--out", default=OUT_DIR)
+    ap.add_argument("--firmware", help="firmware command line instead of build/bin/bezkickd "
+                    "--motions motions (for diagnosis)")
     a = ap.parse_args(argv)
     sil_run.install_signal_handlers()
     import experiments
@@ -113,7 +116,8 @@ def main(argv=None):
     spec = {"name": "kick", "scenario": "kick", "motion": a.motion, "foot": a.foot,
             "ball": nominal, "target_angle_deg": a.target_angle, "balance": True, "seed": a.seed}
     try:
-        r = sil_run.run_batch([spec], a.out, transport=a.transport)[0]
+        kw = {"firmware_cmd": shlex.split(a.firmware)} if a.firmware else {}
+        r = sil_run.run_batch([spec], a.out, transport=a.transport, **kw)[0]
         if r["error"] or r["outcome"] is None:
             print("demo: the kick did not run: %s" % r["error"], file=sys.stderr)
             return 2
