@@ -71,6 +71,39 @@ $(foreach v,host asan nao-v6,$(eval $(call bus_rules,$(v))))
 bus: $(BUS_LIB)
 ALL_TARGETS += bus
 
+# ---------------------------------------------------------------------------- bezkickd
+# host: build/bin/bezkickd, bezkick-kick; nao-v6: build/nao-v6/bin/bezkickd (make nao);
+# asan: build/asan/bin/bezkickd, used by the runtime tests.
+RT_DIR := firmware/runtime
+RT_LIB_SRC := $(filter-out $(RT_DIR)/bezkickd.c $(RT_DIR)/bezkick_kick.c,$(sort $(wildcard $(RT_DIR)/*.c)))
+RT_HDR := $(wildcard $(RT_DIR)/*.h)
+RT_WARN := -std=c99 -Wall -Wextra -Wpedantic -Wshadow -Werror -D_POSIX_C_SOURCE=200809L
+RT_INC := -I$(RT_DIR) $(BUS_INC) -I$(ENGINE_DIR) -I$(LOADER_DIR)
+
+define rt_rules
+$(BUILD)/$(1)/runtime/%.o: $(RT_DIR)/%.c $(RT_HDR) $(BUS_HDR) $(ENGINE_HDR) $(wildcard $(LOADER_DIR)/*.h) | $(BUS_GEN)
+	@mkdir -p $$(@D)
+	$$(CC) $$(RT_WARN) $$(CFLAGS_$(1)) $$(RT_INC) -c $$< -o $$@
+$(BUILD)/$(1)/libbezkick_runtime.a: $(patsubst $(RT_DIR)/%.c,$(BUILD)/$(1)/runtime/%.o,$(RT_LIB_SRC))
+	@rm -f $$@
+	$$(AR) rcs $$@ $$^
+$(BUILD)/$(1)/bin/bezkickd: $(BUILD)/$(1)/runtime/bezkickd.o $(BUILD)/$(1)/libbezkick_runtime.a \
+	  $(BUILD)/$(1)/libbezkick_loader.a $(BUILD)/$(1)/libbezkick.a $(BUILD)/$(1)/libbezkick_bus.a
+	@mkdir -p $$(@D)
+	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(BUS_LIBS) -lcjson -lm -o $$@
+$(BUILD)/$(1)/bin/bezkick-kick: $(BUILD)/$(1)/runtime/bezkick_kick.o $(BUILD)/$(1)/libbezkick_bus.a
+	@mkdir -p $$(@D)
+	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(BUS_LIBS) -lm -o $$@
+endef
+$(foreach v,host asan nao-v6,$(eval $(call rt_rules,$(v))))
+
+$(BIN)/bezkickd: $(BUILD)/host/bin/bezkickd | $(BIN)
+	cp $< $@
+$(BIN)/bezkick-kick: $(BUILD)/host/bin/bezkick-kick | $(BIN)
+	cp $< $@
+ALL_TARGETS += $(BIN)/bezkickd $(BIN)/bezkick-kick
+nao: $(BUILD)/nao-v6/bin/bezkickd
+
 # ---------------------------------------------------------------------------- runtime tests
 # Each test program is built against the asan bus library; every run is wrapped in
 # tools/netns-run.sh so no packet leaves the machine.

@@ -1,0 +1,260 @@
+/* bezkick-kick - send one kick request to bezkickd and follow its status until the kick ends.
+ * Options: bezkick-kick --help. Exit: 0 the kick ran to its end, 1 transport error, 2 usage,
+ * 3 refused (the reason is printed), 4 timed out (no bezkickd, or the kick did not end). */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "bk_bus.h"
+
+enum { KICK_DONE = 0, KICK_TRANSPORT = 1, KICK_USAGE = 2, KICK_REFUSED = 3, KICK_TIMEOUT = 4 };
+
+typedef struct {
+    int have;      /* a status arrived since the last look */
+    int any;       /* any status arrived at all */
+    bezkick_engine_status_t st;
+} watch;
+
+static volatile sig_atomic_t g_stop = 0;
+static void on_stop(int sig) { g_stop = sig; }
+
+static void on_status(void *c, const bezkick_engine_status_t *m)
+{
+    watch *w = c;
+    w->st = *m;
+    w->have = 1;
+    w->any = 1;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: bezkick-kick [options]\n"
+            "  --motion NAME        motion to run (default kick_forward)\n"
+            "  --foot left|right    kicking foot (default right)\n"
+            "  --ball X,Y[,Z]       ball centre in the robot frame, m (Z default -0.1925, a 5 cm\n"
+            "                       ball on the ground); without it the motion runs as authored\n"
+            "  --direction DEG      target direction in degrees, 0 straight, +90 to the left\n"
+            "  --direction-rad RAD  the same in radians\n"
+            "  --no-balance         COM and gyro balancing off (--no-com, --no-gyro: one of them)\n"
+            "  --id N               request id (default: from the clock)\n"
+            "  --transport lcm|dds  (default lcm)   --lcm-url URL   --dds-domain N\n"
+            "  --timeout S          give up after S seconds (default 15)\n"
+            "exit codes: 0 kick done, 1 transport error, 2 usage, 3 refused, 4 timeout\n");
+}
+
+static const char *state_name(int s)
+{
+    switch (s) {
+    case BEZKICK_ENGINE_STATUS_T_STATE_STAND: return "stand";
+    case BEZKICK_ENGINE_STATUS_T_STATE_RUNNING: return "running";
+    case BEZKICK_ENGINE_STATUS_T_STATE_DONE: return "done";
+    case BEZKICK_ENGINE_STATUS_T_STATE_HOLD: return "hold (sensors stale)";
+    default: return "?";
+    }
+}
+
+static int parse_double(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    return (errno || end == s || *end || !isfinite(*out)) ? -1 : 0;
+}
+
+int main(int argc, char **argv)
+{
+    bk_bus_config cfg;
+    bk_bus_handlers h;
+    bezkick_kick_request_t q;
+    watch w;
+    const char *motion = "kick_forward";
+    double timeout = 15.0, t0, last_send = 0.0, dir = 0.0;
+    char err[512], *end;
+    int i, sends = 0, accepted = 0, seen_running = 0, last_phase = -2, last_state = -1;
+    int32_t rejected_before = -1;
+    long long id = (long long)(now_s() * 1000.0) % 1000000000LL;
+    bk_bus *bus;
+    struct sigaction sa;
+
+    memset(&cfg, 0, sizeof cfg);
+    memset(&q, 0, sizeof q);
+    memset(&w, 0, sizeof w);
+    cfg.transport = BK_BUS_LCM;
+    q.kicking_foot = BEZKICK_KICK_REQUEST_T_FOOT_RIGHT;
+    q.com_balance = 1;
+    q.gyro_balance = 1;
+    for (i = 1; i < argc; ++i) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return KICK_DONE;
+        }
+        if (strcmp(a, "--no-balance") == 0) { q.com_balance = q.gyro_balance = 0; continue; }
+        if (strcmp(a, "--no-com") == 0) { q.com_balance = 0; continue; }
+        if (strcmp(a, "--no-gyro") == 0) { q.gyro_balance = 0; continue; }
+        if (!v) {
+            fprintf(stderr, "bezkick-kick: %s: unknown option or missing value\n", a);
+            return KICK_USAGE;
+        }
+        ++i;
+        if (strcmp(a, "--motion") == 0) {
+            if (strlen(v) == 0 || strlen(v) > 31) {
+                fprintf(stderr, "bezkick-kick: --motion: 1..31 characters\n");
+                return KICK_USAGE;
+            }
+            motion = v;
+        } else if (strcmp(a, "--foot") == 0) {
+            if (strcmp(v, "left") == 0) q.kicking_foot = BEZKICK_KICK_REQUEST_T_FOOT_LEFT;
+            else if (strcmp(v, "right") == 0) q.kicking_foot = BEZKICK_KICK_REQUEST_T_FOOT_RIGHT;
+            else { fprintf(stderr, "bezkick-kick: --foot left|right\n"); return KICK_USAGE; }
+        } else if (strcmp(a, "--ball") == 0) {
+            double b[3] = {0.0, 0.0, -0.1925};
+            int n = 0;
+            const char *p = v;
+            while (n < 3) {
+                b[n] = strtod(p, &end);
+                if (end == p || !isfinite(b[n]))
+                    break;
+                ++n;
+                if (*end == ',') p = end + 1;
+                else break;
+            }
+            if (n < 2 || *end != '\0') {
+                fprintf(stderr, "bezkick-kick: --ball X,Y[,Z] in metres\n");
+                return KICK_USAGE;
+            }
+            q.use_ball = 1;
+            for (n = 0; n < 3; ++n)
+                q.ball_position[n] = (float)b[n];
+        } else if (strcmp(a, "--direction") == 0 || strcmp(a, "--direction-rad") == 0) {
+            if (parse_double(v, &dir) != 0) {
+                fprintf(stderr, "bezkick-kick: %s: a number\n", a);
+                return KICK_USAGE;
+            }
+            if (strcmp(a, "--direction") == 0)
+                dir *= 3.14159265358979323846 / 180.0;
+            q.target_direction = (float)dir;
+        } else if (strcmp(a, "--id") == 0) {
+            id = strtoll(v, &end, 10);
+            if (*end || end == v) { fprintf(stderr, "bezkick-kick: --id: an integer\n"); return KICK_USAGE; }
+        } else if (strcmp(a, "--transport") == 0) {
+            if (strcmp(v, "lcm") == 0) cfg.transport = BK_BUS_LCM;
+            else if (strcmp(v, "dds") == 0) cfg.transport = BK_BUS_DDS;
+            else { fprintf(stderr, "bezkick-kick: --transport lcm|dds\n"); return KICK_USAGE; }
+        } else if (strcmp(a, "--lcm-url") == 0) {
+            cfg.lcm_url = v;
+        } else if (strcmp(a, "--dds-domain") == 0) {
+            long d = strtol(v, &end, 10);
+            if (*end || end == v || d < 0 || d > 232) { fprintf(stderr, "bezkick-kick: --dds-domain 0..232\n"); return KICK_USAGE; }
+            cfg.dds_domain = (int)d;
+        } else if (strcmp(a, "--timeout") == 0) {
+            if (parse_double(v, &timeout) != 0 || timeout <= 0.0) {
+                fprintf(stderr, "bezkick-kick: --timeout: seconds > 0\n");
+                return KICK_USAGE;
+            }
+        } else {
+            fprintf(stderr, "bezkick-kick: %s: unknown option\n", a);
+            usage(stderr);
+            return KICK_USAGE;
+        }
+    }
+    q.request_id = id;
+    for (i = 0; motion[i] && i < 31; ++i)
+        q.motion[i] = (int8_t)motion[i];
+
+    memset(&h, 0, sizeof h);
+    h.ctx = &w;
+    h.on_status = on_status;
+    bus = bk_bus_open(&cfg, &h, err, sizeof err);
+    if (!bus) {
+        fprintf(stderr, "bezkick-kick: %s\n", err);
+        return KICK_TRANSPORT;
+    }
+    memset(&sa, 0, sizeof sa);
+    sigemptyset(&sa.sa_mask);
+    sa.sa_handler = on_stop;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    t0 = now_s();
+    while (!g_stop && now_s() - t0 < timeout) {
+        int r = bk_bus_wait(bus, 20);
+        if (r < 0 && errno != EINTR) {
+            fprintf(stderr, "bezkick-kick: transport failed: %s\n", strerror(errno));
+            bk_bus_close(bus);
+            return KICK_TRANSPORT;
+        }
+        /* Send once bezkickd is heard (so DDS has matched), again after 0.5 s of silence. */
+        if (!accepted && w.any && (sends == 0 || (now_s() - last_send > 0.5 && sends < 4))) {
+            if (rejected_before < 0)
+                rejected_before = w.st.rejected_requests;
+            if (bk_bus_publish_kick_request(bus, &q) != 0) {
+                fprintf(stderr, "bezkick-kick: publish failed\n");
+                bk_bus_close(bus);
+                return KICK_TRANSPORT;
+            }
+            sends++;
+            last_send = now_s();
+            w.have = 0;
+            continue;
+        }
+        if (!w.have || sends == 0)
+            continue;
+        w.have = 0;
+        if (!accepted) {
+            if (w.st.request_id == id && w.st.last_request_result > 0) {
+                accepted = 1;
+                printf("request %lld: %s '%s'\n", id,
+                       w.st.last_request_result == BEZKICK_ENGINE_STATUS_T_REQUEST_STARTED ? "started" : "updated",
+                       motion);
+            } else if (w.st.rejected_requests > rejected_before && w.st.last_request_result < 0) {
+                char why[97];
+                for (i = 0; i < 96 && w.st.last_error[i]; ++i)
+                    why[i] = (char)w.st.last_error[i];
+                why[i] = '\0';
+                printf("request %lld: refused (%d): %s\n", id, w.st.last_request_result, why);
+                bk_bus_close(bus);
+                return KICK_REFUSED;
+            } else {
+                continue;
+            }
+        }
+        if (w.st.request_id != id)
+            continue;
+        if (w.st.state != last_state || w.st.phase != last_phase) {
+            printf("t %.2f s  frame %lld  %s  phase %d  motion time %.2f s  flags 0x%x\n",
+                   now_s() - t0, (long long)w.st.sequence, state_name(w.st.state), w.st.phase,
+                   (double)w.st.motion_time, (unsigned)w.st.flags);
+            fflush(stdout);
+            last_state = w.st.state;
+            last_phase = w.st.phase;
+        }
+        if (w.st.state == BEZKICK_ENGINE_STATUS_T_STATE_RUNNING)
+            seen_running = 1;
+        /* DONE, or (a best-effort DONE status was lost) back in the stand after running. */
+        if (w.st.state == BEZKICK_ENGINE_STATUS_T_STATE_DONE ||
+            (seen_running && w.st.state == BEZKICK_ENGINE_STATUS_T_STATE_STAND)) {
+            printf("kick done\n");
+            bk_bus_close(bus);
+            return KICK_DONE;
+        }
+    }
+    fprintf(stderr, "bezkick-kick: %s\n", g_stop ? "interrupted" :
+            (!w.any ? "timed out: no status from bezkickd" :
+             (!accepted ? "timed out: no answer to the request" : "timed out: the kick did not end")));
+    bk_bus_close(bus);
+    return KICK_TIMEOUT;
+}

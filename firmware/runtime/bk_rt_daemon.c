@@ -1,0 +1,337 @@
+/* bk_rt_daemon.c - see bk_rt_daemon.h for the policy; this file implements it. */
+#define _POSIX_C_SOURCE 200809L
+#include "bk_rt_daemon.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "bk_rt_log.h"
+#include "bk_rt_request.h"
+
+int64_t bk_rt_now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static void set_error(bk_rt *rt, const char *msg)
+{
+    /* The wire field holds 95 characters; longer messages are cut (the log has them whole). */
+    size_t n = strlen(msg);
+    if (n > sizeof rt->last_error - 1)
+        n = sizeof rt->last_error - 1;
+    memcpy(rt->last_error, msg, n);
+    rt->last_error[n] = '\0';
+}
+
+int bk_rt_init(bk_rt *rt, const bk_robot_model *rm, const char *motions_dir, char *err,
+               size_t errlen)
+{
+    memset(rt, 0, sizeof *rt);
+    rt->rm = rm;
+    rt->motions_dir = motions_dir;
+    rt->kicking_foot = BK_FOOT_RIGHT;
+    rt->last_seq = -1;
+    rt->request_id = -1;
+    if (bk_motion_set_load_dir(&rt->sets[0], motions_dir, err, errlen) != 0)
+        return -1;
+    rt->active = 0;
+    bk_engine_init(&rt->engine, rm);
+    bk_latency_reset(&rt->latency);
+    rt->last_beat_us = bk_rt_now_us();
+    return 0;
+}
+
+void bk_rt_attach(bk_rt *rt, bk_bus *bus) { rt->bus = bus; }
+
+static void h_sensors(void *c, const bezkick_sensor_frame_t *m) { bk_rt_on_sensors(c, m); }
+static void h_request(void *c, const bezkick_kick_request_t *m) { bk_rt_on_kick_request(c, m); }
+static void h_drop(void *c, int channel, int reason) { bk_rt_on_drop(c, channel, reason); }
+
+bk_bus_handlers bk_rt_handlers(bk_rt *rt)
+{
+    bk_bus_handlers h;
+    memset(&h, 0, sizeof h);
+    h.ctx = rt;
+    h.on_sensors = h_sensors;
+    h.on_kick_request = h_request;
+    h.on_drop = h_drop;
+    return h;
+}
+
+static int32_t clamp_count(uint64_t v) { return v > INT32_MAX ? INT32_MAX : (int32_t)v; }
+
+void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_t *st)
+{
+    int i;
+    uint32_t flags;
+    memset(st, 0, sizeof *st);
+    st->timestamp_us = bk_rt_now_us();
+    st->sequence = sequence;
+    if (rt->stale)
+        st->state = BEZKICK_ENGINE_STATUS_T_STATE_HOLD;
+    else
+        st->state = (int8_t)rt->engine_state;
+    for (i = 0; i < 31 && rt->motion[i]; ++i)
+        st->motion[i] = (int8_t)rt->motion[i];
+    st->kicking_foot = (int8_t)rt->kicking_foot;
+    st->request_id = rt->request_id;
+    st->last_request_result = (int8_t)rt->last_request_result;
+    st->phase = (int8_t)rt->est.phase;
+    st->phase_time = rt->est.phase_time_s;
+    st->motion_time = rt->est.motion_time_s;
+    st->com_error[0] = rt->est.com_error.x;
+    st->com_error[1] = rt->est.com_error.y;
+    st->com_error[2] = rt->est.com_error.z;
+    st->com_tilt[0] = rt->est.com_tilt[0];
+    st->com_tilt[1] = rt->est.com_tilt[1];
+    st->gyro_offset[0] = rt->est.gyro_offset[0];
+    st->gyro_offset[1] = rt->est.gyro_offset[1];
+    st->yaw_residual = rt->est.yaw_residual_rad;
+    /* The engine's bits 0..5 are the wire's FLAG_ bits 1..32 by design (same values). */
+    flags = rt->est.flags & 0x3fu;
+    if (rt->request_rejected)
+        flags |= BEZKICK_ENGINE_STATUS_T_FLAG_REQUEST_REJECTED;
+    else
+        flags &= ~(uint32_t)BEZKICK_ENGINE_STATUS_T_FLAG_REQUEST_REJECTED;
+    if (rt->stale || !rt->have_frame)
+        flags |= BEZKICK_ENGINE_STATUS_T_FLAG_STALE_SENSORS;
+    if (rt->reload_failed)
+        flags |= BEZKICK_ENGINE_STATUS_T_FLAG_RELOAD_FAILED;
+    st->flags = (int32_t)flags;
+    st->sensor_frames = clamp_count(rt->sensor_frames);
+    st->dropped_packets = clamp_count(rt->dropped_packets);
+    st->rejected_frames = clamp_count((uint64_t)rt->rejected_frames_bus + rt->est.bad_sensor_frames);
+    st->sequence_gaps = clamp_count(rt->sequence_gaps);
+    st->out_of_order = clamp_count(rt->out_of_order);
+    st->rejected_requests = clamp_count(rt->rejected_requests);
+    st->watchdog_trips = clamp_count(rt->watchdog_trips);
+    st->latency_median = (float)bk_latency_quantile_us(&rt->latency, 0.5) * 1e-6f;
+    st->latency_p99 = (float)bk_latency_quantile_us(&rt->latency, 0.99) * 1e-6f;
+    st->latency_max = (float)rt->latency.max_us * 1e-6f;
+    for (i = 0; i < 95 && rt->last_error[i]; ++i)
+        st->last_error[i] = (int8_t)rt->last_error[i];
+}
+
+static void publish_status(bk_rt *rt, int64_t sequence)
+{
+    bezkick_engine_status_t st;
+    bk_rt_fill_status(rt, sequence, &st);
+    if (bk_bus_publish_status(rt->bus, &st) != 0) {
+        if (rt->publish_errors++ == 0)
+            bk_log(BK_LOG_WARN, "status publish failed: %s", strerror(errno));
+    }
+}
+
+/* Decide whether a frame's sequence number is accepted; counts gaps and stale frames. */
+static int accept_sequence(bk_rt *rt, int64_t seq)
+{
+    if (!rt->have_frame || rt->stale) {
+        if (rt->have_frame && seq > rt->last_seq && seq - rt->last_seq > 1)
+            rt->sequence_gaps += (uint32_t)((seq - rt->last_seq - 1) > (int64_t)UINT32_MAX / 2
+                                                ? UINT32_MAX / 2 : (seq - rt->last_seq - 1));
+        return 1;
+    }
+    if (seq > rt->last_seq) {
+        int64_t gap = seq - rt->last_seq - 1;
+        if (gap > 0)
+            rt->sequence_gaps += (uint32_t)(gap > (int64_t)UINT32_MAX / 2 ? UINT32_MAX / 2 : gap);
+        rt->stale_run = 0;
+        return 1;
+    }
+    rt->out_of_order++;
+    if (++rt->stale_run >= BK_RT_RESYNC_FRAMES) {
+        bk_log(BK_LOG_WARN, "sequence restarted (%lld after %lld): resynchronised",
+               (long long)seq, (long long)rt->last_seq);
+        rt->stale_run = 0;
+        return 1;
+    }
+    bk_log(BK_LOG_DEBUG, "frame %lld dropped: not after %lld", (long long)seq,
+           (long long)rt->last_seq);
+    return 0;
+}
+
+void bk_rt_on_sensors(bk_rt *rt, const bezkick_sensor_frame_t *m)
+{
+    int64_t t0 = bk_rt_now_us(), t1;
+    bk_sensors s;
+    bk_joint_command cmd;
+    bezkick_joint_command_t out;
+    bk_real dt = BK_FRAME_DT_S;
+    int i, resumed;
+
+    if (!accept_sequence(rt, m->sequence))
+        return;
+    resumed = rt->stale;
+    if (rt->have_frame && !rt->stale) {
+        int64_t d = m->timestamp_us - rt->last_ts_us;
+        if (d > 0 && d <= BK_RT_WATCHDOG_US)
+            dt = (bk_real)d * BK_R(1e-6);
+    }
+    if (!rt->have_frame)
+        rt->first_ts_us = m->timestamp_us;
+    if (resumed)
+        bk_log(BK_LOG_INFO, "sensor frames resumed at %lld", (long long)m->sequence);
+
+    memset(&s, 0, sizeof s);
+    s.time_s = (bk_real)(m->timestamp_us - rt->first_ts_us) * BK_R(1e-6);
+    for (i = 0; i < BK_NUM_JOINTS; ++i)
+        s.joints[i] = m->joint_position[i];
+    s.gyro = bk_v3(m->gyro[0], m->gyro[1], m->gyro[2]);
+    s.accel = bk_v3(m->accel[0], m->accel[1], m->accel[2]);
+    s.torso_roll = m->torso_angle[0];
+    s.torso_pitch = m->torso_angle[1];
+    for (i = 0; i < 8; ++i)
+        s.fsr[i] = m->fsr[i];
+
+    bk_engine_step(&rt->engine, &s, dt, &cmd, &rt->est);
+
+    memset(&out, 0, sizeof out);
+    out.sequence = m->sequence;
+    for (i = 0; i < BK_NUM_JOINTS; ++i) {
+        out.joint_position[i] = cmd.position[i];
+        out.joint_stiffness[i] = cmd.stiffness[i];
+    }
+    out.timestamp_us = bk_rt_now_us();
+    if (bk_bus_publish_command(rt->bus, &out) != 0) {
+        if (rt->publish_errors++ == 0)
+            bk_log(BK_LOG_WARN, "command publish failed: %s", strerror(errno));
+    } else {
+        rt->commands++;
+    }
+    t1 = bk_rt_now_us();
+    bk_latency_add(&rt->latency, (uint32_t)(t1 - t0 < 0 ? 0 : (t1 - t0 > 100000000 ? 100000000 : t1 - t0)));
+
+    rt->have_frame = 1;
+    rt->stale = 0;
+    rt->last_seq = m->sequence;
+    rt->last_ts_us = m->timestamp_us;
+    rt->last_rx_us = t1;
+    rt->sensor_frames++;
+    rt->engine_state = rt->est.state;
+    if (rt->est.state == BK_ENGINE_DONE)
+        bk_log(BK_LOG_INFO, "motion '%s' done at frame %lld", rt->motion, (long long)m->sequence);
+    publish_status(rt, m->sequence);
+}
+
+static void refuse(bk_rt *rt, int result, const char *why)
+{
+    rt->last_request_result = result;
+    rt->rejected_requests++;
+    rt->request_rejected = 1;
+    set_error(rt, why);
+    bk_log(BK_LOG_WARN, "kick request refused: %s", why);
+}
+
+void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
+{
+    bk_kick_request req;
+    char err[256];
+    int rc;
+    rc = bk_rt_request_convert(m, &rt->sets[rt->active], &req, err, sizeof err);
+    if (rc != 0) {
+        refuse(rt, rc, err);
+    } else if (!rt->have_frame || rt->stale) {
+        /* A kick needs the measured pose to start from and sensors to balance on. */
+        snprintf(err, sizeof err, "request %lld: no sensor stream (%s)", (long long)m->request_id,
+                 rt->have_frame ? "stale" : "no frame yet");
+        refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_BUSY, err);
+    } else {
+        rc = bk_engine_start(&rt->engine, &req);
+        if (rc == BK_START_OK || rc == BK_START_UPDATED) {
+            int i;
+            rt->last_request_result = rc == BK_START_OK ? BEZKICK_ENGINE_STATUS_T_REQUEST_STARTED
+                                                        : BEZKICK_ENGINE_STATUS_T_REQUEST_UPDATED;
+            rt->request_id = m->request_id;
+            rt->request_rejected = 0;
+            rt->kicking_foot = m->kicking_foot;
+            for (i = 0; i < 31 && m->motion[i]; ++i)
+                rt->motion[i] = (char)m->motion[i];
+            rt->motion[i] = '\0';
+            if (rc == BK_START_OK)
+                rt->engine_state = BK_ENGINE_RUNNING;
+            bk_log(BK_LOG_INFO, "request %lld: motion '%s' %s (foot %s, ball %.3f %.3f %.3f, dir %.3f rad)",
+                   (long long)m->request_id, rt->motion, rc == BK_START_OK ? "started" : "updated",
+                   m->kicking_foot ? "right" : "left", (double)m->ball_position[0],
+                   (double)m->ball_position[1], (double)m->ball_position[2],
+                   (double)m->target_direction);
+        } else if (rc == BK_START_BUSY) {
+            snprintf(err, sizeof err, "request %lld: busy: motion '%s' is running",
+                     (long long)m->request_id, rt->motion);
+            refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_BUSY, err);
+        } else {
+            snprintf(err, sizeof err,
+                     "request %lld: engine refused it (motion, foot, ball or points invalid)",
+                     (long long)m->request_id);
+            refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_INVALID, err);
+        }
+    }
+    /* Answer at once (sequence of the last frame), so the sender need not wait a frame. */
+    publish_status(rt, rt->last_seq);
+}
+
+void bk_rt_on_drop(bk_rt *rt, int channel, int reason)
+{
+    if (reason == BK_BUS_DROP_NON_FINITE && channel == BK_BUS_SENSORS) {
+        rt->rejected_frames_bus++;
+        bk_log(BK_LOG_DEBUG, "sensor frame with a non-finite value dropped");
+    } else if (reason == BK_BUS_DROP_NON_FINITE && channel == BK_BUS_KICK_REQUEST) {
+        refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_INVALID, "kick request: non-finite field");
+        publish_status(rt, rt->last_seq);
+    } else {
+        rt->dropped_packets++;
+        bk_log(BK_LOG_DEBUG, "packet dropped on channel %d (reason %d)", channel, reason);
+    }
+}
+
+void bk_rt_tick(bk_rt *rt, int64_t now_us)
+{
+    if (rt->have_frame && !rt->stale && now_us - rt->last_rx_us > BK_RT_WATCHDOG_US) {
+        rt->stale = 1;
+        rt->watchdog_trips++;
+        rt->last_beat_us = now_us;
+        bk_log(BK_LOG_WARN, "no sensor frame for %lld ms after %lld: holding the last command",
+               (long long)((now_us - rt->last_rx_us) / 1000), (long long)rt->last_seq);
+        publish_status(rt, rt->last_seq);
+        return;
+    }
+    if ((rt->stale || !rt->have_frame) && now_us - rt->last_beat_us >= BK_RT_FRAME_US) {
+        rt->last_beat_us = now_us;
+        publish_status(rt, rt->last_seq);
+    }
+}
+
+int bk_rt_next_timeout_ms(const bk_rt *rt, int64_t now_us)
+{
+    int64_t due;
+    if (rt->have_frame && !rt->stale)
+        due = rt->last_rx_us + BK_RT_WATCHDOG_US + 1000 - now_us;
+    else
+        due = rt->last_beat_us + BK_RT_FRAME_US - now_us;
+    if (due <= 0)
+        return 0;
+    due = (due + 999) / 1000;
+    return due > 20 ? 20 : (int)due;
+}
+
+int bk_rt_reload(bk_rt *rt)
+{
+    char err[512];
+    int next = 1 - rt->active;
+    /* The inactive set may be the one a running motion came from: the engine keeps its own
+     * copy and only compares the pointer, so overwriting it is safe. */
+    if (bk_motion_set_load_dir(&rt->sets[next], rt->motions_dir, err, sizeof err) != 0) {
+        rt->reload_failed = 1;
+        set_error(rt, err);
+        bk_log(BK_LOG_ERROR, "motion reload failed, keeping the old set: %s", err);
+        return -1;
+    }
+    rt->active = next;
+    rt->reload_failed = 0;
+    bk_log(BK_LOG_INFO, "motions reloaded from %s: %d motion(s)", rt->motions_dir,
+           rt->sets[next].count);
+    return 0;
+}

@@ -1,0 +1,27 @@
+/* bk_rt_request.h - a kick request from the wire, checked and turned into an engine request.
+ *
+ * Policy (docs/runtime.md): the motion name must be NUL-terminated inside its 32 bytes, made
+ * of [A-Za-z0-9_-] and name a loaded motion; kicking_foot 0 or 1; booleans 0 or 1; the ball
+ * inside |x|, |y| <= 1 m and |z| <= 0.5 m (the planner clamps what the leg cannot reach); the
+ * direction and every point direction in [-pi, pi]; num_points 0..16; each point's phase
+ * inside the motion, its limb 0..5, its target within 1 m (position curves) or pi (rotation
+ * curves) per axis. Anything else is refused with a reason and never reaches the engine. */
+#ifndef BK_RT_REQUEST_H
+#define BK_RT_REQUEST_H
+
+#include <stddef.h>
+
+#include "bezkick_kick_request_t.h"
+#include "bk_engine.h"
+#include "bk_motion_loader.h"
+
+#define BK_RT_BALL_MAX_XY_M 1.0f
+#define BK_RT_BALL_MAX_Z_M 0.5f
+#define BK_RT_POINT_MAX_M 1.0f
+
+/* Returns REQUEST_STARTED-style codes: 0 ok (out filled), or
+ * BEZKICK_ENGINE_STATUS_T_REQUEST_INVALID / _UNKNOWN_MOTION with a reason in err. */
+int bk_rt_request_convert(const bezkick_kick_request_t *in, const bk_motion_set *set,
+                          bk_kick_request *out, char *err, size_t errlen);
+
+#endif /* BK_RT_REQUEST_H */
