@@ -122,4 +122,21 @@ check-runtime-bus: $(BUILD)/asan/rt/test_bus
 	tools/netns-run.sh env $(RT_ASAN_ENV) $<
 CHECK_TARGETS += check-runtime-bus
 
-.PHONY: bus check-runtime-bus
+# The scripted robot (with the offline engine) and the log comparer.
+$(BUILD)/rt/rt_robot: $(RT_TEST_DIR)/rt_robot.c $(BUS_LIB) $(BUILD)/host/libbezkick_loader.a $(BUILD)/host/libbezkick.a
+	@mkdir -p $(@D)
+	$(CC) $(RT_CFLAGS) $(CFLAGS_host) $< $(BUS_LIB) $(BUILD)/host/libbezkick_loader.a \
+	  $(BUILD)/host/libbezkick.a $(BUS_LIBS) -lcjson -lm -o $@
+$(BUILD)/rt/rt_logcmp: $(RT_TEST_DIR)/rt_logcmp.c $(BUS_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(RT_CFLAGS) $(CFLAGS_host) $< $(BUS_LIB) $(BUS_LIBS) -o $@
+
+RT_SCENARIOS := lockstep watchdog garbage dds log v6
+RT_TEST_DEPS := $(RT_TEST_DIR)/daemon_test.sh $(BUILD)/rt/rt_robot $(BUILD)/rt/rt_logcmp \
+	$(BUILD)/host/bin/bezkickd $(BUILD)/asan/bin/bezkickd $(BUILD)/nao-v6/bin/bezkickd
+# Each scenario in its own network namespace.
+$(addprefix check-runtime-,$(RT_SCENARIOS)): check-runtime-%: $(RT_TEST_DEPS)
+	tools/netns-run.sh env $(RT_ASAN_ENV) BUILD=$(BUILD) $(RT_TEST_DIR)/daemon_test.sh $*
+CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
+
+.PHONY: bus check-runtime-bus $(addprefix check-runtime-,$(RT_SCENARIOS))

@@ -1,0 +1,491 @@
+/* rt_robot.c - a scripted, perfect robot for the bezkickd tests: it publishes sensor frames
+ * built from the last joint command it got (the joints are where they were commanded),
+ * checks that every frame is answered by exactly one command with its sequence number, and
+ * then runs the engine library offline on the same frames and requests and demands the same
+ * commands bit for bit. Options select the scenario:
+ *   --frames N          frames to send (default 200)
+ *   --kick-at K         send a kick request before frame K (0: none); --ball X,Y,Z --dir RAD
+ *                       --foot left|right --motion NAME
+ *   --stall-at F --stall-ms MS   stop sending after frame F for MS ms (watchdog scenario)
+ *   --garbage           interleave thousands of bad packets on all channels and check the
+ *                       counters bezkickd reports against what was sent
+ *   --record FILE       write "seq pos[25] stiff[25]" of every command (hex floats) to FILE
+ *   --wait-only         only wait until bezkickd is heard (for the log replay scenario)
+ *   --period-ms P       pause P ms between frames (lcm-logger keeps up; default 0: lockstep
+ *                       as fast as bezkickd answers)
+ *   --transport lcm|dds, --motions DIR, --robot NAME
+ * Exit 0 when every check passed, 1 otherwise (the reason on stderr). */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <lcm/lcm.h>
+
+#include "bk_bus.h"
+#include "bk_engine.h"
+#include "bk_motion_loader.h"
+
+#define MAX_FRAMES 2000
+
+typedef struct {
+    /* received */
+    int n_cmd;
+    bezkick_joint_command_t last_cmd;
+    int new_cmd;
+    bezkick_engine_status_t st;
+    int new_status, any_status;
+    int drops[BK_BUS_NUM_CHANNELS][BK_BUS_NUM_DROP_REASONS];
+    int extra_commands; /* commands that answer nothing we sent, or a second answer */
+    int64_t expect_seq;
+} robot;
+
+static void on_command(void *c, const bezkick_joint_command_t *m)
+{
+    robot *r = c;
+    if (m->sequence != r->expect_seq || r->new_cmd) {
+        r->extra_commands++;
+        fprintf(stderr, "rt_robot: unexpected command for sequence %lld (waiting for %lld)\n",
+                (long long)m->sequence, (long long)r->expect_seq);
+        return;
+    }
+    r->last_cmd = *m;
+    r->new_cmd = 1;
+    r->n_cmd++;
+}
+
+static void on_status(void *c, const bezkick_engine_status_t *m)
+{
+    robot *r = c;
+    r->st = *m;
+    r->new_status = 1;
+    r->any_status = 1;
+}
+
+static void on_drop(void *c, int ch, int reason)
+{
+    robot *r = c;
+    r->drops[ch][reason]++;
+}
+
+static int64_t now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 1, 2)))
+#endif
+static int fail(const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "rt_robot: FAIL: ");
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "\n");
+    return 1;
+}
+
+/* Pump until cond (checked after each dispatch) or timeout; 1 when cond became true. */
+#define PUMP_UNTIL(bus, cond, timeout_ms)                                                       \
+    do {                                                                                       \
+        int64_t end_ = now_us() + (int64_t)(timeout_ms) * 1000;                                \
+        while (!(cond) && now_us() < end_)                                                     \
+            bk_bus_wait((bus), 5);                                                             \
+    } while (0)
+
+/* Frame k from the last command (or the start pose), robot timestamp ts. */
+static void build_frame(bezkick_sensor_frame_t *f, int64_t seq, int64_t ts,
+                        const bezkick_joint_command_t *cmd)
+{
+    int i;
+    memset(f, 0, sizeof *f);
+    f->timestamp_us = ts;
+    f->sequence = seq;
+    for (i = 0; i < 25; ++i) {
+        f->joint_position[i] = cmd ? cmd->joint_position[i] : 0.0f;
+        f->joint_stiffness[i] = cmd ? cmd->joint_stiffness[i] : 0.0f;
+    }
+    f->accel[2] = 9.81f;
+    for (i = 0; i < 8; ++i)
+        f->fsr[i] = 0.6f;
+}
+
+/* ---------------------------------------------------------------- garbage */
+static uint32_t rng = 99u;
+static uint32_t rnd(void)
+{
+    rng = rng * 1664525u + 1013904223u;
+    return rng >> 8;
+}
+
+static const char *const chan[4] = {"BEZKICK_SENSORS", "BEZKICK_COMMAND", "BEZKICK_KICK_REQUEST",
+                                    "BEZKICK_STATUS"};
+
+typedef struct {
+    int dropped;        /* what bezkickd must count in dropped_packets (its channels) */
+    int robot_drops;    /* what our bus must count on COMMAND / STATUS */
+    int rejected_frames;
+    int rejected_requests;
+    int out_of_order;
+    int gaps;
+    int sent;
+} garbage_count;
+
+/* Bad packets of several kinds on every channel; returns how many bytes-level packets went. */
+static void send_garbage(lcm_t *raw, garbage_count *g, int frame)
+{
+    uint8_t buf[1200];
+    int ch, k;
+    for (ch = 0; ch < 4; ++ch) {
+        for (k = 0; k < 3; ++k) {
+            int len = (int)(rnd() % 1100u), i;
+            for (i = 0; i < len; ++i)
+                buf[i] = (uint8_t)rnd();
+            if (k == 2 && len >= 8) { /* a real fingerprint with a truncated body */
+                bezkick_sensor_frame_t f;
+                build_frame(&f, 1, 1, NULL);
+                len = bezkick_sensor_frame_t_encode(buf, 0, (int)sizeof buf, &f);
+                len = (int)(rnd() % (uint32_t)len);
+            }
+            lcm_publish(raw, chan[ch], buf, (unsigned)len);
+            g->sent++;
+            if (ch == 0 || ch == 2)
+                g->dropped++;
+            else
+                g->robot_drops++;
+        }
+    }
+    (void)frame;
+}
+
+static void send_bad_requests(bk_bus *bus, robot *r, garbage_count *g, int frame)
+{
+    bezkick_kick_request_t q;
+    int kind = frame % 6;
+    int32_t before = r->st.rejected_requests;
+    memset(&q, 0, sizeof q);
+    q.request_id = 9000 + frame;
+    memcpy(q.motion, "kick_forward", 12);
+    q.kicking_foot = 1;
+    q.use_ball = 1;
+    q.ball_position[0] = 0.15f;
+    q.ball_position[1] = -0.05f;
+    q.ball_position[2] = -0.19f;
+    switch (kind) {
+    case 0: q.kicking_foot = 7; break;
+    case 1: memcpy(q.motion, "no_such_motion", 14); break;
+    case 2: q.ball_position[1] = NAN; break;
+    case 3: q.ball_position[0] = 5.0f; break;
+    case 4: q.num_points = 40; break;
+    default: q.use_ball = 3; break;
+    }
+    bk_bus_publish_kick_request(bus, &q);
+    g->rejected_requests++;
+    r->new_status = 0;
+    PUMP_UNTIL(bus, r->new_status && r->st.rejected_requests > before, 2000);
+}
+
+/* ---------------------------------------------------------------- main */
+int main(int argc, char **argv)
+{
+    bk_bus_config cfg;
+    bk_bus_handlers h;
+    robot *r = calloc(1, sizeof *r);
+    int period_ms = 0;
+    int frames = 200, kick_at = 0, stall_at = 0, stall_ms = 0, garbage = 0, wait_only = 0;
+    const char *record = NULL, *motions = "motions", *robot_name = "nao_v5", *motion = "kick_forward";
+    float ball[3] = {0.15f, -0.05f, -0.1925f}, dir = 0.0f;
+    int foot = 1, i, errors = 0, k;
+    static bezkick_sensor_frame_t sent[MAX_FRAMES];
+    static bezkick_joint_command_t got[MAX_FRAMES];
+    static int kick_before[MAX_FRAMES];
+    int n_sent = 0;
+    char err[512];
+    bk_bus *bus;
+    lcm_t *raw = NULL;
+    garbage_count g;
+    bezkick_kick_request_t q;
+    int kick_result = 0, saw_done = 0, hold_status = 0, stale_commands = 0;
+    int64_t ts = 1000000, seq = 0;
+
+    memset(&cfg, 0, sizeof cfg);
+    memset(&g, 0, sizeof g);
+    for (i = 1; i < argc; ++i) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : "";
+        if (strcmp(a, "--garbage") == 0) { garbage = 1; continue; }
+        if (strcmp(a, "--wait-only") == 0) { wait_only = 1; continue; }
+        ++i;
+        if (strcmp(a, "--frames") == 0) frames = atoi(v);
+        else if (strcmp(a, "--kick-at") == 0) kick_at = atoi(v);
+        else if (strcmp(a, "--period-ms") == 0) period_ms = atoi(v);
+        else if (strcmp(a, "--stall-at") == 0) stall_at = atoi(v);
+        else if (strcmp(a, "--stall-ms") == 0) stall_ms = atoi(v);
+        else if (strcmp(a, "--record") == 0) record = v;
+        else if (strcmp(a, "--motions") == 0) motions = v;
+        else if (strcmp(a, "--robot") == 0) robot_name = v;
+        else if (strcmp(a, "--motion") == 0) motion = v;
+        else if (strcmp(a, "--dir") == 0) dir = (float)atof(v);
+        else if (strcmp(a, "--foot") == 0) foot = strcmp(v, "left") == 0 ? 0 : 1;
+        else if (strcmp(a, "--ball") == 0) {
+            if (sscanf(v, "%f,%f,%f", &ball[0], &ball[1], &ball[2]) != 3) {
+                fprintf(stderr, "rt_robot: --ball X,Y,Z\n");
+                return 2;
+            }
+        } else if (strcmp(a, "--transport") == 0) cfg.transport = strcmp(v, "dds") == 0 ? BK_BUS_DDS : BK_BUS_LCM;
+        else {
+            fprintf(stderr, "rt_robot: unknown option %s\n", a);
+            return 2;
+        }
+    }
+    if (frames < 1 || frames > MAX_FRAMES - 10) {
+        fprintf(stderr, "rt_robot: --frames 1..%d\n", MAX_FRAMES - 10);
+        return 2;
+    }
+    memset(&h, 0, sizeof h);
+    h.ctx = r;
+    h.on_command = on_command;
+    h.on_status = on_status;
+    h.on_drop = on_drop;
+    bus = bk_bus_open(&cfg, &h, err, sizeof err);
+    if (!bus) {
+        fprintf(stderr, "rt_robot: %s\n", err);
+        return 1;
+    }
+    /* bezkickd is up (and, on DDS, matched) once its heartbeat status arrives. */
+    PUMP_UNTIL(bus, r->any_status, 10000);
+    if (!r->any_status)
+        return fail("no status from bezkickd within 10 s");
+    if (wait_only)
+        return 0;
+    if (cfg.transport == BK_BUS_DDS) /* the reverse match (its reader of our frames) */
+        PUMP_UNTIL(bus, 0, 300);
+    if (garbage) {
+        raw = lcm_create(NULL);
+        if (!raw)
+            return fail("cannot open raw LCM");
+    }
+
+    memset(&q, 0, sizeof q);
+    for (k = 0; k < 31 && motion[k]; ++k)
+        q.motion[k] = (int8_t)motion[k];
+    q.request_id = 4242;
+    q.kicking_foot = (int8_t)foot;
+    q.use_ball = 1;
+    q.com_balance = 1;
+    q.gyro_balance = 1;
+    memcpy(q.ball_position, ball, sizeof ball);
+    q.target_direction = dir;
+
+    for (i = 1; i <= frames; ++i) {
+        bezkick_sensor_frame_t f;
+        int answered;
+        if (kick_at && i == kick_at) {
+            r->new_status = 0;
+            bk_bus_publish_kick_request(bus, &q);
+            PUMP_UNTIL(bus, r->new_status && (r->st.request_id == q.request_id ||
+                                               r->st.last_request_result < 0), 3000);
+            kick_result = r->new_status ? r->st.last_request_result : 0;
+            if (kick_result != 1)
+                errors += fail("kick request not started: result %lld", (long long)(kick_result));
+            kick_before[n_sent] = 1;
+        }
+        if (garbage && i > 5 && i < frames - 5) {
+            send_garbage(raw, &g, i);
+            if (i % 7 == 0)
+                send_bad_requests(bus, r, &g, i);
+            if (i % 11 == 0) { /* a NaN frame: dropped, not answered */
+                build_frame(&f, seq + 1, ts, i > 1 ? &r->last_cmd : NULL);
+                f.gyro[1] = NAN;
+                bk_bus_publish_sensors(bus, &f);
+                g.rejected_frames++;
+            }
+            if (i % 13 == 0 && seq > 2) { /* a repeated (old) frame: dropped, not answered */
+                bezkick_sensor_frame_t old = sent[n_sent - 2];
+                bk_bus_publish_sensors(bus, &old);
+                g.out_of_order++;
+            }
+            if (i % 17 == 0) { /* skip three sequence numbers */
+                seq += 3;
+                g.gaps += 3;
+            }
+        }
+        seq++;
+        ts += 20000;
+        build_frame(&f, seq, ts, n_sent > 0 ? &got[n_sent - 1] : NULL);
+        if (garbage && i % 19 == 0) { /* finite but out of range: answered, engine rejects */
+            f.accel[0] = 500.0f;
+            g.rejected_frames++;
+        }
+        r->expect_seq = seq;
+        r->new_cmd = 0;
+        r->new_status = 0;
+        bk_bus_publish_sensors(bus, &f);
+        PUMP_UNTIL(bus, r->new_cmd && r->new_status && r->st.sequence == seq, 2000);
+        answered = r->new_cmd;
+        if (!answered) {
+            errors += fail("frame %lld: no command within 2 s", (long long)((long long)seq));
+            break;
+        }
+        sent[n_sent] = f;
+        got[n_sent] = r->last_cmd;
+        n_sent++;
+        if (period_ms > 0)
+            PUMP_UNTIL(bus, 0, period_ms);
+        if (r->st.state == 2)
+            saw_done = 1;
+        if (stall_at && i == stall_at) {
+            int64_t end = now_us() + (int64_t)stall_ms * 1000;
+            int32_t trips = r->st.watchdog_trips;
+            r->new_cmd = 0;
+            while (now_us() < end) {
+                r->new_status = 0;
+                bk_bus_wait(bus, 5);
+                if (r->new_status && r->st.state == 3 &&
+                    (r->st.flags & BEZKICK_ENGINE_STATUS_T_FLAG_STALE_SENSORS))
+                    hold_status++;
+            }
+            if (r->new_cmd)
+                stale_commands++;
+            if (r->st.watchdog_trips != trips + 1)
+                errors += fail("watchdog_trips %lld, expected %lld", (long long)(r->st.watchdog_trips), (long long)(trips + 1));
+            /* 60 ms to trip, then one status per 20 ms */
+            if (hold_status < (stall_ms - 60) / 20 - 2)
+                errors += fail("only %lld HOLD statuses during a %lld ms stall", (long long)(hold_status), (long long)(stall_ms));
+            if (stale_commands)
+                errors += fail("%lld commands while stale", (long long)(stale_commands));
+            printf("rt_robot: stall of %d ms: %d HOLD/STALE statuses, watchdog_trips %d\n",
+                   stall_ms, hold_status, r->st.watchdog_trips);
+            ts += (int64_t)stall_ms * 1000; /* the robot's clock went on */
+            stall_at = 0;
+        }
+    }
+    if (r->extra_commands)
+        errors += fail("%lld unexpected or duplicate commands", (long long)(r->extra_commands));
+    if (kick_at && !saw_done)
+        errors += fail("the kick did not report DONE within %lld frames", (long long)(frames));
+    if (r->st.state == 3 || (r->st.flags & BEZKICK_ENGINE_STATUS_T_FLAG_STALE_SENSORS))
+        errors += fail("not recovered: state %lld flags %lld", (long long)(r->st.state), (long long)(r->st.flags));
+
+    if (garbage) {
+        /* What bezkickd reports must be exactly what was sent. */
+        PUMP_UNTIL(bus, 0, 100);
+        printf("rt_robot: garbage: %d raw packets, %d NaN/range frames, %d repeated, %d gaps, %d bad requests\n",
+               g.sent, g.rejected_frames, g.out_of_order, g.gaps, g.rejected_requests);
+        printf("rt_robot: bezkickd: dropped %d rejected_frames %d out_of_order %d gaps %d rejected_requests %d frames %d\n",
+               r->st.dropped_packets, r->st.rejected_frames, r->st.out_of_order,
+               r->st.sequence_gaps, r->st.rejected_requests, r->st.sensor_frames);
+        if (r->st.dropped_packets != g.dropped)
+            errors += fail("dropped_packets %lld, sent %lld", (long long)(r->st.dropped_packets), (long long)(g.dropped));
+        if (r->st.rejected_frames != g.rejected_frames)
+            errors += fail("rejected_frames %lld, sent %lld", (long long)(r->st.rejected_frames), (long long)(g.rejected_frames));
+        if (r->st.out_of_order != g.out_of_order)
+            errors += fail("out_of_order %lld, sent %lld", (long long)(r->st.out_of_order), (long long)(g.out_of_order));
+        if (r->st.sequence_gaps != g.gaps)
+            errors += fail("sequence_gaps %lld, made %lld", (long long)(r->st.sequence_gaps), (long long)(g.gaps));
+        if (r->st.rejected_requests != g.rejected_requests)
+            errors += fail("rejected_requests %lld, sent %lld", (long long)(r->st.rejected_requests), (long long)(g.rejected_requests));
+        if (r->st.sensor_frames != n_sent)
+            errors += fail("sensor_frames %lld, answered %lld", (long long)(r->st.sensor_frames), (long long)(n_sent));
+        {
+            int ours = 0, c2, k2;
+            for (c2 = 1; c2 < 4; c2 += 2)
+                for (k2 = 0; k2 < BK_BUS_NUM_DROP_REASONS; ++k2)
+                    ours += r->drops[c2][k2];
+            if (ours != g.robot_drops)
+                errors += fail("our bus dropped %lld on COMMAND/STATUS, sent %lld", (long long)(ours), (long long)(g.robot_drops));
+        }
+        lcm_destroy(raw);
+    }
+
+    /* Offline: the engine library on the same frames and the same request. */
+    {
+        bk_motion_set *set = calloc(1, sizeof *set);
+        const bk_robot_model *rm = bk_robot_model_by_name(robot_name);
+        bk_engine *e = calloc(1, sizeof *e);
+        int64_t last_ts = 0, first_ts = sent[0].timestamp_us;
+        int mismatches = 0;
+        if (!set || !e || !rm || bk_motion_set_load_dir(set, motions, err, sizeof err) != 0)
+            return fail("offline set-up: %s", err);
+        bk_engine_init(e, rm);
+        for (i = 0; i < n_sent; ++i) {
+            bk_sensors s;
+            bk_joint_command c;
+            bk_engine_status st;
+            bk_real dt = BK_FRAME_DT_S;
+            int j;
+            if (kick_before[i]) {
+                bk_kick_request req;
+                const bk_motion_file *mf = bk_motion_set_find(set, motion);
+                memset(&req, 0, sizeof req);
+                req.motion = mf ? &mf->motion : NULL;
+                req.kicking_foot = foot;
+                req.use_ball = 1;
+                req.ball = bk_v3(ball[0], ball[1], ball[2]);
+                req.direction_rad = dir;
+                req.com_balance = 1;
+                req.gyro_balance = 1;
+                if (bk_engine_start(e, &req) != BK_START_OK)
+                    errors += fail("offline start refused");
+            }
+            /* bezkickd's dt rule (bk_rt_daemon.h): the timestamp difference when in
+             * (0, 60 ms] and the stream was not stale, else the nominal frame. */
+            if (i > 0) {
+                int64_t d = sent[i].timestamp_us - last_ts;
+                if (d > 0 && d <= 60000)
+                    dt = (bk_real)d * BK_R(1e-6);
+            }
+            last_ts = sent[i].timestamp_us;
+            memset(&s, 0, sizeof s);
+            s.time_s = (bk_real)(sent[i].timestamp_us - first_ts) * BK_R(1e-6);
+            for (j = 0; j < 25; ++j)
+                s.joints[j] = sent[i].joint_position[j];
+            s.gyro = bk_v3(sent[i].gyro[0], sent[i].gyro[1], sent[i].gyro[2]);
+            s.accel = bk_v3(sent[i].accel[0], sent[i].accel[1], sent[i].accel[2]);
+            s.torso_roll = sent[i].torso_angle[0];
+            s.torso_pitch = sent[i].torso_angle[1];
+            for (j = 0; j < 8; ++j)
+                s.fsr[j] = sent[i].fsr[j];
+            bk_engine_step(e, &s, dt, &c, &st);
+            if (memcmp(c.position, got[i].joint_position, sizeof c.position) != 0 ||
+                memcmp(c.stiffness, got[i].joint_stiffness, sizeof c.stiffness) != 0) {
+                if (mismatches++ < 3)
+                    fprintf(stderr, "rt_robot: frame %lld differs from the offline engine\n",
+                            (long long)sent[i].sequence);
+            }
+        }
+        if (mismatches)
+            errors += fail("%lld of %lld commands differ from the offline engine", (long long)(mismatches), (long long)(n_sent));
+        else
+            printf("rt_robot: %d commands, each with its frame's sequence number, equal bit for bit to the offline engine\n",
+                   n_sent);
+        free(set);
+        free(e);
+    }
+    if (record) {
+        FILE *fp = fopen(record, "w");
+        if (!fp)
+            return fail("cannot write %s", record);
+        for (i = 0; i < n_sent; ++i) {
+            int j;
+            fprintf(fp, "%lld", (long long)got[i].sequence);
+            for (j = 0; j < 25; ++j)
+                fprintf(fp, " %a", (double)got[i].joint_position[j]);
+            for (j = 0; j < 25; ++j)
+                fprintf(fp, " %a", (double)got[i].joint_stiffness[j]);
+            fprintf(fp, "\n");
+        }
+        fclose(fp);
+    }
+    bk_bus_close(bus);
+    free(r);
+    return errors ? 1 : 0;
+}
