@@ -131,9 +131,10 @@ $(BUILD)/rt/rt_logcmp: $(RT_TEST_DIR)/rt_logcmp.c $(BUS_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(RT_CFLAGS) $(CFLAGS_host) $< $(BUS_LIB) $(BUS_LIBS) -o $@
 
-RT_SCENARIOS := lockstep watchdog garbage dds log v6
+RT_SCENARIOS := lockstep watchdog garbage dds log v6 reload cli
 RT_TEST_DEPS := $(RT_TEST_DIR)/daemon_test.sh $(BUILD)/rt/rt_robot $(BUILD)/rt/rt_logcmp \
-	$(BUILD)/host/bin/bezkickd $(BUILD)/asan/bin/bezkickd $(BUILD)/nao-v6/bin/bezkickd
+	$(BUILD)/host/bin/bezkickd $(BUILD)/asan/bin/bezkickd $(BUILD)/nao-v6/bin/bezkickd \
+	$(BUILD)/host/bin/bezkick-kick
 # Each scenario in its own network namespace.
 $(addprefix check-runtime-,$(RT_SCENARIOS)): check-runtime-%: $(RT_TEST_DEPS)
 	tools/netns-run.sh env $(RT_ASAN_ENV) BUILD=$(BUILD) $(RT_TEST_DIR)/daemon_test.sh $*

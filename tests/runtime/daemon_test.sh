@@ -8,6 +8,10 @@
 #   log       lcm-logger records a session; lcm-logplayer replays its sensor and request
 #             channels into a fresh bezkickd, which publishes the same commands
 #   v6        the lockstep scenario with the Nao V6 build (-march=silvermont)
+#   reload    SIGHUP mid-kick with a broken motion file: old set kept, flag + error in
+#             status, the kick unchanged; fixed + a new motion: SIGHUP loads it
+#   cli       bezkick-kick against bezkickd: done (0), refused (3), no bezkickd (4);
+#             bezkickd exit codes 2 (usage) and 3 (motions do not load)
 # Environment: BUILD (default build).
 set -euo pipefail
 scenario=${1:?scenario}
@@ -81,6 +85,45 @@ log)
     stop_daemon
     kill -INT "$lp"; wait "$lp" || true
     "$B/rt/rt_logcmp" "$work/s1.lcm" "$work/s2.lcm"
+    ;;
+reload)
+    mkdir "$work/motions"
+    cp motions/*.json "$work/motions/"
+    start_daemon "$D" --motions "$work/motions"
+    "$ROBOT" --wait-only
+    printf '{"name": "broken", ' > "$work/motions/zz_broken.json"
+    "$ROBOT" "${KICK[@]}" --motions motions --hup-at 40 --hup-pid "$dpid"
+    grep -q 'motion reload failed' "$work/bezkickd.log" || { echo "reload failure not logged"; exit 1; }
+    # fix it: a valid copy of kick_forward under another name; SIGHUP loads the new set
+    sed 's/"name": *"kick_forward"/"name": "kick_copy"/' motions/kick_forward.json > "$work/motions/zz_broken.json"
+    grep -q '"kick_copy"' "$work/motions/zz_broken.json" || { echo "test set-up: rename failed"; exit 1; }
+    kill -HUP "$dpid"
+    sleep 0.3
+    "$ROBOT" "${KICK[@]}" --motion kick_copy --no-offline
+    stop_daemon
+    ;;
+cli)
+    K=$B/host/bin/bezkick-kick
+    rc=0; "$K" --timeout 1 >/dev/null 2>&1 || rc=$?
+    [ "$rc" -eq 4 ] || { echo "bezkick-kick without bezkickd: exit $rc, expected 4"; exit 1; }
+    rc=0; "$K" --foot middle >/dev/null 2>&1 || rc=$?
+    [ "$rc" -eq 2 ] || { echo "bezkick-kick bad option: exit $rc, expected 2"; exit 1; }
+    rc=0; "$D" --frames 0 2>/dev/null || rc=$?
+    [ "$rc" -eq 2 ] || { echo "bezkickd --frames 0: exit $rc, expected 2"; exit 1; }
+    mkdir "$work/bad"; echo '{' > "$work/bad/x.json"
+    rc=0; "$D" --motions "$work/bad" 2>/dev/null || rc=$?
+    [ "$rc" -eq 3 ] || { echo "bezkickd with a broken motion dir: exit $rc, expected 3"; exit 1; }
+    start_daemon "$D"
+    "$ROBOT" --frames 400 --period-ms 2 --no-offline & rp=$!; pids+=("$rp")
+    sleep 0.2
+    rc=0; "$K" --motion nope --timeout 5 > "$work/refused.txt" || rc=$?
+    [ "$rc" -eq 3 ] || { echo "unknown motion: exit $rc, expected 3"; cat "$work/refused.txt"; exit 1; }
+    grep -q "unknown motion 'nope'" "$work/refused.txt" || { echo "no reason printed"; exit 1; }
+    "$K" --ball 0.15,-0.05 --direction 10 --timeout 10 > "$work/kick.txt"
+    grep -q 'kick done' "$work/kick.txt" || { echo "no 'kick done'"; exit 1; }
+    cat "$work/kick.txt"
+    wait "$rp"
+    stop_daemon
     ;;
 *)
     echo "unknown scenario $scenario" >&2; exit 2 ;;

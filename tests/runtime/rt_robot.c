@@ -13,10 +13,16 @@
  *   --wait-only         only wait until bezkickd is heard (for the log replay scenario)
  *   --period-ms P       pause P ms between frames (lcm-logger keeps up; default 0: lockstep
  *                       as fast as bezkickd answers)
+ *   --no-offline        skip the offline comparison (a kick sent by another process)
+ *   --hup-at F --hup-pid PID   send SIGHUP to bezkickd after frame F and expect the reload
+ *                       to fail (FLAG_RELOAD_FAILED, last_error set) without disturbing
+ *                       the running kick
  *   --transport lcm|dds, --motions DIR, --robot NAME
  * Exit 0 when every check passed, 1 otherwise (the reason on stderr). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <signal.h>
+#include <sys/types.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -31,7 +37,7 @@
 #include "bk_engine.h"
 #include "bk_motion_loader.h"
 
-#define MAX_FRAMES 2000
+#define MAX_FRAMES 12000
 
 typedef struct {
     /* received */
@@ -200,7 +206,7 @@ int main(int argc, char **argv)
     bk_bus_config cfg;
     bk_bus_handlers h;
     robot *r = calloc(1, sizeof *r);
-    int period_ms = 0;
+    int period_ms = 0, no_offline = 0, hup_at = 0, hup_pid = 0, hup_seen = 0;
     int frames = 200, kick_at = 0, stall_at = 0, stall_ms = 0, garbage = 0, wait_only = 0;
     const char *record = NULL, *motions = "motions", *robot_name = "nao_v5", *motion = "kick_forward";
     float ball[3] = {0.15f, -0.05f, -0.1925f}, dir = 0.0f;
@@ -223,10 +229,13 @@ int main(int argc, char **argv)
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : "";
         if (strcmp(a, "--garbage") == 0) { garbage = 1; continue; }
         if (strcmp(a, "--wait-only") == 0) { wait_only = 1; continue; }
+        if (strcmp(a, "--no-offline") == 0) { no_offline = 1; continue; }
         ++i;
         if (strcmp(a, "--frames") == 0) frames = atoi(v);
         else if (strcmp(a, "--kick-at") == 0) kick_at = atoi(v);
         else if (strcmp(a, "--period-ms") == 0) period_ms = atoi(v);
+        else if (strcmp(a, "--hup-at") == 0) hup_at = atoi(v);
+        else if (strcmp(a, "--hup-pid") == 0) hup_pid = atoi(v);
         else if (strcmp(a, "--stall-at") == 0) stall_at = atoi(v);
         else if (strcmp(a, "--stall-ms") == 0) stall_ms = atoi(v);
         else if (strcmp(a, "--record") == 0) record = v;
@@ -340,6 +349,14 @@ int main(int argc, char **argv)
         n_sent++;
         if (period_ms > 0)
             PUMP_UNTIL(bus, 0, period_ms);
+        if (hup_at && i == hup_at) {
+            if (hup_pid <= 0 || kill((pid_t)hup_pid, SIGHUP) != 0)
+                errors += fail("cannot send SIGHUP to %lld", (long long)hup_pid);
+            PUMP_UNTIL(bus, 0, 100); /* bezkickd reloads between frames */
+        }
+        if (hup_at && i > hup_at && (r->st.flags & BEZKICK_ENGINE_STATUS_T_FLAG_RELOAD_FAILED) &&
+            r->st.last_error[0] != 0)
+            hup_seen = 1;
         if (r->st.state == 2)
             saw_done = 1;
         if (stall_at && i == stall_at) {
@@ -367,6 +384,15 @@ int main(int argc, char **argv)
             ts += (int64_t)stall_ms * 1000; /* the robot's clock went on */
             stall_at = 0;
         }
+    }
+    if (hup_at && !hup_seen)
+        errors += fail("no FLAG_RELOAD_FAILED with last_error after the SIGHUP");
+    if (hup_at && hup_seen) {
+        char e2[97];
+        for (k = 0; k < 96 && r->st.last_error[k]; ++k)
+            e2[k] = (char)r->st.last_error[k];
+        e2[k] = 0;
+        printf("rt_robot: reload failed as expected, status says: %s\n", e2);
     }
     if (r->extra_commands)
         errors += fail("%lld unexpected or duplicate commands", (long long)(r->extra_commands));
@@ -407,7 +433,7 @@ int main(int argc, char **argv)
     }
 
     /* Offline: the engine library on the same frames and the same request. */
-    {
+    if (!no_offline) {
         bk_motion_set *set = calloc(1, sizeof *set);
         const bk_robot_model *rm = bk_robot_model_by_name(robot_name);
         bk_engine *e = calloc(1, sizeof *e);
