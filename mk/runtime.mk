@@ -141,3 +141,9 @@ $(addprefix check-runtime-,$(RT_SCENARIOS)): check-runtime-%: $(RT_TEST_DEPS)
 CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
 
 .PHONY: bus check-runtime-bus $(addprefix check-runtime-,$(RT_SCENARIOS))
+
+# ---------------------------------------------------------------------------- bench
+bench-latency: $(BUILD)/host/bin/bezkickd $(BUILD)/rt/rt_robot
+	@tools/netns-run.sh env BUILD=$(BUILD) bench/bench_latency.sh
+BENCH_TARGETS += bench-latency
+.PHONY: bench-latency
