@@ -124,6 +124,7 @@ def kick_trial_record(r):
 def analyze_kick(results):
     ok = [r for r in results if r["error"] is None and r["outcome"] is not None]
     s = sil_stats.kick_summary([r["outcome"] for r in ok])
+    s.pop("realtime_factor")  # wall clock: timing.json only, so results.json is reproducible
     s["errors"] = len(results) - len(ok)
     s["per_trial"] = [kick_trial_record(r) for r in results]
     return s
@@ -182,8 +183,13 @@ def analyze_pendulum_trial(r, band, axis):
                 fi = sil_trace.first_index(tilt, lambda v: v > 45.0) if tilt is not None else None
             if fi is not None and imp is not None:
                 rec["fall_frame"] = fi - imp
-        off = sil_trace.find(tr, "gyro_offset_pitch" if axis == "y" else "gyro_offset_roll")
+        # The balancing joint (Fig. 5's orange line): the standing (left) leg's commanded hip
+        # pitch (roll for axis x), relative to the frame of the hit. From the command, not the
+        # trace's status columns: nao_sim logs the newest status, whose arrival races the
+        # command, so those columns differ between identical runs.
         start = imp if imp is not None else 0
+        hip = sil_trace.joint(tr, "cmd", "LHipPitch" if axis == "y" else "LHipRoll")
+        off = None if hip is None else [v - hip[start] for v in hip]
         lo = max(0, start - 10)
         series = {"frames": list(range(lo - start, len(err) - start)), "error": err[lo:],
                   "joint": off[lo:] if off is not None else None, "fell": bool(o.get("fell")),

@@ -73,7 +73,7 @@ def plot_pendulum(with_bal, without_bal, band, path):
                     label="gyro error (rad/s)" if i == 0 else None)
             if r.get("joint") is not None:
                 ax.plot(r["frames"], r["joint"], color="tab:orange", lw=lw, alpha=al,
-                        label="balancing joint offset (rad)" if i == 0 else None)
+                        label="standing hip pitch command - at hit (rad)" if i == 0 else None)
         ax.axhspan(-band, band, color="gray", alpha=0.15, label="band +/- %.2f rad/s" % band)
         falls = sum(1 for r in runs if r.get("fell"))
         ax.set_title("%s: %d/%d fell" % (title, falls, len(runs)))
