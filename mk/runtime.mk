@@ -24,8 +24,8 @@ BUS_CFLAGS := -I$(BUS_DIR) -I$(LCM_GEN_DIR)
 BUS_LIBS := -llcm -lddsc -lpthread
 BUS_WARN := -std=c99 -Wall -Wextra -Wpedantic -Wshadow -Werror -D_POSIX_C_SOURCE=200809L
 BUS_INC := -I$(BUS_DIR) -I$(LCM_GEN_DIR) -I$(BUS_GEN_DIR) -I$(DDS_GEN_DIR)
-# Generated code is compiled without warnings: it is not ours to fix (lcm-gen compares
-# function and object pointers, idlc output is not -Wpedantic clean).
+# lcm-gen's and idlc's output is compiled without warnings: it is not ours to fix (lcm-gen
+# compares function and object pointers).
 GEN_CFLAGS := -std=gnu99 -w
 
 # lcm-gen: the four C types, regenerated when any .lcm changes.
@@ -61,6 +61,8 @@ $(BUILD)/$(1)/bus/%.o: $(BUS_DIR)/%.c $(BUS_HDR) | $(BUS_GEN)
 $(BUILD)/$(1)/bus/gen/%.o: $(GEN)/%.c | $(BUS_GEN)
 	@mkdir -p $$(@D)
 	$$(CC) $$(GEN_CFLAGS) $$(CFLAGS_$(1)) $$(BUS_INC) -c $$< -o $$@
+# ours (tools/lcm2idl.py output) is held to the warning flags
+$(BUILD)/$(1)/bus/gen/bus/%.o $(BUILD)/$(1)/bus/gen/dds/bk_bus_dds_conv.o: GEN_CFLAGS = $$(BUS_WARN)
 $(BUILD)/$(1)/libbezkick_bus.a: $(patsubst $(BUS_DIR)/%.c,$(BUILD)/$(1)/bus/%.o,$(BUS_SRC)) \
 	  $(patsubst $(GEN)/%.c,$(BUILD)/$(1)/bus/gen/%.o,$(BUS_GEN_SRC))
 	@rm -f $$@
@@ -122,6 +124,10 @@ check-runtime-bus: $(BUILD)/asan/rt/test_bus
 	tools/netns-run.sh env $(RT_ASAN_ENV) $<
 CHECK_TARGETS += check-runtime-bus
 
+check-runtime-lcm2idl: | $(DEPS_STAMP)
+	@BUILD=$(BUILD) PYTHON=$(PYTHON) $(RT_TEST_DIR)/test_lcm2idl.sh
+CHECK_TARGETS += check-runtime-lcm2idl
+
 # The scripted robot (with the offline engine) and the log comparer.
 $(BUILD)/rt/rt_robot: $(RT_TEST_DIR)/rt_robot.c $(BUS_LIB) $(BUILD)/host/libbezkick_loader.a $(BUILD)/host/libbezkick.a
 	@mkdir -p $(@D)
@@ -140,7 +146,7 @@ $(addprefix check-runtime-,$(RT_SCENARIOS)): check-runtime-%: $(RT_TEST_DEPS)
 	tools/netns-run.sh env $(RT_ASAN_ENV) BUILD=$(BUILD) $(RT_TEST_DIR)/daemon_test.sh $*
 CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
 
-.PHONY: bus check-runtime-bus $(addprefix check-runtime-,$(RT_SCENARIOS))
+.PHONY: bus check-runtime-bus check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
 
 # ---------------------------------------------------------------------------- bench
 bench-latency: $(BUILD)/host/bin/bezkickd $(BUILD)/rt/rt_robot
