@@ -99,10 +99,11 @@ $(BUILD)/$(1)/bin/bezkick-kick: $(BUILD)/$(1)/runtime/bezkick_kick.o $(BUILD)/$(
 endef
 $(foreach v,host asan nao-v6,$(eval $(call rt_rules,$(v))))
 
+# Copy, then rename: a running build/bin/bezkickd (someone's test) cannot be overwritten.
 $(BIN)/bezkickd: $(BUILD)/host/bin/bezkickd | $(BIN)
-	cp $< $@
+	cp $< $@.tmp && mv -f $@.tmp $@
 $(BIN)/bezkick-kick: $(BUILD)/host/bin/bezkick-kick | $(BIN)
-	cp $< $@
+	cp $< $@.tmp && mv -f $@.tmp $@
 ALL_TARGETS += $(BIN)/bezkickd $(BIN)/bezkick-kick
 nao: $(BUILD)/nao-v6/bin/bezkickd
 
