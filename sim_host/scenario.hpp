@@ -17,7 +17,7 @@ struct FirmwareStatus {
     int64_t sequence = -1;
     int state = 0;                 // 0 stand, 1 running, 2 done, 3 hold
     int phase = -1;
-    int64_t request_id = 0;
+    int64_t request_id = 0;        // the request last_request_result answers (last_request_id)
     int last_request_result = 0;   // REQUEST_* of engine_status_t
     double com_tilt[2] = {0, 0};   // rad
     double gyro_offset[2] = {0, 0};// rad: hip roll, hip pitch

@@ -39,7 +39,7 @@ void cb_status(void *ctx, const bezkick_engine_status_t *m)
     s.sequence = m->sequence;
     s.state = m->state;
     s.phase = m->phase;
-    s.request_id = m->request_id;
+    s.request_id = m->last_request_id;  // the request last_request_result answers
     s.last_request_result = m->last_request_result;
     for (int i = 0; i < 2; ++i) {
         s.com_tilt[i] = m->com_tilt[i];
@@ -121,11 +121,15 @@ bool BusLink::exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, std
         const double limit = s.sequence == 0 ? c_.first_timeout_s : c_.timeout_s;
         const auto start = clock::now();
         auto last_pub = start;
-        while (!(have_cmd_ && newest_.sequence == s.sequence)) {
+        // Wait for the command AND the status of this frame: bezkickd publishes both for every
+        // frame, and the trace and the scenario logic read the status, so taking whichever
+        // status happened to arrive would make lockstep runs differ.
+        while (!(have_cmd_ && newest_.sequence == s.sequence && status_.valid &&
+                 status_.sequence >= s.sequence)) {
             const auto now = clock::now();
             const double waited = std::chrono::duration<double>(now - start).count();
             if (waited > limit) {
-                *err = "lockstep: no joint command for sensor frame " + std::to_string(s.sequence) +
+                *err = "lockstep: no joint command and status for sensor frame " + std::to_string(s.sequence) +
                     " within " + std::to_string(limit).substr(0, 4) + " s; is bezkickd running on the " +
                     c_.transport + " transport" + (c_.lcm_url.empty() ? "" : " with URL " + c_.lcm_url) +
                     " (and in the same network namespace)?";
@@ -191,6 +195,35 @@ bool BusLink::send_kick_request(const KickRequest &r, std::string *err)
     if (bk_bus_publish_kick_request(bus_, &m) != 0) {
         *err = "publishing the kick request failed";
         return false;
+    }
+    if (c_.realtime)
+        return true;
+    // Lockstep: the firmware answers a request at once with a status that echoes its id. Wait
+    // for it before the next sensor frame goes out, so the request takes effect at the same
+    // frame in every run (and is never sent twice).
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    auto last_pub = start;
+    while (!(status_.valid && status_.request_id == r.request_id && status_.last_request_result != 0)) {
+        const auto now = clock::now();
+        if (std::chrono::duration<double>(now - start).count() > c_.timeout_s) {
+            *err = "lockstep: the firmware did not answer kick request " + std::to_string(r.request_id) +
+                " within " + std::to_string(c_.timeout_s).substr(0, 4) + " s";
+            return false;
+        }
+        // A datagram can be lost while the firmware subscribes: repeat now and then.
+        if (std::chrono::duration<double>(now - last_pub).count() > 0.2) {
+            if (bk_bus_publish_kick_request(bus_, &m) != 0) {
+                *err = "publishing the kick request failed";
+                return false;
+            }
+            last_pub = now;
+        }
+        const int rc = bk_bus_wait(bus_, 20);
+        if (rc < 0 && errno != EINTR) {
+            *err = "bus wait failed";
+            return false;
+        }
     }
     return true;
 }

@@ -36,6 +36,7 @@ int bk_rt_init(bk_rt *rt, const bk_robot_model *rm, const char *motions_dir, cha
     rt->kicking_foot = BK_FOOT_RIGHT;
     rt->last_seq = -1;
     rt->request_id = -1;
+    rt->last_request_id = -1;
     if (bk_motion_set_load_dir(&rt->sets[0], motions_dir, err, errlen) != 0)
         return -1;
     rt->active = 0;
@@ -79,6 +80,7 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
         st->motion[i] = (int8_t)rt->motion[i];
     st->kicking_foot = (int8_t)rt->kicking_foot;
     st->request_id = rt->request_id;
+    st->last_request_id = rt->last_request_id;
     st->last_request_result = (int8_t)rt->last_request_result;
     st->phase = (int8_t)rt->est.phase;
     st->phase_time = rt->est.phase_time_s;
@@ -231,6 +233,7 @@ void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
     bk_kick_request req;
     char err[256];
     int rc;
+    rt->last_request_id = m->request_id;
     rc = bk_rt_request_convert(m, &rt->sets[rt->active], &req, err, sizeof err);
     if (rc != 0) {
         refuse(rt, rc, err);

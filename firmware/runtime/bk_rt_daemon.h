@@ -60,6 +60,7 @@ typedef struct {
     char motion[32];
     int kicking_foot;
     int64_t request_id;
+    int64_t last_request_id; /* last request received, accepted or refused */
     int last_request_result;
     int request_rejected;   /* FLAG_REQUEST_REJECTED sticky until the next accepted request */
     char last_error[BK_RT_ERR_LEN];

@@ -16,9 +16,25 @@ struct Ctx {
     bk_bus *bus = nullptr;
     int64_t frames = 0;
     int64_t last_request = 0;
+    int64_t last_seq = -1;
     std::chrono::steady_clock::time_point last;
     naosim::JointVec pose = naosim::rest_pose();
 };
+
+// The status for `sequence`: nothing running; every request refused as unknown (no motions
+// here: engine_status_t REQUEST_UNKNOWN_MOTION).
+void publish_status(Ctx *c, int64_t timestamp_us, int64_t sequence)
+{
+    bezkick_engine_status_t st;
+    std::memset(&st, 0, sizeof st);
+    st.timestamp_us = timestamp_us;
+    st.sequence = sequence;
+    st.phase = -1;
+    st.request_id = -1;
+    st.last_request_id = c->last_request;
+    st.last_request_result = c->last_request ? -3 : 0;
+    bk_bus_publish_status(c->bus, &st);
+}
 
 void on_sensors(void *p, const bezkick_sensor_frame_t *m)
 {
@@ -31,21 +47,20 @@ void on_sensors(void *p, const bezkick_sensor_frame_t *m)
         cmd.joint_position[j] = static_cast<float>(c->pose[j]);
         cmd.joint_stiffness[j] = 1.0f;
     }
-    bezkick_engine_status_t st;
-    std::memset(&st, 0, sizeof st);
-    st.timestamp_us = m->timestamp_us;
-    st.sequence = m->sequence;
-    st.phase = -1;
-    st.request_id = c->last_request;
-    // No motions here: every request is refused as unknown (engine_status_t REQUEST_UNKNOWN_MOTION).
-    st.last_request_result = c->last_request ? -3 : 0;
     bk_bus_publish_command(c->bus, &cmd);
-    bk_bus_publish_status(c->bus, &st);
+    publish_status(c, m->timestamp_us, m->sequence);
+    c->last_seq = m->sequence;
     ++c->frames;
     c->last = std::chrono::steady_clock::now();
 }
 
-void on_request(void *p, const bezkick_kick_request_t *m) { static_cast<Ctx *>(p)->last_request = m->request_id; }
+// Answered at once, as bezkickd does, so a lockstep sender can wait for the answer.
+void on_request(void *p, const bezkick_kick_request_t *m)
+{
+    Ctx *c = static_cast<Ctx *>(p);
+    c->last_request = m->request_id;
+    publish_status(c, 0, c->last_seq);
+}
 
 }  // namespace
 
