@@ -22,9 +22,5 @@ experiments: all
 	$(PYTHON) tools/experiments.py $(if $(ONLY),--only $(ONLY))
 
 CHECK_TARGETS += check-sil-unit
-# The SIL test joins make check as soon as mk/runtime.mk (included before this file) builds
-# bezkickd; nao_sim's rule comes from mk/sim.mk.
-ifneq ($(filter bezkickd $(BIN)/bezkickd,$(ALL_TARGETS)),)
 CHECK_TARGETS += check-sil
-endif
 .PHONY: check-sil-unit check-sil demo experiments

@@ -75,16 +75,9 @@ CHECK_TARGETS += check-sim-lockstep
 BEZKICKD := $(BIN)/bezkickd
 check-sim-stand: $(BIN)/nao_sim $(BEZKICKD)
 	tools/netns-run.sh tests/sim/stand_bezkickd.sh $(BIN)/nao_sim $(BEZKICKD) $(SIM_BUILD)/stand
-# The bench runs against bezkickd once the firmware exists in the tree, before that against the
-# stand-in firmware (it says which).
-ifneq ($(wildcard firmware/runtime/*.c),)
 CHECK_TARGETS += check-sim-stand
 SIM_BENCH_FW := $(BEZKICKD)
 SIM_BENCH_FW_CMD := $(BEZKICKD) --motions motions
-else
-SIM_BENCH_FW := $(SIM_BUILD)/stand_responder
-SIM_BENCH_FW_CMD := $(SIM_BUILD)/stand_responder --idle 30
-endif
 bench-sim: $(BIN)/nao_sim $(SIM_BENCH_FW)
 	@tools/netns-run.sh tests/sim/bench_sim.sh $(BIN)/nao_sim "$(SIM_BENCH_FW_CMD)" $(SIM_BUILD)/bench
 BENCH_TARGETS += bench-sim
