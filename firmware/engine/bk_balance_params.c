@@ -1,7 +1,7 @@
 /* bk_balance_params.c - documented default balancing gains (paper sections 4.1 and 4.2) and
- * their range check. The defaults are plausible starting values for a Nao V5 standing on one
- * leg at 50 Hz; the engine tuning will refine them. Units: COM PID m -> m, gyro PID
- * rad/s -> rad; ki in output units per (error unit * s), kd in output units per (error unit/s). */
+ * their range check. The defaults are tuned for a Nao V5 at 50 Hz in the SIL (docs/tuning.md).
+ * Units: COM PID m -> m, gyro PID rad/s -> rad; ki in output units per (error unit * s),
+ * kd in output units per (error unit/s). */
 #include "bk_balance_params.h"
 
 #include <stddef.h>
@@ -10,15 +10,24 @@ void bk_balance_params_default(bk_balance_params *p)
 {
     if (p == NULL)
         return;
-    /* COM, equation 8: balance (m) becomes a tilt atan2(balance, com_z) with com_z ~ 0.25 m. */
-    /* kp 0.8: a 1 cm COM error tilts the body by ~1.8 deg, fast but below one-frame overshoot. */
-    p->com_x.kp = BK_R(0.8);
-    /* ki 0.5 /s: removes a steady COM offset (mass model error) in about two seconds. */
-    p->com_x.ki = BK_R(0.5);
-    /* kd 0.02 s: light damping; larger values amplify the 20 ms joint-sensor noise. */
-    p->com_x.kd = BK_R(0.02);
-    /* Integral term at most 1 cm: model errors are of that size; more only winds up. */
-    p->com_x.integral_limit = BK_R(0.01);
+    /* Tuned in the MuJoCo SIL against the sim's delays (docs/tuning.md): one frame of command
+     * delay, a 20 ms gyro transport delay plus 10 ms lag, and the servo's own ~30 ms response.
+     * Everything below is chosen so the loops stay stable with that ~0.1 s of dead time. */
+    /* COM, equation 8: balance (m) becomes a tilt atan2(balance, com_z) with com_z ~ 0.25 m.
+     * The measured COM comes from the joint encoders, so it also sees the servos yielding
+     * under a push; a stiff COM loop answers that within a frame and tilts the torso further
+     * (pendulum: 4.4 -> 5.2 deg with kp 0.8). COM balancing is the slow part: it centres the
+     * COM over the standing foot, the gyro loop handles fast disturbances. */
+    /* kp 0.2: a 1 cm COM error tilts the legs by ~0.5 deg. */
+    p->com_x.kp = BK_R(0.2);
+    /* ki 0.3 /s: the authored weight shifts leave a 1-2 cm static COM offset on one leg;
+     * the integral removes most of it within the ~1.5 s a kick stands on one leg. */
+    p->com_x.ki = BK_R(0.3);
+    /* kd 0: the derivative of an encoder-based COM amplifies the servos' yield and noise;
+     * with the one-frame command delay kd 0.02 made the loop ring. */
+    p->com_x.kd = BK_R(0.0);
+    /* Integral term at most 2 cm: the static offset of a one-leg pose is up to ~2 cm. */
+    p->com_x.integral_limit = BK_R(0.02);
     /* At most 4 cm of balance = ~9 deg of tilt at com_z 0.25 m, inside the ankle and hip range. */
     p->com_x.output_limit = BK_R(0.04);
     /* y like x: the foot is narrower (86 mm) than long (162 mm), but the same error costs the
@@ -28,23 +37,26 @@ void bk_balance_params_default(bk_balance_params *p)
      * 0.6 s mass shift early (section 4.1's foresight), without leaving the current foot. */
     p->com_preview_frames = 15;
 
-    /* Gyro, equations 11-13. alpha 0.6: the current reading dominates, yet one noisy frame
-     * moves the estimate by only 60 % (the Nao's gyro lags a little, section 4.2). */
-    p->gyro_alpha = BK_R(0.6);
-    /* kp 0.05 s: a 0.5 rad/s disturbance (pendulum push) answers with 0.025 rad (1.4 deg). */
-    p->gyro_roll.kp = BK_R(0.05);
-    /* ki 0.2: small, removes a slow drift of the angular velocity error (section 4.2's
-     * reason for a PID instead of a P controller). */
-    p->gyro_roll.ki = BK_R(0.2);
-    /* kd 0.001 s^2: nearly off; the derivative of a 50 Hz gyro signal is mostly noise. */
-    p->gyro_roll.kd = BK_R(0.001);
+    /* Gyro, equations 11-13. The hip offset moves the torso itself, which the gyro sees ~0.1 s
+     * later: a loop of gain kp * omega with that dead time oscillates (about 5 Hz) for
+     * kp above ~0.05 and any kd; the old defaults (kp 0.05, ki 0.2, kd 0.001) made the
+     * one-leg robot shake before the pendulum hit and could throw it over. */
+    /* alpha 0.8: little smoothing, each frame of smoothing adds lag (alpha 0.6 ~ 13 ms). */
+    p->gyro_alpha = BK_R(0.8);
+    /* kp 0.04 s: the largest value with a clear margin; 0.5 rad/s answers with 0.02 rad. */
+    p->gyro_roll.kp = BK_R(0.04);
+    /* ki 0.02: small; a larger integral keeps the torso swinging after a push (ki 0.1:
+     * settling 58 -> 67 frames). Kept above 0 to remove a slow drift (section 4.2's PID). */
+    p->gyro_roll.ki = BK_R(0.02);
+    /* kd 0: with the dead time the derivative destabilises the loop (kd 0.001 with kp 0.04
+     * threw the robot over in the pendulum test). */
+    p->gyro_roll.kd = BK_R(0.0);
     /* Integral term at most 0.05 rad (~3 deg). */
     p->gyro_roll.integral_limit = BK_R(0.05);
     /* Offset at most 0.15 rad (~9 deg) on hip roll / pitch: room inside the hip roll range
      * (-0.38..0.79 rad) while the leg holds the kick pose. */
     p->gyro_roll.output_limit = BK_R(0.15);
-    /* Pitch like roll: the support is longer in x, but disturbances (the kick, a push from
-     * behind) are larger in pitch, so equal gains are the neutral start. */
+    /* Pitch like roll: the same loop delay bounds both axes. */
     p->gyro_pitch = p->gyro_roll;
 }
 
