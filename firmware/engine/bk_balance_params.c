@@ -14,19 +14,20 @@ void bk_balance_params_default(bk_balance_params *p)
      * delay, a 20 ms gyro transport delay plus 10 ms lag, and the servo's own ~30 ms response.
      * Everything below is chosen so the loops stay stable with that ~0.1 s of dead time. */
     /* COM, equation 8: balance (m) becomes a tilt atan2(balance, com_z) with com_z ~ 0.25 m.
-     * The measured COM comes from the joint encoders, so it also sees the servos yielding
-     * under a push; a stiff COM loop answers that within a frame and tilts the torso further
-     * (pendulum: 4.4 -> 5.2 deg with kp 0.8). COM balancing is the slow part: it centres the
-     * COM over the standing foot, the gyro loop handles fast disturbances. */
-    /* kp 0.2: a 1 cm COM error tilts the legs by ~0.5 deg. */
-    p->com_x.kp = BK_R(0.2);
-    /* ki 0.3 /s: the authored weight shifts leave a 1-2 cm static COM offset on one leg;
-     * the integral removes most of it within the ~1.5 s a kick stands on one leg. */
-    p->com_x.ki = BK_R(0.3);
-    /* kd 0: the derivative of an encoder-based COM amplifies the servos' yield and noise;
-     * with the one-frame command delay kd 0.02 made the loop ring. */
-    p->com_x.kd = BK_R(0.0);
-    /* Integral term at most 2 cm: the static offset of a one-leg pose is up to ~2 cm. */
+     * These are the kick's values: during a kick the swinging leg pulls the body about, and a
+     * stiff COM loop keeps the robot up (SIL side kicks with kp 0.2, kd 0: 1 fall in 25; with
+     * these: none). A motion that only holds a pose under pushes wants a softer loop: the
+     * measured COM comes from the encoders and sees the servos yield under a push, and a stiff
+     * loop answers that by tilting the torso further (motions/stand_left.json: kp 0.1). */
+    /* kp 0.8: a 1 cm COM error tilts the legs by ~1.8 deg. */
+    p->com_x.kp = BK_R(0.8);
+    /* ki 0.5 /s: removes a steady COM offset (mass model error) in about two seconds. */
+    p->com_x.ki = BK_R(0.5);
+    /* kd 0.02 s: light damping of the kick's swing; in SIL it halves the side kick's torso
+     * tilt (4.5 -> 2.8 deg). More amplifies the 20 ms encoder noise. */
+    p->com_x.kd = BK_R(0.02);
+    /* Integral term at most 2 cm: the authored weight shift of a one-leg pose leaves up to
+     * ~2 cm of static COM offset, which a 1 cm bound could not cancel. */
     p->com_x.integral_limit = BK_R(0.02);
     /* At most 4 cm of balance = ~9 deg of tilt at com_z 0.25 m, inside the ankle and hip range. */
     p->com_x.output_limit = BK_R(0.04);

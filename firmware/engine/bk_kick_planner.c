@@ -30,7 +30,14 @@
  *    A clamped last target of a limb (the contact) sets BK_PLAN_BALL_CLAMPED; a clamped
  *    earlier one (the wind-up: a kick turned by theta swings back along d, soon beyond the
  *    leg's roll range) only shortens the swing and sets BK_PLAN_SWING_CLAMPED. The IK reports
- *    anything that remains. */
+ *    anything that remains.
+ * 7. Ball clearance. A wind-up target (a limb's dynamic target before its last one) must not
+ *    put the foot on the ball: a clamped wind-up of a strongly turned kick can land in front
+ *    of the leg, right over a ball it cannot get behind (a 90 deg kick of a ball in front of
+ *    the kicking foot; in SIL the robot then stepped on the ball and fell). If the sole
+ *    outline comes closer than the ball radius plus BK_PLAN_BALL_CLEARANCE_M to the ball's
+ *    centre, the target moves back along the foot's x axis until the toe clears the ball,
+ *    then the reach clamp runs again; this sets BK_PLAN_SWING_CLAMPED. */
 #include "bk_kick_planner.h"
 
 #include <stddef.h>
@@ -52,6 +59,9 @@
 #define BK_PLAN_TAN_MAX_LEG_ROLL BK_R(0.3868)
 /* Both inner half-widths (2 x 38 mm) plus 1 cm clearance: the feet never touch. */
 #define BK_PLAN_FOOT_GAP_M BK_R(0.086)
+/* Ball radius (the paper-era SPL ball, 65 mm) and the gap a wind-up keeps from it, m. */
+#define BK_PLAN_BALL_RADIUS_M BK_R(0.0325)
+#define BK_PLAN_BALL_CLEARANCE_M BK_R(0.01)
 /* Ball box, offsets from the nominal ball in the kicking foot's frame, m. With the forward
  * kick's end point 7 cm behind the ball and the leg's horizontal reach of about 14 cm at kick
  * height, 4 cm forward uses the reach up; 6 cm back still leaves a swing. Sideways, a turned
@@ -162,6 +172,41 @@ static int bk_plan_clamp_reach(int foot, bk_vec3 *t, bk_vec3 other_foot)
     return clamped;
 }
 
+/* 1 when limb l is dynamic in a phase after k (so k's target is a wind-up, not the contact). */
+static int bk_plan_has_later_target(const bk_motion *m, int k, int l)
+{
+    int j;
+    for (j = k + 1; j < m->num_phases && j < BK_MAX_PHASES; ++j)
+        if ((m->phases[j].dynamic_limbs >> l) & 1)
+            return 1;
+    return 0;
+}
+
+/* Step 7 for one wind-up target t of a foot with yaw yaw_rad and the ball centre (both in
+ * the phase's robot frame); returns 1 when the target was moved. */
+static int bk_plan_clear_ball(int foot, bk_vec3 *t, bk_real yaw_rad, bk_vec3 ball)
+{
+    const bk_real c = bk_cos(yaw_rad), s = bk_sin(yaw_rad);
+    const bk_real left_side = foot == BK_FOOT_LEFT ? BK_PLAN_FOOT_OUTER_M : BK_PLAN_FOOT_INNER_M;
+    const bk_real right_side = foot == BK_FOOT_LEFT ? BK_PLAN_FOOT_INNER_M : BK_PLAN_FOOT_OUTER_M;
+    const bk_real keep = BK_PLAN_BALL_RADIUS_M + BK_PLAN_BALL_CLEARANCE_M;
+    /* Ball centre in the foot's frame (yaw only: the sole is flat). */
+    const bk_real bx = c * (ball.x - t->x) + s * (ball.y - t->y);
+    const bk_real by = -s * (ball.x - t->x) + c * (ball.y - t->y);
+    /* Distance of the ball centre from the outline rectangle. */
+    const bk_real ex = bx > BK_PLAN_FOOT_FRONT_M ? bx - BK_PLAN_FOOT_FRONT_M
+                     : bx < -BK_PLAN_FOOT_BACK_M ? -BK_PLAN_FOOT_BACK_M - bx : BK_R(0.0);
+    const bk_real ey = by > left_side ? by - left_side : by < -right_side ? -right_side - by : BK_R(0.0);
+    bk_real back;
+    if (ex * ex + ey * ey >= keep * keep)
+        return 0;
+    /* Back along the foot's x until the toe is `keep` behind the ball centre. */
+    back = BK_PLAN_FOOT_FRONT_M + keep - bx;
+    t->x -= c * back;
+    t->y -= s * back;
+    return 1;
+}
+
 int bk_kick_plan(const bk_motion *m, bk_vec3 ball, bk_real direction_rad,
                  bk_dynamic_point out[BK_MAX_DYNAMIC_POINTS], int *count)
 {
@@ -216,7 +261,14 @@ int bk_kick_plan(const bk_motion *m, bk_vec3 ball, bk_real direction_rad,
             clamped[n] = 0;
             if (foot >= 0) {
                 const int other = foot == BK_FOOT_LEFT ? BK_LIMB_RIGHT_FOOT_POS : BK_LIMB_LEFT_FOOT_POS;
+                const int rot = foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT : BK_LIMB_RIGHT_FOOT_ROT;
                 clamped[n] = bk_plan_clamp_reach(foot, &target, ph->p3[other]);
+                if (bk_plan_has_later_target(m, k, l) &&
+                    bk_plan_clear_ball(foot, &target, ph->p3[rot].z,
+                                       bk_v3_add(ball_nominal_k, offset))) {
+                    (void)bk_plan_clamp_reach(foot, &target, ph->p3[other]);
+                    clamped[n] = 1; /* a wind-up: reported as SWING_CLAMPED below */
+                }
             }
             out[n].phase = k;
             out[n].limb = l;
