@@ -4,9 +4,13 @@
 against any motion directory and with fewer trials, printing one summary line per arm.
 
   /usr/bin/python3 tools/tune_sil.py --motions motions --only straight,pendulum --trials 8
+  /usr/bin/python3 tools/tune_sil.py --only pendulum --no-off --set gyro.kp=0.03
   /usr/bin/python3 tools/tune_sil.py --motions /tmp/m --sim-args "--no-noise"
 
-Nothing is written outside --work (default build/tune/)."""
+--set KEY=VALUE overrides a balance key in every motion (copied into --work/motions first):
+com.X / gyro.X set both axes (com_x and com_y, gyro_roll and gyro_pitch). The binaries are
+copied to --work/bin, because a parallel `make` may be relinking build/bin. Nothing is written
+outside --work (default build/tune/). docs/tuning.md records what was run with it."""
 import argparse
 import json
 import os
