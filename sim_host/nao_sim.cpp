@@ -17,8 +17,8 @@ namespace {
 
 const char kUsage[] =
     "usage: nao_sim --scenario stand|kick|pendulum [options]\n"
-    "  --motion NAME            motion to request (kick: kick_forward; pendulum: stand_left\n"
-    "                           when --foot right is lifted, stand_right for --foot left)\n"
+    "  --motion NAME            motion to request (kick: kick_forward; pendulum: stand_left,\n"
+    "                           which the firmware mirrors when --foot left is lifted)\n"
     "  --foot left|right        kicking foot / foot lifted for the pendulum (default right)\n"
     "  --ball X,Y               ball centre in the robot frame, m (default 0.15,-/+0.055)\n"
     "  --target-angle DEG       requested kick direction, 0 = straight ahead (default 0)\n"

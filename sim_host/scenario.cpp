@@ -102,8 +102,9 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
         o.error = "unknown scenario '" + c.scenario + "' (stand, kick, pendulum)";
         return false;
     }
-    o.motion = !c.motion.empty() ? c.motion : kick ? "kick_forward" : pendulum
-        ? (c.foot == 1 ? "stand_left" : "stand_right") : "";
+    // stand_left is authored with the right foot lifted; for --foot left the firmware runs it
+    // mirrored (the request's kicking_foot is the lifted foot), standing on the right foot.
+    o.motion = !c.motion.empty() ? c.motion : kick ? "kick_forward" : pendulum ? "stand_left" : "";
     const double duration = c.duration_s > 0 ? c.duration_s : kick ? 20.0 : pendulum ? 12.0 : 10.0;
 
     w.reset(rest_pose());
