@@ -291,6 +291,11 @@ def comparison(res):
             "pendulum with balancing: frames to compensate", "125",
             "-" if c["mean"] is None else "%.1f +/- %s (%d of %d)" % (
                 c["mean"], _fmt(c["std"], 1), c["n"], on["trials"]), "report", None)
+        c = off["compensation_frames"]
+        row("pendulum.without_balance.compensation_frames.mean",
+            "pendulum without balancing: frames to compensate", "- (fell)",
+            "-" if c["mean"] is None else "%.1f +/- %s (%d of %d)" % (
+                c["mean"], _fmt(c["std"], 1), c["n"], off["trials"]), "report", None)
         row("pendulum.with_balance.max_torso_tilt_deg.mean",
             "pendulum with balancing: max torso tilt (deg)", "-",
             _fmt(on["max_torso_tilt_deg"]["mean"]), "-", None)
