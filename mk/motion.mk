@@ -30,6 +30,14 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror --ball 0.15,0.06,-0.1925 --direction 0.3 > $$b.planned-mirror.csv; \
 	  $(PYTHON) tests/motion/check_continuity.py $$f $$b.csv $$b.fine.csv $$b.mirror.csv $$b.planned.csv $$b.planned-mirror.csv; \
 	done; rm -rf $$d
+	@# Feasibility: the IK reaches every frame of every motion, authored and mirrored, on each
+	@# robot model (issue 3's "no unreachable frame"); an unknown model is a usage error.
+	@set -e; for f in $(MOTION_FILES); do for r in nao_v5 nao_v4 nao_v33; do for m in "" --mirror; do \
+	  note=$$($(MOTION_TOOL) sample $$f --joints --robot $$r $$m 2>&1 >/dev/null | grep -- '--joints:'); \
+	  case "$$note" in *"frames reachable"*) ;; *) echo "check-motion: $$f $$r $$m: $$note" >&2; exit 1 ;; esac; \
+	done; done; done; echo "check-motion: every motion reachable on nao_v5, nao_v4, nao_v33 (authored and mirrored)"
+	@if $(MOTION_TOOL) sample motions/kick_forward.json --joints --robot nao_v9 >/dev/null 2>&1; then \
+	  echo "check-motion: an unknown --robot was accepted" >&2; exit 1; fi
 
 ALL_TARGETS += $(MOTION_TOOL)
 CHECK_TARGETS += check-motion

@@ -31,7 +31,7 @@ static const char usage_text[] =
     "usage: bezkick-motion check FILE...\n"
     "       bezkick-motion describe FILE\n"
     "       bezkick-motion sample FILE [--dt S] [--ball X,Y,Z] [--direction RAD] [--mirror]\n"
-    "                                  [--velocity] [--joints]\n"
+    "                                  [--velocity] [--joints] [--robot NAME]\n"
     "       bezkick-motion --help\n"
     "\n"
     "check     validate motion files (JSON, motions/README.md); prints one line per file,\n"
@@ -48,10 +48,11 @@ static const char usage_text[] =
     "  --mirror        run the motion mirrored, for the other kicking foot\n"
     "  --velocity      append each limb's velocity (units per s) after the positions\n"
     "  --joints        append the 25 joint angles (LoLA names, rad) from the engine's IK\n"
-    "                  (Nao V5; yaw master = the phase's standing foot, left when both),\n"
+    "                  (yaw master = the phase's standing foot, left when both),\n"
     "                  the kicking foot's yaw residual (rad) and the IK flags (ok, or\n"
     "                  limb:reach+limit+bad_input+yaw); a note on stderr counts the\n"
-    "                  unreachable frames\n";
+    "                  unreachable frames\n"
+    "  --robot NAME    robot model for --joints: nao_v5 (default), nao_v4, nao_v33\n";
 
 static int usage_error(const char *msg)
 {
@@ -65,6 +66,7 @@ typedef struct {
     int velocity; /* append velocity columns */
     int joints;   /* append IK joint columns (bk_cli_joints.h) */
     const bk_motion *motion;     /* for the phases' stand cases (joints) */
+    const bk_robot_model *robot; /* joints: the model the IK uses */
     bk_cli_joints_stats *stats;  /* joints: counters for the closing note */
 } csv_opts;
 
@@ -103,7 +105,7 @@ static void csv_row(FILE *f, const csv_opts *o, double t, int phase,
         for (l = 0; l < BK_NUM_LIMBS; ++l)
             csv_vec(f, vel[l]);
     if (o->joints)
-        bk_cli_joints_row(f, &bk_robot_nao_v5, pos, o->motion->phases[phase].stand, t, phase, o->stats);
+        bk_cli_joints_row(f, o->robot, pos, o->motion->phases[phase].stand, t, phase, o->stats);
     fputc('\n', f);
 }
 
@@ -215,6 +217,7 @@ static int cmd_sample(int argc, char **argv)
     double dt = 0.02, dir = 0.0, ball[3] = {0.0, 0.0, 0.0};
     int have_ball = 0, have_dir = 0, mirror = 0, i, rc = 0;
     csv_opts opts = {0};
+    const char *robot_name = "nao_v5";
     bk_cli_joints_stats jstats = {0};
     char err[512];
     bk_motion_file *mf = NULL;
@@ -242,6 +245,10 @@ static int cmd_sample(int argc, char **argv)
             opts.velocity = 1;
         } else if (strcmp(a, "--joints") == 0) {
             opts.joints = 1;
+        } else if (strcmp(a, "--robot") == 0) {
+            if (++i >= argc)
+                return usage_error("--robot needs a model name (nao_v5, nao_v4, nao_v33)");
+            robot_name = argv[i];
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "bezkick-motion: sample: unknown option %s\n", a);
             return usage_error("see above");
@@ -255,6 +262,11 @@ static int cmd_sample(int argc, char **argv)
         return usage_error("sample: no FILE given");
     if (have_dir && !have_ball)
         return usage_error("--direction needs --ball (the planner needs a ball to aim from)");
+    opts.robot = bk_robot_model_by_name(robot_name);
+    if (opts.robot == NULL) {
+        fprintf(stderr, "bezkick-motion: sample: unknown robot model '%s'\n", robot_name);
+        return usage_error("see above");
+    }
 
     mf = malloc(sizeof *mf);
     run = malloc(sizeof *run);
