@@ -143,7 +143,10 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
         JointCommand cmd;
         bool fresh = false;
         std::string err;
-        if (!link.exchange(s, &cmd, &fresh, &err)) {
+        const auto x0 = std::chrono::steady_clock::now();
+        const bool exchanged = link.exchange(s, &cmd, &fresh, &err);
+        o.exchange_wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - x0).count();
+        if (!exchanged) {
             o.error = err;
             break;
         }
@@ -377,7 +380,11 @@ std::string outcome_json(const Outcome &o)
     key("wall_seconds", num(o.wall_seconds, 4));
     key("realtime_factor", o.wall_seconds > 0 ? num(o.sim_seconds / o.wall_seconds, 3) : "null");
     key("outside_physics_share", o.wall_seconds > 0
-        ? num(std::clamp(1.0 - o.physics_wall_seconds / o.wall_seconds, 0.0, 1.0), 4) : "null", true);
+        ? num(std::clamp(1.0 - o.physics_wall_seconds / o.wall_seconds, 0.0, 1.0), 4) : "null");
+    // Of that, the time spent sending each frame and waiting for the firmware's answer
+    // (transport + firmware); the rest is the sim's own servo, sensor and scenario code.
+    key("firmware_wait_share", o.wall_seconds > 0
+        ? num(std::clamp(o.exchange_wall_seconds / o.wall_seconds, 0.0, 1.0), 4) : "null", true);
     j << "}\n";
     return j.str();
 }

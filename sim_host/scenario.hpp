@@ -76,6 +76,7 @@ struct Outcome {
     double impact_speed_m_s = 0, pendulum_dir_deg = 0;
     int64_t frames = 0, missed_deadlines = 0;
     double sim_seconds = 0, wall_seconds = 0, physics_wall_seconds = 0;
+    double exchange_wall_seconds = 0;  // in FirmwareLink::exchange: transport + firmware
     double coupling_error_max_rad = 0;
     std::string transport;
 };
@@ -90,7 +91,7 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
 bool fit_direction(const std::vector<Eigen::Vector2d> &path, double *angle_rad);
 
 // The outcome as JSON, one key per line, in a fixed order (wall-clock keys last: wall_seconds,
-// realtime_factor, outside_physics_share).
+// realtime_factor, outside_physics_share, firmware_wait_share).
 std::string outcome_json(const Outcome &o);
 
 }  // namespace naosim

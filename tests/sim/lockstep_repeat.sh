@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Lockstep determinism: nao_sim runs twice with the same seed against a firmware and must write
 # the same outcome (every key but the wall-clock ones: wall_seconds, realtime_factor,
-# outside_physics_share) and byte-identical traces; another seed must change the trace.
+# outside_physics_share, firmware_wait_share) and byte-identical traces; another seed must change the trace.
 # Run inside tools/netns-run.sh (loopback only).
 #   tests/sim/lockstep_repeat.sh NAO_SIM FIRMWARE_CMD OUTDIR [kick]
 # FIRMWARE_CMD is started (word-split) with --transport T appended, once per run. With "kick",
@@ -24,7 +24,7 @@ run() {  # run NAME TRANSPORT NAO_SIM_ARGS...
     kill "$fwpid" 2>/dev/null || true
     wait "$fwpid" 2>/dev/null || true
 }
-outcome() { grep -v -E '"(wall_seconds|realtime_factor|outside_physics_share)"' "$1"; }
+outcome() { grep -v -E '"(wall_seconds|realtime_factor|outside_physics_share|firmware_wait_share)"' "$1"; }
 same() {  # same A B WHAT
     if cmp -s <(outcome "$out/$1.json") <(outcome "$out/$2.json") && cmp -s "$out/$1.csv" "$out/$2.csv"; then
         echo "ok   $3: outcome and trace identical"
