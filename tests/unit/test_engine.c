@@ -34,17 +34,6 @@ static void stand_up(bk_engine *e, bk_joint_command *cmd, bk_real *t)
     assert_true(bk_stand_settled(&e->stand));
 }
 
-static void assert_command_safe(const bk_joint_command *c)
-{
-    int j;
-    for (j = 0; j < BK_NUM_JOINTS; ++j) {
-        assert_true(isfinite(c->position[j]));
-        assert_true(c->position[j] >= bk_robot_nao_v5.joint_min[j]);
-        assert_true(c->position[j] <= bk_robot_nao_v5.joint_max[j]);
-        assert_true(c->stiffness[j] >= 0.0f && c->stiffness[j] <= 1.0f);
-    }
-}
-
 /* 1 when `phase` is the phase containing motion time t; at a boundary (within 1e-4 s, the
  * float sum of 20 ms steps) either neighbour counts. */
 static int phase_matches(const bk_motion *m, double t, int phase)
@@ -91,7 +80,7 @@ static void test_forward_kick(void **state)
         bk_test_run_ideal(&e, 1, &t, &cmd, &st);
         if (st.phase >= 0)
             limited_in[st.phase] += e.rate_limited_joints - lim;
-        assert_command_safe(&cmd);
+        bk_test_assert_command_safe(&cmd);
         /* Continuous: no joint moves faster than its servo can in 20 ms. */
         for (j = 0; j < BK_NUM_JOINTS; ++j)
             assert_true(fabsf(cmd.position[j] - prev.position[j]) <=
@@ -262,7 +251,7 @@ static void test_ball_out_of_reach(void **state)
     req.ball = ball;
     run_to_phase(&req, 4, &before, &cmd, &st, 0);
     assert_true(st.flags & BK_STATUS_BALL_CLAMPED);
-    assert_command_safe(&cmd);
+    bk_test_assert_command_safe(&cmd);
     sole = sole_of(&cmd, BK_FOOT_RIGHT);
     /* Clamped, not followed: the foot stays near the body, far from the ball. */
     assert_true(fabsf(sole.x) < 0.2f && fabsf(sole.y) < 0.2f);
@@ -394,7 +383,7 @@ static void test_request_policy(void **state)
     assert_int_equal(e.state, BK_ENGINE_STAND);
     bk_test_run_ideal(&e, 150, &t, &cmd, &st);
     assert_true(bk_stand_settled(&e.stand));
-    assert_command_safe(&cmd);
+    bk_test_assert_command_safe(&cmd);
 }
 
 static void test_uninitialised_and_null(void **state)
@@ -406,18 +395,18 @@ static void test_uninitialised_and_null(void **state)
     (void)state;
     memset(&e, 0xA5, sizeof e);
     bk_engine_step(&e, NULL, 0.02f, &cmd, &st);
-    assert_command_safe(&cmd);
+    bk_test_assert_command_safe(&cmd);
     assert_true(cmd.stiffness[BK_J_L_KNEE_PITCH] == 0.0f);
     bk_test_request(&req, &g_kick, BK_FOOT_RIGHT);
     assert_int_equal(bk_engine_start(&e, &req), BK_START_INVALID);
     bk_engine_step(NULL, NULL, 0.02f, &cmd, &st);
-    assert_command_safe(&cmd);
+    bk_test_assert_command_safe(&cmd);
     bk_engine_init(NULL, NULL);
     bk_engine_abort(NULL);
     bk_engine_init(&e, NULL); /* NULL model: the default V5 */
     assert_ptr_equal(e.rm, &bk_robot_nao_v5);
     bk_engine_step(&e, NULL, NAN, &cmd, NULL);
-    assert_command_safe(&cmd);
+    bk_test_assert_command_safe(&cmd);
 }
 
 int main(void)

@@ -22,17 +22,6 @@ static int setup(void **st)
     return 0;
 }
 
-static void assert_command_safe(const bk_joint_command *c)
-{
-    int j;
-    for (j = 0; j < BK_NUM_JOINTS; ++j) {
-        assert_true(isfinite(c->position[j]));
-        assert_true(c->position[j] >= bk_robot_nao_v5.joint_min[j]);
-        assert_true(c->position[j] <= bk_robot_nao_v5.joint_max[j]);
-        assert_true(c->stiffness[j] >= 0.0f && c->stiffness[j] <= 1.0f);
-    }
-}
-
 enum { BAD_NAN_JOINT, BAD_INF_GYRO, BAD_JOINT_RANGE, BAD_ACCEL, BAD_FSR, BAD_TILT, BAD_TIME,
        BAD_FAR, BAD_NULL, BAD_KINDS };
 
@@ -81,7 +70,7 @@ static void test_bad_frames_during_kick(void **state)
                 corrupt(&s, kind, frame);
             }
             bk_engine_step(&e, kind == BAD_NULL && corrupt_now ? NULL : &s, BK_FRAME_DT_S, &cmd, &st);
-            assert_command_safe(&cmd);
+            bk_test_assert_command_safe(&cmd);
             if (corrupt_now) {
                 bad++;
                 assert_true(st.flags & BK_STATUS_BAD_SENSORS);
@@ -109,7 +98,7 @@ static void test_bad_first_frames(void **state)
     memset(&s, 0xff, sizeof s); /* all NaN */
     for (i = 0; i < 5; ++i) {
         bk_engine_step(&e, &s, BK_FRAME_DT_S, &cmd, &st);
-        assert_command_safe(&cmd);
+        bk_test_assert_command_safe(&cmd);
         assert_true(st.flags & BK_STATUS_BAD_SENSORS);
         assert_int_equal(st.bad_sensor_frames, (uint32_t)(i + 1));
     }
@@ -135,7 +124,7 @@ static void test_far_joints_resync(void **state)
         bk_test_sensors(&s, cmd.position, t);
         s.joints[BK_J_L_SHOULDER_PITCH] = held;
         bk_engine_step(&e, &s, BK_FRAME_DT_S, &cmd, &st);
-        assert_command_safe(&cmd);
+        bk_test_assert_command_safe(&cmd);
         if (!(st.flags & BK_STATUS_BAD_SENSORS) && accepted_at < 0)
             accepted_at = i;
     }
@@ -162,7 +151,7 @@ static void test_bad_dt(void **state)
     for (i = 0; i < sizeof dts / sizeof dts[0]; ++i) {
         bk_test_sensors(&s, cmd.position, 0.0f);
         bk_engine_step(&e, &s, dts[i], &cmd, &st);
-        assert_command_safe(&cmd);
+        bk_test_assert_command_safe(&cmd);
         assert_true(isfinite(st.phase_time_s) && isfinite(st.motion_time_s));
         /* At most 0.1 s per frame, whatever dt said. */
         assert_true(st.motion_time_s <= 0.1f * (float)(i + 1) + 1e-5f);

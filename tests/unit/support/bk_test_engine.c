@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -20,6 +21,17 @@ void bk_test_sensors(bk_sensors *s, const bk_real q[BK_NUM_JOINTS], bk_real time
     s->accel = bk_v3(0.0f, 0.0f, 9.81f);
     for (j = 0; j < 8; ++j)
         s->fsr[j] = 0.66f;
+}
+
+void bk_test_assert_command_safe(const bk_joint_command *c)
+{
+    int j;
+    for (j = 0; j < BK_NUM_JOINTS; ++j) {
+        assert_true(isfinite(c->position[j]));
+        assert_true(c->position[j] >= bk_robot_nao_v5.joint_min[j]);
+        assert_true(c->position[j] <= bk_robot_nao_v5.joint_max[j]);
+        assert_true(c->stiffness[j] >= 0.0f && c->stiffness[j] <= 1.0f);
+    }
 }
 
 void bk_test_load_kick(bk_motion *m)

@@ -12,6 +12,9 @@
 void bk_test_sensors(bk_sensors *s, const bk_real q[BK_NUM_JOINTS], bk_real time_s);
 /* Load motions/kick_forward.json (fails the test on error). */
 void bk_test_load_kick(bk_motion *m);
+/* Asserts the output safety rule: every target finite and inside the V5 limits, stiffness
+ * in [0, 1]. */
+void bk_test_assert_command_safe(const bk_joint_command *c);
 /* Mirror a joint vector: swap left and right, negate roll and yaw joints, keep pitch joints,
  * HipYawPitch and the hands. */
 void bk_test_mirror_joints(const bk_real in[BK_NUM_JOINTS], bk_real out[BK_NUM_JOINTS]);
