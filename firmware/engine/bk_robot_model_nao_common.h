@@ -72,4 +72,35 @@
         [BK_J_R_ELBOW_YAW] = BK_R(8.26797), [BK_J_R_ELBOW_ROLL] = BK_R(7.19407), \
         [BK_J_R_WRIST_YAW] = BK_R(24.6229), [BK_J_L_HAND] = BK_R(8.33), [BK_J_R_HAND] = BK_R(8.33)}
 
+/* Link COMs of the V5, m, in each link's URDF frame [URDF naoV50]; V4 uses the same (its
+ * URDF agrees where checked). */
+#define BK_NAO_V5_LINK_COM \
+    .link_com = { \
+        [BK_LINK_TORSO] = {BK_R(-0.00413), BK_R(0.0), BK_R(0.04342)}, \
+        [BK_LINK_NECK] = {BK_R(-1e-05), BK_R(0.0), BK_R(-0.02742)}, \
+        [BK_LINK_HEAD] = {BK_R(-0.00112), BK_R(0.0), BK_R(0.05258)}, \
+        [BK_LINK_L_SHOULDER] = {BK_R(-0.00165), BK_R(-0.02663), BK_R(0.00014)}, \
+        [BK_LINK_L_BICEP] = {BK_R(0.02455), BK_R(0.00563), BK_R(0.0033)}, \
+        [BK_LINK_L_ELBOW] = {BK_R(-0.02744), BK_R(0.0), BK_R(-0.00014)}, \
+        [BK_LINK_L_FOREARM] = {BK_R(0.02556), BK_R(0.00281), BK_R(0.00076)}, \
+        [BK_LINK_L_HAND] = {BK_R(0.03434), BK_R(-0.00088), BK_R(0.00308)}, \
+        [BK_LINK_L_PELVIS] = {BK_R(-0.00781), BK_R(-0.01114), BK_R(0.02661)}, \
+        [BK_LINK_L_HIP] = {BK_R(-0.01549), BK_R(0.00029), BK_R(-0.00515)}, \
+        [BK_LINK_L_THIGH] = {BK_R(0.00138), BK_R(0.00221), BK_R(-0.05373)}, \
+        [BK_LINK_L_TIBIA] = {BK_R(0.00453), BK_R(0.00225), BK_R(-0.04936)}, \
+        [BK_LINK_L_ANKLE_PITCH] = {BK_R(0.00045), BK_R(0.00029), BK_R(0.00685)}, \
+        [BK_LINK_L_FOOT] = {BK_R(0.02542), BK_R(0.0033), BK_R(-0.03239)}, \
+        [BK_LINK_R_PELVIS] = {BK_R(-0.00781), BK_R(0.01114), BK_R(0.02661)}, \
+        [BK_LINK_R_HIP] = {BK_R(-0.01549), BK_R(-0.00029), BK_R(-0.00515)}, \
+        [BK_LINK_R_THIGH] = {BK_R(0.00138), BK_R(-0.00221), BK_R(-0.05373)}, \
+        [BK_LINK_R_TIBIA] = {BK_R(0.00453), BK_R(-0.00225), BK_R(-0.04936)}, \
+        [BK_LINK_R_ANKLE_PITCH] = {BK_R(0.00045), BK_R(-0.00029), BK_R(0.00685)}, \
+        [BK_LINK_R_FOOT] = {BK_R(0.02542), BK_R(-0.0033), BK_R(-0.03239)}, \
+        [BK_LINK_R_SHOULDER] = {BK_R(-0.00165), BK_R(0.02663), BK_R(0.00014)}, \
+        [BK_LINK_R_BICEP] = {BK_R(0.02455), BK_R(-0.00563), BK_R(0.0033)}, \
+        [BK_LINK_R_ELBOW] = {BK_R(-0.02744), BK_R(0.0), BK_R(-0.00014)}, \
+        [BK_LINK_R_FOREARM] = {BK_R(0.02556), BK_R(-0.00281), BK_R(0.00076)}, \
+        [BK_LINK_R_HAND] = {BK_R(0.03434), BK_R(0.00088), BK_R(0.00308)} \
+    }
+
 #endif /* BK_ROBOT_MODEL_NAO_COMMON_H */
