@@ -30,7 +30,8 @@ ROOT = sil_run.ROOT
 MOTION_TOOL = os.path.join(ROOT, "build", "bin", "bezkick-motion")
 CONFIG = {
     # "kick": the firmware's motion choice (bezkickd: kick_long within 30 deg of straight
-    # ahead, kick_forward beyond); the region comes from the chosen motion's file.
+    # ahead, kick_inside inward beyond, kick_forward outward beyond); the region comes from
+    # the chosen motion's file.
     "motion": "kick",
     "targets_deg": list(range(-90, 91, 15)),
     "feet": ["right", "left"],
@@ -58,17 +59,23 @@ OUTSIDE = [("behind", (-0.10, -0.05)), ("beside the foot", (0.05, -0.14)), ("too
 LONG_MAX_DEG = 30.0  # bk_kick_planner.h BK_KICK_LONG_MAX_DIRECTION_RAD
 
 
-def motion_for(motion, target_deg):
-    """The motion file a request runs: "kick" lets the firmware choose (as bk_kick_choose_motion)."""
+def motion_for(motion, target_deg, foot=None):
+    """The motion file a request runs: "kick" lets the firmware choose (as
+    bk_kick_choose_motion_foot: kick_long near straight ahead, kick_inside inward beyond it,
+    i.e. to the left for the right foot and to the right for the left foot, kick_forward
+    outward beyond it)."""
     if motion != "kick":
         return motion
-    return "kick_long" if abs(target_deg) <= LONG_MAX_DEG + 1e-9 else "kick_forward"
+    if abs(target_deg) <= LONG_MAX_DEG + 1e-9:
+        return "kick_long"
+    inward = (foot == "right" and target_deg > 0) or (foot == "left" and target_deg < 0)
+    return "kick_inside" if inward else "kick_forward"
 
 
 def region(motion, foot, target_deg, tool=MOTION_TOOL):
     """The planner's region for one direction: dict(kick_position, stand_yaw, back, forward,
     side) or None when the direction is refused (then 'reason' says why)."""
-    path = os.path.join(ROOT, "motions", motion_for(motion, target_deg) + ".json")
+    path = os.path.join(ROOT, "motions", motion_for(motion, target_deg, foot) + ".json")
     argv = [tool, "region", path, "--direction", "%.9f" % target_deg]
     if foot == "left":
         argv.append("--mirror")

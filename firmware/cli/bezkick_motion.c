@@ -423,10 +423,12 @@ static int cmd_region(int argc, char **argv)
     /* Plan for the nominal ball first (the info carries the region's centre either way), then
      * for a ball at that centre: a direction is in range when that ball is accepted. */
     flags = bk_kick_plan(rm, run, run->nominal_ball, (bk_real)dir, pts, &n, &info);
-    if (!(flags & BK_PLAN_BAD_INPUT) && info.refusal != BK_PLAN_REFUSE_DIRECTION)
+    if (!(flags & BK_PLAN_BAD_INPUT) && info.refusal != BK_PLAN_REFUSE_DIRECTION &&
+        info.refusal != BK_PLAN_REFUSE_STANDING_FOOT)
         flags = bk_kick_plan(rm, run, info.kick_position, (bk_real)dir, pts, &n, &info);
     if ((flags & BK_PLAN_BAD_INPUT) ||
-        ((flags & BK_PLAN_REFUSED) && info.refusal == BK_PLAN_REFUSE_DIRECTION)) {
+        ((flags & BK_PLAN_REFUSED) && (info.refusal == BK_PLAN_REFUSE_DIRECTION ||
+                                       info.refusal == BK_PLAN_REFUSE_STANDING_FOOT))) {
         fprintf(stderr, "%s: direction %.1f deg refused: %s\n", file, dir * 180.0 / 3.14159265358979323846,
                 (flags & BK_PLAN_BAD_INPUT) ? "motion has no kick to plan"
                                             : bk_kick_plan_refusal_text(info.refusal));

@@ -283,6 +283,14 @@ static bk_real yaw_residual(const bk_plan_ctx *c, int k, bk_vec3 t, bk_real thet
     return rep.yaw_residual_rad;
 }
 
+/* 1 for a side kick: the striking face is the foot's inner or outer side (face near
+ * +-pi/2), not the toe or the heel. */
+static int side_face(const bk_plan_ctx *c)
+{
+    const bk_real a = bk_fabs(c->face);
+    return a > BK_R(0.7854) && a < BK_R(2.3562); /* between 45 and 135 deg */
+}
+
 /* Step 2: s with d(s) = 0 at the contact pose for the turn theta (= rot): the contact target
  * of the nominal ball, or *fixed when given (the second pass, with the target as planned).
  * Returns 0 or -1. */
@@ -393,6 +401,28 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m)
                ? BK_KICK_CHOICE_LONG : BK_KICK_CHOICE_TURN;
 }
 
+int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot)
+{
+    const int choice = bk_kick_choose_motion(direction_rad, distance_m);
+    bk_real th;
+    if (choice != BK_KICK_CHOICE_TURN || !bk_is_sane(direction_rad))
+        return choice;
+    th = bk_wrap_angle(direction_rad);
+    /* Inward: to the left (+) for the right foot, to the right (-) for the left foot. */
+    if ((kicking_foot == BK_FOOT_RIGHT && th > BK_R(0.0)) || (kicking_foot == BK_FOOT_LEFT && th < BK_R(0.0)))
+        return BK_KICK_CHOICE_INSIDE;
+    return choice;
+}
+
+const char *bk_kick_choice_name(int choice)
+{
+    switch (choice) {
+    case BK_KICK_CHOICE_LONG: return "kick_long";
+    case BK_KICK_CHOICE_INSIDE: return "kick_inside";
+    default: return "kick_forward";
+    }
+}
+
 const char *bk_kick_plan_refusal_text(int refusal)
 {
     switch (refusal) {
@@ -402,6 +432,7 @@ const char *bk_kick_plan_refusal_text(int refusal)
     case BK_PLAN_REFUSE_TOO_FAR: return "ball too far ahead for the kick";
     case BK_PLAN_REFUSE_SIDEWAYS: return "ball too far sideways of the kick line";
     case BK_PLAN_REFUSE_DIRECTION: return "direction beyond the foot's yaw range";
+    case BK_PLAN_REFUSE_STANDING_FOOT: return "the standing foot blocks the side kick's sweep";
     default: return "unknown refusal";
     }
 }
@@ -506,6 +537,12 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
     rot = bk_wrap_angle(theta - c.face);
     inf.swing_fraction = swing;
     inf.foot_yaw_rad = rot;
+    if (side_face(&c) && bk_fabs(rot) > BK_PLAN_SIDE_MAX_TURN_RAD) {
+        inf.refusal = BK_PLAN_REFUSE_DIRECTION;
+        if (info != NULL)
+            *info = inf;
+        return BK_PLAN_REFUSED;
+    }
     /* Two passes: the second solves s for the contact target the first one planned (after
      * the shift, the ball offset and the reach clamp), so the yaw is exact where the foot
      * really meets the ball. */
@@ -520,6 +557,12 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
     }
     inf.stand_yaw_rad = s;
     shift = foot_shift(&c, rot, s);
+    if (side_face(&c) && shift > BK_PLAN_SIDE_MAX_SHIFT_M) {
+        inf.refusal = BK_PLAN_REFUSE_STANDING_FOOT;
+        if (info != NULL)
+            *info = inf;
+        return BK_PLAN_REFUSED;
+    }
 
     /* Step 4/5: the region's centre and the ball's place in it. */
     nb_c = to_phase(&c, c.contact, BK_R(0.0), m->nominal_ball);
@@ -536,6 +579,14 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
         for (i = 0; i < 20 && (stand_gap(&c, bnom) < BK_PLAN_STAND_CLEARANCE_M ||
                                path_gap(&c, rot, s, shift, bnom) < BK_PLAN_BALL_CLEARANCE_M); ++i)
             bnom = bk_v3_add(bnom, step);
+        if (stand_gap(&c, bnom) < BK_R(0.0)) {
+            /* Still on a foot of the stand pose: no ball can lie at this kick position. */
+            inf.refusal = side_face(&c) ? BK_PLAN_REFUSE_STANDING_FOOT : BK_PLAN_REFUSE_DIRECTION;
+            inf.kick_position = bnom;
+            if (info != NULL)
+                *info = inf;
+            return BK_PLAN_REFUSED;
+        }
     }
     /* Turned kicks (SIL, calibrated sim): a ball on the near half of the region (more than
      * about 5 mm behind its centre) was met early by the turning toe and squeezed backwards

@@ -61,9 +61,24 @@ enum bk_plan_refusal {
                                       region's back edge */
     BK_PLAN_REFUSE_TOO_FAR = 3,    /* beyond the region's forward edge */
     BK_PLAN_REFUSE_SIDEWAYS = 4,   /* too far to either side of the kick line */
-    BK_PLAN_REFUSE_DIRECTION = 5   /* the shared HipYawPitch cannot turn the foot that far
-                                      (or the motion has no turnable kick) */
+    BK_PLAN_REFUSE_DIRECTION = 5,  /* the shared HipYawPitch cannot turn the foot that far
+                                      (or the motion has no turnable kick; or, for a side
+                                      kick, the foot would turn out more than
+                                      BK_PLAN_SIDE_MAX_TURN_RAD) */
+    BK_PLAN_REFUSE_STANDING_FOOT = 6 /* a side (inside-of-foot) kick whose sweep the standing
+                                      foot blocks: the kick would have to move outward by more
+                                      than BK_PLAN_SIDE_MAX_SHIFT_M, which eats its run-up */
 };
+
+/* Side kicks (the striking face is the foot's inner or outer side, kick_inside.json): the
+ * measured limits of the inside-of-foot kick (docs/tuning.md "Inward kicks"). Turned out more
+ * than this over the ground, the strike-out swings the foot across the ball (SIL, right foot:
+ * 40 deg inward kicked within 1 deg, 30-35 deg sent the ball outward); moved outward more than
+ * SHIFT to clear the standing foot (near-sideways inward kicks), the sweep starts at the leg's
+ * sideways lean limit with no run-up left (65 deg within 1 deg at 15 mm, 70-90 deg 18-77 deg
+ * off at 25-45 mm). */
+#define BK_PLAN_SIDE_MAX_TURN_RAD BK_R(0.8814) /* 50.5 deg */
+#define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.0151)
 
 typedef struct {
     int refusal;             /* enum bk_plan_refusal */
@@ -99,9 +114,17 @@ bk_real bk_kick_swing_fraction(bk_real distance_m);
  * BK_KICK_LONG_MAX_DIRECTION_RAD of straight ahead, the turnable kick otherwise (the long
  * kick's 8 cm run-up misses strongly turned balls). Distance does not change the choice
  * (kick power shortens either kick's wind-up). */
-enum bk_kick_choice { BK_KICK_CHOICE_TURN = 0, BK_KICK_CHOICE_LONG = 1 };
+enum bk_kick_choice { BK_KICK_CHOICE_TURN = 0, BK_KICK_CHOICE_LONG = 1, BK_KICK_CHOICE_INSIDE = 2 };
 #define BK_KICK_LONG_MAX_DIRECTION_RAD BK_R(0.5236) /* 30 deg */
 int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
+/* The same knowing the kicking foot (BK_FOOT_LEFT / BK_FOOT_RIGHT): directions inward (across
+ * the body, toward the standing foot: + for the right foot, - for the left) beyond
+ * BK_KICK_LONG_MAX_DIRECTION_RAD take the inside-of-foot kick (kick_inside.json): a toe
+ * turned inward that far would hit the standing foot, the foot's inner side turned toward
+ * the target does not. Outward and near-straight directions as bk_kick_choose_motion. */
+int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
+/* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside"). */
+const char *bk_kick_choice_name(int choice);
 
 /* Human-readable reason for a refusal ("ball behind the robot", ...); "ok" for BK_PLAN_OK. */
 const char *bk_kick_plan_refusal_text(int refusal);

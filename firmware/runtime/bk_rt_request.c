@@ -79,8 +79,9 @@ int bk_rt_request_convert(const bezkick_kick_request_t *in, const bk_motion_set 
     }
     if (strcmp(name, BK_RT_AUTO_MOTION) == 0) {
         /* The planner chooses the motion from the target (docs/engine.md "Which motion"). */
-        const int choice = bk_kick_choose_motion(in->target_direction, in->target_distance);
-        snprintf(name, sizeof name, "%s", choice == BK_KICK_CHOICE_LONG ? "kick_long" : "kick_forward");
+        const int choice = bk_kick_choose_motion_foot(in->target_direction, in->target_distance,
+                                                      in->kicking_foot);
+        snprintf(name, sizeof name, "%s", bk_kick_choice_name(choice));
     }
     mf = bk_motion_set_find(set, name);
     if (!mf) {

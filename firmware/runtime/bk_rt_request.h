@@ -16,7 +16,8 @@
 #include "bk_motion_loader.h"
 
 /* Request motion name that lets the kick planner choose from the target direction
- * (bk_kick_choose_motion: kick_long within 30 deg of straight ahead, kick_forward beyond). */
+ * (bk_kick_choose_motion_foot: kick_long within 30 deg of straight ahead, kick_inside beyond
+ * that inward (across the body), kick_forward beyond it outward). */
 #define BK_RT_AUTO_MOTION "kick"
 
 #define BK_RT_BALL_MAX_XY_M 1.0f
