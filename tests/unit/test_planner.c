@@ -2,7 +2,10 @@
  * the authored curves; a turned kick turns the FOOT (its yaw over the ground, through the
  * shared HipYawPitch, equals the direction at contact, checked with the real IK and FK);
  * the region and its refusal reasons; the clamp flags only with an amount; the ball clearance
- * of wind-ups; bad input; the mirrored motion planning the mirror image. */
+ * of wind-ups; bad input; the mirrored motion planning the mirror image. And
+ * motions/kick_inside.json, the inside-of-foot kick for inward directions: the motion choice
+ * by foot, its striking face (the inner side looks along the target), its region and the
+ * side-kick refusals (turned too far out; the standing foot in the way). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -20,7 +23,7 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-static bk_motion g_kick, g_left;
+static bk_motion g_kick, g_left, g_inside, g_inside_left;
 
 static int setup(void **state)
 {
@@ -29,6 +32,9 @@ static int setup(void **state)
     if (bk_motion_load_file("motions/kick_forward.json", &g_kick, err, sizeof err) != 0)
         fail_msg("%s", err);
     bk_motion_mirror(&g_left, &g_kick);
+    if (bk_motion_load_file("motions/kick_inside.json", &g_inside, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    bk_motion_mirror(&g_inside_left, &g_inside);
     return 0;
 }
 
@@ -398,6 +404,112 @@ static void test_other_robot_models_plan(void **state)
                               &info) & (BK_PLAN_REFUSED | BK_PLAN_BAD_INPUT));
 }
 
+static void test_motion_choice_by_foot(void **state)
+{
+    (void)state;
+    /* Inward beyond 30 deg (across the body): the inside kick; outward: the turned toe kick. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_INSIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(60 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_TURN);
+    /* Near straight ahead the long kick for either foot and either side. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(29 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-29 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(2 * PI + 45 * DEG), 0.0f, BK_FOOT_RIGHT),
+                     BK_KICK_CHOICE_INSIDE); /* wrapped */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)NAN, 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_INSIDE), "kick_inside");
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_LONG), "kick_long");
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_TURN), "kick_forward");
+}
+
+static void test_inside_kick_strikes_with_the_inner_side(void **state)
+{
+    static const double dirs[] = {40, 45, 50, 60, 65};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
+        bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS], q[BK_MAX_DYNAMIC_POINTS];
+        bk_kick_plan_info info, linfo;
+        const double th = dirs[i] * DEG;
+        const bk_vec3 b = kick_position(&g_inside, th);
+        const bk_dynamic_point *pos;
+        int n = 0, m = 0, k;
+        assert_false(plan(&g_inside, b, th, p, &n, &info) & BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_OK);
+        assert_true(n > 0);
+        /* The inner side (+y of the right sole) looks along theta: the foot turns toes out by
+         * 90 deg - theta over the ground. */
+        assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
+        /* The kick position lies in front of the stand pose's toes (114 mm) with the ball's
+         * radius to spare, so a ball can be put there. */
+        assert_true((double)b.x > 0.114 + 0.0325);
+        /* The contact target's P2 turns with the leg (direction = kicking yaw in the torso). */
+        pos = find(p, n, 3, BK_LIMB_RIGHT_FOOT_POS);
+        assert_non_null(pos);
+        assert_true(fabs((double)(pos->direction_rad - (info.foot_yaw_rad + info.stand_yaw_rad))) < 1e-5);
+        /* The mirrored motion kicks the mirror image with the left foot. */
+        assert_false(plan(&g_inside_left, bk_v3(b.x, -b.y, b.z), -th, q, &m, &linfo) & BK_PLAN_REFUSED);
+        assert_int_equal(m, n);
+        assert_true(fabs((double)(linfo.kick_position.x - info.kick_position.x)) < 1e-4);
+        assert_true(fabs((double)(linfo.kick_position.y + info.kick_position.y)) < 1e-4);
+        for (k = 0; k < n; ++k) {
+            assert_int_equal(q[k].phase, p[k].phase);
+            assert_true(fabs((double)(q[k].target.x - p[k].target.x)) < 1e-4);
+            assert_true(fabs((double)(q[k].target.y + p[k].target.y)) < 1e-4);
+        }
+        /* The region around it: too far ahead and too far sideways (toward the toe; toward the
+         * heel the ball would touch the stand pose's feet first) are refused. */
+        assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.03f * (float)cos(th), b.y + 0.03f * (float)sin(th), b.z),
+                              th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_FAR);
+        assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.03f * (float)sin(th), b.y - 0.03f * (float)cos(th), b.z),
+                              th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_SIDEWAYS);
+    }
+}
+
+static void test_inside_kick_refusals(void **state)
+{
+    static const double turned_too_far[] = {20, 30, 35};
+    static const double blocked[] = {70, 75, 90};
+    bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
+    bk_kick_plan_info info;
+    size_t i;
+    int n = 7;
+    (void)state;
+    /* Inward near 30 deg the foot would turn out by 55-70 deg: beyond the side kick's turn. */
+    for (i = 0; i < sizeof turned_too_far / sizeof turned_too_far[0]; ++i) {
+        const double th = turned_too_far[i] * DEG;
+        assert_int_equal(plan(&g_inside, g_inside.nominal_ball, th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_DIRECTION);
+        assert_int_equal(n, 0);
+        assert_int_equal(plan(&g_inside_left, bk_v3(g_inside.nominal_ball.x, -g_inside.nominal_ball.y,
+                                                    g_inside.nominal_ball.z), -th, p, &n, &info),
+                         BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_DIRECTION);
+    }
+    /* Near sideways the unturned sweep would have to pass in front of the standing toe. */
+    for (i = 0; i < sizeof blocked / sizeof blocked[0]; ++i) {
+        const double th = blocked[i] * DEG;
+        assert_int_equal(plan(&g_inside, g_inside.nominal_ball, th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
+        assert_int_equal(n, 0);
+        assert_int_equal(plan(&g_inside_left, bk_v3(g_inside.nominal_ball.x, -g_inside.nominal_ball.y,
+                                                    g_inside.nominal_ball.z), -th, p, &n, &info),
+                         BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
+    }
+    assert_string_equal(bk_kick_plan_refusal_text(BK_PLAN_REFUSE_STANDING_FOOT),
+                        "the standing foot blocks the side kick's sweep");
+    /* A ball behind the robot or against the toe is refused for the inside kick too. */
+    assert_int_equal(plan(&g_inside, bk_v3(-0.10f, -0.05f, -0.19f), 45 * DEG, p, &n, &info), BK_PLAN_REFUSED);
+    assert_int_equal(info.refusal, BK_PLAN_REFUSE_BEHIND);
+    assert_int_equal(plan(&g_inside, bk_v3(0.10f, -0.05f, -0.19f), 45 * DEG, p, &n, &info), BK_PLAN_REFUSED);
+    assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_CLOSE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -413,6 +525,9 @@ int main(void)
         cmocka_unit_test(test_motion_choice),
         cmocka_unit_test(test_kick_power_shortens_the_wind_up),
         cmocka_unit_test(test_other_robot_models_plan),
+        cmocka_unit_test(test_motion_choice_by_foot),
+        cmocka_unit_test(test_inside_kick_strikes_with_the_inner_side),
+        cmocka_unit_test(test_inside_kick_refusals),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
