@@ -30,8 +30,8 @@ ROOT = sil_run.ROOT
 MOTION_TOOL = os.path.join(ROOT, "build", "bin", "bezkick-motion")
 CONFIG = {
     # "kick": the firmware's motion choice (bezkickd: kick_long within 30 deg of straight
-    # ahead, kick_inside inward beyond, kick_forward outward beyond); the region comes from
-    # the chosen motion's file.
+    # ahead unless inward, kick_inside inward 17.5-67.5 deg, kick_cross inward beyond,
+    # kick_forward outward beyond 30 deg); the region comes from the chosen motion's file.
     "motion": "kick",
     "targets_deg": list(range(-90, 91, 15)),
     "feet": ["right", "left"],
@@ -57,19 +57,23 @@ OUTSIDE = [("behind", (-0.10, -0.05)), ("beside the foot", (0.05, -0.14)), ("too
 
 
 LONG_MAX_DEG = 30.0  # bk_kick_planner.h BK_KICK_LONG_MAX_DIRECTION_RAD
+INSIDE_MIN_DEG = 17.5  # bk_kick_planner.h BK_KICK_INSIDE_MIN_DIRECTION_RAD
+CROSS_MIN_DEG = 67.5  # bk_kick_planner.h BK_KICK_CROSS_MIN_DIRECTION_RAD
 
 
 def motion_for(motion, target_deg, foot=None):
     """The motion file a request runs: "kick" lets the firmware choose (as
-    bk_kick_choose_motion_foot: kick_long near straight ahead, kick_inside inward beyond it,
-    i.e. to the left for the right foot and to the right for the left foot, kick_forward
-    outward beyond it)."""
+    bk_kick_choose_motion_foot: inward, i.e. to the left for the right foot and to the right
+    for the left foot, kick_inside beyond 17.5 deg and kick_cross beyond 67.5 deg; otherwise
+    kick_long within 30 deg of straight ahead and kick_forward beyond)."""
     if motion != "kick":
         return motion
-    if abs(target_deg) <= LONG_MAX_DEG + 1e-9:
-        return "kick_long"
-    inward = (foot == "right" and target_deg > 0) or (foot == "left" and target_deg < 0)
-    return "kick_inside" if inward else "kick_forward"
+    inward = target_deg if foot == "right" else -target_deg if foot == "left" else 0.0
+    if inward > CROSS_MIN_DEG:
+        return "kick_cross"
+    if inward > INSIDE_MIN_DEG:
+        return "kick_inside"
+    return "kick_long" if abs(target_deg) <= LONG_MAX_DEG + 1e-9 else "kick_forward"
 
 
 def region(motion, foot, target_deg, tool=MOTION_TOOL):

@@ -405,11 +405,17 @@ int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int ki
 {
     const int choice = bk_kick_choose_motion(direction_rad, distance_m);
     bk_real th;
-    if (choice != BK_KICK_CHOICE_TURN || !bk_is_sane(direction_rad))
+    if (!bk_is_sane(direction_rad))
         return choice;
     th = bk_wrap_angle(direction_rad);
     /* Inward: to the left (+) for the right foot, to the right (-) for the left foot. */
-    if ((kicking_foot == BK_FOOT_RIGHT && th > BK_R(0.0)) || (kicking_foot == BK_FOOT_LEFT && th < BK_R(0.0)))
+    if (kicking_foot == BK_FOOT_LEFT)
+        th = -th; /* the left foot's inward is the right foot's mirrored */
+    else if (kicking_foot != BK_FOOT_RIGHT)
+        return choice;
+    if (th > BK_KICK_CROSS_MIN_DIRECTION_RAD)
+        return BK_KICK_CHOICE_CROSS;
+    if (th > BK_KICK_INSIDE_MIN_DIRECTION_RAD)
         return BK_KICK_CHOICE_INSIDE;
     return choice;
 }
@@ -419,6 +425,7 @@ const char *bk_kick_choice_name(int choice)
     switch (choice) {
     case BK_KICK_CHOICE_LONG: return "kick_long";
     case BK_KICK_CHOICE_INSIDE: return "kick_inside";
+    case BK_KICK_CHOICE_CROSS: return "kick_cross";
     default: return "kick_forward";
     }
 }

@@ -77,7 +77,7 @@ enum bk_plan_refusal {
  * SHIFT to clear the standing foot (near-sideways inward kicks), the sweep starts at the leg's
  * sideways lean limit with no run-up left (65 deg within 1 deg at 15 mm, 70-90 deg 18-77 deg
  * off at 25-45 mm). */
-#define BK_PLAN_SIDE_MAX_TURN_RAD BK_R(0.8814) /* 50.5 deg */
+#define BK_PLAN_SIDE_MAX_TURN_RAD BK_R(1.2654) /* 72.5 deg */ /* 50.5 deg */
 #define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.0151)
 
 typedef struct {
@@ -114,16 +114,27 @@ bk_real bk_kick_swing_fraction(bk_real distance_m);
  * BK_KICK_LONG_MAX_DIRECTION_RAD of straight ahead, the turnable kick otherwise (the long
  * kick's 8 cm run-up misses strongly turned balls). Distance does not change the choice
  * (kick power shortens either kick's wind-up). */
-enum bk_kick_choice { BK_KICK_CHOICE_TURN = 0, BK_KICK_CHOICE_LONG = 1, BK_KICK_CHOICE_INSIDE = 2 };
+enum bk_kick_choice {
+    BK_KICK_CHOICE_TURN = 0,
+    BK_KICK_CHOICE_LONG = 1,
+    BK_KICK_CHOICE_INSIDE = 2,
+    BK_KICK_CHOICE_CROSS = 3
+};
 #define BK_KICK_LONG_MAX_DIRECTION_RAD BK_R(0.5236) /* 30 deg */
 int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
 /* The same knowing the kicking foot (BK_FOOT_LEFT / BK_FOOT_RIGHT): directions inward (across
  * the body, toward the standing foot: + for the right foot, - for the left) beyond
- * BK_KICK_LONG_MAX_DIRECTION_RAD take the inside-of-foot kick (kick_inside.json): a toe
- * turned inward that far would hit the standing foot, the foot's inner side turned toward
- * the target does not. Outward and near-straight directions as bk_kick_choose_motion. */
+ * BK_KICK_INSIDE_MIN_DIRECTION_RAD take the inside-of-foot kick (kick_inside.json): a toe
+ * turned inward beyond about 17 deg would hit the standing foot (the shared HipYawPitch turns
+ * the standing toe toward it), the foot's inner side turned toward the target does not.
+ * Inward beyond BK_KICK_CROSS_MIN_DIRECTION_RAD (near sideways) the cross-body pass
+ * (kick_cross.json): kick_inside's low sweep would have to pass the standing toe there (the
+ * planner refuses it from 70 deg), kick_cross sweeps 4.5 cm up, over the standing foot.
+ * Outward and near-straight directions as bk_kick_choose_motion. */
+#define BK_KICK_INSIDE_MIN_DIRECTION_RAD BK_R(0.3054) /* 17.5 deg */
+#define BK_KICK_CROSS_MIN_DIRECTION_RAD BK_R(1.1781)  /* 67.5 deg */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
-/* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside"). */
+/* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross"). */
 const char *bk_kick_choice_name(int choice);
 
 /* Human-readable reason for a refusal ("ball behind the robot", ...); "ok" for BK_PLAN_OK. */

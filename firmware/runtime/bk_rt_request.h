@@ -16,8 +16,9 @@
 #include "bk_motion_loader.h"
 
 /* Request motion name that lets the kick planner choose from the target direction
- * (bk_kick_choose_motion_foot: kick_long within 30 deg of straight ahead, kick_inside beyond
- * that inward (across the body), kick_forward beyond it outward). */
+ * (bk_kick_choose_motion_foot: inward, across the body, kick_inside beyond 17.5 deg and
+ * kick_cross beyond 67.5 deg; else kick_long within 30 deg of straight ahead, kick_forward
+ * beyond). */
 #define BK_RT_AUTO_MOTION "kick"
 
 #define BK_RT_BALL_MAX_XY_M 1.0f

@@ -23,7 +23,7 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-static bk_motion g_kick, g_left, g_inside, g_inside_left;
+static bk_motion g_kick, g_left, g_inside, g_inside_left, g_cross, g_cross_left;
 
 static int setup(void **state)
 {
@@ -35,6 +35,9 @@ static int setup(void **state)
     if (bk_motion_load_file("motions/kick_inside.json", &g_inside, err, sizeof err) != 0)
         fail_msg("%s", err);
     bk_motion_mirror(&g_inside_left, &g_inside);
+    if (bk_motion_load_file("motions/kick_cross.json", &g_cross, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    bk_motion_mirror(&g_cross_left, &g_cross);
     return 0;
 }
 
@@ -407,26 +410,38 @@ static void test_other_robot_models_plan(void **state)
 static void test_motion_choice_by_foot(void **state)
 {
     (void)state;
-    /* Inward beyond 30 deg (across the body): the inside kick; outward: the turned toe kick. */
+    /* Inward beyond 17.5 deg (across the body): the inside kick; outward: the turned toe kick. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(20 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(17 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-20 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(65 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
+    /* Near sideways inward: the cross-body pass over the standing foot. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(70 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_CROSS);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_INSIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(60 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_TURN);
     /* Near straight ahead the long kick for either foot and either side. */
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(29 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-29 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(29 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(0.0), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-17 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-29 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_INSIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(2 * PI + 45 * DEG), 0.0f, BK_FOOT_RIGHT),
                      BK_KICK_CHOICE_INSIDE); /* wrapped */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)NAN, 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_INSIDE), "kick_inside");
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_CROSS), "kick_cross");
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_LONG), "kick_long");
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_TURN), "kick_forward");
 }
 
 static void test_inside_kick_strikes_with_the_inner_side(void **state)
 {
-    static const double dirs[] = {40, 45, 50, 60, 65};
+    static const double dirs[] = {18, 20, 30, 40, 45, 50, 60, 65};
     size_t i;
     (void)state;
     for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
@@ -442,9 +457,10 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         /* The inner side (+y of the right sole) looks along theta: the foot turns toes out by
          * 90 deg - theta over the ground. */
         assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
-        /* The kick position lies in front of the stand pose's toes (114 mm) with the ball's
-         * radius to spare, so a ball can be put there. */
-        assert_true((double)b.x > 0.114 + 0.0325);
+        /* The kick position keeps the ball's radius from the stand pose's kicking foot: in
+         * front of its toe (114 mm) or beyond its outer side (48 mm from y = -0.05), so a ball
+         * can be put there. */
+        assert_true((double)b.x > 0.114 + 0.0325 || (double)b.y < -0.05 - 0.048 - 0.0325);
         /* The contact target's P2 turns with the leg (direction = kicking yaw in the torso). */
         pos = find(p, n, 3, BK_LIMB_RIGHT_FOOT_POS);
         assert_non_null(pos);
@@ -472,14 +488,15 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
 
 static void test_inside_kick_refusals(void **state)
 {
-    static const double turned_too_far[] = {20, 30, 35};
+    static const double turned_too_far[] = {10, 15, 17};
     static const double blocked[] = {70, 75, 90};
     bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
     bk_kick_plan_info info;
     size_t i;
     int n = 7;
     (void)state;
-    /* Inward near 30 deg the foot would turn out by 55-70 deg: beyond the side kick's turn. */
+    /* Inward below 17.5 deg the foot would turn out by more than 72.5 deg: beyond the side
+     * kick's turn (or the HipYawPitch range). */
     for (i = 0; i < sizeof turned_too_far / sizeof turned_too_far[0]; ++i) {
         const double th = turned_too_far[i] * DEG;
         assert_int_equal(plan(&g_inside, g_inside.nominal_ball, th, p, &n, &info), BK_PLAN_REFUSED);
@@ -510,6 +527,41 @@ static void test_inside_kick_refusals(void **state)
     assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_CLOSE);
 }
 
+static void test_cross_kick_passes_over_the_standing_foot(void **state)
+{
+    static const double dirs[] = {70, 75, 80, 90};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
+        bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS], q[BK_MAX_DYNAMIC_POINTS];
+        bk_kick_plan_info info, linfo;
+        const double th = dirs[i] * DEG;
+        const bk_vec3 b = kick_position(&g_cross, th);
+        const bk_dynamic_point *pos;
+        int n = 0, m = 0;
+        /* kick_inside refuses these (its low sweep meets the standing foot), kick_cross plans
+         * them: its sweep runs above the standing foot's body, so nothing moves outward. */
+        assert_int_equal(plan(&g_inside, kick_position(&g_inside, 60 * DEG), th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
+        assert_false(plan(&g_cross, b, th, p, &n, &info) & BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_OK);
+        assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
+        pos = find(p, n, 3, BK_LIMB_RIGHT_FOOT_POS);
+        assert_non_null(pos);
+        /* The contact pose stays 4.5 cm above the standing sole (more than 4 cm: passes over). */
+        assert_true((double)(pos->target.z - g_cross.phases[3].p3[BK_LIMB_LEFT_FOOT_POS].z) > 0.04);
+        /* The ball lies in front of the standing toe, clear of it. */
+        assert_true((double)b.x > 0.114 + 0.0325);
+        assert_false(plan(&g_cross_left, bk_v3(b.x, -b.y, b.z), -th, q, &m, &linfo) & BK_PLAN_REFUSED);
+        assert_int_equal(m, n);
+        assert_true(fabs((double)(linfo.kick_position.y + info.kick_position.y)) < 1e-4);
+        /* A ball 3 cm beyond the region's front edge is too far. */
+        assert_int_equal(plan(&g_cross, bk_v3(b.x + 0.03f * (float)cos(th), b.y + 0.03f * (float)sin(th), b.z),
+                              th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_FAR);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -528,6 +580,7 @@ int main(void)
         cmocka_unit_test(test_motion_choice_by_foot),
         cmocka_unit_test(test_inside_kick_strikes_with_the_inner_side),
         cmocka_unit_test(test_inside_kick_refusals),
+        cmocka_unit_test(test_cross_kick_passes_over_the_standing_foot),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
