@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """The short SIL test in make check (target check-sil): the real bezkickd against the real
 nao_sim in a private network namespace, one straight kick, one turned kick (right foot, -45 deg,
-ball at the planner's kick position for that direction) and one pendulum trial with balancing.
+ball at the planner's kick position for that direction), one inward kick (right foot, +45 deg,
+across the body: the firmware chooses kick_inside) and one pendulum trial with balancing.
 
 Asserts (tools/sil_stats.check_kick / check_pendulum, unit-tested to fail on each violation):
-- kick: the robot stays up, the ball moves at least 1 m, within 15 deg of the target;
+- kick: the robot stays up, the ball moves at least 1 m (the inward pass: 0.3 m; it goes about
+  0.5 m), within 15 deg of the target;
 - pendulum: the robot stays up.
 Exit 0 when all hold, 1 with one line per failure otherwise, 2 when the trials could not run.
 Files: build/sil/short/ (outcome JSON, trace CSV and logs of both trials).
@@ -24,6 +26,8 @@ import sil_stats  # noqa: E402
 
 SEED = 7
 TURNED_DEG = -45.0
+INWARD_DEG = 45.0
+INWARD_MIN_DISTANCE_M = 0.3
 TIME_BUDGET_S = 180.0
 
 
@@ -38,6 +42,11 @@ def main():
               "timeout": 120.0,
               "ball": tuple(exp_direction.region(experiments.CONFIG["motion"], "right",
                                                  TURNED_DEG)["kick_position"])},
+             {"name": "kick_inward", "scenario": "kick", "motion": experiments.CONFIG["motion"],
+              "foot": "right", "target_angle_deg": INWARD_DEG, "balance": True, "seed": SEED,
+              "timeout": 120.0,
+              "ball": tuple(exp_direction.region(experiments.CONFIG["motion"], "right",
+                                                 INWARD_DEG)["kick_position"])},
              {"name": "pendulum", "scenario": "pendulum", "balance": True, "seed": SEED,
               "duration": experiments.CONFIG["pendulum_duration_s"], "timeout": 120.0}]
     t0 = time.monotonic()
@@ -53,8 +62,13 @@ def main():
             fails.append("%s: %s" % (r["name"], r["error"]))
             continue
         o = r["outcome"]
-        check = sil_stats.check_kick if r["name"].startswith("kick") else sil_stats.check_pendulum
-        for f in check(o):
+        if r["name"] == "kick_inward":
+            checked = sil_stats.check_kick(o, min_distance_m=INWARD_MIN_DISTANCE_M)
+        elif r["name"].startswith("kick"):
+            checked = sil_stats.check_kick(o)
+        else:
+            checked = sil_stats.check_pendulum(o)
+        for f in checked:
             fails.append("%s: %s" % (r["name"], f))
         if r["name"].startswith("kick"):
             dev = o.get("ball_direction_deg", float("nan"))
