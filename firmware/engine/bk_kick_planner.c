@@ -600,6 +600,11 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
      * in 2 of 5 trials at -60..-90 deg; 8-10 mm beyond the centre it was kicked cleanly. So the
      * centre advances and the back edge shrinks with |sin(turn)|. */
     back = BK_PLAN_REGION_BACK_M - bk_mul(BK_PLAN_TURN_BACK_CUT_M, bk_fabs(bk_sin(rot)));
+    if (side_face(&c))
+        /* A side kick's sweep starts at the leg's lean limit just beside the ball: 20 mm nearer
+         * than the centre, the unturned cross kick (90 deg) sent the ball to 52 deg; 10 mm
+         * nearer it kicked within 3 deg, at 60 deg within 7 (SIL, no perception noise). */
+        back = BK_PLAN_REGION_BACK_M - BK_PLAN_TURN_BACK_CUT_M;
     bnom = bk_v3_add(bnom, bk_v3_scale(bk_v3(bk_cos(theta), bk_sin(theta), BK_R(0.0)),
                                        bk_mul(BK_PLAN_TURN_ADVANCE_M, bk_fabs(bk_sin(rot)))));
     inf.kick_position = bnom;

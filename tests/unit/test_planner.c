@@ -457,6 +457,8 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         /* The inner side (+y of the right sole) looks along theta: the foot turns toes out by
          * 90 deg - theta over the ground. */
         assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
+        /* A side kick's region reaches 8 mm back of its centre, whatever the turn. */
+        assert_true(fabs((double)info.back_m - 0.008) < 1e-5);
         /* The kick position keeps the ball's radius from the stand pose's kicking foot: in
          * front of its toe (114 mm) or beyond its outer side (48 mm from y = -0.05), so a ball
          * can be put there. */
