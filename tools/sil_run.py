@@ -21,6 +21,7 @@ import argparse
 import ctypes
 import json
 import os
+import re
 import selectors
 import signal
 import subprocess
@@ -360,7 +361,10 @@ def _collect(r, msg):
     elif o.get("error"):
         r["error"] = "nao_sim: %s" % o["error"]
     elif o.get("request_error"):
-        r["error"] = "the firmware did not start the motion: %s" % o["request_error"]
+        # The request id is time-based (unique across firmware restarts); results tables must
+        # not change from run to run, so the reason is kept without it.
+        reason = re.sub(r"^request [0-9]+: ", "", o["request_error"])
+        r["error"] = "the firmware did not start the motion: %s" % reason
 
 
 def read_trace(path):
