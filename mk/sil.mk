@@ -20,7 +20,13 @@ demo: all
 # ONLY=name runs one experiment (straight, side, mirrored, pendulum, balance).
 experiments: all
 	$(PYTHON) tools/experiments.py $(if $(ONLY),--only $(ONLY)) $(if $(JOBS),--jobs $(JOBS))
+	$(PYTHON) tools/readme_results.py
+
+# README.md's results tables are docs/results.md's (tools/readme_results.py): stale tables fail.
+check-readme-results:
+	$(PYTHON) tools/readme_results.py --check
 
 CHECK_TARGETS += check-sil-unit
+CHECK_TARGETS += check-readme-results
 CHECK_TARGETS += check-sil
-.PHONY: check-sil-unit check-sil demo experiments
+.PHONY: check-sil-unit check-sil demo experiments check-readme-results
