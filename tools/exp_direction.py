@@ -93,14 +93,37 @@ def region(motion, foot, target_deg, tool=MOTION_TOOL):
             "forward": float(vals["forward"]), "side": float(vals["side"])}
 
 
+# Where nao_sim can put a ball (sim_host/nao_sim.cpp: at least 1 mm clear of both feet at the
+# rest pose; its ball radius is 33.5 mm): the stand pose's sole outlines (bk_robot_model: toe
+# 114, heel 48, inner 38, outer 48 mm; feet at y = +-0.05 m), 0.5 mm more to spare.
+SOLE_FRONT, SOLE_BACK, SOLE_INNER, SOLE_OUTER, FOOT_Y = 0.114, 0.048, 0.038, 0.048, 0.05
+BALL_FOOT_CLEARANCE_M = 0.0335 + 0.001 + 0.0005
+
+
+def clear_of_feet(x, y):
+    """True when a ball at (x, y) keeps BALL_FOOT_CLEARANCE_M from both stand-pose soles."""
+    for y0, lo, hi in ((FOOT_Y, FOOT_Y - SOLE_INNER, FOOT_Y + SOLE_OUTER),
+                       (-FOOT_Y, -FOOT_Y - SOLE_OUTER, -FOOT_Y + SOLE_INNER)):
+        dx = max(-SOLE_BACK - x, 0.0, x - SOLE_FRONT)
+        dy = max(lo - y, 0.0, y - hi)
+        if math.hypot(dx, dy) < BALL_FOOT_CLEARANCE_M:
+            return False
+    return True
+
+
 def sample_ball(reg, target_deg, rng, fraction=1.0):
     """A ball uniform over the region's box shrunk to fraction about its centre (kick frame:
-    u along the target, v across)."""
-    u = rng.uniform(-reg["back"] * fraction, reg["forward"] * fraction)
-    v = rng.uniform(-reg["side"] * fraction, reg["side"] * fraction)
+    u along the target, v across), redrawn (up to 50 times) where it would overlap a foot of
+    the stand pose: the inward kicks' boxes reach the feet, and nao_sim cannot place a ball
+    there (a draw that is clear is kept, so cells clear of the feet draw as before)."""
     th = math.radians(target_deg)
-    x = reg["kick_position"][0] + u * math.cos(th) - v * math.sin(th)
-    y = reg["kick_position"][1] + u * math.sin(th) + v * math.cos(th)
+    for _ in range(50):
+        u = rng.uniform(-reg["back"] * fraction, reg["forward"] * fraction)
+        v = rng.uniform(-reg["side"] * fraction, reg["side"] * fraction)
+        x = reg["kick_position"][0] + u * math.cos(th) - v * math.sin(th)
+        y = reg["kick_position"][1] + u * math.sin(th) + v * math.cos(th)
+        if clear_of_feet(x, y):
+            break
     return (round(x, 6), round(y, 6))
 
 

@@ -95,6 +95,8 @@
 #define BK_PLAN_YAW_ITERATIONS 12
 #define BK_PLAN_YAW_TOL_RAD BK_R(0.005)
 #define BK_PLAN_MAX_YAW_PHASES 6
+/* Samples per phase of the side kicks' path check (path_gap_fine). */
+#define BK_PLAN_PATH_STEPS 4
 
 typedef struct {
     const bk_robot_model *rm;
@@ -392,6 +394,42 @@ static bk_real path_gap(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real sh
     return gap - BK_PLAN_BALL_RADIUS_M;
 }
 
+/* Side kicks: the same path as path_gap, sampled finer (BK_PLAN_PATH_STEPS per phase, pose,
+ * yaw and stand yaw interpolated linearly). The foot turns toes out by up to 72 deg while it
+ * lifts, and its outer front corner sweeps outward by up to 6 cm: in SIL a ball within about
+ * 1 cm of that arc was knocked outward before the strike (inward 30 deg: balls 7-10 mm nearer
+ * the stand-pose foot than the region's centre then went to -90..-100 deg). The region's
+ * centre keeps the ball clearance plus half the box's side from it (step 5), so that the
+ * box's near half is clear too. */
+static bk_real path_gap_fine(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift, bk_vec3 b)
+{
+    bk_vec3 prev_p;
+    bk_real prev_yaw, prev_s, gap = BK_R(1.0);
+    int k, i;
+    if (c->first > 0) {
+        prev_p = c->m->phases[c->first - 1].p3[c->kpos];
+        prev_yaw = c->m->phases[c->first - 1].p3[c->krot].z;
+    } else {
+        prev_p = c->m->phases[c->m->num_phases - 1].p3[c->kpos];
+        prev_yaw = c->m->phases[c->m->num_phases - 1].p3[c->krot].z;
+    }
+    prev_s = BK_R(0.0);
+    for (k = c->first; k < c->contact; ++k) {
+        const bk_vec3 p = turned_target(c, k, rot, s, shift);
+        const bk_real yaw = c->m->phases[k].p3[c->krot].z + rot + s;
+        for (i = 1; i <= BK_PLAN_PATH_STEPS; ++i) {
+            const bk_real f = bk_div(bk_from_int(i), bk_from_int(BK_PLAN_PATH_STEPS));
+            const bk_vec3 q = bk_v3_add(prev_p, bk_v3_scale(bk_v3_sub(p, prev_p), f));
+            const bk_real qyaw = prev_yaw + bk_mul(f, yaw - prev_yaw), qs = prev_s + bk_mul(f, s - prev_s);
+            gap = bk_min(gap, outline_distance(c->rm, c->kf, q, qyaw, to_phase(c, k, qs, b)));
+        }
+        prev_p = p;
+        prev_yaw = yaw;
+        prev_s = s;
+    }
+    return gap - BK_PLAN_BALL_RADIUS_M;
+}
+
 int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m)
 {
     (void)distance_m;
@@ -584,7 +622,9 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
         const bk_vec3 step = bk_v3(bk_mul(BK_R(0.002), bk_cos(theta)), bk_mul(BK_R(0.002), bk_sin(theta)), BK_R(0.0));
         int i;
         for (i = 0; i < 20 && (stand_gap(&c, bnom) < BK_PLAN_STAND_CLEARANCE_M ||
-                               path_gap(&c, rot, s, shift, bnom) < BK_PLAN_BALL_CLEARANCE_M); ++i)
+                               path_gap(&c, rot, s, shift, bnom) < BK_PLAN_BALL_CLEARANCE_M ||
+                               (side_face(&c) && path_gap_fine(&c, rot, s, shift, bnom) <
+                                                     BK_PLAN_BALL_CLEARANCE_M + bk_mul(BK_R(0.5), BK_PLAN_REGION_SIDE_M))); ++i)
             bnom = bk_v3_add(bnom, step);
         if (stand_gap(&c, bnom) < BK_R(0.0)) {
             /* Still on a foot of the stand pose: no ball can lie at this kick position. */

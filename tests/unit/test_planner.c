@@ -520,6 +520,18 @@ static void test_inside_kick_refusals(void **state)
                          BK_PLAN_REFUSED);
         assert_int_equal(info.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
     }
+    /* The region's centre keeps clear of the arc the lifting foot's toe sweeps while it turns
+     * out: at 30 deg, the ball that SIL knocked to -90 deg with the centre next to the arc,
+     * (0.1115, -0.138), now lies behind the region (against the foot), while the new centre
+     * is accepted. */
+    {
+        const double th = 30 * DEG;
+        const bk_vec3 c = kick_position(&g_inside, th);
+        assert_false(plan(&g_inside, c, th, p, &n, &info) & BK_PLAN_REFUSED);
+        assert_int_equal(plan(&g_inside, bk_v3(0.1115f, -0.138f, c.z), th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_CLOSE);
+        assert_true((double)info.along_m < -0.015);
+    }
     assert_string_equal(bk_kick_plan_refusal_text(BK_PLAN_REFUSE_STANDING_FOOT),
                         "the standing foot blocks the side kick's sweep");
     /* A ball behind the robot or against the toe is refused for the inside kick too. */
