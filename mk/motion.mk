@@ -27,8 +27,16 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	  $(MOTION_TOOL) sample $$f > $$b.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity > $$b.fine.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror > $$b.mirror.csv; \
-	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball 0.16,-0.105,-0.1925 --direction -17.188733853924695 > $$b.planned.csv; \
-	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror --ball 0.165,0.125,-0.1925 --direction 17.188733853924695 > $$b.planned-mirror.csv; \
+	  pb=0.16,-0.105,-0.1925; pm=0.165,0.125,-0.1925; pd=-17.188733853924695; \
+	  case $$(basename $$f .json) in kick_inside) pd=45 ;; kick_cross) pd=80 ;; esac; \
+	  if [ "$$pd" != -17.188733853924695 ]; then \
+	    : "side kicks cannot kick outward: plan them inward, in the middle of the range the planner chooses them for, 5 mm off the kick position"; \
+	    set -- $$($(MOTION_TOOL) region $$f --direction $$pd); \
+	    pb=$$(awk -v x=$$2 -v y=$$3 'BEGIN { printf "%.4f,%.4f,-0.1925", x + 0.005, y + 0.005 }'); \
+	    pm=$$(awk -v x=$$2 -v y=$$3 'BEGIN { printf "%.4f,%.4f,-0.1925", x + 0.005, -y - 0.005 }'); \
+	  fi; \
+	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball $$pb --direction $$pd > $$b.planned.csv; \
+	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror --ball $$pm --direction $$(awk -v d=$$pd 'BEGIN { print -d }') > $$b.planned-mirror.csv; \
 	  $(PYTHON) tests/motion/check_continuity.py $$f $$b.csv $$b.fine.csv $$b.mirror.csv $$b.planned.csv $$b.planned-mirror.csv; \
 	done; rm -rf $$d
 	@# Feasibility: the IK reaches every frame of every motion, authored and mirrored, on each

@@ -346,7 +346,9 @@ static int cmd_sample(int argc, char **argv)
             double t = (double)r * dt;
             int phase;
             if (r == rows) { /* close with the exact end unless the grid hit it */
-                if (total - (double)(rows - 1) * dt <= 1e-9)
+                /* within the printed 1e-6 s: a float total such as 2.9 s (2.90000010) would
+                 * otherwise print the last time twice */
+                if (total - (double)(rows - 1) * dt <= 1e-6)
                     break;
                 t = total;
             }
