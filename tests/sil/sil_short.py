@@ -2,7 +2,7 @@
 """The short SIL test in make check (target check-sil): the real bezkickd against the real
 nao_sim in a private network namespace, one straight kick, one turned kick (right foot, -45 deg,
 ball at the planner's kick position for that direction), one inward kick (right foot, +45 deg,
-across the body: the firmware chooses kick_inside) and one pendulum trial with balancing.
+across the body: the firmware chooses kick_inside; ball perceived without noise) and one pendulum trial with balancing.
 
 Asserts (tools/sil_stats.check_kick / check_pendulum, unit-tested to fail on each violation):
 - kick: the robot stays up, the ball moves at least 1 m (the inward pass: 0.3 m; it goes about
@@ -42,9 +42,13 @@ def main():
               "timeout": 120.0,
               "ball": tuple(exp_direction.region(experiments.CONFIG["motion"], "right",
                                                  TURNED_DEG)["kick_position"])},
+             # Without perception noise: the inward kicks' region is small (8 mm back, 15 mm
+             # forward), and with noise about 1 in 4 balls leaves it and is refused with its
+             # reason (measured in the sweep, docs/tuning.md "Inward kicks"); this trial checks
+             # the motion choice and the kick itself.
              {"name": "kick_inward", "scenario": "kick", "motion": experiments.CONFIG["motion"],
               "foot": "right", "target_angle_deg": INWARD_DEG, "balance": True, "seed": SEED,
-              "timeout": 120.0,
+              "timeout": 120.0, "sim_args": ["--no-noise"],
               "ball": tuple(exp_direction.region(experiments.CONFIG["motion"], "right",
                                                  INWARD_DEG)["kick_position"])},
              {"name": "pendulum", "scenario": "pendulum", "balance": True, "seed": SEED,
