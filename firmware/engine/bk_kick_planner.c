@@ -51,6 +51,9 @@
  *    the feet touched and the robot fell).
  * 7. Ball clearance. A wind-up whose sole outline comes within ball radius + 1 cm of the
  *    ball is moved back along the foot until the toe clears it (SWING_CLAMPED).
+ * 7b. Standing-foot clearance. A wind-up that the ball's inward offset brings within
+ *    BK_PLAN_FOOT_CLEARANCE_M of the standing sole moves back outward, by at most that
+ *    offset, until it clears (SWING_CLAMPED; clear_standing_foot).
  * 8. Foot yaw. The kicking sole's yaw target of each yaw phase is rot + s plus the IK's
  *    residual for that phase's pose, so the IK meets it exactly (no yaw-residual flags). */
 #include "bk_kick_planner.h"
@@ -333,6 +336,26 @@ static int touches_standing_foot(const bk_plan_ctx *c, int k, bk_vec3 t, bk_real
                          clearance);
 }
 
+/* Step 7b: a wind-up t (phase k, foot yaw yaw) that the ball offset brought inward (towards
+ * the standing foot, by up to inward_m along the torso's y) and within the foot clearance of
+ * the standing sole moves back outward, at most by that offset, until it clears; returns the
+ * move, m. Step 4 keeps the poses of the region's centre clear; in SIL a ball on the inner
+ * side of the -15 deg (right foot) and +30 deg (left foot) regions drew the turned foot's heel
+ * onto the standing foot's heel at the wind-up and the robot fell. Bounded by the offset, the
+ * rule never moves a wind-up beyond the centre's (an outward wind-up of the strongly turned
+ * kick_forward that far missed the ball). */
+static bk_real clear_standing_foot(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real yaw, bk_real s,
+                                   bk_real inward_m)
+{
+    bk_real moved = BK_R(0.0);
+    while (moved < inward_m && touches_standing_foot(c, k, *t, yaw, s, BK_PLAN_FOOT_CLEARANCE_M)) {
+        const bk_real step = bk_min(BK_PLAN_SHIFT_STEP_M, inward_m - moved);
+        t->y += bk_mul(c->out_sign, step);
+        moved += step;
+    }
+    return moved;
+}
+
 /* Step 4: outward shift so that no low yaw-phase pose of the turned kicking sole touches the
  * standing sole. */
 static bk_real foot_shift(const bk_plan_ctx *c, bk_real theta, bk_real s)
@@ -605,6 +628,9 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
             const bk_real moved_back = clear_ball(&c, &t, yaw, b_k);
             if (moved_back > BK_R(0.0))
                 moved += moved_back + clamp_reach(&c, &t, rot + s);
+            if (dyn)
+                moved += clear_standing_foot(&c, k, &t, yaw, s,
+                                             bk_max(BK_R(0.0), -bk_mul(c.out_sign, rotz(s, o).y)));
 
             if (dyn)
                 inf.swing_clamp_m = bk_max(inf.swing_clamp_m, moved);
