@@ -72,11 +72,14 @@
  * distance from the contact target) to the fraction f = f0 + (1 - f0) sqrt(d / FULL), at least
  * MIN. Model: the ball rolls v^2 / (2 a) (constant rolling deceleration), v grows with the
  * foot's speed at contact, and that speed with the run-up beyond a dead part f0 that the foot
- * needs to get going. FULL = 4.2 m, kick_long's straight kick, f0 = 0.18: fitted to kick_long
- * in the calibrated SIL (f 0.49 / 0.69 / 0.85 / 0.98 gave 0.70 / 1.73 / 3.25 / 4.07 m; f0 =
- * 0.135 then gave 0.81 / 2.09 / 3.27 / 3.86 m for 1 / 2 / 3 / 4 m, short at 1 m). */
-#define BK_PLAN_FULL_DISTANCE_M BK_R(4.2)
-#define BK_PLAN_DEAD_RUNUP BK_R(0.18)
+ * needs to get going. Fitted to kick_long (0.15 s kick phase) straight ahead in the calibrated
+ * SIL: f 0.46 / 0.58 / 0.67 / 0.75 / 0.81 / 0.87 / 0.93 / 0.98 gave 1.01 / 1.54 / 2.38 / 3.11 /
+ * 3.70 / 3.89 / 4.41 / 4.63 m (5-8 trials each), least squares on f: f0 = 0.03, FULL = 5.2 m.
+ * The measured distance saturates near full power (4.67 m at f = 1: the swing joints are at
+ * their speed limits), so FULL is a fit parameter above the reachable distance; requests beyond
+ * about 4.4 m get nearly full power. (The 0.2 s kick phase before: f0 = 0.18, FULL = 4.2 m.) */
+#define BK_PLAN_FULL_DISTANCE_M BK_R(5.2)
+#define BK_PLAN_DEAD_RUNUP BK_R(0.03)
 #define BK_PLAN_MIN_SWING_FRACTION BK_R(0.25)
 /* Turned kicks: the region's centre advances along the kick direction by ADVANCE and its back
  * edge comes in by BACK_CUT, both times |sin(turn)| (measured in SIL, see step 5), m. */

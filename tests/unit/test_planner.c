@@ -362,11 +362,12 @@ static void test_kick_power_shortens_the_wind_up(void **state)
     const bk_dynamic_point *wp, *wq, *cp, *cq;
     (void)state;
     assert_true(bk_kick_swing_fraction(0.0f) == 1.0f);
-    assert_true(fabs((double)bk_kick_swing_fraction(4.2f) - 1.0) < 1e-6);
+    assert_true(fabs((double)bk_kick_swing_fraction(5.2f) - 1.0) < 1e-6); /* FULL */
     assert_true(bk_kick_swing_fraction(50.0f) == 1.0f);
-    for (d = 0.1; d < 4.2; d += 0.1) {
+    for (d = 0.1; d < 5.2; d += 0.1) {
         const double f = (double)bk_kick_swing_fraction((bk_real)d);
-        assert_true(f > last && f >= 0.25 && f < 1.0);
+        /* Non-decreasing, strictly above the lower bound (0.25). */
+        assert_true((f > last || (f == 0.25 && last == 0.25)) && f >= 0.25 && f < 1.0);
         last = f;
     }
     assert_int_equal(plan(&g_kick, g_kick.nominal_ball, 0.0, p, &n, &ip), 0);
