@@ -345,8 +345,10 @@ static int cmd_sample(int argc, char **argv)
             bk_vec3 pos[BK_NUM_LIMBS], vel[BK_NUM_LIMBS];
             double t = (double)r * dt;
             int phase;
-            if (r == rows) { /* close with the exact end unless the grid hit it */
-                if (total - (double)(rows - 1) * dt <= 1e-9)
+            if (r == rows) { /* close with the exact end unless the grid hit it (within 1 us:
+                              * the float duration, e.g. 1.95f, is 5e-8 s off the grid, and the
+                              * rows print 6 decimals) */
+                if (total - (double)(rows - 1) * dt <= 1e-6)
                     break;
                 t = total;
             }

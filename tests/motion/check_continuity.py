@@ -94,7 +94,12 @@ def check(header, data, bounds, total, name):
         for k in range(npos):
             vl = vel[b][k] + (vel[b][k] - vel[a][k]) / (ts[b] - ts[a]) * (tb - ts[b])
             vr = vel[c][k] - (vel[d][k] - vel[c][k]) / (ts[d] - ts[c]) * (ts[c] - tb)
-            if abs(vl - vr) > 1e-3 * max(abs(vl), abs(vr)) + 3e-4:
+            # A linear extrapolation over one sample step is off by about the second difference
+            # of the velocity (a short phase easing into rest, e.g. 0.15 s: 3.6e-4), and a float
+            # phase duration may put the sample "at" t_b still in the phase before it.
+            curv = (abs(vel[b][k] - 2.0 * vel[a][k] + vel[a - 1][k]) if a >= 1 else 0.0) + \
+                (abs(vel[d + 1][k] - 2.0 * vel[d][k] + vel[c][k]) if d + 1 < len(vel) else 0.0)
+            if abs(vl - vr) > 1e-3 * max(abs(vl), abs(vr)) + 3e-4 + 2.0 * curv:
                 errs.append(f"{name}: velocity of {header[2 + k]} jumps at t={tb:.4f}: "
                             f"{vl:.6f} before, {vr:.6f} after")
     return errs

@@ -364,16 +364,18 @@ static void test_kick_power_shortens_the_wind_up(void **state)
     assert_true(bk_kick_swing_fraction(0.0f) == 1.0f);
     assert_true(fabs((double)bk_kick_swing_fraction(5.2f) - 1.0) < 1e-6); /* FULL */
     assert_true(bk_kick_swing_fraction(50.0f) == 1.0f);
-    for (d = 0.1; d < 5.2; d += 0.1) {
+    for (d = 0.1; d < 5.15; d += 0.1) { /* below FULL: f < 1 */
         const double f = (double)bk_kick_swing_fraction((bk_real)d);
         /* Non-decreasing, strictly above the lower bound (0.25). */
         assert_true((f > last || (f == 0.25 && last == 0.25)) && f >= 0.25 && f < 1.0);
         last = f;
     }
     assert_int_equal(plan(&g_kick, g_kick.nominal_ball, 0.0, p, &n, &ip), 0);
-    assert_int_equal(bk_kick_plan_distance(&bk_robot_nao_v5, &g_kick, g_kick.nominal_ball, 0, 1.0f, q,
+    /* 2 m: a wind-up (f 0.63) that stays clear of the ball, so no clamp moves it (at 1 m, f 0.46,
+     * kick_forward's shorter run-up brings it within the ball clearance and step 7 moves it). */
+    assert_int_equal(bk_kick_plan_distance(&bk_robot_nao_v5, &g_kick, g_kick.nominal_ball, 0, 2.0f, q,
                                            &nq, &iq), 0);
-    assert_true(fabs((double)iq.swing_fraction - (double)bk_kick_swing_fraction(1.0f)) < 1e-6);
+    assert_true(fabs((double)iq.swing_fraction - (double)bk_kick_swing_fraction(2.0f)) < 1e-6);
     wp = find(p, n, 2, BK_LIMB_RIGHT_FOOT_POS);
     wq = find(q, nq, 2, BK_LIMB_RIGHT_FOOT_POS);
     cp = find(p, n, 3, BK_LIMB_RIGHT_FOOT_POS);
