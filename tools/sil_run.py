@@ -359,8 +359,15 @@ def _collect(r, msg):
         r["error"] = r["error"] or "outcome file is not a JSON object"
     elif o.get("error"):
         r["error"] = "nao_sim: %s" % o["error"]
-    elif o.get("request_error"):
+    elif o.get("request_error") and not _engine_gave_up(o):
         r["error"] = "the firmware did not start the motion: %s" % o["request_error"]
+
+
+def _engine_gave_up(o):
+    """The motion ran and the engine ended it early (ABORT_ENGINE = 2, e.g. a capture step,
+    bk_capture_step.h): a result of the trial, not a failure to run it."""
+    return (o.get("request_state") == "aborted" and
+            str(o.get("request_error", "")).startswith("aborted by the firmware (reason 2"))
 
 
 def read_trace(path):

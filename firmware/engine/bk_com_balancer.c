@@ -22,6 +22,9 @@ void bk_com_balancer_reset(bk_com_balancer *b)
     b->preview.valid = 0;
     b->preview.head = b->preview.n = b->preview.ref = 0;
     b->preview.t_s = b->preview.dt_s = BK_R(0.0);
+    b->measured = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    b->measured_ref = 0;
+    b->has_measured = 0;
 }
 
 bk_vec3 bk_com_foot_centre(const bk_pose *sole, int foot)
@@ -286,6 +289,11 @@ void bk_com_balancer_stage(bk_com_balancer *b, const bk_balance_params *p,
                                                  reuse);
         measured = bk_com_balancer_measured(&fk, ref);
         (void)bk_com_balancer_update(b, p, desired, measured, dt_s, want);
+        b->measured = measured;
+        b->measured_ref = ref;
+        b->has_measured = bk_v3_is_sane(measured);
+    } else {
+        b->has_measured = 0;
     }
     b->fade = bk_com_towards(b->fade, on ? BK_R(1.0) : BK_R(0.0), fade_step);
     b->leg_share[BK_FOOT_LEFT] = bk_com_towards(b->leg_share[BK_FOOT_LEFT],

@@ -92,6 +92,10 @@ typedef struct {
     bk_real fade;        /* 0..1: share of the balancer in the applied tilt */
     bk_real leg_share[2];/* 0..1 per foot: how much of the tilt turns that leg */
     bk_com_preview preview;
+    /* This frame's measured COM (sole frame of measured_ref, m; z the height) while on:
+     * the capture step's estimate reads it (bk_capture_step.h); has_measured 0 when off. */
+    bk_vec3 measured;
+    int measured_ref, has_measured;
 } bk_com_balancer;
 
 void bk_com_balancer_reset(bk_com_balancer *b);

@@ -115,6 +115,7 @@ static void bk_engine_begin_stand(bk_engine *e)
     e->phase_start_s = BK_R(0.0);
     e->num_points = 0;
     e->motion_flags = 0;
+    bk_capture_step_reset(&e->capture);
 }
 
 void bk_engine_init(bk_engine *e, const bk_robot_model *rm)
@@ -131,6 +132,8 @@ void bk_engine_init(bk_engine *e, const bk_robot_model *rm)
     e->support_foot = BK_FOOT_LEFT;
     bk_com_balancer_reset(&e->com);
     bk_gyro_balancer_reset(&e->gyro);
+    bk_capture_params_default(&e->capture_params);
+    bk_capture_step_init(&e->capture);
     bk_output_safety_init(&e->safety);
     /* Until a sensor frame arrives, the robot is assumed to be in the stand pose (it is not
      * driven there: a joint never measured gets stiffness 0, bk_output_safety.h). */
@@ -275,6 +278,7 @@ int bk_engine_start(bk_engine *e, const bk_kick_request *req)
     bk_com_balancer_reset(&e->com); /* its output fades in from 0: no step (header) */
     e->preview_reuse = 0;
     bk_gyro_balancer_reset(&e->gyro);
+    bk_capture_step_reset(&e->capture);
     e->com_tilt[0] = e->com_tilt[1] = BK_R(0.0);
     e->gyro_offset[0] = e->gyro_offset[1] = BK_R(0.0);
     e->state = BK_ENGINE_RUNNING;
@@ -404,6 +408,7 @@ static uint32_t bk_engine_safety(bk_engine *e, int running, int stand_case, bk_r
          * starts afresh). */
         e->preview_reuse = 0;
         e->phase_time_s = bk_max(BK_R(0.0), e->phase_time_s - bk_mul(dt_s, BK_R(1.0) - scale));
+        bk_capture_step_slow(&e->capture, dt_s, scale);
     }
     e->clamped_joints = e->safety.clamped_joints;
     e->rate_limited_joints = e->safety.speed_limited_joints;
@@ -445,6 +450,30 @@ static void bk_engine_report(const bk_engine *e, int running, int finished, uint
     st->gyro_fault_frames = e->sense.gyro_fault_frames;
     st->joint_fault_frames = e->sense.joint_fault_frames;
     st->joint_deviation_frames = e->sense.joint_deviation_frames;
+    st->capture_steps = e->capture.steps;
+}
+
+/* Stage "capture step" (beyond section 4, bk_capture_step.c): on a one-leg stand case with
+ * balancing on and good gyro and IMU, step when the capture point leaves the standing sole
+ * (last frame's measured COM); while a step runs it replaces the motion's targets (the motion's
+ * clock stands still). Returns the stand case of this frame. */
+static int bk_engine_capture(bk_engine *e, const bk_sensors *s, uint32_t flags, int stand_case,
+                             bk_real dt_s, bk_vec3 limbs[BK_NUM_LIMBS], bk_pose soles[2])
+{
+    if (e->capture.phase == BK_CAPTURE_IDLE) {
+        int sf = stand_case == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
+        int ok = s != NULL && e->sense.gyro_ok &&
+                 !(flags & (BK_STATUS_IMU_FAULT | BK_STATUS_BAD_SENSORS));
+        if (!bk_capture_step_check(&e->capture, &e->capture_params, e->rm, stand_case, e->com_on,
+                                   ok, s != NULL ? s->torso_roll : BK_R(0.0),
+                                   s != NULL ? s->torso_pitch : BK_R(0.0), e->sense.gyro,
+                                   e->com.has_measured && e->com.measured_ref == sf,
+                                   e->com.measured, limbs, soles, e->gyro_offset))
+            return stand_case;
+    }
+    stand_case = bk_capture_step_sample(&e->capture, &e->capture_params, dt_s, limbs);
+    bk_poses_from_limbs(limbs, soles);
+    return stand_case;
 }
 
 void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_command *cmd,
@@ -455,6 +484,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
     bk_real q[BK_NUM_JOINTS];
     uint32_t flags;
     int j, running, finished = 0, stand_case = BK_STAND_BOTH, phase_changed = 0, had_meas;
+    int capturing = 0;
     bk_real clearance = BK_R(0.0);
 
     if (st != NULL)
@@ -490,20 +520,27 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
 
     running = e->state == BK_ENGINE_RUNNING;
     if (running) {
-        int ref;
-        /* Algorithm 1 lines 7-14: time, phase switch, dynamic points. */
-        int phase_before = e->phase;
-        finished = bk_engine_advance(e, dt_s);
-        phase_changed = e->phase != phase_before;
-        /* Line 15: the six curves. */
-        stand_case = bk_engine_sample(e, limbs, soles);
+        int ref, phase_before = e->phase;
+        if (e->capture.phase == BK_CAPTURE_IDLE) {
+            /* Algorithm 1 lines 7-14: time, phase switch, dynamic points. */
+            finished = bk_engine_advance(e, dt_s);
+            phase_changed = e->phase != phase_before;
+            /* Line 15: the six curves. */
+            stand_case = bk_engine_sample(e, limbs, soles);
+        }
+        /* Beyond section 4: the capture step. */
+        if (!finished)
+            stand_case = bk_engine_capture(e, s, flags, stand_case, dt_s, limbs, soles);
+        capturing = e->capture.phase != BK_CAPTURE_IDLE;
+        if (capturing)
+            flags |= BK_STATUS_CAPTURE_STEP;
         ref = stand_case == BK_STAND_LEFT ? BK_FOOT_LEFT
               : stand_case == BK_STAND_RIGHT ? BK_FOOT_RIGHT : e->support_foot;
-        /* Section 4.1: COM balancing turns the standing leg(s). */
+        /* Section 4.1: COM balancing turns the standing leg(s) (fading out during a step). */
         bk_com_balancer_stage(&e->com, &e->motion.balance, e->rm, &e->traj,
-                              e->phase_start_s + e->phase_time_s, stand_case, ref, e->com_on,
-                              e->preview_reuse && !phase_changed, e->sense.com_joints, dt_s,
-                              soles, e->com_tilt);
+                              e->phase_start_s + e->phase_time_s, stand_case, ref,
+                              e->com_on && !capturing, e->preview_reuse && !phase_changed,
+                              e->sense.com_joints, dt_s, soles, e->com_tilt);
         e->preview_reuse = 1;
         /* Swing foot: never below the floor plane. */
         if (bk_output_safety_swing_floor(stand_case, soles, &clearance)) {
@@ -523,7 +560,8 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                           &e->yaw_residual_rad);
     /* Section 4.2: gyro balancing on the standing hip(s). */
     if (running)
-        bk_gyro_balancer_stage(&e->gyro, &e->motion.balance, stand_case, e->gyro_on,
+        bk_gyro_balancer_stage(&e->gyro, &e->motion.balance, stand_case,
+                               e->gyro_on && e->capture.phase <= BK_CAPTURE_STEPPING,
                                e->sense.gyro_ok, limbs[e->support_foot == BK_FOOT_LEFT
                                                        ? BK_LIMB_LEFT_FOOT_ROT
                                                        : BK_LIMB_RIGHT_FOOT_ROT],
@@ -549,4 +587,6 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
     bk_engine_report(e, running, finished, flags, st);
     if (finished)
         bk_engine_begin_stand(e); /* Algorithm 1 lines 20-22: back to stand */
+    else if (e->capture.phase == BK_CAPTURE_OVER)
+        bk_engine_begin_stand(e); /* the motion was given up: the firmware says aborted */
 }

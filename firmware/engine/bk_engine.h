@@ -60,7 +60,9 @@ enum bk_status_flags {
     BK_STATUS_JOINT_FAULT = 1 << 12,   /* an encoder NaN / out of range / jumped: not used */
     BK_STATUS_JOINT_DEVIATION = 1 << 13,/* an encoder far from its commands: out of the COM */
     BK_STATUS_IMU_FAULT = 1 << 14,     /* accelerometer or torso angle NaN / out of range */
-    BK_STATUS_FSR_FAULT = 1 << 15      /* an FSR NaN / out of range */
+    BK_STATUS_FSR_FAULT = 1 << 15,     /* an FSR NaN / out of range */
+    /* Beyond the paper (bk_capture_step.h): */
+    BK_STATUS_CAPTURE_STEP = 1 << 16   /* a capture step runs: the motion was given up */
 };
 
 typedef struct {
@@ -78,6 +80,7 @@ typedef struct {
      * swing leg was slowed / lifted to the floor, frames with each sensor fault kind. */
     uint32_t speed_limited_joints, accel_limited_joints, swing_scaled_frames, swing_floor_frames;
     uint32_t gyro_fault_frames, joint_fault_frames, joint_deviation_frames;
+    uint32_t capture_steps; /* capture steps begun since init (bk_capture_step.h) */
 } bk_engine_status;
 
 /* Return codes of bk_engine_start. */

@@ -7,6 +7,7 @@
 
 #include <stdint.h>
 
+#include "bk_capture_step.h"
 #include "bk_com_balancer.h"
 #include "bk_gyro_balancer.h"
 #include "bk_output_safety.h"
@@ -47,6 +48,9 @@ typedef struct bk_engine {
     bk_real com_tilt[2];       /* this frame's eq. 9 angles, rad */
     int preview_reuse;         /* the COM preview window of last frame may be slid on */
     bk_real gyro_offset[2];    /* this frame's eq. 13 offsets, rad */
+    /* Beyond section 4: the capture step (bk_capture_step.h), part of balancing. */
+    bk_capture_params capture_params;
+    bk_capture_step capture;
 
     /* Stand behaviour. */
     bk_stand stand;

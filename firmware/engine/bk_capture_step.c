@@ -1,0 +1,269 @@
+/* bk_capture_step.c - the capture step (bk_capture_step.h has what and why). */
+#include "bk_capture_step.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#include "bk_bezier.h"
+#include "bk_com_balancer.h"
+
+#define BK_CAPTURE_G_M_S2 BK_R(9.81)
+
+void bk_capture_params_default(bk_capture_params *p)
+{
+    if (p == NULL)
+        return;
+    p->enabled = 1;
+    /* 10 mm beyond the edge: the PIDs and the ankle still hold a capture point a little
+     * outside the sole (hits from behind, SIL: 0/6 falls, the capture point reaches the toe
+     * edge + ~5 mm), and the kick's own swing must never make a step. */
+    p->margin_m = BK_R(0.010);
+    /* 2 frames: one noisy gyro sample (20 ms frames, noise ~0.01 rad/s) does not step. */
+    p->trigger_frames = 2;
+    /* The capture point runs away from the sole as e^(t/Tc) (Tc = sqrt(h/g) ~ 0.16 s): over a
+     * 0.2 s step its excess grows ~3.4x; aiming at 1 + 1.5 = 2.5x lands the foot under it
+     * before the reach limits cut in. */
+    p->lead = BK_R(1.5);
+    /* 0.2 s: the fastest swing the leg joints follow within their speed limits for a 10 cm
+     * step (HipPitch ~0.5 rad in 0.2 s, a third of its 6.4 rad/s no-load speed, with the
+     * acceleration limit of the output safety). */
+    p->step_time_s = BK_R(0.2);
+    /* 10 mm above the straight path: the foot clears the floor while it moves. */
+    p->lift_m = BK_R(0.010);
+    /* 1.5 s on both feet before the stand move: the robot settles first. */
+    p->hold_s = BK_R(1.5);
+    /* 0.6 s back to the sole plane: about one swing of the robot righting itself. */
+    p->settle_s = BK_R(0.6);
+    /* +/- 8 cm fore and aft of the standing foot, 9.5 - 18 cm lateral distance of the sole
+     * points (the inner sole sides are 38 mm from the sole point: 95 mm leaves 19 mm between
+     * the feet; 18 cm is within the leg's reach at the stand height with the hip roll range). */
+    p->reach_back_m = BK_R(0.10);
+    p->reach_front_m = BK_R(0.02);
+    p->shift_x = BK_R(0.5);
+    p->shift_y = BK_R(0.5);
+    p->min_width_m = BK_R(0.095);
+    p->max_width_m = BK_R(0.18);
+    /* A sole tilt estimate beyond 0.5 rad (29 deg) is an IMU fault, not a tilt to catch. */
+    p->max_tilt_rad = BK_R(0.5);
+    /* Pushes from behind are held by the PIDs and the ankle (0/6 falls without any step);
+     * a step there made diagonal pushes from behind-left (standing on the left foot) fall. */
+    p->step_forward = 0;
+}
+
+static int bk_in(bk_real v, bk_real lo, bk_real hi)
+{
+    return v >= lo && v <= hi; /* NaN fails */
+}
+
+int bk_capture_params_valid(const bk_capture_params *p)
+{
+    return p != NULL && (p->enabled == 0 || p->enabled == 1) &&
+           bk_in(p->margin_m, BK_R(0.0), BK_R(0.1)) && p->trigger_frames >= 1 &&
+           p->trigger_frames <= 50 && bk_in(p->lead, BK_R(0.0), BK_R(10.0)) &&
+           bk_in(p->step_time_s, BK_R(0.05), BK_R(2.0)) && bk_in(p->lift_m, BK_R(0.0), BK_R(0.1)) &&
+           bk_in(p->hold_s, BK_R(0.0), BK_R(10.0)) && bk_in(p->settle_s, BK_R(0.0), p->hold_s) && bk_in(p->reach_back_m, BK_R(0.0), BK_R(0.2)) &&
+           bk_in(p->reach_front_m, BK_R(0.0), BK_R(0.2)) && bk_in(p->shift_x, BK_R(0.0), BK_R(1.0)) &&
+           bk_in(p->shift_y, BK_R(0.0), BK_R(1.0)) &&
+           bk_in(p->min_width_m, BK_R(0.05), BK_R(0.3)) &&
+           bk_in(p->max_width_m, p->min_width_m, BK_R(0.3)) &&
+           bk_in(p->max_tilt_rad, BK_R(0.0), BK_R(1.5)) &&
+           (p->step_forward == 0 || p->step_forward == 1);
+}
+
+void bk_capture_step_init(bk_capture_step *c)
+{
+    if (c == NULL)
+        return;
+    memset(c, 0, sizeof *c);
+    c->phase = BK_CAPTURE_IDLE;
+}
+
+void bk_capture_step_reset(bk_capture_step *c)
+{
+    uint32_t steps;
+    if (c == NULL)
+        return;
+    steps = c->steps;
+    bk_capture_step_init(c);
+    c->steps = steps;
+}
+
+bk_vec3 bk_capture_point(bk_vec3 com_sole, const bk_real tilt[2], bk_vec3 gyro)
+{
+    bk_real h = bk_max(com_sole.z, BK_COM_MIN_HEIGHT_M);
+    bk_real tc = bk_sqrt(bk_div(h, BK_CAPTURE_G_M_S2)); /* s, the LIPM's time constant */
+    bk_real x = com_sole.x + bk_mul(h, bk_sin(tilt[1])); /* pitch forward moves the COM +x */
+    bk_real y = com_sole.y - bk_mul(h, bk_sin(tilt[0])); /* roll right-side-down moves it -y */
+    bk_real vx = bk_mul(h, gyro.y), vy = -bk_mul(h, gyro.x);
+    return bk_v3(x + bk_mul(vx, tc), y + bk_mul(vy, tc), BK_R(0.0));
+}
+
+/* The sole outline of foot f in its own frame: x in [-back, front], y in [ylo, yhi]. */
+static void bk_capture_outline(const bk_robot_model *rm, int f, bk_real *ylo, bk_real *yhi)
+{
+    if (f == BK_FOOT_LEFT) { /* outer side +y */
+        *ylo = -rm->sole_inner;
+        *yhi = rm->sole_outer;
+    } else {
+        *ylo = -rm->sole_outer;
+        *yhi = rm->sole_inner;
+    }
+}
+
+bk_real bk_capture_excess(const bk_robot_model *rm, int stand_foot, bk_vec3 p, bk_vec3 *edge)
+{
+    bk_real ylo, yhi, ex, ey;
+    bk_capture_outline(rm, stand_foot, &ylo, &yhi);
+    if (edge != NULL)
+        *edge = bk_v3(bk_clamp(p.x, -rm->sole_back, rm->sole_front), bk_clamp(p.y, ylo, yhi),
+                      BK_R(0.0));
+    ex = bk_max(p.x - rm->sole_front, -rm->sole_back - p.x);
+    ey = bk_max(p.y - yhi, ylo - p.y);
+    return bk_max(ex, ey);
+}
+
+bk_vec3 bk_capture_target(const bk_capture_params *p, const bk_robot_model *rm, int stand_foot,
+                          bk_vec3 cp, const bk_real tilt[2])
+{
+    bk_vec3 edge, land;
+    bk_real y, z;
+    (void)bk_capture_excess(rm, stand_foot, cp, &edge);
+    /* The capture point at landing (header), under the new foot's centre. */
+    land = bk_v3_add(edge, bk_v3_scale(bk_v3_sub(cp, edge), BK_R(1.0) + p->lead));
+    land.x -= BK_FOOT_CENTRE_X_M;
+    land.x = bk_clamp(land.x, -p->reach_back_m, p->reach_front_m);
+    if (stand_foot == BK_FOOT_LEFT) /* the swing foot is the right one, on the -y side */
+        y = bk_clamp(land.y, -p->max_width_m, -p->min_width_m);
+    else
+        y = bk_clamp(land.y, p->min_width_m, p->max_width_m);
+    /* The floor under the target: the sole plane turned back by the tilt about the edge. */
+    z = bk_mul(bk_tan(tilt[1]), land.x - edge.x) - bk_mul(bk_tan(tilt[0]), y - edge.y);
+    return bk_v3(land.x, y, bk_clamp(z, BK_R(-0.05), BK_R(0.05)));
+}
+
+/* The standing sole's tilt on the floor: IMU torso angles minus the angles the command implies
+ * for a flat sole (the sole's rpy target, and the hip offsets of the gyro balancer, which turn
+ * the torso by -offset). Clamped to +/- max. */
+static void bk_capture_tilt(const bk_capture_params *p, bk_vec3 sole_rpy,
+                            const bk_real gyro_offset[2], bk_real imu_roll, bk_real imu_pitch,
+                            bk_real tilt[2])
+{
+    tilt[0] = bk_clamp(imu_roll + sole_rpy.x + gyro_offset[0], -p->max_tilt_rad, p->max_tilt_rad);
+    tilt[1] = bk_clamp(imu_pitch + sole_rpy.y + gyro_offset[1], -p->max_tilt_rad,
+                       p->max_tilt_rad);
+}
+
+int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
+                          const bk_robot_model *rm, int stand, int on, int sensors_ok,
+                          bk_real imu_roll, bk_real imu_pitch, bk_vec3 gyro, int com_ok,
+                          bk_vec3 com_sole, const bk_vec3 limbs[BK_NUM_LIMBS],
+                          const bk_pose soles[2], const bk_real gyro_offset[2])
+{
+    bk_real tilt[2];
+    int sf, wf;
+    bk_vec3 tgt, up;
+    if (c == NULL || p == NULL || rm == NULL || limbs == NULL || soles == NULL ||
+        gyro_offset == NULL || c->phase != BK_CAPTURE_IDLE)
+        return 0;
+    if (!p->enabled || !on || !sensors_ok || !com_ok ||
+        (stand != BK_STAND_LEFT && stand != BK_STAND_RIGHT) || !bk_v3_is_sane(com_sole) ||
+        !bk_v3_is_sane(gyro) || !bk_is_sane(imu_roll) || !bk_is_sane(imu_pitch)) {
+        c->over_frames = 0;
+        return 0;
+    }
+    sf = stand == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
+    wf = sf == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
+    bk_capture_tilt(p, limbs[sf == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT : BK_LIMB_RIGHT_FOOT_ROT],
+                    gyro_offset, imu_roll, imu_pitch, tilt);
+    c->cp = bk_capture_point(com_sole, tilt, gyro);
+    c->excess_m = bk_capture_excess(rm, sf, c->cp, NULL);
+    if (!(c->excess_m > p->margin_m) ||
+        (!p->step_forward && c->cp.x - rm->sole_front >= c->excess_m)) {
+        c->over_frames = 0;
+        return 0;
+    }
+    if (++c->over_frames < p->trigger_frames)
+        return 0;
+
+    /* Step: from where the swing foot is to the target on the standing sole's floor plane. */
+    memcpy(c->held, limbs, sizeof c->held);
+    c->stand_foot = sf;
+    c->swing_foot = wf;
+    c->tilt[0] = tilt[0];
+    c->tilt[1] = tilt[1];
+    c->stand_sole = soles[sf];
+    c->target_in_sole = bk_capture_target(p, rm, sf, c->cp, tilt);
+    tgt = bk_v3_add(soles[sf].pos, bk_m3_mul_v3(&soles[sf].rot, c->target_in_sole));
+    up = bk_v3(soles[sf].rot.m[0][2], soles[sf].rot.m[1][2], soles[sf].rot.m[2][2]);
+    c->curve[0] = limbs[wf == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS];
+    c->curve[1] = bk_v3_add(c->curve[0], bk_v3_scale(up, p->lift_m));
+    c->curve[2] = bk_v3_add(tgt, bk_v3_scale(up, p->lift_m));
+    c->curve[3] = tgt;
+    c->rot_from = limbs[wf == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT : BK_LIMB_RIGHT_FOOT_ROT];
+    c->rot_to = limbs[sf == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT : BK_LIMB_RIGHT_FOOT_ROT];
+    c->t_s = BK_R(0.0);
+    c->phase = BK_CAPTURE_STEPPING;
+    c->over_frames = 0;
+    c->steps++;
+    return 1;
+}
+
+int bk_capture_step_sample(bk_capture_step *c, const bk_capture_params *p, bk_real dt_s,
+                           bk_vec3 limbs[BK_NUM_LIMBS])
+{
+    int wp, wr;
+    bk_real u, s;
+    if (c == NULL || p == NULL || limbs == NULL || c->phase == BK_CAPTURE_IDLE)
+        return BK_STAND_BOTH;
+    if (!(dt_s > BK_R(0.0)) || !bk_is_sane(dt_s))
+        dt_s = BK_R(0.0);
+    memcpy(limbs, c->held, sizeof c->held);
+    wp = c->swing_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
+    wr = c->swing_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT : BK_LIMB_RIGHT_FOOT_ROT;
+    c->t_s += dt_s;
+    if (c->phase == BK_CAPTURE_STEPPING && c->t_s >= p->step_time_s) {
+        c->t_s -= p->step_time_s;
+        c->phase = BK_CAPTURE_HOLDING;
+    }
+    if (c->phase == BK_CAPTURE_HOLDING && c->t_s >= p->hold_s)
+        c->phase = BK_CAPTURE_OVER;
+    u = c->phase == BK_CAPTURE_STEPPING ? bk_clamp(bk_div(c->t_s, p->step_time_s), BK_R(0.0),
+                                                   BK_R(1.0))
+                                        : BK_R(1.0);
+    s = bk_mul(bk_mul(u, u), BK_R(3.0) - bk_mul(BK_R(2.0), u)); /* ease 3u^2 - 2u^3 */
+    if (c->phase == BK_CAPTURE_STEPPING) {
+        limbs[wp] = bk_bezier_eq1_value(c->curve, u);
+    } else {
+        /* Holding: the landed foot's height eases back to the sole plane (header). */
+        bk_real v = p->settle_s > BK_R(0.0) ? bk_clamp(bk_div(c->t_s, p->settle_s), BK_R(0.0),
+                                                       BK_R(1.0))
+                                            : BK_R(1.0);
+        bk_real e = bk_mul(bk_mul(v, v), BK_R(3.0) - bk_mul(BK_R(2.0), v));
+        bk_vec3 t = c->target_in_sole, shift;
+        int sp = c->stand_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
+        t.z = bk_mul(t.z, BK_R(1.0) - e);
+        limbs[wp] = bk_v3_add(c->stand_sole.pos, bk_m3_mul_v3(&c->stand_sole.rot, t));
+        /* ...and the body moves sideways over the middle of both feet: both feet move by
+         * minus half the step's lateral distance relative to the torso (not fore / aft: after
+         * a step backwards the body is behind the standing foot already; moving it further
+         * back threw the robot over, SIL hits from 225 deg). */
+        shift = bk_m3_mul_v3(&c->stand_sole.rot,
+                             bk_v3(bk_mul(p->shift_x, c->target_in_sole.x),
+                                   bk_mul(p->shift_y, c->target_in_sole.y), BK_R(0.0)));
+        shift = bk_v3_scale(shift, e);
+        limbs[wp] = bk_v3_sub(limbs[wp], shift);
+        limbs[sp] = bk_v3_sub(limbs[sp], shift);
+    }
+    limbs[wr] = bk_v3_add(c->rot_from, bk_v3_scale(bk_v3_sub(c->rot_to, c->rot_from), s));
+    if (c->phase == BK_CAPTURE_STEPPING)
+        return c->stand_foot == BK_FOOT_LEFT ? BK_STAND_LEFT : BK_STAND_RIGHT;
+    return BK_STAND_BOTH;
+}
+
+void bk_capture_step_slow(bk_capture_step *c, bk_real dt_s, bk_real scale)
+{
+    if (c == NULL || c->phase != BK_CAPTURE_STEPPING || !bk_is_sane(scale) || !bk_is_sane(dt_s))
+        return;
+    scale = bk_clamp(scale, BK_R(0.0), BK_R(1.0));
+    c->t_s = bk_max(BK_R(0.0), c->t_s - bk_mul(dt_s, BK_R(1.0) - scale));
+}

@@ -1,0 +1,125 @@
+/* bk_capture_step.h - the capture step: when a push would carry the robot over the edge of
+ * its one standing sole, the lifted foot is put down where it catches the fall (beyond the
+ * paper's section 4: the issue's "capture-point ideas"; the capture point is Pratt et al.,
+ * "Capture Point: A Step toward Humanoid Push Recovery", Humanoids 2006).
+ *
+ * Why: the paper's PIDs act through the standing ankle and hip, i.e. by moving the centre of
+ * pressure inside one sole (86 x 162 mm). The pendulum hit of the paper's rig from the side or
+ * the front gives the one-leg robot far more energy than that can absorb (SIL traces: the
+ * joints hold their commands, the whole robot rolls over the sole edge at ~1 rad/s). Only a
+ * larger support area helps, and the lifted foot is 35 mm above the floor.
+ *
+ * Estimate (every frame of a one-leg stand case, standing sole frame S, origin the sole point):
+ *   c   = the measured COM from the joints (bk_com_balancer: eq. 7), height h = c.z;
+ *   tilt = the sole's own tilt on the floor: IMU torso roll / pitch minus the torso angles the
+ *         command implies for a flat standing sole (minus its rpy target and the gyro offsets);
+ *   com = c + h * (sin pitch_tilt, -sin roll_tilt), velocity v = h * (gyro_y, -gyro_x)
+ *         (a whole-body rotation about the sole: gyro x = roll, right side down positive);
+ *   capture point cp = com + v * sqrt(h / g) (linear inverted pendulum).
+ * Trigger: cp outside the sole outline (bk_robot_model sole_*) by more than margin_m for
+ * trigger_frames frames in a row, while the motion is in a one-leg stand case, balancing is
+ * on, and gyro and IMU are good this frame (a faulty sensor never makes a step).
+ *
+ * Step: the target of the lifted foot's sole point is the capture point predicted for the
+ * landing (cp moved away from the sole by lead times its excess, the LIPM's growth over the
+ * step), minus the foot-centre offset, clamped into the reachable, collision-free box beside
+ * the standing foot (x within +/- reach_x_m of it, lateral distance of the sole points in
+ * [min_width_m, max_width_m]); flat and parallel to the standing sole, at the height of the
+ * real floor there: the standing sole is tilted on its edge, so the floor is the sole plane
+ * turned back by the tilt about the edge point (z = pitch (x - e_x) - roll (y - e_y), small
+ * angles). Aiming at the sole plane instead put the foot up to 2 cm into the floor: the leg
+ * then threw the robot over the other side (SIL, hits from the front and the right). The
+ * foot follows a cubic Bezier (eq. 1) from where it is to the target in step_time_s, lift_m
+ * above the straight line, its rotation eased (3u^2 - 2u^3). The standing foot and the hands
+ * hold the targets of the trigger frame; the motion's clock stops. After landing the robot
+ * holds both feet for hold_s (the stand case is "both") while the landed foot's height eases
+ * back to the sole plane over settle_s (the robot rights itself on both feet), then the motion
+ * ends early (the firmware reports ABORT_ENGINE) and the stand behaviour takes over. */
+#ifndef BK_CAPTURE_STEP_H
+#define BK_CAPTURE_STEP_H
+
+#include <stdint.h>
+
+#include "bk_kinematics.h"
+#include "bk_limb.h"
+#include "bk_robot_model.h"
+
+typedef struct {
+    int enabled;            /* 0: never steps */
+    bk_real margin_m;       /* cp beyond the sole outline by more than this: candidate, m */
+    int trigger_frames;     /* frames in a row with the cp outside */
+    bk_real lead;           /* landing cp = sole edge + (1 + lead) * excess (unitless) */
+    bk_real step_time_s;    /* swing to the target, s */
+    bk_real lift_m;         /* Bezier control points above the start and the target, m */
+    bk_real hold_s;         /* both feet held after landing, s */
+    bk_real settle_s;       /* the landed foot back to the sole plane, s (<= hold_s) */
+    bk_real reach_back_m;   /* x of the target relative to the standing sole point in */
+    bk_real reach_front_m;  /* [-reach_back_m, reach_front_m], m */
+    bk_real shift_x, shift_y; /* share of the step the body moves over while holding */
+    bk_real min_width_m;    /* lateral distance of the sole points, m (feet do not touch) */
+    bk_real max_width_m;
+    bk_real max_tilt_rad;   /* a sole tilt estimate beyond this is not believed (IMU) */
+    int step_forward;       /* 0: a capture point beyond the toe (the largest excess) makes
+                               no step: the PIDs hold those pushes (see the .c) */
+} bk_capture_params;
+
+enum bk_capture_phase { BK_CAPTURE_IDLE = 0, BK_CAPTURE_STEPPING = 1, BK_CAPTURE_HOLDING = 2,
+                        BK_CAPTURE_OVER = 3 };
+
+typedef struct {
+    int phase;              /* enum bk_capture_phase */
+    int over_frames;        /* frames in a row with the cp outside */
+    bk_vec3 cp;             /* last estimate, standing sole frame (z 0), m */
+    bk_real excess_m;       /* how far cp is outside the sole outline (<= 0: inside), m */
+    int stand_foot, swing_foot;
+    bk_real t_s;            /* time into the step (then into the hold) */
+    bk_vec3 held[BK_NUM_LIMBS]; /* limb targets of the trigger frame */
+    bk_vec3 curve[4];       /* the swing sole's path, robot frame */
+    bk_vec3 rot_from, rot_to; /* swing sole rpy at the start and the target */
+    bk_vec3 target_in_sole; /* target sole point, standing sole frame, m (z: the floor) */
+    bk_pose stand_sole;     /* the standing sole's target of the trigger frame, robot frame */
+    bk_real tilt[2];        /* the sole tilt estimate (roll, pitch) of the trigger, rad */
+    uint32_t steps;         /* capture steps begun since init */
+} bk_capture_step;
+
+/* Defaults (values and reasons in bk_capture_step.c). */
+void bk_capture_params_default(bk_capture_params *p);
+/* 1 when every value is finite and in its documented range. */
+int bk_capture_params_valid(const bk_capture_params *p);
+
+void bk_capture_step_init(bk_capture_step *c);
+/* Forget a running capture (a new motion starts, or it was aborted); keeps the counter. */
+void bk_capture_step_reset(bk_capture_step *c);
+
+/* The capture point (standing sole frame, z = 0) from the joint COM com_sole (z = height),
+ * the sole tilt (roll, pitch, rad) and the gyro (x, y, rad/s). */
+bk_vec3 bk_capture_point(bk_vec3 com_sole, const bk_real tilt[2], bk_vec3 gyro);
+/* How far p (sole frame of foot stand_foot) lies outside that sole's outline, m (<= 0:
+ * inside; the largest of the four edge distances), and the nearest outline point in *edge. */
+bk_real bk_capture_excess(const bk_robot_model *rm, int stand_foot, bk_vec3 p, bk_vec3 *edge);
+/* The swing foot's target sole point in the standing sole frame for capture point cp and the
+ * sole tilt (roll, pitch, rad): x, y clamped into the reach box, z the floor there (above). */
+bk_vec3 bk_capture_target(const bk_capture_params *p, const bk_robot_model *rm, int stand_foot,
+                          bk_vec3 cp, const bk_real tilt[2]);
+
+/* One frame of a motion that is not stepping yet: the estimate and the trigger. stand: this
+ * frame's stand case (enum bk_stand_case); on: balancing is on; sensors_ok: gyro and IMU good;
+ * imu_roll / imu_pitch: the IMU torso angles, rad; gyro rad/s; com_sole: measured COM in the
+ * standing sole frame (valid: com_ok); limbs: this frame's sampled limb targets (before the COM
+ * tilt), soles: the standing sole's commanded pose (robot frame); gyro_offset: last frame's
+ * eq. 13 offsets. Returns 1 when a step begins (c->phase STEPPING): the caller then takes its
+ * targets from bk_capture_step_sample. */
+int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
+                          const bk_robot_model *rm, int stand, int on, int sensors_ok,
+                          bk_real imu_roll, bk_real imu_pitch, bk_vec3 gyro, int com_ok,
+                          bk_vec3 com_sole, const bk_vec3 limbs[BK_NUM_LIMBS],
+                          const bk_pose soles[2], const bk_real gyro_offset[2]);
+/* One frame of a running capture: advances by dt_s (scaled by the output safety afterwards,
+ * see bk_capture_step_slow), writes the limb targets and returns the stand case (one leg while
+ * stepping, BK_STAND_BOTH while holding). c->phase becomes OVER at the end of the hold. */
+int bk_capture_step_sample(bk_capture_step *c, const bk_capture_params *p, bk_real dt_s,
+                           bk_vec3 limbs[BK_NUM_LIMBS]);
+/* The output safety slowed the swing leg to scale (0..1) this frame: so does the step. */
+void bk_capture_step_slow(bk_capture_step *c, bk_real dt_s, bk_real scale);
+
+#endif /* BK_CAPTURE_STEP_H */
