@@ -50,7 +50,7 @@ FAULTS = [  # (name, --fault spec, the status flag that must show it, today's re
 ]
 FLAG_BITS = {"FLAG_GYRO_FAULT": 2097152, "FLAG_JOINT_FAULT": 4194304,
              "FLAG_JOINT_DEVIATION": 8388608, "FLAG_IMU_FAULT": 16777216,
-             "FLAG_FSR_FAULT": 33554432}
+             "FLAG_FSR_FAULT": 33554432, "FLAG_CAPTURE_STEP": 67108864}
 
 
 def _nice():
@@ -126,13 +126,15 @@ def run_sides(n, work, kw):
     for r in rs:
         s = r["spec"]
         key = "%d/%s/%s" % (int(float(s["sim_args"][1])), s["foot"], "on" if s["balance"] else "off")
-        c = cells.setdefault(key, {"trials": 0, "falls": 0, "errors": 0, "tilt": [], "settle": []})
+        c = cells.setdefault(key, {"trials": 0, "falls": 0, "errors": 0, "tilt": [], "settle": [],
+                                   "steps": 0})
         o = r["outcome"] or {}
         if r["error"] is not None:
             c["errors"] += 1
             continue
         c["trials"] += 1
         c["falls"] += 1 if o.get("fell") else 0
+        c["steps"] += 1 if _log_has_flag(r, FLAG_BITS["FLAG_CAPTURE_STEP"]) else 0
         c["tilt"].append(o.get("max_torso_tilt_deg"))
         tr = _read(r)
         if tr is not None and not o.get("fell"):
@@ -149,7 +151,8 @@ def run_sides(n, work, kw):
                     "max_tilt_deg": float(np.mean([v for v in c["tilt"] if v is not None])) if c["tilt"] else None,
                     "settle_s": float(np.mean(settled)) if settled else None,
                     "settle_max_s": float(np.max(settled)) if settled else None,
-                    "unsettled": len(c["settle"]) - len(settled)}
+                    "unsettled": len(c["settle"]) - len(settled),
+                    "capture_steps": c["steps"]}
     return {"cells": out, "largest_balancer_step_rad": worst_step, "trials_per_cell": n}
 
 
@@ -251,17 +254,20 @@ def write(res, out_dir):
     sd = res.get("sides")
     if sd:
         lines += ["## Pendulum from 8 directions (%d trials per cell)" % sd["trials_per_cell"], "",
-                  "| from (deg) | foot lifted | falls on | falls off | max tilt on / off (deg) | settle on / off (s) |",
-                  "|---|---|---|---|---|---|"]
+                  "\"steps\": trials with balancing in which the capture step acted "
+                  "(FLAG_CAPTURE_STEP; docs/engine.md).", "",
+                  "| from (deg) | foot lifted | falls on | falls off | max tilt on / off (deg) | settle on / off (s) | steps |",
+                  "|---|---|---|---|---|---|---|"]
         for d in DIRECTIONS:
             for foot in ("right", "left"):
                 on, off = sd["cells"].get("%d/%s/on" % (d, foot)), sd["cells"].get("%d/%s/off" % (d, foot))
                 if not on or not off:
                     continue
                 f = lambda v: "-" if v is None else "%.2f" % v  # noqa: E731
-                lines.append("| %d | %s | %d/%d | %d/%d | %s / %s | %s / %s |" % (
+                lines.append("| %d | %s | %d/%d | %d/%d | %s / %s | %s / %s | %s |" % (
                     d, foot, on["falls"], on["trials"], off["falls"], off["trials"],
-                    f(on["max_tilt_deg"]), f(off["max_tilt_deg"]), f(on["settle_s"]), f(off["settle_s"])))
+                    f(on["max_tilt_deg"]), f(off["max_tilt_deg"]), f(on["settle_s"]), f(off["settle_s"]),
+                    "%d/%d" % (on.get("capture_steps", 0), on["trials"])))
         lines += ["", "Largest balancer-made step over the pendulum trials: %.4f rad/frame." %
                   sd["largest_balancer_step_rad"], ""]
     ms = res.get("mass")

@@ -14,39 +14,53 @@ void bk_capture_params_default(bk_capture_params *p)
     if (p == NULL)
         return;
     p->enabled = 1;
-    /* 10 mm beyond the edge: the PIDs and the ankle still hold a capture point a little
-     * outside the sole (hits from behind, SIL: 0/6 falls, the capture point reaches the toe
-     * edge + ~5 mm), and the kick's own swing must never make a step. */
+    /* 10 mm beyond the edge: a capture point just outside the sole is still held by the PIDs
+     * and the ankle, and the kick's own swing must never make a step (the SIL direction sweep
+     * with balancing: no step). */
     p->margin_m = BK_R(0.010);
-    /* 2 frames: one noisy gyro sample (20 ms frames, noise ~0.01 rad/s) does not step. */
+    /* 2 frames: one noisy or spiking gyro sample does not step. (1 frame lowered the peak tilt
+     * of the caught hits by ~1 deg in SIL and caught no more of them.) */
     p->trigger_frames = 2;
-    /* The capture point runs away from the sole as e^(t/Tc) (Tc = sqrt(h/g) ~ 0.16 s): over a
-     * 0.2 s step its excess grows ~3.4x; aiming at 1 + 1.5 = 2.5x lands the foot under it
-     * before the reach limits cut in. */
+    /* The capture point runs away from the sole as e^(t/Tc) (Tc = sqrt(h/g) ~ 0.16 s): over the
+     * step its excess grows ~2.5x; aiming at 1 + 1.5 = 2.5x the excess lands the foot under it
+     * (the reach limits cut in first for the hard hits). */
     p->lead = BK_R(1.5);
-    /* 0.2 s: the fastest swing the leg joints follow within their speed limits for a 10 cm
-     * step (HipPitch ~0.5 rad in 0.2 s, a third of its 6.4 rad/s no-load speed, with the
-     * acceleration limit of the output safety). */
-    p->step_time_s = BK_R(0.2);
+    /* 0.15 s: as fast as the leg follows (the output safety's speed and acceleration limits
+     * act on top); SIL: 0.2 s caught the same hits with ~1-3 deg more tilt. */
+    p->step_time_s = BK_R(0.15);
     /* 10 mm above the straight path: the foot clears the floor while it moves. */
     p->lift_m = BK_R(0.010);
     /* 1.5 s on both feet before the stand move: the robot settles first. */
     p->hold_s = BK_R(1.5);
-    /* 0.6 s back to the sole plane: about one swing of the robot righting itself. */
+    /* 0.6 s back to the sole plane: about one swing of the robot righting itself (0.25 s: the
+     * same falls in SIL). */
     p->settle_s = BK_R(0.6);
-    /* +/- 8 cm fore and aft of the standing foot, 9.5 - 18 cm lateral distance of the sole
-     * points (the inner sole sides are 38 mm from the sole point: 95 mm leaves 19 mm between
-     * the feet; 18 cm is within the leg's reach at the stand height with the hip roll range). */
-    p->reach_back_m = BK_R(0.10);
+    /* The floor at landing: the tilt at the trigger plus the gyro's rate over the step. */
+    p->land_tilt_share = BK_R(1.0);
+    /* 8 cm behind to 2 cm ahead of the standing foot (SIL, hits from the front: 8 cm caught
+     * them, 6 cm and 10 cm did not - 10 cm stretches the knee to its end and the leg pushes;
+     * steps forward are not made, see step_forward). 9.5 - 18 cm lateral distance of the sole
+     * points: the inner sole sides are 38 mm from the sole point, 95 mm leaves 19 mm between the
+     * feet; 18 cm is within the hip roll range at the stand height. */
+    p->reach_back_m = BK_R(0.08);
     p->reach_front_m = BK_R(0.02);
-    p->shift_x = BK_R(0.5);
-    p->shift_y = BK_R(0.5);
     p->min_width_m = BK_R(0.095);
     p->max_width_m = BK_R(0.18);
-    /* A sole tilt estimate beyond 0.5 rad (29 deg) is an IMU fault, not a tilt to catch. */
+    /* While holding, the body moves half the way over the landed foot, both ways (SIL: without
+     * the sideways shift the robot standing on the right foot fell after catching a hit from the
+     * right; without the fore / aft one hits from the front fell after the catch). */
+    p->shift_x = BK_R(0.5);
+    p->shift_y = BK_R(0.5);
+    /* ...eased over 1.2 s: the standing leg's joints then move < 0.01 rad per frame (over
+     * 0.6 s: up to 0.017). */
+    p->shift_s = BK_R(1.2);
+    /* A sole tilt estimate beyond 0.5 rad (29 deg) is an IMU fault or a fall already past
+     * catching: no step. */
     p->max_tilt_rad = BK_R(0.5);
-    /* Pushes from behind are held by the PIDs and the ankle (0/6 falls without any step);
-     * a step there made diagonal pushes from behind-left (standing on the left foot) fall. */
+    /* Pushes from behind are held by the PIDs and the ankle (0/6 falls without any step); a
+     * step forward made the diagonal hits from behind towards the lifted foot fall (SIL, 315
+     * deg with the right foot lifted, 45 deg with the left: the landed foot threw the robot
+     * back over the standing foot). */
     p->step_forward = 0;
 }
 
@@ -61,9 +75,11 @@ int bk_capture_params_valid(const bk_capture_params *p)
            bk_in(p->margin_m, BK_R(0.0), BK_R(0.1)) && p->trigger_frames >= 1 &&
            p->trigger_frames <= 50 && bk_in(p->lead, BK_R(0.0), BK_R(10.0)) &&
            bk_in(p->step_time_s, BK_R(0.05), BK_R(2.0)) && bk_in(p->lift_m, BK_R(0.0), BK_R(0.1)) &&
-           bk_in(p->hold_s, BK_R(0.0), BK_R(10.0)) && bk_in(p->settle_s, BK_R(0.0), p->hold_s) && bk_in(p->reach_back_m, BK_R(0.0), BK_R(0.2)) &&
+           bk_in(p->hold_s, BK_R(0.0), BK_R(10.0)) && bk_in(p->settle_s, BK_R(0.0), p->hold_s) &&
+           bk_in(p->land_tilt_share, BK_R(0.0), BK_R(2.0)) && bk_in(p->reach_back_m, BK_R(0.0), BK_R(0.2)) &&
            bk_in(p->reach_front_m, BK_R(0.0), BK_R(0.2)) && bk_in(p->shift_x, BK_R(0.0), BK_R(1.0)) &&
            bk_in(p->shift_y, BK_R(0.0), BK_R(1.0)) &&
+           bk_in(p->shift_s, BK_R(0.05), p->hold_s) &&
            bk_in(p->min_width_m, BK_R(0.05), BK_R(0.3)) &&
            bk_in(p->max_width_m, p->min_width_m, BK_R(0.3)) &&
            bk_in(p->max_tilt_rad, BK_R(0.0), BK_R(1.5)) &&
@@ -144,13 +160,13 @@ bk_vec3 bk_capture_target(const bk_capture_params *p, const bk_robot_model *rm, 
 /* The standing sole's tilt on the floor: IMU torso angles minus the angles the command implies
  * for a flat sole (the sole's rpy target, and the hip offsets of the gyro balancer, which turn
  * the torso by -offset). Clamped to +/- max. */
-static void bk_capture_tilt(const bk_capture_params *p, bk_vec3 sole_rpy,
-                            const bk_real gyro_offset[2], bk_real imu_roll, bk_real imu_pitch,
-                            bk_real tilt[2])
+static int bk_capture_tilt(const bk_capture_params *p, bk_vec3 sole_rpy,
+                           const bk_real gyro_offset[2], bk_real imu_roll, bk_real imu_pitch,
+                           bk_real tilt[2])
 {
-    tilt[0] = bk_clamp(imu_roll + sole_rpy.x + gyro_offset[0], -p->max_tilt_rad, p->max_tilt_rad);
-    tilt[1] = bk_clamp(imu_pitch + sole_rpy.y + gyro_offset[1], -p->max_tilt_rad,
-                       p->max_tilt_rad);
+    tilt[0] = imu_roll + sole_rpy.x + gyro_offset[0];
+    tilt[1] = imu_pitch + sole_rpy.y + gyro_offset[1];
+    return bk_fabs(tilt[0]) <= p->max_tilt_rad && bk_fabs(tilt[1]) <= p->max_tilt_rad;
 }
 
 int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
@@ -173,8 +189,12 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
     }
     sf = stand == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
     wf = sf == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
-    bk_capture_tilt(p, limbs[sf == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT : BK_LIMB_RIGHT_FOOT_ROT],
-                    gyro_offset, imu_roll, imu_pitch, tilt);
+    if (!bk_capture_tilt(p, limbs[sf == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT
+                                                     : BK_LIMB_RIGHT_FOOT_ROT],
+                         gyro_offset, imu_roll, imu_pitch, tilt)) {
+        c->over_frames = 0; /* not believed (header): no step */
+        return 0;
+    }
     c->cp = bk_capture_point(com_sole, tilt, gyro);
     c->excess_m = bk_capture_excess(rm, sf, c->cp, NULL);
     if (!(c->excess_m > p->margin_m) ||
@@ -189,10 +209,11 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
     memcpy(c->held, limbs, sizeof c->held);
     c->stand_foot = sf;
     c->swing_foot = wf;
-    c->tilt[0] = tilt[0];
-    c->tilt[1] = tilt[1];
+    /* The floor as it will be at landing: the sole keeps turning at the gyro's rate. */
+    c->tilt[0] = tilt[0] + bk_mul(bk_mul(p->land_tilt_share, gyro.x), p->step_time_s);
+    c->tilt[1] = tilt[1] + bk_mul(bk_mul(p->land_tilt_share, gyro.y), p->step_time_s);
     c->stand_sole = soles[sf];
-    c->target_in_sole = bk_capture_target(p, rm, sf, c->cp, tilt);
+    c->target_in_sole = bk_capture_target(p, rm, sf, c->cp, c->tilt);
     tgt = bk_v3_add(soles[sf].pos, bk_m3_mul_v3(&soles[sf].rot, c->target_in_sole));
     up = bk_v3(soles[sf].rot.m[0][2], soles[sf].rot.m[1][2], soles[sf].rot.m[2][2]);
     c->curve[0] = limbs[wf == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS];
@@ -250,7 +271,8 @@ int bk_capture_step_sample(bk_capture_step *c, const bk_capture_params *p, bk_re
         shift = bk_m3_mul_v3(&c->stand_sole.rot,
                              bk_v3(bk_mul(p->shift_x, c->target_in_sole.x),
                                    bk_mul(p->shift_y, c->target_in_sole.y), BK_R(0.0)));
-        shift = bk_v3_scale(shift, e);
+        v = bk_clamp(bk_div(c->t_s, p->shift_s), BK_R(0.0), BK_R(1.0));
+        shift = bk_v3_scale(shift, bk_mul(bk_mul(v, v), BK_R(3.0) - bk_mul(BK_R(2.0), v)));
         limbs[wp] = bk_v3_sub(limbs[wp], shift);
         limbs[sp] = bk_v3_sub(limbs[sp], shift);
     }

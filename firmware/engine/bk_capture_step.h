@@ -18,12 +18,13 @@
  *   capture point cp = com + v * sqrt(h / g) (linear inverted pendulum).
  * Trigger: cp outside the sole outline (bk_robot_model sole_*) by more than margin_m for
  * trigger_frames frames in a row, while the motion is in a one-leg stand case, balancing is
- * on, and gyro and IMU are good this frame (a faulty sensor never makes a step).
+ * on, and gyro and IMU are good this frame (a faulty sensor never makes a step) and the tilt
+ * estimate is within max_tilt_rad.
  *
  * Step: the target of the lifted foot's sole point is the capture point predicted for the
  * landing (cp moved away from the sole by lead times its excess, the LIPM's growth over the
  * step), minus the foot-centre offset, clamped into the reachable, collision-free box beside
- * the standing foot (x within +/- reach_x_m of it, lateral distance of the sole points in
+ * the standing foot (x in [-reach_back_m, reach_front_m] of it, lateral distance of the sole points in
  * [min_width_m, max_width_m]); flat and parallel to the standing sole, at the height of the
  * real floor there: the standing sole is tilted on its edge, so the floor is the sole plane
  * turned back by the tilt about the edge point (z = pitch (x - e_x) - roll (y - e_y), small
@@ -53,12 +54,14 @@ typedef struct {
     bk_real lift_m;         /* Bezier control points above the start and the target, m */
     bk_real hold_s;         /* both feet held after landing, s */
     bk_real settle_s;       /* the landed foot back to the sole plane, s (<= hold_s) */
+    bk_real land_tilt_share;/* floor at landing: tilt + share * gyro * step_time_s (unitless) */
     bk_real reach_back_m;   /* x of the target relative to the standing sole point in */
     bk_real reach_front_m;  /* [-reach_back_m, reach_front_m], m */
     bk_real shift_x, shift_y; /* share of the step the body moves over while holding */
+    bk_real shift_s;        /* ...eased over this time, s (<= hold_s) */
     bk_real min_width_m;    /* lateral distance of the sole points, m (feet do not touch) */
     bk_real max_width_m;
-    bk_real max_tilt_rad;   /* a sole tilt estimate beyond this is not believed (IMU) */
+    bk_real max_tilt_rad;   /* a sole tilt estimate beyond this is not believed: no step */
     int step_forward;       /* 0: a capture point beyond the toe (the largest excess) makes
                                no step: the PIDs hold those pushes (see the .c) */
 } bk_capture_params;

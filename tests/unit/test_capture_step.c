@@ -1,0 +1,339 @@
+/* test_capture_step.c - the capture step (bk_capture_step.h): the capture point estimate and
+ * its signs, the sole outline test, the target (reach box, collision-free width, the floor
+ * under a tilted sole), the trigger rules (balancing off, faulty sensors, double support,
+ * pushes from behind, one-frame spikes), the swing path and the hold, and the engine stage:
+ * a one-leg stand pushed towards its lifted foot steps, flags it, counts it, ends the motion
+ * early; the same push with balancing off or with a faulty gyro does not step. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "bk_capture_step.h"
+#include "bk_engine.h"
+#include "bk_motion_loader.h"
+#include "bk_test_engine.h"
+
+#define STAND_LEFT_PATH "motions/stand_left.json"
+
+static void test_params(void **st)
+{
+    bk_capture_params p;
+    (void)st;
+    bk_capture_params_default(&p);
+    assert_true(bk_capture_params_valid(&p));
+    assert_int_equal(p.enabled, 1);
+    p.step_time_s = NAN;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_params_default(&p);
+    p.max_width_m = p.min_width_m - 0.01f; /* the box would be empty */
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_params_default(&p);
+    p.settle_s = p.hold_s + 0.1f;
+    assert_false(bk_capture_params_valid(&p));
+    assert_false(bk_capture_params_valid(NULL));
+}
+
+static void test_capture_point_signs(void **st)
+{
+    bk_vec3 com = bk_v3(0.02f, 0.0f, 0.26f), cp;
+    bk_real tilt0[2] = {0.0f, 0.0f}, tilt_roll[2] = {0.1f, 0.0f}, tilt_pitch[2] = {0.0f, -0.1f};
+    double tc = sqrt(0.26 / 9.81);
+    (void)st;
+    /* At rest the capture point is the COM's ground projection. */
+    cp = bk_capture_point(com, tilt0, bk_v3(0.0f, 0.0f, 0.0f));
+    assert_float_equal(cp.x, 0.02f, 1e-6f);
+    assert_float_equal(cp.y, 0.0f, 1e-6f);
+    assert_float_equal(cp.z, 0.0f, 1e-6f);
+    /* Falling forward (gyro y > 0, nose down): ahead by h * omega * sqrt(h / g). */
+    cp = bk_capture_point(com, tilt0, bk_v3(0.0f, 1.0f, 0.0f));
+    assert_float_equal(cp.x, 0.02 + 0.26 * 1.0 * tc, 1e-4f);
+    /* Rolling right side down (gyro x > 0): to the right (-y). */
+    cp = bk_capture_point(com, tilt0, bk_v3(1.0f, 0.0f, 0.0f));
+    assert_float_equal(cp.y, -0.26 * tc, 1e-4f);
+    /* A sole tilted right side down moves the COM right; pitched back moves it back. */
+    cp = bk_capture_point(com, tilt_roll, bk_v3(0.0f, 0.0f, 0.0f));
+    assert_float_equal(cp.y, -0.26 * sin(0.1), 1e-4f);
+    cp = bk_capture_point(com, tilt_pitch, bk_v3(0.0f, 0.0f, 0.0f));
+    assert_float_equal(cp.x, 0.02 - 0.26 * sin(0.1), 1e-4f);
+}
+
+static void test_excess_outline(void **st)
+{
+    const bk_robot_model *rm = &bk_robot_nao_v5;
+    bk_vec3 edge;
+    (void)st;
+    /* Inside: negative, the distance to the nearest edge. */
+    assert_true(bk_capture_excess(rm, BK_FOOT_LEFT, bk_v3(0.0f, 0.0f, 0.0f), &edge) < 0.0f);
+    /* 2 cm beyond the toe. */
+    assert_float_equal(bk_capture_excess(rm, BK_FOOT_LEFT, bk_v3(rm->sole_front + 0.02f, 0.0f, 0.0f),
+                                         &edge), 0.02f, 1e-6f);
+    assert_float_equal(edge.x, rm->sole_front, 1e-6f);
+    /* Left foot: outer side +y (48 mm), inner side -y (38 mm); the right foot mirrored. */
+    assert_float_equal(bk_capture_excess(rm, BK_FOOT_LEFT, bk_v3(0.0f, -0.05f, 0.0f), &edge),
+                       0.05f - rm->sole_inner, 1e-6f);
+    assert_float_equal(bk_capture_excess(rm, BK_FOOT_LEFT, bk_v3(0.0f, 0.05f, 0.0f), &edge),
+                       0.05f - rm->sole_outer, 1e-6f);
+    assert_float_equal(bk_capture_excess(rm, BK_FOOT_RIGHT, bk_v3(0.0f, 0.05f, 0.0f), &edge),
+                       0.05f - rm->sole_inner, 1e-6f);
+    assert_float_equal(edge.y, rm->sole_inner, 1e-6f);
+}
+
+static void test_target_box_and_floor(void **st)
+{
+    const bk_robot_model *rm = &bk_robot_nao_v5;
+    bk_capture_params p;
+    bk_real flat[2] = {0.0f, 0.0f}, rolled[2] = {0.2f, 0.0f}, pitched_back[2] = {0.0f, -0.2f};
+    bk_vec3 t;
+    (void)st;
+    bk_capture_params_default(&p);
+    /* Just beyond the inner edge of the left sole: the right foot goes to the minimum width
+     * (never onto the standing foot), on the flat floor. */
+    t = bk_capture_target(&p, rm, BK_FOOT_LEFT, bk_v3(0.02f, -0.045f, 0.0f), flat);
+    assert_float_equal(t.y, -p.min_width_m, 1e-6f);
+    assert_float_equal(t.z, 0.0f, 1e-6f);
+    /* Far out: clamped to the maximum width and the reach; mirrored for the right foot. */
+    t = bk_capture_target(&p, rm, BK_FOOT_LEFT, bk_v3(-0.5f, -0.5f, 0.0f), flat);
+    assert_float_equal(t.y, -p.max_width_m, 1e-6f);
+    assert_float_equal(t.x, -p.reach_back_m, 1e-6f);
+    t = bk_capture_target(&p, rm, BK_FOOT_RIGHT, bk_v3(-0.5f, 0.5f, 0.0f), flat);
+    assert_float_equal(t.y, p.max_width_m, 1e-6f);
+    t = bk_capture_target(&p, rm, BK_FOOT_LEFT, bk_v3(0.5f, -0.05f, 0.0f), flat);
+    assert_float_equal(t.x, p.reach_front_m, 1e-6f);
+    /* The sole rolled right side down on its inner edge: the floor beside it is above the
+     * sole plane (the foot would go into the floor otherwise). */
+    t = bk_capture_target(&p, rm, BK_FOOT_LEFT, bk_v3(0.0f, -0.08f, 0.0f), rolled);
+    assert_true(t.z > 0.01f);
+    assert_float_equal(t.z, tanf(0.2f) * (-rm->sole_inner - t.y), 1e-5f);
+    /* Pitched back on the heel: the floor behind the heel is above the sole plane. */
+    t = bk_capture_target(&p, rm, BK_FOOT_LEFT, bk_v3(-0.1f, -0.05f, 0.0f), pitched_back);
+    assert_true(t.x < -rm->sole_back);
+    assert_true(t.z > 0.0f);
+}
+
+/* One-leg limb targets: left foot standing under the left hip, right foot lifted 35 mm. */
+static void one_leg_limbs(bk_vec3 limbs[BK_NUM_LIMBS], bk_pose soles[2])
+{
+    memset(limbs, 0, sizeof(bk_vec3) * BK_NUM_LIMBS);
+    limbs[BK_LIMB_LEFT_FOOT_POS] = bk_v3(0.0f, 0.0f, -0.215f);
+    limbs[BK_LIMB_RIGHT_FOOT_POS] = bk_v3(0.0f, -0.1f, -0.18f);
+    limbs[BK_LIMB_LEFT_HAND_POS] = bk_v3(0.05f, 0.14f, -0.005f);
+    limbs[BK_LIMB_RIGHT_HAND_POS] = bk_v3(0.04f, -0.14f, -0.005f);
+    soles[BK_FOOT_LEFT].pos = limbs[BK_LIMB_LEFT_FOOT_POS];
+    soles[BK_FOOT_LEFT].rot = bk_m3_identity();
+    soles[BK_FOOT_RIGHT].pos = limbs[BK_LIMB_RIGHT_FOOT_POS];
+    soles[BK_FOOT_RIGHT].rot = bk_m3_identity();
+}
+
+static int check(bk_capture_step *c, const bk_capture_params *p, int stand, int on, int ok,
+                 bk_vec3 gyro)
+{
+    bk_vec3 limbs[BK_NUM_LIMBS];
+    bk_pose soles[2];
+    bk_real off[2] = {0.0f, 0.0f};
+    one_leg_limbs(limbs, soles);
+    return bk_capture_step_check(c, p, &bk_robot_nao_v5, stand, on, ok, 0.0f, 0.0f, gyro, 1,
+                                 bk_v3(0.02f, 0.0f, 0.26f), limbs, soles, off);
+}
+
+static void test_trigger_rules(void **st)
+{
+    bk_capture_params p;
+    bk_capture_step c;
+    bk_vec3 push_right = bk_v3(1.5f, 0.0f, 0.0f);  /* rolling towards the lifted right foot */
+    bk_vec3 push_fwd = bk_v3(0.0f, 3.0f, 0.0f);    /* falling forward, far over the toe */
+    bk_vec3 quiet = bk_v3(0.05f, 0.05f, 0.0f);
+    (void)st;
+    bk_capture_params_default(&p);
+    bk_capture_step_init(&c);
+    /* Quiet: never. */
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, quiet), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, quiet), 0);
+    /* Balancing off, faulty sensors, double support: never, however hard the push. */
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 0, 1, push_right), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 0, 1, push_right), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 0, push_right), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 0, push_right), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_BOTH, 1, 1, push_right), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_BOTH, 1, 1, push_right), 0);
+    /* Disabled: never. */
+    p.enabled = 0;
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_right), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_right), 0);
+    p.enabled = 1;
+    /* Beyond the toe: the PIDs' job (step_forward 0). */
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_fwd), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_fwd), 0);
+    assert_int_equal(c.steps, 0);
+    /* One spike frame does not step (trigger_frames 2)... */
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_right), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, quiet), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_right), 0);
+    /* ...two in a row do: the right foot, to the right of the left one. */
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_right), 1);
+    assert_int_equal(c.phase, BK_CAPTURE_STEPPING);
+    assert_int_equal(c.steps, 1);
+    assert_int_equal(c.swing_foot, BK_FOOT_RIGHT);
+    assert_true(c.cp.y < -bk_robot_nao_v5.sole_inner - p.margin_m);
+    assert_true(c.target_in_sole.y <= -p.min_width_m && c.target_in_sole.y >= -p.max_width_m);
+    /* While a step runs the check does not start another. */
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_right), 0);
+    assert_int_equal(c.steps, 1);
+    /* Reset keeps the counter. */
+    bk_capture_step_reset(&c);
+    assert_int_equal(c.phase, BK_CAPTURE_IDLE);
+    assert_int_equal(c.steps, 1);
+    /* With step_forward the forward push steps too. */
+    p.step_forward = 1;
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_fwd), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_fwd), 1);
+}
+
+static void test_swing_path_and_hold(void **st)
+{
+    bk_capture_params p;
+    bk_capture_step c;
+    bk_vec3 limbs[BK_NUM_LIMBS], start[BK_NUM_LIMBS];
+    bk_pose soles[2];
+    int k, stand = -1, frames_stepping = 0, frames_holding = 0;
+    bk_vec3 prev;
+    (void)st;
+    bk_capture_params_default(&p);
+    bk_capture_step_init(&c);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(1.5f, 0.0f, 0.0f)), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(1.5f, 0.0f, 0.0f)), 1);
+    one_leg_limbs(start, soles);
+    prev = start[BK_LIMB_RIGHT_FOOT_POS];
+    for (k = 0; k < 200 && c.phase != BK_CAPTURE_OVER; ++k) {
+        stand = bk_capture_step_sample(&c, &p, 0.02f, limbs);
+        /* The standing foot and the hands hold their targets. */
+        assert_float_equal(limbs[BK_LIMB_LEFT_FOOT_POS].z, start[BK_LIMB_LEFT_FOOT_POS].z, 1e-6f);
+        assert_float_equal(limbs[BK_LIMB_LEFT_HAND_POS].x, start[BK_LIMB_LEFT_HAND_POS].x, 1e-6f);
+        /* The swing foot moves smoothly: at most 3 cm per 20 ms frame. */
+        assert_true(bk_v3_norm(bk_v3_sub(limbs[BK_LIMB_RIGHT_FOOT_POS], prev)) < 0.03f);
+        prev = limbs[BK_LIMB_RIGHT_FOOT_POS];
+        if (c.phase == BK_CAPTURE_STEPPING) {
+            assert_int_equal(stand, BK_STAND_LEFT);
+            frames_stepping++;
+        } else {
+            assert_int_equal(stand, BK_STAND_BOTH);
+            frames_holding++;
+        }
+    }
+    assert_int_equal(c.phase, BK_CAPTURE_OVER);
+    /* step_time_s of 20 ms frames (the last one may round either way). */
+    assert_true(frames_stepping >= (int)lroundf(p.step_time_s / 0.02f) - 1 &&
+                frames_stepping <= (int)lroundf(p.step_time_s / 0.02f));
+    assert_true(frames_holding >= (int)lroundf(p.hold_s / 0.02f) - 1);
+    /* Landed on the floor of the (flat) standing sole, at the target beside it, the body
+     * moved over the middle (both feet moved by minus the shift relative to the torso). */
+    assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_POS].z, start[BK_LIMB_LEFT_FOOT_POS].z, 1e-5f);
+    assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_POS].y - limbs[BK_LIMB_LEFT_FOOT_POS].y,
+                       c.target_in_sole.y, 1e-5f);
+    assert_float_equal(limbs[BK_LIMB_LEFT_FOOT_POS].y, -p.shift_y * c.target_in_sole.y, 1e-5f);
+    assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_ROT].x, 0.0f, 1e-6f);
+}
+
+/* --------------------------------------------------------------- the engine stage */
+
+/* Runs stand_left (standing on the left foot) with an ideal servo; from frame 100 on, for 0.3 s
+ * the IMU reports the robot rolling towards its lifted right foot (1.2 rad/s, tilting). Returns
+ * the last status; *flagged: frames with BK_STATUS_CAPTURE_STEP; *ended_early: the motion left
+ * RUNNING without a DONE. */
+static bk_engine_status run_push(int balance, int gyro_nan, int *flagged, int *ended_early)
+{
+    static bk_motion m;
+    char err[256];
+    bk_engine e;
+    bk_kick_request r;
+    bk_joint_command cmd;
+    bk_engine_status st;
+    bk_sensors s;
+    bk_real t = 0.0f, roll = 0.0f;
+    int k, was_running = 0, done = 0;
+    if (bk_motion_load_file(STAND_LEFT_PATH, &m, err, sizeof err) != 0) {
+        fprintf(stderr, "cannot load %s: %s\n", STAND_LEFT_PATH, err);
+        fail();
+    }
+    bk_engine_init(&e, NULL);
+    bk_test_run_ideal(&e, 60, &t, &cmd, &st);
+    bk_test_request(&r, &m, BK_FOOT_RIGHT);
+    r.com_balance = r.gyro_balance = balance;
+    assert_int_equal(bk_engine_start(&e, &r), BK_START_OK);
+    *flagged = 0;
+    *ended_early = 0;
+    for (k = 0; k < 300; ++k) {
+        bk_test_sensors(&s, cmd.position, t);
+        if (k >= 100 && k < 115) { /* the push: in the hold phase (1.1 s on) */
+            s.gyro = bk_v3(1.2f, 0.0f, 0.0f);
+            roll += 1.2f * 0.02f;
+        }
+        if (gyro_nan && k >= 100) /* the gyro fails with the push and stays failed */
+            s.gyro = bk_v3(NAN, NAN, NAN);
+        s.torso_roll = roll;
+        bk_engine_step(&e, &s, 0.02f, &cmd, &st);
+        bk_test_assert_command_safe(&cmd);
+        t += 0.02f;
+        if (st.flags & BK_STATUS_CAPTURE_STEP)
+            (*flagged)++;
+        if (st.state == BK_ENGINE_DONE)
+            done = 1;
+        if (was_running && st.state == BK_ENGINE_STAND && !done)
+            *ended_early = 1;
+        was_running = st.state == BK_ENGINE_RUNNING;
+    }
+    return st;
+}
+
+static void test_engine_steps_on_push(void **st)
+{
+    int flagged, early;
+    bk_engine_status s;
+    (void)st;
+    s = run_push(1, 0, &flagged, &early);
+    assert_int_equal(s.capture_steps, 1);
+    assert_true(flagged > 10);
+    assert_true(early); /* the motion was given up: the firmware reports ABORT_ENGINE */
+}
+
+static void test_engine_no_step_without_balancing(void **st)
+{
+    int flagged, early;
+    bk_engine_status s;
+    (void)st;
+    s = run_push(0, 0, &flagged, &early);
+    assert_int_equal(s.capture_steps, 0);
+    assert_int_equal(flagged, 0);
+    assert_false(early);
+}
+
+static void test_engine_no_step_on_gyro_fault(void **st)
+{
+    int flagged, early;
+    bk_engine_status s;
+    (void)st;
+    s = run_push(1, 1, &flagged, &early);
+    assert_int_equal(s.capture_steps, 0);
+    assert_int_equal(flagged, 0);
+    assert_true(s.gyro_fault_frames > 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_params),
+        cmocka_unit_test(test_capture_point_signs),
+        cmocka_unit_test(test_excess_outline),
+        cmocka_unit_test(test_target_box_and_floor),
+        cmocka_unit_test(test_trigger_rules),
+        cmocka_unit_test(test_swing_path_and_hold),
+        cmocka_unit_test(test_engine_steps_on_push),
+        cmocka_unit_test(test_engine_no_step_without_balancing),
+        cmocka_unit_test(test_engine_no_step_on_gyro_fault),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
