@@ -24,7 +24,8 @@
  *
  * bk_engine_step reads as Algorithm 1, one named stage per step, each in the file of its
  * concept: sense (bk_sensor_health.c), advance the time and apply the dynamic points (here),
- * sample the six curves (bk_trajectory.c), COM balancing (bk_com_balancer.c), the swing-foot
+ * sample the six curves (bk_trajectory.c), the capture step (beyond the paper,
+ * bk_capture_step.c), COM balancing (bk_com_balancer.c), the swing-foot
  * floor rule (bk_output_safety.c), IK (bk_leg_ik.c, bk_arm_ik.c), gyro balancing with its leg
  * assignment (bk_gyro_balancer.c), the safety stage (bk_output_safety.c), the status. */
 #include "bk_engine.h"
