@@ -10,7 +10,8 @@
   steps   the largest balancer-made step: per frame, |d com_tilt| + |d gyro_offset| on each
           axis (the joints the balancers move, upper bound) over the kick and the pendulum
 
-    tools/exp_balance.py [--only sides|mass|faults|steps] [--trials N] [--out DIR] [--work DIR]
+    tools/exp_balance.py [--only sides|mass|faults|steps] [--trials N] [--mass-foot right|left]
+                         [--out DIR] [--work DIR]
 
 Run by `make experiments` (tools/experiments.py calls run()); writes DIR/balance.md,
 DIR/balance.json and DIR/balance_mass.png. Trials run niced (they are many)."""
@@ -334,7 +335,7 @@ def plot_mass(ms, path):
     plt.close(fig)
 
 
-def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None):
+def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mass_foot="right"):
     out_dir = out_dir or os.path.join(ROOT, "docs")
     work = work or os.path.join(ROOT, "build", "experiments", "balance")
     kw = dict(runner_kwargs or {})
@@ -348,7 +349,7 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None):
     if "sides" in sel:
         res["sides"] = run_sides(trials or 3, work, kw)
     if "mass" in sel:
-        res["mass"] = run_mass(trials or 1, work, kw)
+        res["mass"] = run_mass(trials or 1, work, kw, foot=mass_foot)
     if "faults" in sel:
         res["faults"] = run_faults(trials or 5, work, kw)
     return write(res, out_dir)
@@ -361,12 +362,14 @@ def main(argv=None):
                     version="%(prog)s (bezkick) " + bk_version.version())
     ap.add_argument("--only", choices=["sides", "mass", "faults"])
     ap.add_argument("--trials", type=int)
+    ap.add_argument("--mass-foot", choices=["right", "left"], default="right",
+                    help="the lifted foot of the toppling-mass bisection (default right)")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs"))
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "experiments", "balance"))
     a = ap.parse_args(argv)
     sil_run.install_signal_handlers()
     try:
-        print(run(a.only, a.trials, a.out, a.work))
+        print(run(a.only, a.trials, a.out, a.work, mass_foot=a.mass_foot))
     except sil_run.SilError as e:
         print("exp_balance: %s" % e, file=sys.stderr)
         return 2
