@@ -51,6 +51,9 @@
  *    the feet touched and the robot fell).
  * 7. Ball clearance. A wind-up whose sole outline comes within ball radius + 1 cm of the
  *    ball is moved back along the foot until the toe clears it (SWING_CLAMPED).
+ * 7b. Standing-foot clearance. A wind-up that the ball's inward offset brings within
+ *    BK_PLAN_FOOT_CLEARANCE_M of the standing sole moves back outward, by at most that
+ *    offset, until it clears (SWING_CLAMPED; clear_standing_foot).
  * 8. Foot yaw. The kicking sole's yaw target of each yaw phase is rot + s plus the IK's
  *    residual for that phase's pose, so the IK meets it exactly (no yaw-residual flags). */
 #include "bk_kick_planner.h"
@@ -69,11 +72,14 @@
  * distance from the contact target) to the fraction f = f0 + (1 - f0) sqrt(d / FULL), at least
  * MIN. Model: the ball rolls v^2 / (2 a) (constant rolling deceleration), v grows with the
  * foot's speed at contact, and that speed with the run-up beyond a dead part f0 that the foot
- * needs to get going. FULL = 4.2 m, kick_long's straight kick, f0 = 0.18: fitted to kick_long
- * in the calibrated SIL (f 0.49 / 0.69 / 0.85 / 0.98 gave 0.70 / 1.73 / 3.25 / 4.07 m; f0 =
- * 0.135 then gave 0.81 / 2.09 / 3.27 / 3.86 m for 1 / 2 / 3 / 4 m, short at 1 m). */
-#define BK_PLAN_FULL_DISTANCE_M BK_R(4.2)
-#define BK_PLAN_DEAD_RUNUP BK_R(0.18)
+ * needs to get going. Fitted to kick_long (0.15 s kick phase) straight ahead in the calibrated
+ * SIL: f 0.46 / 0.58 / 0.67 / 0.75 / 0.81 / 0.87 / 0.93 / 0.98 gave 1.01 / 1.54 / 2.38 / 3.11 /
+ * 3.70 / 3.89 / 4.41 / 4.63 m (5-8 trials each), least squares on f: f0 = 0.03, FULL = 5.2 m.
+ * The measured distance saturates near full power (4.67 m at f = 1: the swing joints are at
+ * their speed limits), so FULL is a fit parameter above the reachable distance; requests beyond
+ * about 4.4 m get nearly full power. (The 0.2 s kick phase before: f0 = 0.18, FULL = 4.2 m.) */
+#define BK_PLAN_FULL_DISTANCE_M BK_R(5.2)
+#define BK_PLAN_DEAD_RUNUP BK_R(0.03)
 #define BK_PLAN_MIN_SWING_FRACTION BK_R(0.25)
 /* Turned kicks: the region's centre advances along the kick direction by ADVANCE and its back
  * edge comes in by BACK_CUT, both times |sin(turn)| (measured in SIL, see step 5), m. */
@@ -331,6 +337,26 @@ static int touches_standing_foot(const bk_plan_ctx *c, int k, bk_vec3 t, bk_real
         return 0;
     return soles_overlap(c->rm, c->kf, t, yaw, c->sf, ph->p3[c->spos], ph->p3[c->srot].z + s,
                          clearance);
+}
+
+/* Step 7b: a wind-up t (phase k, foot yaw yaw) that the ball offset brought inward (towards
+ * the standing foot, by up to inward_m along the torso's y) and within the foot clearance of
+ * the standing sole moves back outward, at most by that offset, until it clears; returns the
+ * move, m. Step 4 keeps the poses of the region's centre clear; in SIL a ball on the inner
+ * side of the -15 deg (right foot) and +30 deg (left foot) regions drew the turned foot's heel
+ * onto the standing foot's heel at the wind-up and the robot fell. Bounded by the offset, the
+ * rule never moves a wind-up beyond the centre's (an outward wind-up of the strongly turned
+ * kick_forward that far missed the ball). */
+static bk_real clear_standing_foot(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real yaw, bk_real s,
+                                   bk_real inward_m)
+{
+    bk_real moved = BK_R(0.0);
+    while (moved < inward_m && touches_standing_foot(c, k, *t, yaw, s, BK_PLAN_FOOT_CLEARANCE_M)) {
+        const bk_real step = bk_min(BK_PLAN_SHIFT_STEP_M, inward_m - moved);
+        t->y += bk_mul(c->out_sign, step);
+        moved += step;
+    }
+    return moved;
 }
 
 /* Step 4: outward shift so that no low yaw-phase pose of the turned kicking sole touches the
@@ -605,6 +631,9 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
             const bk_real moved_back = clear_ball(&c, &t, yaw, b_k);
             if (moved_back > BK_R(0.0))
                 moved += moved_back + clamp_reach(&c, &t, rot + s);
+            if (dyn)
+                moved += clear_standing_foot(&c, k, &t, yaw, s,
+                                             bk_max(BK_R(0.0), -bk_mul(c.out_sign, rotz(s, o).y)));
 
             if (dyn)
                 inf.swing_clamp_m = bk_max(inf.swing_clamp_m, moved);
