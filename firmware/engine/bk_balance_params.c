@@ -59,6 +59,11 @@ void bk_balance_params_default(bk_balance_params *p)
     p->gyro_roll.output_limit = BK_R(0.15);
     /* Pitch like roll: the same loop delay bounds both axes. */
     p->gyro_pitch = p->gyro_roll;
+    /* The capture step is on unless the motion says otherwise: a one-leg pose under pushes
+     * wants it. The kicks switch it off: their own swing moves the capture point estimate out
+     * of the standing sole (SIL, kick_forward at +-75/90 deg: most trials ended early by a
+     * step, without falls when it is off; motions/README.md). */
+    p->capture_step = 1;
 }
 
 static int bk_gain_in_range(bk_real v)
@@ -80,5 +85,6 @@ int bk_balance_params_valid(const bk_balance_params *p)
     return bk_balance_gains_valid(&p->com_x) && bk_balance_gains_valid(&p->com_y) &&
            bk_balance_gains_valid(&p->gyro_roll) && bk_balance_gains_valid(&p->gyro_pitch) &&
            p->gyro_alpha > BK_R(0.0) && p->gyro_alpha <= BK_R(1.0) &&
-           p->com_preview_frames >= 1 && p->com_preview_frames <= BK_MAX_PREVIEW;
+           p->com_preview_frames >= 1 && p->com_preview_frames <= BK_MAX_PREVIEW &&
+           (p->capture_step == 0 || p->capture_step == 1);
 }

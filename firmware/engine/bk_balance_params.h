@@ -14,6 +14,9 @@ typedef struct {
      * angular-velocity error (rad/s) -> hip roll / hip pitch offset (rad). */
     bk_real gyro_alpha;
     bk_pid_gains gyro_roll, gyro_pitch;
+    /* 1: the capture step (bk_capture_step.h) may act in this motion's one-leg phases; 0: it
+     * never does (a motion whose own swing reads as a push, e.g. a side kick). */
+    int capture_step;
 } bk_balance_params;
 
 #define BK_MAX_PREVIEW 50

@@ -465,7 +465,9 @@ static int bk_engine_capture(bk_engine *e, const bk_sensors *s, uint32_t flags, 
         int sf = stand_case == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
         int ok = s != NULL && e->sense.gyro_ok &&
                  !(flags & (BK_STATUS_IMU_FAULT | BK_STATUS_BAD_SENSORS));
-        if (!bk_capture_step_check(&e->capture, &e->capture_params, e->rm, stand_case, e->com_on,
+        /* The motion may switch the step off (bk_balance_params.capture_step). */
+        if (!bk_capture_step_check(&e->capture, &e->capture_params, e->rm, stand_case,
+                                   e->com_on && e->motion.balance.capture_step,
                                    ok, s != NULL ? s->torso_roll : BK_R(0.0),
                                    s != NULL ? s->torso_pitch : BK_R(0.0), e->sense.gyro,
                                    e->com.has_measured && e->com.measured_ref == sf,

@@ -325,7 +325,7 @@ static int bk_parse_pid(bk_load_ctx *c, const cJSON *v, const char *jpath, bk_pi
 static int bk_parse_balance(bk_load_ctx *c, const cJSON *v, bk_balance_params *b)
 {
     static const char *const keys[] = {"com_x", "com_y", "com_preview_frames", "gyro_alpha",
-                                       "gyro_roll", "gyro_pitch", NULL};
+                                       "gyro_roll", "gyro_pitch", "capture_step", NULL};
     const char *jp = "balance";
     const cJSON *m;
     double d;
@@ -350,6 +350,11 @@ static int bk_parse_balance(bk_load_ctx *c, const cJSON *v, bk_balance_params *b
         if (d != floor(d))
             return bk_fail(c, "balance.com_preview_frames", "must be a whole number");
         b->com_preview_frames = (int)d;
+    }
+    if ((m = cJSON_GetObjectItemCaseSensitive(v, "capture_step")) != NULL) {
+        if (!cJSON_IsBool(m))
+            return bk_fail(c, "balance.capture_step", "must be true or false");
+        b->capture_step = cJSON_IsTrue(m) ? 1 : 0;
     }
     if ((m = cJSON_GetObjectItemCaseSensitive(v, "gyro_alpha")) != NULL) {
         if (bk_get_number(c, m, "balance.gyro_alpha", 0.0, 1.0, "", &d) != 0)

@@ -244,7 +244,8 @@ static void test_swing_path_and_hold(void **st)
  * the IMU reports the robot rolling towards its lifted right foot (1.2 rad/s, tilting). Returns
  * the last status; *flagged: frames with BK_STATUS_CAPTURE_STEP; *ended_early: the motion left
  * RUNNING without a DONE. */
-static bk_engine_status run_push(int balance, int gyro_nan, int *flagged, int *ended_early)
+static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, int *flagged,
+                                 int *ended_early)
 {
     static bk_motion m;
     char err[256];
@@ -259,6 +260,8 @@ static bk_engine_status run_push(int balance, int gyro_nan, int *flagged, int *e
         fprintf(stderr, "cannot load %s: %s\n", STAND_LEFT_PATH, err);
         fail();
     }
+    assert_int_equal(m.balance.capture_step, 1); /* stand_left keeps the default */
+    m.balance.capture_step = motion_capture;
     bk_engine_init(&e, NULL);
     bk_test_run_ideal(&e, 60, &t, &cmd, &st);
     bk_test_request(&r, &m, BK_FOOT_RIGHT);
@@ -294,7 +297,7 @@ static void test_engine_steps_on_push(void **st)
     int flagged, early;
     bk_engine_status s;
     (void)st;
-    s = run_push(1, 0, &flagged, &early);
+    s = run_push(1, 0, 1, &flagged, &early);
     assert_int_equal(s.capture_steps, 1);
     assert_true(flagged > 10);
     assert_true(early); /* the motion was given up: the firmware reports ABORT_ENGINE */
@@ -305,7 +308,7 @@ static void test_engine_no_step_without_balancing(void **st)
     int flagged, early;
     bk_engine_status s;
     (void)st;
-    s = run_push(0, 0, &flagged, &early);
+    s = run_push(0, 0, 1, &flagged, &early);
     assert_int_equal(s.capture_steps, 0);
     assert_int_equal(flagged, 0);
     assert_false(early);
@@ -316,10 +319,23 @@ static void test_engine_no_step_on_gyro_fault(void **st)
     int flagged, early;
     bk_engine_status s;
     (void)st;
-    s = run_push(1, 1, &flagged, &early);
+    s = run_push(1, 1, 1, &flagged, &early);
     assert_int_equal(s.capture_steps, 0);
     assert_int_equal(flagged, 0);
     assert_true(s.gyro_fault_frames > 0);
+}
+
+/* A motion that switches the step off (balance.capture_step false, the kicks) is never
+ * stepped out of, with balancing on: the PIDs alone act. */
+static void test_engine_no_step_when_motion_says_so(void **st)
+{
+    int flagged, early;
+    bk_engine_status s;
+    (void)st;
+    s = run_push(1, 0, 0, &flagged, &early);
+    assert_int_equal(s.capture_steps, 0);
+    assert_int_equal(flagged, 0);
+    assert_false(early);
 }
 
 int main(void)
@@ -334,6 +350,7 @@ int main(void)
         cmocka_unit_test(test_engine_steps_on_push),
         cmocka_unit_test(test_engine_no_step_without_balancing),
         cmocka_unit_test(test_engine_no_step_on_gyro_fault),
+        cmocka_unit_test(test_engine_no_step_when_motion_says_so),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

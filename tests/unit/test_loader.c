@@ -194,6 +194,9 @@ static void test_kick_forward_contents(void **state)
     {
         bk_balance_params def;
         bk_balance_params_default(&def);
+        /* ...except the capture step, which the kicks switch off (motions/README.md). */
+        assert_int_equal(m->balance.capture_step, 0);
+        def.capture_step = 0;
         assert_true(memcmp(&def, &m->balance, sizeof def) == 0);
     }
     free(mf);
@@ -230,6 +233,16 @@ static void test_defaults_partial_balance_and_bom(void **state)
     assert_true(m.balance.com_y.kp == BK_R(1.5));
     assert_true(m.balance.com_y.ki == def.com_y.ki && m.balance.com_x.kp == def.com_x.kp);
     assert_true(m.balance.gyro_alpha == BK_R(1.0));
+    assert_int_equal(m.balance.capture_step, 1); /* default: the capture step may act */
+    snprintf(text, sizeof text, minimal, ", \"balance\": {\"capture_step\": false}");
+    if (bk_motion_load_mem("<mini>", text, strlen(text), &m, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(m.balance.capture_step, 0);
+    snprintf(text, sizeof text, minimal, ", \"balance\": {\"capture_step\": 0}");
+    assert_int_not_equal(bk_motion_load_mem("<mini>", text, strlen(text), &m, err, sizeof err), 0);
+    assert_non_null(strstr(err, "balance.capture_step: must be true or false"));
+    snprintf(text, sizeof text, minimal, ", \"balance\": {\"com_y\": {\"kp\": 1.5}, \"gyro_alpha\": 1}");
+    assert_int_equal(bk_motion_load_mem("<mini>", text, strlen(text), &m, err, sizeof err), 0);
     /* A UTF-8 byte order mark is ignored (RFC 8259 allows it). */
     text[0] = '\xef';
     memmove(text + 3, text, strlen(text) + 1);
