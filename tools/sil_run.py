@@ -355,16 +355,17 @@ def _collect(r, msg):
             r["error"] = "no outcome file: %s" % e
         return
     o = r["outcome"]
+    if isinstance(o, dict) and o.get("request_error"):
+        # The request id is time-based (unique across firmware restarts); results tables must
+        # not change from run to run, so the reason is kept without it.
+        o["request_error"] = re.sub(r"^request [0-9]+: ", "", str(o["request_error"]))
     if not isinstance(o, dict):
         r["outcome"] = None
         r["error"] = r["error"] or "outcome file is not a JSON object"
     elif o.get("error"):
         r["error"] = "nao_sim: %s" % o["error"]
     elif o.get("request_error") and not _engine_gave_up(o):
-        # The request id is time-based (unique across firmware restarts); results tables must
-        # not change from run to run, so the reason is kept without it.
-        reason = re.sub(r"^request [0-9]+: ", "", o["request_error"])
-        r["error"] = "the firmware did not start the motion: %s" % reason
+        r["error"] = "the firmware did not start the motion: %s" % o["request_error"]
 
 
 def _engine_gave_up(o):
