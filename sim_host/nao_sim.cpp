@@ -336,16 +336,10 @@ int main(int argc, char **argv)
     if (!world)
         return fail(err);
     if (sc.ball_given && sc.scenario == "kick") {
-        // The ball must lie in front of the robot and clear of both feet (at the rest pose):
-        // an overlapping ball is pushed away before the request, one behind cannot be kicked.
-        // Beside the robot (|y| >= 0.1 m) it may lie a little behind the hip line: the kick
-        // planner turns the foot outward to kick it sideways (docs/engine.md "Kick planner").
-        if (sc.ball_x < 0 && (std::fabs(sc.ball_y) < 0.1 || sc.ball_x < -0.2)) {
-            char b[160];
-            std::snprintf(b, sizeof b, "--ball %.3f,%.3f lies behind the robot (x < 0; x points forward "
-                          "from the hip midpoint)", sc.ball_x, sc.ball_y);
-            return fail(b);
-        }
+        // The ball must lie clear of both feet (at the rest pose): an overlapping ball is pushed
+        // away before the request. Anywhere else it is a valid scene, behind the robot too:
+        // whether it can be kicked is the firmware's kick planner's call, which refuses a ball
+        // outside its region with a reason (the direction sweep's "behind" case tests that).
         const double gap = world->ball_clearance(sc.ball_x, sc.ball_y);
         if (gap < 0.001) {
             char b[200];

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # nao_sim's refusals and failures seen from the command line (run inside tools/netns-run.sh):
-# a ball overlapping a foot or behind the robot is refused with exit 2 and a message naming
+# a ball overlapping a foot is refused with exit 2 and a message naming
 # the problem; bad pendulum rig values likewise; a real-time run with no firmware fails with
 # exit 1 and says why, as lockstep does.
 #   tests/sim/cli_checks.sh NAO_SIM OUTDIR
@@ -22,7 +22,6 @@ expect() {  # expect NAME RC PATTERN ARGS...
 }
 expect ball_on_toe 2 "overlaps a foot" --scenario kick --ball 0.12,-0.05
 expect ball_under_foot 2 "overlaps a foot" --scenario kick --ball 0.03,0.05
-expect ball_behind 2 "behind the robot" --scenario kick --ball -0.10,0.0
 expect rope_too_long 2 "pendulum-rope" --scenario pendulum --pendulum-rope 0.9
 expect bob_mass_zero 2 "pendulum-mass" --scenario pendulum --pendulum-mass 0
 expect angle_too_big 2 "pendulum-angle" --scenario pendulum --pendulum-angle 120
