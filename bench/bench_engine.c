@@ -1,6 +1,6 @@
 /* bench_engine.c - cost of bk_engine_step over the whole forward kick (a benchmark, not a
- * test). The kick: motions/kick_forward.json, right foot, planned ball, both balancers on,
- * sensors echoing the last command.
+ * test). The kick: motions/kick_forward.json, right foot, planned ball (0.16, -0.045) m at
+ * 0.1 rad as in the golden test, both balancers on, sensors echoing the last command.
  *   bench_engine --time      many repetitions; median and 99th percentile ns per frame, and
  *                            sizeof(bk_engine)
  *   bench_engine --count 1   one kick with the engine stepping (for callgrind)
@@ -43,12 +43,13 @@ static void start(bk_engine *e, bk_joint_command *cmd)
     req.motion = &g_kick;
     req.kicking_foot = BK_FOOT_RIGHT;
     req.use_ball = 1;
-    req.ball = bk_v3(bk_real_from_float(0.15f), bk_real_from_float(-0.045f), bk_real_from_float(-0.1925f));
+    req.ball = bk_v3(bk_real_from_float(0.16f), bk_real_from_float(-0.045f), bk_real_from_float(-0.1925f));
     req.direction_rad = bk_real_from_float(0.1f);
     req.com_balance = 1;
     req.gyro_balance = 1;
     if (bk_engine_start(e, &req) != BK_START_OK) {
-        fprintf(stderr, "bench_engine: start refused\n");
+        fprintf(stderr, "bench_engine: start refused (%s)\n",
+                bk_kick_plan_refusal_text(e->plan_info.refusal));
         exit(1);
     }
 }
