@@ -24,7 +24,7 @@ static bk_real xz_angle(bk_vec3 v) { return bk_atan2(-v.z, v.x); }
 int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM_JOINTS],
               bk_ik_report *rep)
 {
-    bk_real sy, ey, lu, e, lf, lus, es, lfs, ns, sq, two_lu_lf, mag_lo, mag_hi, dmin, dmax, n, er, rho, psi, s_arg, asn;
+    bk_real sy, ey, lu, e, lf, lus, es, lfs, ns, sq, two_lu_lf, mag_lo, mag_hi, dmin, dmax, n, er, rho, psi, s_arg, asn, t_angle;
     bk_real best_sr = BK_R(0.0), best_sp = BK_R(0.0), best_excess = BK_R(0.0);
     bk_vec3 shoulder, t, v;
     int j0, flags = 0, k;
@@ -90,12 +90,14 @@ int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM
     s_arg = bk_clamp(bk_div(t.y, rho), BK_R(-1.0), BK_R(1.0));
     asn = bk_asin(s_arg);
 
-    /* (Rz(sr) v).y = rho sin(sr + psi) = t.y: two roots; keep the one needing less clamping. */
+    /* (Rz(sr) v).y = rho sin(sr + psi) = t.y: two roots; keep the one needing less clamping.
+     * ShoulderPitch turns w = Rz(sr) v onto t in the x-z plane; of w only x and z are needed
+     * (w.z = v.z: Rz keeps z). */
+    t_angle = xz_angle(t);
     for (k = 0; k < 2; ++k) {
         bk_real sr = bk_wrap_angle(k == 0 ? asn - psi : BK_PI - asn - psi);
-        bk_mat3 rz = bk_m3_rot_z(sr);
-        bk_vec3 w = bk_m3_mul_v3(&rz, v);
-        bk_real sp = bk_wrap_angle(xz_angle(t) - xz_angle(w));
+        bk_vec3 w = bk_v3(bk_dot2(bk_cos(sr), v.x, -bk_sin(sr), v.y), BK_R(0.0), v.z);
+        bk_real sp = bk_wrap_angle(t_angle - xz_angle(w));
         bk_real excess = limit_excess(rm, j0, sp) + limit_excess(rm, j0 + 1, sr);
         if (k == 0 || excess < best_excess) {
             best_excess = excess;

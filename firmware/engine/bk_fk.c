@@ -21,34 +21,49 @@ static bk_real angle_or_zero(const bk_real q[BK_NUM_JOINTS], int j)
     return bk_is_sane(q[j]) ? q[j] : BK_R(0.0);
 }
 
-/* Child frame: translate by `offset` (parent axes), then rotate by `rot` about the joint. */
-static fk_frame fk_child(const fk_frame *parent, bk_vec3 offset, const bk_mat3 *rot)
+/* Offsets along the chain: p + R (x, 0, 0), p + R (0, 0, z), p + R (x, y, 0). Every offset of
+ * the Nao chain has zero components; bk_m3_mul_v3 would multiply them and add the products
+ * for nothing (and the float compiler may not drop x * 0: NaN, -0). bk_v3_dot_* (bk_vec3.h)
+ * leave them out with the same rounding, so the frames are those of the full product. */
+static bk_vec3 fk_move_x(const fk_frame *f, bk_real x)
 {
-    fk_frame c;
-    c.p = bk_v3_add(parent->p, bk_m3_mul_v3(&parent->r, offset));
-    c.r = bk_m3_mul(&parent->r, rot);
-    return c;
+    return bk_v3_add(f->p, bk_v3(bk_v3_dot_x(bk_v3(f->r.m[0][0], f->r.m[0][1], f->r.m[0][2]), x),
+                                 bk_v3_dot_x(bk_v3(f->r.m[1][0], f->r.m[1][1], f->r.m[1][2]), x),
+                                 bk_v3_dot_x(bk_v3(f->r.m[2][0], f->r.m[2][1], f->r.m[2][2]), x)));
+}
+static bk_vec3 fk_move_z(const fk_frame *f, bk_real z)
+{
+    return bk_v3_add(f->p, bk_v3(bk_v3_dot_z(bk_v3(f->r.m[0][0], f->r.m[0][1], f->r.m[0][2]), z),
+                                 bk_v3_dot_z(bk_v3(f->r.m[1][0], f->r.m[1][1], f->r.m[1][2]), z),
+                                 bk_v3_dot_z(bk_v3(f->r.m[2][0], f->r.m[2][1], f->r.m[2][2]), z)));
+}
+static bk_vec3 fk_move_xy(const fk_frame *f, bk_real x, bk_real y)
+{
+    return bk_v3_add(f->p, bk_v3(bk_v3_dot_xy(bk_v3(f->r.m[0][0], f->r.m[0][1], f->r.m[0][2]), x, y),
+                                 bk_v3_dot_xy(bk_v3(f->r.m[1][0], f->r.m[1][1], f->r.m[1][2]), x, y),
+                                 bk_v3_dot_xy(bk_v3(f->r.m[2][0], f->r.m[2][1], f->r.m[2][2]), x, y)));
 }
 
-/* The same for a rotation about one axis of the parent-aligned joint frame (bk_m3_mul_rot_*). */
-static fk_frame fk_child_x(const fk_frame *parent, bk_vec3 offset, bk_real angle)
+/* Child frames: translate by an offset (parent axes; done by the caller with fk_move_*, or
+ * none), then rotate about one axis of the parent-aligned joint frame (bk_m3_mul_rot_*). */
+static fk_frame fk_child_x(const fk_frame *parent, bk_vec3 p, bk_real angle)
 {
     fk_frame c;
-    c.p = bk_v3_add(parent->p, bk_m3_mul_v3(&parent->r, offset));
+    c.p = p;
     c.r = bk_m3_mul_rot_x(&parent->r, angle);
     return c;
 }
-static fk_frame fk_child_y(const fk_frame *parent, bk_vec3 offset, bk_real angle)
+static fk_frame fk_child_y(const fk_frame *parent, bk_vec3 p, bk_real angle)
 {
     fk_frame c;
-    c.p = bk_v3_add(parent->p, bk_m3_mul_v3(&parent->r, offset));
+    c.p = p;
     c.r = bk_m3_mul_rot_y(&parent->r, angle);
     return c;
 }
-static fk_frame fk_child_z(const fk_frame *parent, bk_vec3 offset, bk_real angle)
+static fk_frame fk_child_z(const fk_frame *parent, bk_vec3 p, bk_real angle)
 {
     fk_frame c;
-    c.p = bk_v3_add(parent->p, bk_m3_mul_v3(&parent->r, offset));
+    c.p = p;
     c.r = bk_m3_mul_rot_z(&parent->r, angle);
     return c;
 }
@@ -74,21 +89,22 @@ bk_mat3 bk_hip_yaw_pitch_rot(int side, bk_real q)
     return r;
 }
 
-/* Head, arms and legs; link_frame[i] is body i's frame, sole/hand points as documented. */
+/* Head, arms and legs; link_frame[i] is body i's frame, sole/hand points as documented.
+ * The torso's rotation is the identity: its children's frames are their offsets and joint
+ * rotations themselves (the same numbers the products with I would give). */
 static void fk_frames(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS],
                       fk_frame link_frame[BK_NUM_LINKS], bk_pose sole[2], bk_vec3 hand[2])
 {
-    const bk_vec3 zero = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
-    fk_frame torso;
-    bk_mat3 rot;
+    fk_frame torso, *neck = &link_frame[BK_LINK_NECK];
     int side;
 
     torso.p = bk_v3(BK_R(0.0), BK_R(0.0), rm->hip_offset_z); /* torso origin above the hips */
     torso.r = bk_m3_identity();
     link_frame[BK_LINK_TORSO] = torso;
 
-    link_frame[BK_LINK_NECK] = fk_child_z(&torso, bk_v3(BK_R(0.0), BK_R(0.0), rm->neck_offset_z), angle_or_zero(q, BK_J_HEAD_YAW));
-    link_frame[BK_LINK_HEAD] = fk_child_y(&link_frame[BK_LINK_NECK], zero, angle_or_zero(q, BK_J_HEAD_PITCH));
+    neck->p = bk_v3(BK_R(0.0), BK_R(0.0), rm->hip_offset_z + rm->neck_offset_z);
+    neck->r = bk_m3_rot_z(angle_or_zero(q, BK_J_HEAD_YAW));
+    link_frame[BK_LINK_HEAD] = fk_child_y(neck, neck->p, angle_or_zero(q, BK_J_HEAD_PITCH));
 
     for (side = 0; side < 2; ++side) {
         /* Left/right differ by the sign of every y offset and by their joint indices. */
@@ -99,28 +115,28 @@ static void fk_frames(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS],
         const int l_arm = left ? BK_LINK_L_SHOULDER : BK_LINK_R_SHOULDER;
         const int l_leg = left ? BK_LINK_L_PELVIS : BK_LINK_R_PELVIS;
         fk_frame *a = &link_frame[l_arm], *g = &link_frame[l_leg];
-        fk_frame pelvis_parent = {bk_v3(BK_R(0.0), bk_mul(sy, rm->hip_offset_y), BK_R(0.0)), torso.r};
 
         /* Arm: shoulder, bicep, elbow, forearm, wrist (= BK_LINK_*_HAND). */
-        a[0] = fk_child_y(&torso, bk_v3(BK_R(0.0), bk_mul(sy, rm->shoulder_offset_y), rm->shoulder_offset_z), angle_or_zero(q, j_sp));
-        a[1] = fk_child_z(&a[0], zero, angle_or_zero(q, j_sp + 1));
-        a[2] = fk_child_x(&a[1], bk_v3(rm->upper_arm_length, bk_mul(sy, rm->elbow_offset_y), BK_R(0.0)), angle_or_zero(q, j_sp + 2));
-        a[3] = fk_child_z(&a[2], zero, angle_or_zero(q, j_sp + 3));
-        a[4] = fk_child_x(&a[3], bk_v3(rm->lower_arm_length, BK_R(0.0), BK_R(0.0)), angle_or_zero(q, j_sp + 4));
+        a[0].p = bk_v3(BK_R(0.0), bk_mul(sy, rm->shoulder_offset_y), rm->hip_offset_z + rm->shoulder_offset_z);
+        a[0].r = bk_m3_rot_y(angle_or_zero(q, j_sp));
+        a[1] = fk_child_z(&a[0], a[0].p, angle_or_zero(q, j_sp + 1));
+        a[2] = fk_child_x(&a[1], fk_move_xy(&a[1], rm->upper_arm_length, bk_mul(sy, rm->elbow_offset_y)), angle_or_zero(q, j_sp + 2));
+        a[3] = fk_child_z(&a[2], a[2].p, angle_or_zero(q, j_sp + 3));
+        a[4] = fk_child_x(&a[3], fk_move_x(&a[3], rm->lower_arm_length), angle_or_zero(q, j_sp + 4));
         /* Hand point: HandOffsetX along the wrist axis (on the WristYaw axis, see header). */
-        hand[side] = bk_v3_add(a[4].p, bk_m3_mul_v3(&a[4].r, bk_v3(rm->hand_offset_x, BK_R(0.0), BK_R(0.0))));
+        hand[side] = fk_move_x(&a[4], rm->hand_offset_x);
 
         /* Leg: pelvis, hip, thigh, tibia, ankle pitch, foot. */
-        rot = bk_hip_yaw_pitch_rot(side, angle_or_zero(q, BK_J_HIP_YAW_PITCH));
-        g[0] = fk_child(&pelvis_parent, zero, &rot);
-        g[1] = fk_child_x(&g[0], zero, angle_or_zero(q, j_hr));
-        g[2] = fk_child_y(&g[1], zero, angle_or_zero(q, j_hr + 1));
-        g[3] = fk_child_y(&g[2], bk_v3(BK_R(0.0), BK_R(0.0), -rm->thigh_length), angle_or_zero(q, j_hr + 2));
-        g[4] = fk_child_y(&g[3], bk_v3(BK_R(0.0), BK_R(0.0), -rm->tibia_length), angle_or_zero(q, j_hr + 3));
-        g[5] = fk_child_x(&g[4], zero, angle_or_zero(q, j_hr + 4));
+        g[0].p = bk_v3(BK_R(0.0), bk_mul(sy, rm->hip_offset_y), BK_R(0.0));
+        g[0].r = bk_hip_yaw_pitch_rot(side, angle_or_zero(q, BK_J_HIP_YAW_PITCH));
+        g[1] = fk_child_x(&g[0], g[0].p, angle_or_zero(q, j_hr));
+        g[2] = fk_child_y(&g[1], g[1].p, angle_or_zero(q, j_hr + 1));
+        g[3] = fk_child_y(&g[2], fk_move_z(&g[2], -rm->thigh_length), angle_or_zero(q, j_hr + 2));
+        g[4] = fk_child_y(&g[3], fk_move_z(&g[3], -rm->tibia_length), angle_or_zero(q, j_hr + 3));
+        g[5] = fk_child_x(&g[4], g[4].p, angle_or_zero(q, j_hr + 4));
         /* Sole point: FootHeight below the ankle along the foot's own -z. */
         sole[side].rot = g[5].r;
-        sole[side].pos = bk_v3_add(g[5].p, bk_m3_mul_v3(&g[5].r, bk_v3(BK_R(0.0), BK_R(0.0), -rm->foot_height)));
+        sole[side].pos = fk_move_z(&g[5], -rm->foot_height);
     }
 }
 

@@ -55,7 +55,7 @@ static int pose_is_valid(const bk_pose *p)
                 return 0;
     /* R^T R = I and det > 0 (a proper rotation): anything else has no sole frame. */
     for (i = 0; i < 3; ++i)
-        for (j = 0; j < 3; ++j) {
+        for (j = i; j < 3; ++j) { /* R^T R is symmetric: its upper triangle */
             bk_real d = bk_v3_dot(col(&p->rot, i), col(&p->rot, j)) - (i == j ? BK_R(1.0) : BK_R(0.0));
             if (!(bk_fabs(d) <= LEG_ORTHO_TOL))
                 return 0;
@@ -129,16 +129,16 @@ static bk_real shared_hip_yaw_pitch(const bk_robot_model *rm, int master, const 
 }
 
 /* Smallest d with det[a, Rz(d) f, d_hip + FootHeight * Rz(d) z] = 0 for HipYawPitch q (see the
- * file comment). Sets *unsolvable when no d exists (then d minimises |det| near 0).
+ * file comment; hyp = bk_hip_yaw_pitch_rot(side, q)). Sets *unsolvable when no d exists (then d minimises |det| near 0).
  *
  * det(d) = F0 + A (cos d - 1) + B sin d, with F0 = det(0) computed directly: the root near 0 then
  * depends on the large coefficients A, B only through the small d, which keeps float round-off
  * out of it even where the two roots nearly coincide. With u = tan(d/2):
  * (F0 - 2A) u^2 + 2B u + F0 = 0, solved for its small root in the cancellation-free form. */
-static bk_real yaw_fit(const bk_robot_model *rm, int side, bk_real q, const bk_pose *sole, int *unsolvable)
+static bk_real yaw_fit(const bk_robot_model *rm, int side, const bk_mat3 *hyp, const bk_pose *sole,
+                       int *unsolvable)
 {
-    bk_mat3 hyp = bk_hip_yaw_pitch_rot(side, q);
-    bk_vec3 a = col(&hyp, 0), f = col(&sole->rot, 0), y = col(&sole->rot, 1);
+    bk_vec3 a = col(hyp, 0), f = col(&sole->rot, 0), y = col(&sole->rot, 1);
     bk_vec3 d = bk_v3_sub(sole->pos, hip_origin(rm, side));
     bk_vec3 p = bk_v3_sub(ankle_of(rm, sole), hip_origin(rm, side));
     bk_vec3 g = bk_v3_cross(d, a);
@@ -183,9 +183,20 @@ static bk_real yaw_fit(const bk_robot_model *rm, int side, bk_real q, const bk_p
     return d_yaw;
 }
 
-/* Five joints of one leg for a given HipYawPitch q; returns OUT_OF_REACH / JOINT_LIMIT flags.
+/* The shortest hip-ankle distance of a leg (its knee j at the limit), m. */
+static bk_real leg_min_reach(const bk_robot_model *rm, int j)
+{
+    const bk_real ts = bk_mul(rm->thigh_length, LEG_LEN_SCALE), bs = bk_mul(rm->tibia_length, LEG_LEN_SCALE);
+    return bk_div(bk_sqrt(bk_mul(ts, ts) + bk_mul(bs, bs) +
+                          bk_mul(bk_mul(bk_mul(BK_R(2.0), ts), bs), bk_cos(rm->joint_max[j]))),
+                  LEG_LEN_SCALE);
+}
+
+/* Five joints of one leg for a given HipYawPitch q (hyp = bk_hip_yaw_pitch_rot(side, q)) and
+ * the shortest reach dmin (leg_min_reach); returns OUT_OF_REACH / JOINT_LIMIT flags.
  * out[0..4] = HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll (LoLA order from j0). */
-static int leg_solve(const bk_robot_model *rm, int side, bk_real q, const bk_pose *sole, bk_real out[5])
+static int leg_solve(const bk_robot_model *rm, int side, const bk_mat3 *hyp, bk_real dmin,
+                     const bk_pose *sole, bk_real out[5])
 {
     const int j0 = side == BK_FOOT_LEFT ? BK_J_L_HIP_ROLL : BK_J_R_HIP_ROLL;
     const bk_real t = rm->thigh_length, b = rm->tibia_length;
@@ -196,12 +207,9 @@ static int leg_solve(const bk_robot_model *rm, int side, bk_real q, const bk_pos
     bk_vec3 h = bk_v3_scale(bk_m3_tmul_v3(&sole->rot, p), BK_R(-1.0)); /* hip in the foot frame */
     bk_real n = bk_v3_norm(h);
     bk_real dmax = t + b;
-    bk_real dmin = bk_div(bk_sqrt(bk_mul(ts, ts) + bk_mul(bs, bs) +
-                                  bk_mul(bk_mul(bk_mul(BK_R(2.0), ts), bs), bk_cos(rm->joint_max[j0 + 2]))),
-                          LEG_LEN_SCALE);
-    bk_real ns, kp, ar, ar2, hz, ap, beta, hr, hp;
+    bk_real ns, kp, ar, ar2, c_ar, s_ar, hz, ap, beta, hr, hp;
+    bk_real t00, t01, t02, t11, t12, t21, t22;
     bk_vec3 w, bv;
-    bk_mat3 hyp, tmp, rx, qm;
     int flags = 0, i;
 
     /* Reach: move the ankle along the hip-ankle line to the nearest reachable distance. */
@@ -221,8 +229,7 @@ static int leg_solve(const bk_robot_model *rm, int side, bk_real q, const bk_pos
      * from h's y-z part, or from b's where the hip lies nearly on the foot's x axis and h
      * cannot tell (there b is far from x). Of the two roots (ar, ar + pi) take the one
      * inside, or nearer to, the limits. */
-    hyp = bk_hip_yaw_pitch_rot(side, q);
-    bv = bk_m3_tmul_v3(&sole->rot, col(&hyp, 0));
+    bv = bk_m3_tmul_v3(&sole->rot, col(hyp, 0));
     if (bk_sqrt(bk_mul(h.y, h.y) + bk_mul(h.z, h.z)) >= bk_mul(n, bk_sqrt(bk_mul(bv.y, bv.y) + bk_mul(bv.z, bv.z))))
         ar = bk_atan2(h.y, h.z);
     else
@@ -230,20 +237,27 @@ static int leg_solve(const bk_robot_model *rm, int side, bk_real q, const bk_pos
     ar2 = bk_wrap_angle(ar + BK_PI);
     if (limit_excess(rm, j0 + 4, ar2) < limit_excess(rm, j0 + 4, ar))
         ar = ar2;
-    hz = bk_mul(bk_sin(ar), h.y) + bk_mul(bk_cos(ar), h.z);
+    s_ar = bk_sin(ar);
+    c_ar = bk_cos(ar);
+    hz = bk_mul(s_ar, h.y) + bk_mul(c_ar, h.z);
 
     /* AnklePitch: angle from the shank-thigh vector w (ankle-pitch frame before the rotation)
      * to (h.x, hz); Ry(a) turns the angle atan2(-z, x) of a vector by +a. */
     w = bk_v3(bk_mul(-t, bk_sin(kp)), BK_R(0.0), b + bk_mul(t, bk_cos(kp)));
     ap = bk_wrap_angle(bk_atan2(-w.z, w.x) - bk_atan2(-hz, h.x));
 
-    /* Q = HYP^T R Rx(-ar) = Rx(hr) Ry(hp + kp + ap). */
-    rx = bk_m3_rot_x(-ar);
-    tmp = bk_m3_transpose(&hyp);
-    qm = bk_m3_mul(&tmp, &sole->rot);
-    qm = bk_m3_mul(&qm, &rx);
-    hr = bk_atan2(qm.m[2][1], qm.m[1][1]);
-    beta = bk_atan2(qm.m[0][2], qm.m[0][0]);
+    /* Q = HYP^T R Rx(-ar) = Rx(hr) Ry(hp + kp + ap). Only its four entries that give hr and
+     * the pitch sum are formed: T = HYP^T R (seven of its entries), then Q's columns 1 and 2
+     * from Rx(-ar) = [1 0 0; 0 c s; 0 -s c] (c = cos ar, s = sin ar; Q[0][0] = T[0][0]). */
+    t00 = bk_v3_dot(col(hyp, 0), col(&sole->rot, 0));
+    t01 = bk_v3_dot(col(hyp, 0), col(&sole->rot, 1));
+    t02 = bk_v3_dot(col(hyp, 0), col(&sole->rot, 2));
+    t11 = bk_v3_dot(col(hyp, 1), col(&sole->rot, 1));
+    t12 = bk_v3_dot(col(hyp, 1), col(&sole->rot, 2));
+    t21 = bk_v3_dot(col(hyp, 2), col(&sole->rot, 1));
+    t22 = bk_v3_dot(col(hyp, 2), col(&sole->rot, 2));
+    hr = bk_atan2(bk_dot2(t21, c_ar, t22, -s_ar), bk_dot2(t11, c_ar, t12, -s_ar));
+    beta = bk_atan2(bk_dot2(t01, s_ar, t02, c_ar), t00);
     hp = bk_wrap_angle(beta - kp - ap);
 
     out[0] = hr;
@@ -264,8 +278,7 @@ static int leg_solve(const bk_robot_model *rm, int side, bk_real q, const bk_pos
 /* Turn a sole target about the robot's vertical by d (rpy yaw + d). */
 static void turn_yaw(bk_pose *sole, bk_real d)
 {
-    bk_mat3 rz = bk_m3_rot_z(d);
-    sole->rot = bk_m3_mul(&rz, &sole->rot);
+    sole->rot = bk_m3_rot_z_mul(d, &sole->rot);
 }
 
 int bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose *right_sole,
@@ -273,7 +286,8 @@ int bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose 
 {
     bk_pose target[2];
     int flags[2] = {0, 0};
-    bk_real out[2][5], hyp, hyp_c, residual = BK_R(0.0);
+    bk_real out[2][5], hyp, hyp_c, dmin[2], residual = BK_R(0.0);
+    bk_mat3 hyp_rot[2];
     int side, other, unsolvable, i;
 
     if (rm == NULL || left_sole == NULL || right_sole == NULL || q == NULL ||
@@ -290,8 +304,10 @@ int bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose 
     /* The master fixes the shared joint; if the joint limit bites, the master's yaw gives. */
     hyp = shared_hip_yaw_pitch(rm, yaw_master, target);
     hyp_c = bk_clamp(hyp, rm->joint_min[BK_J_HIP_YAW_PITCH], rm->joint_max[BK_J_HIP_YAW_PITCH]);
+    hyp_rot[BK_FOOT_LEFT] = bk_hip_yaw_pitch_rot(BK_FOOT_LEFT, hyp_c);
+    hyp_rot[BK_FOOT_RIGHT] = bk_hip_yaw_pitch_rot(BK_FOOT_RIGHT, hyp_c);
     if (bk_fabs(hyp_c - hyp) > LEG_LIMIT_TOL_RAD) {
-        bk_real dm = yaw_fit(rm, yaw_master, hyp_c, &target[yaw_master], &unsolvable);
+        bk_real dm = yaw_fit(rm, yaw_master, &hyp_rot[yaw_master], &target[yaw_master], &unsolvable);
         turn_yaw(&target[yaw_master], dm);
         flags[yaw_master] |= BK_IK_JOINT_LIMIT;
         if (bk_fabs(dm) > BK_IK_YAW_RESIDUAL_THRESHOLD_RAD || unsolvable)
@@ -300,15 +316,19 @@ int bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose 
 
     /* The other leg keeps its position and roll/pitch; its yaw turns by the residual. */
     other = 1 - yaw_master;
-    residual = yaw_fit(rm, other, hyp_c, &target[other], &unsolvable);
+    residual = yaw_fit(rm, other, &hyp_rot[other], &target[other], &unsolvable);
     turn_yaw(&target[other], residual);
     if (bk_fabs(residual) > BK_IK_YAW_RESIDUAL_THRESHOLD_RAD || unsolvable)
         flags[other] |= BK_IK_YAW_RESIDUAL;
     if (unsolvable)
         flags[other] |= BK_IK_OUT_OF_REACH;
 
+    /* The knees' limits are the same on the Nao: one minimum reach for both. */
+    dmin[0] = leg_min_reach(rm, BK_J_L_KNEE_PITCH);
+    dmin[1] = rm->joint_max[BK_J_R_KNEE_PITCH] == rm->joint_max[BK_J_L_KNEE_PITCH]
+                  ? dmin[0] : leg_min_reach(rm, BK_J_R_KNEE_PITCH);
     for (side = 0; side < 2; ++side)
-        flags[side] |= leg_solve(rm, side, hyp_c, &target[side], out[side]);
+        flags[side] |= leg_solve(rm, side, &hyp_rot[side], dmin[side], &target[side], out[side]);
 
     q[BK_J_HIP_YAW_PITCH] = hyp_c;
     for (i = 0; i < 5; ++i) {

@@ -183,7 +183,43 @@ static inline bk_real bk_sqrt(bk_real a) { return sqrtf(a); }
 static inline bk_real bk_sin(bk_real a) { return sinf(a); }
 static inline bk_real bk_cos(bk_real a) { return cosf(a); }
 static inline bk_real bk_tan(bk_real a) { return tanf(a); }
-static inline bk_real bk_atan2(bk_real y, bk_real x) { return atan2f(y, x); }
+/* atan2 of our own (issue 12: glibc's atan2f, ~120 instructions a call through its wrapper,
+ * was the largest libm cost of a frame, 25 calls; this is ~40). The reduction of the fixed
+ * build's (bk_real_fix16.c): r = min / max of |y|, |x| in [0, 1]; above tan(pi/8) atan(r) =
+ * pi/4 + atan((r - 1) / (r + 1)); atan on [-tan(pi/8), tan(pi/8)] is r + r^3 P(r^2), P of
+ * degree 4 fitted for the smallest absolute error (2e-10 rad, far below float's 6e-8 relative
+ * step); the quadrant from the signs, pi/4, pi/2 and pi as float plus the rest. Within 3 ulp
+ * of the exact atan2 (tests/unit/test_kinematics_fk.c, over 10^6 random pairs; glibc's is
+ * within 1); the same code everywhere (the 32-bit and 64-bit glibc atan2f round differently).
+ * Zeros, NaN, inf and values beyond BK_REAL_SANE_MAX go to atan2f (its signed zeros and
+ * infinities exactly). */
+static inline bk_real bk_atan2(bk_real y, bk_real x)
+{
+    const float tan_pi_8 = 0.41421356237f;
+    const float pi_4_hi = 0.78539818525f, pi_4_lo = -2.1855694e-08f;
+    const float pi_2_hi = 1.5707963705f, pi_2_lo = -4.3711388e-08f;
+    const float pi_hi = 3.1415927410f, pi_lo = -8.7422777e-08f;
+    const float ax = fabsf(x), ay = fabsf(y);
+    const float hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
+    float r, z, t;
+    int upper;
+    if (!(hi > 0.0f && hi <= BK_REAL_SANE_MAX))
+        return atan2f(y, x);
+    r = lo / hi;
+    upper = r > tan_pi_8;
+    if (upper)
+        r = (lo - hi) / (lo + hi);
+    z = r * r;
+    t = r + r * z * (-0.33333302982f + z * (0.19997895409f + z * (-0.14234508881f +
+                                                                    z * (0.10536117796f + z * -0.05948356743f))));
+    if (upper)
+        t = (t + pi_4_lo) + pi_4_hi;
+    if (ay > ax)
+        t = (pi_2_hi - t) + pi_2_lo;
+    if (x < 0.0f)
+        t = (pi_hi - t) + pi_lo;
+    return copysignf(t, y);
+}
 
 static inline float bk_real_to_float(bk_real a) { return a; }
 static inline bk_real bk_real_from_double(double d) { return (bk_real)d; }

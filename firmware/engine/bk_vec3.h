@@ -22,6 +22,30 @@ static inline bk_real bk_v3_dot(bk_vec3 a, bk_vec3 b)
     return bk_mul(a.x, b.x) + bk_mul(a.y, b.y) + bk_mul(a.z, b.z);
 #endif
 }
+/* Products rounded as bk_v3_dot rounds them (once, in 64 bits, in Q16.16): a b and a b + c d.
+ * For the sums of products whose other terms are known zeros: in float the products with 0
+ * are left out (the compiler may not drop x * 0 itself: NaN, inf, -0) and the rest is summed
+ * in the same order, so the value is bk_v3_dot's. */
+static inline bk_real bk_dot1(bk_real a, bk_real b)
+{
+#if BK_REAL_IS_FIXED
+    return bk_fix16_dot3(a, BK_R(0.0), BK_R(0.0), b, BK_R(0.0), BK_R(0.0));
+#else
+    return bk_mul(a, b);
+#endif
+}
+static inline bk_real bk_dot2(bk_real a, bk_real b, bk_real c, bk_real d)
+{
+#if BK_REAL_IS_FIXED
+    return bk_fix16_dot3(a, c, BK_R(0.0), b, d, BK_R(0.0));
+#else
+    return bk_mul(a, b) + bk_mul(c, d);
+#endif
+}
+/* bk_v3_dot(a, b) for b = (bx, 0, 0), (0, 0, bz) or (bx, by, 0). */
+static inline bk_real bk_v3_dot_x(bk_vec3 a, bk_real bx) { return bk_dot1(a.x, bx); }
+static inline bk_real bk_v3_dot_z(bk_vec3 a, bk_real bz) { return bk_dot1(a.z, bz); }
+static inline bk_real bk_v3_dot_xy(bk_vec3 a, bk_real bx, bk_real by) { return bk_dot2(a.x, bx, a.y, by); }
 static inline bk_vec3 bk_v3_cross(bk_vec3 a, bk_vec3 b)
 {
     return bk_v3(bk_mul(a.y, b.z) - bk_mul(a.z, b.y), bk_mul(a.z, b.x) - bk_mul(a.x, b.z),
@@ -128,13 +152,38 @@ static inline bk_mat3 bk_m3_mul_rot_z(const bk_mat3 *a, bk_real angle)
     }
     return r;
 }
+/* Rz(angle) * a, written out: the third row stays, 12 products instead of 27. */
+static inline bk_mat3 bk_m3_rot_z_mul(bk_real angle, const bk_mat3 *a)
+{
+    bk_real c = bk_cos(angle), s = bk_sin(angle);
+    bk_mat3 r = *a;
+    int j;
+    for (j = 0; j < 3; ++j) {
+        r.m[0][j] = bk_dot2(c, a->m[0][j], -s, a->m[1][j]);
+        r.m[1][j] = bk_dot2(s, a->m[0][j], c, a->m[1][j]);
+    }
+    return r;
+}
 /* Rotation convention for every (roll, pitch, yaw) triple in the engine, the motion files and
  * the wire: R = Rz(yaw) * Ry(pitch) * Rx(roll) (extrinsic x, then y, then z). */
+/* Written out (12 products instead of 54): the entries of bk_m3_mul(bk_m3_mul(Rz, Ry), Rx)
+ * without its products with 0 and 1, the same sums in the same order (bk_dot1, bk_dot2). */
 static inline bk_mat3 bk_m3_from_rpy(bk_vec3 rpy)
 {
-    bk_mat3 rz = bk_m3_rot_z(rpy.z), ry = bk_m3_rot_y(rpy.y), rx = bk_m3_rot_x(rpy.x);
-    bk_mat3 t = bk_m3_mul(&rz, &ry);
-    return bk_m3_mul(&t, &rx);
+    const bk_real cx = bk_cos(rpy.x), sx = bk_sin(rpy.x), cy = bk_cos(rpy.y), sy = bk_sin(rpy.y);
+    const bk_real cz = bk_cos(rpy.z), sz = bk_sin(rpy.z);
+    const bk_real czsy = bk_dot1(cz, sy), szsy = bk_dot1(sz, sy); /* (Rz Ry)[0][2], [1][2] */
+    bk_mat3 r;
+    r.m[0][0] = bk_dot1(cz, cy);
+    r.m[0][1] = bk_dot2(-sz, cx, czsy, sx);
+    r.m[0][2] = bk_dot2(-sz, -sx, czsy, cx);
+    r.m[1][0] = bk_dot1(sz, cy);
+    r.m[1][1] = bk_dot2(cz, cx, szsy, sx);
+    r.m[1][2] = bk_dot2(cz, -sx, szsy, cx);
+    r.m[2][0] = -sy;
+    r.m[2][1] = bk_dot1(cy, sx);
+    r.m[2][2] = bk_dot1(cy, cx);
+    return r;
 }
 static inline bk_vec3 bk_m3_to_rpy(const bk_mat3 *r)
 {
