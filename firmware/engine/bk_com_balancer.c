@@ -279,12 +279,11 @@ void bk_com_balancer_stage(bk_com_balancer *b, const bk_balance_params *p,
     bk_real want[2] = {BK_R(0.0), BK_R(0.0)};
     int i;
     if (on) {
-        bk_fk_result fk;
         bk_vec3 desired, measured;
-        (void)bk_fk(rm, q_com, &fk);
         desired = bk_com_balancer_desired_cached(b, tr, t_s, p->com_preview_frames, dt_s, ref,
                                                  reuse);
-        measured = bk_com_balancer_measured(&fk, ref);
+        /* bk_com_balancer_measured's value without bk_fk's body frames (bk_com.c). */
+        measured = bk_com_eq7_in_sole(rm, q_com, ref);
         (void)bk_com_balancer_update(b, p, desired, measured, dt_s, want);
     }
     b->fade = bk_com_towards(b->fade, on ? BK_R(1.0) : BK_R(0.0), fade_step);

@@ -23,25 +23,13 @@ static bk_real angle_or_zero(const bk_real q[BK_NUM_JOINTS], int j)
 
 /* Offsets along the chain: p + R (x, 0, 0), p + R (0, 0, z), p + R (x, y, 0). Every offset of
  * the Nao chain has zero components; bk_m3_mul_v3 would multiply them and add the products
- * for nothing (and the float compiler may not drop x * 0: NaN, -0). bk_v3_dot_* (bk_vec3.h)
+ * for nothing (and the float compiler may not drop x * 0: NaN, -0). bk_m3_mul_v3_* (bk_vec3.h)
  * leave them out with the same rounding, so the frames are those of the full product. */
-static bk_vec3 fk_move_x(const fk_frame *f, bk_real x)
-{
-    return bk_v3_add(f->p, bk_v3(bk_v3_dot_x(bk_v3(f->r.m[0][0], f->r.m[0][1], f->r.m[0][2]), x),
-                                 bk_v3_dot_x(bk_v3(f->r.m[1][0], f->r.m[1][1], f->r.m[1][2]), x),
-                                 bk_v3_dot_x(bk_v3(f->r.m[2][0], f->r.m[2][1], f->r.m[2][2]), x)));
-}
-static bk_vec3 fk_move_z(const fk_frame *f, bk_real z)
-{
-    return bk_v3_add(f->p, bk_v3(bk_v3_dot_z(bk_v3(f->r.m[0][0], f->r.m[0][1], f->r.m[0][2]), z),
-                                 bk_v3_dot_z(bk_v3(f->r.m[1][0], f->r.m[1][1], f->r.m[1][2]), z),
-                                 bk_v3_dot_z(bk_v3(f->r.m[2][0], f->r.m[2][1], f->r.m[2][2]), z)));
-}
+static bk_vec3 fk_move_x(const fk_frame *f, bk_real x) { return bk_v3_add(f->p, bk_m3_mul_v3_x(&f->r, x)); }
+static bk_vec3 fk_move_z(const fk_frame *f, bk_real z) { return bk_v3_add(f->p, bk_m3_mul_v3_z(&f->r, z)); }
 static bk_vec3 fk_move_xy(const fk_frame *f, bk_real x, bk_real y)
 {
-    return bk_v3_add(f->p, bk_v3(bk_v3_dot_xy(bk_v3(f->r.m[0][0], f->r.m[0][1], f->r.m[0][2]), x, y),
-                                 bk_v3_dot_xy(bk_v3(f->r.m[1][0], f->r.m[1][1], f->r.m[1][2]), x, y),
-                                 bk_v3_dot_xy(bk_v3(f->r.m[2][0], f->r.m[2][1], f->r.m[2][2]), x, y)));
+    return bk_v3_add(f->p, bk_m3_mul_v3_xy(&f->r, x, y));
 }
 
 /* Child frames: translate by an offset (parent axes; done by the caller with fk_move_*, or

@@ -48,6 +48,11 @@ bk_mat3 bk_hip_yaw_pitch_rot(int side, bk_real q);
 bk_vec3 bk_com_eq7(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS]);
 /* Equation 7 itself, from the bodies' COMs (robot frame) that bk_fk computed. */
 bk_vec3 bk_com_eq7_links(const bk_robot_model *rm, const bk_vec3 link_com[BK_NUM_LINKS]);
+/* Equation 7 in one sole's frame: bk_point_in_sole(&fk.sole[foot], fk.com) of bk_fk, for the
+ * COM balancer, without bk_fk's 25 body frames (bk_com.c; the same within float rounding,
+ * tests/unit/test_kinematics_fk.c). Non-finite angles count as 0, as in bk_fk; a NULL
+ * argument gives the origin. */
+bk_vec3 bk_com_eq7_in_sole(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], int foot);
 /* A robot-frame point expressed in a sole frame (for the COM relative to the standing foot). */
 bk_vec3 bk_point_in_sole(const bk_pose *sole, bk_vec3 p_robot);
 

@@ -42,10 +42,6 @@ static inline bk_real bk_dot2(bk_real a, bk_real b, bk_real c, bk_real d)
     return bk_mul(a, b) + bk_mul(c, d);
 #endif
 }
-/* bk_v3_dot(a, b) for b = (bx, 0, 0), (0, 0, bz) or (bx, by, 0). */
-static inline bk_real bk_v3_dot_x(bk_vec3 a, bk_real bx) { return bk_dot1(a.x, bx); }
-static inline bk_real bk_v3_dot_z(bk_vec3 a, bk_real bz) { return bk_dot1(a.z, bz); }
-static inline bk_real bk_v3_dot_xy(bk_vec3 a, bk_real bx, bk_real by) { return bk_dot2(a.x, bx, a.y, by); }
 static inline bk_vec3 bk_v3_cross(bk_vec3 a, bk_vec3 b)
 {
     return bk_v3(bk_mul(a.y, b.z) - bk_mul(a.z, b.y), bk_mul(a.z, b.x) - bk_mul(a.x, b.z),
@@ -73,6 +69,21 @@ static inline bk_vec3 bk_m3_mul_v3(const bk_mat3 *a, bk_vec3 v)
     return bk_v3(bk_v3_dot(bk_v3(a->m[0][0], a->m[0][1], a->m[0][2]), v),
                  bk_v3_dot(bk_v3(a->m[1][0], a->m[1][1], a->m[1][2]), v),
                  bk_v3_dot(bk_v3(a->m[2][0], a->m[2][1], a->m[2][2]), v));
+}
+/* a v for v = (x, 0, 0), (0, 0, z), (x, y, 0): bk_m3_mul_v3's numbers without its products
+ * with the zero components (bk_v3_dot_*). */
+static inline bk_vec3 bk_m3_mul_v3_x(const bk_mat3 *a, bk_real x)
+{
+    return bk_v3(bk_dot1(a->m[0][0], x), bk_dot1(a->m[1][0], x), bk_dot1(a->m[2][0], x));
+}
+static inline bk_vec3 bk_m3_mul_v3_z(const bk_mat3 *a, bk_real z)
+{
+    return bk_v3(bk_dot1(a->m[0][2], z), bk_dot1(a->m[1][2], z), bk_dot1(a->m[2][2], z));
+}
+static inline bk_vec3 bk_m3_mul_v3_xy(const bk_mat3 *a, bk_real x, bk_real y)
+{
+    return bk_v3(bk_dot2(a->m[0][0], x, a->m[0][1], y), bk_dot2(a->m[1][0], x, a->m[1][1], y),
+                 bk_dot2(a->m[2][0], x, a->m[2][1], y));
 }
 static inline bk_vec3 bk_m3_tmul_v3(const bk_mat3 *a, bk_vec3 v) /* a^T v */
 {
@@ -118,10 +129,10 @@ static inline bk_mat3 bk_m3_rot_z(bk_real a)
     return r;
 }
 /* a * R(angle) for a rotation about one axis, written out: 12 products instead of the 27 of
- * bk_m3_mul (forward kinematics does one per joint). Only two columns of a change. */
-static inline bk_mat3 bk_m3_mul_rot_x(const bk_mat3 *a, bk_real angle)
+ * bk_m3_mul (forward kinematics does one per joint). Only two columns of a change. The _cs
+ * forms take c = cos(angle), s = sin(angle) (computed once where they are needed twice). */
+static inline bk_mat3 bk_m3_mul_rot_x_cs(const bk_mat3 *a, bk_real c, bk_real s)
 {
-    bk_real c = bk_cos(angle), s = bk_sin(angle);
     bk_mat3 r = *a;
     int i;
     for (i = 0; i < 3; ++i) {
@@ -130,9 +141,8 @@ static inline bk_mat3 bk_m3_mul_rot_x(const bk_mat3 *a, bk_real angle)
     }
     return r;
 }
-static inline bk_mat3 bk_m3_mul_rot_y(const bk_mat3 *a, bk_real angle)
+static inline bk_mat3 bk_m3_mul_rot_y_cs(const bk_mat3 *a, bk_real c, bk_real s)
 {
-    bk_real c = bk_cos(angle), s = bk_sin(angle);
     bk_mat3 r = *a;
     int i;
     for (i = 0; i < 3; ++i) {
@@ -141,9 +151,8 @@ static inline bk_mat3 bk_m3_mul_rot_y(const bk_mat3 *a, bk_real angle)
     }
     return r;
 }
-static inline bk_mat3 bk_m3_mul_rot_z(const bk_mat3 *a, bk_real angle)
+static inline bk_mat3 bk_m3_mul_rot_z_cs(const bk_mat3 *a, bk_real c, bk_real s)
 {
-    bk_real c = bk_cos(angle), s = bk_sin(angle);
     bk_mat3 r = *a;
     int i;
     for (i = 0; i < 3; ++i) {
@@ -151,6 +160,31 @@ static inline bk_mat3 bk_m3_mul_rot_z(const bk_mat3 *a, bk_real angle)
         r.m[i][1] = bk_mul(a->m[i][1], c) - bk_mul(a->m[i][0], s);
     }
     return r;
+}
+static inline bk_mat3 bk_m3_mul_rot_x(const bk_mat3 *a, bk_real angle)
+{
+    return bk_m3_mul_rot_x_cs(a, bk_cos(angle), bk_sin(angle));
+}
+static inline bk_mat3 bk_m3_mul_rot_y(const bk_mat3 *a, bk_real angle)
+{
+    return bk_m3_mul_rot_y_cs(a, bk_cos(angle), bk_sin(angle));
+}
+static inline bk_mat3 bk_m3_mul_rot_z(const bk_mat3 *a, bk_real angle)
+{
+    return bk_m3_mul_rot_z_cs(a, bk_cos(angle), bk_sin(angle));
+}
+/* R(angle) v for a rotation about one axis by c = cos(angle), s = sin(angle). */
+static inline bk_vec3 bk_rot_x_cs_v3(bk_real c, bk_real s, bk_vec3 v)
+{
+    return bk_v3(v.x, bk_dot2(c, v.y, -s, v.z), bk_dot2(s, v.y, c, v.z));
+}
+static inline bk_vec3 bk_rot_y_cs_v3(bk_real c, bk_real s, bk_vec3 v)
+{
+    return bk_v3(bk_dot2(c, v.x, s, v.z), v.y, bk_dot2(-s, v.x, c, v.z));
+}
+static inline bk_vec3 bk_rot_z_cs_v3(bk_real c, bk_real s, bk_vec3 v)
+{
+    return bk_v3(bk_dot2(c, v.x, -s, v.y), bk_dot2(s, v.x, c, v.y), v.z);
 }
 /* Rz(angle) * a, written out: the third row stays, 12 products instead of 27. */
 static inline bk_mat3 bk_m3_rot_z_mul(bk_real angle, const bk_mat3 *a)

@@ -276,6 +276,48 @@ static void test_point_in_sole(void **st)
     assert_vec_near(p, fk.com.x, fk.com.y + 0.05, fk.com.z + 0.24809, 1e-6);
 }
 
+/* bk_com_eq7_in_sole (the COM balancer's measured COM, no body frames) against bk_fk's COM
+ * seen from its sole frame: 10^5 random joint vectors inside the limits (and a few beyond),
+ * every model, either foot; a NaN angle counts as 0 in both. Float rounding only: 1e-6 m. */
+static void test_com_in_sole_equals_fk(void **st)
+{
+    const bk_robot_model *models[] = {&bk_robot_nao_v5, &bk_robot_nao_v4, &bk_robot_nao_v33};
+    uint32_t s = 99u;
+    double worst = 0.0;
+    int i, j, k;
+    (void)st;
+    for (i = 0; i < 100000; ++i) {
+        const bk_robot_model *rm = models[i % 3];
+        const int foot = (i / 3) % 2 == 0 ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
+        bk_real q[BK_NUM_JOINTS];
+        bk_fk_result fk;
+        bk_vec3 want, got;
+        for (j = 0; j < BK_NUM_JOINTS; ++j) {
+            float u;
+            s = s * 1103515245u + 12345u;
+            u = (float)((s >> 8) % 1000001u) / 1000000.0f * 1.2f - 0.1f; /* -0.1 .. 1.1 */
+            q[j] = rm->joint_min[j] + u * (rm->joint_max[j] - rm->joint_min[j]);
+        }
+        if (i % 1000 == 7)
+            q[(i / 1000) % BK_NUM_JOINTS] = NAN;
+        assert_int_equal(bk_fk(rm, q, &fk), 0);
+        want = bk_point_in_sole(&fk.sole[foot], fk.com);
+        got = bk_com_eq7_in_sole(rm, q, foot);
+        for (k = 0; k < 3; ++k) {
+            double d = fabs((double)(k == 0 ? got.x - want.x : k == 1 ? got.y - want.y : got.z - want.z));
+            worst = fmax(worst, d);
+        }
+    }
+    print_message("  bk_com_eq7_in_sole vs bk_fk: largest difference %.3g m over 10^5 postures\n", worst);
+    assert_true(worst <= 1e-6);
+    {
+        bk_real q[BK_NUM_JOINTS];
+        zero_q(q);
+        assert_vec_near(bk_com_eq7_in_sole(NULL, q, BK_FOOT_LEFT), 0, 0, 0, 0);
+        assert_vec_near(bk_com_eq7_in_sole(&bk_robot_nao_v5, NULL, BK_FOOT_LEFT), 0, 0, 0, 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -284,7 +326,7 @@ int main(void)
         cmocka_unit_test(test_fk_zero_pose),        cmocka_unit_test(test_com_zero_pose_by_hand),
         cmocka_unit_test(test_fk_bent_leg_by_hand), cmocka_unit_test(test_hip_yaw_pitch_axis),
         cmocka_unit_test(test_fk_mirror_symmetry),  cmocka_unit_test(test_fk_bad_input),
-        cmocka_unit_test(test_point_in_sole),
+        cmocka_unit_test(test_point_in_sole),       cmocka_unit_test(test_com_in_sole_equals_fk),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
