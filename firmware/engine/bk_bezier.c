@@ -13,16 +13,9 @@ static bk_real bk_bezier_param(bk_real t)
 
 bk_vec3 bk_bezier_eq1_value(const bk_vec3 p[4], bk_real t)
 {
-    const bk_real u = BK_R(1.0) - bk_bezier_param(t);
-    const bk_real s = BK_R(1.0) - u;
-    /* Bernstein weights C(3,i) t^i (1-t)^(3-i). */
-    const bk_real b0 = bk_mul(bk_mul(u, u), u);
-    const bk_real b1 = bk_mul(bk_mul(bk_mul(BK_R(3.0), s), u), u);
-    const bk_real b2 = bk_mul(bk_mul(bk_mul(BK_R(3.0), s), s), u);
-    const bk_real b3 = bk_mul(bk_mul(s, s), s);
-    return bk_v3_add(bk_v3_add(bk_v3_add(bk_v3_scale(p[0], b0), bk_v3_scale(p[1], b1)),
-                               bk_v3_scale(p[2], b2)),
-                     bk_v3_scale(p[3], b3));
+    bk_real w[4];
+    bk_bezier_eq1_weights(t, w);
+    return bk_bezier_eq1_sum(p, w);
 }
 
 bk_vec3 bk_bezier_eq1_derivative(const bk_vec3 p[4], bk_real t)
@@ -42,8 +35,8 @@ bk_vec3 bk_bezier_eq6_p1(bk_vec3 p2_prev, bk_vec3 p3_prev, bk_real dt_prev_s, bk
 {
     /* Durations come validated from the motion; a non-positive one here would divide by zero,
      * so fall back to "start at rest" (Q1 = P3), which is still continuous in position. */
-    if (!(dt_prev_s > BK_EPS) || !(dt_next_s > BK_EPS) || !bk_is_sane(dt_prev_s) ||
-        !bk_is_sane(dt_next_s))
+    bk_real ratio;
+    if (!bk_bezier_eq6_ratio(dt_prev_s, dt_next_s, &ratio))
         return p3_prev;
-    return bk_v3_add(p3_prev, bk_v3_scale(bk_v3_sub(p3_prev, p2_prev), bk_div(dt_next_s, dt_prev_s)));
+    return bk_bezier_eq6_p1_of_ratio(p2_prev, p3_prev, ratio);
 }

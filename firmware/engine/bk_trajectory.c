@@ -40,8 +40,33 @@ int bk_trajectory_init(bk_trajectory *tr, const bk_motion *m, const bk_vec3 star
     return 0;
 }
 
+/* Equation 6's ratio for the curves of phase (0: phase 0, or a bad duration: Q1 = P3). */
+static inline int bk_traj_eq6_ratio(const bk_trajectory *tr, int phase, bk_real *ratio)
+{
+    *ratio = BK_R(1.0);
+    return phase > 0 && bk_bezier_eq6_ratio(tr->duration_s[phase - 1], tr->duration_s[phase], ratio);
+}
+
+/* The four control points of (phase, limb), both valid; eq6/ratio from bk_traj_eq6_ratio. */
+static inline void bk_traj_points(const bk_trajectory *tr, int phase, int limb, int eq6, bk_real ratio,
+                           bk_vec3 p[4])
+{
+    if (phase == 0) {
+        /* The kick starts at rest from wherever the robot stands. */
+        p[0] = tr->start[limb];
+        p[1] = tr->start[limb];
+    } else {
+        p[0] = tr->p3[phase - 1][limb];
+        p[1] = eq6 ? bk_bezier_eq6_p1_of_ratio(tr->p2[phase - 1][limb], p[0], ratio) : p[0];
+    }
+    p[2] = tr->p2[phase][limb];
+    p[3] = tr->p3[phase][limb];
+}
+
 int bk_trajectory_control_points(const bk_trajectory *tr, int phase, int limb, bk_vec3 p[4])
 {
+    bk_real ratio;
+    int eq6;
     if (p == NULL)
         return -1;
     if (!bk_traj_ok(tr) || phase < 0 || phase >= tr->num_phases || limb < 0 ||
@@ -49,17 +74,8 @@ int bk_trajectory_control_points(const bk_trajectory *tr, int phase, int limb, b
         p[0] = p[1] = p[2] = p[3] = bk_traj_zero();
         return -1;
     }
-    if (phase == 0) {
-        /* The kick starts at rest from wherever the robot stands. */
-        p[0] = tr->start[limb];
-        p[1] = tr->start[limb];
-    } else {
-        p[0] = tr->p3[phase - 1][limb];
-        p[1] = bk_bezier_eq6_p1(tr->p2[phase - 1][limb], tr->p3[phase - 1][limb],
-                                tr->duration_s[phase - 1], tr->duration_s[phase]);
-    }
-    p[2] = tr->p2[phase][limb];
-    p[3] = tr->p3[phase][limb];
+    eq6 = bk_traj_eq6_ratio(tr, phase, &ratio);
+    bk_traj_points(tr, phase, limb, eq6, ratio, p);
     return 0;
 }
 
@@ -92,8 +108,8 @@ int bk_trajectory_apply_dynamic_point(bk_trajectory *tr, const bk_dynamic_point 
 int bk_trajectory_sample_phase(const bk_trajectory *tr, int phase, bk_real t_s,
                                bk_vec3 pos[BK_NUM_LIMBS], bk_vec3 vel[BK_NUM_LIMBS])
 {
-    int l;
-    bk_real dur, u;
+    int l, eq6;
+    bk_real dur, u, w[4], ratio;
     if (!bk_traj_ok(tr) || phase < 0 || phase >= tr->num_phases) {
         for (l = 0; l < BK_NUM_LIMBS; ++l) {
             if (pos != NULL)
@@ -110,11 +126,13 @@ int bk_trajectory_sample_phase(const bk_trajectory *tr, int phase, bk_real t_s,
         t_s = dur;
     /* Durations are >= BK_MIN_PHASE_DURATION_S (checked in init), so the division is safe. */
     u = bk_div(t_s, dur);
+    bk_bezier_eq1_weights(u, w); /* the same for all six curves, and so is eq. 6's ratio */
+    eq6 = bk_traj_eq6_ratio(tr, phase, &ratio);
     for (l = 0; l < BK_NUM_LIMBS; ++l) {
         bk_vec3 p[4];
-        (void)bk_trajectory_control_points(tr, phase, l, p);
+        bk_traj_points(tr, phase, l, eq6, ratio, p);
         if (pos != NULL)
-            pos[l] = bk_bezier_eq1_value(p, u);
+            pos[l] = bk_bezier_eq1_sum(p, w);
         if (vel != NULL) /* d/dt = d/du / duration */
             vel[l] = bk_v3_scale(bk_bezier_eq1_derivative(p, u), bk_div(BK_R(1.0), dur));
     }
