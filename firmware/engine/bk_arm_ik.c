@@ -18,15 +18,12 @@ static bk_real limit_excess(const bk_robot_model *rm, int j, bk_real v)
     return v < rm->joint_min[j] ? rm->joint_min[j] - v : (v > rm->joint_max[j] ? v - rm->joint_max[j] : BK_R(0.0));
 }
 
-/* Angle of a vector in the x-z plane as Ry sees it: Ry(a) adds a to atan2(-z, x). */
-static bk_real xz_angle(bk_vec3 v) { return bk_atan2(-v.z, v.x); }
-
 int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM_JOINTS],
               bk_ik_report *rep)
 {
-    bk_real sy, ey, lu, e, lf, lus, es, lfs, ns, sq, two_lu_lf, mag_lo, mag_hi, dmin, dmax, n, er, rho, psi, s_arg, asn, t_angle;
+    bk_real sy, ey, lu, e, lf, lus, es, lfs, ns, sq, two_lu_lf, mag_lo, mag_hi, dmin, dmax, n, er, rho, psi, s_arg, asn;
     bk_real best_sr = BK_R(0.0), best_sp = BK_R(0.0), best_excess = BK_R(0.0);
-    bk_vec3 shoulder, t, v;
+    bk_vec3 shoulder, t, ts, v;
     int j0, flags = 0, k;
 
     if (rm == NULL || q == NULL || (side != BK_FOOT_LEFT && side != BK_FOOT_RIGHT))
@@ -91,13 +88,16 @@ int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM
     asn = bk_asin(s_arg);
 
     /* (Rz(sr) v).y = rho sin(sr + psi) = t.y: two roots; keep the one needing less clamping.
-     * ShoulderPitch turns w = Rz(sr) v onto t in the x-z plane; of w only x and z are needed
+     * ShoulderPitch turns w = Rz(sr) v onto t in the x-z plane (Ry(a) adds a to the angle
+     * atan2(-z, x)): the angle between them as one atan2 of their cross and dot products, in
+     * ARM_LEN_SCALE units (Q16.16 keeps the products' digits). Of w only x and z are needed
      * (w.z = v.z: Rz keeps z). */
-    t_angle = xz_angle(t);
+    ts = bk_v3_scale(t, ARM_LEN_SCALE);
     for (k = 0; k < 2; ++k) {
         bk_real sr = bk_wrap_angle(k == 0 ? asn - psi : BK_PI - asn - psi);
-        bk_vec3 w = bk_v3(bk_dot2(bk_cos(sr), v.x, -bk_sin(sr), v.y), BK_R(0.0), v.z);
-        bk_real sp = bk_wrap_angle(t_angle - xz_angle(w));
+        bk_real wx = bk_mul(bk_dot2(bk_cos(sr), v.x, -bk_sin(sr), v.y), ARM_LEN_SCALE);
+        bk_real wz = bk_mul(v.z, ARM_LEN_SCALE);
+        bk_real sp = bk_atan2(bk_dot2(ts.x, wz, -ts.z, wx), bk_dot2(ts.x, wx, ts.z, wz));
         bk_real excess = limit_excess(rm, j0, sp) + limit_excess(rm, j0 + 1, sr);
         if (k == 0 || excess < best_excess) {
             best_excess = excess;

@@ -207,7 +207,7 @@ static int leg_solve(const bk_robot_model *rm, int side, const bk_mat3 *hyp, bk_
     bk_vec3 h = bk_v3_scale(bk_m3_tmul_v3(&sole->rot, p), BK_R(-1.0)); /* hip in the foot frame */
     bk_real n = bk_v3_norm(h);
     bk_real dmax = t + b;
-    bk_real ns, kp, ar, ar2, c_ar, s_ar, hz, ap, beta, hr, hp;
+    bk_real ns, kp, ar, ar2, c_ar, s_ar, hx, hz, ap, beta, hr, hp;
     bk_real t00, t01, t02, t11, t12, t21, t22;
     bk_vec3 w, bv;
     int flags = 0, i;
@@ -244,7 +244,12 @@ static int leg_solve(const bk_robot_model *rm, int side, const bk_mat3 *hyp, bk_
     /* AnklePitch: angle from the shank-thigh vector w (ankle-pitch frame before the rotation)
      * to (h.x, hz); Ry(a) turns the angle atan2(-z, x) of a vector by +a. */
     w = bk_v3(bk_mul(-t, bk_sin(kp)), BK_R(0.0), b + bk_mul(t, bk_cos(kp)));
-    ap = bk_wrap_angle(bk_atan2(-w.z, w.x) - bk_atan2(-hz, h.x));
+    /* The difference of the two angles as one atan2 of the vectors' cross and dot products
+     * (in LEG_LEN_SCALE units, where Q16.16 keeps the products' digits). */
+    w = bk_v3_scale(w, LEG_LEN_SCALE);
+    hx = bk_mul(h.x, LEG_LEN_SCALE);
+    hz = bk_mul(hz, LEG_LEN_SCALE);
+    ap = bk_atan2(bk_dot2(hz, w.x, -hx, w.z), bk_dot2(hx, w.x, hz, w.z));
 
     /* Q = HYP^T R Rx(-ar) = Rx(hr) Ry(hp + kp + ap). Only its four entries that give hr and
      * the pitch sum are formed: T = HYP^T R (seven of its entries), then Q's columns 1 and 2
