@@ -4,6 +4,7 @@
 #   make bench-engine    cost of bk_engine_step over the forward kick: median / p99 ns per
 #                        frame, instructions per frame (callgrind, baseline subtracted),
 #                        sizeof(bk_engine)
+#   make check-bench-engine  (in make check) the bench's kick starts and runs, untimed
 
 golden-engine: $(BUILD)/host/tests/test_engine_golden
 	BK_GOLDEN_UPDATE=1 $(BUILD)/host/tests/test_engine_golden
@@ -39,6 +40,12 @@ bench-engine: $(BENCH_ENGINE) $(BUILD)/bench/bench_engine_nao-v6 $(BUILD)/bench/
 	    echo "bench-engine: $$v: instructions per bk_engine_step (callgrind) $$(( (ie - ib) / frames )) over $$frames frames (aim <= 20000)"; \
 	  done
 
+# make check runs the bench's kick once, untimed (it broke unseen when the planner's region
+# moved and its ball was refused): the figures stay in make bench.
+check-bench-engine: $(BENCH_ENGINE)
+	@out=$$($(BENCH_ENGINE) --count 1) && echo "check-bench-engine: the bench kick runs ($$out)"
+
 ALL_TARGETS += $(BENCH_ENGINE)
 BENCH_TARGETS += bench-engine
-.PHONY: golden-engine bench-engine
+CHECK_TARGETS += check-bench-engine
+.PHONY: golden-engine bench-engine check-bench-engine

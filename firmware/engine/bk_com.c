@@ -62,7 +62,7 @@ bk_vec3 bk_com_eq7_in_sole(const bk_robot_model *rm, const bk_real q[BK_NUM_JOIN
     bk_vec3 sum, sig, com = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
     bk_pose sole;
     bk_real m_total = BK_R(0.0), m;
-    com_cs cs[5];
+    com_cs cs[5], cs_hyp;
     int side, k;
     if (rm == NULL || q == NULL)
         return com;
@@ -75,6 +75,8 @@ bk_vec3 bk_com_eq7_in_sole(const bk_robot_model *rm, const bk_real q[BK_NUM_JOIN
     /* Torso (frame: HipOffsetZ above the hips, torso axes). */
     sum = bk_v3_scale(bk_v3_add(bk_v3(BK_R(0.0), BK_R(0.0), rm->hip_offset_z), rm->link_com[BK_LINK_TORSO]),
                       rm->link_mass[BK_LINK_TORSO]);
+
+    cs_hyp = com_cs_of(q, BK_J_HIP_YAW_PITCH); /* both pelvises turn by it */
 
     /* Head: neck (HeadYaw about z), head (HeadPitch about y, no offset). */
     cs[0] = com_cs_of(q, BK_J_HEAD_YAW);
@@ -135,7 +137,7 @@ bk_vec3 bk_com_eq7_in_sole(const bk_robot_model *rm, const bk_real q[BK_NUM_JOIN
         m += rm->link_mass[g + 1];
         sig = bk_v3_add(com_moment(rm, g), bk_rot_x_cs_v3(cs[0].c, cs[0].s, sig));
         m += rm->link_mass[g];
-        hyp = bk_hip_yaw_pitch_rot(side, bk_is_sane(q[BK_J_HIP_YAW_PITCH]) ? q[BK_J_HIP_YAW_PITCH] : BK_R(0.0));
+        hyp = bk_hip_yaw_pitch_rot_cs(side, cs_hyp.c, cs_hyp.s);
         hip = bk_v3(BK_R(0.0), bk_mul(sy, rm->hip_offset_y), BK_R(0.0));
         sum = bk_v3_add(sum, bk_v3_add(bk_v3_scale(hip, m), bk_m3_mul_v3(&hyp, sig)));
 

@@ -58,11 +58,16 @@ static fk_frame fk_child_z(const fk_frame *parent, bk_vec3 p, bk_real angle)
 
 bk_mat3 bk_hip_yaw_pitch_rot(int side, bk_real q)
 {
+    return bk_hip_yaw_pitch_rot_cs(side, bk_cos(q), bk_sin(q));
+}
+
+bk_mat3 bk_hip_yaw_pitch_rot_cs(int side, bk_real c, bk_real s)
+{
     /* Rotation by q about the URDF axis a = (0, 1/sqrt2, -1/sqrt2) (left) or (0, 1/sqrt2,
      * 1/sqrt2) (right), by Rodrigues' formula R = cos q I + (1 - cos q) a a^T + sin q [a]x,
      * written out (a_x = 0, a_y^2 = a_z^2 = 1/2, a_y a_z = -/+1/2). */
     const bk_real h = BK_R(0.70710678118654752);
-    bk_real c = bk_cos(q), s = bk_sin(q), k = bk_mul(BK_R(0.5), BK_R(1.0) - c);
+    bk_real k = bk_mul(BK_R(0.5), BK_R(1.0) - c);
     bk_real az = side == BK_FOOT_LEFT ? -h : h, ayz = side == BK_FOOT_LEFT ? -k : k;
     bk_mat3 r;
     r.m[0][0] = c;
@@ -84,6 +89,7 @@ static void fk_frames(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS],
                       fk_frame link_frame[BK_NUM_LINKS], bk_pose sole[2], bk_vec3 hand[2])
 {
     fk_frame torso, *neck = &link_frame[BK_LINK_NECK];
+    const bk_real hyp = angle_or_zero(q, BK_J_HIP_YAW_PITCH), c_hyp = bk_cos(hyp), s_hyp = bk_sin(hyp);
     int side;
 
     torso.p = bk_v3(BK_R(0.0), BK_R(0.0), rm->hip_offset_z); /* torso origin above the hips */
@@ -116,7 +122,7 @@ static void fk_frames(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS],
 
         /* Leg: pelvis, hip, thigh, tibia, ankle pitch, foot. */
         g[0].p = bk_v3(BK_R(0.0), bk_mul(sy, rm->hip_offset_y), BK_R(0.0));
-        g[0].r = bk_hip_yaw_pitch_rot(side, angle_or_zero(q, BK_J_HIP_YAW_PITCH));
+        g[0].r = bk_hip_yaw_pitch_rot_cs(side, c_hyp, s_hyp);
         g[1] = fk_child_x(&g[0], g[0].p, angle_or_zero(q, j_hr));
         g[2] = fk_child_y(&g[1], g[1].p, angle_or_zero(q, j_hr + 1));
         g[3] = fk_child_y(&g[2], fk_move_z(&g[2], -rm->thigh_length), angle_or_zero(q, j_hr + 2));

@@ -40,8 +40,10 @@ typedef struct {
  * joints). Returns 0, or -1 (out untouched) when an argument is NULL. */
 int bk_fk(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_fk_result *out);
 
-/* The HipYawPitch rotation of one side (enum bk_foot) by q rad, about the URDF's axis. */
+/* The HipYawPitch rotation of one side (enum bk_foot) by q rad, about the URDF's axis; the _cs
+ * form from c = cos q, s = sin q (both sides share them). */
 bk_mat3 bk_hip_yaw_pitch_rot(int side, bk_real q);
+bk_mat3 bk_hip_yaw_pitch_rot_cs(int side, bk_real c, bk_real s);
 
 /* Equation 7: com = sum(part_i * m_i) / m_total over all bodies, robot frame. The origin for
  * a NULL argument. */

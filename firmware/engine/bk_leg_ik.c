@@ -291,7 +291,7 @@ int bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose 
 {
     bk_pose target[2];
     int flags[2] = {0, 0};
-    bk_real out[2][5], hyp, hyp_c, dmin[2], residual = BK_R(0.0);
+    bk_real out[2][5], hyp, hyp_c, c_hyp, s_hyp, dmin[2], residual = BK_R(0.0);
     bk_mat3 hyp_rot[2];
     int side, other, unsolvable, i;
 
@@ -309,8 +309,10 @@ int bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose 
     /* The master fixes the shared joint; if the joint limit bites, the master's yaw gives. */
     hyp = shared_hip_yaw_pitch(rm, yaw_master, target);
     hyp_c = bk_clamp(hyp, rm->joint_min[BK_J_HIP_YAW_PITCH], rm->joint_max[BK_J_HIP_YAW_PITCH]);
-    hyp_rot[BK_FOOT_LEFT] = bk_hip_yaw_pitch_rot(BK_FOOT_LEFT, hyp_c);
-    hyp_rot[BK_FOOT_RIGHT] = bk_hip_yaw_pitch_rot(BK_FOOT_RIGHT, hyp_c);
+    c_hyp = bk_cos(hyp_c);
+    s_hyp = bk_sin(hyp_c);
+    hyp_rot[BK_FOOT_LEFT] = bk_hip_yaw_pitch_rot_cs(BK_FOOT_LEFT, c_hyp, s_hyp);
+    hyp_rot[BK_FOOT_RIGHT] = bk_hip_yaw_pitch_rot_cs(BK_FOOT_RIGHT, c_hyp, s_hyp);
     if (bk_fabs(hyp_c - hyp) > LEG_LIMIT_TOL_RAD) {
         bk_real dm = yaw_fit(rm, yaw_master, &hyp_rot[yaw_master], &target[yaw_master], &unsolvable);
         turn_yaw(&target[yaw_master], dm);
