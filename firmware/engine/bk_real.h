@@ -183,14 +183,14 @@ static inline bk_real bk_sqrt(bk_real a) { return sqrtf(a); }
 static inline bk_real bk_sin(bk_real a) { return sinf(a); }
 static inline bk_real bk_cos(bk_real a) { return cosf(a); }
 static inline bk_real bk_tan(bk_real a) { return tanf(a); }
-/* atan2 of our own (issue 12: glibc's atan2f, ~120 instructions a call through its wrapper,
- * was the largest libm cost of a frame, 25 calls; this is ~40). The reduction of the fixed
+/* atan2 of our own (issue 12: glibc's atan2f, ~130 instructions a call through its wrapper,
+ * was the largest libm cost of a frame, 25 calls; this is ~50, callgrind). The reduction of the fixed
  * build's (bk_real_fix16.c): r = min / max of |y|, |x| in [0, 1]; above tan(pi/8) atan(r) =
  * pi/4 + atan((r - 1) / (r + 1)); atan on [-tan(pi/8), tan(pi/8)] is r + r^3 P(r^2), P of
  * degree 4 fitted for the smallest absolute error (2e-10 rad, far below float's 6e-8 relative
  * step); the quadrant from the signs, pi/4, pi/2 and pi as float plus the rest. Within 3 ulp
- * of the exact atan2 (tests/unit/test_kinematics_fk.c, over 10^6 random pairs; glibc's is
- * within 1); the same code everywhere (the 32-bit and 64-bit glibc atan2f round differently).
+ * of the exact atan2 (2.04 ulp over 10^6 random pairs, tests/unit/test_real.c; glibc's is
+ * within 1.4); the same code everywhere (the 32-bit and 64-bit glibc atan2f round differently).
  * Zeros, NaN, inf and values beyond BK_REAL_SANE_MAX go to atan2f (its signed zeros and
  * infinities exactly). */
 static inline bk_real bk_atan2(bk_real y, bk_real x)
