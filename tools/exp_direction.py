@@ -30,7 +30,8 @@ ROOT = sil_run.ROOT
 MOTION_TOOL = os.path.join(ROOT, "build", "bin", "bezkick-motion")
 CONFIG = {
     # "kick": the firmware's motion choice (bezkickd: kick_long within 30 deg of straight
-    # ahead, kick_forward beyond); the region comes from the chosen motion's file.
+    # ahead unless inward, kick_inside inward 17.5-67.5 deg, kick_cross inward beyond,
+    # kick_forward outward beyond 30 deg); the region comes from the chosen motion's file.
     "motion": "kick",
     "targets_deg": list(range(-90, 91, 15)),
     "feet": ["right", "left"],
@@ -56,19 +57,29 @@ OUTSIDE = [("behind", (-0.10, -0.05)), ("beside the foot", (0.05, -0.14)), ("too
 
 
 LONG_MAX_DEG = 30.0  # bk_kick_planner.h BK_KICK_LONG_MAX_DIRECTION_RAD
+INSIDE_MIN_DEG = 17.5  # bk_kick_planner.h BK_KICK_INSIDE_MIN_DIRECTION_RAD
+CROSS_MIN_DEG = 67.5  # bk_kick_planner.h BK_KICK_CROSS_MIN_DIRECTION_RAD
 
 
-def motion_for(motion, target_deg):
-    """The motion file a request runs: "kick" lets the firmware choose (as bk_kick_choose_motion)."""
+def motion_for(motion, target_deg, foot=None):
+    """The motion file a request runs: "kick" lets the firmware choose (as
+    bk_kick_choose_motion_foot: inward, i.e. to the left for the right foot and to the right
+    for the left foot, kick_inside beyond 17.5 deg and kick_cross beyond 67.5 deg; otherwise
+    kick_long within 30 deg of straight ahead and kick_forward beyond)."""
     if motion != "kick":
         return motion
+    inward = target_deg if foot == "right" else -target_deg if foot == "left" else 0.0
+    if inward > CROSS_MIN_DEG:
+        return "kick_cross"
+    if inward > INSIDE_MIN_DEG:
+        return "kick_inside"
     return "kick_long" if abs(target_deg) <= LONG_MAX_DEG + 1e-9 else "kick_forward"
 
 
 def region(motion, foot, target_deg, tool=MOTION_TOOL):
     """The planner's region for one direction: dict(kick_position, stand_yaw, back, forward,
     side) or None when the direction is refused (then 'reason' says why)."""
-    path = os.path.join(ROOT, "motions", motion_for(motion, target_deg) + ".json")
+    path = os.path.join(ROOT, "motions", motion_for(motion, target_deg, foot) + ".json")
     argv = [tool, "region", path, "--direction", "%.9f" % target_deg]
     if foot == "left":
         argv.append("--mirror")
@@ -82,14 +93,37 @@ def region(motion, foot, target_deg, tool=MOTION_TOOL):
             "forward": float(vals["forward"]), "side": float(vals["side"])}
 
 
+# Where nao_sim can put a ball (sim_host/nao_sim.cpp: at least 1 mm clear of both feet at the
+# rest pose; its ball radius is 33.5 mm): the stand pose's sole outlines (bk_robot_model: toe
+# 114, heel 48, inner 38, outer 48 mm; feet at y = +-0.05 m), 0.5 mm more to spare.
+SOLE_FRONT, SOLE_BACK, SOLE_INNER, SOLE_OUTER, FOOT_Y = 0.114, 0.048, 0.038, 0.048, 0.05
+BALL_FOOT_CLEARANCE_M = 0.0335 + 0.001 + 0.0005
+
+
+def clear_of_feet(x, y):
+    """True when a ball at (x, y) keeps BALL_FOOT_CLEARANCE_M from both stand-pose soles."""
+    for y0, lo, hi in ((FOOT_Y, FOOT_Y - SOLE_INNER, FOOT_Y + SOLE_OUTER),
+                       (-FOOT_Y, -FOOT_Y - SOLE_OUTER, -FOOT_Y + SOLE_INNER)):
+        dx = max(-SOLE_BACK - x, 0.0, x - SOLE_FRONT)
+        dy = max(lo - y, 0.0, y - hi)
+        if math.hypot(dx, dy) < BALL_FOOT_CLEARANCE_M:
+            return False
+    return True
+
+
 def sample_ball(reg, target_deg, rng, fraction=1.0):
     """A ball uniform over the region's box shrunk to fraction about its centre (kick frame:
-    u along the target, v across)."""
-    u = rng.uniform(-reg["back"] * fraction, reg["forward"] * fraction)
-    v = rng.uniform(-reg["side"] * fraction, reg["side"] * fraction)
+    u along the target, v across), redrawn (up to 50 times) where it would overlap a foot of
+    the stand pose: the inward kicks' boxes reach the feet, and nao_sim cannot place a ball
+    there (a draw that is clear is kept, so cells clear of the feet draw as before)."""
     th = math.radians(target_deg)
-    x = reg["kick_position"][0] + u * math.cos(th) - v * math.sin(th)
-    y = reg["kick_position"][1] + u * math.sin(th) + v * math.cos(th)
+    for _ in range(50):
+        u = rng.uniform(-reg["back"] * fraction, reg["forward"] * fraction)
+        v = rng.uniform(-reg["side"] * fraction, reg["side"] * fraction)
+        x = reg["kick_position"][0] + u * math.cos(th) - v * math.sin(th)
+        y = reg["kick_position"][1] + u * math.sin(th) + v * math.cos(th)
+        if clear_of_feet(x, y):
+            break
     return (round(x, 6), round(y, 6))
 
 

@@ -101,6 +101,8 @@
 #define BK_PLAN_YAW_ITERATIONS 12
 #define BK_PLAN_YAW_TOL_RAD BK_R(0.005)
 #define BK_PLAN_MAX_YAW_PHASES 6
+/* Samples per phase of the side kicks' path check (path_gap_fine). */
+#define BK_PLAN_PATH_STEPS 4
 
 typedef struct {
     const bk_robot_model *rm;
@@ -289,6 +291,14 @@ static bk_real yaw_residual(const bk_plan_ctx *c, int k, bk_vec3 t, bk_real thet
     return rep.yaw_residual_rad;
 }
 
+/* 1 for a side kick: the striking face is the foot's inner or outer side (face near
+ * +-pi/2), not the toe or the heel. */
+static int side_face(const bk_plan_ctx *c)
+{
+    const bk_real a = bk_fabs(c->face);
+    return a > BK_R(0.7854) && a < BK_R(2.3562); /* between 45 and 135 deg */
+}
+
 /* Step 2: s with d(s) = 0 at the contact pose for the turn theta (= rot): the contact target
  * of the nominal ball, or *fixed when given (the second pass, with the target as planned).
  * Returns 0 or -1. */
@@ -410,6 +420,42 @@ static bk_real path_gap(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real sh
     return gap - BK_PLAN_BALL_RADIUS_M;
 }
 
+/* Side kicks: the same path as path_gap, sampled finer (BK_PLAN_PATH_STEPS per phase, pose,
+ * yaw and stand yaw interpolated linearly). The foot turns toes out by up to 72 deg while it
+ * lifts, and its outer front corner sweeps outward by up to 6 cm: in SIL a ball within about
+ * 1 cm of that arc was knocked outward before the strike (inward 30 deg: balls 7-10 mm nearer
+ * the stand-pose foot than the region's centre then went to -90..-100 deg). The region's
+ * centre keeps the ball clearance plus half the box's side from it (step 5), so that the
+ * box's near half is clear too. */
+static bk_real path_gap_fine(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift, bk_vec3 b)
+{
+    bk_vec3 prev_p;
+    bk_real prev_yaw, prev_s, gap = BK_R(1.0);
+    int k, i;
+    if (c->first > 0) {
+        prev_p = c->m->phases[c->first - 1].p3[c->kpos];
+        prev_yaw = c->m->phases[c->first - 1].p3[c->krot].z;
+    } else {
+        prev_p = c->m->phases[c->m->num_phases - 1].p3[c->kpos];
+        prev_yaw = c->m->phases[c->m->num_phases - 1].p3[c->krot].z;
+    }
+    prev_s = BK_R(0.0);
+    for (k = c->first; k < c->contact; ++k) {
+        const bk_vec3 p = turned_target(c, k, rot, s, shift);
+        const bk_real yaw = c->m->phases[k].p3[c->krot].z + rot + s;
+        for (i = 1; i <= BK_PLAN_PATH_STEPS; ++i) {
+            const bk_real f = bk_div(bk_from_int(i), bk_from_int(BK_PLAN_PATH_STEPS));
+            const bk_vec3 q = bk_v3_add(prev_p, bk_v3_scale(bk_v3_sub(p, prev_p), f));
+            const bk_real qyaw = prev_yaw + bk_mul(f, yaw - prev_yaw), qs = prev_s + bk_mul(f, s - prev_s);
+            gap = bk_min(gap, outline_distance(c->rm, c->kf, q, qyaw, to_phase(c, k, qs, b)));
+        }
+        prev_p = p;
+        prev_yaw = yaw;
+        prev_s = s;
+    }
+    return gap - BK_PLAN_BALL_RADIUS_M;
+}
+
 int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m)
 {
     (void)distance_m;
@@ -417,6 +463,35 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m)
         return BK_KICK_CHOICE_TURN;
     return bk_fabs(bk_wrap_angle(direction_rad)) <= BK_KICK_LONG_MAX_DIRECTION_RAD
                ? BK_KICK_CHOICE_LONG : BK_KICK_CHOICE_TURN;
+}
+
+int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot)
+{
+    const int choice = bk_kick_choose_motion(direction_rad, distance_m);
+    bk_real th;
+    if (!bk_is_sane(direction_rad))
+        return choice;
+    th = bk_wrap_angle(direction_rad);
+    /* Inward: to the left (+) for the right foot, to the right (-) for the left foot. */
+    if (kicking_foot == BK_FOOT_LEFT)
+        th = -th; /* the left foot's inward is the right foot's mirrored */
+    else if (kicking_foot != BK_FOOT_RIGHT)
+        return choice;
+    if (th > BK_KICK_CROSS_MIN_DIRECTION_RAD)
+        return BK_KICK_CHOICE_CROSS;
+    if (th > BK_KICK_INSIDE_MIN_DIRECTION_RAD)
+        return BK_KICK_CHOICE_INSIDE;
+    return choice;
+}
+
+const char *bk_kick_choice_name(int choice)
+{
+    switch (choice) {
+    case BK_KICK_CHOICE_LONG: return "kick_long";
+    case BK_KICK_CHOICE_INSIDE: return "kick_inside";
+    case BK_KICK_CHOICE_CROSS: return "kick_cross";
+    default: return "kick_forward";
+    }
 }
 
 const char *bk_kick_plan_refusal_text(int refusal)
@@ -428,6 +503,7 @@ const char *bk_kick_plan_refusal_text(int refusal)
     case BK_PLAN_REFUSE_TOO_FAR: return "ball too far ahead for the kick";
     case BK_PLAN_REFUSE_SIDEWAYS: return "ball too far sideways of the kick line";
     case BK_PLAN_REFUSE_DIRECTION: return "direction beyond the foot's yaw range";
+    case BK_PLAN_REFUSE_STANDING_FOOT: return "the standing foot blocks the side kick's sweep";
     default: return "unknown refusal";
     }
 }
@@ -532,6 +608,12 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
     rot = bk_wrap_angle(theta - c.face);
     inf.swing_fraction = swing;
     inf.foot_yaw_rad = rot;
+    if (side_face(&c) && bk_fabs(rot) > BK_PLAN_SIDE_MAX_TURN_RAD) {
+        inf.refusal = BK_PLAN_REFUSE_DIRECTION;
+        if (info != NULL)
+            *info = inf;
+        return BK_PLAN_REFUSED;
+    }
     /* Two passes: the second solves s for the contact target the first one planned (after
      * the shift, the ball offset and the reach clamp), so the yaw is exact where the foot
      * really meets the ball. */
@@ -546,6 +628,12 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
     }
     inf.stand_yaw_rad = s;
     shift = foot_shift(&c, rot, s);
+    if (side_face(&c) && shift > BK_PLAN_SIDE_MAX_SHIFT_M) {
+        inf.refusal = BK_PLAN_REFUSE_STANDING_FOOT;
+        if (info != NULL)
+            *info = inf;
+        return BK_PLAN_REFUSED;
+    }
 
     /* Step 4/5: the region's centre and the ball's place in it. */
     nb_c = to_phase(&c, c.contact, BK_R(0.0), m->nominal_ball);
@@ -560,14 +648,29 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
         const bk_vec3 step = bk_v3(bk_mul(BK_R(0.002), bk_cos(theta)), bk_mul(BK_R(0.002), bk_sin(theta)), BK_R(0.0));
         int i;
         for (i = 0; i < 20 && (stand_gap(&c, bnom) < BK_PLAN_STAND_CLEARANCE_M ||
-                               path_gap(&c, rot, s, shift, bnom) < BK_PLAN_BALL_CLEARANCE_M); ++i)
+                               path_gap(&c, rot, s, shift, bnom) < BK_PLAN_BALL_CLEARANCE_M ||
+                               (side_face(&c) && path_gap_fine(&c, rot, s, shift, bnom) <
+                                                     BK_PLAN_BALL_CLEARANCE_M + bk_mul(BK_R(0.5), BK_PLAN_REGION_SIDE_M))); ++i)
             bnom = bk_v3_add(bnom, step);
+        if (stand_gap(&c, bnom) < BK_R(0.0)) {
+            /* Still on a foot of the stand pose: no ball can lie at this kick position. */
+            inf.refusal = side_face(&c) ? BK_PLAN_REFUSE_STANDING_FOOT : BK_PLAN_REFUSE_DIRECTION;
+            inf.kick_position = bnom;
+            if (info != NULL)
+                *info = inf;
+            return BK_PLAN_REFUSED;
+        }
     }
     /* Turned kicks (SIL, calibrated sim): a ball on the near half of the region (more than
      * about 5 mm behind its centre) was met early by the turning toe and squeezed backwards
      * in 2 of 5 trials at -60..-90 deg; 8-10 mm beyond the centre it was kicked cleanly. So the
      * centre advances and the back edge shrinks with |sin(turn)|. */
     back = BK_PLAN_REGION_BACK_M - bk_mul(BK_PLAN_TURN_BACK_CUT_M, bk_fabs(bk_sin(rot)));
+    if (side_face(&c))
+        /* A side kick's sweep starts at the leg's lean limit just beside the ball: 20 mm nearer
+         * than the centre, the unturned cross kick (90 deg) sent the ball to 52 deg; 10 mm
+         * nearer it kicked within 3 deg, at 60 deg within 7 (SIL, no perception noise). */
+        back = BK_PLAN_REGION_BACK_M - BK_PLAN_TURN_BACK_CUT_M;
     bnom = bk_v3_add(bnom, bk_v3_scale(bk_v3(bk_cos(theta), bk_sin(theta), BK_R(0.0)),
                                        bk_mul(BK_PLAN_TURN_ADVANCE_M, bk_fabs(bk_sin(rot)))));
     inf.kick_position = bnom;

@@ -2,7 +2,10 @@
  * the authored curves; a turned kick turns the FOOT (its yaw over the ground, through the
  * shared HipYawPitch, equals the direction at contact, checked with the real IK and FK);
  * the region and its refusal reasons; the clamp flags only with an amount; the ball clearance
- * of wind-ups; bad input; the mirrored motion planning the mirror image. */
+ * of wind-ups; bad input; the mirrored motion planning the mirror image. And
+ * motions/kick_inside.json, the inside-of-foot kick for inward directions: the motion choice
+ * by foot, its striking face (the inner side looks along the target), its region and the
+ * side-kick refusals (turned too far out; the standing foot in the way). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -20,7 +23,7 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-static bk_motion g_kick, g_left;
+static bk_motion g_kick, g_left, g_inside, g_inside_left, g_cross, g_cross_left;
 
 static int setup(void **state)
 {
@@ -29,6 +32,12 @@ static int setup(void **state)
     if (bk_motion_load_file("motions/kick_forward.json", &g_kick, err, sizeof err) != 0)
         fail_msg("%s", err);
     bk_motion_mirror(&g_left, &g_kick);
+    if (bk_motion_load_file("motions/kick_inside.json", &g_inside, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    bk_motion_mirror(&g_inside_left, &g_inside);
+    if (bk_motion_load_file("motions/kick_cross.json", &g_cross, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    bk_motion_mirror(&g_cross_left, &g_cross);
     return 0;
 }
 
@@ -401,6 +410,175 @@ static void test_other_robot_models_plan(void **state)
                               &info) & (BK_PLAN_REFUSED | BK_PLAN_BAD_INPUT));
 }
 
+static void test_motion_choice_by_foot(void **state)
+{
+    (void)state;
+    /* Inward beyond 17.5 deg (across the body): the inside kick; outward: the turned toe kick. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(20 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(17 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-20 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(65 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
+    /* Near sideways inward: the cross-body pass over the standing foot. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(70 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_CROSS);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_INSIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(60 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_TURN);
+    /* Near straight ahead the long kick for either foot and either side. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(29 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(0.0), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-17 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-29 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_INSIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(2 * PI + 45 * DEG), 0.0f, BK_FOOT_RIGHT),
+                     BK_KICK_CHOICE_INSIDE); /* wrapped */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)NAN, 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_INSIDE), "kick_inside");
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_CROSS), "kick_cross");
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_LONG), "kick_long");
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_TURN), "kick_forward");
+}
+
+static void test_inside_kick_strikes_with_the_inner_side(void **state)
+{
+    static const double dirs[] = {18, 20, 30, 40, 45, 50, 60, 65};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
+        bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS], q[BK_MAX_DYNAMIC_POINTS];
+        bk_kick_plan_info info, linfo;
+        const double th = dirs[i] * DEG;
+        const bk_vec3 b = kick_position(&g_inside, th);
+        const bk_dynamic_point *pos;
+        int n = 0, m = 0, k;
+        assert_false(plan(&g_inside, b, th, p, &n, &info) & BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_OK);
+        assert_true(n > 0);
+        /* The inner side (+y of the right sole) looks along theta: the foot turns toes out by
+         * 90 deg - theta over the ground. */
+        assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
+        /* A side kick's region reaches 8 mm back of its centre, whatever the turn. */
+        assert_true(fabs((double)info.back_m - 0.008) < 1e-5);
+        /* The kick position keeps the ball's radius from the stand pose's kicking foot: in
+         * front of its toe (114 mm) or beyond its outer side (48 mm from y = -0.05), so a ball
+         * can be put there. */
+        assert_true((double)b.x > 0.114 + 0.0325 || (double)b.y < -0.05 - 0.048 - 0.0325);
+        /* The contact target's P2 turns with the leg (direction = kicking yaw in the torso). */
+        pos = find(p, n, 3, BK_LIMB_RIGHT_FOOT_POS);
+        assert_non_null(pos);
+        assert_true(fabs((double)(pos->direction_rad - (info.foot_yaw_rad + info.stand_yaw_rad))) < 1e-5);
+        /* The mirrored motion kicks the mirror image with the left foot. */
+        assert_false(plan(&g_inside_left, bk_v3(b.x, -b.y, b.z), -th, q, &m, &linfo) & BK_PLAN_REFUSED);
+        assert_int_equal(m, n);
+        assert_true(fabs((double)(linfo.kick_position.x - info.kick_position.x)) < 1e-4);
+        assert_true(fabs((double)(linfo.kick_position.y + info.kick_position.y)) < 1e-4);
+        for (k = 0; k < n; ++k) {
+            assert_int_equal(q[k].phase, p[k].phase);
+            assert_true(fabs((double)(q[k].target.x - p[k].target.x)) < 1e-4);
+            assert_true(fabs((double)(q[k].target.y + p[k].target.y)) < 1e-4);
+        }
+        /* The region around it: too far ahead and too far sideways (toward the toe; toward the
+         * heel the ball would touch the stand pose's feet first) are refused. */
+        assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.03f * (float)cos(th), b.y + 0.03f * (float)sin(th), b.z),
+                              th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_FAR);
+        assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.03f * (float)sin(th), b.y - 0.03f * (float)cos(th), b.z),
+                              th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_SIDEWAYS);
+    }
+}
+
+static void test_inside_kick_refusals(void **state)
+{
+    static const double turned_too_far[] = {10, 15, 17};
+    static const double blocked[] = {70, 75, 90};
+    bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
+    bk_kick_plan_info info;
+    size_t i;
+    int n = 7;
+    (void)state;
+    /* Inward below 17.5 deg the foot would turn out by more than 72.5 deg: beyond the side
+     * kick's turn (or the HipYawPitch range). */
+    for (i = 0; i < sizeof turned_too_far / sizeof turned_too_far[0]; ++i) {
+        const double th = turned_too_far[i] * DEG;
+        assert_int_equal(plan(&g_inside, g_inside.nominal_ball, th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_DIRECTION);
+        assert_int_equal(n, 0);
+        assert_int_equal(plan(&g_inside_left, bk_v3(g_inside.nominal_ball.x, -g_inside.nominal_ball.y,
+                                                    g_inside.nominal_ball.z), -th, p, &n, &info),
+                         BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_DIRECTION);
+    }
+    /* Near sideways the unturned sweep would have to pass in front of the standing toe. */
+    for (i = 0; i < sizeof blocked / sizeof blocked[0]; ++i) {
+        const double th = blocked[i] * DEG;
+        assert_int_equal(plan(&g_inside, g_inside.nominal_ball, th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
+        assert_int_equal(n, 0);
+        assert_int_equal(plan(&g_inside_left, bk_v3(g_inside.nominal_ball.x, -g_inside.nominal_ball.y,
+                                                    g_inside.nominal_ball.z), -th, p, &n, &info),
+                         BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
+    }
+    /* The region's centre keeps clear of the arc the lifting foot's toe sweeps while it turns
+     * out: at 30 deg, the ball that SIL knocked to -90 deg with the centre next to the arc,
+     * (0.1115, -0.138), now lies behind the region (against the foot), while the new centre
+     * is accepted. */
+    {
+        const double th = 30 * DEG;
+        const bk_vec3 c = kick_position(&g_inside, th);
+        assert_false(plan(&g_inside, c, th, p, &n, &info) & BK_PLAN_REFUSED);
+        assert_int_equal(plan(&g_inside, bk_v3(0.1115f, -0.138f, c.z), th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_CLOSE);
+        assert_true((double)info.along_m < -0.015);
+    }
+    assert_string_equal(bk_kick_plan_refusal_text(BK_PLAN_REFUSE_STANDING_FOOT),
+                        "the standing foot blocks the side kick's sweep");
+    /* A ball behind the robot or against the toe is refused for the inside kick too. */
+    assert_int_equal(plan(&g_inside, bk_v3(-0.10f, -0.05f, -0.19f), 45 * DEG, p, &n, &info), BK_PLAN_REFUSED);
+    assert_int_equal(info.refusal, BK_PLAN_REFUSE_BEHIND);
+    assert_int_equal(plan(&g_inside, bk_v3(0.10f, -0.05f, -0.19f), 45 * DEG, p, &n, &info), BK_PLAN_REFUSED);
+    assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_CLOSE);
+}
+
+static void test_cross_kick_passes_over_the_standing_foot(void **state)
+{
+    static const double dirs[] = {70, 75, 80, 90};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
+        bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS], q[BK_MAX_DYNAMIC_POINTS];
+        bk_kick_plan_info info, linfo;
+        const double th = dirs[i] * DEG;
+        const bk_vec3 b = kick_position(&g_cross, th);
+        const bk_dynamic_point *pos;
+        int n = 0, m = 0;
+        /* kick_inside refuses these (its low sweep meets the standing foot), kick_cross plans
+         * them: its sweep runs above the standing foot's body, so nothing moves outward. */
+        assert_int_equal(plan(&g_inside, kick_position(&g_inside, 60 * DEG), th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
+        assert_false(plan(&g_cross, b, th, p, &n, &info) & BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_OK);
+        assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
+        pos = find(p, n, 3, BK_LIMB_RIGHT_FOOT_POS);
+        assert_non_null(pos);
+        /* The contact pose stays 4.5 cm above the standing sole (more than 4 cm: passes over). */
+        assert_true((double)(pos->target.z - g_cross.phases[3].p3[BK_LIMB_LEFT_FOOT_POS].z) > 0.04);
+        /* The ball lies in front of the standing toe, clear of it. */
+        assert_true((double)b.x > 0.114 + 0.0325);
+        assert_false(plan(&g_cross_left, bk_v3(b.x, -b.y, b.z), -th, q, &m, &linfo) & BK_PLAN_REFUSED);
+        assert_int_equal(m, n);
+        assert_true(fabs((double)(linfo.kick_position.y + info.kick_position.y)) < 1e-4);
+        /* A ball 3 cm beyond the region's front edge is too far. */
+        assert_int_equal(plan(&g_cross, bk_v3(b.x + 0.03f * (float)cos(th), b.y + 0.03f * (float)sin(th), b.z),
+                              th, p, &n, &info), BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_FAR);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -416,6 +594,10 @@ int main(void)
         cmocka_unit_test(test_motion_choice),
         cmocka_unit_test(test_kick_power_shortens_the_wind_up),
         cmocka_unit_test(test_other_robot_models_plan),
+        cmocka_unit_test(test_motion_choice_by_foot),
+        cmocka_unit_test(test_inside_kick_strikes_with_the_inner_side),
+        cmocka_unit_test(test_inside_kick_refusals),
+        cmocka_unit_test(test_cross_kick_passes_over_the_standing_foot),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
