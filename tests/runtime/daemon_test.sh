@@ -163,7 +163,7 @@ ros2)
     start_daemon "$D" --transport dds
     "$B/bin/nao_sim" --scenario stand --realtime --transport dds --duration 7 --no-noise \
         > "$work/sim.log" 2>&1 & sp=$!; pids+=("$sp")
-    "$B/rt/dds_capture" 5 150 > "$work/capture.txt" 2> "$work/capture.log" & cp=$!
+    "$B/rt/dds_capture" 6 150 > "$work/capture.txt" 2> "$work/capture.log" & cp=$!
     sleep 1.5
     "$B/host/bin/bezkick-kick" --transport dds --ball 0.16,-0.05 --timeout 4 > "$work/kick.txt" 2>&1 || true
     wait "$cp"

@@ -3,7 +3,9 @@
  *   <topic> <hex bytes>
  * Used by the ROS 2 decode test (ros2_decode.py): the bytes bezkickd and nao_sim put on the
  * wire, decoded with the generated ROS 2 .msg definitions and re-encoded.
- *   dds_capture SECONDS MAX_PER_TOPIC [DOMAIN] */
+ *   dds_capture SECONDS MAX_PER_TOPIC [DOMAIN]
+ * It stops after SECONDS, or once each periodic topic has MAX_PER_TOPIC samples and a kick
+ * request has arrived. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
@@ -74,7 +76,10 @@ int main(int argc, char **argv)
                 ddsi_serdata_unref(sd);
                 sd = NULL;
             }
-            if (i != 2 && got[i] < max)
+            /* Done when every periodic topic has max samples and the one-shot kick request
+             * has arrived (it is sent once the client has discovered the firmware, which may
+             * be after the periodic topics are full). */
+            if (i != 2 ? got[i] < max : got[i] < 1)
                 done = 0;
         }
         clock_gettime(CLOCK_MONOTONIC, &t);
