@@ -370,9 +370,12 @@ def _collect(r, msg):
 
 def _engine_gave_up(o):
     """The motion ran and the engine ended it early (ABORT_ENGINE = 2, e.g. a capture step,
-    bk_capture_step.h): a result of the trial, not a failure to run it."""
+    bk_capture_step.h; ABORT_FELL = 4, the robot fell, bk_fall_detect.h): a result of the
+    trial, not a failure to run it."""
+    err = str(o.get("request_error", ""))
     return (o.get("request_state") == "aborted" and
-            str(o.get("request_error", "")).startswith("aborted by the firmware (reason 2"))
+            (err.startswith("aborted by the firmware (reason 2") or
+             err.startswith("aborted by the firmware (reason 4")))
 
 
 def read_trace(path):

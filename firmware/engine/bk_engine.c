@@ -136,6 +136,8 @@ void bk_engine_init(bk_engine *e, const bk_robot_model *rm)
     bk_capture_params_default(&e->capture_params);
     bk_capture_step_init(&e->capture);
     bk_output_safety_init(&e->safety);
+    bk_fall_detect_init(&e->fall);
+    e->abort_reason = BK_ABORT_NONE;
     /* Until a sensor frame arrives, the robot is assumed to be in the stand pose (it is not
      * driven there: a joint never measured gets stiffness 0, bk_output_safety.h). */
     bk_stand_joints(e->rm, e->meas_joints);
@@ -220,6 +222,8 @@ int bk_engine_start(bk_engine *e, const bk_kick_request *req)
         (req->use_ball && (!bk_v3_is_sane(req->ball) || !bk_is_sane(req->direction_rad) ||
                            !(req->distance_m >= BK_R(0.0) && req->distance_m <= BK_R(20.0)))))
         return bk_engine_reject(e, BK_START_INVALID);
+    if (e->fall.state != BK_FALL_UP)
+        return bk_engine_reject(e, BK_START_FALLEN); /* no kick from the ground */
 
     if (e->state == BK_ENGINE_RUNNING) {
         if (req->motion != e->request_motion || req->kicking_foot != e->kicking_foot)
@@ -283,6 +287,7 @@ int bk_engine_start(bk_engine *e, const bk_kick_request *req)
     e->com_tilt[0] = e->com_tilt[1] = BK_R(0.0);
     e->gyro_offset[0] = e->gyro_offset[1] = BK_R(0.0);
     e->state = BK_ENGINE_RUNNING;
+    e->abort_reason = BK_ABORT_NONE;
     e->phase = 0;
     e->phase_time_s = BK_R(0.0);
     e->phase_start_s = BK_R(0.0);
@@ -294,6 +299,7 @@ void bk_engine_abort(bk_engine *e)
 {
     if (!bk_engine_ok(e) || e->state != BK_ENGINE_RUNNING)
         return;
+    e->abort_reason = BK_ABORT_CALLER;
     bk_engine_begin_stand(e);
 }
 
@@ -452,6 +458,9 @@ static void bk_engine_report(const bk_engine *e, int running, int finished, uint
     st->joint_fault_frames = e->sense.joint_fault_frames;
     st->joint_deviation_frames = e->sense.joint_deviation_frames;
     st->capture_steps = e->capture.steps;
+    st->fall_state = e->fall.state;
+    st->abort_reason = e->abort_reason;
+    st->falls = e->fall.falls;
 }
 
 /* Stage "capture step" (beyond section 4, bk_capture_step.c): on a one-leg stand case with
@@ -479,6 +488,28 @@ static int bk_engine_capture(bk_engine *e, const bk_sensors *s, uint32_t flags, 
     return stand_case;
 }
 
+/* Stage "fall" (bk_fall_detect.h): a falling or lying robot ends its motion (aborted,
+ * reason FELL, never DONE) and holds its last command at low stiffness; upright again for
+ * BK_FALL_UP_FRAMES, the stand behaviour starts from where the robot is. Returns 1 while the
+ * joints are held (no motion, no stand behaviour, no IK this frame). */
+static int bk_engine_fall(bk_engine *e, const bk_sensors *s, uint32_t flags)
+{
+    const int before = e->fall.state;
+    const int now = bk_fall_detect_update(&e->fall, s != NULL && !(flags & BK_STATUS_IMU_FAULT),
+                                          s != NULL ? s->torso_roll : BK_R(0.0),
+                                          s != NULL ? s->torso_pitch : BK_R(0.0));
+    if (now != BK_FALL_UP && e->state == BK_ENGINE_RUNNING) {
+        bk_engine_begin_stand(e);
+        e->abort_reason = BK_ABORT_FELL;
+    }
+    if (now == BK_FALL_UP && before != BK_FALL_UP) {
+        bk_vec3 from[BK_NUM_LIMBS];
+        bk_limbs_from_joints(e->rm, e->meas_joints, from);
+        bk_stand_begin(&e->stand, from, e->meas_joints);
+    }
+    return now != BK_FALL_UP;
+}
+
 void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_command *cmd,
                     bk_engine_status *st)
 {
@@ -487,7 +518,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
     bk_real q[BK_NUM_JOINTS];
     uint32_t flags;
     int j, running, finished = 0, stand_case = BK_STAND_BOTH, phase_changed = 0, had_meas;
-    int capturing = 0;
+    int capturing = 0, held;
     bk_real clearance = BK_R(0.0);
 
     if (st != NULL)
@@ -520,9 +551,15 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
     }
     for (j = 0; j < BK_NUM_JOINTS; ++j)
         q[j] = e->have_cmd ? e->last_cmd.position[j] : e->meas_joints[j];
+    held = bk_engine_fall(e, s, flags);
+    if (held)
+        flags |= BK_STATUS_FALLEN;
 
     running = e->state == BK_ENGINE_RUNNING;
-    if (running) {
+    if (held) {
+        /* Falling or down: q keeps the last command (nothing is driven anywhere). */
+        e->com_tilt[0] = e->com_tilt[1] = BK_R(0.0);
+    } else if (running) {
         int ref, phase_before = e->phase;
         if (e->capture.phase == BK_CAPTURE_IDLE) {
             /* Algorithm 1 lines 7-14: time, phase switch, dynamic points. */
@@ -559,8 +596,9 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
     }
 
     /* Lines 16-17: leg IK (the standing foot is the HipYawPitch master) and arm IK. */
-    flags |= bk_engine_ik(e->rm, soles, running ? e->support_foot : BK_FOOT_LEFT, limbs, q,
-                          &e->yaw_residual_rad);
+    if (!held)
+        flags |= bk_engine_ik(e->rm, soles, running ? e->support_foot : BK_FOOT_LEFT, limbs, q,
+                              &e->yaw_residual_rad);
     /* Section 4.2: gyro balancing on the standing hip(s). */
     if (running)
         bk_gyro_balancer_stage(&e->gyro, &e->motion.balance, stand_case,
@@ -574,6 +612,9 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
 
     /* Safety. */
     bk_stand_stiffness(running, cmd->stiffness);
+    if (held)
+        for (j = 0; j < BK_NUM_JOINTS; ++j)
+            cmd->stiffness[j] = bk_mul(cmd->stiffness[j], bk_fall_stiffness(e->fall.state));
     flags |= bk_engine_safety(e, running, stand_case, clearance, dt_s, q, cmd->stiffness);
     for (j = 0; j < BK_NUM_JOINTS; ++j) {
         cmd->position[j] = q[j];
@@ -590,6 +631,8 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
     bk_engine_report(e, running, finished, flags, st);
     if (finished)
         bk_engine_begin_stand(e); /* Algorithm 1 lines 20-22: back to stand */
-    else if (e->capture.phase == BK_CAPTURE_OVER)
+    else if (e->capture.phase == BK_CAPTURE_OVER) {
         bk_engine_begin_stand(e); /* the motion was given up: the firmware says aborted */
+        e->abort_reason = BK_ABORT_CAPTURE;
+    }
 }

@@ -6,6 +6,7 @@
 
 #include <stdint.h>
 
+#include "bk_fall_detect.h"
 #include "bk_kick_planner.h"
 #include "bk_kinematics.h"
 #include "bk_sensor_health.h"
@@ -62,7 +63,18 @@ enum bk_status_flags {
     BK_STATUS_IMU_FAULT = 1 << 14,     /* accelerometer or torso angle NaN / out of range */
     BK_STATUS_FSR_FAULT = 1 << 15,     /* an FSR NaN / out of range */
     /* Beyond the paper (bk_capture_step.h): */
-    BK_STATUS_CAPTURE_STEP = 1 << 16   /* a capture step runs: the motion was given up */
+    BK_STATUS_CAPTURE_STEP = 1 << 16,  /* a capture step runs: the motion was given up */
+    BK_STATUS_FALLEN = 1 << 17         /* the IMU says the robot is falling or down
+                                          (bk_fall_detect.h): no motion runs, stiffness low */
+};
+
+/* Why the engine ended a motion before its end (bk_engine_status.abort_reason, set in the
+ * status of the frame it happened and kept until the next accepted request). */
+enum bk_abort_reason {
+    BK_ABORT_NONE = 0,
+    BK_ABORT_FELL = 1,      /* the robot fell (bk_fall_detect.h) */
+    BK_ABORT_CAPTURE = 2,   /* a capture step gave the motion up (bk_capture_step.h) */
+    BK_ABORT_CALLER = 3     /* bk_engine_abort */
 };
 
 typedef struct {
@@ -81,6 +93,9 @@ typedef struct {
     uint32_t speed_limited_joints, accel_limited_joints, swing_scaled_frames, swing_floor_frames;
     uint32_t gyro_fault_frames, joint_fault_frames, joint_deviation_frames;
     uint32_t capture_steps; /* capture steps begun since init (bk_capture_step.h) */
+    int fall_state;         /* enum bk_fall_state: up, falling, down (bk_fall_detect.h) */
+    int abort_reason;       /* enum bk_abort_reason of the last motion (NONE if it ran out) */
+    uint32_t falls;         /* falls seen since init */
 } bk_engine_status;
 
 /* Return codes of bk_engine_start. */
@@ -89,8 +104,10 @@ enum bk_start_result {
     BK_START_UPDATED = 1,      /* same motion running: dynamic points of later phases updated */
     BK_START_BUSY = -1,        /* another motion is running: refused */
     BK_START_INVALID = -2,     /* bad request (NULL motion, bad foot, non-finite values) */
-    BK_START_OUT_OF_REGION = -3/* the kick planner refused the ball or direction: the reason
+    BK_START_OUT_OF_REGION = -3,/* the kick planner refused the ball or direction: the reason
                                   is in e->plan_info (bk_engine_plan_info) */
+    BK_START_FALLEN = -4       /* the robot is falling or down: no motion starts until it has
+                                  been upright for BK_FALL_UP_FRAMES (bk_fall_detect.h) */
 };
 
 #include "bk_engine_state.h" /* the struct bk_engine itself */

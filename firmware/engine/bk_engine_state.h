@@ -9,6 +9,7 @@
 
 #include "bk_capture_step.h"
 #include "bk_com_balancer.h"
+#include "bk_fall_detect.h"
 #include "bk_gyro_balancer.h"
 #include "bk_output_safety.h"
 #include "bk_sensor_health.h"
@@ -51,6 +52,9 @@ typedef struct bk_engine {
     /* Beyond section 4: the capture step (bk_capture_step.h), part of balancing. */
     bk_capture_params capture_params;
     bk_capture_step capture;
+    /* Falls (bk_fall_detect.h): a fall aborts the motion and lowers the stiffness. */
+    bk_fall_detect fall;
+    int abort_reason;          /* enum bk_abort_reason of the last motion */
 
     /* Stand behaviour. */
     bk_stand stand;

@@ -94,6 +94,7 @@ static const char *abort_name(int r)
     switch (r) {
     case ST(ABORT_FOREIGN_FIRMWARE): return "another firmware instance commands the robot";
     case ST(ABORT_ENGINE): return "the engine ended the motion early";
+    case ST(ABORT_FELL): return "fell";
     default: return "unknown reason";
     }
 }

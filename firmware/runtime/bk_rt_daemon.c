@@ -125,7 +125,7 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
     st->yaw_residual = bk_real_to_float(rt->est.yaw_residual_rad);
     /* The engine's bits 0..5 are the wire's FLAG_ bits 1..32 by design (same values); its
      * bits 6..16 (safety, sensor faults, capture step) are the wire's 65536.. (shifted by 10). */
-    flags = (rt->est.flags & 0x3fu) | ((rt->est.flags & 0x1ffc0u) << 10);
+    flags = (rt->est.flags & 0x3fu) | ((rt->est.flags & 0x3ffc0u) << 10);
     if (rt->request_rejected)
         flags |= BEZKICK_ENGINE_STATUS_T_FLAG_REQUEST_REJECTED;
     else
@@ -152,6 +152,7 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
     st->instance_id = rt->instance_id;
     st->request_state = (int8_t)rt->request_state;
     st->abort_reason = (int8_t)rt->abort_reason;
+    st->fallen = (int8_t)rt->est.fall_state;
     st->foreign_instance = rt->foreign_instance;
     st->foreign_packets = clamp_count(rt->foreign_packets);
     st->queue_drops = clamp_count(rt->queue_drops);
@@ -283,7 +284,10 @@ void bk_rt_on_sensors(bk_rt *rt, const bezkick_sensor_frame_t *m)
         if (rt->request_state == ST(REQ_ACCEPTED) || rt->request_state == ST(REQ_UPDATED))
             rt->request_state = ST(REQ_RUNNING);
     } else if (was_running) {
-        abort_request(rt, ST(ABORT_ENGINE), "the engine ended the motion before its end");
+        if (rt->est.abort_reason == BK_ABORT_FELL)
+            abort_request(rt, ST(ABORT_FELL), "fell");
+        else
+            abort_request(rt, ST(ABORT_ENGINE), "the engine ended the motion before its end");
     }
     publish_status(rt, m->sequence);
 }
@@ -375,6 +379,10 @@ void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
             snprintf(err, sizeof err, "request %lld: busy: motion '%s' is running",
                      (long long)m->request_id, rt->motion);
             refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_BUSY, err);
+        } else if (rc == BK_START_FALLEN) {
+            snprintf(err, sizeof err, "request %lld: the robot is falling or down",
+                     (long long)m->request_id);
+            refuse(rt, ST(REQUEST_FALLEN), err);
         } else if (rc == BK_START_OUT_OF_REGION) {
             const bk_kick_plan_info *pi = bk_engine_plan_info(&rt->engine);
             snprintf(err, sizeof err, "request %lld: %s (%.0f mm along, %.0f mm across the kick line)",
