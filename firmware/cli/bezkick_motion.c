@@ -317,9 +317,9 @@ static int cmd_sample(int argc, char **argv)
             rc = 1;
             goto done;
         }
-        if (flags & BK_PLAN_BALL_CLAMPED)
+        if (flags & BK_PLAN_CONTACT_REACH)
             fprintf(stderr, "bezkick-motion: note: contact target moved %.1f mm by the leg's reach\n",
-                    1000.0 * (double)info.ball_clamp_m);
+                    1000.0 * (double)info.contact_reach_m);
         if (flags & BK_PLAN_SWING_CLAMPED)
             fprintf(stderr, "bezkick-motion: note: wind-up moved %.1f mm (reach or ball clearance)\n",
                     1000.0 * (double)info.swing_clamp_m);

@@ -181,8 +181,8 @@ static int bk_engine_points(const bk_robot_model *rm, const bk_kick_request *req
             return -2;
         if ((pf & BK_PLAN_BAD_INPUT) || planned < 0 || planned > BK_MAX_DYNAMIC_POINTS)
             return -1;
-        if (pf & BK_PLAN_BALL_CLAMPED)
-            *flags |= BK_STATUS_BALL_CLAMPED;
+        if (pf & BK_PLAN_CONTACT_REACH)
+            *flags |= BK_STATUS_CONTACT_REACH;
         n = planned;
     }
     for (i = 0; i < req->num_points; ++i)

@@ -47,7 +47,9 @@ enum bk_status_flags {
     BK_STATUS_JOINT_LIMIT = 1 << 1,    /* a joint target was clamped to its limit */
     BK_STATUS_BAD_SENSORS = 1 << 2,    /* a sensor value of this frame was not used (any fault
                                           below but JOINT_DEVIATION, or no frame at all) */
-    BK_STATUS_BALL_CLAMPED = 1 << 3,   /* the requested ball was out of reach */
+    BK_STATUS_CONTACT_REACH = 1 << 3,  /* the leg's reach shortened the planned contact target
+                                          (the ball is never moved: a ball outside the
+                                          planner's region is refused, BK_START_OUT_OF_REGION) */
     BK_STATUS_REQUEST_REJECTED = 1 << 4,/* the last request was refused (see engine.h docs) */
     BK_STATUS_YAW_RESIDUAL = 1 << 5,   /* shared HipYawPitch left a foot-yaw error */
     /* Output safety (bk_output_safety.h): */

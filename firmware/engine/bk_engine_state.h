@@ -41,7 +41,7 @@ typedef struct bk_engine {
     int num_points;
     bk_dynamic_point points[2 * BK_MAX_DYNAMIC_POINTS];
     bk_real run_free[BK_STAND_NUM_FREE]; /* head, wrist, hand joints held while running */
-    uint32_t motion_flags;     /* BK_STATUS_BALL_CLAMPED of the running motion's plan */
+    uint32_t motion_flags;     /* BK_STATUS_CONTACT_REACH of the running motion's plan */
 
     /* Balancers. */
     bk_com_balancer com;

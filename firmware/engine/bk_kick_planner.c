@@ -44,7 +44,7 @@
  * 6. Reach. Each kf target is kept within the leg's reach in the leg's yawed frame: the
  *    ankle at most thigh + tibia - 5 mm from H, the sideways lean (across the foot) at most
  *    tan(0.369 rad) of the height (flat-foot roll range). A moved contact target sets
- *    BALL_CLAMPED, a moved wind-up SWING_CLAMPED, each only above BK_PLAN_CLAMP_REPORT_M. A
+ *    CONTACT_REACH, a moved wind-up SWING_CLAMPED, each only above BK_PLAN_CLAMP_REPORT_M. A
  *    contact target whose outline still overlaps the standing sole's after the clamp (the lean limit took
  *    back the shift of step 4) refuses the direction: for the toe kick, inward beyond about
  *    15 deg (in SIL the right foot met the ball at 15 deg; at 20-25 deg it missed it or
@@ -101,6 +101,13 @@
 #define BK_PLAN_YAW_ITERATIONS 12
 #define BK_PLAN_YAW_TOL_RAD BK_R(0.005)
 #define BK_PLAN_MAX_YAW_PHASES 6
+/* The region's box (plan_region): sample spacing of the ball-dependent rules over it, the step
+ * an edge moves in by when a sample fails, at most this many steps, and the tolerance of the
+ * box test (float round-off of a point computed on an edge). */
+#define BK_PLAN_REGION_SAMPLE_M BK_R(0.002)
+#define BK_PLAN_REGION_SHRINK_M BK_R(0.001)
+#define BK_PLAN_REGION_MAX_SHRINKS 80
+#define BK_PLAN_REGION_EPS_M BK_R(0.00005)
 /* Samples per phase of the side kicks' path check (path_gap_fine). */
 #define BK_PLAN_PATH_STEPS 4
 
@@ -565,6 +572,332 @@ bk_real bk_kick_swing_fraction(bk_real distance_m)
     return bk_clamp(f, BK_PLAN_MIN_SWING_FRACTION, BK_R(1.0));
 }
 
+/* Steps 2-5 without the ball: s, the outward shift, the region's centre and its back edge
+ * for the turn rot (fixed: the contact target to solve s at, NULL for the nominal one).
+ * Returns a bk_plan_refusal (DIRECTION / STANDING_FOOT) or BK_PLAN_OK. */
+static int plan_centre(const bk_plan_ctx *c, bk_real theta, bk_real rot, const bk_vec3 *fixed,
+                       bk_real *s_out, bk_real *shift_out, bk_vec3 *centre, bk_real *back_out)
+{
+    const bk_motion *m = c->m;
+    bk_real s, shift, back;
+    bk_vec3 nb_c, bnom_c, bnom;
+    int i;
+    if (solve_stand_yaw(c, rot, fixed, &s) != 0)
+        return BK_PLAN_REFUSE_DIRECTION;
+    *s_out = s;
+    shift = foot_shift(c, rot, s);
+    *shift_out = shift;
+    if (side_face(c) && shift > BK_PLAN_SIDE_MAX_SHIFT_M)
+        return BK_PLAN_REFUSE_STANDING_FOOT;
+    /* Step 4/5: the region's centre. */
+    nb_c = to_phase(c, c->contact, BK_R(0.0), m->nominal_ball);
+    bnom_c = bk_v3_add(c->hip, rotz(rot + s, flat(bk_v3_sub(nb_c, c->hip))));
+    bnom_c.y += bk_mul(c->out_sign, shift);
+    bnom = to_ref(c, c->contact, s, bnom_c);
+    bnom.z = m->nominal_ball.z;
+    {
+        /* A centre the ball cannot lie on (against the toe of the stand pose) moves along
+         * the kick direction until the ball keeps BK_PLAN_STAND_CLEARANCE_M from both feet;
+         * the dynamic targets follow that ball as any other. */
+        const bk_vec3 step = bk_v3(bk_mul(BK_R(0.002), bk_cos(theta)), bk_mul(BK_R(0.002), bk_sin(theta)), BK_R(0.0));
+        for (i = 0; i < 20 && (stand_gap(c, bnom) < BK_PLAN_STAND_CLEARANCE_M ||
+                               path_gap(c, rot, s, shift, bnom) < BK_PLAN_BALL_CLEARANCE_M ||
+                               (side_face(c) && path_gap_fine(c, rot, s, shift, bnom) <
+                                                    BK_PLAN_BALL_CLEARANCE_M + bk_mul(BK_R(0.5), BK_PLAN_REGION_SIDE_M))); ++i)
+            bnom = bk_v3_add(bnom, step);
+        if (stand_gap(c, bnom) < BK_R(0.0)) {
+            /* Still on a foot of the stand pose: no ball can lie at this kick position. */
+            *centre = bnom;
+            return side_face(c) ? BK_PLAN_REFUSE_STANDING_FOOT : BK_PLAN_REFUSE_DIRECTION;
+        }
+    }
+    /* Turned kicks (SIL, calibrated sim): a ball on the near half of the region (more than
+     * about 5 mm behind its centre) was met early by the turning toe and squeezed backwards
+     * in 2 of 5 trials at -60..-90 deg; 8-10 mm beyond the centre it was kicked cleanly. So the
+     * centre advances and the back edge shrinks with |sin(turn)|. */
+    back = BK_PLAN_REGION_BACK_M - bk_mul(BK_PLAN_TURN_BACK_CUT_M, bk_fabs(bk_sin(rot)));
+    if (side_face(c))
+        /* A side kick's sweep starts at the leg's lean limit just beside the ball: 20 mm nearer
+         * than the centre, the unturned cross kick (90 deg) sent the ball to 52 deg; 10 mm
+         * nearer it kicked within 3 deg, at 60 deg within 7 (SIL, no perception noise). */
+        back = BK_PLAN_REGION_BACK_M - BK_PLAN_TURN_BACK_CUT_M;
+    bnom = bk_v3_add(bnom, bk_v3_scale(bk_v3(bk_cos(theta), bk_sin(theta), BK_R(0.0)),
+                                       bk_mul(BK_PLAN_TURN_ADVANCE_M, bk_fabs(bk_sin(rot)))));
+    *centre = bnom;
+    *back_out = back;
+    return BK_PLAN_OK;
+}
+
+/* The points for the ball offset o (kick frame of the reference pose, relative to the
+ * centre) and the real ball (for the wind-ups' ball clearance). Writes out, *n, the clamp
+ * amounts in *inf, and the contact target in *contact_t. Returns 0, or -1 when the contact
+ * pose's outline touches the standing sole (check_contact only). */
+static int plan_points(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift, bk_real swing,
+                       bk_vec3 o, bk_vec3 ball, int check_contact,
+                       bk_dynamic_point out[BK_MAX_DYNAMIC_POINTS], int *n_out,
+                       bk_kick_plan_info *inf, bk_vec3 *contact_t)
+{
+    const bk_motion *m = c->m;
+    int k, n = 0;
+    inf->contact_reach_m = inf->swing_clamp_m = BK_R(0.0);
+    for (k = c->first; k <= c->last; ++k) {
+        const bk_phase *ph = &m->phases[k];
+        const int dyn = (ph->dynamic_limbs >> c->kpos) & 1;
+        const bk_real yaw = ph->p3[c->krot].z + rot + s;
+        bk_vec3 t, rk, rs;
+        bk_real moved;
+        if (!is_yaw_phase(c, k))
+            continue;
+        t = turned_target(c, k, rot, s, shift);
+        if (dyn)
+            t = bk_v3_add(t, rotz(s, o));
+        if (dyn && k < c->contact && swing < BK_R(1.0)) {
+            /* Kick power: the wind-up comes nearer the contact by the swing fraction. */
+            const bk_vec3 tc = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, o));
+            const bk_real z = t.z;
+            t = bk_v3_add(tc, bk_v3_scale(bk_v3_sub(t, tc), swing));
+            t.z = z;
+        }
+        moved = clamp_reach(c, &t, rot + s);
+        if (check_contact && k == c->contact && touches_standing_foot(c, k, t, yaw, s, BK_R(0.0)))
+            return -1;
+        if (k < c->contact) {
+            const bk_vec3 b_k = to_phase(c, k, s, ball);
+            const bk_real moved_back = clear_ball(c, &t, yaw, b_k);
+            if (moved_back > BK_R(0.0))
+                moved += moved_back + clamp_reach(c, &t, rot + s);
+            if (dyn)
+                moved += clear_standing_foot(c, k, &t, yaw, s,
+                                             bk_max(BK_R(0.0), -bk_mul(c->out_sign, rotz(s, o).y)));
+            if (dyn)
+                inf->swing_clamp_m = bk_max(inf->swing_clamp_m, moved);
+        } else if (k == c->contact) {
+            inf->contact_reach_m = moved;
+            *contact_t = t;
+        }
+        out[n].phase = k;
+        out[n].limb = c->kpos;
+        out[n].target = t;
+        out[n].direction_rad = rot + s;
+        ++n;
+        /* Step 8: yaws, the kicking one made exact for this pose. */
+        rk = ph->p3[c->krot];
+        rk.z = yaw + yaw_residual(c, k, t, rot, s);
+        if (!(bk_fabs(rk.z - yaw) < BK_R(0.5)))
+            rk.z = yaw; /* no IK solution here: leave the residual to the engine's IK */
+        rs = ph->p3[c->srot];
+        rs.z += s;
+        out[n].phase = k;
+        out[n].limb = c->krot;
+        out[n].target = rk;
+        out[n].direction_rad = BK_R(0.0);
+        ++n;
+        out[n].phase = k;
+        out[n].limb = c->srot;
+        out[n].target = rs;
+        out[n].direction_rad = BK_R(0.0);
+        ++n;
+    }
+    *n_out = n;
+    return 0;
+}
+
+/* The ball-dependent rules of a ball at p (reference frame) for a planned centre: it lies on
+ * no foot of the stand pose, and the contact pose the kick moves to for it (reach clamp
+ * included) keeps clear of the standing sole. Cheap (no IK): the region's edges are tested
+ * with it densely. */
+static int ball_fits(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift, bk_vec3 centre,
+                     bk_vec3 p)
+{
+    const bk_vec3 o = flat(bk_v3_sub(p, centre));
+    const bk_real yaw = c->m->phases[c->contact].p3[c->krot].z + rot + s;
+    bk_vec3 t = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, o));
+    if (stand_gap(c, p) < BK_R(0.0))
+        return 0;
+    (void)clamp_reach(c, &t, rot + s);
+    return !touches_standing_foot(c, c->contact, t, yaw, s, BK_R(0.0));
+}
+
+/* The point of the box at (a along u, b along v) from the centre. */
+static bk_vec3 box_point(bk_vec3 centre, bk_real theta, bk_real a, bk_real b)
+{
+    bk_vec3 p = centre;
+    p.x += bk_mul(a, bk_cos(theta)) - bk_mul(b, bk_sin(theta));
+    p.y += bk_mul(a, bk_sin(theta)) + bk_mul(b, bk_cos(theta));
+    return p;
+}
+
+/* Failing samples of ball_fits along one edge of the box (e = 0 back, 1 forward, 2 left,
+ * 3 right), corners included, every BK_PLAN_REGION_SAMPLE_M. */
+static int edge_failures(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real s, bk_real shift,
+                         bk_vec3 centre, const bk_real ext[4], int e)
+{
+    const bk_real a0 = -ext[0], a1 = ext[1], b0 = -ext[3], b1 = ext[2];
+    const int along = e >= 2; /* left / right edges run along u */
+    const bk_real lo = along ? a0 : b0, hi = along ? a1 : b1;
+    const bk_real fixed = e == 0 ? a0 : e == 1 ? a1 : e == 2 ? b1 : b0;
+    bk_real x = lo;
+    int last = 0, fails = 0;
+    while (!last) {
+        if (x >= hi) {
+            x = hi;
+            last = 1;
+        }
+        if (!ball_fits(c, rot, s, shift, centre,
+                       along ? box_point(centre, theta, x, fixed) : box_point(centre, theta, fixed, x)))
+            fails++;
+        x += BK_PLAN_REGION_SAMPLE_M;
+    }
+    return fails;
+}
+
+/* The first failing sample of a grid over the box's inside (every BK_PLAN_REGION_SAMPLE_M);
+ * 1 and its offsets in *a, *b when there is one. */
+static int inside_failure(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real s, bk_real shift,
+                          bk_vec3 centre, const bk_real ext[4], bk_real *fa, bk_real *fb)
+{
+    bk_real a;
+    for (a = -ext[0] + BK_PLAN_REGION_SAMPLE_M; a < ext[1]; a += BK_PLAN_REGION_SAMPLE_M) {
+        bk_real b;
+        for (b = -ext[3] + BK_PLAN_REGION_SAMPLE_M; b < ext[2]; b += BK_PLAN_REGION_SAMPLE_M)
+            if (!ball_fits(c, rot, s, shift, centre, box_point(centre, theta, a, b))) {
+                *fa = a;
+                *fb = b;
+                return 1;
+            }
+    }
+    return 0;
+}
+
+/* Shrink the box (back, forward, left, right extents) until every sample of it passes
+ * ball_fits: the edge with the most failing samples moves in by BK_PLAN_REGION_SHRINK_M (so a
+ * failing corner pulls in the edge along which the obstacle lies, not its neighbour); with
+ * clean edges, a failing sample inside pulls in the edge nearest to it. Returns 0, or -1 when
+ * the box vanished. */
+static int shrink_box(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real s, bk_real shift,
+                      bk_vec3 centre, bk_real ext[4])
+{
+    int iter;
+    for (iter = 0; iter < BK_PLAN_REGION_MAX_SHRINKS; ++iter) {
+        int e, best = -1, most = 0;
+        /* side edges first on a tie: the obstacles (the standing foot) lie beside the kick */
+        static const int order[4] = {2, 3, 0, 1};
+        for (e = 0; e < 4; ++e) {
+            const int f = edge_failures(c, theta, rot, s, shift, centre, ext, order[e]);
+            if (f > most) {
+                most = f;
+                best = order[e];
+            }
+        }
+        if (best < 0) {
+            bk_real a, b;
+            if (!inside_failure(c, theta, rot, s, shift, centre, ext, &a, &b))
+                return 0;
+            {
+                const bk_real d[4] = {a + ext[0], ext[1] - a, ext[2] - b, b + ext[3]};
+                best = 0;
+                for (e = 1; e < 4; ++e)
+                    if (d[e] < d[best])
+                        best = e;
+            }
+        }
+        ext[best] -= BK_PLAN_REGION_SHRINK_M;
+        if (ext[0] + ext[1] < BK_PLAN_REGION_SHRINK_M || ext[2] + ext[3] < BK_PLAN_REGION_SHRINK_M)
+            return -1;
+    }
+    return -1;
+}
+
+/* The whole region for theta: refusal (DIRECTION / STANDING_FOOT) or OK with the centre, the
+ * stand yaw, shift and the box. One function for the planner's acceptance and for
+ * bk_kick_region (bezkick-motion region), so the printed box is the accepted one. */
+typedef struct {
+    bk_real theta, rot, s, shift, swing;
+    bk_vec3 centre;
+    bk_real ext[4]; /* back, forward, left, right, m */
+} bk_plan_region_state;
+
+static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swing,
+                       bk_plan_region_state *r, bk_kick_plan_info *inf)
+{
+    bk_dynamic_point scratch[BK_MAX_DYNAMIC_POINTS];
+    bk_vec3 contact_t = {BK_R(0.0), BK_R(0.0), BK_R(0.0)};
+    bk_real back = BK_PLAN_REGION_BACK_M;
+    int refusal, n;
+    r->theta = bk_wrap_angle(direction_rad);
+    /* The foot turns so that its striking face looks along theta (the toe: by theta). */
+    r->rot = bk_wrap_angle(r->theta - c->face);
+    r->swing = swing;
+    inf->swing_fraction = swing;
+    inf->foot_yaw_rad = r->rot;
+    if (side_face(c) && bk_fabs(r->rot) > BK_PLAN_SIDE_MAX_TURN_RAD)
+        return BK_PLAN_REFUSE_DIRECTION;
+    /* Two passes: the second solves s for the contact target the first one planned for the
+     * centre (after the shift and the reach clamp), so the yaw is exact where the foot
+     * really meets the ball. */
+    r->s = r->shift = BK_R(0.0);
+    r->centre = c->m->nominal_ball;
+    refusal = plan_centre(c, r->theta, r->rot, NULL, &r->s, &r->shift, &r->centre, &back);
+    inf->stand_yaw_rad = r->s;
+    inf->kick_position = r->centre;
+    if (refusal != BK_PLAN_OK)
+        return refusal;
+    (void)plan_points(c, r->rot, r->s, r->shift, swing, bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0)),
+                      r->centre, 0, scratch, &n, inf, &contact_t);
+    refusal = plan_centre(c, r->theta, r->rot, &contact_t, &r->s, &r->shift, &r->centre, &back);
+    inf->stand_yaw_rad = r->s;
+    inf->kick_position = r->centre;
+    if (refusal != BK_PLAN_OK)
+        return refusal;
+    r->ext[0] = back;
+    r->ext[1] = BK_PLAN_REGION_FORWARD_M;
+    r->ext[2] = r->ext[3] = BK_PLAN_REGION_SIDE_M;
+    if (shrink_box(c, r->theta, r->rot, r->s, r->shift, r->centre, r->ext) != 0)
+        return BK_PLAN_REFUSE_DIRECTION; /* no ball can be kicked to theta */
+    inf->back_m = r->ext[0];
+    inf->forward_m = r->ext[1];
+    inf->left_m = r->ext[2];
+    inf->right_m = r->ext[3];
+    return BK_PLAN_OK;
+}
+
+static int bk_kick_region_inside(const bk_plan_region_state *r, bk_real ou, bk_real ov)
+{
+    return ou >= -r->ext[0] - BK_PLAN_REGION_EPS_M && ou <= r->ext[1] + BK_PLAN_REGION_EPS_M &&
+           ov <= r->ext[2] + BK_PLAN_REGION_EPS_M && ov >= -r->ext[3] - BK_PLAN_REGION_EPS_M;
+}
+
+static void info_init(bk_kick_plan_info *inf)
+{
+    inf->refusal = BK_PLAN_OK;
+    inf->stand_yaw_rad = inf->foot_yaw_rad = inf->along_m = inf->side_m = BK_R(0.0);
+    inf->contact_reach_m = inf->swing_clamp_m = BK_R(0.0);
+    inf->kick_position = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    inf->back_m = inf->forward_m = inf->left_m = inf->right_m = BK_R(0.0);
+    inf->swing_fraction = BK_R(1.0);
+}
+
+int bk_kick_region(const bk_robot_model *rm, const bk_motion *m, bk_real direction_rad,
+                   bk_real distance_m, bk_kick_plan_info *info)
+{
+    bk_kick_plan_info inf;
+    bk_plan_ctx c;
+    bk_plan_region_state r;
+    int k;
+    info_init(&inf);
+    if (info != NULL)
+        *info = inf;
+    if (rm == NULL || m == NULL || info == NULL || !bk_motion_valid(m) || !bk_is_sane(direction_rad) ||
+        !bk_is_sane(distance_m) || distance_m < BK_R(0.0))
+        return BK_PLAN_BAD_INPUT;
+    k = setup(&c, rm, m);
+    if (k != 0)
+        return BK_PLAN_BAD_INPUT;
+    inf.refusal = plan_region(&c, direction_rad, bk_kick_swing_fraction(distance_m), &r, &inf);
+    *info = inf;
+    return inf.refusal != BK_PLAN_OK ? BK_PLAN_REFUSED : 0;
+}
+
 int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 ball,
                           bk_real direction_rad, bk_real distance_m,
                           bk_dynamic_point out[BK_MAX_DYNAMIC_POINTS], int *count,
@@ -572,16 +905,12 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
 {
     bk_kick_plan_info inf;
     bk_plan_ctx c;
-    bk_real theta, rot, s, shift, ou, ov, back = BK_PLAN_REGION_BACK_M, swing;
-    bk_vec3 nb_c, bnom_c, bnom, o, u, v, contact_t = {BK_R(0.0), BK_R(0.0), BK_R(0.0)};
-    int k, n = 0, flags = 0, pass;
+    bk_plan_region_state r;
+    bk_real ou, ov;
+    bk_vec3 o, u, v, contact_t;
+    int k, n = 0, flags = 0;
 
-    inf.refusal = BK_PLAN_OK;
-    inf.stand_yaw_rad = inf.foot_yaw_rad = inf.along_m = inf.side_m = BK_R(0.0);
-    inf.ball_clamp_m = inf.swing_clamp_m = BK_R(0.0);
-    inf.kick_position = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
-    inf.back_m = BK_PLAN_REGION_BACK_M;
-    inf.swing_fraction = BK_R(1.0);
+    info_init(&inf);
     if (info != NULL)
         *info = inf;
     if (count != NULL)
@@ -595,183 +924,51 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
         return 0; /* no kick to bend (e.g. a one-leg stand): the motion runs as authored */
     if (k != 0)
         return BK_PLAN_BAD_INPUT;
-    swing = bk_kick_swing_fraction(distance_m);
     /* Points: three per yaw phase (kf position, kf yaw, sf yaw). */
     for (k = c.first; k <= c.last; ++k)
         n += is_yaw_phase(&c, k) ? 3 : 0;
     if (n > BK_MAX_DYNAMIC_POINTS)
         return BK_PLAN_BAD_INPUT;
-    n = 0;
 
-    theta = bk_wrap_angle(direction_rad);
-    /* The foot turns so that its striking face looks along theta (the toe: by theta). */
-    rot = bk_wrap_angle(theta - c.face);
-    inf.swing_fraction = swing;
-    inf.foot_yaw_rad = rot;
-    if (side_face(&c) && bk_fabs(rot) > BK_PLAN_SIDE_MAX_TURN_RAD) {
-        inf.refusal = BK_PLAN_REFUSE_DIRECTION;
+    inf.refusal = plan_region(&c, direction_rad, bk_kick_swing_fraction(distance_m), &r, &inf);
+    if (inf.refusal != BK_PLAN_OK) {
         if (info != NULL)
             *info = inf;
         return BK_PLAN_REFUSED;
     }
-    /* Two passes: the second solves s for the contact target the first one planned (after
-     * the shift, the ball offset and the reach clamp), so the yaw is exact where the foot
-     * really meets the ball. */
-    for (pass = 0; pass < 2; ++pass) {
-    n = 0;
-    inf.ball_clamp_m = inf.swing_clamp_m = BK_R(0.0);
-    if (solve_stand_yaw(&c, rot, pass == 0 ? NULL : &contact_t, &s) != 0) {
-        inf.refusal = BK_PLAN_REFUSE_DIRECTION;
-        if (info != NULL)
-            *info = inf;
-        return BK_PLAN_REFUSED;
-    }
-    inf.stand_yaw_rad = s;
-    shift = foot_shift(&c, rot, s);
-    if (side_face(&c) && shift > BK_PLAN_SIDE_MAX_SHIFT_M) {
-        inf.refusal = BK_PLAN_REFUSE_STANDING_FOOT;
-        if (info != NULL)
-            *info = inf;
-        return BK_PLAN_REFUSED;
-    }
-
-    /* Step 4/5: the region's centre and the ball's place in it. */
-    nb_c = to_phase(&c, c.contact, BK_R(0.0), m->nominal_ball);
-    bnom_c = bk_v3_add(c.hip, rotz(rot + s, flat(bk_v3_sub(nb_c, c.hip))));
-    bnom_c.y += bk_mul(c.out_sign, shift);
-    bnom = to_ref(&c, c.contact, s, bnom_c);
-    bnom.z = m->nominal_ball.z;
-    {
-        /* A centre the ball cannot lie on (against the toe of the stand pose) moves along
-         * the kick direction until the ball keeps BK_PLAN_STAND_CLEARANCE_M from both feet;
-         * the dynamic targets follow that ball as any other. */
-        const bk_vec3 step = bk_v3(bk_mul(BK_R(0.002), bk_cos(theta)), bk_mul(BK_R(0.002), bk_sin(theta)), BK_R(0.0));
-        int i;
-        for (i = 0; i < 20 && (stand_gap(&c, bnom) < BK_PLAN_STAND_CLEARANCE_M ||
-                               path_gap(&c, rot, s, shift, bnom) < BK_PLAN_BALL_CLEARANCE_M ||
-                               (side_face(&c) && path_gap_fine(&c, rot, s, shift, bnom) <
-                                                     BK_PLAN_BALL_CLEARANCE_M + bk_mul(BK_R(0.5), BK_PLAN_REGION_SIDE_M))); ++i)
-            bnom = bk_v3_add(bnom, step);
-        if (stand_gap(&c, bnom) < BK_R(0.0)) {
-            /* Still on a foot of the stand pose: no ball can lie at this kick position. */
-            inf.refusal = side_face(&c) ? BK_PLAN_REFUSE_STANDING_FOOT : BK_PLAN_REFUSE_DIRECTION;
-            inf.kick_position = bnom;
-            if (info != NULL)
-                *info = inf;
-            return BK_PLAN_REFUSED;
-        }
-    }
-    /* Turned kicks (SIL, calibrated sim): a ball on the near half of the region (more than
-     * about 5 mm behind its centre) was met early by the turning toe and squeezed backwards
-     * in 2 of 5 trials at -60..-90 deg; 8-10 mm beyond the centre it was kicked cleanly. So the
-     * centre advances and the back edge shrinks with |sin(turn)|. */
-    back = BK_PLAN_REGION_BACK_M - bk_mul(BK_PLAN_TURN_BACK_CUT_M, bk_fabs(bk_sin(rot)));
-    if (side_face(&c))
-        /* A side kick's sweep starts at the leg's lean limit just beside the ball: 20 mm nearer
-         * than the centre, the unturned cross kick (90 deg) sent the ball to 52 deg; 10 mm
-         * nearer it kicked within 3 deg, at 60 deg within 7 (SIL, no perception noise). */
-        back = BK_PLAN_REGION_BACK_M - BK_PLAN_TURN_BACK_CUT_M;
-    bnom = bk_v3_add(bnom, bk_v3_scale(bk_v3(bk_cos(theta), bk_sin(theta), BK_R(0.0)),
-                                       bk_mul(BK_PLAN_TURN_ADVANCE_M, bk_fabs(bk_sin(rot)))));
-    inf.kick_position = bnom;
-    inf.back_m = back;
-    o = flat(bk_v3_sub(ball, bnom));
-    u = bk_v3(bk_cos(theta), bk_sin(theta), BK_R(0.0));
+    /* Step 5: the ball's place in the box; outside, refused by the edge it is beyond. */
+    o = flat(bk_v3_sub(ball, r.centre));
+    u = bk_v3(bk_cos(r.theta), bk_sin(r.theta), BK_R(0.0));
     v = bk_v3(-u.y, u.x, BK_R(0.0));
     ou = bk_v3_dot(o, u);
     ov = bk_v3_dot(o, v);
     inf.along_m = ou;
     inf.side_m = ov;
-    if (ou < -back && ball.x < BK_R(0.0))
+    if (ou < -r.ext[0] - BK_PLAN_REGION_EPS_M && ball.x < BK_R(0.0))
         inf.refusal = BK_PLAN_REFUSE_BEHIND;
-    else if (ou < -back || stand_gap(&c, ball) < BK_R(0.0))
+    else if (ou < -r.ext[0] - BK_PLAN_REGION_EPS_M)
         inf.refusal = BK_PLAN_REFUSE_TOO_CLOSE;
-    else if (ou > BK_PLAN_REGION_FORWARD_M)
+    else if (!bk_kick_region_inside(&r, ou, ov) && stand_gap(&c, ball) < BK_R(0.0))
+        /* beyond a side or the forward edge but also on a foot of the stand pose: said so */
+        inf.refusal = BK_PLAN_REFUSE_TOO_CLOSE;
+    else if (ou > r.ext[1] + BK_PLAN_REGION_EPS_M)
         inf.refusal = BK_PLAN_REFUSE_TOO_FAR;
-    else if (bk_fabs(ov) > BK_PLAN_REGION_SIDE_M)
+    else if (ov > r.ext[2] + BK_PLAN_REGION_EPS_M || ov < -r.ext[3] - BK_PLAN_REGION_EPS_M)
         inf.refusal = BK_PLAN_REFUSE_SIDEWAYS;
-    if (inf.refusal != BK_PLAN_OK && pass == 1) {
+    else if (plan_points(&c, r.rot, r.s, r.shift, r.swing, o, ball, 1, out, &n, &inf, &contact_t) != 0)
+        /* Inside the box but between its samples the contact pose touches the standing foot
+         * (the box's shrink samples every BK_PLAN_REGION_SAMPLE_M; test_planner_region.c
+         * probes finer and finds none): said as what it is. */
+        inf.refusal = BK_PLAN_REFUSE_DIRECTION;
+    if (inf.refusal != BK_PLAN_OK) {
         if (info != NULL)
             *info = inf;
         return BK_PLAN_REFUSED;
     }
-    if (pass == 0) {
-        /* Pass 0 plans the region's centre (o = 0) to refine s and to see how far the reach
-         * clamp shortens the contact; pass 1 decides on the real ball. */
-        inf.refusal = BK_PLAN_OK;
-        o = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
-    }
-
-    for (k = c.first; k <= c.last; ++k) {
-        const bk_phase *ph = &m->phases[k];
-        const int dyn = (ph->dynamic_limbs >> c.kpos) & 1;
-        const bk_real yaw = ph->p3[c.krot].z + rot + s;
-        bk_vec3 t, rk, rs;
-        bk_real moved;
-        if (!is_yaw_phase(&c, k))
-            continue;
-        t = turned_target(&c, k, rot, s, shift);
-        if (dyn)
-            t = bk_v3_add(t, rotz(s, o));
-        if (dyn && k < c.contact && swing < BK_R(1.0)) {
-            /* Kick power: the wind-up comes nearer the contact by the swing fraction. */
-            const bk_vec3 tc = bk_v3_add(turned_target(&c, c.contact, rot, s, shift), rotz(s, o));
-            const bk_real z = t.z;
-            t = bk_v3_add(tc, bk_v3_scale(bk_v3_sub(t, tc), swing));
-            t.z = z;
-        }
-        moved = clamp_reach(&c, &t, rot + s);
-        if (pass == 1 && k == c.contact && touches_standing_foot(&c, k, t, yaw, s, BK_R(0.0))) {
-            /* The reach clamp took back the outward shift of step 4: turned this far, the
-             * kicking foot would hit the standing foot at contact. */
-            inf.refusal = BK_PLAN_REFUSE_DIRECTION;
-            if (info != NULL)
-                *info = inf;
-            return BK_PLAN_REFUSED;
-        }
-        if (k < c.contact) {
-            const bk_vec3 b_k = to_phase(&c, k, s, ball);
-            const bk_real moved_back = clear_ball(&c, &t, yaw, b_k);
-            if (moved_back > BK_R(0.0))
-                moved += moved_back + clamp_reach(&c, &t, rot + s);
-            if (dyn)
-                moved += clear_standing_foot(&c, k, &t, yaw, s,
-                                             bk_max(BK_R(0.0), -bk_mul(c.out_sign, rotz(s, o).y)));
-
-            if (dyn)
-                inf.swing_clamp_m = bk_max(inf.swing_clamp_m, moved);
-        } else if (k == c.contact) {
-            inf.ball_clamp_m = moved;
-            contact_t = t;
-        }
-        out[n].phase = k;
-        out[n].limb = c.kpos;
-        out[n].target = t;
-        out[n].direction_rad = rot + s;
-        ++n;
-        /* Step 8: yaws, the kicking one made exact for this pose. */
-        rk = ph->p3[c.krot];
-        rk.z = yaw + yaw_residual(&c, k, t, rot, s);
-        if (!(bk_fabs(rk.z - yaw) < BK_R(0.5)))
-            rk.z = yaw; /* no IK solution here: leave the residual to the engine's IK */
-        rs = ph->p3[c.srot];
-        rs.z += s;
-        out[n].phase = k;
-        out[n].limb = c.krot;
-        out[n].target = rk;
-        out[n].direction_rad = BK_R(0.0);
-        ++n;
-        out[n].phase = k;
-        out[n].limb = c.srot;
-        out[n].target = rs;
-        out[n].direction_rad = BK_R(0.0);
-        ++n;
-    }
-    }
-    if (inf.ball_clamp_m > BK_PLAN_CLAMP_REPORT_M)
-        flags |= BK_PLAN_BALL_CLAMPED;
+    if (inf.contact_reach_m > BK_PLAN_CLAMP_REPORT_M)
+        flags |= BK_PLAN_CONTACT_REACH;
     else
-        inf.ball_clamp_m = BK_R(0.0);
+        inf.contact_reach_m = BK_R(0.0);
     if (inf.swing_clamp_m > BK_PLAN_CLAMP_REPORT_M)
         flags |= BK_PLAN_SWING_CLAMPED;
     else

@@ -15,10 +15,14 @@
  * The planner states where it can kick to each direction: the kick position b_nom(theta)
  * (the motion's nominal ball turned with the kick about the kicking hip, shifted outward
  * where the turned foot would touch the standing foot) and a box around it in the kick
- * frame (BK_PLAN_REGION_*). A ball outside is refused with a reason (BK_PLAN_REFUSED and
- * bk_kick_plan_info.refusal); nothing is clamped into a fall. BK_PLAN_BALL_CLAMPED and
- * BK_PLAN_SWING_CLAMPED are set only when the leg's reach actually moved a target by more
- * than BK_PLAN_CLAMP_REPORT_M, and the info says by how much. */
+ * frame (BK_PLAN_REGION_*), shrunk edge by edge until every ball in it passes the
+ * ball-dependent rules (on no foot of the stand pose; the contact pose clear of the standing
+ * sole). bk_kick_region gives that box; bk_kick_plan accepts exactly the balls in it (one
+ * function, plan_region, for both). A ball outside is refused with the reason of the edge it
+ * is beyond (BK_PLAN_REFUSED and bk_kick_plan_info.refusal); a ball is never moved.
+ * BK_PLAN_CONTACT_REACH and BK_PLAN_SWING_CLAMPED are set only when the leg's reach (or the
+ * ball clearance) actually moved a foot target by more than BK_PLAN_CLAMP_REPORT_M, and the
+ * info says by how much. */
 #ifndef BK_KICK_PLANNER_H
 #define BK_KICK_PLANNER_H
 
@@ -40,8 +44,10 @@
 #define BK_PLAN_CLAMP_REPORT_M BK_R(0.001)
 
 enum bk_plan_flags {
-    BK_PLAN_BALL_CLAMPED = 1 << 0, /* the contact target was moved by the reach limit by more
-                                      than BK_PLAN_CLAMP_REPORT_M (info.ball_clamp_m) */
+    BK_PLAN_CONTACT_REACH = 1 << 0,/* the leg's reach shortened the contact target (the foot
+                                      target, not the ball: the foot meets the ball at the end
+                                      of its reach) by more than BK_PLAN_CLAMP_REPORT_M
+                                      (info.contact_reach_m) */
     BK_PLAN_BAD_INPUT = 1 << 1,    /* NULL or invalid motion (bk_motion_valid), non-finite ball
                                       or direction, more points than BK_MAX_DYNAMIC_POINTS, a
                                       kicking-foot dynamic curve whose last phase is in double
@@ -77,7 +83,7 @@ enum bk_plan_refusal {
  * SHIFT to clear the standing foot (near-sideways inward kicks), the sweep starts at the leg's
  * sideways lean limit with no run-up left (65 deg within 1 deg at 15 mm, 70-90 deg 18-77 deg
  * off at 25-45 mm). */
-#define BK_PLAN_SIDE_MAX_TURN_RAD BK_R(1.2654) /* 72.5 deg */ /* 50.5 deg */
+#define BK_PLAN_SIDE_MAX_TURN_RAD BK_R(1.2829) /* 73.5 deg */
 #define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.0151)
 
 typedef struct {
@@ -86,9 +92,11 @@ typedef struct {
     bk_real foot_yaw_rad;    /* kicking sole yaw over the ground at contact (= direction) */
     bk_vec3 kick_position;   /* b_nom(theta), the region's centre, robot frame, m */
     bk_real along_m, side_m; /* the ball's offset from it in the kick frame (u, v), m */
-    bk_real back_m;          /* the region's back edge for this direction (<= REGION_BACK), m */
+    bk_real back_m;          /* the region's box for this direction, from its centre along
+                                -u (back), +u (forward), +v (left), -v (right), m */
+    bk_real forward_m, left_m, right_m;
     bk_real swing_fraction;  /* wind-up length used, of the authored one (kick power), 0..1 */
-    bk_real ball_clamp_m;    /* how far the contact target was moved (0 = not) */
+    bk_real contact_reach_m; /* how far the reach limit moved the contact target (0 = not) */
     bk_real swing_clamp_m;   /* largest move of a wind-up target (0 = not) */
 } bk_kick_plan_info;
 
@@ -99,6 +107,14 @@ typedef struct {
  * yaw of both feet), sets *count, fills *info (may be NULL), returns the bk_plan_flags. */
 int bk_kick_plan(const bk_robot_model *rm, const bk_motion *m, bk_vec3 ball, bk_real direction_rad,
                  bk_dynamic_point out[BK_MAX_DYNAMIC_POINTS], int *count, bk_kick_plan_info *info);
+
+/* The region alone (what bezkick-motion region prints): for direction_rad and distance_m,
+ * info gets the refusal (DIRECTION / STANDING_FOOT: no ball can be kicked so) or the centre
+ * (kick_position) and the box (back_m, forward_m, left_m, right_m). Returns 0, BK_PLAN_REFUSED
+ * or BK_PLAN_BAD_INPUT (also for a motion without a kick to plan). A ball is accepted by
+ * bk_kick_plan_distance with the same direction and distance exactly when it lies in the box. */
+int bk_kick_region(const bk_robot_model *rm, const bk_motion *m, bk_real direction_rad,
+                   bk_real distance_m, bk_kick_plan_info *info);
 
 /* The same with kick power: distance_m > 0 asks for a ball that rolls that far; the wind-up
  * is shortened to bk_kick_swing_fraction(distance_m) of its length (0 = full power). A
@@ -131,8 +147,11 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * (kick_cross.json): kick_inside's low sweep would have to pass the standing toe there (the
  * planner refuses it from 70 deg), kick_cross sweeps 4.5 cm up, over the standing foot.
  * Outward and near-straight directions as bk_kick_choose_motion. */
-#define BK_KICK_INSIDE_MIN_DIRECTION_RAD BK_R(0.3054) /* 17.5 deg */
-#define BK_KICK_CROSS_MIN_DIRECTION_RAD BK_R(1.1781)  /* 67.5 deg */
+#define BK_KICK_INSIDE_MIN_DIRECTION_RAD BK_R(0.2880) /* 16.5 deg */
+/* 65 deg, not 67.5: kick_inside's region ends at 65.2 deg (the standing foot blocks its sweep
+ * beyond), and kick_cross kicked within 7 deg at 60 deg in SIL (bk_kick_planner.c, side-kick
+ * back edge); at 67.5 the directions 65.3-67.5 had no motion (test_planner_region.c). */
+#define BK_KICK_CROSS_MIN_DIRECTION_RAD BK_R(1.1345)  /* 65 deg */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
 /* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross"). */
 const char *bk_kick_choice_name(int choice);

@@ -168,7 +168,7 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
         const bk_kick_plan_info *pi = bk_engine_plan_info(&rt->engine);
         if (pi != NULL) {
             st->plan_refusal = (int8_t)pi->refusal;
-            st->ball_clamp_m = (float)pi->ball_clamp_m;
+            st->ball_clamp_m = (float)pi->contact_reach_m;
             st->swing_clamp_m = (float)pi->swing_clamp_m;
             st->kick_position[0] = (float)pi->kick_position.x;
             st->kick_position[1] = (float)pi->kick_position.y;

@@ -17,7 +17,7 @@
 
 /* Request motion name that lets the kick planner choose from the target direction
  * (bk_kick_choose_motion_foot: inward, across the body, kick_inside beyond 17.5 deg and
- * kick_cross beyond 67.5 deg; else kick_long within 30 deg of straight ahead, kick_forward
+ * kick_cross beyond 65 deg; else kick_long within 30 deg of straight ahead, kick_forward
  * beyond). */
 #define BK_RT_AUTO_MOTION "kick"
 

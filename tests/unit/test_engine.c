@@ -209,7 +209,7 @@ static void test_ball_dynamic_points(void **state)
     req.ball = ball;
     req.direction_rad = 0.05f;
     run_to_phase(&req, kick_phase + 1, &before, &cmd, &st, 1);
-    assert_false(st.flags & (BK_STATUS_BALL_CLAMPED | BK_STATUS_UNREACHABLE | BK_STATUS_JOINT_LIMIT));
+    assert_false(st.flags & (BK_STATUS_CONTACT_REACH | BK_STATUS_UNREACHABLE | BK_STATUS_JOINT_LIMIT));
     sole = sole_of(&cmd, BK_FOOT_RIGHT);
     sole_before = sole_of(&before, BK_FOOT_RIGHT);
     for (i = 0; i < n; ++i) {

@@ -84,7 +84,7 @@ static void test_straight_kick_is_the_authored_kick(void **state)
     }
     assert_true(fabs((double)(info.kick_position.x - g_kick.nominal_ball.x)) < 1e-5);
     assert_true(fabs((double)(info.kick_position.y - g_kick.nominal_ball.y)) < 1e-5);
-    assert_true(info.ball_clamp_m == 0 && info.swing_clamp_m == 0);
+    assert_true(info.contact_reach_m == 0 && info.swing_clamp_m == 0);
 }
 
 static void test_moved_ball_moves_the_kick(void **state)
@@ -235,12 +235,12 @@ static void test_clamp_flags_carry_amounts(void **state)
             const bk_vec3 b = bk_v3(c.x + 0.009f * (float)ix, c.y + 0.009f * (float)iy, c.z);
             const int f = plan(&g_kick, b, 0.0, p, &n, &info);
             assert_false(f & BK_PLAN_REFUSED);
-            assert_true(((f & BK_PLAN_BALL_CLAMPED) != 0) == (info.ball_clamp_m > BK_PLAN_CLAMP_REPORT_M));
+            assert_true(((f & BK_PLAN_CONTACT_REACH) != 0) == (info.contact_reach_m > BK_PLAN_CLAMP_REPORT_M));
             assert_true(((f & BK_PLAN_SWING_CLAMPED) != 0) == (info.swing_clamp_m > BK_PLAN_CLAMP_REPORT_M));
             if (iy > -2)
-                flagged += (f & BK_PLAN_BALL_CLAMPED) != 0;
+                flagged += (f & BK_PLAN_CONTACT_REACH) != 0;
             else /* 18 mm outward: the authored kick leans at the roll limit already */
-                assert_true(info.ball_clamp_m < 0.01f);
+                assert_true(info.contact_reach_m < 0.01f);
         }
     /* Elsewhere in the region nothing clamps the contact (the old planner flagged 751 of 810
      * SIL kicks). */
