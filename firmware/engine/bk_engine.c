@@ -117,6 +117,7 @@ static void bk_engine_begin_stand(bk_engine *e)
     e->num_points = 0;
     e->motion_flags = 0;
     bk_capture_step_reset(&e->capture);
+    bk_swing_floor_reset(&e->swing_floor);
 }
 
 void bk_engine_init(bk_engine *e, const bk_robot_model *rm)
@@ -136,6 +137,7 @@ void bk_engine_init(bk_engine *e, const bk_robot_model *rm)
     bk_capture_params_default(&e->capture_params);
     bk_capture_step_init(&e->capture);
     bk_output_safety_init(&e->safety);
+    bk_swing_floor_reset(&e->swing_floor);
     bk_fall_detect_init(&e->fall);
     e->abort_reason = BK_ABORT_NONE;
     /* Until a sensor frame arrives, the robot is assumed to be in the stand pose (it is not
@@ -284,6 +286,7 @@ int bk_engine_start(bk_engine *e, const bk_kick_request *req)
     e->preview_reuse = 0;
     bk_gyro_balancer_reset(&e->gyro);
     bk_capture_step_reset(&e->capture);
+    bk_swing_floor_reset(&e->swing_floor);
     e->com_tilt[0] = e->com_tilt[1] = BK_R(0.0);
     e->gyro_offset[0] = e->gyro_offset[1] = BK_R(0.0);
     e->state = BK_ENGINE_RUNNING;
@@ -583,7 +586,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                               e->sense.com_joints, dt_s, soles, e->com_tilt);
         e->preview_reuse = 1;
         /* Swing foot: never below the floor plane. */
-        if (bk_output_safety_swing_floor(stand_case, soles, &clearance)) {
+        if (bk_swing_floor_apply(&e->swing_floor, stand_case, dt_s, soles, &clearance)) {
             flags |= BK_STATUS_SWING_FLOOR;
             e->swing_floor_frames++;
         }

@@ -14,6 +14,7 @@
 #include "bk_output_safety.h"
 #include "bk_sensor_health.h"
 #include "bk_stand.h"
+#include "bk_swing_floor.h"
 
 /* Set by bk_engine_init; any other value means "not initialised" (the step then only writes
  * a limp, in-limits command). */
@@ -52,6 +53,8 @@ typedef struct bk_engine {
     /* Beyond section 4: the capture step (bk_capture_step.h), part of balancing. */
     bk_capture_params capture_params;
     bk_capture_step capture;
+    /* The swing-floor rule's lift, fading out (bk_swing_floor.h). */
+    bk_swing_floor swing_floor;
     /* Falls (bk_fall_detect.h): a fall aborts the motion and lowers the stiffness. */
     bk_fall_detect fall;
     int abort_reason;          /* enum bk_abort_reason of the last motion */

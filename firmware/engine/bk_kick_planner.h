@@ -83,6 +83,10 @@ enum bk_plan_refusal {
  * SHIFT to clear the standing foot (near-sideways inward kicks), the sweep starts at the leg's
  * sideways lean limit with no run-up left (65 deg within 1 deg at 15 mm, 70-90 deg 18-77 deg
  * off at 25-45 mm). */
+/* 73.5 deg (16.5 deg inward), not 72.5: kick_long's region ends at 16.5 deg inward (its toe
+ * would touch the standing foot beyond), so at 72.5 the directions 16.6-17.5 had no motion.
+ * SIL, right foot, no perception noise, balls at and around the region's centre: 17 and
+ * 17.5 deg kicked to 20.4-21.1 deg (4 of 4 each, 0.55-0.64 m). */
 #define BK_PLAN_SIDE_MAX_TURN_RAD BK_R(1.2829) /* 73.5 deg */
 #define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.0151)
 
@@ -141,7 +145,7 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
 /* The same knowing the kicking foot (BK_FOOT_LEFT / BK_FOOT_RIGHT): directions inward (across
  * the body, toward the standing foot: + for the right foot, - for the left) beyond
  * BK_KICK_INSIDE_MIN_DIRECTION_RAD take the inside-of-foot kick (kick_inside.json): a toe
- * turned inward beyond about 17 deg would hit the standing foot (the shared HipYawPitch turns
+ * turned inward beyond 16.5 deg would hit the standing foot (the shared HipYawPitch turns
  * the standing toe toward it), the foot's inner side turned toward the target does not.
  * Inward beyond BK_KICK_CROSS_MIN_DIRECTION_RAD (near sideways) the cross-body pass
  * (kick_cross.json): kick_inside's low sweep would have to pass the standing toe there (the

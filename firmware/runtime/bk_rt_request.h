@@ -16,7 +16,7 @@
 #include "bk_motion_loader.h"
 
 /* Request motion name that lets the kick planner choose from the target direction
- * (bk_kick_choose_motion_foot: inward, across the body, kick_inside beyond 17.5 deg and
+ * (bk_kick_choose_motion_foot: inward, across the body, kick_inside beyond 16.5 deg and
  * kick_cross beyond 65 deg; else kick_long within 30 deg of straight ahead, kick_forward
  * beyond). */
 #define BK_RT_AUTO_MOTION "kick"

@@ -40,6 +40,8 @@ static void step_tilted(bk_engine *e, bk_real *t, bk_real roll, bk_real pitch,
 static void start_kick(bk_engine *e, bk_real *t, bk_joint_command *cmd, bk_engine_status *st)
 {
     bk_kick_request r;
+    memset(cmd, 0, sizeof *cmd);
+    memcpy(cmd->position, e->meas_joints, sizeof cmd->position);
     bk_test_run_ideal(e, 30, t, cmd, st);
     bk_test_request(&r, &g_kick, BK_FOOT_RIGHT);
     assert_int_equal(bk_engine_start(e, &r), BK_START_OK);

@@ -413,9 +413,10 @@ static void test_other_robot_models_plan(void **state)
 static void test_motion_choice_by_foot(void **state)
 {
     (void)state;
-    /* Inward beyond 17.5 deg (across the body): the inside kick; outward: the turned toe kick. */
+    /* Inward beyond 16.5 deg (across the body): the inside kick; outward: the turned toe kick. */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(20 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(17 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(16 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(17 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-20 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(65 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
@@ -431,7 +432,7 @@ static void test_motion_choice_by_foot(void **state)
     /* Near straight ahead the long kick for either foot and either side. */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(29 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_LONG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(0.0), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-17 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-16 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_LONG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-29 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_INSIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(2 * PI + 45 * DEG), 0.0f, BK_FOOT_RIGHT),
                      BK_KICK_CHOICE_INSIDE); /* wrapped */
@@ -493,14 +494,14 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
 
 static void test_inside_kick_refusals(void **state)
 {
-    static const double turned_too_far[] = {10, 15, 17};
+    static const double turned_too_far[] = {10, 15, 16};
     static const double blocked[] = {70, 75, 90};
     bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
     bk_kick_plan_info info;
     size_t i;
     int n = 7;
     (void)state;
-    /* Inward below 17.5 deg the foot would turn out by more than 72.5 deg: beyond the side
+    /* Inward below 16.5 deg the foot would turn out by more than 73.5 deg: beyond the side
      * kick's turn (or the HipYawPitch range). */
     for (i = 0; i < sizeof turned_too_far / sizeof turned_too_far[0]; ++i) {
         const double th = turned_too_far[i] * DEG;
