@@ -5,6 +5,8 @@
 #                        frame, instructions per frame (callgrind, baseline subtracted),
 #                        sizeof(bk_engine)
 #   make check-bench-engine  (in make check) the bench's kick starts and runs, untimed
+#   make report-feet     swing sole against the standing sole and the floor, every frame, over
+#                        directions x region corners x balancing (bench/feet_clearance.c)
 
 golden-engine: $(BUILD)/host/tests/test_engine_golden
 	BK_GOLDEN_UPDATE=1 $(BUILD)/host/tests/test_engine_golden
@@ -45,7 +47,15 @@ bench-engine: $(BENCH_ENGINE) $(BUILD)/bench/bench_engine_nao-v6 $(BUILD)/bench/
 check-bench-engine: $(BENCH_ENGINE)
 	@out=$$($(BENCH_ENGINE) --count 1) && echo "check-bench-engine: the bench kick runs ($$out)"
 
+FEET_REPORT := $(BUILD)/bench/feet_clearance
+$(FEET_REPORT): bench/feet_clearance.c $(UNIT_HELPERS) $(ENGINE_HDR) $(BUILD)/host/libbezkick_loader.a $(BUILD)/host/libbezkick.a | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(TEST_CFLAGS) $(CFLAGS_host) $< $(UNIT_HELPERS) $(BUILD)/host/libbezkick_loader.a \
+		$(BUILD)/host/libbezkick.a $(TEST_LIBS) -o $@
+report-feet: $(FEET_REPORT)
+	@$(FEET_REPORT)
+
 ALL_TARGETS += $(BENCH_ENGINE)
 BENCH_TARGETS += bench-engine
 CHECK_TARGETS += check-bench-engine
-.PHONY: golden-engine bench-engine check-bench-engine
+.PHONY: golden-engine bench-engine check-bench-engine report-feet
