@@ -88,9 +88,12 @@ def region(motion, foot, target_deg, tool=MOTION_TOOL):
         return {"refused": True, "reason": p.stderr.strip().split(": ")[-1]}
     f = p.stdout.split()
     vals = dict(zip(f[3::2], f[4::2]))
+    side = float(vals["side"])
     return {"refused": False, "kick_position": [float(f[1]), float(f[2])],
             "stand_yaw_rad": float(vals["stand_yaw"]), "back": float(vals["back"]),
-            "forward": float(vals["forward"]), "side": float(vals["side"])}
+            "forward": float(vals["forward"]), "side": side,
+            # the box's sides across the kick line (bezkick-motion region: left of it, right)
+            "left": float(vals.get("left", side)), "right": float(vals.get("right", side))}
 
 
 # Where nao_sim can put a ball (sim_host/nao_sim.cpp: at least 1 mm clear of both feet at the
@@ -119,7 +122,7 @@ def sample_ball(reg, target_deg, rng, fraction=1.0):
     th = math.radians(target_deg)
     for _ in range(50):
         u = rng.uniform(-reg["back"] * fraction, reg["forward"] * fraction)
-        v = rng.uniform(-reg["side"] * fraction, reg["side"] * fraction)
+        v = rng.uniform(-reg.get("right", reg["side"]) * fraction, reg.get("left", reg["side"]) * fraction)
         x = reg["kick_position"][0] + u * math.cos(th) - v * math.sin(th)
         y = reg["kick_position"][1] + u * math.sin(th) + v * math.cos(th)
         if clear_of_feet(x, y):

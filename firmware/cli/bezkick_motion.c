@@ -33,7 +33,8 @@ static const char usage_text[] =
     "       bezkick-motion describe FILE\n"
     "       bezkick-motion sample FILE [--dt S] [--ball X,Y,Z] [--direction DEG] [--mirror]\n"
     "                                  [--velocity] [--joints] [--robot NAME]\n"
-    "       bezkick-motion region FILE [--direction DEG] [--mirror] [--robot NAME]\n"
+    "       bezkick-motion region FILE|--motion NAME [--foot left|right] [--direction DEG]\n"
+    "                             [--distance M] [--motions DIR] [--mirror] [--robot NAME]\n"
     "       bezkick-motion --help\n"
     "\n"
     "check     validate motion files (JSON, motions/README.md); prints one line per file,\n"
@@ -56,8 +57,16 @@ static const char usage_text[] =
     "                  unreachable frames\n"
     "  --robot NAME    robot model for --joints: nao_v5 (default), nao_v4, nao_v33\n"
     "region    the kick planner's region for one direction (default 0): one line\n"
-    "          'kick_position X Y stand_yaw S back B forward F side W' (m, rad; robot\n"
-    "          frame of the reference pose); exit 1 when the direction is refused.\n";
+    "          'kick_position X Y stand_yaw S back B forward F side W left L right R\n"
+    "          motion NAME' (m, rad; robot frame of the reference pose): a ball is accepted\n"
+    "          exactly when it lies within back/forward along the direction and left/right\n"
+    "          across it from kick_position (side = the smaller of left and right); exit 1\n"
+    "          when the direction is refused.\n"
+    "  --motion NAME   DIR/NAME.json instead of FILE; kick = the motion the planner picks for\n"
+    "                  the direction and foot (as bezkickd)\n"
+    "  --motions DIR   motion directory for --motion (default motions)\n"
+    "  --foot F        kicking foot (the motion is mirrored when authored for the other)\n"
+    "  --distance M    requested ball distance (kick power; 0 = full, the default)\n";
 
 static int usage_error(const char *msg)
 {
@@ -376,18 +385,19 @@ done:
     return rc;
 }
 
-/* region FILE [--direction R] [--mirror] [--robot NAME]: where the planner kicks from. */
+/* region [FILE | --motion NAME] [--foot F] [--direction D] [--distance M] [--motions DIR]
+ * [--mirror] [--robot NAME]: the box the planner accepts balls in (bk_kick_region: the same
+ * function the planner's acceptance uses). */
 static int cmd_region(int argc, char **argv)
 {
-    const char *file = NULL, *robot_name = "nao_v5";
+    const char *file = NULL, *motion = NULL, *dir_path = "motions", *robot_name = "nao_v5";
     const bk_robot_model *rm;
-    double dir = 0.0;
-    int mirror = 0, i, rc = 1, flags, n = 0;
+    double dir = 0.0, dist = 0.0;
+    int mirror = 0, foot = -1, i, rc = 1, flags;
     bk_motion_file *mf;
     bk_motion *run;
-    bk_dynamic_point pts[BK_MAX_DYNAMIC_POINTS];
     bk_kick_plan_info info;
-    char err[512];
+    char err[512], path[1024];
     for (i = 0; i < argc; ++i) {
         if (strcmp(argv[i], "--direction") == 0 && i + 1 < argc) {
             char *end;
@@ -395,6 +405,23 @@ static int cmd_region(int argc, char **argv)
             if (*end != '\0' || !(dir >= -180.0 && dir <= 180.0))
                 return usage_error("region: --direction needs degrees, -180..180");
             dir *= 3.14159265358979323846 / 180.0; /* degrees on the command line, as sample */
+        } else if (strcmp(argv[i], "--distance") == 0 && i + 1 < argc) {
+            char *end;
+            dist = strtod(argv[++i], &end);
+            if (*end != '\0' || !(dist >= 0.0 && dist <= 20.0))
+                return usage_error("region: --distance needs metres, 0..20 (0 = full power)");
+        } else if (strcmp(argv[i], "--motion") == 0 && i + 1 < argc) {
+            motion = argv[++i];
+        } else if (strcmp(argv[i], "--motions") == 0 && i + 1 < argc) {
+            dir_path = argv[++i];
+        } else if (strcmp(argv[i], "--foot") == 0 && i + 1 < argc) {
+            ++i;
+            if (strcmp(argv[i], "left") == 0)
+                foot = BK_FOOT_LEFT;
+            else if (strcmp(argv[i], "right") == 0)
+                foot = BK_FOOT_RIGHT;
+            else
+                return usage_error("region: --foot left|right");
         } else if (strcmp(argv[i], "--mirror") == 0) {
             mirror = 1;
         } else if (strcmp(argv[i], "--robot") == 0 && i + 1 < argc) {
@@ -405,11 +432,23 @@ static int cmd_region(int argc, char **argv)
             return usage_error("region: bad argument");
         }
     }
-    if (file == NULL)
-        return usage_error("region: no FILE given");
+    if ((file == NULL) == (motion == NULL))
+        return usage_error("region: give a FILE or --motion NAME (kick: the planner's choice)");
+    if (mirror && foot >= 0)
+        return usage_error("region: --mirror or --foot, not both");
     rm = bk_robot_model_by_name(robot_name);
     if (rm == NULL)
         return usage_error("region: unknown robot model");
+    if (motion != NULL) {
+        /* "kick": the motion the planner picks for this direction and foot (bezkickd's). */
+        if (strcmp(motion, "kick") == 0)
+            motion = bk_kick_choice_name(bk_kick_choose_motion_foot(
+                (bk_real)dir, (bk_real)dist, foot >= 0 ? foot : BK_FOOT_RIGHT));
+        if (strchr(motion, '/') != NULL || strlen(motion) > 64)
+            return usage_error("region: --motion takes a motion name (e.g. kick_long, kick)");
+        snprintf(path, sizeof path, "%s/%s.json", dir_path, motion);
+        file = path;
+    }
     mf = malloc(sizeof *mf);
     run = malloc(sizeof *run);
     if (mf == NULL || run == NULL)
@@ -418,28 +457,23 @@ static int cmd_region(int argc, char **argv)
         fprintf(stderr, "%s\n", err);
         goto done;
     }
-    if (mirror)
+    if (mirror || (foot >= 0 && foot != mf->motion.kicking_foot))
         bk_motion_mirror(run, &mf->motion);
     else
         *run = mf->motion;
-    /* Plan for the nominal ball first (the info carries the region's centre either way), then
-     * for a ball at that centre: a direction is in range when that ball is accepted. */
-    flags = bk_kick_plan(rm, run, run->nominal_ball, (bk_real)dir, pts, &n, &info);
-    if (!(flags & BK_PLAN_BAD_INPUT) && info.refusal != BK_PLAN_REFUSE_DIRECTION &&
-        info.refusal != BK_PLAN_REFUSE_STANDING_FOOT)
-        flags = bk_kick_plan(rm, run, info.kick_position, (bk_real)dir, pts, &n, &info);
-    if ((flags & BK_PLAN_BAD_INPUT) ||
-        ((flags & BK_PLAN_REFUSED) && (info.refusal == BK_PLAN_REFUSE_DIRECTION ||
-                                       info.refusal == BK_PLAN_REFUSE_STANDING_FOOT))) {
+    flags = bk_kick_region(rm, run, (bk_real)dir, (bk_real)dist, &info);
+    if (flags != 0) {
         fprintf(stderr, "%s: direction %.1f deg refused: %s\n", file, dir * 180.0 / 3.14159265358979323846,
                 (flags & BK_PLAN_BAD_INPUT) ? "motion has no kick to plan"
                                             : bk_kick_plan_refusal_text(info.refusal));
         goto done;
     }
-    printf("kick_position %.4f %.4f stand_yaw %.4f back %.4f forward %.4f side %.4f\n",
+    printf("kick_position %.4f %.4f stand_yaw %.4f back %.4f forward %.4f side %.4f left %.4f "
+           "right %.4f motion %s\n",
            (double)info.kick_position.x, (double)info.kick_position.y, (double)info.stand_yaw_rad,
-           (double)info.back_m, (double)BK_PLAN_REGION_FORWARD_M,
-           (double)BK_PLAN_REGION_SIDE_M);
+           (double)info.back_m, (double)info.forward_m,
+           (double)(info.left_m < info.right_m ? info.left_m : info.right_m), (double)info.left_m,
+           (double)info.right_m, run->name);
     rc = 0;
 done:
     free(mf);

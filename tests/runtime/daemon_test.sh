@@ -29,7 +29,8 @@
 #   ros2      live DDS samples of bezkickd, nao_sim and bezkick-kick (recorded as CDR bytes by
 #             dds_capture) decoded with the generated ROS 2 package (rosbags, PyPI venv) and
 #             re-encoded byte for byte
-#   pyclient  tools/kick_client.py (Python LCM, PyPI lcm in the venv) kicks through bezkickd
+#   pyclient  tools/kick_client.py (Python LCM, PyPI lcm in the venv) kicks through bezkickd,
+#             then the README's Python example runs as written and ends with done
 #             against nao_sim: exit 0 at DONE
 #   cli       bezkick-kick against bezkickd: done (0), refused (3), no bezkickd (4);
 #             bezkickd exit codes 2 (usage) and 3 (motions do not load)
@@ -183,6 +184,20 @@ pyclient)
         --types "$B/gen/lcm-py" > "$work/py.txt" 2>&1 || rc=$?
     cat "$work/py.txt"
     [ "$rc" -eq 0 ] || { echo "kick_client.py: exit $rc, expected 0"; exit 1; }
+    wait "$sp" || true
+    # The README's Python example, as written there (the first python block of "Talking to
+    # bezkickd"): it must end by itself (done, aborted or refused), here with done.
+    /usr/bin/python3 - README.md "$work/readme.py" <<'PY'
+import sys
+text = open(sys.argv[1]).read().split("## Talking to bezkickd", 1)[1]
+open(sys.argv[2], "w").write(text.split("```python\n", 1)[1].split("```", 1)[0])
+PY
+    "$B/bin/nao_sim" --scenario stand --realtime --duration 8 --no-noise > "$work/sim2.log" 2>&1 & sp=$!; pids+=("$sp")
+    sleep 1
+    rc=0; PYTHONPATH="$B/gen/lcm-py" timeout 15 "$V/bin/python" "$work/readme.py" > "$work/readme.txt" 2>&1 || rc=$?
+    cat "$work/readme.txt"
+    [ "$rc" -eq 0 ] || { echo "README example: exit $rc (124: it did not end by itself)"; exit 1; }
+    grep -q "^done: kick_inside" "$work/readme.txt" || { echo "README example: not done with kick_inside"; exit 1; }
     wait "$sp" || true
     stop_daemon
     ;;
