@@ -98,7 +98,9 @@ def main():
             if m.request_id != q.request_id:
                 continue
             accepted = True
-            print(f"request {q.request_id}: accepted by firmware instance {m.instance_id:016x}")
+            picked = bytes(b & 0xff for b in m.motion).split(b"\0")[0].decode(errors="replace")
+            print(f"request {q.request_id}: accepted by firmware instance {m.instance_id:016x}, "
+                  f"motion {picked}")
         if m.request_id != q.request_id:
             continue
         if (m.request_state, m.phase) != last:
@@ -109,7 +111,9 @@ def main():
             print("kick done")
             return 0
         if m.request_state == S.REQ_ABORTED:
-            print(f"request {q.request_id}: aborted (reason {m.abort_reason})")
+            why = bytes(b & 0xff for b in m.last_error).split(b"\0")[0].decode(errors="replace")
+            print(f"request {q.request_id}: aborted (reason {m.abort_reason}: {why})"
+                  + (" - the robot fell" if m.fallen else ""))
             return 5
     print("kick_client: timed out", file=sys.stderr)
     return 4

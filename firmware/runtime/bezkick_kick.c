@@ -295,9 +295,17 @@ int main(int argc, char **argv)
             if (st->request_id != id)
                 continue;
             accepted = 1;
-            printf("request %lld: %s '%s' (firmware instance %016llx)\n", id,
-                   st->request_state == ST(REQ_UPDATED) ? "accepted, updating the running motion" : "accepted",
-                   motion, (unsigned long long)w.instance);
+            {
+                /* The motion the firmware runs: for "kick", the one the planner picked. */
+                char picked[33];
+                int k;
+                for (k = 0; k < 32 && st->motion[k]; ++k)
+                    picked[k] = (char)st->motion[k];
+                picked[k] = '\0';
+                printf("request %lld: %s '%s', motion %s (firmware instance %016llx)\n", id,
+                       st->request_state == ST(REQ_UPDATED) ? "accepted, updating the running motion" : "accepted",
+                       motion, picked, (unsigned long long)w.instance);
+            }
         }
         /* Someone else updated the motion we asked for: its end is ours. */
         if (st->request_id != followed) {
