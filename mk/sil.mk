@@ -18,8 +18,12 @@ demo: all
 
 # The paper's section 5: writes docs/results.md, docs/results.json and the plots in docs/.
 # ONLY=name runs one experiment (straight, side, mirrored, pendulum, balance).
-experiments: all
-	$(PYTHON) tools/experiments.py $(if $(ONLY),--only $(ONLY)) $(if $(JOBS),--jobs $(JOBS))
+# RUNNER=ray runs every trial as a task on a Ray cluster (ADDRESS=..., else a local one started
+# for the run; tools/campaign.py): the results are byte for byte the local runner's.
+experiments: all $(if $(filter ray,$(RUNNER)),$(CAMPAIGN_STAMP))
+	$(if $(filter ray,$(RUNNER)),$(CAMPAIGN_PY),$(PYTHON)) tools/experiments.py \
+	    $(if $(ONLY),--only $(ONLY)) $(if $(JOBS),--jobs $(JOBS)) \
+	    $(if $(RUNNER),--runner $(RUNNER)) $(if $(ADDRESS),--address $(ADDRESS))
 	$(PYTHON) tools/readme_results.py
 
 # README.md's results tables are docs/results.md's (tools/readme_results.py): stale tables fail.

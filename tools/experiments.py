@@ -679,6 +679,12 @@ def main(argv=None):
                     help="per-trial outcome, trace and log files")
     ap.add_argument("--transport", default="lcm", choices=["lcm", "dds"])
     ap.add_argument("--jobs", type=int, help="trials side by side (default: JOBS, else the cores)")
+    ap.add_argument("--runner", choices=["local", "ray"],
+                    default=os.environ.get("RUNNER") or "local",
+                    help="where trials run: this machine, or a Ray cluster (tools/campaign.py; "
+                    "default: RUNNER from the environment, else local)")
+    ap.add_argument("--address", help="a running Ray cluster for --runner ray (default: a "
+                    "local cluster for this run)")
     ap.add_argument("--firmware", help="firmware command line instead of build/bin/bezkickd "
                     "--motions motions (for diagnosis)")
     a = ap.parse_args(argv)
@@ -689,6 +695,11 @@ def main(argv=None):
     if a.jobs is not None and a.jobs < 1:
         ap.error("--jobs must be at least 1")
     kw["jobs"] = a.jobs or sil_run.default_jobs()
+    if a.address and a.runner != "ray":
+        ap.error("--address needs --runner ray")
+    if a.runner != "local":
+        kw["runner"] = a.runner
+        kw["address"] = a.address
     try:
         if a.only in EXTRA_EXPERIMENTS:
             import exp_balance

@@ -243,7 +243,7 @@ def default_jobs():
 
 def run_batch(specs, out_dir, transport="lcm", sim_bin=SIM_BIN, firmware_cmd=None,
               trial_timeout_s=120.0, progress=None, netns=NETNS, settle_s=0.05,
-              fresh_firmware=True, jobs=1):
+              fresh_firmware=True, jobs=1, runner="local", address=None):
     """Run trials against bezkickd inside private network namespaces.
 
     specs: list of dicts (see sim_argv) each with a unique "name". Returns a list (same order)
@@ -254,8 +254,17 @@ def run_batch(specs, out_dir, transport="lcm", sim_bin=SIM_BIN, firmware_cmd=Non
     jobs: independent launchers side by side, each with its own bezkickd in its own network
     namespace, taking every jobs-th trial; lockstep trials are deterministic, so the results
     are the same for any jobs (with fresh_firmware).
+    runner: "local" (this machine) or "ray" (each trial a task on a Ray cluster at address, or
+    on a local one started for the batch: tools/campaign.py); the results are the same.
     Raises SilError when nothing could run at all; a failing single trial is reported in its
     result instead."""
+    if runner != "local":
+        if not fresh_firmware:
+            raise SilError("runner %s runs every trial on a fresh firmware" % runner)
+        import campaign
+        return campaign.run_batch_on(runner, specs, out_dir, transport=transport, sim_bin=sim_bin,
+                                     firmware_cmd=firmware_cmd, trial_timeout_s=trial_timeout_s,
+                                     progress=progress, jobs=jobs, address=address)
     if firmware_cmd is None:
         firmware_cmd = firmware_argv(transport)
     _check_binaries(sim_bin, firmware_cmd)
