@@ -39,6 +39,11 @@ const char kUsage[] =
     "  --ball X,Y               ball centre in the robot frame, m (default 0.17,-/+0.05: the planner's straight kick position)\n"
     "  --target-angle DEG       requested kick direction, 0 = straight ahead (default 0)\n"
     "  --distance M             requested ball distance, m (kick power; default 0 = full)\n"
+    "  --ball-noise SD          perception noise of the ball, sd per axis, m (default: the\n"
+    "                           model's 5 mm + 2 % of the range; docs/sim.md)\n"
+    "  --ball-offset DX,DY      add this error to the request's perceived ball, m (|D| <= 0.1)\n"
+    "  --ball-updates N         re-send the request (same id) every N frames while the kick\n"
+    "                           runs and the ball is still, perceived afresh without the offset\n"
     "  --balance on|off         COM and gyro balancing in the request (default on)\n"
     "  --seed N                 seed of every noise source (default 1)\n"
     "  --lockstep | --realtime  wait for each command (default) | 50 Hz wall clock\n"
@@ -188,6 +193,20 @@ int main(int argc, char **argv)
             if (!parse_double(v, &d) || !(d >= 0 && d <= 20))
                 return fail(std::string("--distance wants metres in [0, 20] (0 = full power), got '") + v + "'");
             sc.target_distance_m = d;
+        } else if (a == "--ball-noise") {
+            if (!parse_double(v, &d) || !(d >= 0 && d <= 0.1))
+                return fail(std::string("--ball-noise wants metres in [0, 0.1], got '") + v + "'");
+            sc.ball_noise_sd_m = d;
+        } else if (a == "--ball-offset") {
+            const char *comma = std::strchr(v, ',');
+            if (!comma || !parse_double(std::string(v, comma).c_str(), &sc.ball_offset_x) ||
+                !parse_double(comma + 1, &sc.ball_offset_y) || std::fabs(sc.ball_offset_x) > 0.1 ||
+                std::fabs(sc.ball_offset_y) > 0.1)
+                return fail(std::string("--ball-offset wants DX,DY in metres (|D| <= 0.1), got '") + v + "'");
+        } else if (a == "--ball-updates") {
+            if (!parse_int(v, 1, 1000, &n))
+                return fail(std::string("--ball-updates wants frames in [1, 1000], got '") + v + "'");
+            sc.ball_update_frames = static_cast<int>(n);
         } else if (a == "--balance") {
             if (std::strcmp(v, "on") == 0)
                 sc.balance = true;

@@ -235,10 +235,11 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
                 if (kick) {
                     // What the robot would perceive: true centre in the robot frame plus noise.
                     const Eigen::Vector3d p = w.to_robot_frame(w.ball_pos());
-                    const double sigma = w.params().perception.ball_noise_m +
+                    const double sigma = c.ball_noise_sd_m >= 0 ? c.ball_noise_sd_m :
+                        w.params().perception.ball_noise_m +
                         w.params().perception.ball_noise_per_m * p.head<2>().norm();
-                    req.ball[0] = p.x() + w.rng().gauss(sigma);
-                    req.ball[1] = p.y() + w.rng().gauss(sigma);
+                    req.ball[0] = p.x() + w.rng().gauss(sigma) + c.ball_offset_x;
+                    req.ball[1] = p.y() + w.rng().gauss(sigma) + c.ball_offset_y;
                     req.ball[2] = p.z();
                     req.use_ball = true;
                     for (int i = 0; i < 3; ++i)
@@ -273,6 +274,27 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
                 o.request_state = "unanswered";
                 accepted = true;
             }
+        }
+        // --ball-updates: while the kick runs and the ball is still where it was, re-send the
+        // request with a fresh perception (no offset).
+        if (kick && accepted && o.request_result > 0 && c.ball_update_frames > 0 && st.valid &&
+            st.state == 1 && o.ball_speed_max_m_s < 0.05 &&
+            (w.frame() - o.kick_frame) % c.ball_update_frames == 0) {
+            const Eigen::Vector3d p = w.to_robot_frame(w.ball_pos());
+            const double sigma = c.ball_noise_sd_m >= 0 ? c.ball_noise_sd_m :
+                w.params().perception.ball_noise_m +
+                w.params().perception.ball_noise_per_m * p.head<2>().norm();
+            KickRequest u = req;
+            u.ball[0] = p.x() + w.rng().gauss(sigma);
+            u.ball[1] = p.y() + w.rng().gauss(sigma);
+            u.ball[2] = p.z();
+            if (!link.send_kick_request(u, &err)) {
+                o.error = err;
+                break;
+            }
+            o.ball_updates++;
+            o.ball_last_update[0] = u.ball[0];
+            o.ball_last_update[1] = u.ball[1];
         }
         // What became of this run's request, from the instance that accepted it only.
         if (accepted && o.request_result > 0 && st.valid && o.request_state != "aborted" &&
@@ -427,6 +449,7 @@ std::string outcome_json(const Outcome &o)
         key("ball_distance_m", num(o.ball_distance_m));
         key("ball_direction_deg", o.has_direction ? num(o.ball_direction_deg, 4) : "null");
         key("ball_speed_max_m_s", num(o.ball_speed_max_m_s, 4));
+        key("ball_updates", std::to_string(o.ball_updates));
     } else {
         key("ball_distance_m", "null");
         key("ball_direction_deg", "null");

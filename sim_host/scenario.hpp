@@ -75,6 +75,14 @@ struct ScenarioConfig {
     bool realtime = false;
     std::string transport = "lcm";
     int64_t request_id = 1;          // distinct per trial, so the status echo is unambiguous
+    // Perception of the ball (docs/sim.md "Perception"): --ball-noise SD overrides the model's
+    // sigma (< 0: the model's); --ball-offset adds a fixed error to the request's ball;
+    // --ball-updates N re-sends the request (same id) every N frames while the kick runs and
+    // the ball has not moved, each with a fresh perception without the offset (a behaviour
+    // correcting its estimate: the planner re-applies the points at the next phase start).
+    double ball_noise_sd_m = -1;
+    double ball_offset_x = 0, ball_offset_y = 0;
+    int ball_update_frames = 0;
 };
 
 struct Outcome {
@@ -86,6 +94,8 @@ struct Outcome {
     double target_distance_m = 0;  // the request's distance (0 = full power)
     double ball_start[2] = {0, 0}, ball_perceived[3] = {0, 0, 0}, ball_final[2] = {0, 0};
     double ball_speed_max_m_s = 0;
+    int ball_updates = 0;            // update requests sent (--ball-updates)
+    double ball_last_update[2] = {0, 0};  // the last update's perceived ball
     int request_result = 0;          // the firmware's answer; -4 (ABORTED) when it was abandoned
     std::string request_state;       // this run's request: done, aborted, refused, running, unanswered
     int64_t two_instance_frames = 0; // frames answered by two firmware instances

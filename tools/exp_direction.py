@@ -93,7 +93,8 @@ def region(motion, foot, target_deg, tool=MOTION_TOOL):
             "stand_yaw_rad": float(vals["stand_yaw"]), "back": float(vals["back"]),
             "forward": float(vals["forward"]), "side": side,
             # the box's sides across the kick line (bezkick-motion region: left of it, right)
-            "left": float(vals.get("left", side)), "right": float(vals.get("right", side))}
+            "left": float(vals.get("left", side)), "right": float(vals.get("right", side)),
+            "motion": vals.get("motion", motion_for(motion, target_deg, foot))}
 
 
 # Where nao_sim can put a ball (sim_host/nao_sim.cpp: at least 1 mm clear of both feet at the

@@ -35,7 +35,7 @@ SCHEMA = "bezkick-results/1"
 EXPERIMENTS = ("straight", "side", "mirrored", "pendulum", "validation", "direction")
 # Run by main() after these, in their own module and files (docs/balance.md): the pendulum from
 # every side, the toppling masses and the sensor-fault table (issue 12, tools/exp_balance.py).
-EXTRA_EXPERIMENTS = ("balance",)
+EXTRA_EXPERIMENTS = ("balance", "region")  # region: tools/exp_region.py (issue 19), docs/region.md
 
 CONFIG = {
     "motion": "kick",  # the firmware chooses (exp_direction.motion_for): kick_long, kick_forward, kick_inside, kick_cross
@@ -701,6 +701,10 @@ def main(argv=None):
         kw["runner"] = a.runner
         kw["address"] = a.address
     try:
+        if a.only == "region":
+            import exp_region
+            print(exp_region.run(None, a.trials, a.out, os.path.join(a.work, "region"), kw))
+            return 0
         if a.only in EXTRA_EXPERIMENTS:
             import exp_balance
             print(exp_balance.run(None, a.trials, a.out, os.path.join(a.work, "balance"), kw))
@@ -708,7 +712,9 @@ def main(argv=None):
         res, errors = run(a.only, a.trials, a.out, a.transport, a.work, kw)
         if a.only is None:
             import exp_balance
+            import exp_region
             print(exp_balance.run(None, a.trials, a.out, os.path.join(a.work, "balance"), kw))
+            print(exp_region.run(None, None, a.out, os.path.join(a.work, "region"), kw))
     except sil_run.SilError as e:
         print("experiments: %s" % e, file=sys.stderr)
         return 2

@@ -1,0 +1,320 @@
+#!/usr/bin/python3
+"""Kick region experiments (issue 19), the planner's box and the real firmware in SIL:
+
+  table    per foot and direction (-90..90 deg, step 15, motion "kick": the planner's pick):
+           the accepted area on a 1 cm grid over the approach box a walking robot stops in
+           (x 0.10-0.25 m, y -0.17..+0.07 m for the right foot, mirrored for the left;
+           `bezkick-motion region` gives the box, which is exactly what the planner accepts,
+           test_planner_region.c), no SIL needed; then N balls drawn uniformly over that box
+           kicked in SIL with 1 cm sd perception noise (nao_sim --ball-noise 0.01): accepted,
+           within tolerance (10 deg for |target| <= 45, 15 beyond), ball distance, falls
+  offset   true ball at the region's centre, perceived 2 cm off in 8 directions (no other
+           noise: --ball-offset, --ball-noise 0), per direction: accepted, falls, deviation
+  update   the same 2 cm offsets, corrected by updates of the request every 5 frames while the
+           kick runs (--ball-updates 5, fresh perception without the offset): within 10 deg
+
+    tools/exp_region.py [--only table|offset|update] [--trials N] [--feet right,left]
+                        [--targets -90,-45,0] [--out DIR] [--work DIR] [--jobs N]
+
+Run by `make experiments ONLY=region` (tools/experiments.py calls run()); writes
+DIR/region.md, DIR/region.json and DIR/region.png (top view). Trials run niced."""
+
+import argparse
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import exp_direction  # noqa: E402
+import sil_run  # noqa: E402
+
+ROOT = sil_run.ROOT
+TARGETS = list(range(-90, 91, 15))
+FEET = ["right", "left"]
+APPROACH_X = (0.10, 0.25)
+APPROACH_Y_RIGHT = (-0.17, 0.07)
+NOISE_SD_M = 0.01
+OFFSET_M = 0.02
+OFFSET_TARGETS = [-90, -45, 0, 45, 90]
+UPDATE_TARGETS = [-45, 0, 45]
+UPDATE_FRAMES = 5
+GOAL_AREA_CM2 = 60.0
+
+
+def tolerance_deg(target):
+    return 10.0 if abs(target) <= 45 else 15.0
+
+
+def box_contains(reg, target_deg, x, y):
+    th = math.radians(target_deg)
+    dx, dy = x - reg["kick_position"][0], y - reg["kick_position"][1]
+    a = dx * math.cos(th) + dy * math.sin(th)
+    b = -dx * math.sin(th) + dy * math.cos(th)
+    e = 1e-9
+    return -reg["back"] - e <= a <= reg["forward"] + e and -reg["right"] - e <= b <= reg["left"] + e
+
+
+def grid_area(reg, target_deg, foot):
+    """Accepted area, cm^2: 1 cm grid points of the approach box inside the planner's box."""
+    ylo, yhi = APPROACH_Y_RIGHT if foot == "right" else (-APPROACH_Y_RIGHT[1], -APPROACH_Y_RIGHT[0])
+    n = 0
+    for ix in range(int(round(APPROACH_X[0] * 100)), int(round(APPROACH_X[1] * 100)) + 1):
+        for iy in range(int(round(ylo * 100)), int(round(yhi * 100)) + 1):
+            if box_contains(reg, target_deg, ix / 100.0, iy / 100.0):
+                n += 1
+    return n
+
+
+def _deviation(o):
+    d = o.get("ball_direction_deg")
+    if d is None:
+        return None
+    return (d - o["target_direction_deg"] + 180.0) % 360.0 - 180.0
+
+
+def _spec(name, foot, target, ball, seed, sim_args):
+    return {"name": name, "scenario": "kick", "motion": "kick", "foot": foot, "ball": ball,
+            "target_angle_deg": float(target), "balance": True, "seed": seed, "timeout": 120.0,
+            "sim_args": sim_args}
+
+
+def _summ(rs, target):
+    acc = [r for r in rs if r["outcome"] and r["outcome"].get("request_state") in ("done", "aborted")]
+    devs = [_deviation(r["outcome"]) for r in acc]
+    within = sum(1 for d in devs if d is not None and abs(d) <= tolerance_deg(target))
+    dists = [r["outcome"].get("ball_distance_m", 0.0) for r in acc]
+    falls = sum(1 for r in rs if r["outcome"] and r["outcome"].get("fell"))
+    errors = sum(1 for r in rs if r["error"] and not (r["outcome"] and r["outcome"].get("request_state") == "refused"))
+    return {"trials": len(rs), "accepted": len(acc), "within": within, "falls": falls,
+            "errors": errors,
+            "distance_mean_m": float(np.mean(dists)) if dists else None,
+            "distance_sd_m": float(np.std(dists)) if dists else None,
+            "deviation_abs_max_deg": max((abs(d) for d in devs if d is not None), default=None)}
+
+
+def run_table(trials, feet, targets, work, kw):
+    rows, specs = [], []
+    for fi, foot in enumerate(feet):
+        for ti, tgt in enumerate(targets):
+            reg = exp_direction.region("kick", foot, tgt)
+            row = {"foot": foot, "target_deg": tgt, "region": reg}
+            if reg["refused"]:
+                row["area_cm2"] = 0
+                rows.append(row)
+                continue
+            row["area_cm2"] = grid_area(reg, tgt, foot)
+            row["box_cm2"] = round((reg["back"] + reg["forward"]) * (reg["left"] + reg["right"]) * 1e4, 1)
+            rng = np.random.RandomState(9000 + 100 * fi + ti)
+            row["names"] = []
+            for k in range(trials):
+                b = exp_direction.sample_ball(reg, tgt, rng, 1.0)
+                name = "reg_%s_%+03d_%02d" % (foot, tgt, k)
+                row["names"].append(name)
+                specs.append(_spec(name, foot, tgt, b, 90000 + 1000 * fi + 10 * ti + k,
+                                   ["--ball-noise", "%g" % NOISE_SD_M]))
+            rows.append(row)
+    rs = {r["name"]: r for r in sil_run.run_batch(specs, os.path.join(work, "table"), **kw)} if specs else {}
+    for row in rows:
+        names = row.pop("names", [])
+        if names:
+            row["sil"] = _summ([rs[n] for n in names], row["target_deg"])
+            row["balls"] = [{"ball": rs[n]["spec"]["ball"],
+                             "state": (rs[n]["outcome"] or {}).get("request_state"),
+                             "fell": bool((rs[n]["outcome"] or {}).get("fell")),
+                             "deviation_deg": _deviation(rs[n]["outcome"]) if rs[n]["outcome"] else None}
+                            for n in names]
+    return rows
+
+
+def _offsets():
+    return [(OFFSET_M * math.cos(math.radians(a)), OFFSET_M * math.sin(math.radians(a))) for a in range(0, 360, 45)]
+
+
+def run_offsets(targets, work, kw, updates=False, feet=("right",)):
+    rows, specs = [], []
+    for foot in feet:
+        for tgt in targets:
+            reg = exp_direction.region("kick", foot, tgt)
+            if reg["refused"]:
+                continue
+            names = []
+            for k, (dx, dy) in enumerate(_offsets()):
+                name = "%s_%s_%+03d_%d" % ("upd" if updates else "off", foot, tgt, k)
+                args = ["--ball-noise", "0", "--ball-offset", "%.4f,%.4f" % (dx, dy)]
+                if updates:
+                    args += ["--ball-updates", str(UPDATE_FRAMES)]
+                specs.append(_spec(name, foot, tgt, tuple(reg["kick_position"]), 7 + k, args))
+                names.append((name, dx, dy))
+            rows.append({"foot": foot, "target_deg": tgt, "names": names})
+    rs = {r["name"]: r for r in sil_run.run_batch(specs, os.path.join(work, "update" if updates else "offset"), **kw)}
+    for row in rows:
+        names = row.pop("names")
+        row["sil"] = _summ([rs[n] for n, _, _ in names], row["target_deg"])
+        row["cases"] = [{"offset_m": [dx, dy], "state": (rs[n]["outcome"] or {}).get("request_state"),
+                         "fell": bool((rs[n]["outcome"] or {}).get("fell")),
+                         "updates": (rs[n]["outcome"] or {}).get("ball_updates"),
+                         "deviation_deg": _deviation(rs[n]["outcome"]) if rs[n]["outcome"] else None,
+                         "error": rs[n]["error"]}
+                        for n, dx, dy in names]
+        if updates:
+            row["sil"]["within_10"] = sum(1 for c in row["cases"] if c["deviation_deg"] is not None and abs(c["deviation_deg"]) <= 10)
+    return rows
+
+
+def _f(v, fmt="%.2f"):
+    return "-" if v is None else fmt % v
+
+
+def markdown(res):
+    out = ["# Kick region (issue 19)", "",
+           "Generated by `tools/exp_region.py` (`make experiments ONLY=region`). The planner's box is",
+           "`bezkick-motion region --motion kick --foot F --direction D` (exactly the balls the planner",
+           "accepts). Area: 1 cm grid points of the approach box (x 0.10-0.25 m, y -0.17..+0.07 m right",
+           "foot, mirrored left) inside the box; goal >= %g cm^2 per cell." % GOAL_AREA_CM2, ""]
+    if "table" in res:
+        n = res.get("trials_per_cell")
+        out += ["## Region table", "",
+                "SIL: %s balls per cell drawn uniformly over the box, perception noise %g cm sd (nao_sim" % (n, NOISE_SD_M * 100),
+                "`--ball-noise`); accepted = not refused by the planner (noise moves some balls out); within",
+                "= of the accepted, the ball within 10 deg (|target| <= 45) or 15 deg of the target.", "",
+                "| foot | target deg | motion | box cm^2 | area on grid cm^2 | centre (m) | accepted | within | distance m | falls |",
+                "|---|---|---|---|---|---|---|---|---|---|"]
+        for r in res["table"]:
+            reg = r["region"]
+            if reg["refused"]:
+                out.append("| %s | %+d | - | refused: %s | 0 | - | - | - | - | - |" % (r["foot"], r["target_deg"], reg["reason"]))
+                continue
+            s = r.get("sil", {})
+            out.append("| %s | %+d | %s | %s | %d | (%.3f, %.3f) | %s/%s | %s/%s | %s +/- %s | %s |" % (
+                r["foot"], r["target_deg"], reg.get("motion", ""), r.get("box_cm2"), r["area_cm2"],
+                reg["kick_position"][0], reg["kick_position"][1], s.get("accepted"), s.get("trials"),
+                s.get("within"), s.get("accepted"), _f(s.get("distance_mean_m")), _f(s.get("distance_sd_m")),
+                s.get("falls")))
+        out.append("")
+    for key, title, note in (("offset", "Offset sweep", "true ball at the region's centre, perceived %g cm off in 8 directions (0, 45, .. 315 deg), no other noise" % (OFFSET_M * 100)),
+                             ("update", "Online updates", "as the offset sweep, with the request re-sent every %d frames while the kick runs (fresh perception, no offset)" % UPDATE_FRAMES)):
+        if key not in res:
+            continue
+        out += ["## " + title, "", note + "; right foot.", "",
+                "| target deg | accepted | within tolerance | falls | worst deviation deg | per offset (deg off; r = refused) |",
+                "|---|---|---|---|---|---|"]
+        for r in res[key]:
+            s = r["sil"]
+            per = " ".join("r" if c["state"] == "refused" else ("F" if c["fell"] else _f(c["deviation_deg"], "%+.0f"))
+                           for c in r["cases"])
+            out.append("| %+d | %d/%d | %d | %d | %s | %s |" % (r["target_deg"], s["accepted"], s["trials"], s["within"],
+                                                               s["falls"], _f(s["deviation_abs_max_deg"], "%.1f"), per))
+        out.append("")
+    return "\n".join(out) + "\n"
+
+
+def plot(res, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Polygon, Rectangle
+    fig, axes = plt.subplots(1, 2, figsize=(12, 6))
+    for ax, foot in zip(axes, FEET):
+        for fy in (0.05, -0.05):  # stand-pose soles (bk_robot_model: toe 114, heel 48 mm)
+            inner, outer = 0.038, 0.048
+            lo = fy - (inner if fy > 0 else outer)
+            ax.add_patch(Rectangle((-0.048, lo), 0.162, inner + outer, fill=False, color="k"))
+        ylo, yhi = APPROACH_Y_RIGHT if foot == "right" else (-APPROACH_Y_RIGHT[1], -APPROACH_Y_RIGHT[0])
+        ax.add_patch(Rectangle((APPROACH_X[0], ylo), APPROACH_X[1] - APPROACH_X[0], yhi - ylo, fill=False,
+                               ls="--", color="grey"))
+        cmap = plt.get_cmap("viridis")
+        for r in res.get("table", []):
+            if r["foot"] != foot or r["region"]["refused"]:
+                continue
+            reg, th = r["region"], math.radians(r["target_deg"])
+            c = cmap((r["target_deg"] + 90) / 180.0)
+            pts = []
+            for a, b in ((-reg["back"], -reg["right"]), (reg["forward"], -reg["right"]),
+                         (reg["forward"], reg["left"]), (-reg["back"], reg["left"])):
+                pts.append((reg["kick_position"][0] + a * math.cos(th) - b * math.sin(th),
+                            reg["kick_position"][1] + a * math.sin(th) + b * math.cos(th)))
+            ax.add_patch(Polygon(pts, closed=True, fill=False, color=c))
+            ax.annotate("%+d" % r["target_deg"], reg["kick_position"], fontsize=6, color=c)
+            for bl in r.get("balls", []):
+                col = ("red" if bl["fell"] else "grey" if bl["state"] == "refused" else
+                       "green" if bl["deviation_deg"] is not None and abs(bl["deviation_deg"]) <= tolerance_deg(r["target_deg"]) else "orange")
+                ax.plot(bl["ball"][0], bl["ball"][1], ".", color=col, ms=3)
+        ax.set_aspect("equal")
+        ax.set_xlim(-0.15, 0.30)
+        ax.set_ylim(-0.30, 0.30)
+        ax.set_title("%s foot: planner boxes per target (-90..90 deg); balls: green within, orange off, grey refused, red fell" % foot, fontsize=7)
+        ax.set_xlabel("x forward, m")
+        ax.set_ylabel("y left, m")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def run(only, trials, out_dir, work, kw, feet=None, targets=None):
+    try:
+        os.nice(10)
+    except OSError:
+        pass
+    trials = trials or 10
+    feet = feet or FEET
+    targets = targets if targets is not None else TARGETS
+    res_path = os.path.join(out_dir, "region.json")
+    res = {}
+    if only and os.path.exists(res_path):
+        with open(res_path) as f:
+            res = json.load(f)
+    if only in (None, "table"):
+        res["table"] = run_table(trials, feet, targets, work, kw)
+        res["trials_per_cell"] = trials
+    if only in (None, "offset"):
+        res["offset"] = run_offsets(OFFSET_TARGETS, work, kw)
+    if only in (None, "update"):
+        res["update"] = run_offsets(UPDATE_TARGETS, work, kw, updates=True)
+    os.makedirs(out_dir, exist_ok=True)
+    with open(res_path, "w") as f:
+        json.dump(res, f, indent=1, sort_keys=True)
+    md = markdown(res)
+    with open(os.path.join(out_dir, "region.md"), "w") as f:
+        f.write(md)
+    if "table" in res:
+        plot(res, os.path.join(out_dir, "region.png"))
+    return md
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--only", choices=["table", "offset", "update"])
+    ap.add_argument("--trials", type=int, help="SIL balls per table cell (default 10)")
+    ap.add_argument("--feet", default=",".join(FEET))
+    ap.add_argument("--targets", help="comma-separated target directions, deg (default -90..90 step 15)")
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs"))
+    ap.add_argument("--work", default=os.path.join(ROOT, "build", "experiments", "region"))
+    ap.add_argument("--jobs", type=int, default=None)
+    ap.add_argument("--planner-only", action="store_true",
+                    help="the table's planner columns only (no SIL): print and exit")
+    a = ap.parse_args(argv)
+    feet = [f for f in a.feet.split(",") if f]
+    targets = [int(t) for t in a.targets.split(",")] if a.targets else None
+    if a.planner_only:
+        for foot in feet:
+            for t in targets if targets is not None else TARGETS:
+                reg = exp_direction.region("kick", foot, t)
+                if reg["refused"]:
+                    print("%-5s %+4d refused: %s" % (foot, t, reg["reason"]))
+                else:
+                    print("%-5s %+4d %-12s area %3d cm2 (box %.1f cm2) centre (%.3f, %.3f)" % (
+                        foot, t, reg.get("motion", ""), grid_area(reg, t, foot),
+                        (reg["back"] + reg["forward"]) * (reg["left"] + reg["right"]) * 1e4,
+                        reg["kick_position"][0], reg["kick_position"][1]))
+        return 0
+    kw = {"jobs": a.jobs or sil_run.default_jobs()}
+    sil_run.install_signal_handlers()
+    print(run(a.only, a.trials, a.out, a.work, kw, feet, targets))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
