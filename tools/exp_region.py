@@ -53,7 +53,7 @@ def box_contains(reg, target_deg, x, y):
     dx, dy = x - reg["kick_position"][0], y - reg["kick_position"][1]
     a = dx * math.cos(th) + dy * math.sin(th)
     b = -dx * math.sin(th) + dy * math.cos(th)
-    e = 1e-9
+    e = 5e-5  # the planner's box tolerance (BK_PLAN_REGION_EPS_M)
     return -reg["back"] - e <= a <= reg["forward"] + e and -reg["right"] - e <= b <= reg["left"] + e
 
 
