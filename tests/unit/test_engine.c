@@ -195,7 +195,7 @@ static void test_ball_dynamic_points(void **state)
     bk_engine_status st;
     /* Off the nominal ball (0.17, -0.05) and turned: a target the leg can reach with the foot
      * flat (a ball much farther out needs more AnkleRoll than the joint has). */
-    bk_vec3 ball = bk_v3(0.155f, -0.04f, -0.1925f), sole, sole_before;
+    bk_vec3 ball = bk_v3(0.17f, -0.028f, -0.1925f), sole, sole_before;
     int n = 0, i, kick_phase = 3, found = 0;
     (void)state;
     /* The points the planner makes for this ball (the motion is authored for the right foot,

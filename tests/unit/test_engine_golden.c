@@ -1,7 +1,7 @@
 /* test_engine_golden.c - determinism and the golden trace of the forward kick.
  *
  * The run: stand 1 s, then motions/kick_forward.json for the right foot with a planned ball
- * (0.16, -0.045) at 0.1 rad, both balancers on, joints measured through a lagging servo
+ * (0.175, -0.045) at 0.1 rad, both balancers on, joints measured through a lagging servo
  * (bk_test_servo) with a deterministic gyro wobble, until 1 s after the motion. Determinism: two runs
  * give bit-identical commands and statuses. Golden: the commands are compared with
  * tests/golden/kick_forward_engine.csv.
@@ -68,7 +68,7 @@ static void run(trace *tr)
         if (frame == 50) {
             bk_test_request(&req, &g_kick, BK_FOOT_RIGHT);
             req.use_ball = 1;
-            req.ball = bk_v3(0.16f, -0.045f, -0.1925f);
+            req.ball = bk_v3(0.175f, -0.045f, -0.1925f);
             req.direction_rad = 0.1f;
             req.com_balance = 1;
             req.gyro_balance = 1;
