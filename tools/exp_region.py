@@ -284,6 +284,45 @@ def run(only, trials, out_dir, work, kw, feet=None, targets=None):
     return md
 
 
+def run_probe(targets, work, kw, along=range(-20, 41, 10), across=range(-40, 21, 10), foot="right"):
+    """The box probe (how BK_PLAN_TOE_* were measured): balls on a 10 mm grid around the
+    region's centre (along the kick line x across it, mm), no perception noise, with a firmware
+    whose planner box is large (build it with the BK_PLAN_REGION_* overrides, see --probe).
+    Prints a table per target: distance m / deviation deg, F fell, r refused."""
+    specs = []
+    for tgt in targets:
+        reg = exp_direction.region("kick", foot, tgt, tool=kw.pop("motion_tool", exp_direction.MOTION_TOOL))
+        if reg["refused"]:
+            continue
+        th = math.radians(tgt)
+        c = reg["kick_position"]
+        for a in along:
+            for b in across:
+                x = c[0] + a / 1000.0 * math.cos(th) - b / 1000.0 * math.sin(th)
+                y = c[1] + a / 1000.0 * math.sin(th) + b / 1000.0 * math.cos(th)
+                sp = _spec("probe_%+d_%+d_%+d" % (tgt, a, b), foot, tgt, (round(x, 5), round(y, 5)), 3,
+                           ["--ball-noise", "0"])
+                sp.update({"a": a, "b": b})
+                specs.append(sp)
+    rs = sil_run.run_batch(specs, os.path.join(work, "probe"), **kw)
+    lines = []
+    for tgt in targets:
+        cell = {(r["spec"]["a"], r["spec"]["b"]): r for r in rs if r["spec"]["target_angle_deg"] == tgt}
+        if not cell:
+            continue
+        lines.append("target %+d deg (rows: along mm, columns: across mm, + = left of the kick line)" % tgt)
+        lines.append("      " + " ".join("%11d" % b for b in across))
+        for a in along:
+            row = []
+            for b in across:
+                o = (cell[(a, b)]["outcome"] or {})
+                d = _deviation(o) if o else None
+                row.append("F" if o.get("fell") else "r" if o.get("request_state") != "done" else
+                           "%4.1f/%+5.1f" % (o.get("ball_distance_m", 0.0), d if d is not None else 999))
+            lines.append("%5d " % a + " ".join("%11s" % c for c in row))
+    return "\n".join(lines)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--only", choices=["table", "offset", "update"])
@@ -293,6 +332,11 @@ def main(argv=None):
     ap.add_argument("--out", default=os.path.join(ROOT, "docs"))
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "experiments", "region"))
     ap.add_argument("--jobs", type=int, default=None)
+    ap.add_argument("--probe", metavar="BUILD",
+                    help="the box probe against a firmware built with a large planner box in BUILD, e.g. "
+                    "make BUILD=build/probe CFLAGS_host='-O2 -g -ffp-contract=off "
+                    "-DBK_PLAN_REGION_BACK_M=0.04f -DBK_PLAN_REGION_FORWARD_M=0.04f "
+                    "-DBK_PLAN_REGION_SIDE_M=0.04f' build/probe/bin/bezkickd build/probe/bin/bezkick-motion")
     ap.add_argument("--planner-only", action="store_true",
                     help="the table's planner columns only (no SIL): print and exit")
     a = ap.parse_args(argv)
@@ -312,6 +356,16 @@ def main(argv=None):
         return 0
     kw = {"jobs": a.jobs or sil_run.default_jobs()}
     sil_run.install_signal_handlers()
+    if a.probe:
+        kw["firmware_cmd"] = sil_run.firmware_argv(firmware_bin=os.path.join(a.probe, "bin", "bezkickd"))
+        kw["motion_tool"] = os.path.join(a.probe, "bin", "bezkick-motion")
+        tool = kw["motion_tool"]
+        out = []
+        for t in (targets if targets is not None else [0, 15, -15]):
+            kw["motion_tool"] = tool
+            out.append(run_probe([t], a.work, kw))
+        print("\n".join(out))
+        return 0
     print(run(a.only, a.trials, a.out, a.work, kw, feet, targets))
     return 0
 
