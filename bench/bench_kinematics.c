@@ -111,7 +111,9 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc > 1 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-        printf("usage: bench_kinematics table [IR_FK IR_IK] | calls fk_com|leg_ik N\n");
+        printf("usage: bench_kinematics table [IR_FK IR_IK] | calls fk_com|leg_ik N\n"
+               "       bench_kinematics --help | --version\n"
+               "exit codes: 0 ok, 2 usage\n");
         return 0;
     }
     const bk_robot_model *rm = &bk_robot_nao_v5;

@@ -24,9 +24,11 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	@set -e; d=$$(mktemp -d $(BUILD)/motion-check.XXXXXX); \
 	for f in $(MOTION_FILES); do \
 	  b=$$d/$$(basename $$f .json); \
+	  : "the other foot than the one the motion was authored for: the mirrored motion"; \
+	  other=left; grep -q '"kicking_foot": *"left"' $$f && other=right; \
 	  $(MOTION_TOOL) sample $$f > $$b.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity > $$b.fine.csv; \
-	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror > $$b.mirror.csv; \
+	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --foot $$other > $$b.mirror.csv; \
 	  pb=0.16,-0.105,-0.1925; pm=0.165,0.125,-0.1925; pd=-17.188733853924695; \
 	  case $$(basename $$f .json) in kick_inside) pd=45 ;; kick_cross) pd=80 ;; esac; \
 	  if [ "$$pd" != -17.188733853924695 ]; then \
@@ -36,12 +38,12 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	    pm=$$(awk -v x=$$2 -v y=$$3 'BEGIN { printf "%.4f,%.4f,-0.1925", x + 0.005, -y - 0.005 }'); \
 	  fi; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball $$pb --direction $$pd > $$b.planned.csv; \
-	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --mirror --ball $$pm --direction $$(awk -v d=$$pd 'BEGIN { print -d }') > $$b.planned-mirror.csv; \
+	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --foot $$other --ball $$pm --direction $$(awk -v d=$$pd 'BEGIN { print -d }') > $$b.planned-mirror.csv; \
 	  $(PYTHON) tests/motion/check_continuity.py $$f $$b.csv $$b.fine.csv $$b.mirror.csv $$b.planned.csv $$b.planned-mirror.csv; \
 	done; rm -rf $$d
 	@# Feasibility: the IK reaches every frame of every motion, authored and mirrored, on each
 	@# robot model (issue 3's "no unreachable frame"); an unknown model is a usage error.
-	@set -e; for f in $(MOTION_FILES); do for r in nao_v5 nao_v4 nao_v33; do for m in "" --mirror; do \
+	@set -e; for f in $(MOTION_FILES); do for r in nao_v5 nao_v4 nao_v33; do for m in "--foot right" "--foot left"; do \
 	  note=$$($(MOTION_TOOL) sample $$f --joints --robot $$r $$m 2>&1 >/dev/null | grep -- '--joints:'); \
 	  case "$$note" in *"frames reachable"*) ;; *) echo "check-motion: $$f $$r $$m: $$note" >&2; exit 1 ;; esac; \
 	done; done; done; echo "check-motion: every motion reachable on nao_v5, nao_v4, nao_v33 (authored and mirrored)"

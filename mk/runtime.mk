@@ -93,9 +93,10 @@ $(BUILD)/$(1)/bin/bezkickd: $(BUILD)/$(1)/runtime/bezkickd.o $(BUILD)/$(1)/libbe
 	  $(BUILD)/$(1)/libbezkick_loader.a $(BUILD)/$(1)/libbezkick.a $(BUILD)/$(1)/libbezkick_bus.a
 	@mkdir -p $$(@D)
 	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(BUS_LIBS) -lcjson -lm -o $$@
-$(BUILD)/$(1)/bin/bezkick-kick: $(BUILD)/$(1)/runtime/bezkick_kick.o $(BUILD)/$(1)/libbezkick_bus.a
+$(BUILD)/$(1)/bin/bezkick-kick: $(BUILD)/$(1)/runtime/bezkick_kick.o $(BUILD)/$(1)/libbezkick_loader.a \
+	  $(BUILD)/$(1)/libbezkick.a $(BUILD)/$(1)/libbezkick_bus.a
 	@mkdir -p $$(@D)
-	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(BUS_LIBS) -lm -o $$@
+	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(BUS_LIBS) -lcjson -lm -o $$@
 endef
 $(foreach v,host asan nao-v6,$(eval $(call rt_rules,$(v))))
 

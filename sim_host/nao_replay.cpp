@@ -38,7 +38,8 @@ const char kUsage[] =
     "                      the torso (default 135,-15,1.4)\n"
     "  --strip K           one image: K frames of the range side by side, evenly spaced\n"
     "  --model FILE        scene (default sim_host/models/scene.xml)\n"
-    "  --version, --help\n";
+    "  --version, --help\n"
+    "exit codes: 0 images written, 2 usage, bad trace or model, or a write error\n";
 
 int fail(const std::string &m)
 {

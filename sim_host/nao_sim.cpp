@@ -36,8 +36,11 @@ const char kUsage[] =
     "  --motion NAME            motion to request (kick: kick_forward; pendulum: stand_left,\n"
     "                           which the firmware mirrors when --foot left is lifted)\n"
     "  --foot left|right        kicking foot / foot lifted for the pendulum (default right)\n"
-    "  --ball X,Y               ball centre in the robot frame, m (default 0.17,-/+0.05: the planner's straight kick position)\n"
-    "  --target-angle DEG       requested kick direction, 0 = straight ahead (default 0)\n"
+    "  --ball X,Y[,Z]           ball centre in the robot frame, m (default 0.17,-/+0.05: the\n"
+    "                           planner's straight kick position); the ball lies on the floor,\n"
+    "                           so Z, when given, must be the floor's -0.1925 (+/- 0.01)\n"
+    "  --direction DEG          requested kick direction, degrees, 0 = straight ahead, +90 =\n"
+    "                           left (default 0)\n"
     "  --distance M             requested ball distance, m (kick power; default 0 = full)\n"
     "  --balance on|off         COM and gyro balancing in the request (default on)\n"
     "  --seed N                 seed of every noise source (default 1)\n"
@@ -79,7 +82,10 @@ const char kUsage[] =
     "  --timeout S              longest wait for one command (default 2)\n"
     "  --first-timeout S        longest wait for the firmware's first answer (default 15)\n"
     "  --model FILE             scene (default sim_host/models/scene.xml)\n"
-    "  --help\n";
+    "  --version                print the version\n"
+    "  --help                   this text\n"
+    "exit codes: 0 every trial ran (fell or not: see --json), 1 a trial could not run\n"
+    "            (firmware silent, bus or model error), 2 usage\n";
 
 bool parse_double(const char *s, double *v)
 {
@@ -155,6 +161,8 @@ int main(int argc, char **argv)
             sc.realtime = true;
         } else if (a == "--no-noise") {
             no_noise = true;
+        } else if (a == "--target-angle") {
+            return fail("--target-angle is now --direction DEG (the same flag in every bezkick program)");
         } else if (!val(&v)) {
             return fail(a.rfind("--", 0) == 0 ? "option " + a + " needs a value (or is unknown); see --help"
                                                : "unexpected argument '" + a + "'; see --help");
@@ -175,14 +183,35 @@ int main(int argc, char **argv)
             else
                 return fail(std::string("--foot wants left or right, got '") + v + "'");
         } else if (a == "--ball") {
-            const char *comma = std::strchr(v, ',');
-            if (!comma || !parse_double(std::string(v, comma).c_str(), &sc.ball_x) ||
-                !parse_double(comma + 1, &sc.ball_y) || std::fabs(sc.ball_x) > 5 || std::fabs(sc.ball_y) > 5)
-                return fail(std::string("--ball wants X,Y in metres (|X|,|Y| <= 5), got '") + v + "'");
+            // X,Y[,Z] like every other program; the simulated ball lies on the floor, so a Z
+            // is only accepted where the floor puts it (the centre of a 32.5 mm ball at the
+            // stand height, the same -0.1925 m bezkick-kick assumes).
+            double xyz[3] = {0, 0, -0.1925};
+            int k = 0;
+            const char *p = v;
+            for (; k < 3; ++k) {
+                const char *comma = std::strchr(p, ',');
+                const std::string part = comma ? std::string(p, comma) : std::string(p);
+                if (!parse_double(part.c_str(), &xyz[k]))
+                    break;
+                if (!comma) {
+                    ++k;
+                    p = nullptr;
+                    break;
+                }
+                p = comma + 1;
+            }
+            if (p != nullptr || k < 2 || std::fabs(xyz[0]) > 5 || std::fabs(xyz[1]) > 5)
+                return fail(std::string("--ball wants X,Y[,Z] in metres (|X|,|Y| <= 5), got '") + v + "'");
+            if (k == 3 && std::fabs(xyz[2] + 0.1925) > 0.01)
+                return fail(std::string("--ball: the simulated ball lies on the floor, Z must be -0.1925 "
+                                        "(+/- 0.01) or left out, got '") + v + "'");
+            sc.ball_x = xyz[0];
+            sc.ball_y = xyz[1];
             sc.ball_given = true;
-        } else if (a == "--target-angle") {
+        } else if (a == "--direction") {
             if (!parse_double(v, &d) || std::fabs(d) > 180)
-                return fail(std::string("--target-angle wants degrees in [-180, 180], got '") + v + "'");
+                return fail(std::string("--direction wants degrees in [-180, 180], got '") + v + "'");
             sc.target_deg = d;
         } else if (a == "--distance") {
             if (!parse_double(v, &d) || !(d >= 0 && d <= 20))

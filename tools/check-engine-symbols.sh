@@ -3,7 +3,9 @@
 # libm routine (the float build may use the ...f routines only). Usage: check-engine-symbols.sh LIB.a...
 set -euo pipefail
 case "${1:-}" in
---help|-h) sed -n '2,3p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+--help|-h) sed -n '2,3p' "$0" | sed 's/^# \{0,1\}//'
+    echo "  --help, --version: this text, the version. exit codes: 0 clean, 1 a forbidden symbol, 2 usage or no such library"
+    exit 0 ;;
 --version) echo "check-engine-symbols.sh 1.0"; exit 0 ;;
 "") echo "usage: $0 LIB.a..." >&2; exit 2 ;;
 -*) echo "check-engine-symbols.sh: unknown option '$1'" >&2; exit 2 ;;

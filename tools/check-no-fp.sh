@@ -6,7 +6,9 @@
 #   check-no-fp.sh --members a.o,b.o LIB.a...   only these members (the libfixmath objects used)
 set -euo pipefail
 case "${1:-}" in
---help|-h) sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+--help|-h) sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'
+    echo "  --help, --version: this text, the version. exit codes: 0 clean, 1 a floating-point instruction, 2 usage or no such library"
+    exit 0 ;;
 --version) echo "check-no-fp.sh 1.0"; exit 0 ;;
 --members) ;;
 -*) echo "check-no-fp.sh: unknown option '$1'" >&2; exit 2 ;;

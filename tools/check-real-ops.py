@@ -196,8 +196,8 @@ class Checker:
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    bk_version.add_version_argument(ap)
+    ap = bk_version.parser(description=__doc__.split("\n")[0],
+                           exit_codes='0 clean, 1 a finding (file:line:col: message), 2 usage')
     ap.add_argument("--clang", default="clang")
     ap.add_argument("--root", default="firmware/engine", help="only report in this directory")
     ap.add_argument("-I", dest="inc", action="append", default=[])

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """make demo: kick the ball forward once in SIL and say what happened in one line.
 
-    tools/demo.py [--foot right|left] [--target-angle DEG] [--seed N] [--transport lcm|dds]
+    tools/demo.py [--foot right|left] [--direction DEG] [--seed N] [--transport lcm|dds]
                   [--via lola]
 
 Starts bezkickd and nao_sim in a private network namespace (tools/sil_run.py), kicks once,
@@ -67,7 +67,7 @@ def sample_motion(motion, ball_xyz, direction_rad, mirror):
     cmd = [MOTION_TOOL, "sample", path, "--ball", "%.6f,%.6f,%.6f" % tuple(ball_xyz),
            "--direction", "%.12g" % math.degrees(direction_rad)]
     if mirror:
-        cmd.append("--mirror")
+        cmd += ["--foot", "left"]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
     if p.returncode != 0:
         raise sil_run.SilError("%s failed: %s" % (" ".join(cmd), p.stderr.strip()))
@@ -107,11 +107,14 @@ def perceived_ball(outcome, spec_ball, nominal_z):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--version", action="version", version="%(prog)s (bezkick) " + _bk_version())
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n\n")[0],
+                           exit_codes='0 stayed up and the ball went >= 1 m within 15 deg, 1 missed, 2 usage or could not run, 130 interrupted')
     ap.add_argument("--motion", default="kick_forward")
     ap.add_argument("--foot", default="right", choices=["left", "right"])
-    ap.add_argument("--target-angle", type=float, default=0.0, help="deg")
+    ap.add_argument("--direction", type=float, default=0.0, metavar="DEG",
+                    help="target direction, degrees, 0 straight, +90 left (default 0)")
+    bk_version.renamed(ap, "--target-angle", "--direction DEG")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--transport", default="lcm", choices=["lcm", "dds"])
     ap.add_argument("--via", default="direct", choices=["direct", "lola"],
@@ -127,7 +130,7 @@ def main(argv=None):
     nominal, _src = experiments.nominal_ball(a.motion, a.foot)
     nominal_z = experiments.nominal_ball_z(a.motion)
     spec = {"name": "kick", "scenario": "kick", "motion": a.motion, "foot": a.foot,
-            "ball": nominal, "target_angle_deg": a.target_angle, "balance": True, "seed": a.seed}
+            "ball": nominal, "target_angle_deg": a.direction, "balance": True, "seed": a.seed}
     try:
         kw = {"firmware_cmd": shlex.split(a.firmware)} if a.firmware else {}
         if a.via == "lola":
@@ -143,12 +146,12 @@ def main(argv=None):
               ("; via LoLA (nao_sim) and bezkick-lola" if a.via == "lola" else ""))
         png = os.path.join(a.out, "kick.png")
         ball = perceived_ball(o, nominal, nominal_z)
-        sample = sample_motion(a.motion, ball, math.radians(a.target_angle), a.foot == "left")
+        sample = sample_motion(a.motion, ball, math.radians(a.direction), a.foot == "left")
         tr = sil_run.read_trace(r["trace"])
         named = {k: sil_trace.find(tr, k) for k in sil_trace.COLUMNS}
         plot_results.plot_demo(sample, named, png,
                                "%s, %s foot, target %.0f deg: commanded sole targets"
-                               % (a.motion, a.foot, a.target_angle))
+                               % (a.motion, a.foot, a.direction))
         print("picture: %s" % os.path.relpath(png, ROOT))
     except sil_run.SilError as e:
         print("demo: %s" % e, file=sys.stderr)

@@ -357,9 +357,9 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mas
 
 def main(argv=None):
     import bk_version
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--version", action="version",
-                    version="%(prog)s (bezkick) " + bk_version.version())
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n\n")[0],
+                           exit_codes='0 done, 2 usage or a trial could not run')
     ap.add_argument("--only", choices=["sides", "mass", "faults"])
     ap.add_argument("--trials", type=int)
     ap.add_argument("--mass-foot", choices=["right", "left"], default="right",

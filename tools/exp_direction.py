@@ -82,14 +82,14 @@ def region(motion, foot, target_deg, tool=MOTION_TOOL):
     path = os.path.join(ROOT, "motions", motion_for(motion, target_deg, foot) + ".json")
     argv = [tool, "region", path, "--direction", "%.9f" % target_deg]
     if foot == "left":
-        argv.append("--mirror")
+        argv += ["--foot", "left"]
     p = subprocess.run(argv, capture_output=True, text=True)
     if p.returncode != 0:
         return {"refused": True, "reason": p.stderr.strip().split(": ")[-1]}
     f = p.stdout.split()
     vals = dict(zip(f[3::2], f[4::2]))
     return {"refused": False, "kick_position": [float(f[1]), float(f[2])],
-            "stand_yaw_rad": float(vals["stand_yaw"]), "back": float(vals["back"]),
+            "stand_yaw_rad": math.radians(float(vals["stand_yaw"])), "back": float(vals["back"]),
             "forward": float(vals["forward"]), "side": float(vals["side"])}
 
 
@@ -453,8 +453,9 @@ def _bk_version():
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--version", action="version", version="%(prog)s (bezkick) " + _bk_version())
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n\n")[0],
+                           exit_codes='0 done, 2 usage')
     ap.add_argument("--trials", type=int)
     ap.add_argument("--feet", help="comma list: right,left")
     ap.add_argument("--targets", help="comma list of degrees")

@@ -669,8 +669,9 @@ def throughput(timing):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--version", action="version", version="%(prog)s (bezkick) " + _bk_version())
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n\n")[0],
+                           exit_codes='0 done, 1 a trial failed, 2 usage or could not run, 130 interrupted')
     ap.add_argument("--only", choices=EXPERIMENTS + EXTRA_EXPERIMENTS,
                     help="run one experiment alone")
     ap.add_argument("--trials", type=int, help="trials per experiment arm (default: the paper's)")

@@ -9,7 +9,9 @@
 set -euo pipefail
 case "${1:-}" in
 "") echo "usage: $0 DEST_FILE" >&2; exit 2 ;;
---help|-h) echo "usage: $0 DEST_FILE"; sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+--help|-h) echo "usage: $0 DEST_FILE"; sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
+    echo "  --help, --version: this text, the version. exit codes: 0 fetched (or already there), 1 not found or download failed, 2 usage"
+    exit 0 ;;
 --version) echo "fetch-lcm-source.sh 1.0 (lcm 1.3.1+repack1)"; exit 0 ;;
 -*) echo "fetch-lcm-source.sh: unknown option '$1' (--help)" >&2; exit 2 ;;
 esac

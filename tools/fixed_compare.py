@@ -151,8 +151,8 @@ TESTS = {"kick": test_kick, "kick-left": test_kick, "kick-com": test_kick, "kick
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    bk_version.add_version_argument(ap)
+    ap = bk_version.parser(description=__doc__.split("\n")[0],
+                           exit_codes='0 within tolerance, 1 a fixed build missed one, 2 usage')
     ap.add_argument("--float", dest="flt", required=True)
     ap.add_argument("--fixed", action="append", required=True)
     ap.add_argument("--only", action="append", choices=sorted(TESTS))

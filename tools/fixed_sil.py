@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """fixed_sil.py - the same SIL kicks with bezkickd (float) and bezkickd-fixed (Q16.16).
 
-Usage: fixed_sil.py [--n N] [--seed S] [--target-angle DEG] [--out DIR] [--check]
+Usage: fixed_sil.py [--n N] [--seed S] [--direction DEG] [--out DIR] [--check]
 
 Runs N straight kicks of the motion in tools/experiments.py's CONFIG from the motion's nominal
 ball, seeds S..S+N-1 (nao_sim's sensor noise and ball placement noise), once against each
@@ -56,11 +56,13 @@ def fmt(s, unit):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    bk_version.add_version_argument(ap)
+    ap = bk_version.parser(description=__doc__.split("\n")[0],
+                           exit_codes='0 done (with --check: within the float spread), 1 --check missed, 2 usage or could not run')
     ap.add_argument("--n", type=int, default=8)
     ap.add_argument("--seed", type=int, default=500)
-    ap.add_argument("--target-angle", type=float, default=0.0, help="deg")
+    ap.add_argument("--direction", type=float, default=0.0, metavar="DEG",
+                    help="target direction, degrees, 0 straight, +90 left (default 0)")
+    bk_version.renamed(ap, "--target-angle", "--direction DEG")
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "sil", "fixed"))
     ap.add_argument("--check", action="store_true")
     a = ap.parse_args()
@@ -68,7 +70,7 @@ def main():
     motion = experiments.CONFIG["motion"]
     ball, _ = experiments.nominal_ball(motion, "right")
     specs = [{"name": "kick_%02d" % k, "scenario": "kick", "motion": motion, "foot": "right",
-              "ball": ball, "target_angle_deg": a.target_angle, "balance": True,
+              "ball": ball, "target_angle_deg": a.direction, "balance": True,
               "seed": a.seed + k, "timeout": 120.0} for k in range(a.n)]
     table = {}
     for name, fw in FIRMWARES.items():
@@ -78,7 +80,7 @@ def main():
         except sil_run.SilError as e:
             print("fixed_sil: could not run %s: %s" % (name, e), file=sys.stderr)
             return 2
-        table[name] = figures(res, a.target_angle)
+        table[name] = figures(res, a.direction)
     print("| seed | float: distance (m) | float: deviation (deg) | float: fell | "
           "fixed: distance (m) | fixed: deviation (deg) | fixed: fell |")
     print("|---|---|---|---|---|---|---|")

@@ -9,7 +9,9 @@
 set -euo pipefail
 usage() { echo "usage: $0 run|check NAME...  (loader packet request engine)" >&2; }
 case "${1:-}" in
---help|-h) usage; exit 0 ;;
+--help|-h) usage 2>&1
+    echo "  --help, --version: this text, the version. exit codes: 0 no crash, 1 a crash, 2 usage or a harness missing"
+    exit 0 ;;
 --version) echo "fuzz-run.sh 1.0"; exit 0 ;;
 run|check) mode=$1; shift ;;
 *) usage; exit 2 ;;

@@ -419,8 +419,9 @@ def scene():
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
-    ap.add_argument("--version", action="version", version="%(prog)s (bezkick) " + _bk_version())
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n")[1],
+                           exit_codes='0 written, 1 bad URDF, 2 usage')
     ap.add_argument("--out", default="sim_host/models")
     ap.add_argument("--urdf", default=URDF)
     a = ap.parse_args()

@@ -7,6 +7,7 @@ set -euo pipefail
 case "${1:-}" in
 --help|-h)
     sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
+    echo "  --help, --version: this text, the version. exit codes: 0 everything there (or installed), 1 missing (--check) or install failed, 2 usage"
     exit 0 ;;
 --version) echo "install-deps.sh 1.0"; exit 0 ;;
 ""|--check) ;;

@@ -7,7 +7,7 @@ aborted, refused) until it ends. Needs the `lcm` Python module (PyPI `lcm`, e.g.
 the Python types lcm-gen makes of lcmtypes/ (`make lcm-python` writes them to
 build/gen/lcm-py; --types points there).
 
-  kick_client.py [--motion kick_forward] [--foot right] [--ball X,Y] [--direction DEG]
+  kick_client.py [--motion kick_forward] [--foot right] [--ball X,Y[,Z]] [--direction DEG]
                  [--lcm-url URL] [--timeout S] [--types DIR]
 Exit: 0 done, 2 usage, 3 refused, 4 timeout, 5 aborted (as bezkick-kick).
 """
@@ -22,7 +22,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n")[0],
+                           exit_codes='0 done, 2 usage, 3 refused, 4 timeout, 5 aborted (as bezkick-kick)')
     ap.add_argument("--motion", default="kick_forward", help="motion name (default %(default)s)")
     ap.add_argument("--foot", choices=["left", "right"], default="right", help="kicking foot")
     ap.add_argument("--ball", help="X,Y ball centre in the robot frame, m (Z: -0.1925 m, the centre "
@@ -34,7 +36,6 @@ def main():
                     help="directory with lcm-gen's Python package 'bezkick' (default build/gen/lcm-py)")
     sys.path.insert(0, HERE)
     import bk_version
-    ap.add_argument("--version", action="version", version="%(prog)s (bezkick) " + bk_version.version())
     a = ap.parse_args()
     if not -180.0 <= a.direction <= 180.0:
         ap.error("--direction: degrees, -180..180")

@@ -341,8 +341,9 @@ def write(path, text):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--version", action="version", version="%(prog)s (bezkick) " + _bk_version())
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n")[0],
+                           exit_codes='0 written, 1 bad input, 2 usage')
     ap.add_argument("lcm", nargs="+", help="lcmtypes/*.lcm")
     ap.add_argument("--idl")
     ap.add_argument("--conv-h")

@@ -199,8 +199,8 @@ def parse_seeds(s):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    bk_version.add_version_argument(ap)
+    ap = bk_version.parser(description=__doc__.split("\n\n")[0],
+                           exit_codes='0 done (kick: stayed up and on target), 1 kick missed, 2 usage or could not run')
     sub = ap.add_subparsers(dest="cmd", required=True)
     k = sub.add_parser("kick")
     k.add_argument("--via", default="lola", choices=["lola", "direct"])

@@ -9,7 +9,9 @@ set -u
 root=$(cd "$(dirname "$0")/.." && pwd)
 case "${1:-}" in
 "") echo "usage: $0 SOCKET [bezkick-lola options...]" >&2; exit 2 ;;
---help|-h) echo "usage: $0 SOCKET [bezkick-lola options...]"; sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+--help|-h) echo "usage: $0 SOCKET [bezkick-lola options...]"; sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
+    echo "  --help, --version: this text, the version. exit codes: 0 stopped by a signal, 2 usage, else the exit code of the part that ended first"
+    exit 0 ;;
 --version) echo "lola_stack.sh 1.0"; exit 0 ;;
 -*) echo "lola_stack.sh: unknown option '$1' (SOCKET first; --help)" >&2; exit 2 ;;
 esac

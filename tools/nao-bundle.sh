@@ -8,7 +8,9 @@
 set -euo pipefail
 case "${1:-}" in
 "") echo "usage: $0 OUT_DIR" >&2; exit 2 ;;
---help|-h) echo "usage: $0 OUT_DIR"; sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+--help|-h) echo "usage: $0 OUT_DIR"; sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
+    echo "  --help, --version: this text, the version. exit codes: 0 bundle written, 1 a V6 build missing (make nao), 2 usage"
+    exit 0 ;;
 --version) echo "nao-bundle.sh 1.0"; exit 0 ;;
 -*) echo "nao-bundle.sh: unknown option '$1' (--help)" >&2; exit 2 ;;
 esac

@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """Plots for the SIL experiments and the demo (matplotlib, Agg backend, no display).
 
 PNGs carry no timestamp or version metadata, so the same data gives the same file."""

@@ -62,13 +62,12 @@ def synced(readme_lines, results_lines):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0],
-                                 formatter_class=argparse.RawDescriptionHelpFormatter,
-                                 epilog="\n".join(__doc__.split("\n")[2:]))
+    ap = bk_version.parser(description=__doc__.split("\n")[0],
+                           epilog="\n".join(__doc__.split("\n")[2:]),
+                           exit_codes='0 written / up to date, 1 README.md stale (--check), 2 usage or missing input')
     ap.add_argument("--check", action="store_true", help="compare only; exit 1 when README.md is stale")
     ap.add_argument("--readme", default=os.path.join(ROOT, "README.md"), help="README file")
     ap.add_argument("--results", default=os.path.join(ROOT, "docs", "results.md"), help="results markdown")
-    bk_version.add_version_argument(ap)
     a = ap.parse_args()
     try:
         with open(a.readme, encoding="utf-8") as f:

@@ -3,7 +3,7 @@
 network namespace, so all LCM / DDS traffic stays on loopback (tools/netns-run.sh).
 
     tools/sil_run.py [--scenario kick|pendulum|stand] [--motion NAME] [--foot left|right]
-                     [--ball X,Y] [--target-angle DEG] [--balance on|off] [--seed N]
+                     [--ball X,Y[,Z]] [--direction DEG] [--balance on|off] [--seed N]
                      [--duration S] [--transport lcm|dds] [--out DIR]
 
 prints the outcome JSON of one trial. As a module: run_batch(specs, out_dir) runs several
@@ -140,7 +140,7 @@ def sim_argv(spec, json_path, trace_path, sim_bin=SIM_BIN):
         x, y = spec["ball"]
         a += ["--ball", "%.6f,%.6f" % (x, y)]
     if spec.get("target_angle_deg") is not None:
-        a += ["--target-angle", "%.6f" % spec["target_angle_deg"]]
+        a += ["--direction", "%.6f" % spec["target_angle_deg"]]
     if spec.get("distance_m"):
         a += ["--distance", "%.4f" % spec["distance_m"]]
     if spec.get("balance") is not None:
@@ -397,14 +397,18 @@ def read_trace(path):
 # --------------------------------------------------------------------------- CLI
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--version", action="version", version="%(prog)s (bezkick) " + _bk_version())
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n\n")[0],
+                           exit_codes='0 the trial ran, 1 it failed, 2 usage or could not run, 130 interrupted')
     ap.add_argument("--inner", help=argparse.SUPPRESS)
     ap.add_argument("--scenario", default="kick", choices=["kick", "pendulum", "stand"])
     ap.add_argument("--motion", default="kick_forward")
     ap.add_argument("--foot", default="right", choices=["left", "right"])
-    ap.add_argument("--ball", help="X,Y ball position (m)")
-    ap.add_argument("--target-angle", type=float, default=0.0, help="deg")
+    ap.add_argument("--ball", metavar="X,Y[,Z]", help="ball centre in the robot frame, m (Z, if "
+                    "given, must be the floor's -0.1925: nao_sim's ball lies on the floor)")
+    ap.add_argument("--direction", type=float, default=0.0, metavar="DEG",
+                    help="target direction, degrees, 0 straight, +90 left (default 0)")
+    bk_version.renamed(ap, "--target-angle", "--direction DEG")
     ap.add_argument("--balance", default="on", choices=["on", "off"])
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--duration", type=float)
@@ -416,16 +420,20 @@ def main(argv=None):
         return _inner_main(a.inner)
     install_signal_handlers()
     spec = {"name": "trial", "scenario": a.scenario, "motion": a.motion, "foot": a.foot,
-            "target_angle_deg": a.target_angle, "balance": a.balance == "on", "seed": a.seed,
+            "target_angle_deg": a.direction, "balance": a.balance == "on", "seed": a.seed,
             "duration": a.duration}
     if a.scenario == "pendulum":
         spec.pop("target_angle_deg")
     if a.ball:
         try:
-            x, y = (float(v) for v in a.ball.split(","))
+            xyz = [float(v) for v in a.ball.split(",")]
         except ValueError:
-            ap.error("--ball wants X,Y in metres, got %r" % a.ball)
-        spec["ball"] = (x, y)
+            xyz = []
+        if len(xyz) not in (2, 3):
+            ap.error("--ball wants X,Y[,Z] in metres, got %r" % a.ball)
+        spec["ball"] = (xyz[0], xyz[1])
+        if len(xyz) == 3:   # nao_sim checks that Z is the floor's
+            spec["sim_args"] = ["--ball", a.ball]
     try:
         r = run_batch([spec], a.out, transport=a.transport, trial_timeout_s=a.timeout)[0]
     except SilError as e:

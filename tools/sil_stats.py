@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """Pure analysis for the SIL experiments (paper section 5): no processes, no files.
 
 Everything here works on plain Python data (outcome dicts as nao_sim writes them with --json,

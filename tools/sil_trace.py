@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """Reading nao_sim's --trace CSV: find the columns the experiments need by name.
 
 The trace has one row per 20 ms frame (issue 6): time, true and measured gyro, the balancing

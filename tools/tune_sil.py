@@ -89,8 +89,9 @@ def fmt_stat(d, nd=2):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--version", action="version", version="%(prog)s (bezkick) " + _bk_version())
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n")[0],
+                           exit_codes='0 done, 2 usage')
     ap.add_argument("--motions", default=os.path.join(sil_run.ROOT, "motions"))
     ap.add_argument("--only", default="straight,side,mirrored,pendulum")
     ap.add_argument("--trials", type=int, default=8)

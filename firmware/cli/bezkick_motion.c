@@ -2,14 +2,14 @@
  *
  *   bezkick-motion check FILE...        exit 0 when all are valid, else one line per error, exit 1
  *   bezkick-motion describe FILE        the motion's and phases' descriptions
- *   bezkick-motion sample FILE [--dt S] [--ball X,Y,Z] [--direction DEG] [--mirror] [--velocity]
- *                              [--joints]
+ *   bezkick-motion sample FILE [--dt S] [--ball X,Y[,Z]] [--direction DEG] [--foot left|right]
+ *                              [--velocity] [--joints]
  *                                       CSV of every limb's curve every S seconds
- * Usage errors exit 2.
+ * Usage errors exit 2 with one line on stderr.
  *
  * Sampling starts from the motion's reference pose (the end of its last phase: P0 = P1 = that
- * pose in phase 0), i.e. the robot stands as the kick will leave it. --mirror runs the motion
- * for the other foot; --ball (robot frame, m) plans the dynamic points with the kick planner
+ * pose in phase 0), i.e. the robot stands as the kick will leave it. --foot names the kicking
+ * foot (default: the one the motion was authored for; the other one mirrors it); --ball (robot frame, m) plans the dynamic points with the kick planner
  * for --direction (degrees, default 0); without --ball the authored curves are sampled.
  *
  * The CSV writer is one header function and one row function over a column option set, so a
@@ -31,10 +31,10 @@
 static const char usage_text[] =
     "usage: bezkick-motion check FILE...\n"
     "       bezkick-motion describe FILE\n"
-    "       bezkick-motion sample FILE [--dt S] [--ball X,Y,Z] [--direction DEG] [--mirror]\n"
-    "                                  [--velocity] [--joints] [--robot NAME]\n"
-    "       bezkick-motion region FILE [--direction DEG] [--mirror] [--robot NAME]\n"
-    "       bezkick-motion --help\n"
+    "       bezkick-motion sample FILE [--dt S] [--ball X,Y[,Z]] [--direction DEG]\n"
+    "                                  [--foot left|right] [--velocity] [--joints] [--robot NAME]\n"
+    "       bezkick-motion region FILE [--direction DEG] [--foot left|right] [--robot NAME]\n"
+    "       bezkick-motion --help | --version\n"
     "\n"
     "check     validate motion files (JSON, motions/README.md); prints one line per file,\n"
     "          errors as FILE: JSON.PATH: message; exit 0 when all are valid, 1 otherwise.\n"
@@ -44,10 +44,12 @@ static const char usage_text[] =
     "          roll,pitch,yaw in rad), robot frame (hip midpoint, x forward, y left, z up).\n"
     "          Starts from the reference pose (end of the last phase).\n"
     "  --dt S          sample period in s (default 0.02; 1e-4 .. 1)\n"
-    "  --ball X,Y,Z    ball centre in the robot frame, m: apply the kick planner's dynamic\n"
-    "                  points (without it: the authored curves)\n"
-    "  --direction D   target direction, degrees, 0 = forward, +90 = left (needs --ball)\n"
-    "  --mirror        run the motion mirrored, for the other kicking foot\n"
+    "  --ball X,Y[,Z]  ball centre in the robot frame, m (Z default -0.1925: a 32.5 mm ball\n"
+    "                  on the ground): apply the kick planner's dynamic points (without\n"
+    "                  it: the authored curves)\n"
+    "  --direction DEG target direction, degrees, 0 = forward, +90 = left (needs --ball)\n"
+    "  --foot left|right  kicking foot (default: the motion's kicking_foot; the other foot\n"
+    "                  runs the motion mirrored)\n"
     "  --velocity      append each limb's velocity (units per s) after the positions\n"
     "  --joints        append the 25 joint angles (LoLA names, rad) from the engine's IK\n"
     "                  (yaw master = the phase's standing foot, left when both),\n"
@@ -56,13 +58,28 @@ static const char usage_text[] =
     "                  unreachable frames\n"
     "  --robot NAME    robot model for --joints: nao_v5 (default), nao_v4, nao_v33\n"
     "region    the kick planner's region for one direction (default 0): one line\n"
-    "          'kick_position X Y stand_yaw S back B forward F side W' (m, rad; robot\n"
-    "          frame of the reference pose); exit 1 when the direction is refused.\n";
+    "          'kick_position X Y stand_yaw S back B forward F side W' (m; stand_yaw\n"
+    "          in degrees; robot frame of the reference pose); exit 1 when the direction\n"
+    "          is refused. Takes --direction, --foot and --robot as sample does.\n"
+    "--version print the version.\n"
+    "\n"
+    "exit codes: 0 ok, 1 invalid motion, refused ball or direction, write error, 2 usage\n";
 
+/* One line per usage error (the help is one --help away, not dumped on every typo). */
 static int usage_error(const char *msg)
 {
-    fprintf(stderr, "bezkick-motion: %s\n%s", msg, usage_text);
+    fprintf(stderr, "bezkick-motion: %s (see bezkick-motion --help)\n", msg);
     return EXIT_USAGE;
+}
+
+/* "left" / "right" -> enum bk_foot, else -1. */
+static int parse_foot(const char *s)
+{
+    if (s != NULL && strcmp(s, "left") == 0)
+        return BK_FOOT_LEFT;
+    if (s != NULL && strcmp(s, "right") == 0)
+        return BK_FOOT_RIGHT;
+    return -1;
 }
 
 /* ------------------------------------------------------------------ CSV writer */
@@ -193,10 +210,12 @@ static int parse_double(const char *s, double *out)
     return 0;
 }
 
-static int parse_vec3(const char *s, double out[3])
+/* X,Y[,Z] in m; Z defaults to the centre of a 32.5 mm-radius ball on the ground at the stand
+ * height (-0.1925 m), as bezkick-kick and nao_sim take it. */
+static int parse_ball(const char *s, double out[3])
 {
     char buf[128], *parts[3], *p;
-    int n = 0;
+    int n = 0, k;
     if (s == NULL || strlen(s) >= sizeof buf)
         return -1;
     strcpy(buf, s);
@@ -208,10 +227,11 @@ static int parse_vec3(const char *s, double out[3])
             *p = '\0';
             parts[++n] = p + 1;
         }
-    if (n != 2)
+    if (n < 1)
         return -1;
-    for (n = 0; n < 3; ++n)
-        if (parse_double(parts[n], &out[n]) != 0)
+    out[2] = -0.1925;
+    for (k = 0; k <= n; ++k)
+        if (parse_double(parts[k], &out[k]) != 0)
             return -1;
     return 0;
 }
@@ -220,7 +240,7 @@ static int cmd_sample(int argc, char **argv)
 {
     const char *file = NULL;
     double dt = 0.02, dir = 0.0, ball[3] = {0.0, 0.0, 0.0};
-    int have_ball = 0, have_dir = 0, mirror = 0, i, rc = 0;
+    int have_ball = 0, have_dir = 0, foot = -1, i, rc = 0;
     csv_opts opts = {0};
     const char *robot_name = "nao_v5";
     bk_cli_joints_stats jstats = {0};
@@ -237,16 +257,19 @@ static int cmd_sample(int argc, char **argv)
             if (!(dt >= 1e-4 && dt <= 1.0))
                 return usage_error("--dt must be within [0.0001, 1] s");
         } else if (strcmp(a, "--ball") == 0) {
-            if (++i >= argc || parse_vec3(argv[i], ball) != 0)
-                return usage_error("--ball needs X,Y,Z (three finite numbers, m)");
+            if (++i >= argc || parse_ball(argv[i], ball) != 0)
+                return usage_error("--ball needs X,Y[,Z] (two or three finite numbers, m)");
             have_ball = 1;
         } else if (strcmp(a, "--direction") == 0) {
             if (++i >= argc || parse_double(argv[i], &dir) != 0 || dir < -180.0 || dir > 180.0)
                 return usage_error("--direction needs degrees, -180..180");
             dir *= 3.14159265358979323846 / 180.0; /* one unit per quantity on the command line */
             have_dir = 1;
+        } else if (strcmp(a, "--foot") == 0) {
+            if (++i >= argc || (foot = parse_foot(argv[i])) < 0)
+                return usage_error("--foot needs left or right");
         } else if (strcmp(a, "--mirror") == 0) {
-            mirror = 1;
+            return usage_error("--mirror is now --foot left|right (the kicking foot)");
         } else if (strcmp(a, "--velocity") == 0) {
             opts.velocity = 1;
         } else if (strcmp(a, "--joints") == 0) {
@@ -256,8 +279,9 @@ static int cmd_sample(int argc, char **argv)
                 return usage_error("--robot needs a model name (nao_v5, nao_v4, nao_v33)");
             robot_name = argv[i];
         } else if (a[0] == '-' && a[1] != '\0') {
-            fprintf(stderr, "bezkick-motion: sample: unknown option %s\n", a);
-            return usage_error("see above");
+            char msg[160];
+            snprintf(msg, sizeof msg, "sample: unknown option %.100s", a);
+            return usage_error(msg);
         } else if (file == NULL) {
             file = a;
         } else {
@@ -270,8 +294,9 @@ static int cmd_sample(int argc, char **argv)
         return usage_error("--direction needs --ball (the planner needs a ball to aim from)");
     opts.robot = bk_robot_model_by_name(robot_name);
     if (opts.robot == NULL) {
-        fprintf(stderr, "bezkick-motion: sample: unknown robot model '%s'\n", robot_name);
-        return usage_error("see above");
+        char msg[160];
+        snprintf(msg, sizeof msg, "sample: unknown robot model '%.60s' (nao_v5, nao_v4, nao_v33)", robot_name);
+        return usage_error(msg);
     }
 
     mf = malloc(sizeof *mf);
@@ -287,7 +312,7 @@ static int cmd_sample(int argc, char **argv)
         rc = 1;
         goto done;
     }
-    if (mirror)
+    if (foot >= 0 && foot != mf->motion.kicking_foot)
         bk_motion_mirror(run, &mf->motion);
     else
         *run = mf->motion;
@@ -376,40 +401,46 @@ done:
     return rc;
 }
 
-/* region FILE [--direction R] [--mirror] [--robot NAME]: where the planner kicks from. */
+/* region FILE [--direction DEG] [--foot left|right] [--robot NAME]: where the planner kicks
+ * from. */
 static int cmd_region(int argc, char **argv)
 {
     const char *file = NULL, *robot_name = "nao_v5";
     const bk_robot_model *rm;
     double dir = 0.0;
-    int mirror = 0, i, rc = 1, flags, n = 0;
+    int foot = -1, i, rc = 1, flags, n = 0;
     bk_motion_file *mf;
     bk_motion *run;
     bk_dynamic_point pts[BK_MAX_DYNAMIC_POINTS];
     bk_kick_plan_info info;
     char err[512];
     for (i = 0; i < argc; ++i) {
-        if (strcmp(argv[i], "--direction") == 0 && i + 1 < argc) {
-            char *end;
-            dir = strtod(argv[++i], &end);
-            if (*end != '\0' || !(dir >= -180.0 && dir <= 180.0))
+        if (strcmp(argv[i], "--direction") == 0) {
+            if (++i >= argc || parse_double(argv[i], &dir) != 0 || !(dir >= -180.0 && dir <= 180.0))
                 return usage_error("region: --direction needs degrees, -180..180");
             dir *= 3.14159265358979323846 / 180.0; /* degrees on the command line, as sample */
+        } else if (strcmp(argv[i], "--foot") == 0) {
+            if (++i >= argc || (foot = parse_foot(argv[i])) < 0)
+                return usage_error("region: --foot needs left or right");
         } else if (strcmp(argv[i], "--mirror") == 0) {
-            mirror = 1;
-        } else if (strcmp(argv[i], "--robot") == 0 && i + 1 < argc) {
-            robot_name = argv[++i];
+            return usage_error("--mirror is now --foot left|right (the kicking foot)");
+        } else if (strcmp(argv[i], "--robot") == 0) {
+            if (++i >= argc)
+                return usage_error("region: --robot needs a model name (nao_v5, nao_v4, nao_v33)");
+            robot_name = argv[i];
         } else if (argv[i][0] != '-' && file == NULL) {
             file = argv[i];
         } else {
-            return usage_error("region: bad argument");
+            char msg[160];
+            snprintf(msg, sizeof msg, "region: unexpected argument '%.100s'", argv[i]);
+            return usage_error(msg);
         }
     }
     if (file == NULL)
         return usage_error("region: no FILE given");
     rm = bk_robot_model_by_name(robot_name);
     if (rm == NULL)
-        return usage_error("region: unknown robot model");
+        return usage_error("region: unknown robot model (nao_v5, nao_v4, nao_v33)");
     mf = malloc(sizeof *mf);
     run = malloc(sizeof *run);
     if (mf == NULL || run == NULL)
@@ -418,7 +449,7 @@ static int cmd_region(int argc, char **argv)
         fprintf(stderr, "%s\n", err);
         goto done;
     }
-    if (mirror)
+    if (foot >= 0 && foot != mf->motion.kicking_foot)
         bk_motion_mirror(run, &mf->motion);
     else
         *run = mf->motion;
@@ -436,8 +467,10 @@ static int cmd_region(int argc, char **argv)
                                             : bk_kick_plan_refusal_text(info.refusal));
         goto done;
     }
-    printf("kick_position %.4f %.4f stand_yaw %.4f back %.4f forward %.4f side %.4f\n",
-           (double)info.kick_position.x, (double)info.kick_position.y, (double)info.stand_yaw_rad,
+    /* Degrees out as degrees in (the one angle unit on every command line). */
+    printf("kick_position %.4f %.4f stand_yaw %.3f back %.4f forward %.4f side %.4f\n",
+           (double)info.kick_position.x, (double)info.kick_position.y,
+           (double)info.stand_yaw_rad * 180.0 / 3.14159265358979323846,
            (double)info.back_m, (double)BK_PLAN_REGION_FORWARD_M,
            (double)BK_PLAN_REGION_SIDE_M);
     rc = 0;
@@ -467,6 +500,9 @@ int main(int argc, char **argv)
         return cmd_sample(argc - 2, argv + 2);
     if (strcmp(argv[1], "region") == 0)
         return cmd_region(argc - 2, argv + 2);
-    fprintf(stderr, "bezkick-motion: unknown command %s\n", argv[1]);
-    return usage_error("see above");
+    {
+        char msg[160];
+        snprintf(msg, sizeof msg, "unknown command '%.100s' (check, describe, sample, region)", argv[1]);
+        return usage_error(msg);
+    }
 }

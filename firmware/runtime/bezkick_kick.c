@@ -14,6 +14,7 @@
 #include <time.h>
 
 #include "bk_bus.h"
+#include "bk_motion_loader.h"
 #include "bk_version.h"
 
 enum { KICK_DONE = 0, KICK_TRANSPORT = 1, KICK_USAGE = 2, KICK_REFUSED = 3, KICK_TIMEOUT = 4,
@@ -71,7 +72,9 @@ static void usage(FILE *f)
             "  --no-balance         COM and gyro balancing off (--no-com, --no-gyro: one of them)\n"
             "  --id N               request id (default: from the clock)\n"
             "  --transport lcm|dds  (default lcm)   --lcm-url URL   --dds-domain N\n"
-            "  --timeout S          give up after S seconds (default 15)\n"
+            "  --timeout S          give up after S seconds (fractions allowed; default 15)\n"
+            "  --motions DIR        where to read the running motion's phase names (default\n"
+            "                       motions/, as bezkickd; phase numbers when it is not there)\n"
             "  --version            print the version\n"
             "  --help               this text (also without arguments)\n"
             "exit codes: 0 kick (or its update) done, 1 transport error, 2 usage, 3 refused,\n"
@@ -98,6 +101,81 @@ static const char *abort_name(int r)
     }
 }
 
+/* What the status's last_request_result means, in words. */
+static const char *result_name(int r)
+{
+    switch (r) {
+    case ST(REQUEST_BUSY): return "busy";
+    case ST(REQUEST_INVALID): return "invalid";
+    case ST(REQUEST_UNKNOWN_MOTION): return "unknown motion";
+    case ST(REQUEST_ABORTED): return "aborted";
+    case ST(REQUEST_WRONG_INSTANCE): return "wrong firmware instance";
+    case ST(REQUEST_OUT_OF_REGION): return "out of region";
+    default: return "refused";
+    }
+}
+
+/* The status flags as their names (engine_status_t.lcm), '|'-joined; "-" when none. Bits
+ * without a name print as hex, so nothing is hidden. */
+static void flag_names(uint32_t flags, char *out, size_t len)
+{
+    static const struct { uint32_t bit; const char *name; } names[] = {
+        {ST(FLAG_UNREACHABLE), "unreachable"}, {ST(FLAG_JOINT_LIMIT), "joint_limit"},
+        {ST(FLAG_BAD_SENSORS), "bad_sensors"}, {ST(FLAG_BALL_CLAMPED), "ball_clamped"},
+        {ST(FLAG_REQUEST_REJECTED), "request_rejected"}, {ST(FLAG_YAW_RESIDUAL), "yaw_residual"},
+        {ST(FLAG_STALE_SENSORS), "stale_sensors"}, {ST(FLAG_RELOAD_FAILED), "reload_failed"},
+        {ST(FLAG_FOREIGN_FIRMWARE), "foreign_firmware"}, {ST(FLAG_SPEED_LIMITED), "speed_limited"},
+        {ST(FLAG_ACCEL_LIMITED), "accel_limited"}, {ST(FLAG_SWING_SCALED), "swing_scaled"},
+        {ST(FLAG_SWING_FLOOR), "swing_floor"}, {ST(FLAG_SAFE_START), "safe_start"},
+        {ST(FLAG_GYRO_FAULT), "gyro_fault"}, {ST(FLAG_JOINT_FAULT), "joint_fault"},
+        {ST(FLAG_JOINT_DEVIATION), "joint_deviation"}, {ST(FLAG_IMU_FAULT), "imu_fault"},
+        {ST(FLAG_FSR_FAULT), "fsr_fault"}, {ST(FLAG_CAPTURE_STEP), "capture_step"},
+    };
+    size_t i, n = 0;
+    uint32_t rest = flags;
+    out[0] = '\0';
+    for (i = 0; i < sizeof names / sizeof names[0]; ++i)
+        if (flags & names[i].bit) {
+            n += (size_t)snprintf(out + n, n < len ? len - n : 0, "%s%s", n ? "|" : "", names[i].name);
+            rest &= ~names[i].bit;
+        }
+    if (rest)
+        n += (size_t)snprintf(out + n, n < len ? len - n : 0, "%s0x%x", n ? "|" : "", (unsigned)rest);
+    if (n == 0)
+        snprintf(out, len, "-");
+}
+
+/* Phase names of the motion the firmware runs, read from DIR/NAME.json once per name (the
+ * status carries the index only); NULL when the file is not there or does not load. */
+typedef struct {
+    char name[32];
+    int tried, count; /* count < 0: no names */
+    char phases[BK_MAX_PHASES][BK_NAME_LEN];
+} phase_names;
+
+static const char *phase_name(phase_names *pn, const char *dir, const char *motion, int phase)
+{
+    char path[512], err[256];
+    if (strcmp(pn->name, motion) != 0 || !pn->tried) {
+        bk_motion_file *mf = malloc(sizeof *mf); /* large: not on the stack, freed at once */
+        int i;
+        memcpy(pn->name, motion, strnlen(motion, sizeof pn->name - 1));
+        pn->name[strnlen(motion, sizeof pn->name - 1)] = '\0';
+        pn->tried = 1;
+        pn->count = -1;
+        snprintf(path, sizeof path, "%s/%s.json", dir, motion);
+        if (mf != NULL && motion[0] && bk_motion_file_load(path, mf, err, sizeof err) == 0) {
+            pn->count = mf->motion.num_phases;
+            for (i = 0; i < pn->count; ++i)
+                snprintf(pn->phases[i], sizeof pn->phases[i], "%s", mf->motion.phases[i].name);
+        }
+        free(mf);
+    }
+    if (phase < 0 || phase >= pn->count)
+        return NULL;
+    return pn->phases[phase];
+}
+
 static void error_text(const bezkick_engine_status_t *st, char why[97])
 {
     int i;
@@ -120,7 +198,8 @@ int main(int argc, char **argv)
     bk_bus_handlers h;
     bezkick_kick_request_t q;
     watch w;
-    const char *motion = "kick_forward";
+    const char *motion = "kick_forward", *motions_dir = "motions";
+    phase_names pn;
     double timeout = 15.0, t0, last_send = 0.0, dir = 0.0;
     char err[512], *end;
     int i, sends = 0, accepted = 0, last_phase = -2, last_state = -1;
@@ -131,6 +210,7 @@ int main(int argc, char **argv)
     memset(&cfg, 0, sizeof cfg);
     memset(&q, 0, sizeof q);
     memset(&w, 0, sizeof w);
+    memset(&pn, 0, sizeof pn);
     cfg.transport = BK_BUS_LCM;
     q.kicking_foot = BEZKICK_KICK_REQUEST_T_FOOT_RIGHT;
     q.com_balance = 1;
@@ -153,7 +233,7 @@ int main(int argc, char **argv)
         if (strcmp(a, "--no-com") == 0) { q.com_balance = 0; continue; }
         if (strcmp(a, "--no-gyro") == 0) { q.gyro_balance = 0; continue; }
         if (!v) {
-            fprintf(stderr, "bezkick-kick: %s: unknown option or missing value\n", a);
+            fprintf(stderr, "bezkick-kick: %s: unknown option or missing value (see --help)\n", a);
             return KICK_USAGE;
         }
         ++i;
@@ -217,9 +297,10 @@ int main(int argc, char **argv)
                 fprintf(stderr, "bezkick-kick: --timeout: seconds > 0\n");
                 return KICK_USAGE;
             }
+        } else if (strcmp(a, "--motions") == 0) {
+            motions_dir = v;
         } else {
-            fprintf(stderr, "bezkick-kick: %s: unknown option\n", a);
-            usage(stderr);
+            fprintf(stderr, "bezkick-kick: %s: unknown option (see --help)\n", a);
             return KICK_USAGE;
         }
     }
@@ -287,7 +368,7 @@ int main(int argc, char **argv)
         if (!accepted) {
             if (st->last_request_id == id && st->last_request_result < 0) {
                 error_text(st, why);
-                printf("request %lld: refused (%d): %s\n", id, st->last_request_result, why);
+                printf("request %lld: refused (%s): %s\n", id, result_name(st->last_request_result), why);
                 bk_bus_close(bus);
                 return KICK_REFUSED;
             }
@@ -312,9 +393,23 @@ int main(int argc, char **argv)
             }
         }
         if (st->state != last_state || st->phase != last_phase) {
-            printf("t %.2f s  frame %lld  %s  phase %d  motion time %.2f s  flags 0x%x\n",
-                   now_s() - t0, (long long)st->sequence, state_name(st->state), st->phase,
-                   (double)st->motion_time, (unsigned)st->flags);
+            char running[33], flags[400], ph[48];
+            const char *pname;
+            int k;
+            for (k = 0; k < 32 && st->motion[k]; ++k)
+                running[k] = (char)st->motion[k];
+            running[k] = '\0';
+            pname = phase_name(&pn, motions_dir, running, st->phase);
+            if (st->phase < 0)
+                snprintf(ph, sizeof ph, "-");
+            else if (pname)
+                snprintf(ph, sizeof ph, "%s", pname);
+            else
+                snprintf(ph, sizeof ph, "%d", st->phase);
+            flag_names((uint32_t)st->flags, flags, sizeof flags);
+            printf("t %.2f s  frame %lld  %s  motion %s  phase %s  motion time %.2f s  flags %s\n",
+                   now_s() - t0, (long long)st->sequence, state_name(st->state),
+                   running[0] ? running : "-", ph, (double)st->motion_time, flags);
             fflush(stdout);
             last_state = st->state;
             last_phase = st->phase;

@@ -41,7 +41,7 @@ static void usage(FILE *f)
             "  --robot NAME          nao_v5 (default), nao_v4, nao_v33\n"
             "  --log-level LEVEL     error, warn, info (default), debug\n"
             "  --frames N            exit after answering N sensor frames\n"
-            "  --max-seconds S       exit after S seconds\n"
+            "  --max-seconds S       exit after S seconds (fractions allowed, e.g. 2.5)\n"
             "  --stats-json FILE     write the latency figures and counters at exit\n"
             "  --version             print the version\n"
             "  --help                this text\n"
@@ -57,6 +57,19 @@ static int parse_long(const char *s, long lo, long hi, long *out)
     errno = 0;
     v = strtol(s, &end, 10);
     if (errno || end == s || *end || v < lo || v > hi)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+/* Seconds as a decimal (0.5, 2.5): every duration on bezkick's command lines takes fractions. */
+static int parse_seconds(const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (errno || end == s || *end || !(v >= lo && v <= hi))
         return -1;
     *out = v;
     return 0;
@@ -92,7 +105,8 @@ int main(int argc, char **argv)
 {
     bk_bus_config cfg;
     const char *motions = "motions", *robot = "nao_v5", *stats = NULL;
-    long frames = 0, dom = 0, max_s = 0;
+    long frames = 0, dom = 0;
+    double max_s = 0;
     int level = BK_LOG_INFO, i, code = EXIT_OK;
     const bk_robot_model *rm;
     bk_rt *rt;
@@ -113,12 +127,11 @@ int main(int argc, char **argv)
             return EXIT_OK;
         }
         if (strcmp(a, "--version") == 0) {
-            printf("bezkickd %s\n", BEZKICK_VERSION);
+            printf("%s %s\n", BK_REAL_IS_FIXED ? "bezkickd-fixed" : "bezkickd", BEZKICK_VERSION);
             return EXIT_OK;
         }
         if (!v) {
-            fprintf(stderr, "bezkickd: %s: unknown option or missing value\n", a);
-            usage(stderr);
+            fprintf(stderr, "bezkickd: %s: unknown option or missing value (see --help)\n", a);
             return EXIT_USAGE;
         }
         ++i;
@@ -154,15 +167,14 @@ int main(int argc, char **argv)
                 return EXIT_USAGE;
             }
         } else if (strcmp(a, "--max-seconds") == 0) {
-            if (parse_long(v, 1, 100000000L, &max_s) != 0) {
-                fprintf(stderr, "bezkickd: --max-seconds %s: whole seconds, 1..100000000\n", v);
+            if (parse_seconds(v, 0.001, 1e8, &max_s) != 0) {
+                fprintf(stderr, "bezkickd: --max-seconds %s: seconds, 0.001..1e8\n", v);
                 return EXIT_USAGE;
             }
         } else if (strcmp(a, "--stats-json") == 0) {
             stats = v;
         } else {
-            fprintf(stderr, "bezkickd: %s: unknown option\n", a);
-            usage(stderr);
+            fprintf(stderr, "bezkickd: %s: unknown option (see --help)\n", a);
             return EXIT_USAGE;
         }
     }
@@ -225,7 +237,7 @@ int main(int argc, char **argv)
         bk_rt_tick(rt, now);
         if (frames > 0 && rt->sensor_frames >= (uint32_t)frames)
             break;
-        if (max_s > 0 && now - t_start >= (int64_t)max_s * 1000000)
+        if (max_s > 0 && (double)(now - t_start) >= max_s * 1e6)
             break;
     }
     if (g_stop)

@@ -366,11 +366,11 @@ void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
             rt->motion[i] = '\0';
             if (rc == BK_START_OK)
                 rt->engine_state = BK_ENGINE_RUNNING;
-            bk_log(BK_LOG_INFO, "request %lld: motion '%s' %s (foot %s, ball %.3f %.3f %.3f, dir %.3f rad)",
+            bk_log(BK_LOG_INFO, "request %lld: motion '%s' %s (foot %s, ball %.3f %.3f %.3f, dir %.1f deg)",
                    (long long)m->request_id, rt->motion, rc == BK_START_OK ? "started" : "updated",
                    m->kicking_foot ? "right" : "left", (double)m->ball_position[0],
                    (double)m->ball_position[1], (double)m->ball_position[2],
-                   (double)m->target_direction);
+                   (double)m->target_direction * 57.29577951308232); /* deg out as deg in */
         } else if (rc == BK_START_BUSY) {
             snprintf(err, sizeof err, "request %lld: busy: motion '%s' is running",
                      (long long)m->request_id, rt->motion);

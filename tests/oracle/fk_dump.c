@@ -14,18 +14,20 @@
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "--version") == 0) {
-        printf("fk_dump %s\n", BEZKICK_VERSION);
+        printf("bk_fk_dump %s\n", BEZKICK_VERSION);
         return 0;
     }
     if (argc > 1 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-        printf("usage: bk_fk_dump [nao_v5|nao_v4|nao_v33]  (FK and COM table for the Python oracle)\n");
+        printf("usage: bk_fk_dump [nao_v5|nao_v4|nao_v33]  (FK and COM table for the Python oracle)\n"
+               "       bk_fk_dump --help | --version\n"
+               "exit codes: 0 ok, 2 unknown model\n");
         return 0;
     }
     const bk_robot_model *rm = bk_robot_model_by_name(argc > 1 ? argv[1] : "nao_v5");
     char line[4096];
     long n = 0;
     if (rm == NULL) {
-        fprintf(stderr, "fk_dump: unknown model %s\n", argv[1]);
+        fprintf(stderr, "bk_fk_dump: unknown model %s (nao_v5, nao_v4, nao_v33)\n", argv[1]);
         return 2;
     }
     while (fgets(line, sizeof line, stdin) != NULL) {

@@ -1,38 +1,131 @@
 #!/usr/bin/env bash
-# cli_test.sh - command-line consistency of every program and tool (issue 13): --version
-# prints bezkick's one version (firmware/engine/bk_version.h) and exits 0; --help exits 0 and
-# prints something; an unknown argument is refused with exit 2; bezkick-kick without arguments
-# prints its help instead of kicking; help texts name the documented units (degrees for
-# angles, the 32.5 mm ball). Environment: BUILD (default build).
+# cli_test.sh - the command-line conventions of every program and tool (issues 13 and 23,
+# docs/cli.md):
+#   - --version prints bezkick's one version (firmware/engine/bk_version.h) under the
+#     program's own name and exits 0;
+#   - --help exits 0 and lists --version and the exit codes;
+#   - an unknown argument is refused with exit 2 and ONE line on stderr;
+#   - one flag per concept: the old spellings (--target-angle, --mirror) are refused with one
+#     line naming the new flag; --direction DEG, --foot left|right and --ball X,Y[,Z] are
+#     spelled alike everywhere; angles come out in degrees (region's stand_yaw);
+#   - bezkickd --max-seconds takes fractions; bezkick-kick without arguments prints its help.
+# Environment: BUILD (default build).
 set -uo pipefail
 B=${BUILD:-build}
 V=$(sed -n 's/#define BEZKICK_VERSION "\(.*\)"/\1/p' firmware/engine/bk_version.h)
 [ -n "$V" ] || { echo "cli_test: no version in bk_version.h"; exit 1; }
 P=/usr/bin/python3
 fail=0
+n_checked=0
 bad() { echo "cli_test: FAIL: $*"; fail=1; }
+one_line() { # NAME TEXT: TEXT is exactly one non-empty line
+    local lines
+    lines=$(printf '%s' "$2" | grep -c '')
+    [ "$lines" -eq 1 ] || bad "$1: usage error is $lines lines, expected 1: $(printf '%s' "$2" | head -3 | tr '\n' '|')"
+}
 check() { # NAME CMD... : --version, --help, --no-such-option
     local name=$1; shift
-    local out rc
+    local out rc base=${name%.*}
+    n_checked=$((n_checked + 1))
     out=$("$@" --version 2>&1); rc=$?
     [ $rc -eq 0 ] || bad "$name --version: exit $rc"
-    case "$name" in *.sh) ;; *) echo "$out" | grep -qF "$V" || bad "$name --version: '$out' lacks $V" ;; esac
+    case "$name" in
+    *.sh) echo "$out" | grep -qF "$name" || bad "$name --version: '$out' does not name $name" ;;
+    *) echo "$out" | grep -qF "$V" || bad "$name --version: '$out' lacks $V"
+       echo "$out" | grep -qE "^($name|$base)( |$)" || bad "$name --version: '$out' does not start with its name" ;;
+    esac
     out=$("$@" --help 2>&1); rc=$?
     [ $rc -eq 0 ] && [ -n "$out" ] || bad "$name --help: exit $rc"
-    out=$("$@" --no-such-option 2>&1); rc=$?
+    echo "$out" | grep -q -- "--version" || bad "$name --help does not list --version"
+    echo "$out" | grep -qi "exit codes" || bad "$name --help does not list the exit codes"
+    out=$("$@" --no-such-option 2>&1 >/dev/null); rc=$?
     [ $rc -eq 2 ] || bad "$name --no-such-option: exit $rc, expected 2"
+    one_line "$name --no-such-option" "$out"
 }
-progs="bezkickd bezkick-kick bezkick-motion nao_sim nao_replay bench_kinematics bk_fk_dump bezkick-lola"
-for b in $progs; do check "$b" "$B/bin/$b"; done
+refused() { # DESC NEW CMD...: exit 2, one line on stderr that names NEW
+    local desc=$1 new=$2; shift 2
+    local out rc=0
+    out=$("$@" 2>&1 >/dev/null) || rc=$?
+    [ $rc -eq 2 ] || bad "$desc: exit $rc, expected 2"
+    one_line "$desc" "$out"
+    echo "$out" | grep -qF -- "$new" || bad "$desc: '$out' does not point at $new"
+}
+progs="bezkickd bezkickd-fixed bezkick-kick bezkick-motion nao_sim nao_replay bench_kinematics bk_fk_dump bezkick-lola"
+for b in $progs; do
+    [ -x "$B/bin/$b" ] || { bad "$B/bin/$b missing (make all)"; continue; }
+    check "$b" "$B/bin/$b"
+done
 for t in tools/*.py; do check "$(basename "$t")" "$P" "$t"; done
 for t in tools/*.sh; do check "$(basename "$t")" "$t"; done
+# Every tool runs as itself: a shebang and the exec bit (tools/x.py, not python3 tools/x.py).
+for t in tools/*.py tools/*.sh; do
+    [ -x "$t" ] || bad "$t is not executable"
+    head -1 "$t" | grep -q '^#!' || bad "$t has no shebang"
+done
+
+# bezkick-kick without arguments: the help, not a kick.
 out=$("$B/bin/bezkick-kick" 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$out" | grep -q "usage: bezkick-kick" || bad "bezkick-kick without arguments: exit $rc (expected 2 with the help)"
 "$B/bin/bezkick-kick" --help | grep -q "32.5 mm" || bad "bezkick-kick --help: ball radius not 32.5 mm"
-"$B/bin/bezkick-kick" --help | grep -q "direction DEG" || bad "bezkick-kick --help: direction not in degrees"
-"$B/bin/bezkick-motion" --help | grep -q "direction DEG" || bad "bezkick-motion --help: direction not in degrees"
-"$B/bin/nao_sim" --help | grep -q "target-angle DEG" || bad "nao_sim --help: target angle not in degrees"
-rc=0; "$B/bin/bezkick-kick" --direction-rad 0.3 >/dev/null 2>&1 || rc=$?
-[ $rc -eq 2 ] || bad "bezkick-kick --direction-rad (a second unit) accepted"
-[ $fail -eq 0 ] && echo "cli_test: ok: $(ls tools/*.py tools/*.sh | wc -l) tools and $(echo $progs | wc -w) programs: --version ($V), --help, unknown arguments refused"
+
+# One flag per concept, one unit per quantity.
+for b in bezkick-kick bezkick-motion nao_sim; do
+    h=$("$B/bin/$b" --help)
+    echo "$h" | grep -q -- "--direction DEG" || bad "$b --help: no --direction DEG"
+    echo "$h" | grep -q -- "--foot left|right" || bad "$b --help: no --foot left|right"
+    echo "$h" | grep -q -- "--ball X,Y\[,Z\]" || bad "$b --help: no --ball X,Y[,Z]"
+    echo "$h" | grep -qE -- "--(target-angle|mirror)" && bad "$b --help still lists an old spelling"
+done
+for t in demo.py sil_run.py fixed_sil.py kick_client.py; do
+    "$P" "tools/$t" --help | grep -q -- "--direction" || bad "$t --help: no --direction"
+done
+refused "nao_sim --target-angle" "--direction" "$B/bin/nao_sim" --scenario kick --target-angle 10
+refused "nao_sim --target-angle (no value)" "--direction" "$B/bin/nao_sim" --target-angle
+for t in demo.py sil_run.py fixed_sil.py; do
+    refused "$t --target-angle" "--direction" "$P" "tools/$t" --target-angle 10
+done
+refused "bezkick-motion sample --mirror" "--foot" "$B/bin/bezkick-motion" sample motions/kick_forward.json --mirror
+refused "bezkick-motion region --mirror" "--foot" "$B/bin/bezkick-motion" region motions/kick_forward.json --mirror
+refused "bezkick-kick --direction-rad (a second unit)" "--direction-rad" "$B/bin/bezkick-kick" --direction-rad 0.3
+refused "bezkick-motion unknown command" "unknown command" "$B/bin/bezkick-motion" frobnicate
+refused "bezkick-motion bad --ball" "--ball" "$B/bin/bezkick-motion" sample motions/kick_forward.json --ball 1
+# --ball X,Y[,Z]: nao_sim takes a Z (its ball lies on the floor, so only the floor's), refuses four.
+refused "nao_sim --ball with a Z off the floor" "Z must be" "$B/bin/nao_sim" --scenario kick --ball 0.17,-0.05,-0.5
+refused "nao_sim --ball with four numbers" "X,Y[,Z]" "$B/bin/nao_sim" --scenario kick --ball 0.17,-0.05,-0.1925,1
+out=$("$B/bin/nao_sim" --scenario kick --ball 0.17,-0.05,-0.1925 --model /nonexistent.xml 2>&1)
+echo "$out" | grep -q -- "--ball" && bad "nao_sim refused --ball X,Y,Z on the floor: $out"
+# bezkick-motion sample: --ball X,Y is X,Y,-0.1925; --foot right is the authored kick_forward,
+# --foot left its mirror.
+m=$B/bin/bezkick-motion
+cmp -s <("$m" sample motions/kick_forward.json --ball 0.17,-0.05 --direction 10 2>/dev/null) \
+       <("$m" sample motions/kick_forward.json --ball 0.17,-0.05,-0.1925 --direction 10 2>/dev/null) ||
+    bad "bezkick-motion sample: --ball X,Y differs from X,Y,-0.1925"
+cmp -s <("$m" sample motions/kick_forward.json) <("$m" sample motions/kick_forward.json --foot right) ||
+    bad "bezkick-motion sample --foot right differs from the authored (right-foot) motion"
+cmp -s <("$m" sample motions/kick_forward.json) <("$m" sample motions/kick_forward.json --foot left) &&
+    bad "bezkick-motion sample --foot left is not mirrored"
+# region: stand_yaw in degrees (the planner turns the standing foot 10-30 % of the target's
+# turn: for -30 deg that is 3-9 deg; the same number in rad would be below 0.2).
+r=$("$m" region motions/kick_forward.json --direction -30) || bad "region -30: exit $?"
+yaw=$(echo "$r" | awk '{for (i = 1; i < NF; ++i) if ($i == "stand_yaw") print $(i + 1)}')
+awk -v y="$yaw" 'BEGIN { exit !(y + 0 > 1 && y + 0 < 45) }' || bad "region -30: stand_yaw '$yaw' is not in degrees"
+rl=$("$m" region motions/kick_forward.json --direction 30 --foot left)
+yawl=$(echo "$rl" | awk '{for (i = 1; i < NF; ++i) if ($i == "stand_yaw") print $(i + 1)}')
+awk -v a="$yaw" -v b="$yawl" 'BEGIN { exit !((a + b) * (a + b) < 1e-6) }' ||
+    bad "region --foot left +30 (stand_yaw $yawl) is not the mirror of the right foot's -30 ($yaw)"
+"$B/bin/bezkick-motion" --help | grep -q "stand_yaw.*degrees\|in degrees" || bad "bezkick-motion --help: region's stand_yaw unit"
+
+# bezkickd --max-seconds takes fractions (private network namespace: no packet leaves).
+for d in bezkickd bezkickd-fixed; do
+    t0=$(date +%s.%N)
+    rc=0; tools/netns-run.sh "$B/bin/$d" --motions motions --max-seconds 0.4 --log-level error || rc=$?
+    t1=$(date +%s.%N)
+    [ $rc -eq 0 ] || bad "$d --max-seconds 0.4: exit $rc"
+    awk -v a="$t0" -v b="$t1" 'BEGIN { exit !(b - a < 5) }' || bad "$d --max-seconds 0.4 ran $(awk -v a="$t0" -v b="$t1" 'BEGIN{print b-a}') s"
+done
+out=$("$B/bin/bezkickd" --max-seconds abc 2>&1 >/dev/null); rc=$?
+[ $rc -eq 2 ] || bad "bezkickd --max-seconds abc: exit $rc"
+one_line "bezkickd --max-seconds abc" "$out"
+
+[ $fail -eq 0 ] && echo "cli_test: ok: $n_checked programs and tools: --version ($V) under their own names, --help with --version and exit codes, one-line usage errors; old spellings refused with a pointer; --direction/--foot/--ball alike; degrees out"
 exit $fail

@@ -248,7 +248,7 @@ update)
     sleep 1
     K=$B/host/bin/bezkick-kick
     "$K" --ball 0.16,-0.05 --id 71 --timeout 6 > "$work/kick1.txt" 2>&1 & k1=$!
-    for _ in $(seq 100); do grep -q "phase 1" "$work/kick1.txt" && break; sleep 0.05; done
+    for _ in $(seq 100); do grep -q "phase lift_foot" "$work/kick1.txt" && break; sleep 0.05; done
     rc2=0; "$K" --ball 0.16,-0.06 --id 72 --timeout 6 > "$work/kick2.txt" 2>&1 || rc2=$?
     rc1=0; wait "$k1" || rc1=$?
     cat "$work/kick1.txt" "$work/kick2.txt"
@@ -281,6 +281,9 @@ cli)
     "$K" --ball 0.179,-0.025 --direction 10 --timeout 10 > "$work/kick.txt"
     grep -q 'kick done' "$work/kick.txt" || { echo "no 'kick done'"; exit 1; }
     cat "$work/kick.txt"
+    # Issue 23: the lifecycle names phases and flags (read from motions/), not raw numbers.
+    grep -q "motion kick_forward  phase strike_out" "$work/kick.txt" || { echo "bezkick-kick: no phase names"; exit 1; }
+    if grep -qE "phase [0-9]|flags 0x" "$work/kick.txt"; then echo "bezkick-kick: a raw phase number or flag word"; exit 1; fi
     wait "$rp"
     stop_daemon
     ;;

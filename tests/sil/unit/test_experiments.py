@@ -31,7 +31,7 @@ FAKE_SIM = textwrap.dedent("""\
     trace = open(opt("--trace"), "w")
     trace.write("t,gyro_meas_x,gyro_meas_y,gyro_true_y,gyro_offset_pitch\\n")
     if sc == "kick":
-        tgt = float(opt("--target-angle"))
+        tgt = float(opt("--direction"))
         out = {"scenario": sc, "seed": seed, "fell": seed == 2003,
                "ball_direction_deg": tgt + (seed % 7) - 2.0, "target_direction_deg": tgt,
                "ball_distance_m": 5.0 + (seed % 5) / 10.0, "max_torso_tilt_deg": 3.0,

@@ -34,8 +34,8 @@ FAKE_SIM = textwrap.dedent("""\
         json.dump({"error": None, "request_error": "unknown motion"}, open(opt("--json"), "w"))
         sys.exit(0)
     out = {"scenario": opt("--scenario"), "seed": seed, "fell": False,
-           "ball_direction_deg": float(opt("--target-angle", "0")) + seed * 0.5,
-           "target_direction_deg": float(opt("--target-angle", "0")),
+           "ball_direction_deg": float(opt("--direction", "0")) + seed * 0.5,
+           "target_direction_deg": float(opt("--direction", "0")),
            "ball_distance_m": 5.0, "argv": a}
     json.dump(out, open(opt("--json"), "w"))
     with open(opt("--trace"), "w") as f:
