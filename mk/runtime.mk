@@ -6,7 +6,10 @@
 # exist first.
 
 GEN := $(BUILD)/gen
-LCM_TYPES := $(sort $(wildcard lcmtypes/*.lcm))
+# Every message of lcmtypes/ (lcm-python, ros2-msgs); the bus (both transports, bezkickd) carries
+# all but lola_status_t, which only bezkick-lola publishes, on LCM (mk/runtime_lola.mk).
+LCM_ALL_TYPES := $(sort $(wildcard lcmtypes/*.lcm))
+LCM_TYPES := $(filter-out lcmtypes/lola_status_t.lcm,$(LCM_ALL_TYPES))
 LCM_GEN_DIR := $(GEN)/lcm
 LCM_GEN_C := $(patsubst lcmtypes/%.lcm,$(LCM_GEN_DIR)/bezkick_%.c,$(LCM_TYPES))
 LCM_GEN_STAMP := $(LCM_GEN_DIR)/.stamp
@@ -170,16 +173,16 @@ check-runtime-ros2: peer-venv $(BIN)/nao_sim $(BUILD)/rt/dds_capture $(ROS2_STAM
 # The ROS 2 message package (generated like the IDL; build/gen/ros2/bezkick).
 ROS2_DIR := $(GEN)/ros2/bezkick
 ROS2_STAMP := $(ROS2_DIR)/.stamp
-$(ROS2_STAMP): $(LCM_TYPES) tools/lcm2idl.py | $(DEPS_STAMP)
+$(ROS2_STAMP): $(LCM_ALL_TYPES) tools/lcm2idl.py | $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	$(PYTHON) tools/lcm2idl.py $(LCM_TYPES) --ros2 $(ROS2_DIR)
+	$(PYTHON) tools/lcm2idl.py $(LCM_ALL_TYPES) --ros2 $(ROS2_DIR)
 	@touch $@
 ros2-msgs: $(ROS2_STAMP)
 # lcm-gen's Python types (for tools/kick_client.py and other Python LCM clients).
 LCM_PY_STAMP := $(GEN)/lcm-py/.stamp
-$(LCM_PY_STAMP): $(LCM_TYPES) | $(DEPS_STAMP)
+$(LCM_PY_STAMP): $(LCM_ALL_TYPES) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	lcm-gen -p --ppath $(@D) $(LCM_TYPES)
+	lcm-gen -p --ppath $(@D) $(LCM_ALL_TYPES)
 	@touch $@
 lcm-python: $(LCM_PY_STAMP)
 ALL_TARGETS += lcm-python

@@ -19,7 +19,7 @@ LOLA_MSGPACK_host := -lmsgpackc
 LOLA_MSGPACK_asan := -lmsgpackc
 LOLA_MSGPACK_nao-v6 := -l:libmsgpackc.a
 
-$(LOLA_GEN_STAMP): $(LOLA_DIR)/lola_status_t.lcm | $(DEPS_STAMP)
+$(LOLA_GEN_STAMP): lcmtypes/lola_status_t.lcm | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	lcm-gen -c --c-cpath $(@D) --c-hpath $(@D) $<
 	@touch $@
