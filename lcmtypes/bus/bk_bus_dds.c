@@ -29,14 +29,14 @@ static const char *const topic_names[BK_BUS_NUM_CHANNELS] = {
     "rt/bezkick/status"};
 
 static const dds_topic_descriptor_t *const topic_desc[BK_BUS_NUM_CHANNELS] = {
-    &bezkick_msg_dds__SensorFrame__desc, &bezkick_msg_dds__JointCommand__desc,
-    &bezkick_msg_dds__KickRequest__desc, &bezkick_msg_dds__EngineStatus__desc};
+    &bezkick_msgs_msg_dds__SensorFrame__desc, &bezkick_msgs_msg_dds__JointCommand__desc,
+    &bezkick_msgs_msg_dds__KickRequest__desc, &bezkick_msgs_msg_dds__EngineStatus__desc};
 
 typedef union {
-    bezkick_msg_dds__SensorFrame_ sensors;
-    bezkick_msg_dds__JointCommand_ command;
-    bezkick_msg_dds__KickRequest_ kick_request;
-    bezkick_msg_dds__EngineStatus_ status;
+    bezkick_msgs_msg_dds__SensorFrame_ sensors;
+    bezkick_msgs_msg_dds__JointCommand_ command;
+    bezkick_msgs_msg_dds__KickRequest_ kick_request;
+    bezkick_msgs_msg_dds__EngineStatus_ status;
 } dds_msg;
 
 struct bk_bus_dds {

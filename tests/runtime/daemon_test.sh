@@ -170,7 +170,7 @@ ros2)
     cat "$work/capture.log"
     wait "$sp" || true
     stop_daemon
-    "$V/bin/python" tests/runtime/ros2_decode.py "$B/gen/ros2/bezkick" "$work/capture.txt"
+    "$V/bin/python" tests/runtime/ros2_decode.py "$B/gen/ros2/bezkick_msgs" "$work/capture.txt"
     grep -q "rt/bezkick/kick_request" "$work/capture.txt" || { echo "no kick request captured"; exit 1; }
     ;;
 pyclient)

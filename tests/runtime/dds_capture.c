@@ -22,8 +22,8 @@ static const char *const names[4] = {"rt/bezkick/sensors", "rt/bezkick/joint_com
 int main(int argc, char **argv)
 {
     const dds_topic_descriptor_t *desc[4] = {
-        &bezkick_msg_dds__SensorFrame__desc, &bezkick_msg_dds__JointCommand__desc,
-        &bezkick_msg_dds__KickRequest__desc, &bezkick_msg_dds__EngineStatus__desc};
+        &bezkick_msgs_msg_dds__SensorFrame__desc, &bezkick_msgs_msg_dds__JointCommand__desc,
+        &bezkick_msgs_msg_dds__KickRequest__desc, &bezkick_msgs_msg_dds__EngineStatus__desc};
     dds_entity_t pp, rd[4];
     double seconds;
     int max, got[4] = {0, 0, 0, 0}, i;

@@ -29,40 +29,60 @@ import cyclonedds.idl.types as T
 __version__ = "1.0"
 
 SCALARS = {"int8": T.int8, "int16": T.int16, "int32": T.int32, "int64": T.int64,
-           "float": T.float32, "double": T.float64, "boolean": bool, "uint8": T.uint8}
+           "float": T.float32, "double": T.float64, "boolean": bool, "uint8": T.uint8,
+           "uint32": T.uint32}
 TOPICS = {"SensorFrame_": "rt/bezkick/sensors", "JointCommand_": "rt/bezkick/joint_command",
           "KickRequest_": "rt/bezkick/kick_request", "EngineStatus_": "rt/bezkick/status"}
 
 
 def parse_idl(path):
-    """The generated IDL's structs: {name: [(field, type, [dims])]} (only what lcm2idl emits)."""
+    """The generated IDL's structs: {name: (module path, [(field, type, [dims])])} (only what
+    lcm2idl emits: scalars, fixed arrays, bounded strings 'string<N>', and the nested
+    std_msgs Header_ / builtin_interfaces Time_ of every message)."""
     text = open(path, encoding="utf-8").read()
     out = {}
-    for m in re.finditer(r"struct (\w+) \{(.*?)\};", text, re.S):
-        fields = []
-        for fm in re.finditer(r"(\w+) _?(\w+)((?:\[\d+\])*);", m.group(2)):
-            dims = [int(d) for d in re.findall(r"\[(\d+)\]", fm.group(3))]
-            fields.append((fm.group(2), fm.group(1), dims))
-        out[m.group(1)] = fields
+    for mm in re.finditer(r"module (\w+) \{ module msg \{ module dds_ \{(.*?)\n\}; \}; \};", text, re.S):
+        for m in re.finditer(r"struct (\w+) \{(.*?)\};", mm.group(2), re.S):
+            fields = []
+            for fm in re.finditer(r"([\w:<>]+) _?(\w+)((?:\[\d+\])*);", m.group(2)):
+                dims = [int(d) for d in re.findall(r"\[(\d+)\]", fm.group(3))]
+                fields.append((fm.group(2), fm.group(1), dims))
+            out[m.group(1)] = (mm.group(1) + "::msg::dds_::", fields)
     return out
 
 
-def make_type(name, fields):
+def make_type(name, structs, made=None):
+    made = {} if made is None else made
+    if name in made:
+        return made[name]
+    module, fields = structs[name]
     spec = {}
     for fname, ftype, dims in fields:
-        t = SCALARS[ftype]
+        sm = re.match(r"string<(\d+)>$", ftype)
+        if sm:
+            t = T.bounded_str[int(sm.group(1))]
+        elif "::" in ftype:
+            t = make_type(ftype.split("::")[-1], structs, made)
+        else:
+            t = SCALARS[ftype]
         for d in reversed(dims):
             t = T.array[t, d]
         spec[fname] = t
-    cls = make_idl_struct(name, "bezkick::msg::dds_::" + name, spec)
+    cls = make_idl_struct(name, module + name, spec)
     cls.__idl_annotations__["extensibility"] = "final"
+    made[name] = cls
     return cls
 
 
-def blank(cls, fields):
+def blank(cls, fields, structs=None, made=None):
     """An all-zero sample with sequence -7 (far from the robot's)."""
     def zero(ftype, dims):
         if not dims:
+            if ftype.startswith("string<"):
+                return ""
+            if "::" in ftype:
+                sub = structs[ftype.split("::")[-1]]
+                return make_type(ftype.split("::")[-1], structs, made)(**{f: zero(t, d) for f, t, d in sub[1]})
             return False if ftype == "boolean" else (0.0 if ftype in ("float", "double") else 0)
         return [zero(ftype, dims[1:]) for _ in range(dims[0])]
     v = {f: zero(t, d) for f, t, d in fields}
@@ -83,8 +103,9 @@ def main():
     best_effort = Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(1))
     reliable = Qos(Policy.Reliability.Reliable(max_blocking_time=100_000_000), Policy.History.KeepLast(8))
     readers, writers, types = {}, {}, {}
+    made = {}
     for name, topic in TOPICS.items():
-        cls = make_type(name, structs[name])
+        cls = make_type(name, structs, made)
         types[name] = cls
         q = reliable if name == "KickRequest_" else best_effort
         tp = Topic(dp, topic, cls, qos=q)
@@ -100,8 +121,8 @@ def main():
             got[n] += len(r.take(N=64))
         # A status and a command from a foreign program: sequence far away from the robot's,
         # so a receiver that trusted it would show it.
-        writers["EngineStatus_"].write(blank(types["EngineStatus_"], structs["EngineStatus_"]))
-        writers["JointCommand_"].write(blank(types["JointCommand_"], structs["JointCommand_"]))
+        writers["EngineStatus_"].write(blank(types["EngineStatus_"], structs["EngineStatus_"][1], structs, made))
+        writers["JointCommand_"].write(blank(types["JointCommand_"], structs["JointCommand_"][1], structs, made))
         sent += 2
         time.sleep(0.02)
     print(json.dumps({"received": got, "sent": sent}))

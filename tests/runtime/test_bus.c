@@ -134,6 +134,15 @@ static void fill_i8(int8_t *p, size_t n)
         p[i] = next_i8();
 }
 
+/* NUL-padded text (the contract's text fields: bounded strings on DDS, where the bytes after
+ * the terminator do not travel): printable bytes, then zeros to the end. */
+static void fill_text(int8_t *p, size_t n)
+{
+    size_t i, len = (size_t)(next_u32() % n);
+    for (i = 0; i < n; ++i)
+        p[i] = i < len ? (int8_t)(0x21 + next_u32() % 94) : 0;
+}
+
 static void fill_sensors(bezkick_sensor_frame_t *m)
 {
     memset(m, 0, sizeof *m);
@@ -159,7 +168,7 @@ static void fill_request(bezkick_kick_request_t *m)
 {
     memset(m, 0, sizeof *m);
     m->request_id = next_i64();
-    fill_i8(m->motion, 32);
+    fill_text(m->motion, 32); /* text: at most 31 bytes (a bounded string<31> on DDS) */
     m->kicking_foot = next_i8();
     fill_floats(m->ball_position, 3);
     m->target_direction = next_f();
@@ -178,7 +187,7 @@ static void fill_status(bezkick_engine_status_t *m)
     m->timestamp_us = next_i64();
     m->sequence = next_i64();
     m->state = next_i8();
-    fill_i8(m->motion, 32);
+    fill_text(m->motion, 32);
     m->kicking_foot = next_i8();
     m->request_id = next_i64();
     m->last_request_result = next_i8();
@@ -200,7 +209,7 @@ static void fill_status(bezkick_engine_status_t *m)
     m->latency_median = next_f();
     m->latency_p99 = next_f();
     m->latency_max = next_f();
-    fill_i8(m->last_error, 96);
+    fill_text(m->last_error, 96);
 }
 
 /* Publish one of each type, receive each back (the bus hears itself, as LCM multicast and
@@ -433,26 +442,42 @@ static void test_garbage_lcm(void **state)
     free(r);
 }
 
-/* The DDS types equal the LCM types field by field: same members in the same order with the
- * same sizes, so after a conversion the two structs are the same bytes, and the way back
- * restores the original. */
+/* The DDS types are the LCM types behind a std_msgs/Header (ROS 2 conventions, issue 23):
+ * after a conversion the body is the LCM struct's bytes (text fields as bounded strings of the
+ * same size), the header carries the wall clock and the robot frame, and the way back restores
+ * the original. */
+#define BODY_EQUAL(d, l) assert_memory_equal((const char *)(d) + sizeof (d)->header, (l), sizeof *(l))
+static void check_header(const std_msgs_msg_dds__Header_ *h, int64_t t0_s)
+{
+    assert_string_equal(h->frame_id, "base_link");
+    assert_true((int64_t)h->stamp.sec >= t0_s && (int64_t)h->stamp.sec <= t0_s + 5);
+    assert_true(h->stamp.nanosec < 1000000000u);
+}
+
 static void test_dds_types_equal_lcm(void **state)
 {
     int round;
+    struct timespec wall;
     (void)state;
-    assert_int_equal(sizeof(bezkick_msg_dds__SensorFrame_), sizeof(bezkick_sensor_frame_t));
-    assert_int_equal(sizeof(bezkick_msg_dds__JointCommand_), sizeof(bezkick_joint_command_t));
-    assert_int_equal(sizeof(bezkick_msg_dds__KickRequest_), sizeof(bezkick_kick_request_t));
-    assert_int_equal(sizeof(bezkick_msg_dds__EngineStatus_), sizeof(bezkick_engine_status_t));
+    clock_gettime(CLOCK_REALTIME, &wall);
+    /* Header first, then the LCM struct's layout unchanged. */
+    assert_int_equal(sizeof(bezkick_msgs_msg_dds__SensorFrame_) - sizeof(std_msgs_msg_dds__Header_),
+                     sizeof(bezkick_sensor_frame_t));
+    assert_int_equal(sizeof(bezkick_msgs_msg_dds__JointCommand_) - sizeof(std_msgs_msg_dds__Header_),
+                     sizeof(bezkick_joint_command_t));
+    assert_int_equal(sizeof(bezkick_msgs_msg_dds__KickRequest_) - sizeof(std_msgs_msg_dds__Header_),
+                     sizeof(bezkick_kick_request_t));
+    assert_int_equal(sizeof(bezkick_msgs_msg_dds__EngineStatus_) - sizeof(std_msgs_msg_dds__Header_),
+                     sizeof(bezkick_engine_status_t));
     for (round = 0; round < 20; ++round) {
         bezkick_sensor_frame_t s, s2;
         bezkick_joint_command_t c, c2;
         bezkick_kick_request_t q, q2;
         bezkick_engine_status_t st, st2;
-        bezkick_msg_dds__SensorFrame_ ds;
-        bezkick_msg_dds__JointCommand_ dc;
-        bezkick_msg_dds__KickRequest_ dq;
-        bezkick_msg_dds__EngineStatus_ dst;
+        bezkick_msgs_msg_dds__SensorFrame_ ds;
+        bezkick_msgs_msg_dds__JointCommand_ dc;
+        bezkick_msgs_msg_dds__KickRequest_ dq;
+        bezkick_msgs_msg_dds__EngineStatus_ dst;
         memset(&ds, 0, sizeof ds);
         memset(&dc, 0, sizeof dc);
         memset(&dq, 0, sizeof dq);
@@ -471,10 +496,12 @@ static void test_dds_types_equal_lcm(void **state)
         bk_dds_from_lcm_joint_command_t(&dc, &c);
         bk_dds_from_lcm_kick_request_t(&dq, &q);
         bk_dds_from_lcm_engine_status_t(&dst, &st);
-        assert_memory_equal(&ds, &s, sizeof s);
-        assert_memory_equal(&dc, &c, sizeof c);
-        assert_memory_equal(&dq, &q, sizeof q);
-        assert_memory_equal(&dst, &st, sizeof st);
+        BODY_EQUAL(&ds, &s);
+        BODY_EQUAL(&dc, &c);
+        BODY_EQUAL(&dq, &q);
+        BODY_EQUAL(&dst, &st);
+        check_header(&ds.header, (int64_t)wall.tv_sec);
+        check_header(&dst.header, (int64_t)wall.tv_sec);
         bk_lcm_from_dds_sensor_frame_t(&s2, &ds);
         bk_lcm_from_dds_joint_command_t(&c2, &dc);
         bk_lcm_from_dds_kick_request_t(&q2, &dq);
