@@ -170,7 +170,7 @@ check-runtime-foreign-dds: peer-venv $(BIN)/nao_sim
 check-runtime-second check-runtime-restart check-runtime-update: $(BIN)/nao_sim
 check-runtime-ros2: peer-venv $(BIN)/nao_sim $(BUILD)/rt/dds_capture $(ROS2_STAMP)
 
-# The ROS 2 message package (generated like the IDL; build/gen/ros2/bezkick).
+# The ROS 2 message package (generated like the IDL; build/gen/ros2/bezkick_msgs).
 ROS2_DIR := $(GEN)/ros2/bezkick_msgs
 ROS2_STAMP := $(ROS2_DIR)/.stamp
 $(ROS2_STAMP): $(LCM_ALL_TYPES) tools/lcm2idl.py | $(DEPS_STAMP)
