@@ -1,14 +1,20 @@
 // nao_replay.cpp - watch a recorded nao_sim run: replays a --trace CSV into the MuJoCo model
 // (torso pose, the encoders' joint angles, ball pose, pendulum rig and rope) and renders it
 // offscreen (EGL, no display needed) to PNG frames or one strip of frames. docs/sim.md "Replay".
+// By default it centres on the kick (the first frame the ball moves: the contact), the camera
+// keeps the robot and the ball in view, and the scene is sim_host/models/replay.xml (scene.xml
+// with a sky, light and SPL field lines, visual only), with the ball's trail and, with
+// --direction, the target direction as an arrow from where the ball lay.
 //
 //   nao_replay --trace FILE --out DIR [--every N] [--from F] [--to F] [--size WxH]
 //              [--camera AZIMUTH,ELEVATION,DISTANCE] [--strip K] [--model FILE]
+//              [--direction DEG] [--no-trail] [--camera-torso]
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <mujoco/mujoco.h>
 #include <png.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -32,12 +38,23 @@ const char kUsage[] =
     "  --trace FILE        nao_sim --trace CSV (with the pose columns torso_x ... pendulum_angle)\n"
     "  --out DIR           writes DIR/frame_NNNNN.png (or DIR/strip.png with --strip)\n"
     "  --every N           render every N-th frame (default 5: 10 images per second)\n"
-    "  --from F, --to F    frame range (default: all)\n"
+    "  --from F, --to F    frame range (default: around the kick, 1.5 s before the contact - the\n"
+    "                      first frame the ball moves - to 3 s after; all frames when the ball\n"
+    "                      never moves)\n"
+    "  --all               every frame of the trace (no centring on the kick)\n"
     "  --size WxH          image size (default 640x360, at most 1280x720)\n"
-    "  --camera A,E,D      azimuth, elevation (deg) and distance (m) of the camera, which follows\n"
-    "                      the torso (default 135,-15,1.4)\n"
-    "  --strip K           one image: K frames of the range side by side, evenly spaced\n"
-    "  --model FILE        scene (default sim_host/models/scene.xml)\n"
+    "  --camera A,E,D      azimuth, elevation (deg) and the least distance (m) of the camera\n"
+    "                      (default 60,-20,1.4: from behind on the right); it looks at the middle of the torso and the\n"
+    "                      ball and backs off so that both stay in view\n"
+    "  --camera-torso      follow the torso only, at the given distance\n"
+    "  --strip K           one image: K frames side by side; by default centred on the\n"
+    "                      contact (0.2 s apart, the contact frame among them), with --from /\n"
+    "                      --to or --all evenly spaced over the range\n"
+    "  --direction DEG     draw the target direction (robot frame at the start, 0 = ahead,\n"
+    "                      +90 = left) as an arrow from the ball's start\n"
+    "  --no-trail          no trail of the ball's past positions\n"
+    "  --model FILE        scene (default sim_host/models/replay.xml, the simulated scene with\n"
+    "                      visual-only sky, light and field lines; scene.xml works too)\n"
     "  --version, --help\n"
     "exit codes: 0 images written, 2 usage, bad trace or model, or a write error\n";
 
@@ -148,10 +165,11 @@ bool read_trace(const std::string &path, Trace *t, std::string *err)
 
 int main(int argc, char **argv)
 {
-    std::string trace_path, out, model = "sim_host/models/scene.xml";
+    std::string trace_path, out, model = "sim_host/models/replay.xml";
     int every = 5, strip = 0, width = 640, height = 360;
     long from = 0, to = -1;
-    double az = 135, el = -15, dist = 1.4;
+    bool range_given = false, all = false, trail = true, torso_cam = false, have_dir = false;
+    double az = 60, el = -20, dist = 1.4, dir_deg = 0;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--help" || a == "-h") {
@@ -161,6 +179,12 @@ int main(int argc, char **argv)
         if (a == "--version") {
             std::printf("nao_replay %s\n", BEZKICK_VERSION);
             return 0;
+        }
+        if (a == "--all" || a == "--no-trail" || a == "--camera-torso") {
+            all = all || a == "--all";
+            trail = trail && a != "--no-trail";
+            torso_cam = torso_cam || a == "--camera-torso";
+            continue;
         }
         if (i + 1 >= argc)
             return fail("option " + a + " needs a value (or is unknown); see --help");
@@ -176,9 +200,11 @@ int main(int argc, char **argv)
         else if (a == "--strip" && (strip = std::atoi(v)) >= 1 && strip <= 20)
             ;
         else if (a == "--from")
-            from = std::atol(v);
+            from = std::atol(v), range_given = true;
         else if (a == "--to")
-            to = std::atol(v);
+            to = std::atol(v), range_given = true;
+        else if (a == "--direction" && std::sscanf(v, "%lf", &dir_deg) == 1 && std::fabs(dir_deg) <= 180)
+            have_dir = true;
         else if (a == "--size" && std::sscanf(v, "%dx%d", &width, &height) == 2 && width >= 16 &&
                  height >= 16 && width <= 1280 && height <= 720)
             ;
@@ -236,6 +262,25 @@ int main(int argc, char **argv)
     if (con.currentBuffer != mjFB_OFFSCREEN)
         return fail("no offscreen buffer");
 
+    // The contact: the first row where the ball has left its start by 5 mm (the ball lies
+    // still until the foot touches it). -1 when it never moves (stand, pendulum).
+    long contact_row = -1;
+    {
+        const std::vector<double> &r0 = t.rows.front();
+        for (size_t i = 0; i < t.rows.size(); ++i) {
+            const double dx = t.rows[i][c["ball_x"]] - r0[c["ball_x"]], dy = t.rows[i][c["ball_y"]] - r0[c["ball_y"]];
+            if (dx * dx + dy * dy > 0.005 * 0.005) {
+                contact_row = static_cast<long>(i);
+                break;
+            }
+        }
+    }
+    const bool centre = !range_given && !all && contact_row >= 0;
+    if (centre) {
+        const long cf = std::lround(t.rows[contact_row][c["frame"]]);
+        from = cf - 75;  // 1.5 s before (50 frames/s): the wind-up
+        to = cf + 150;   // 3 s after: the ball rolls out
+    }
     std::vector<size_t> picks;
     for (size_t i = 0; i < t.rows.size(); ++i) {
         const long f = std::lround(t.rows[i][c["frame"]]);
@@ -245,12 +290,34 @@ int main(int argc, char **argv)
     if (picks.empty())
         return fail("no frames in the range");
     std::vector<size_t> chosen;
-    if (strip > 0) {
+    if (strip > 0 && centre) {
+        // The contact frame in the middle, neighbours 0.2 s apart.
+        for (int k = 0; k < strip; ++k) {
+            const long i = contact_row + 10L * (k - strip / 2);
+            chosen.push_back(static_cast<size_t>(std::min<long>(std::max<long>(i, 0), static_cast<long>(t.rows.size()) - 1)));
+        }
+    } else if (strip > 0) {
         for (int k = 0; k < strip; ++k)
             chosen.push_back(picks[picks.size() == 1 ? 0 : k * (picks.size() - 1) / std::max(1, strip - 1)]);
     } else {
         for (size_t k = 0; k < picks.size(); k += every)
             chosen.push_back(picks[k]);
+        // the contact itself is always among the frames
+        if (contact_row >= 0 && std::lround(t.rows[contact_row][c["frame"]]) >= from &&
+            (to < 0 || std::lround(t.rows[contact_row][c["frame"]]) <= to) &&
+            std::find(chosen.begin(), chosen.end(), static_cast<size_t>(contact_row)) == chosen.end()) {
+            chosen.push_back(static_cast<size_t>(contact_row));
+            std::sort(chosen.begin(), chosen.end());
+        }
+    }
+    if (contact_row >= 0)
+        std::printf("nao_replay: contact at frame %ld\n", std::lround(t.rows[contact_row][c["frame"]]));
+    // The robot's heading at the start (yaw of the torso): the target arrow is in its frame.
+    double yaw0 = 0;
+    {
+        const std::vector<double> &r0 = t.rows.front();
+        const double w = r0[c["torso_qw"]], x = r0[c["torso_qx"]], y = r0[c["torso_qy"]], z = r0[c["torso_qz"]];
+        yaw0 = std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
     }
     std::vector<unsigned char> rgb(static_cast<size_t>(width) * height * 3);
     std::vector<unsigned char> sheet;
@@ -277,17 +344,53 @@ int main(int argc, char **argv)
         m->body_quat[4 * rig + 1] = m->body_quat[4 * rig + 2] = 0;
         m->body_quat[4 * rig + 3] = std::sin(yaw / 2);
         mj_kinematics(m, d);
-        cam.lookat[0] = r[c["torso_x"]];
-        cam.lookat[1] = r[c["torso_y"]];
-        cam.lookat[2] = 0.25;
+        const double tx = r[c["torso_x"]], ty = r[c["torso_y"]], bx = r[c["ball_x"]], by = r[c["ball_y"]];
+        const double sep = torso_cam ? 0 : std::hypot(bx - tx, by - ty);
+        cam.lookat[0] = torso_cam ? tx : 0.5 * (tx + bx);
+        cam.lookat[1] = torso_cam ? ty : 0.5 * (ty + by);
+        cam.lookat[2] = torso_cam ? 0.25 : 0.2;
         cam.azimuth = az;
         cam.elevation = el;
-        cam.distance = dist;
+        // Back off with the separation: half the field of view (45 deg vertical) spans about
+        // 0.4 of the distance, so 1.2 x the separation keeps both in the picture.
+        cam.distance = std::max(dist, 0.6 + 1.2 * sep);
         const mjrRect vp = {0, 0, width, height};
         mjv_updateScene(m, d, &opt, nullptr, &cam, mjCAT_ALL, &scn);
+        // Decorations (drawn, not simulated): the ball's trail and the target arrow.
+        auto add = [&](int type, const mjtNum size[3], const mjtNum pos[3], const mjtNum mat[9], const float rgba[4]) {
+            if (scn.ngeom >= scn.maxgeom)
+                return static_cast<mjvGeom *>(nullptr);
+            mjvGeom *g = &scn.geoms[scn.ngeom++];
+            mjv_initGeom(g, type, size, pos, mat, rgba);
+            g->category = mjCAT_DECOR;
+            return g;
+        };
+        if (trail) {
+            const float rgba[4] = {1.0f, 0.85f, 0.1f, 0.8f};
+            const mjtNum size[3] = {0.012, 0, 0};
+            const size_t first = picks.front();
+            for (size_t i = first; i + 2 < chosen[k] + 1 && i < t.rows.size(); i += 2) {
+                const mjtNum pos[3] = {t.rows[i][c["ball_x"]], t.rows[i][c["ball_y"]], 0.02};
+                if (contact_row < 0 || static_cast<long>(i) >= contact_row)
+                    add(mjGEOM_SPHERE, size, pos, nullptr, rgba);
+            }
+        }
+        if (have_dir) {
+            const std::vector<double> &r0 = t.rows.front();
+            const double a = yaw0 + dir_deg * M_PI / 180.0;
+            const mjtNum from_p[3] = {r0[c["ball_x"]], r0[c["ball_y"]], 0.01};
+            const mjtNum to_p[3] = {from_p[0] + 1.5 * std::cos(a), from_p[1] + 1.5 * std::sin(a), 0.01};
+            const float rgba[4] = {0.1f, 0.45f, 1.0f, 0.9f};
+            mjvGeom *g = add(mjGEOM_ARROW, nullptr, nullptr, nullptr, rgba);
+            if (g)
+                mjv_makeConnector(g, mjGEOM_ARROW, 0.012, from_p[0], from_p[1], from_p[2], to_p[0], to_p[1], to_p[2]);
+        }
         mjr_render(vp, &scn, &con);
-        char label[64];
-        std::snprintf(label, sizeof label, "frame %ld", std::lround(r[c["frame"]]));
+        char label[96];
+        const bool at_contact = static_cast<long>(chosen[k]) == contact_row;
+        std::snprintf(label, sizeof label, "frame %ld  t %.2f s%s", std::lround(r[c["frame"]]),
+                      t.col("time_s") >= 0 ? r[t.col("time_s")] : r[c["frame"]] * 0.02,
+                      at_contact ? "  contact" : "");
         mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, label, nullptr, &con);
         mjr_readPixels(rgb.data(), nullptr, vp, &con);
         if (strip > 0) {

@@ -8,7 +8,11 @@ Starts bezkickd and nao_sim in a private network namespace (tools/sil_run.py), k
 prints e.g. `kick_forward (right foot): ball 5.1 m at 1.3 deg off target; robot stayed up;
 34x real time`, and draws build/demo/kick.png: the commanded sole targets of the kick
 (bezkick-motion sample, with the dynamic points for the ball the firmware was told), the true
-and measured gyro, and the balancing offsets from the trace. Exit 0 when the robot stayed up and
+and measured gyro, and the balancing offsets from the trace, all on the sim-time axis. It
+renders the kick with build/bin/nao_replay (sky, light, SPL field lines, the ball's trail,
+the target direction as an arrow, a camera that keeps robot and ball in view) and writes the
+animation build/demo/kick.gif (Pillow; also kick.mp4 where ffmpeg exists) and its first and
+contact frames as build/demo/kick_first.png and kick_contact.png. Exit 0 when the robot stayed up and
 the ball went at least 1 m within 15 deg of the target, 1 otherwise, 2 when it could not run.
 """
 
@@ -29,6 +33,7 @@ import sil_trace  # noqa: E402
 
 ROOT = sil_run.ROOT
 MOTION_TOOL = os.path.join(ROOT, "build", "bin", "bezkick-motion")
+REPLAY = os.path.join(ROOT, "build", "bin", "nao_replay")
 OUT_DIR = os.path.join(ROOT, "build", "demo")
 BALL_RADIUS_M = 0.0325
 
@@ -106,6 +111,50 @@ def perceived_ball(outcome, spec_ball, nominal_z):
     return (spec_ball[0], spec_ball[1], nominal_z)
 
 
+def animate(trace, out_dir, direction_deg, every=3, size="480x270"):
+    """Render the kick with nao_replay (centred on the contact) and put the frames into a GIF
+    (Pillow), plus an MP4 where ffmpeg exists. Returns (gif, first_png, contact_png, mp4 or None)."""
+    import glob
+    import re
+    import shutil
+    frames = os.path.join(out_dir, "frames")
+    shutil.rmtree(frames, ignore_errors=True)
+    p = subprocess.run([REPLAY, "--trace", trace, "--out", frames, "--every", str(every), "--size", size,
+                        "--direction", "%.6f" % direction_deg], capture_output=True, text=True, timeout=600)
+    if p.returncode != 0:
+        raise sil_run.SilError("nao_replay failed: " + p.stderr.strip())
+    m = re.search(r"contact at frame (\d+)", p.stdout)
+    pngs = sorted(glob.glob(os.path.join(frames, "frame_*.png")))
+    if not pngs:
+        raise sil_run.SilError("nao_replay wrote no frames")
+    from PIL import Image
+    imgs = [Image.open(f).convert("RGB") for f in pngs]
+    gif = os.path.join(out_dir, "kick.gif")
+    # one palette for all frames (the first's, adaptive): no flicker between frames
+    pal = imgs[len(imgs) // 2].quantize(colors=255, method=Image.Quantize.MEDIANCUT)
+    q = [im.quantize(palette=pal, dither=Image.Dither.NONE) for im in imgs]
+    q[0].save(gif, save_all=True, append_images=q[1:], duration=20 * every, loop=0, optimize=False)
+    first = os.path.join(out_dir, "kick_first.png")
+    shutil.copyfile(pngs[0], first)
+    contact = None
+    if m:
+        c = os.path.join(frames, "frame_%05d.png" % int(m.group(1)))
+        if os.path.exists(c):
+            contact = os.path.join(out_dir, "kick_contact.png")
+            shutil.copyfile(c, contact)
+    mp4 = None
+    if shutil.which("ffmpeg"):
+        mp4 = os.path.join(out_dir, "kick.mp4")
+        lst = os.path.join(frames, "list.txt")
+        with open(lst, "w", encoding="utf-8") as f:
+            for png in pngs:
+                f.write("file '%s'\nduration %g\n" % (os.path.abspath(png), 0.02 * every))
+        if subprocess.run(["ffmpeg", "-y", "-loglevel", "error", "-f", "concat", "-safe", "0", "-i", lst,
+                           "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", mp4]).returncode != 0:
+            mp4 = None
+    return gif, first, contact, mp4
+
+
 def main(argv=None):
     import bk_version
     ap = bk_version.parser(description=__doc__.split("\n\n")[0],
@@ -121,6 +170,7 @@ def main(argv=None):
                     help="lola: the robot path, nao_sim as a V6's LoLA -> bezkick-lola -> LCM -> "
                     "bezkickd (docs/robot.md); direct: nao_sim <-> bezkickd (default)")
     ap.add_argument("--out", default=OUT_DIR)
+    ap.add_argument("--no-animation", action="store_true", help="no nao_replay rendering / GIF")
     ap.add_argument("--firmware", help="firmware command line instead of build/bin/bezkickd "
                     "--motions motions (for diagnosis)")
     a = ap.parse_args(argv)
@@ -149,10 +199,18 @@ def main(argv=None):
         sample = sample_motion(a.motion, ball, math.radians(a.direction), a.foot == "left")
         tr = sil_run.read_trace(r["trace"])
         named = {k: sil_trace.find(tr, k) for k in sil_trace.COLUMNS}
+        named["state"] = tr.get("state")
+        named["ball_x"], named["ball_y"] = tr.get("ball_x"), tr.get("ball_y")
         plot_results.plot_demo(sample, named, png,
                                "%s, %s foot, target %.0f deg: commanded sole targets"
                                % (a.motion, a.foot, a.direction))
         print("picture: %s" % os.path.relpath(png, ROOT))
+        if not a.no_animation:
+            gif, first, contact, mp4 = animate(r["trace"], a.out, a.direction)
+            print("animation: %s (first frame %s, contact %s%s)"
+                  % (os.path.relpath(gif, ROOT), os.path.relpath(first, ROOT),
+                     os.path.relpath(contact, ROOT) if contact else "not found",
+                     ("; " + os.path.relpath(mp4, ROOT)) if mp4 else ""))
     except sil_run.SilError as e:
         print("demo: %s" % e, file=sys.stderr)
         return 2

@@ -86,21 +86,31 @@ def plot_pendulum(with_bal, without_bal, band, path):
 
 
 def plot_demo(sample, trace, path, title):
-    """The demo picture: commanded foot targets of the kick (x and z of both soles over time)
-    and, from the SIL trace, true and measured gyro and the balancing offsets."""
-    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=False)
+    """The demo picture, every panel on the one sim-time axis: commanded foot targets of the
+    kick (x and z of both soles; bezkick-motion sample's motion time shifted to the frame the
+    motion started in the trace, state RUNNING), true and measured gyro, and the balancing
+    offsets; the motion's start and the ball contact marked on all three."""
+    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    t = trace["t"]
+    state = trace.get("state")
+    t0 = None
+    if state is not None:
+        t0 = next((ti for ti, s in zip(t, state) if s == 1), None)  # engine_status_t.STATE_RUNNING
+    t_contact = None
+    bx, by = trace.get("ball_x"), trace.get("ball_y")
+    if bx is not None and by is not None and len(bx):
+        t_contact = next((ti for ti, x, y in zip(t, bx, by)
+                          if (x - bx[0]) ** 2 + (y - by[0]) ** 2 > 0.005 ** 2), None)
     ax = axes[0]
+    shift = t0 if t0 is not None else 0.0
     for key, lab, c in (("lfoot", "left sole", "tab:blue"), ("rfoot", "right sole", "tab:red")):
         if key + "_x" in sample:
-            ax.plot(sample["t"], sample[key + "_x"], color=c, label=lab + " x")
-            ax.plot(sample["t"], sample[key + "_z"], color=c, ls="--", label=lab + " z")
+            ts = [x + shift for x in sample["t"]]
+            ax.plot(ts, sample[key + "_x"], color=c, label=lab + " x")
+            ax.plot(ts, sample[key + "_z"], color=c, ls="--", label=lab + " z")
     ax.set_ylabel("commanded sole target (m)")
-    ax.set_xlabel("motion time (s)")
     ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, ncol=2)
     ax = axes[1]
-    t = trace["t"]
     for key, lab, c, ls in (("gyro_true_x", "true gyro x", "tab:blue", "-"),
                             ("gyro_meas_x", "measured gyro x", "tab:blue", ":"),
                             ("gyro_true_y", "true gyro y", "tab:red", "-"),
@@ -108,8 +118,6 @@ def plot_demo(sample, trace, path, title):
         if trace.get(key) is not None:
             ax.plot(t, trace[key], color=c, ls=ls, label=lab)
     ax.set_ylabel("angular velocity (rad/s)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, ncol=2)
     ax = axes[2]
     for key, lab, c in (("gyro_offset_roll", "gyro offset, hip roll (eq. 13a)", "tab:blue"),
                         ("gyro_offset_pitch", "gyro offset, hip pitch (eq. 13b)", "tab:red"),
@@ -118,9 +126,14 @@ def plot_demo(sample, trace, path, title):
         if trace.get(key) is not None:
             ax.plot(t, trace[key], color=c, label=lab)
     ax.set_ylabel("balancing offset (rad)")
-    ax.set_xlabel("sim time (s)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, ncol=2)
+    ax.set_xlabel("sim time (s)" + ("; the motion starts at %.2f s" % t0 if t0 is not None else ""))
+    for i, ax in enumerate(axes):
+        if t0 is not None:
+            ax.axvline(t0, color="0.4", lw=0.8, ls="-.", label="motion starts" if i == 0 else None)
+        if t_contact is not None:
+            ax.axvline(t_contact, color="k", lw=0.8, ls="--", label="ball contact" if i == 0 else None)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, ncol=2)
     fig.tight_layout()
     _save(fig, path)
 
