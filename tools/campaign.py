@@ -505,7 +505,9 @@ def main(argv=None):
     if argv[:1] in (["--version"],):
         print("%s (bezkick %s)" % (VERSION, _bk_version()))
         return 0
-    ap = argparse.ArgumentParser(prog="campaign.py", description=__doc__.split("\n\n")[0],
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bk_version  # one-line usage errors, as every tool (docs/cli.md)
+    ap = bk_version.Parser(prog="campaign.py", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
                                  epilog=__doc__.split("\n\n", 1)[1])
     ap.add_argument("--version", action="store_true", help="print the version and exit")

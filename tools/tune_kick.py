@@ -308,7 +308,9 @@ def write_report(path, info):
 # --------------------------------------------------------------------------- main
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="tune_kick.py", description=__doc__.split("\n\n")[0],
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bk_version  # one-line usage errors, as every tool (docs/cli.md)
+    ap = bk_version.Parser(prog="tune_kick.py", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
                                  epilog=__doc__.split("\n\n", 1)[1])
     ap.add_argument("--version", action="version", version="%s (bezkick %s)" %
