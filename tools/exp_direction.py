@@ -469,6 +469,8 @@ def main(argv=None):
     with open(os.path.join(a.out, "direction.json"), "w") as f:
         json.dump(d, f, indent=1, sort_keys=True)
     plot(d, os.path.join(a.out, "results_direction.png"))
+    import plot_paths  # the top view of the same trials' ball paths (issue 23)
+    plot_paths.plot_sweep_paths(a.work, os.path.join(a.out, "results_direction_paths.png"))
     with open(os.path.join(a.out, "direction.md"), "w") as f:
         f.write(markdown_section(d))
     print(markdown_section(d))

@@ -550,6 +550,9 @@ def run(only, trials_override, out_dir, transport, work_dir, runner_kwargs=None)
                                   transport=transport, runner_kwargs=runner_kwargs)
             res["direction"] = d
             exp_direction.plot(d, os.path.join(out_dir, "results_direction.png"))
+            import plot_paths  # top view of the sweep's ball paths and landing points (issue 23)
+            plot_paths.plot_sweep_paths(os.path.join(work_dir, "direction"),
+                                        os.path.join(out_dir, "results_direction_paths.png"))
         elif exp in kick_defs:
             foot, tgt, nom, title = kick_defs[exp]
             # Balls over the planner's region for that direction (issue 11), not a fixed box.
