@@ -141,6 +141,33 @@ class McapOut:
         self.f.close()
 
 
+def _stop_on_term():
+    """A flag that SIGTERM and SIGINT set: record/serve then finish cleanly (the MCAP gets its
+    summary and index either way)."""
+    import signal
+    stop = [False]
+
+    def on(_sig, _frm):
+        stop[0] = True
+    signal.signal(signal.SIGTERM, on)
+    signal.signal(signal.SIGINT, on)
+    return stop
+
+
+def _pump(lc, stop, seconds):
+    """Handle LCM messages until the flag is set or the time is up."""
+    t_end = time.monotonic() + seconds if seconds else None
+    while not stop[0] and (t_end is None or time.monotonic() < t_end):
+        try:
+            lc.handle_timeout(50)
+        except OSError:
+            # a signal interrupts LCM's wait (-1) before Python runs its handler: let it run
+            time.sleep(0.01)
+            if stop[0]:
+                break
+            raise
+
+
 def _lcm(url):
     try:
         import lcm
@@ -151,6 +178,7 @@ def _lcm(url):
 
 def cmd_record(a, types):
     lc = _lcm(a.lcm_url)
+    stop = _stop_on_term()
     out = McapOut(a.out, types)
     n = [0]
 
@@ -158,12 +186,7 @@ def cmd_record(a, types):
         if out.write(ch, data, time.time_ns()):
             n[0] += 1
     lc.subscribe("BEZKICK_.*", on)
-    t_end = time.monotonic() + a.seconds if a.seconds else None
-    try:
-        while t_end is None or time.monotonic() < t_end:
-            lc.handle_timeout(50)
-    except KeyboardInterrupt:
-        pass
+    _pump(lc, stop, a.seconds)
     out.close()
     print("bk_logs: %d messages on %d topics -> %s" % (n[0], len(out.chan), a.out))
     return 0
@@ -198,6 +221,7 @@ def cmd_serve(a, types):
     except ImportError:
         raise SystemExit("bk_logs: needs foxglove-sdk (make logs-venv; run with build/venv/logs/bin/python)")
     lc = _lcm(a.lcm_url)
+    stop = _stop_on_term()
     server = foxglove.start_server(host=a.host, port=a.port, name="bezkick")
     chans = {}
     n = [0]
@@ -215,12 +239,7 @@ def cmd_serve(a, types):
         n[0] += 1
     lc.subscribe("BEZKICK_.*", on)
     print("bk_logs: serving the LCM channels to Foxglove at ws://%s:%d" % (a.host, server.port), flush=True)
-    t_end = time.monotonic() + a.seconds if a.seconds else None
-    try:
-        while t_end is None or time.monotonic() < t_end:
-            lc.handle_timeout(50)
-    except KeyboardInterrupt:
-        pass
+    _pump(lc, stop, a.seconds)
     server.stop()
     print("bk_logs: served %d messages on %d topics" % (n[0], len(chans)))
     return 0
@@ -299,7 +318,7 @@ def main(argv=None):
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("record", help="live LCM -> MCAP")
     r.add_argument("--out", required=True)
-    r.add_argument("--seconds", type=float, help="stop after S s (default: Ctrl-C)")
+    r.add_argument("--seconds", type=float, help="stop after S s (default: until Ctrl-C or SIGTERM)")
     r.add_argument("--lcm-url")
     c = sub.add_parser("from-lcmlog", help="lcm-logger log -> MCAP")
     c.add_argument("log")
