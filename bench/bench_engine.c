@@ -6,6 +6,11 @@
  *   bench_engine --count 1   one kick with the engine stepping (for callgrind)
  *   bench_engine --count 0   the same loop without bk_engine_step (callgrind baseline)
  *   bench_engine --frames    number of frames of one kick
+ *   bench_engine --stand --count 0|1 / --stand --frames   the same for standing frames: the
+ *                            engine from init, no request, STAND_FRAMES frames (the stand move
+ *                            to the stand pose, then holding it)
+ *   bench_engine --dump      every command of the kick and the stand runs, hex floats (a
+ *                            change meant to be bit-identical leaves this output unchanged)
  * Builds on either engine (float, or Q16.16 for make bench-fixed): values enter through
  * bk_real_from_float. */
 #include <stdio.h>
@@ -18,6 +23,7 @@
 
 #define REPS 400
 #define MAX_FRAMES 400
+#define STAND_FRAMES 150
 
 static bk_motion g_kick;
 
@@ -54,14 +60,31 @@ static void start(bk_engine *e, bk_joint_command *cmd)
     }
 }
 
-/* One kick; returns the frame count. step = 0: the loop without the engine. ns may be NULL. */
-static int kick(int step, long *ns)
+static void dump(int frame, const bk_joint_command *cmd, const bk_engine_status *st)
+{
+    int j;
+    printf("%d %u", frame, (unsigned)st->flags);
+    for (j = 0; j < BK_NUM_JOINTS; ++j)
+        printf(" %a %a", (double)bk_real_to_float(cmd->position[j]),
+               (double)bk_real_to_float(cmd->stiffness[j]));
+    printf("\n");
+}
+
+/* One kick (stand = 0) or STAND_FRAMES standing frames (stand = 1); returns the frame count.
+ * step = 0: the loop without the engine. ns may be NULL; print: every command to stdout (--dump). */
+static int kick(int stand, int step, long *ns, int print)
 {
     bk_engine e;
     bk_joint_command cmd;
     bk_engine_status st;
     int frame, frames = (int)(bk_real_to_float(bk_motion_duration(&g_kick)) / 0.02f + 0.5f) + 1;
-    start(&e, &cmd);
+    if (stand) {
+        bk_engine_init(&e, &bk_robot_nao_v5);
+        memcpy(cmd.position, e.meas_joints, sizeof cmd.position);
+        frames = STAND_FRAMES;
+    } else {
+        start(&e, &cmd);
+    }
     for (frame = 0; frame < frames && frame < MAX_FRAMES; ++frame) {
         bk_sensors s;
         sensors(&s, cmd.position, frame);
@@ -74,6 +97,8 @@ static int kick(int step, long *ns)
                 clock_gettime(CLOCK_MONOTONIC, &b);
                 ns[frame] = (b.tv_sec - a.tv_sec) * 1000000000L + (b.tv_nsec - a.tv_nsec);
             }
+            if (print)
+                dump(frame, &cmd, &st);
         } else {
             cmd.position[0] += bk_mul(s.joints[0], BK_R(0.0)); /* keep the loop's data flow */
         }
@@ -90,25 +115,36 @@ static int cmp_long(const void *a, const void *b)
 int main(int argc, char **argv)
 {
     char err[256];
+    int stand = 0;
     if (bk_motion_load_file("motions/kick_forward.json", &g_kick, err, sizeof err) != 0) {
         fprintf(stderr, "bench_engine: %s\n", err);
         return 1;
     }
+    if (argc >= 2 && strcmp(argv[1], "--stand") == 0) {
+        stand = 1;
+        argc--;
+        argv++;
+    }
     if (argc >= 2 && strcmp(argv[1], "--frames") == 0) {
-        printf("%d\n", kick(0, NULL));
+        printf("%d\n", kick(stand, 0, NULL, 0));
         return 0;
     }
     if (argc >= 3 && strcmp(argv[1], "--count") == 0) {
-        printf("%d frames\n", kick(atoi(argv[2]) != 0, NULL));
+        printf("%d frames\n", kick(stand, atoi(argv[2]) != 0, NULL, 0));
+        return 0;
+    }
+    if (argc >= 2 && strcmp(argv[1], "--dump") == 0) {
+        kick(0, 1, NULL, 1);
+        kick(1, 1, NULL, 1);
         return 0;
     }
     if (argc >= 2 && strcmp(argv[1], "--time") == 0) {
         static long ns[REPS * MAX_FRAMES];
         long frame_ns[MAX_FRAMES];
         int r, i, n = 0, frames = 0;
-        kick(1, frame_ns); /* warm caches */
+        kick(0, 1, frame_ns, 0); /* warm caches */
         for (r = 0; r < REPS; ++r) {
-            frames = kick(1, frame_ns);
+            frames = kick(0, 1, frame_ns, 0);
             for (i = 0; i < frames; ++i)
                 ns[n++] = frame_ns[i];
         }
@@ -119,6 +155,6 @@ int main(int argc, char **argv)
                frames, REPS, ns[n / 2], ns[(size_t)n * 99 / 100], sizeof(bk_engine));
         return 0;
     }
-    fprintf(stderr, "usage: bench_engine --time | --count 0|1 | --frames\n");
+    fprintf(stderr, "usage: bench_engine --time | [--stand] --count 0|1 | [--stand] --frames | --dump\n");
     return 2;
 }

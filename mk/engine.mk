@@ -2,8 +2,10 @@
 #   make golden-engine   regenerate tests/golden/kick_forward_engine.csv from the host build
 #                        (after an intended change; commit it with the reason)
 #   make bench-engine    cost of bk_engine_step over the forward kick: median / p99 ns per
-#                        frame, instructions per frame (callgrind, baseline subtracted),
-#                        sizeof(bk_engine)
+#                        frame, sizeof(bk_engine), and one line per build (host, nao-v6,
+#                        nao-v5, nao-v6 stand, fixed): mean instructions per frame (callgrind,
+#                        baseline subtracted)
+#   make bench-engine-dump  every command of the bench's runs, hex floats (bit-identity)
 #   make check-bench-engine  (in make check) the bench's kick starts and runs, untimed
 
 golden-engine: $(BUILD)/host/tests/test_engine_golden
@@ -24,21 +26,36 @@ $(BUILD)/bench/bench_engine_%: bench/bench_engine.c $(ENGINE_HDR) $(BUILD)/%/lib
 		-I$(ENGINE_DIR) -I$(LOADER_DIR) $< $(BUILD)/$*/libbezkick_loader.a \
 		$(BUILD)/$*/libbezkick.a $(LDFLAGS_$*) -lcjson -lm -o $@
 
-# callgrind counts instructions exactly (deterministic); the bench runs the kick once with
-# stepping and once without (the baseline: loading, set-up, the sensor loop) and the
-# difference divided by the frame count is the engine's cost per frame.
-bench-engine: $(BENCH_ENGINE) $(BUILD)/bench/bench_engine_nao-v6 $(BUILD)/bench/bench_engine_nao-v5
+# callgrind counts instructions exactly (deterministic, also under load); the bench runs the
+# kick once with stepping and once without (the baseline: loading, set-up, the sensor loop) and
+# the difference divided by the frame count is the engine's mean cost per frame over the whole
+# kick (not a median). "nao-v6 stand": the same for standing frames (no request: the stand
+# move from init, then holding the pose). "fixed": the Q16.16 build (host, as it would run
+# without an FPU). Goals (issue 25): V6 <= 15000 per kick frame, <= 5000 per standing frame,
+# fixed <= 60000; host and V5 reported.
+BENCH_ENGINE_FIXED_BIN := $(BUILD)/fixed/bench/bench_engine
+bench-engine: $(BENCH_ENGINE) $(BUILD)/bench/bench_engine_nao-v6 $(BUILD)/bench/bench_engine_nao-v5 $(BENCH_ENGINE_FIXED_BIN)
 	@$(BENCH_ENGINE) --time
 	@set -e; d=$(BUILD)/bench; \
-	  for v in host nao-v6 nao-v5; do \
-	    b=$(BENCH_ENGINE); [ $$v = host ] || b=$(BUILD)/bench/bench_engine_$$v; \
-	    valgrind --tool=callgrind --callgrind-out-file=$$d/cg.engine.$$v.out $$b --count 1 >/dev/null 2>$$d/cg.engine.$$v.log; \
-	    valgrind --tool=callgrind --callgrind-out-file=$$d/cg.base.$$v.out $$b --count 0 >/dev/null 2>$$d/cg.base.$$v.log; \
-	    frames=$$($$b --frames); \
-	    ie=$$(grep -m1 '^summary:' $$d/cg.engine.$$v.out | awk '{print $$2}'); \
-	    ib=$$(grep -m1 '^summary:' $$d/cg.base.$$v.out | awk '{print $$2}'); \
-	    echo "bench-engine: $$v: instructions per bk_engine_step (callgrind) $$(( (ie - ib) / frames )) over $$frames frames (aim <= 20000)"; \
+	  for v in host nao-v6 nao-v5 nao-v6:stand fixed; do \
+	    b=$(BUILD)/bench/bench_engine_$${v%%:*}; m=""; name=$$v; goal=""; \
+	    case $$v in host) b=$(BENCH_ENGINE);; fixed) b=$(BENCH_ENGINE_FIXED_BIN); goal=" (goal <= 60000)";; \
+	      nao-v6:stand) m=--stand; name="nao-v6 stand"; goal=" (goal <= 5000)";; nao-v6) goal=" (goal <= 15000)";; esac; \
+	    t=$$(echo $$v | tr : .); \
+	    valgrind --tool=callgrind --callgrind-out-file=$$d/cg.engine.$$t.out $$b $$m --count 1 >/dev/null 2>$$d/cg.engine.$$t.log; \
+	    valgrind --tool=callgrind --callgrind-out-file=$$d/cg.base.$$t.out $$b $$m --count 0 >/dev/null 2>$$d/cg.base.$$t.log; \
+	    frames=$$($$b $$m --frames); \
+	    ie=$$(grep -m1 '^summary:' $$d/cg.engine.$$t.out | awk '{print $$2}'); \
+	    ib=$$(grep -m1 '^summary:' $$d/cg.base.$$t.out | awk '{print $$2}'); \
+	    echo "bench-engine: $$name: instructions per bk_engine_step (callgrind) $$(( (ie - ib) / frames )) over $$frames frames$$goal"; \
 	  done
+
+# The commands of the bench's kick and stand runs on every build, as hex floats, compared
+# with those of the commit before a change meant to be bit-identical:
+#   make bench-engine-dump > before.txt ... (change) ... make bench-engine-dump | diff before.txt -
+bench-engine-dump: $(BENCH_ENGINE) $(BUILD)/bench/bench_engine_nao-v6 $(BUILD)/bench/bench_engine_nao-v5 $(BENCH_ENGINE_FIXED_BIN)
+	@for b in $(BENCH_ENGINE) $(BUILD)/bench/bench_engine_nao-v6 $(BUILD)/bench/bench_engine_nao-v5 $(BENCH_ENGINE_FIXED_BIN); do \
+	  $$b --dump | sed "s|^|$$(basename $$(dirname $$(dirname $$b)))/$$(basename $$b) |"; done
 
 # make check runs the bench's kick once, untimed (it broke unseen when the planner's region
 # moved and its ball was refused): the figures stay in make bench.
@@ -48,4 +65,4 @@ check-bench-engine: $(BENCH_ENGINE)
 ALL_TARGETS += $(BENCH_ENGINE)
 BENCH_TARGETS += bench-engine
 CHECK_TARGETS += check-bench-engine
-.PHONY: golden-engine bench-engine check-bench-engine
+.PHONY: golden-engine bench-engine bench-engine-dump check-bench-engine
