@@ -64,14 +64,22 @@ static void bk_limbs_from_joints(const bk_robot_model *rm, const bk_real q[BK_NU
     limbs[BK_LIMB_RIGHT_HAND_POS] = fk.hand[BK_FOOT_RIGHT];
 }
 
-/* IK of six limb targets into q (legs and arms); returns bk_status_flags of the IK. */
+/* IK of six limb targets into q (legs and arms); returns bk_status_flags of the IK. cache
+ * (may be NULL): the last result, reused when the inputs are bit-identical (bk_ik_cache.h). */
 static uint32_t bk_engine_ik(const bk_robot_model *rm, const bk_pose soles[2], int yaw_master,
                              const bk_vec3 limbs[BK_NUM_LIMBS], bk_real q[BK_NUM_JOINTS],
-                             bk_real *yaw_residual)
+                             bk_real *yaw_residual, bk_ik_cache *cache)
 {
     bk_ik_report rep;
     uint32_t flags = 0;
     int i;
+    const bk_vec3 hands[2] = {limbs[BK_LIMB_LEFT_HAND_POS], limbs[BK_LIMB_RIGHT_HAND_POS]};
+    bk_real residual;
+    if (bk_ik_cache_lookup(cache, rm, soles, yaw_master, hands, q, &flags, &residual)) {
+        if (yaw_residual != NULL)
+            *yaw_residual = residual;
+        return flags;
+    }
     memset(&rep, 0, sizeof rep);
     (void)bk_leg_ik(rm, &soles[BK_FOOT_LEFT], &soles[BK_FOOT_RIGHT], yaw_master, q, &rep);
     (void)bk_arm_ik(rm, BK_FOOT_LEFT, limbs[BK_LIMB_LEFT_HAND_POS], q, &rep);
@@ -84,8 +92,10 @@ static uint32_t bk_engine_ik(const bk_robot_model *rm, const bk_pose soles[2], i
         if (rep.flags[i] & BK_IK_YAW_RESIDUAL)
             flags |= BK_STATUS_YAW_RESIDUAL;
     }
+    residual = bk_is_sane(rep.yaw_residual_rad) ? rep.yaw_residual_rad : BK_R(0.0);
     if (yaw_residual != NULL)
-        *yaw_residual = bk_is_sane(rep.yaw_residual_rad) ? rep.yaw_residual_rad : BK_R(0.0);
+        *yaw_residual = residual;
+    bk_ik_cache_store(cache, rm, soles, yaw_master, hands, q, flags, residual);
     return flags;
 }
 
@@ -99,7 +109,7 @@ static void bk_stand_joints(const bk_robot_model *rm, bk_real q[BK_NUM_JOINTS])
         q[j] = BK_R(0.0);
     bk_stand_pose(limbs);
     bk_poses_from_limbs(limbs, soles);
-    (void)bk_engine_ik(rm, soles, BK_FOOT_LEFT, limbs, q, NULL);
+    (void)bk_engine_ik(rm, soles, BK_FOOT_LEFT, limbs, q, NULL, NULL);
     (void)bk_robot_clamp_joints(rm, q);
 }
 
@@ -560,7 +570,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
 
     /* Lines 16-17: leg IK (the standing foot is the HipYawPitch master) and arm IK. */
     flags |= bk_engine_ik(e->rm, soles, running ? e->support_foot : BK_FOOT_LEFT, limbs, q,
-                          &e->yaw_residual_rad);
+                          &e->yaw_residual_rad, running ? NULL : &e->ik_cache);
     /* Section 4.2: gyro balancing on the standing hip(s). */
     if (running)
         bk_gyro_balancer_stage(&e->gyro, &e->motion.balance, stand_case,

@@ -10,6 +10,7 @@
 #include "bk_capture_step.h"
 #include "bk_com_balancer.h"
 #include "bk_gyro_balancer.h"
+#include "bk_ik_cache.h"
 #include "bk_output_safety.h"
 #include "bk_sensor_health.h"
 #include "bk_stand.h"
@@ -66,6 +67,7 @@ typedef struct bk_engine {
     int num_cmd_hist;
 
     /* Output. */
+    bk_ik_cache ik_cache;      /* the last IK's inputs and result (bk_ik_cache.h) */
     bk_output_safety safety;
     bk_joint_command last_cmd;
     int have_cmd;

@@ -16,6 +16,29 @@ void bk_output_safety_init(bk_output_safety *o)
     o->have_target = 0;
     o->clamped_joints = o->speed_limited_joints = o->accel_limited_joints = 0;
     o->swing_scaled_frames = 0;
+    o->const_rm = NULL;
+    o->const_dt_s = BK_R(0.0);
+}
+
+/* The per-joint constants of rules 3-5 for this model and dt, computed once when either
+ * changes (issue 25: they were recomputed for every joint of every frame, 3 divisions and 4
+ * products a joint). The same expressions as before, so the results are bit-identical. */
+static void bk_safety_constants(bk_output_safety *o, const bk_robot_model *rm, bk_real dt_s)
+{
+    int j;
+    if (o->const_rm == rm && o->const_dt_s == dt_s)
+        return;
+    for (j = 0; j < BK_NUM_JOINTS; ++j) {
+        bk_real vmax = rm->joint_max_speed[j], a = bk_output_safety_max_accel(rm, j);
+        bk_real vmax2 = bk_mul(BK_R(2.0), vmax);
+        o->amax[j] = a;
+        o->amax_dt[j] = bk_mul(a, dt_s);
+        o->brake_full[j] = bk_mul(vmax, dt_s + bk_div(bk_mul(BK_R(0.5), vmax), a));
+        o->brake_full2[j] = bk_mul(vmax2, dt_s + bk_div(bk_mul(BK_R(0.5), vmax2), a));
+    }
+    o->ramp_step = bk_div(dt_s, BK_SAFETY_STIFFNESS_RAMP_S);
+    o->const_rm = rm;
+    o->const_dt_s = dt_s;
 }
 
 bk_real bk_output_safety_max_accel(const bk_robot_model *rm, int j)
@@ -40,13 +63,14 @@ static bk_real bk_swing_factor(const bk_output_safety *o, const bk_robot_model *
 
 /* The speed (or cap, when it is at least that) from which braking at a (in steps of a dt per frame) stops within dist, this
  * frame's step included: v dt + v^2 / (2 a) <= dist (the frames' braking steps sum to at most
- * the continuous v^2 / 2a). */
-static bk_real bk_brake_speed(bk_real a, bk_real dt_s, bk_real dist, bk_real cap)
+ * the continuous v^2 / 2a). full: the distance cap needs, cap (dt + cap / 2a)
+ * (bk_safety_constants). */
+static bk_real bk_brake_speed(bk_real a, bk_real dt_s, bk_real dist, bk_real cap, bk_real full)
 {
     if (!(dist > BK_R(0.0)))
         return BK_R(0.0);
-    if (dist >= bk_mul(cap, dt_s + bk_div(bk_mul(BK_R(0.5), cap), a)))
-        return cap; /* at least cap: no square root needed */
+    if (dist >= full)
+        return cap; /* at least cap: no square root needed (the fast path of most joints) */
     /* a (sqrt(dt^2 + 2 d / a) - dt), written without the cancellation: 2 d / (sqrt(..) + dt),
      * which also keeps a short distance's speed (d / dt) where 2 d / a is below Q16.16's
      * resolution. */
@@ -59,7 +83,7 @@ static bk_real bk_limit_joint(bk_output_safety *o, const bk_robot_model *rm, int
                               bk_real q_j, uint32_t *flags)
 {
     uint32_t bit = (uint32_t)1 << j;
-    bk_real vmax = rm->joint_max_speed[j], amax = bk_output_safety_max_accel(rm, j);
+    bk_real vmax = rm->joint_max_speed[j], amax = o->amax[j], amax_dt = o->amax_dt[j];
     bk_real dist = q_j - o->prev[j], v_want = bk_div(dist, dt_s), v_tgt, v_stop, v, out;
     /* (a swing-scaled step sits on the limit up to rounding: not a second limit) */
     if (v_want > vmax + BK_R(1e-4) || v_want < -vmax - BK_R(1e-4)) {
@@ -72,12 +96,13 @@ static bk_real bk_limit_joint(bk_output_safety *o, const bk_robot_model *rm, int
      * cap passed makes the shortcut exact: v_tgt + the cap already reaches v_max, the clamp
      * below, whenever the true braking speed is larger.) */
     v_tgt = o->have_target & bit ? bk_clamp(bk_div(q_j - o->target[j], dt_s), -vmax, vmax) : BK_R(0.0);
-    v_stop = bk_brake_speed(amax, dt_s, bk_fabs(dist),
-                            (dist >= BK_R(0.0)) == (v_tgt >= BK_R(0.0)) ? vmax : bk_mul(BK_R(2.0), vmax));
+    v_stop = (dist >= BK_R(0.0)) == (v_tgt >= BK_R(0.0))
+                 ? bk_brake_speed(amax, dt_s, bk_fabs(dist), vmax, o->brake_full[j])
+                 : bk_brake_speed(amax, dt_s, bk_fabs(dist), bk_mul(BK_R(2.0), vmax), o->brake_full2[j]);
     v = dist >= BK_R(0.0) ? bk_min(v_want, v_tgt + v_stop) : bk_max(v_want, v_tgt - v_stop);
-    v = bk_clamp(v, -bk_brake_speed(amax, dt_s, o->prev[j] - rm->joint_min[j], vmax),
-                 bk_brake_speed(amax, dt_s, rm->joint_max[j] - o->prev[j], vmax));
-    v = bk_clamp(v, o->vel[j] - bk_mul(amax, dt_s), o->vel[j] + bk_mul(amax, dt_s));
+    v = bk_clamp(v, -bk_brake_speed(amax, dt_s, o->prev[j] - rm->joint_min[j], vmax, o->brake_full[j]),
+                 bk_brake_speed(amax, dt_s, rm->joint_max[j] - o->prev[j], vmax, o->brake_full[j]));
+    v = bk_clamp(v, o->vel[j] - amax_dt, o->vel[j] + amax_dt);
     v = bk_clamp(v, -vmax, vmax);
     if (bk_fabs(v - bk_clamp(v_want, -vmax, vmax)) > BK_R(1e-4)) {
         *flags |= BK_SAFETY_ACCEL_LIMITED;
@@ -99,6 +124,7 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
     uint32_t flags = 0;
     bk_real s = BK_R(1.0);
     int j, clamped = bk_robot_clamp_joints(rm, q);
+    bk_safety_constants(o, rm, dt_s);
     if (clamped > 0) {
         flags |= BK_SAFETY_JOINT_LIMIT;
         o->clamped_joints += (uint32_t)clamped;
@@ -146,7 +172,7 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
         else
             o->target[j] = q[j];
         if (o->ramp[j] < BK_R(1.0)) {
-            o->ramp[j] = bk_min(BK_R(1.0), o->ramp[j] + bk_div(dt_s, BK_SAFETY_STIFFNESS_RAMP_S));
+            o->ramp[j] = bk_min(BK_R(1.0), o->ramp[j] + o->ramp_step);
             flags |= BK_SAFETY_SAFE_START;
         }
         stiffness[j] = bk_mul(stiffness[j], o->ramp[j]);

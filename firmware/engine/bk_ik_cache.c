@@ -1,0 +1,54 @@
+/* bk_ik_cache.c - the IK result reused for bit-identical inputs (why: bk_ik_cache.h). */
+#include "bk_ik_cache.h"
+
+#include <stddef.h>
+#include <string.h>
+
+/* The joints the leg and arm IK write, in the order of bk_ik_cache.q. */
+static const unsigned char bk_ik_joints[BK_IK_CACHE_JOINTS] = {
+    BK_J_HIP_YAW_PITCH,    BK_J_L_HIP_ROLL,       BK_J_L_HIP_PITCH,     BK_J_L_KNEE_PITCH,
+    BK_J_L_ANKLE_PITCH,    BK_J_L_ANKLE_ROLL,     BK_J_R_HIP_ROLL,      BK_J_R_HIP_PITCH,
+    BK_J_R_KNEE_PITCH,     BK_J_R_ANKLE_PITCH,    BK_J_R_ANKLE_ROLL,    BK_J_L_SHOULDER_PITCH,
+    BK_J_L_SHOULDER_ROLL,  BK_J_L_ELBOW_YAW,      BK_J_L_ELBOW_ROLL,    BK_J_R_SHOULDER_PITCH,
+    BK_J_R_SHOULDER_ROLL,  BK_J_R_ELBOW_YAW,      BK_J_R_ELBOW_ROLL};
+
+void bk_ik_cache_reset(bk_ik_cache *c)
+{
+    if (c != NULL)
+        memset(c, 0, sizeof *c);
+}
+
+int bk_ik_cache_lookup(const bk_ik_cache *c, const bk_robot_model *rm, const bk_pose soles[2],
+                       int yaw_master, const bk_vec3 hands[2], bk_real q[BK_NUM_JOINTS],
+                       uint32_t *flags, bk_real *yaw_residual_rad)
+{
+    int i;
+    if (c == NULL || !c->valid || c->rm != rm || c->yaw_master != yaw_master ||
+        memcmp(c->soles, soles, sizeof c->soles) != 0 || memcmp(c->hands, hands, sizeof c->hands) != 0)
+        return 0;
+    for (i = 0; i < BK_IK_CACHE_JOINTS; ++i)
+        q[bk_ik_joints[i]] = c->q[i];
+    if (flags != NULL)
+        *flags = c->flags;
+    if (yaw_residual_rad != NULL)
+        *yaw_residual_rad = c->yaw_residual_rad;
+    return 1;
+}
+
+void bk_ik_cache_store(bk_ik_cache *c, const bk_robot_model *rm, const bk_pose soles[2],
+                       int yaw_master, const bk_vec3 hands[2], const bk_real q[BK_NUM_JOINTS],
+                       uint32_t flags, bk_real yaw_residual_rad)
+{
+    int i;
+    if (c == NULL)
+        return;
+    c->rm = rm;
+    memcpy(c->soles, soles, sizeof c->soles);
+    c->yaw_master = yaw_master;
+    memcpy(c->hands, hands, sizeof c->hands);
+    for (i = 0; i < BK_IK_CACHE_JOINTS; ++i)
+        c->q[i] = q[bk_ik_joints[i]];
+    c->flags = flags;
+    c->yaw_residual_rad = yaw_residual_rad;
+    c->valid = 1;
+}
