@@ -64,8 +64,41 @@ typedef fix16_t bk_real;
 /* What overflow produces (libfixmath's fix16_overflow): outside the sane range. */
 #define BK_REAL_OVERFLOW ((bk_real)INT32_MIN)
 
-static inline bk_real bk_mul(bk_real a, bk_real b) { return fix16_mul(a, b); }
-static inline bk_real bk_div(bk_real a, bk_real b) { return fix16_div(a, b); }
+/* Product and quotient, inline (issue 25: the calls into libfixmath's fix16_mul and fix16_div
+ * were 47 % of a fixed-point frame, most of it call overhead and fix16_div's bit-by-bit long
+ * division). The same rounding and overflow rules as libfixmath's, which the range reasoning
+ * above relies on (tests/fixed/test_real_fix16.c checks them over edge cases and 4 million
+ * random pairs):
+ *   bk_mul: the exact 64-bit product, rounded to the nearest LSB, halves away from zero; the
+ *           overflow value when the exact product is outside [-32768, 32768). Bit for bit
+ *           fix16_mul.
+ *   bk_div: a / b rounded the same way from the exact quotient (one 64-bit division of
+ *           |a| 2^17 by |b|: its last bit is the rounding bit); the overflow value for b = 0 or
+ *           a rounded |quotient| of 32768 or more, for exactly the pairs fix16_div flags. It is
+ *           correctly rounded (0.5 LSB) where fix16_div, whose first estimate for |b| >= 16 is
+ *           truncated, is 1 LSB high for about 1 in 1000 quotients just below a half. On a
+ *           32-bit CPU the 64-bit division is one libgcc call (__udivdi3). */
+static inline bk_real bk_mul(bk_real a, bk_real b)
+{
+    const int64_t p = (int64_t)a * (int64_t)b;
+    if (p >= INT64_C(0x800000000000) || p < -INT64_C(0x800000000000))
+        return BK_REAL_OVERFLOW;
+    /* The exactly halfway product of a maximal pair rounds to 2^31, whose conversion wraps to
+     * the overflow value (gcc's documented modulo conversion), as libfixmath's does. */
+    return (bk_real)(int32_t)(uint32_t)(p >= 0 ? (p + 0x8000) >> 16 : -((-p + 0x8000) >> 16));
+}
+static inline bk_real bk_div(bk_real a, bk_real b)
+{
+    const uint64_t ua = a < 0 ? (uint64_t)0 - (uint64_t)(int64_t)a : (uint64_t)a;
+    const uint64_t ub = b < 0 ? (uint64_t)0 - (uint64_t)(int64_t)b : (uint64_t)b;
+    uint64_t q;
+    if (b == 0)
+        return BK_REAL_OVERFLOW;
+    q = ((ua << 17) / ub + 1) >> 1; /* |a / b| in LSB, rounded half away from zero */
+    if (q >= UINT64_C(0x80000000))
+        return BK_REAL_OVERFLOW;
+    return (a < 0) != (b < 0) ? -(bk_real)q : (bk_real)q;
+}
 static inline bk_real bk_from_int(int i)
 {
     return (i > 32767 || i < -32768) ? BK_REAL_OVERFLOW : (bk_real)(i * 65536);

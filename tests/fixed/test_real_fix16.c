@@ -65,6 +65,86 @@ static void test_mul_div(void **state)
     report("bk_div", wd, 0.5);
 }
 
+/* bk_mul and bk_div are our inline versions (issue 25). bk_mul is bit for bit libfixmath's
+ * fix16_mul. bk_div is the correctly rounded quotient (exact 64-bit integer division, halves
+ * away from zero): fix16_div is not always (for |b| >= 16 its first estimate is truncated and
+ * about 1 in 1000 quotients just below a half come out 1 LSB high), so the two differ by at most
+ * that 1 LSB, and flag overflow (b = 0, |a / b| >= 32768) for exactly the same pairs. Checked over
+ * edge values (0, +-1 LSB, +-0.5, +-1, halfway products, the range ends, INT32_MIN) and 4
+ * million random pairs of every magnitude; the exact quotient is computed here by a different
+ * route (long division bit by bit, in the test only). */
+static uint32_t rng_state = 12345u;
+static uint32_t rng(void)
+{
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 17;
+    rng_state ^= rng_state << 5;
+    return rng_state;
+}
+/* round(a 2^16 / b), halves away from zero, or the overflow value: restoring long division. */
+static int32_t exact_div(int32_t a, int32_t b)
+{
+    uint64_t n = a < 0 ? (uint64_t)(-(int64_t)a) : (uint64_t)a, d = b < 0 ? (uint64_t)(-(int64_t)b) : (uint64_t)b;
+    uint64_t q = 0, r = 0;
+    int i;
+    if (b == 0)
+        return INT32_MIN;
+    n <<= 17; /* 16 fraction bits and the rounding bit */
+    for (i = 63; i >= 0; --i) {
+        r = (r << 1) | ((n >> i) & 1u);
+        q <<= 1;
+        if (r >= d) {
+            r -= d;
+            q |= 1u;
+        }
+    }
+    q = (q + 1) >> 1;
+    if (q >= 0x80000000u)
+        return INT32_MIN;
+    return (a < 0) != (b < 0) ? -(int32_t)q : (int32_t)q;
+}
+static long check_pair(int32_t a, int32_t b, long *off_by_one)
+{
+    long bad = 0;
+    int32_t d = bk_div(a, b), l = fix16_div(a, b);
+    bad += bk_mul(a, b) != fix16_mul(a, b);
+    bad += d != exact_div(a, b);
+    bad += (d == INT32_MIN) != (l == INT32_MIN);
+    if (d != INT32_MIN && l != INT32_MIN) {
+        bad += (d > l ? (int64_t)d - l : (int64_t)l - d) > 1;
+        *off_by_one += d != l;
+    }
+    if (bad)
+        printf("  mismatch a=%ld b=%ld: mul %ld/%ld div %ld/%ld/%ld\n", (long)a, (long)b, (long)bk_mul(a, b),
+               (long)fix16_mul(a, b), (long)d, (long)exact_div(a, b), (long)l);
+    return bad;
+}
+static void test_mul_div_match_libfixmath(void **state)
+{
+    static const int32_t edge[] = {0, 1, -1, 2, -2, 0x7FFF, 0x8000, -0x8000, 0x8001, 0x10000, -0x10000,
+                                   0x18000, -0x18000, 0xB504F3, -0xB504F3, 0xB504F4, 0x7FFFFFFF,
+                                   -0x7FFFFFFF, INT32_MIN, 0x40000000, -0x40000000, 0x00FFFFFF, 3, 7};
+    const int ne = (int)(sizeof edge / sizeof edge[0]);
+    long i, bad = 0, off = 0, n = 0;
+    int x, y;
+    (void)state;
+    for (x = 0; x < ne; ++x)
+        for (y = 0; y < ne; ++y, ++n)
+            bad += check_pair(edge[x], edge[y], &off);
+    for (i = 0; i < 4000000L && bad < 5; ++i, ++n) {
+        /* random magnitude: a random word shifted right by 0..31 bits, random sign */
+        int32_t a = (int32_t)(rng() >> (rng() & 31u)), b = (int32_t)(rng() >> (rng() & 31u));
+        if (rng() & 1u)
+            a = -a;
+        if (rng() & 1u)
+            b = -b;
+        bad += check_pair(a, b, &off);
+    }
+    printf("  bk_mul = fix16_mul, bk_div exact over %ld pairs: %ld mismatches; fix16_div 1 LSB off "
+           "the exact quotient in %ld\n", n, bad, off);
+    assert_int_equal(bad, 0);
+}
+
 /* Overflow is flagged, never wrapped: the result is the overflow value, which is insane, and
  * stays insane when any sane value is added to it (-fwrapv). */
 static void test_overflow(void **state)
@@ -221,6 +301,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_literals),  cmocka_unit_test(test_mul_div),
+        cmocka_unit_test(test_mul_div_match_libfixmath),
         cmocka_unit_test(test_overflow),  cmocka_unit_test(test_sin_cos),
         cmocka_unit_test(test_atan2),     cmocka_unit_test(test_asin_acos),
         cmocka_unit_test(test_sqrt_norm), cmocka_unit_test(test_wrap),
