@@ -133,6 +133,14 @@ check-runtime-stream: $(BUILD)/asan/rt/test_rt_stream
 	env $(RT_ASAN_ENV) $<
 CHECK_TARGETS += check-runtime-stream
 
+# The latency statistics (issue 25: bounded cost, once-a-second summary), under ASan+UBSan.
+$(BUILD)/asan/rt/test_rt_latency: $(RT_TEST_DIR)/test_rt_latency.c $(BUILD)/asan/libbezkick_runtime.a
+	@mkdir -p $(@D)
+	$(CC) $(RT_CFLAGS) -I$(RT_DIR) $(CFLAGS_asan) $< $(BUILD)/asan/libbezkick_runtime.a $(LDFLAGS_asan) -lcmocka -o $@
+check-runtime-latency: $(BUILD)/asan/rt/test_rt_latency
+	env $(RT_ASAN_ENV) $<
+CHECK_TARGETS += check-runtime-latency
+
 # --version, --help and refusal of unknown arguments for every program and tool.
 check-cli: all
 	@BUILD=$(BUILD) $(RT_TEST_DIR)/cli_test.sh
@@ -194,7 +202,7 @@ $(addprefix check-runtime-,$(RT_SCENARIOS)): check-runtime-%: $(RT_TEST_DEPS)
 	tools/netns-run.sh env $(RT_ASAN_ENV) BUILD=$(BUILD) $(RT_TEST_DIR)/daemon_test.sh $(subst -,_,$*)
 CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
 
-.PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
+.PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-latency check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
 
 # ---------------------------------------------------------------------------- bench
 bench-latency: $(BUILD)/host/bin/bezkickd $(BUILD)/rt/rt_robot

@@ -94,7 +94,7 @@ static int32_t clamp_count(uint64_t v) { return v > INT32_MAX ? INT32_MAX : (int
 void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_t *st)
 {
     int i;
-    uint32_t flags;
+    uint32_t flags, lat_med_us, lat_p99_us;
     memset(st, 0, sizeof *st);
     st->timestamp_us = bk_rt_now_us();
     st->sequence = sequence;
@@ -144,8 +144,9 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
     st->out_of_order = clamp_count(rt->stream.out_of_order);
     st->rejected_requests = clamp_count(rt->rejected_requests);
     st->watchdog_trips = clamp_count(rt->watchdog_trips);
-    st->latency_median = (float)bk_latency_quantile_us(&rt->latency, 0.5) * 1e-6f;
-    st->latency_p99 = (float)bk_latency_quantile_us(&rt->latency, 0.99) * 1e-6f;
+    bk_latency_summary(&rt->latency, &lat_med_us, &lat_p99_us); /* computed once a second */
+    st->latency_median = (float)lat_med_us * 1e-6f;
+    st->latency_p99 = (float)lat_p99_us * 1e-6f;
     st->latency_max = (float)rt->latency.max_us * 1e-6f;
     for (i = 0; i < 95 && rt->last_error[i]; ++i)
         st->last_error[i] = (int8_t)rt->last_error[i];

@@ -23,16 +23,25 @@ static uint32_t value_of(uint32_t bin)
 
 void bk_latency_add(bk_latency *l, uint32_t us)
 {
-    l->bins[bin_of(us)]++;
+    const uint32_t b = bin_of(us);
+    l->bins[b]++;
+    l->blocks[b / BK_LAT_BLOCK]++;
     l->count++;
     if (us > l->max_us)
         l->max_us = us;
+    /* the status's median / p99: at first every sample, then once every
+     * BK_LAT_SUMMARY_EVERY samples (1 s at 50 Hz) */
+    if (l->count <= BK_LAT_SUMMARY_EVERY || l->count - l->summary_count >= BK_LAT_SUMMARY_EVERY) {
+        l->summary_median_us = bk_latency_quantile_us(l, 0.5);
+        l->summary_p99_us = bk_latency_quantile_us(l, 0.99);
+        l->summary_count = l->count;
+    }
 }
 
 uint32_t bk_latency_quantile_us(const bk_latency *l, double q)
 {
     uint64_t need, seen = 0;
-    uint32_t b, v;
+    uint32_t b, k, v;
     if (l->count == 0)
         return 0;
     if (q < 0.0)
@@ -45,7 +54,10 @@ uint32_t bk_latency_quantile_us(const bk_latency *l, double q)
         need++;
     if (need == 0)
         need = 1;
-    for (b = 0; b < BK_LAT_BINS; ++b) {
+    /* whole blocks first, then the bins of the block that holds the rank */
+    for (k = 0; k + 1 < BK_LAT_BLOCKS && seen + l->blocks[k] < need; ++k)
+        seen += l->blocks[k];
+    for (b = k * BK_LAT_BLOCK; b < BK_LAT_BINS; ++b) {
         seen += l->bins[b];
         if (seen >= need) {
             v = value_of(b);
@@ -53,4 +65,10 @@ uint32_t bk_latency_quantile_us(const bk_latency *l, double q)
         }
     }
     return l->max_us;
+}
+
+void bk_latency_summary(const bk_latency *l, uint32_t *median_us, uint32_t *p99_us)
+{
+    *median_us = l->summary_median_us;
+    *p99_us = l->summary_p99_us;
 }

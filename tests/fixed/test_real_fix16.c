@@ -133,7 +133,8 @@ static void test_mul_div_match_libfixmath(void **state)
             bad += check_pair(edge[x], edge[y], &off);
     for (i = 0; i < 4000000L && bad < 5; ++i, ++n) {
         /* random magnitude: a random word shifted right by 0..31 bits, random sign */
-        int32_t a = (int32_t)(rng() >> (rng() & 31u)), b = (int32_t)(rng() >> (rng() & 31u));
+        uint32_t wa = rng(), sa = rng() & 31u, wb = rng(), sb = rng() & 31u;
+        int32_t a = (int32_t)(wa >> sa), b = (int32_t)(wb >> sb);
         if (rng() & 1u)
             a = -a;
         if (rng() & 1u)
