@@ -64,22 +64,14 @@ static void bk_limbs_from_joints(const bk_robot_model *rm, const bk_real q[BK_NU
     limbs[BK_LIMB_RIGHT_HAND_POS] = fk.hand[BK_FOOT_RIGHT];
 }
 
-/* IK of six limb targets into q (legs and arms); returns bk_status_flags of the IK. cache
- * (may be NULL): the last result, reused when the inputs are bit-identical (bk_ik_cache.h). */
+/* IK of six limb targets into q (legs and arms); returns bk_status_flags of the IK. */
 static uint32_t bk_engine_ik(const bk_robot_model *rm, const bk_pose soles[2], int yaw_master,
                              const bk_vec3 limbs[BK_NUM_LIMBS], bk_real q[BK_NUM_JOINTS],
-                             bk_real *yaw_residual, bk_ik_cache *cache)
+                             bk_real *yaw_residual)
 {
     bk_ik_report rep;
     uint32_t flags = 0;
     int i;
-    const bk_vec3 hands[2] = {limbs[BK_LIMB_LEFT_HAND_POS], limbs[BK_LIMB_RIGHT_HAND_POS]};
-    bk_real residual;
-    if (bk_ik_cache_lookup(cache, rm, soles, yaw_master, hands, q, &flags, &residual)) {
-        if (yaw_residual != NULL)
-            *yaw_residual = residual;
-        return flags;
-    }
     memset(&rep, 0, sizeof rep);
     (void)bk_leg_ik(rm, &soles[BK_FOOT_LEFT], &soles[BK_FOOT_RIGHT], yaw_master, q, &rep);
     (void)bk_arm_ik(rm, BK_FOOT_LEFT, limbs[BK_LIMB_LEFT_HAND_POS], q, &rep);
@@ -92,10 +84,8 @@ static uint32_t bk_engine_ik(const bk_robot_model *rm, const bk_pose soles[2], i
         if (rep.flags[i] & BK_IK_YAW_RESIDUAL)
             flags |= BK_STATUS_YAW_RESIDUAL;
     }
-    residual = bk_is_sane(rep.yaw_residual_rad) ? rep.yaw_residual_rad : BK_R(0.0);
     if (yaw_residual != NULL)
-        *yaw_residual = residual;
-    bk_ik_cache_store(cache, rm, soles, yaw_master, hands, q, flags, residual);
+        *yaw_residual = bk_is_sane(rep.yaw_residual_rad) ? rep.yaw_residual_rad : BK_R(0.0);
     return flags;
 }
 
@@ -109,7 +99,7 @@ static void bk_stand_joints(const bk_robot_model *rm, bk_real q[BK_NUM_JOINTS])
         q[j] = BK_R(0.0);
     bk_stand_pose(limbs);
     bk_poses_from_limbs(limbs, soles);
-    (void)bk_engine_ik(rm, soles, BK_FOOT_LEFT, limbs, q, NULL, NULL);
+    (void)bk_engine_ik(rm, soles, BK_FOOT_LEFT, limbs, q, NULL);
     (void)bk_robot_clamp_joints(rm, q);
 }
 
@@ -495,7 +485,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
     bk_vec3 limbs[BK_NUM_LIMBS];
     bk_pose soles[2];
     bk_real q[BK_NUM_JOINTS];
-    uint32_t flags;
+    uint32_t flags, ik_flags;
     int j, running, finished = 0, stand_case = BK_STAND_BOTH, phase_changed = 0, had_meas;
     int capturing = 0;
     bk_real clearance = BK_R(0.0);
@@ -564,13 +554,22 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
             q[bk_stand_free_joints[j]] = e->run_free[j];
     } else {
         bk_stand_step(&e->stand, dt_s, limbs, q);
-        bk_poses_from_limbs(limbs, soles);
         e->com_tilt[0] = e->com_tilt[1] = BK_R(0.0);
     }
 
-    /* Lines 16-17: leg IK (the standing foot is the HipYawPitch master) and arm IK. */
-    flags |= bk_engine_ik(e->rm, soles, running ? e->support_foot : BK_FOOT_LEFT, limbs, q,
-                          &e->yaw_residual_rad, running ? NULL : &e->ik_cache);
+    /* Lines 16-17: leg IK (the standing foot is the HipYawPitch master) and arm IK. Standing,
+     * a pose held is not solved again: the same limb targets give the same joints
+     * (bk_ik_cache.h; the sole poses are only formed when the IK runs). */
+    if (running) {
+        flags |= bk_engine_ik(e->rm, soles, e->support_foot, limbs, q, &e->yaw_residual_rad);
+    } else if (!bk_ik_cache_lookup(&e->ik_cache, e->rm, limbs, q, &ik_flags, &e->yaw_residual_rad)) {
+        bk_poses_from_limbs(limbs, soles);
+        ik_flags = bk_engine_ik(e->rm, soles, BK_FOOT_LEFT, limbs, q, &e->yaw_residual_rad);
+        bk_ik_cache_store(&e->ik_cache, e->rm, limbs, q, ik_flags, e->yaw_residual_rad);
+        flags |= ik_flags;
+    } else {
+        flags |= ik_flags;
+    }
     /* Section 4.2: gyro balancing on the standing hip(s). */
     if (running)
         bk_gyro_balancer_stage(&e->gyro, &e->motion.balance, stand_case,

@@ -18,13 +18,12 @@ void bk_ik_cache_reset(bk_ik_cache *c)
         memset(c, 0, sizeof *c);
 }
 
-int bk_ik_cache_lookup(const bk_ik_cache *c, const bk_robot_model *rm, const bk_pose soles[2],
-                       int yaw_master, const bk_vec3 hands[2], bk_real q[BK_NUM_JOINTS],
+int bk_ik_cache_lookup(const bk_ik_cache *c, const bk_robot_model *rm,
+                       const bk_vec3 limbs[BK_NUM_LIMBS], bk_real q[BK_NUM_JOINTS],
                        uint32_t *flags, bk_real *yaw_residual_rad)
 {
     int i;
-    if (c == NULL || !c->valid || c->rm != rm || c->yaw_master != yaw_master ||
-        memcmp(c->soles, soles, sizeof c->soles) != 0 || memcmp(c->hands, hands, sizeof c->hands) != 0)
+    if (c == NULL || !c->valid || c->rm != rm || memcmp(c->limbs, limbs, sizeof c->limbs) != 0)
         return 0;
     for (i = 0; i < BK_IK_CACHE_JOINTS; ++i)
         q[bk_ik_joints[i]] = c->q[i];
@@ -35,17 +34,15 @@ int bk_ik_cache_lookup(const bk_ik_cache *c, const bk_robot_model *rm, const bk_
     return 1;
 }
 
-void bk_ik_cache_store(bk_ik_cache *c, const bk_robot_model *rm, const bk_pose soles[2],
-                       int yaw_master, const bk_vec3 hands[2], const bk_real q[BK_NUM_JOINTS],
+void bk_ik_cache_store(bk_ik_cache *c, const bk_robot_model *rm,
+                       const bk_vec3 limbs[BK_NUM_LIMBS], const bk_real q[BK_NUM_JOINTS],
                        uint32_t flags, bk_real yaw_residual_rad)
 {
     int i;
     if (c == NULL)
         return;
     c->rm = rm;
-    memcpy(c->soles, soles, sizeof c->soles);
-    c->yaw_master = yaw_master;
-    memcpy(c->hands, hands, sizeof c->hands);
+    memcpy(c->limbs, limbs, sizeof c->limbs);
     for (i = 0; i < BK_IK_CACHE_JOINTS; ++i)
         c->q[i] = q[bk_ik_joints[i]];
     c->flags = flags;

@@ -2,11 +2,13 @@
  *
  * Standing, the stand behaviour holds one pose: the six limb targets, and so the leg and arm
  * IK's inputs, repeat frame after frame (issue 25: 288 of 330 standing frames of a SIL run
- * sent identical commands), and the IK was half of a standing frame's cost. The IK is a pure
- * function of (robot model, both sole poses, yaw master, both hand targets): when all of them
- * are bit for bit those of the last call, its joints, flags and yaw residual are too, so they
- * are copied instead of recomputed (the result is bit-identical, by construction). Bits, not
- * values, are compared (memcmp): -0 and +0 or two NaNs only cost a recomputation.
+ * sent identical commands), and the IK was half of a standing frame's cost. Standing, the IK
+ * (left foot as yaw master) is a pure function of the robot model and the six limb targets
+ * (the sole poses are formed from them): when both are bit for bit those of the last call,
+ * its joints, flags and yaw residual are too, so they are copied instead of recomputed (the
+ * result is bit-identical, by construction). Bits, not values, are compared (memcmp): -0 and
+ * +0 or two NaNs only cost a recomputation. Not used while a motion runs (the COM balancer
+ * turns the soles every frame: the inputs never repeat).
  * Caller-owned state, no heap. */
 #ifndef BK_IK_CACHE_H
 #define BK_IK_CACHE_H
@@ -14,6 +16,7 @@
 #include <stdint.h>
 
 #include "bk_kinematics.h"
+#include "bk_limb.h"
 
 /* The joints the IK writes: HipYawPitch, both legs, both arms (not head, wrists, hands). */
 #define BK_IK_CACHE_JOINTS 19
@@ -22,9 +25,7 @@ typedef struct {
     int valid;
     /* inputs */
     const bk_robot_model *rm;
-    bk_pose soles[2];
-    int yaw_master;
-    bk_vec3 hands[2];
+    bk_vec3 limbs[BK_NUM_LIMBS]; /* bk_limb.h */
     /* outputs */
     bk_real q[BK_IK_CACHE_JOINTS];
     uint32_t flags;
@@ -36,13 +37,13 @@ void bk_ik_cache_reset(bk_ik_cache *c);
 /* 1 when the inputs are those of the last bk_ik_cache_store: q's IK joints, *flags and
  * *yaw_residual_rad (may be NULL) are then set to the stored result. 0 otherwise (nothing
  * written). */
-int bk_ik_cache_lookup(const bk_ik_cache *c, const bk_robot_model *rm, const bk_pose soles[2],
-                       int yaw_master, const bk_vec3 hands[2], bk_real q[BK_NUM_JOINTS],
+int bk_ik_cache_lookup(const bk_ik_cache *c, const bk_robot_model *rm,
+                       const bk_vec3 limbs[BK_NUM_LIMBS], bk_real q[BK_NUM_JOINTS],
                        uint32_t *flags, bk_real *yaw_residual_rad);
 
 /* Remember the inputs and the result (q after the IK). */
-void bk_ik_cache_store(bk_ik_cache *c, const bk_robot_model *rm, const bk_pose soles[2],
-                       int yaw_master, const bk_vec3 hands[2], const bk_real q[BK_NUM_JOINTS],
+void bk_ik_cache_store(bk_ik_cache *c, const bk_robot_model *rm,
+                       const bk_vec3 limbs[BK_NUM_LIMBS], const bk_real q[BK_NUM_JOINTS],
                        uint32_t flags, bk_real yaw_residual_rad);
 
 #endif /* BK_IK_CACHE_H */
