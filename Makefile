@@ -37,6 +37,13 @@ CFLAGS_host := $(OPT) $(FP)
 CFLAGS_asan := -O1 -g $(FP) -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 CFLAGS_nao-v5 := $(OPT) $(FP) -m32 -march=bonnell -mtune=bonnell -mfpmath=sse
 CFLAGS_nao-v6 := $(OPT) $(FP) -march=silvermont -mtune=silvermont
+# The engine's own objects (not the asan build's): -O3 (issue 25: V6 17,069 -> ~15,700
+# instructions per kick frame, the commands bit-identical: `make bench-engine-dump`), and
+# -fno-math-errno (the engine never reads errno: sqrtf is one instruction, no wrapper call).
+ENGINE_OPT := -O3 -fno-math-errno
+ENGINE_OPT_host := $(ENGINE_OPT)
+ENGINE_OPT_nao-v5 := $(ENGINE_OPT)
+ENGINE_OPT_nao-v6 := $(ENGINE_OPT)
 LDFLAGS_asan := -fsanitize=address,undefined
 LDFLAGS_nao-v5 := -m32
 VARIANTS := host asan nao-v5 nao-v6
@@ -49,7 +56,7 @@ LOADER_WARN := -std=c99 -Wall -Wextra -Wpedantic -Wshadow -Werror -D_POSIX_C_SOU
 define variant_rules
 $(BUILD)/$(1)/engine/%.o: $(ENGINE_DIR)/%.c $(ENGINE_HDR) | $(DEPS_STAMP)
 	@mkdir -p $$(@D)
-	$$(CC) $$(ENGINE_WARN) $$(CFLAGS_$(1)) -c $$< -o $$@
+	$$(CC) $$(ENGINE_WARN) $$(CFLAGS_$(1)) $$(ENGINE_OPT_$(1)) -c $$< -o $$@
 $(BUILD)/$(1)/libbezkick.a: $(patsubst $(ENGINE_DIR)/%.c,$(BUILD)/$(1)/engine/%.o,$(ENGINE_SRC))
 	@rm -f $$@
 	$$(AR) rcs $$@ $$^

@@ -27,6 +27,8 @@ CFLAGS_fixed-asan := -O1 -g $(FIXED_DEFS) -fsanitize=address,undefined -fno-sani
 LDFLAGS_fixed-32 := -m32
 LDFLAGS_fixed-asan := -fsanitize=address,undefined
 FIXED_ENGINE_FLAGS := -mgeneral-regs-only
+ENGINE_OPT_fixed := -O3
+ENGINE_OPT_fixed-32 := -O3
 FIXED_LIBS := -llibfixmath
 LIBFIXMATH_A_fixed := /usr/lib/x86_64-linux-gnu/liblibfixmath.a
 LIBFIXMATH_A_fixed-32 := /usr/lib/i386-linux-gnu/liblibfixmath.a
@@ -34,7 +36,7 @@ LIBFIXMATH_A_fixed-32 := /usr/lib/i386-linux-gnu/liblibfixmath.a
 define fixed_rules
 $(BUILD)/$(1)/engine/%.o: $(ENGINE_DIR)/%.c $(ENGINE_HDR) | $(DEPS_STAMP)
 	@mkdir -p $$(@D)
-	$$(CC) $$(ENGINE_WARN) $$(CFLAGS_$(1)) $$(FIXED_ENGINE_FLAGS) -c $$< -o $$@
+	$$(CC) $$(ENGINE_WARN) $$(CFLAGS_$(1)) $$(FIXED_ENGINE_FLAGS) $$(ENGINE_OPT_$(1)) -c $$< -o $$@
 $(BUILD)/$(1)/libbezkick.a: $(patsubst $(ENGINE_DIR)/%.c,$(BUILD)/$(1)/engine/%.o,$(ENGINE_SRC))
 	@rm -f $$@
 	$$(AR) rcs $$@ $$^
