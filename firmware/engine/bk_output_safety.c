@@ -129,8 +129,9 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
         flags |= BK_SAFETY_JOINT_LIMIT;
         o->clamped_joints += (uint32_t)clamped;
     }
-    /* Rule 5: a joint starts from where the servo is, once that is known. */
-    for (j = 0; j < BK_NUM_JOINTS; ++j) {
+    /* Rule 5: a joint starts from where the servo is, once that is known (after the first
+     * frames no joint is new: the loop is skipped). */
+    for (j = 0; (known & ~o->started) != 0 && j < BK_NUM_JOINTS; ++j) {
         uint32_t bit = (uint32_t)1 << j;
         if (!(o->started & bit) && (known & bit)) {
             o->prev[j] = bk_clamp(meas[j], rm->joint_min[j], rm->joint_max[j]);

@@ -2,6 +2,7 @@
 #include "bk_stand.h"
 
 #include <stddef.h>
+#include <string.h>
 
 const int bk_stand_free_joints[BK_STAND_NUM_FREE] = {BK_J_HEAD_YAW,   BK_J_HEAD_PITCH,
                                                      BK_J_L_WRIST_YAW, BK_J_R_WRIST_YAW,
@@ -60,19 +61,18 @@ int bk_stand_settled(const bk_stand *s)
     return s->t_s >= s->duration_s;
 }
 
+/* Head 0.5, hands 0.3, legs (HipYawPitch included) 1.0 running / 0.8 standing, arms and
+ * wrists 0.6 / 0.4; as two tables copied whole (issue 25: the per-joint decisions were 200
+ * instructions a frame). */
+#define BK_STIFF_ROW(leg, arm)                                                               \
+    {BK_R(0.5), BK_R(0.5), arm, arm, arm, arm, arm, leg, leg, leg, leg, leg, leg, leg, leg,  \
+     leg, leg, leg, arm, arm, arm, arm, arm, BK_R(0.3), BK_R(0.3)}
+static const bk_real bk_stand_stiffness_table[2][BK_NUM_JOINTS] = {
+    BK_STIFF_ROW(BK_R(0.8), BK_R(0.4)), /* standing */
+    BK_STIFF_ROW(BK_R(1.0), BK_R(0.6)), /* running */
+};
+
 void bk_stand_stiffness(int running, bk_real stiffness[BK_NUM_JOINTS])
 {
-    int j;
-    for (j = 0; j < BK_NUM_JOINTS; ++j) {
-        bk_real v;
-        if (j == BK_J_HEAD_YAW || j == BK_J_HEAD_PITCH)
-            v = BK_R(0.5);
-        else if (j == BK_J_L_HAND || j == BK_J_R_HAND)
-            v = BK_R(0.3);
-        else if ((j >= BK_J_HIP_YAW_PITCH && j <= BK_J_R_ANKLE_ROLL))
-            v = running ? BK_R(1.0) : BK_R(0.8);
-        else
-            v = running ? BK_R(0.6) : BK_R(0.4);
-        stiffness[j] = v;
-    }
+    memcpy(stiffness, bk_stand_stiffness_table[running ? 1 : 0], sizeof bk_stand_stiffness_table[0]);
 }
