@@ -302,7 +302,13 @@ static inline bk_real bk_asin(bk_real a) { return asinf(bk_clamp(a, BK_R(-1.0), 
  * some libcs) and meaningful for fixed point too. NaN fails both comparisons. */
 static inline int bk_is_sane(bk_real v)
 {
+#if BK_REAL_IS_FIXED
     return v >= -BK_REAL_SANE_MAX && v <= BK_REAL_SANE_MAX;
+#else
+    /* The same truth for every float (NaN: fabsf(NaN) <= max is false), one comparison: a
+     * frame makes ~1,000 of these checks (issue 25: 1k instructions a frame, 6 %). */
+    return fabsf(v) <= BK_REAL_SANE_MAX;
+#endif
 }
 
 /* Wrap an angle into [-pi, pi). */
