@@ -39,8 +39,9 @@ CFLAGS_nao-v5 := $(OPT) $(FP) -m32 -march=bonnell -mtune=bonnell -mfpmath=sse
 CFLAGS_nao-v6 := $(OPT) $(FP) -march=silvermont -mtune=silvermont
 # The engine's own objects (not the asan build's): -O3 (issue 25: V6 17,069 -> ~15,700
 # instructions per kick frame, the commands bit-identical: `make bench-engine-dump`), and
-# -fno-math-errno (the engine never reads errno: sqrtf is one instruction, no wrapper call).
-ENGINE_OPT := -O3 -fno-math-errno
+# -fno-math-errno (the engine never reads errno: sqrtf is one instruction, no wrapper call),
+# -fno-plt (libm called through the GOT directly).
+ENGINE_OPT := -O3 -fno-math-errno -fno-plt
 ENGINE_OPT_host := $(ENGINE_OPT)
 ENGINE_OPT_nao-v5 := $(ENGINE_OPT)
 ENGINE_OPT_nao-v6 := $(ENGINE_OPT)
