@@ -192,6 +192,7 @@ int main(int argc, char **argv)
         return EXIT_RUNTIME;
     }
     bk_rt_attach(rt, bus);
+    bk_bus_skip_own(bus, rt->instance_id); /* its own command / status echoes: not decoded */
 
     memset(&sa, 0, sizeof sa);
     sigemptyset(&sa.sa_mask);

@@ -85,8 +85,36 @@ static int msg_finite(int channel, const bk_bus_msg *m)
     }
 }
 
+void bk_bus_skip_own(bk_bus *b, int64_t instance_id)
+{
+    if (b != NULL)
+        b->own_instance = instance_id;
+}
+
+uint64_t bk_bus_own_echoes(const bk_bus *b) { return b != NULL ? b->own_echoes : 0; }
+
+int bk_bus_is_own(bk_bus *b, int channel, const bk_bus_msg *m)
+{
+    int64_t id;
+    if (b->own_instance == 0)
+        return 0;
+    if (channel == BK_BUS_COMMAND)
+        id = m->command.instance_id;
+    else if (channel == BK_BUS_STATUS)
+        id = m->status.instance_id;
+    else
+        return 0;
+    if (id != b->own_instance)
+        return 0;
+    b->own_echoes++;
+    b->handled++;
+    return 1;
+}
+
 void bk_bus_deliver(bk_bus *b, int channel, const bk_bus_msg *m)
 {
+    if (bk_bus_is_own(b, channel, m))
+        return; /* our own echo (DDS; LCM skips it before decoding) */
     /* Sensor frames pass with NaN / inf values: the engine judges each sensor on its own
      * (firmware/engine/bk_sensor_health.h), so one bad gyro value does not cost the frame's
      * 25 good encoders. Every other channel is dropped here. */

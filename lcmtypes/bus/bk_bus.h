@@ -72,6 +72,16 @@ int bk_bus_publish_status(bk_bus *b, const bezkick_engine_status_t *m);
  * when interrupted by a signal (errno EINTR). */
 int bk_bus_wait(bk_bus *b, int timeout_ms);
 
+/* Skip this firmware's own echoes: BEZKICK_COMMAND and BEZKICK_STATUS packets whose
+ * instance_id is instance_id (not 0) are counted and not handed to a handler. A firmware
+ * listens on its own output channels only to notice another instance there (issue 25:
+ * decoding its own command and status echoes cost 1.75k instructions a frame). LCM compares
+ * the id's bytes in the packet and never decodes it; DDS (Cyclone has already deserialised the
+ * sample) skips the checks and the handler. 0 switches the skipping off. */
+void bk_bus_skip_own(bk_bus *b, int64_t instance_id);
+/* Own echoes skipped since the bus was opened. */
+uint64_t bk_bus_own_echoes(const bk_bus *b);
+
 /* Messages lost before they could be decoded, since the bus was opened: LCM, what the kernel
  * dropped on this process's UDP sockets (receive buffer full); DDS, samples lost or rejected
  * by the readers (history full). Reads /proc on LCM: call it about once a second. */

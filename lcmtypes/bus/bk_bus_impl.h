@@ -15,7 +15,10 @@ struct bk_bus {
     int handled; /* messages (drops included) dispatched during the current bk_bus_wait */
     struct bk_bus_lcm *lcm;
     struct bk_bus_dds *dds;
+    int64_t own_instance; /* bk_bus_skip_own (0: off) */
+    uint64_t own_echoes;
 };
+
 
 /* One decoded message of any channel, as the lcm-gen struct. */
 typedef union {
@@ -25,6 +28,8 @@ typedef union {
     bezkick_engine_status_t status;
 } bk_bus_msg;
 
+/* Is this decoded COMMAND / STATUS one of our own (bk_bus_skip_own)? Counts it. */
+int bk_bus_is_own(bk_bus *b, int channel, const bk_bus_msg *m);
 /* Is the channel subscribed (a handler set)? */
 int bk_bus_wants(const bk_bus *b, int channel);
 /* A decoded message: dropped as non-finite or handed to its handler. Counts as handled. */

@@ -42,7 +42,55 @@ struct bk_bus_lcm {
     lcm_subscription_t *sub[BK_BUS_NUM_CHANNELS];
     chan_ctx ctx[BK_BUS_NUM_CHANNELS];
     int size[BK_BUS_NUM_CHANNELS]; /* the one valid encoded size per channel, bytes */
+    /* COMMAND / STATUS: the byte offset of instance_id in the encoding (-1: not found) and the
+     * type's fingerprint (the first 8 bytes), for bk_bus_skip_own's check before decoding. */
+    int id_offset[BK_BUS_NUM_CHANNELS];
+    uint8_t fingerprint[BK_BUS_NUM_CHANNELS][8];
 };
+
+/* Where instance_id lies in the channel's encoding: encode a message whose id is a marker and
+ * find the marker's bytes (the encoding is fixed-size, so the offset is the same for every
+ * packet; found at open, so a field added before it moves it with no code change). */
+static void find_id_offset(struct bk_bus_lcm *l, int channel)
+{
+    static const uint8_t marker[8] = {0x5a, 0x17, 0xc3, 0x9e, 0x42, 0xb8, 0x6d, 0x01};
+    uint8_t buf[BK_BUS_LCM_BUF];
+    bk_bus_msg m;
+    int n, i, found = -1;
+    memset(&m, 0, sizeof m);
+    l->id_offset[channel] = -1;
+    if (channel == BK_BUS_COMMAND)
+        m.command.instance_id = (int64_t)0x5a17c39e42b86d01LL;
+    else if (channel == BK_BUS_STATUS)
+        m.status.instance_id = (int64_t)0x5a17c39e42b86d01LL;
+    else
+        return;
+    n = channel == BK_BUS_COMMAND ? bezkick_joint_command_t_encode(buf, 0, sizeof buf, &m.command)
+                                  : bezkick_engine_status_t_encode(buf, 0, sizeof buf, &m.status);
+    if (n != l->size[channel] || n < 8)
+        return;
+    memcpy(l->fingerprint[channel], buf, 8);
+    for (i = 8; i + 8 <= n; ++i)
+        if (memcmp(buf + i, marker, 8) == 0) {
+            if (found >= 0)
+                return; /* not unique: never skip */
+            found = i;
+        }
+    l->id_offset[channel] = found;
+}
+
+/* An own echo, told from its bytes (LCM encodes big-endian). */
+static int raw_is_own(const bk_bus *b, const struct bk_bus_lcm *l, int channel, const uint8_t *data)
+{
+    uint64_t id = 0;
+    int i, off = l->id_offset[channel];
+    if (b->own_instance == 0 || off < 0 || (channel != BK_BUS_COMMAND && channel != BK_BUS_STATUS) ||
+        memcmp(data, l->fingerprint[channel], 8) != 0)
+        return 0;
+    for (i = 0; i < 8; ++i)
+        id = id << 8 | data[off + i];
+    return id == (uint64_t)b->own_instance;
+}
 
 static int encoded_size(int channel, const void *m)
 {
@@ -93,6 +141,11 @@ void bk_bus_lcm_accept(bk_bus *b, int channel, const void *data, uint32_t len)
         bk_bus_drop(b, channel, BK_BUS_DROP_UNDECODABLE);
         return;
     }
+    if (raw_is_own(b, l, channel, data)) {
+        b->own_echoes++; /* our own echo: not decoded (bk_bus_skip_own) */
+        b->handled++;
+        return;
+    }
     memset(&m, 0, sizeof m);
     n = decode(channel, data, (int)len, &m);
     if (n != l->size[channel]) { /* wrong fingerprint or short read */
@@ -127,6 +180,7 @@ int bk_bus_lcm_open(bk_bus *b, const bk_bus_config *cfg, char *err, size_t errle
             free(l);
             return -1;
         }
+        find_id_offset(l, ch);
     }
     /* NULL lets LCM use $LCM_DEFAULT_URL or its built-in default. */
     l->lcm = lcm_create(cfg->lcm_url);

@@ -319,6 +319,74 @@ static void test_non_finite_dds(void **state)
     non_finite(BK_BUS_DDS);
 }
 
+/* bk_bus_skip_own (issue 25): a firmware's own command and status echoes (its instance_id)
+ * reach no handler and are counted; another instance's, and an id of 0, still arrive. On LCM
+ * the own packets are told from their bytes, never decoded; on DDS after Cyclone's decode. */
+static void own_echoes(bk_bus_transport t)
+{
+    rx *r = calloc(1, sizeof *r);
+    bk_bus *b = open_all(t, r);
+    bezkick_joint_command_t c;
+    bezkick_engine_status_t st;
+    const int64_t self = (int64_t)0x1122334455667788LL, other = self + 1;
+    int64_t end = now_ms() + 5000;
+    int i;
+    assert_non_null(r);
+    /* Discovery (DDS): wait until a command gets through. */
+    while (r->got[BK_BUS_COMMAND] == 0 && now_ms() < end) {
+        fill_command(&c);
+        bk_bus_publish_command(b, &c);
+        bk_bus_wait(b, 50);
+    }
+    end = now_ms() + 300; /* drain the discovery repeats still in flight */
+    while (now_ms() < end)
+        assert_true(bk_bus_wait(b, 20) >= 0);
+    memset(r, 0, sizeof *r);
+    bk_bus_skip_own(b, self);
+    assert_int_equal(bk_bus_own_echoes(b), 0);
+    for (i = 0; i < 20; ++i) {
+        int64_t sent_before = (int64_t)bk_bus_own_echoes(b) + total(r);
+        fill_command(&c);
+        fill_status(&st);
+        c.instance_id = (i % 3 == 0) ? other : self;
+        st.instance_id = (i % 3 == 1) ? 0 : self;
+        bk_bus_publish_command(b, &c);
+        bk_bus_publish_status(b, &st);
+        end = now_ms() + 3000;
+        while ((int64_t)bk_bus_own_echoes(b) + total(r) < sent_before + 2 && now_ms() < end)
+            assert_true(bk_bus_wait(b, 20) >= 0);
+    }
+    /* commands: 7 of 20 from the other instance; statuses: 7 with id 0 */
+    assert_int_equal(r->got[BK_BUS_COMMAND], 7);
+    assert_int_equal(r->got[BK_BUS_STATUS], 7);
+    assert_int_equal(bk_bus_own_echoes(b), 26);
+    assert_true(r->command.instance_id == other);
+    assert_true(r->status.instance_id == 0);
+    bk_bus_skip_own(b, 0); /* off: every packet arrives again */
+    fill_command(&c);
+    c.instance_id = self;
+    bk_bus_publish_command(b, &c);
+    end = now_ms() + 3000;
+    while (r->got[BK_BUS_COMMAND] < 8 && now_ms() < end)
+        assert_true(bk_bus_wait(b, 20) >= 0);
+    assert_int_equal(r->got[BK_BUS_COMMAND], 8);
+    assert_int_equal(bk_bus_own_echoes(b), 26);
+    bk_bus_close(b);
+    free(r);
+}
+
+static void test_own_echoes_lcm(void **state)
+{
+    (void)state;
+    own_echoes(BK_BUS_LCM);
+}
+
+static void test_own_echoes_dds(void **state)
+{
+    (void)state;
+    own_echoes(BK_BUS_DDS);
+}
+
 static const char *const lcm_channels[BK_BUS_NUM_CHANNELS] = {
     "BEZKICK_SENSORS", "BEZKICK_COMMAND", "BEZKICK_KICK_REQUEST", "BEZKICK_STATUS"};
 
@@ -584,6 +652,8 @@ int main(void)
         cmocka_unit_test(test_roundtrip_lcm),
         cmocka_unit_test(test_non_finite_lcm),
         cmocka_unit_test(test_garbage_lcm),
+        cmocka_unit_test(test_own_echoes_lcm),
+        cmocka_unit_test(test_own_echoes_dds),
         cmocka_unit_test(test_roundtrip_dds),
         cmocka_unit_test(test_non_finite_dds),
     };
