@@ -22,6 +22,8 @@
  *   --spoof             forged frames between the real ones: sequence + 10^12 with a far
  *                       timestamp, INT64_MAX / INT64_MIN sequence and timestamp: all dropped
  *                       and counted, no real frame lost, no watchdog trip, no resync
+ *   --rtt FILE          write "frames median p99 max" of the robot-side round trip (us, from
+ *                       the sensor frame's publish to its command's arrival here) to FILE
  *   --transport lcm|dds, --motions DIR, --robot NAME
  * Exit 0 when every check passed, 1 otherwise (the reason on stderr). */
 #define _POSIX_C_SOURCE 200809L
@@ -55,7 +57,10 @@ typedef struct {
     int drops[BK_BUS_NUM_CHANNELS][BK_BUS_NUM_DROP_REASONS];
     int extra_commands; /* commands that answer nothing we sent, or a second answer */
     int64_t expect_seq;
+    int64_t cmd_at_us; /* CLOCK_MONOTONIC when the awaited command arrived */
 } robot;
+
+static int64_t now_us(void);
 
 static void on_command(void *c, const bezkick_joint_command_t *m)
 {
@@ -67,6 +72,7 @@ static void on_command(void *c, const bezkick_joint_command_t *m)
         return;
     }
     r->last_cmd = *m;
+    r->cmd_at_us = now_us();
     r->new_cmd = 1;
     r->n_cmd++;
 }
@@ -83,6 +89,12 @@ static void on_drop(void *c, int ch, int reason)
 {
     robot *r = c;
     r->drops[ch][reason]++;
+}
+
+static int cmp_i64(const void *a, const void *b)
+{
+    const int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+    return (x > y) - (x < y);
 }
 
 static int64_t now_us(void)
@@ -214,13 +226,15 @@ int main(int argc, char **argv)
     int period_ms = 0, no_offline = 0, hup_at = 0, hup_pid = 0, hup_seen = 0;
     int frames = 200, kick_at = 0, stall_at = 0, stall_ms = 0, garbage = 0, wait_only = 0;
     int flood = 0, spoof = 0, flood_sent = 0, spoof_sent = 0;
-    const char *record = NULL, *motions = "motions", *robot_name = "nao_v5", *motion = "kick_forward";
+    const char *record = NULL, *rtt_path = NULL, *motions = "motions", *robot_name = "nao_v5", *motion = "kick_forward";
     float ball[3] = {0.16f, -0.05f, -0.1925f}, dir = 0.0f;
     int foot = 1, i, errors = 0, k;
     static bezkick_sensor_frame_t sent[MAX_FRAMES];
     static bezkick_joint_command_t got[MAX_FRAMES];
     static int kick_before[MAX_FRAMES];
     static int restart_before[MAX_FRAMES]; /* a stall past the watchdog came before it */
+    static int64_t rtt_us[MAX_FRAMES];     /* publish to command arrival, per answered frame */
+    int64_t sent_at_us = 0;
     int n_sent = 0;
     char err[512];
     bk_bus *bus;
@@ -248,6 +262,7 @@ int main(int argc, char **argv)
         else if (strcmp(a, "--stall-at") == 0) stall_at = atoi(v);
         else if (strcmp(a, "--stall-ms") == 0) stall_ms = atoi(v);
         else if (strcmp(a, "--record") == 0) record = v;
+        else if (strcmp(a, "--rtt") == 0) rtt_path = v;
         else if (strcmp(a, "--motions") == 0) motions = v;
         else if (strcmp(a, "--robot") == 0) robot_name = v;
         else if (strcmp(a, "--motion") == 0) motion = v;
@@ -384,6 +399,7 @@ int main(int argc, char **argv)
         r->expect_seq = seq;
         r->new_cmd = 0;
         r->new_status = 0;
+        sent_at_us = now_us();
         bk_bus_publish_sensors(bus, &f);
         PUMP_UNTIL(bus, r->new_cmd && r->new_status && r->st.sequence == seq, 2000);
         answered = r->new_cmd;
@@ -393,6 +409,7 @@ int main(int argc, char **argv)
         }
         sent[n_sent] = f;
         got[n_sent] = r->last_cmd;
+        rtt_us[n_sent] = r->cmd_at_us - sent_at_us;
         n_sent++;
         if (period_ms > 0)
             PUMP_UNTIL(bus, 0, period_ms);
@@ -576,6 +593,15 @@ int main(int argc, char **argv)
                 fprintf(fp, " %a", (double)got[i].joint_stiffness[j]);
             fprintf(fp, "\n");
         }
+        fclose(fp);
+    }
+    if (rtt_path && n_sent > 0) {
+        FILE *fp = fopen(rtt_path, "w");
+        if (!fp)
+            return fail("cannot write %s", rtt_path);
+        qsort(rtt_us, (size_t)n_sent, sizeof rtt_us[0], cmp_i64);
+        fprintf(fp, "%d %lld %lld %lld\n", n_sent, (long long)rtt_us[n_sent / 2],
+                (long long)rtt_us[(size_t)n_sent * 99 / 100], (long long)rtt_us[n_sent - 1]);
         fclose(fp);
     }
     bk_bus_close(bus);
