@@ -405,12 +405,39 @@ def run_batch_on(runner_name, specs, out_dir, transport="lcm", sim_bin=None, fir
         if progress:
             progress(n_done[0], len(trials), r)
 
-    runner = make_runner(runner_name, jobs, address)
+    runner = _shared_runner(runner_name, jobs, address)
     try:
         runner.map(trials, os.path.join(out_dir, "campaign"), trial_timeout_s, done)
-    finally:
-        runner.close()
+    except BaseException:
+        _close_shared()  # stopped or broken: no cluster left behind
+        raise
     return results
+
+
+_SHARED = {}
+
+
+def _shared_runner(runner_name, jobs, address):
+    """One runner for all the batches of a process (make experiments runs dozens: a Ray cluster
+    started per batch would cost seconds each); stopped when the process exits."""
+    key = (runner_name, address)
+    r = _SHARED.get(key)
+    if r is None or getattr(r, "jobs_", None) != jobs:
+        if r is not None:
+            r.close()
+        r = make_runner(runner_name, jobs, address)
+        r.jobs_ = jobs
+        _SHARED[key] = r
+        if len(_SHARED) == 1:
+            import atexit
+            atexit.register(_close_shared)
+    return r
+
+
+def _close_shared():
+    for r in list(_SHARED.values()):
+        r.close()
+    _SHARED.clear()
 
 
 # --------------------------------------------------------------------------- CLI
