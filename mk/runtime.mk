@@ -6,7 +6,10 @@
 # exist first.
 
 GEN := $(BUILD)/gen
-LCM_TYPES := $(sort $(wildcard lcmtypes/*.lcm))
+# Every message of lcmtypes/ (lcm-python, ros2-msgs); the bus (both transports, bezkickd) carries
+# all but lola_status_t, which only bezkick-lola publishes, on LCM (mk/runtime_lola.mk).
+LCM_ALL_TYPES := $(sort $(wildcard lcmtypes/*.lcm))
+LCM_TYPES := $(filter-out lcmtypes/lola_status_t.lcm,$(LCM_ALL_TYPES))
 LCM_GEN_DIR := $(GEN)/lcm
 LCM_GEN_C := $(patsubst lcmtypes/%.lcm,$(LCM_GEN_DIR)/bezkick_%.c,$(LCM_TYPES))
 LCM_GEN_STAMP := $(LCM_GEN_DIR)/.stamp
@@ -93,9 +96,10 @@ $(BUILD)/$(1)/bin/bezkickd: $(BUILD)/$(1)/runtime/bezkickd.o $(BUILD)/$(1)/libbe
 	  $(BUILD)/$(1)/libbezkick_loader.a $(BUILD)/$(1)/libbezkick.a $(BUILD)/$(1)/libbezkick_bus.a
 	@mkdir -p $$(@D)
 	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(BUS_LIBS) -lcjson -lm -o $$@
-$(BUILD)/$(1)/bin/bezkick-kick: $(BUILD)/$(1)/runtime/bezkick_kick.o $(BUILD)/$(1)/libbezkick_bus.a
+$(BUILD)/$(1)/bin/bezkick-kick: $(BUILD)/$(1)/runtime/bezkick_kick.o $(BUILD)/$(1)/libbezkick_loader.a \
+	  $(BUILD)/$(1)/libbezkick.a $(BUILD)/$(1)/libbezkick_bus.a
 	@mkdir -p $$(@D)
-	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(BUS_LIBS) -lm -o $$@
+	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(BUS_LIBS) -lcjson -lm -o $$@
 endef
 $(foreach v,host asan nao-v6,$(eval $(call rt_rules,$(v))))
 
@@ -133,6 +137,14 @@ check-runtime-stream: $(BUILD)/asan/rt/test_rt_stream
 	env $(RT_ASAN_ENV) $<
 CHECK_TARGETS += check-runtime-stream
 
+# The latency statistics (issue 25: bounded cost, once-a-second summary), under ASan+UBSan.
+$(BUILD)/asan/rt/test_rt_latency: $(RT_TEST_DIR)/test_rt_latency.c $(BUILD)/asan/libbezkick_runtime.a
+	@mkdir -p $(@D)
+	$(CC) $(RT_CFLAGS) -I$(RT_DIR) $(CFLAGS_asan) $< $(BUILD)/asan/libbezkick_runtime.a $(LDFLAGS_asan) -lcmocka -o $@
+check-runtime-latency: $(BUILD)/asan/rt/test_rt_latency
+	env $(RT_ASAN_ENV) $<
+CHECK_TARGETS += check-runtime-latency
+
 # --version, --help and refusal of unknown arguments for every program and tool.
 check-cli: all
 	@BUILD=$(BUILD) $(RT_TEST_DIR)/cli_test.sh
@@ -166,19 +178,19 @@ check-runtime-foreign-dds: peer-venv $(BIN)/nao_sim
 check-runtime-second check-runtime-restart check-runtime-update: $(BIN)/nao_sim
 check-runtime-ros2: peer-venv $(BIN)/nao_sim $(BUILD)/rt/dds_capture $(ROS2_STAMP)
 
-# The ROS 2 message package (generated like the IDL; build/gen/ros2/bezkick).
-ROS2_DIR := $(GEN)/ros2/bezkick
+# The ROS 2 message package (generated like the IDL; build/gen/ros2/bezkick_msgs).
+ROS2_DIR := $(GEN)/ros2/bezkick_msgs
 ROS2_STAMP := $(ROS2_DIR)/.stamp
-$(ROS2_STAMP): $(LCM_TYPES) tools/lcm2idl.py | $(DEPS_STAMP)
+$(ROS2_STAMP): $(LCM_ALL_TYPES) tools/lcm2idl.py | $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	$(PYTHON) tools/lcm2idl.py $(LCM_TYPES) --ros2 $(ROS2_DIR)
+	$(PYTHON) tools/lcm2idl.py $(LCM_ALL_TYPES) --ros2 $(ROS2_DIR)
 	@touch $@
 ros2-msgs: $(ROS2_STAMP)
 # lcm-gen's Python types (for tools/kick_client.py and other Python LCM clients).
 LCM_PY_STAMP := $(GEN)/lcm-py/.stamp
-$(LCM_PY_STAMP): $(LCM_TYPES) | $(DEPS_STAMP)
+$(LCM_PY_STAMP): $(LCM_ALL_TYPES) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	lcm-gen -p --ppath $(@D) $(LCM_TYPES)
+	lcm-gen -p --ppath $(@D) $(LCM_ALL_TYPES)
 	@touch $@
 lcm-python: $(LCM_PY_STAMP)
 ALL_TARGETS += lcm-python
@@ -194,7 +206,7 @@ $(addprefix check-runtime-,$(RT_SCENARIOS)): check-runtime-%: $(RT_TEST_DEPS)
 	tools/netns-run.sh env $(RT_ASAN_ENV) BUILD=$(BUILD) $(RT_TEST_DIR)/daemon_test.sh $(subst -,_,$*)
 CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
 
-.PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
+.PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-latency check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
 
 # ---------------------------------------------------------------------------- bench
 bench-latency: $(BUILD)/host/bin/bezkickd $(BUILD)/rt/rt_robot
