@@ -324,7 +324,9 @@ def run_probe(targets, work, kw, along=range(-20, 41, 10), across=range(-40, 21,
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n\n")[0],
+                           exit_codes="0 done, 2 usage or a trial could not run")
     ap.add_argument("--only", choices=["table", "offset", "update"])
     ap.add_argument("--trials", type=int, help="SIL balls per table cell (default 10)")
     ap.add_argument("--feet", default=",".join(FEET))
@@ -356,6 +358,14 @@ def main(argv=None):
         return 0
     kw = {"jobs": a.jobs or sil_run.default_jobs()}
     sil_run.install_signal_handlers()
+    try:
+        return _run_main(a, kw, feet, targets)
+    except sil_run.SilError as e:
+        print("exp_region: %s" % e, file=sys.stderr)
+        return 2
+
+
+def _run_main(a, kw, feet, targets):
     if a.probe:
         kw["firmware_cmd"] = sil_run.firmware_argv(firmware_bin=os.path.join(a.probe, "bin", "bezkickd"))
         kw["motion_tool"] = os.path.join(a.probe, "bin", "bezkick-motion")
