@@ -1,5 +1,5 @@
 /* bench_engine.c - cost of bk_engine_step over the whole forward kick (a benchmark, not a
- * test). The kick: motions/kick_forward.json, right foot, planned ball (0.16, -0.045) m at
+ * test). The kick: motions/kick_forward.json, right foot, planned ball (0.175, -0.045) m at
  * 0.1 rad as in the golden test, both balancers on, sensors echoing the last command.
  *   bench_engine --time      many repetitions; median and 99th percentile ns per frame, and
  *                            sizeof(bk_engine)
@@ -49,7 +49,7 @@ static void start(bk_engine *e, bk_joint_command *cmd)
     req.motion = &g_kick;
     req.kicking_foot = BK_FOOT_RIGHT;
     req.use_ball = 1;
-    req.ball = bk_v3(bk_real_from_float(0.16f), bk_real_from_float(-0.045f), bk_real_from_float(-0.1925f));
+    req.ball = bk_v3(bk_real_from_float(0.175f), bk_real_from_float(-0.045f), bk_real_from_float(-0.1925f));
     req.direction_rad = bk_real_from_float(0.1f);
     req.com_balance = 1;
     req.gyro_balance = 1;
