@@ -852,13 +852,14 @@ static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swin
     r->ext[0] = back;
     r->ext[1] = BK_PLAN_REGION_FORWARD_M;
     r->ext[2] = r->ext[3] = BK_PLAN_REGION_SIDE_M;
-    if (!side_face(c) && bk_fabs(r->rot) <= BK_PLAN_TOE_MAX_TURN_RAD) {
-        /* The near-straight toe kick's measured box (bk_kick_planner.h); +v (left of the kick
-         * line) is inward for the right foot. */
-        r->ext[0] = BK_PLAN_TOE_BACK_M;
-        r->ext[1] = BK_PLAN_TOE_FORWARD_M;
-        r->ext[2] = c->kf == BK_FOOT_RIGHT ? BK_PLAN_TOE_INWARD_M : BK_PLAN_TOE_OUTWARD_M;
-        r->ext[3] = c->kf == BK_FOOT_RIGHT ? BK_PLAN_TOE_OUTWARD_M : BK_PLAN_TOE_INWARD_M;
+    if (c->m->region_forward_m > BK_R(0.0) &&
+        bk_fabs(r->rot) <= c->m->region_max_turn_rad) {
+        /* The box measured for this motion (its file's "region", bk_motion.h) near its
+         * unturned direction; +v (left of the kick line) is inward for the right foot. */
+        r->ext[0] = c->m->region_back_m;
+        r->ext[1] = c->m->region_forward_m;
+        r->ext[2] = c->kf == BK_FOOT_RIGHT ? c->m->region_inward_m : c->m->region_outward_m;
+        r->ext[3] = c->kf == BK_FOOT_RIGHT ? c->m->region_outward_m : c->m->region_inward_m;
     }
     if (shrink_box(c, r->theta, r->rot, r->s, r->shift, r->centre, r->ext) != 0)
         return BK_PLAN_REFUSE_DIRECTION; /* no ball can be kicked to theta */

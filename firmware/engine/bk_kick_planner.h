@@ -47,18 +47,9 @@
 #ifndef BK_PLAN_REGION_SIDE_M
 #define BK_PLAN_REGION_SIDE_M BK_R(0.02)
 #endif
-/* The toe kick turned by at most BK_PLAN_TOE_MAX_TURN_RAD (kick_long near straight ahead)
- * has its own box, measured in SIL (tools/exp_region.py's probe, docs/region.md "Probe":
- * kick_long, right foot, no perception noise, balls on a 10 mm grid around the centre at 0 and
- * +-15 deg): from 10 mm behind the centre to 40 mm beyond it and from 30 mm outward to 20 mm
- * inward of the kick line every ball went within 1.7 deg (0 deg: 3.2) of the target at
- * 4.2-5.7 m; 20 mm behind it rolled only 1.4-2.9 m, 40 mm outward at +15 deg it went 4.7-18 deg
- * off. (The default box reached 20 mm behind and only 15 mm beyond.) */
-#define BK_PLAN_TOE_MAX_TURN_RAD BK_R(0.2618) /* 15 deg */
-#define BK_PLAN_TOE_BACK_M BK_R(0.010)
-#define BK_PLAN_TOE_FORWARD_M BK_R(0.040)
-#define BK_PLAN_TOE_OUTWARD_M BK_R(0.030)
-#define BK_PLAN_TOE_INWARD_M BK_R(0.020)
+/* A motion file may carry its own box, measured in SIL ("region": bk_motion.h, used within
+ * its max_turn_deg of the unturned kick): kick_long's (docs/tuning.md "Region boxes from
+ * SIL"). */
 /* A clamp smaller than this (round-off, a grazing reach limit) changes nothing worth a flag. */
 #define BK_PLAN_CLAMP_REPORT_M BK_R(0.001)
 

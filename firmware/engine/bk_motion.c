@@ -107,6 +107,18 @@ int bk_motion_valid(const bk_motion *m)
         return 0;
     if (!bk_point_ok(BK_LIMB_LEFT_FOOT_POS, m->nominal_ball) || !bk_balance_params_valid(&m->balance))
         return 0;
+    {
+        /* the region block: finite, each extent in [0, 0.1] m, the turn in [0, pi/2] */
+        const bk_real r[4] = {m->region_back_m, m->region_forward_m, m->region_inward_m,
+                              m->region_outward_m};
+        int k;
+        for (k = 0; k < 4; ++k)
+            if (!bk_is_sane(r[k]) || r[k] < BK_R(0.0) || r[k] > BK_MOTION_MAX_REGION_M)
+                return 0;
+        if (!bk_is_sane(m->region_max_turn_rad) || m->region_max_turn_rad < BK_R(0.0) ||
+            m->region_max_turn_rad > BK_R(1.5708))
+            return 0;
+    }
     for (i = 0; i < m->num_phases; ++i) {
         const bk_phase *ph = &m->phases[i];
         if (!bk_name_ok(ph->name) || !(ph->duration_s >= BK_MIN_PHASE_DURATION_S) ||

@@ -40,7 +40,14 @@ typedef struct {
     int num_phases;       /* 1..BK_MAX_PHASES */
     bk_phase phases[BK_MAX_PHASES];
     bk_balance_params balance;
+    /* The kick region measured for this motion (motion file "region", optional): within
+     * region_max_turn_rad of its striking face's unturned direction the planner's box is
+     * back / forward along the kick line and inward / outward across it (m, foot-relative, so
+     * mirroring keeps them); 0 everywhere = the planner's default box. */
+    bk_real region_max_turn_rad, region_back_m, region_forward_m, region_inward_m, region_outward_m;
 } bk_motion;
+/* Upper bound of the region block's extents, m. */
+#define BK_MOTION_MAX_REGION_M BK_R(0.1)
 
 /* Mirror a motion for the other kicking foot: left and right limbs swapped, y of positions
  * negated, roll and yaw of rotations negated, stand cases swapped, nominal ball y negated.

@@ -508,11 +508,42 @@ static int bk_check_derived(bk_load_ctx *c, const bk_motion *m)
     return 0;
 }
 
+/* "region": the kick region measured for this motion (bk_motion.h), every key needed. */
+static int bk_parse_region(bk_load_ctx *c, const cJSON *v, bk_motion *m)
+{
+    static const char *const keys[] = {"max_turn_deg", "back_m", "forward_m", "inward_m",
+                                       "outward_m", NULL};
+    bk_real *dst[5];
+    const char *jp = "region";
+    const double max[5] = {90.0, 0.1, 0.1, 0.1, 0.1};
+    int i;
+    dst[0] = &m->region_max_turn_rad;
+    dst[1] = &m->region_back_m;
+    dst[2] = &m->region_forward_m;
+    dst[3] = &m->region_inward_m;
+    dst[4] = &m->region_outward_m;
+    if (bk_need_object(c, v, jp) != 0 || bk_check_keys(c, v, jp, keys) != 0)
+        return -1;
+    for (i = 0; i < 5; ++i) {
+        char p[BK_JPATH_LEN];
+        const cJSON *e = cJSON_GetObjectItemCaseSensitive(v, keys[i]);
+        double d;
+        snprintf(p, sizeof p, "region.%s", keys[i]);
+        if (e == NULL)
+            return bk_fail(c, p, "missing (the region block needs all of max_turn_deg, back_m, "
+                           "forward_m, inward_m, outward_m)");
+        if (bk_get_number(c, e, p, 0.0, max[i], i == 0 ? "deg" : "m", &d) != 0)
+            return -1;
+        *dst[i] = bk_real_from_double(i == 0 ? d * 3.14159265358979323846 / 180.0 : d);
+    }
+    return 0;
+}
+
 static int bk_parse_root(bk_load_ctx *c, const cJSON *root, bk_motion_file *mf)
 {
     static const char *const keys[] = {"$schema", "name", "description", "kicking_foot",
-                                       "nominal_ball", "balance", "phases", NULL};
-    const cJSON *sch, *name, *dsc, *foot, *ball, *bal, *phases;
+                                       "nominal_ball", "balance", "region", "phases", NULL};
+    const cJSON *sch, *name, *dsc, *foot, *ball, *bal, *reg, *phases;
     bk_motion *m = &mf->motion;
     int i, j, n, dyn_total = 0;
     char p[BK_JPATH_LEN];
@@ -525,6 +556,7 @@ static int bk_parse_root(bk_load_ctx *c, const cJSON *root, bk_motion_file *mf)
         bk_member(c, root, "", "kicking_foot", 1, &foot) != 0 ||
         bk_member(c, root, "", "nominal_ball", 1, &ball) != 0 ||
         bk_member(c, root, "", "balance", 0, &bal) != 0 ||
+        bk_member(c, root, "", "region", 0, &reg) != 0 ||
         bk_member(c, root, "", "phases", 1, &phases) != 0)
         return -1;
     if (sch != NULL && !cJSON_IsString(sch))
@@ -545,6 +577,10 @@ static int bk_parse_root(bk_load_ctx *c, const cJSON *root, bk_motion_file *mf)
         return -1;
     bk_balance_params_default(&m->balance);
     if (bal != NULL && bk_parse_balance(c, bal, &m->balance) != 0)
+        return -1;
+    m->region_max_turn_rad = m->region_back_m = m->region_forward_m = BK_R(0.0);
+    m->region_inward_m = m->region_outward_m = BK_R(0.0);
+    if (reg != NULL && bk_parse_region(c, reg, m) != 0)
         return -1;
     if (!cJSON_IsArray(phases))
         return bk_fail(c, "phases", "must be an array, not %s", bk_type_name(phases));

@@ -183,18 +183,17 @@ static void test_region_refusal_reasons(void **state)
     assert_int_equal(plan(&g_kick, bk_v3(0.10f, -0.05f, -0.19f), 0.0, p, &n, &info), BK_PLAN_REFUSED);
     assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_CLOSE);
     /* Too far ahead, too far to either side. */
-    assert_int_equal(plan(&g_kick, bk_v3(c.x + 0.05f, c.y, c.z), 0.0, p, &n, &info), BK_PLAN_REFUSED);
+    assert_int_equal(plan(&g_kick, bk_v3(c.x + 0.03f, c.y, c.z), 0.0, p, &n, &info), BK_PLAN_REFUSED);
     assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_FAR);
     assert_int_equal(plan(&g_kick, bk_v3(0.9f, -0.6f, -0.19f), 0.0, p, &n, &info), BK_PLAN_REFUSED);
     assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_FAR);
     assert_int_equal(plan(&g_kick, bk_v3(c.x, c.y + 0.03f, c.z), 0.0, p, &n, &info), BK_PLAN_REFUSED);
     assert_int_equal(info.refusal, BK_PLAN_REFUSE_SIDEWAYS);
-    assert_int_equal(plan(&g_kick, bk_v3(c.x, c.y - 0.04f, c.z), 0.0, p, &n, &info), BK_PLAN_REFUSED);
+    assert_int_equal(plan(&g_kick, bk_v3(c.x, c.y - 0.03f, c.z), 0.0, p, &n, &info), BK_PLAN_REFUSED);
     assert_int_equal(info.refusal, BK_PLAN_REFUSE_SIDEWAYS);
     /* The box edges themselves are inside. */
     assert_false(plan(&g_kick, bk_v3(c.x + 0.014f, c.y + 0.019f, c.z), 0.0, p, &n, &info) & BK_PLAN_REFUSED);
-    assert_false(plan(&g_kick, bk_v3(c.x - 0.0099f, c.y - 0.0299f, c.z), 0.0, p, &n, &info) & BK_PLAN_REFUSED);
-    assert_false(plan(&g_kick, bk_v3(c.x + 0.0399f, c.y - 0.0299f, c.z), 0.0, p, &n, &info) & BK_PLAN_REFUSED);
+    assert_false(plan(&g_kick, bk_v3(c.x - 0.019f, c.y - 0.019f, c.z), 0.0, p, &n, &info) & BK_PLAN_REFUSED);
     /* The right foot's toe cannot turn far inward: its foot would hit the standing foot. */
     {
         const bk_vec3 b = kick_position(&g_kick, 45 * DEG);
@@ -228,7 +227,7 @@ static void test_clamp_flags_carry_amounts(void **state)
     const bk_vec3 c = kick_position(&g_kick, 0.0);
     int ix, iy, flagged = 0;
     (void)state;
-    for (ix = -1; ix <= 4; ++ix)
+    for (ix = -2; ix <= 1; ++ix)
         for (iy = -2; iy <= 2; ++iy) {
             bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
             bk_kick_plan_info info;
@@ -238,10 +237,10 @@ static void test_clamp_flags_carry_amounts(void **state)
             assert_false(f & BK_PLAN_REFUSED);
             assert_true(((f & BK_PLAN_CONTACT_REACH) != 0) == (info.contact_reach_m > BK_PLAN_CLAMP_REPORT_M));
             assert_true(((f & BK_PLAN_SWING_CLAMPED) != 0) == (info.swing_clamp_m > BK_PLAN_CLAMP_REPORT_M));
-            if (iy > -2 && ix <= 1) /* beyond 9 mm forward the leg's reach may shorten it */
+            if (iy > -2)
                 flagged += (f & BK_PLAN_CONTACT_REACH) != 0;
-            else if (iy == -2) /* 18 mm outward: the authored kick leans at the roll limit already */
-                assert_true(info.contact_reach_m < 0.01f + (ix > 1 ? 0.009f * (float)(ix - 1) : 0.0f));
+            else /* 18 mm outward: the authored kick leans at the roll limit already */
+                assert_true(info.contact_reach_m < 0.01f);
         }
     /* Elsewhere in the region nothing clamps the contact (the old planner flagged 751 of 810
      * SIL kicks). */

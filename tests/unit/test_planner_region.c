@@ -180,10 +180,56 @@ static void test_region_bad_input(void **state)
     assert_int_equal(info.refusal, BK_PLAN_REFUSE_DIRECTION);
 }
 
+/* kick_long's file carries the box measured in SIL ("region"): within its 15 deg the planner
+ * uses it (10 mm back, 40 forward, 20 inward, 30 outward; the left foot mirrored), beyond the
+ * default box; a motion without the block keeps the default box. */
+static void test_motion_file_region(void **state)
+{
+    const bk_motion *lr = &g_m[BK_FOOT_RIGHT][1], *ll = &g_m[BK_FOOT_LEFT][1];
+    const bk_motion *fr = &g_m[BK_FOOT_RIGHT][0];
+    bk_kick_plan_info r;
+    (void)state;
+    assert_true(fabs((double)lr->region_forward_m - 0.040) < 1e-6);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, 0.0f, 0.0f, &r), 0);
+    assert_true(fabs((double)r.back_m - 0.010) < 1e-6 && fabs((double)r.forward_m - 0.040) < 1e-6);
+    assert_true(fabs((double)r.left_m - 0.020) < 1e-6 && fabs((double)r.right_m - 0.030) < 1e-6);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, ll, 0.0f, 0.0f, &r), 0);
+    assert_true(fabs((double)r.left_m - 0.030) < 1e-6 && fabs((double)r.right_m - 0.020) < 1e-6);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, (bk_real)(-20 * DEG), 0.0f, &r), 0);
+    assert_true(fabs((double)r.forward_m - (double)BK_PLAN_REGION_FORWARD_M) < 1e-6);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, fr, 0.0f, 0.0f, &r), 0);
+    assert_true(fabs((double)r.forward_m - (double)BK_PLAN_REGION_FORWARD_M) < 1e-6);
+    assert_true(fabs((double)r.back_m - (double)BK_PLAN_REGION_BACK_M) < 1e-6);
+    /* A 35 mm-forward ball is kick_long's, not kick_forward's. */
+    {
+        bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
+        bk_kick_plan_info info;
+        int n;
+        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, 0.0f, 0.0f, &r), 0);
+        assert_false(bk_kick_plan(&bk_robot_nao_v5, lr, bk_v3(r.kick_position.x + 0.035f, r.kick_position.y,
+                                                             lr->nominal_ball.z), 0.0f, p, &n, &info) &
+                     BK_PLAN_REFUSED);
+        assert_int_equal(bk_kick_plan(&bk_robot_nao_v5, fr, bk_v3(r.kick_position.x + 0.035f, r.kick_position.y,
+                                                                 fr->nominal_ball.z), 0.0f, p, &n, &info),
+                         BK_PLAN_REFUSED);
+        assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_FAR);
+    }
+    /* bk_motion_valid checks the block. */
+    {
+        bk_motion bad = *lr;
+        bad.region_back_m = 0.2f;
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_max_turn_rad = NAN;
+        assert_false(bk_motion_valid(&bad));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_direction_box_is_the_accepted_region),
+        cmocka_unit_test(test_motion_file_region),
         cmocka_unit_test(test_region_bad_input),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
