@@ -9,7 +9,8 @@ void bk_swing_floor_reset(bk_swing_floor *f)
 {
     if (f == NULL)
         return;
-    f->lift = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    f->normal = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(1.0));
+    f->lift_m = BK_R(0.0);
     f->foot = -1;
 }
 
@@ -32,23 +33,26 @@ static bk_real lowest_corner(int st, const bk_pose soles[2], bk_vec3 *normal)
     return lowest;
 }
 
-/* The soft lift for clearance c (bk_swing_floor.h), m. */
+/* The soft lift for clearance c (bk_swing_floor.h), m: B x^2 / 4 with x = (B - c) / B, so that
+ * Q16.16 keeps its precision (a square of millimetres is below its resolution). */
 static bk_real soft_lift(bk_real c)
 {
     const bk_real b = BK_SWING_FLOOR_BAND_M;
+    bk_real x;
     if (c >= b)
         return BK_R(0.0);
     if (c <= -b)
         return -c;
-    return bk_div(bk_mul(b - c, b - c), bk_mul(BK_R(4.0), b));
+    x = bk_div(b - c, b);
+    return bk_mul(bk_mul(x, x), bk_mul(BK_R(0.25), b));
 }
 
 int bk_swing_floor_apply(bk_swing_floor *f, int stand, bk_real dt_s, bk_pose soles[2],
                          bk_real *clearance_m)
 {
     const int sw = stand == BK_STAND_LEFT ? BK_FOOT_RIGHT : stand == BK_STAND_RIGHT ? BK_FOOT_LEFT : -1;
-    bk_vec3 need = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0)), normal;
-    bk_real need_m = BK_R(0.0), prev_m, keep_m, lowest = BK_R(0.0);
+    bk_vec3 normal = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(1.0));
+    bk_real need_m = BK_R(0.0), keep_m, lowest = BK_R(0.0);
     int acted = 0;
     if (clearance_m != NULL)
         *clearance_m = BK_R(0.0);
@@ -56,28 +60,28 @@ int bk_swing_floor_apply(bk_swing_floor *f, int stand, bk_real dt_s, bk_pose sol
         lowest = lowest_corner(1 - sw, soles, &normal);
         acted = lowest < -BK_SOLE_FLOOR_TOL_M;
         need_m = soft_lift(lowest);
-        need = bk_v3_scale(normal, need_m);
     }
     if (sw >= 0 && sw != f->foot && need_m > BK_R(0.0)) {
         /* A lift for the other foot takes over (the old one is dropped: both feet lifted at
          * once cannot happen, one of them stands). */
         f->foot = sw;
-        f->lift = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+        f->lift_m = BK_R(0.0);
     }
-    prev_m = f->foot >= 0 ? bk_v3_norm(f->lift) : BK_R(0.0);
-    keep_m = bk_max(BK_R(0.0), prev_m - bk_mul(BK_SWING_FLOOR_FADE_M_S, dt_s));
+    keep_m = f->foot >= 0 ? bk_max(BK_R(0.0), f->lift_m - bk_mul(BK_SWING_FLOOR_FADE_M_S, dt_s))
+                          : BK_R(0.0);
     if (need_m >= keep_m && need_m > BK_R(0.0)) {
-        f->lift = need;
+        f->lift_m = need_m;
+        f->normal = normal;
         f->foot = sw;
     } else if (keep_m > BK_R(0.0)) {
-        f->lift = bk_v3_scale(f->lift, bk_div(keep_m, prev_m));
+        f->lift_m = keep_m;
     } else {
-        f->lift = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+        f->lift_m = BK_R(0.0);
         f->foot = -1;
     }
     if (f->foot >= 0)
-        soles[f->foot].pos = bk_v3_add(soles[f->foot].pos, f->lift);
+        soles[f->foot].pos = bk_v3_add(soles[f->foot].pos, bk_v3_scale(f->normal, f->lift_m));
     if (sw >= 0 && clearance_m != NULL)
-        *clearance_m = bk_max(BK_R(0.0), lowest + (f->foot == sw ? bk_v3_norm(f->lift) : BK_R(0.0)));
+        *clearance_m = bk_max(BK_R(0.0), lowest + (f->foot == sw ? f->lift_m : BK_R(0.0)));
     return acted;
 }

@@ -28,7 +28,8 @@
 #define BK_SWING_FLOOR_BAND_M BK_R(0.005)
 
 typedef struct {
-    bk_vec3 lift;   /* applied lift of the last frame, torso frame, m */
+    bk_vec3 normal; /* direction of the last frame's lift (the standing sole's normal then) */
+    bk_real lift_m; /* its length, m (a scalar: in Q16.16 the norm of a mm vector is 0) */
     int foot;       /* enum bk_foot it was applied to, -1 none */
 } bk_swing_floor;
 
