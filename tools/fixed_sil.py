@@ -3,8 +3,8 @@
 
 Usage: fixed_sil.py [--n N] [--seed S] [--direction DEG] [--out DIR] [--check]
 
-Runs N straight kicks of the motion in tools/experiments.py's CONFIG from the motion's nominal
-ball, seeds S..S+N-1 (nao_sim's sensor noise and ball placement noise), once against each
+Runs N straight kicks of the motion in tools/experiments.py's CONFIG from the middle of the
+planner's box for the direction (bezkick-motion region), seeds S..S+N-1 (nao_sim's sensor noise and ball placement noise), once against each
 firmware, through tools/sil_run.run_batch (a private network namespace, LCM). Prints per
 firmware: falls, ball distance and direction deviation (mean, standard deviation, min, max
 over the seeds) and, per seed, both outcomes side by side.
@@ -68,7 +68,19 @@ def main():
     a = ap.parse_args()
     sil_run.install_signal_handlers()
     motion = experiments.CONFIG["motion"]
-    ball, _ = experiments.nominal_ball(motion, "right")
+    # Aim at the middle of the planner's box for the direction (bezkick-motion region), as a
+    # behaviour would: the nominal ball lies 10 mm from kick_long's back edge (its measured box,
+    # docs/tuning.md), so perception noise alone refused some balls there.
+    import exp_direction
+    import math
+    reg = exp_direction.region(motion, "right", a.direction)
+    if reg["refused"]:
+        print("fixed_sil: the planner refuses %g deg: %s" % (a.direction, reg["reason"]), file=sys.stderr)
+        return 2
+    th = math.radians(a.direction)
+    du, dv = (reg["forward"] - reg["back"]) / 2.0, (reg["left"] - reg["right"]) / 2.0
+    ball = (round(reg["kick_position"][0] + du * math.cos(th) - dv * math.sin(th), 6),
+            round(reg["kick_position"][1] + du * math.sin(th) + dv * math.cos(th), 6))
     specs = [{"name": "kick_%02d" % k, "scenario": "kick", "motion": motion, "foot": "right",
               "ball": ball, "target_angle_deg": a.direction, "balance": True,
               "seed": a.seed + k, "timeout": 120.0} for k in range(a.n)]

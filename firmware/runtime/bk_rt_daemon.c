@@ -169,10 +169,10 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
         const bk_kick_plan_info *pi = bk_engine_plan_info(&rt->engine);
         if (pi != NULL) {
             st->plan_refusal = (int8_t)pi->refusal;
-            st->ball_clamp_m = (float)pi->contact_reach_m;
-            st->swing_clamp_m = (float)pi->swing_clamp_m;
-            st->kick_position[0] = (float)pi->kick_position.x;
-            st->kick_position[1] = (float)pi->kick_position.y;
+            st->ball_clamp_m = bk_real_to_float(pi->contact_reach_m);
+            st->swing_clamp_m = bk_real_to_float(pi->swing_clamp_m);
+            st->kick_position[0] = bk_real_to_float(pi->kick_position.x);
+            st->kick_position[1] = bk_real_to_float(pi->kick_position.y);
         }
     }
 }
@@ -388,7 +388,7 @@ void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
             const bk_kick_plan_info *pi = bk_engine_plan_info(&rt->engine);
             snprintf(err, sizeof err, "request %lld: %s (%.0f mm along, %.0f mm across the kick line)",
                      (long long)m->request_id, bk_kick_plan_refusal_text(pi->refusal),
-                     1000.0 * (double)pi->along_m, 1000.0 * (double)pi->side_m);
+                     1000.0 * (double)bk_real_to_float(pi->along_m), 1000.0 * (double)bk_real_to_float(pi->side_m));
             refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_OUT_OF_REGION, err);
         } else {
             snprintf(err, sizeof err,
