@@ -177,7 +177,7 @@ def main(argv=None):
     sil_run.install_signal_handlers()
     import experiments
     import plot_results
-    nominal, _src = experiments.nominal_ball(a.motion, a.foot)
+    nominal = experiments.aim_ball(a.motion, a.foot, a.direction)
     nominal_z = experiments.nominal_ball_z(a.motion)
     spec = {"name": "kick", "scenario": "kick", "motion": a.motion, "foot": a.foot,
             "ball": nominal, "target_angle_deg": a.direction, "balance": True, "seed": a.seed}

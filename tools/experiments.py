@@ -96,6 +96,20 @@ def nominal_ball(motion_name, foot):
     return xy, source
 
 
+def aim_ball(motion_name, foot, target_deg=0.0):
+    """Where a behaviour aims the ball for this motion, foot and direction: the middle of the
+    planner's box (`bezkick-motion region`; kick_long's measured box reaches 10 mm behind its
+    nominal ball and 40 mm beyond, docs/tuning.md), the nominal ball when the planner refuses
+    the direction."""
+    reg = exp_direction.region(motion_name, foot, target_deg)
+    if reg["refused"]:
+        return nominal_ball(motion_name, foot)[0]
+    th = math.radians(target_deg)
+    du, dv = (reg["forward"] - reg["back"]) / 2.0, (reg["left"] - reg["right"]) / 2.0
+    return (round(reg["kick_position"][0] + du * math.cos(th) - dv * math.sin(th), 6),
+            round(reg["kick_position"][1] + du * math.sin(th) + dv * math.cos(th), 6))
+
+
 def nominal_ball_z(motion_name):
     return _nominal_ball_xyz(motion_name)[0][2]
 

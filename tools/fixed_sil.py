@@ -68,19 +68,9 @@ def main():
     a = ap.parse_args()
     sil_run.install_signal_handlers()
     motion = experiments.CONFIG["motion"]
-    # Aim at the middle of the planner's box for the direction (bezkick-motion region), as a
-    # behaviour would: the nominal ball lies 10 mm from kick_long's back edge (its measured box,
-    # docs/tuning.md), so perception noise alone refused some balls there.
-    import exp_direction
-    import math
-    reg = exp_direction.region(motion, "right", a.direction)
-    if reg["refused"]:
-        print("fixed_sil: the planner refuses %g deg: %s" % (a.direction, reg["reason"]), file=sys.stderr)
-        return 2
-    th = math.radians(a.direction)
-    du, dv = (reg["forward"] - reg["back"]) / 2.0, (reg["left"] - reg["right"]) / 2.0
-    ball = (round(reg["kick_position"][0] + du * math.cos(th) - dv * math.sin(th), 6),
-            round(reg["kick_position"][1] + du * math.sin(th) + dv * math.cos(th), 6))
+    # Aim at the middle of the planner's box for the direction, as a behaviour would (the
+    # nominal ball lies 10 mm from kick_long's back edge: perception noise refused some there).
+    ball = experiments.aim_ball(motion, "right", a.direction)
     specs = [{"name": "kick_%02d" % k, "scenario": "kick", "motion": motion, "foot": "right",
               "ball": ball, "target_angle_deg": a.direction, "balance": True,
               "seed": a.seed + k, "timeout": 120.0} for k in range(a.n)]

@@ -51,7 +51,7 @@ VARIANTS = [
 
 
 def kick_spec(name, seed, realtime=False, balance=True):
-    ball, _ = experiments.nominal_ball(experiments.CONFIG["motion"], "right")
+    ball = experiments.aim_ball(experiments.CONFIG["motion"], "right")
     s = {"name": name, "scenario": "kick", "motion": experiments.CONFIG["motion"], "foot": "right",
          "ball": ball, "target_angle_deg": 0.0, "balance": balance, "seed": seed, "timeout": 120.0}
     if realtime:

@@ -33,7 +33,7 @@ TIME_BUDGET_S = 180.0
 
 def main():
     sil_run.install_signal_handlers()
-    ball, _ = experiments.nominal_ball(experiments.CONFIG["motion"], "right")
+    ball = experiments.aim_ball(experiments.CONFIG["motion"], "right")
     specs = [{"name": "kick", "scenario": "kick", "motion": experiments.CONFIG["motion"],
               "foot": "right", "ball": ball, "target_angle_deg": 0.0, "balance": True,
               "seed": SEED, "timeout": 120.0},
