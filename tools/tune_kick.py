@@ -222,6 +222,7 @@ def score(recs, directions_of):
         useful.append(d if (err <= TOLERANCE_DEG and not o.get("fell")) else 0.0)
     n = len(recs)
     summary = {"trials": n, "falls": falls, "refused": refused, "failed": failed,
+               "useful_m": [round(u, 4) for u in useful],
                "mean_useful_m": sum(useful) / n if n else 0.0,
                "mean_distance_m": (sum(dist) / len(dist)) if dist else None,
                "sd_distance_m": (math.sqrt(sum((x - sum(dist) / len(dist)) ** 2 for x in dist)
@@ -253,6 +254,22 @@ class Evaluator:
         recs = self.runner.map(ts, os.path.join(d, "trials"), self.timeout_s, lambda i, r: None)
         dirs = [t.get("direction", t.get("target_angle", 0.0)) for t in trials]
         return score(recs, dirs)
+
+
+def paired_gain(so, sb):
+    """(mean, standard error) of best - original over the same held-back trials (same balls,
+    seeds and draws for both, so the difference is paired); (None, None) without data. The
+    optimizer picked the best of many noisy candidates, so only a gain beyond twice its
+    standard error on trials it never saw counts."""
+    a, b = (so or {}).get("useful_m") or [], (sb or {}).get("useful_m") or []
+    if not a or len(a) != len(b):
+        return None, None
+    d = [y - x for x, y in zip(a, b)]
+    m = sum(d) / len(d)
+    if len(d) < 2:
+        return m, float("inf")
+    var = sum((x - m) ** 2 for x in d) / (len(d) - 1)
+    return m, math.sqrt(var / len(d))
 
 
 # --------------------------------------------------------------------------- report
@@ -422,12 +439,17 @@ def main(argv=None):
         json.dump(tuned, f, indent=2)
         f.write("\n")
     (oo, so), (ob, sb) = hold_results["original"], hold_results["best"]
-    better = ob is not None and oo is not None and ob > oo and sb.get("falls") == 0
+    diff, se = paired_gain(so, sb)
+    better = (ob is not None and oo is not None and sb.get("falls") == 0 and diff is not None
+              and diff > 2.0 * se)
+    gain = ("paired gain %+.3f m, standard error %.3f m over %d held-back trials"
+            % (diff, se, len(so.get("useful_m", []))) if diff is not None else "no paired gain")
     verdict = ("the best candidate beats the original on the held-back trials (%.2f against "
-               "%.2f m of useful distance, no falls): a candidate for motions/ once `make "
-               "experiments` shows it too" % (ob, oo)) if better else \
-        ("the best candidate does not beat the original on the held-back trials (%s against "
-         "%s m of useful distance): the shipped motion stays" % (_f(ob), _f(oo)))
+               "%.2f m of useful distance; %s; no falls): a candidate for motions/ once `make "
+               "experiments` shows it too" % (ob, oo, gain)) if better else \
+        ("the best candidate does not beat the original on the held-back trials by more than "
+         "twice the standard error (%s against %s m of useful distance; %s): the shipped "
+         "motion stays" % (_f(ob), _f(oo), gain))
     info = {"motion": a.motion, "command": "tools/tune_kick.py " + " ".join(argv or sys.argv[1:]),
             "version": _bk_version(), "n_trials": a.trials, "seed": a.seed, "balls": a.balls,
             "draws": a.draws, "directions": dirs, "box": box, "nominal": nominal,
