@@ -151,7 +151,7 @@ $(BUILD)/rt/rt_logcmp: $(RT_TEST_DIR)/rt_logcmp.c $(BUS_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(RT_CFLAGS) $(CFLAGS_host) $< $(BUS_LIB) $(BUS_LIBS) -o $@
 
-RT_SCENARIOS := lockstep watchdog garbage flood spoof dds log v6 reload cli foreign-dds second restart update ros2 pyclient
+RT_SCENARIOS := lockstep watchdog garbage flood spoof dds log v6 reload fifo cli foreign-dds second restart update ros2 pyclient
 RT_TEST_DEPS := $(RT_TEST_DIR)/daemon_test.sh $(BUILD)/rt/rt_robot $(BUILD)/rt/rt_logcmp \
 	$(BUILD)/host/bin/bezkickd $(BUILD)/asan/bin/bezkickd $(BUILD)/nao-v6/bin/bezkickd \
 	$(BUILD)/host/bin/bezkick-kick

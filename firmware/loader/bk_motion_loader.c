@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <cjson/cJSON.h>
 
@@ -667,43 +669,71 @@ int bk_motion_file_parse(const char *label, const char *data, size_t len, bk_mot
     return rc;
 }
 
-/* Read at most BK_MOTION_MAX_FILE_BYTES + 1 bytes, so a huge file (or /dev/zero) stops early. */
+static const char *bk_file_kind(mode_t m)
+{
+    if (S_ISDIR(m))
+        return "is a directory";
+    if (S_ISFIFO(m))
+        return "is a FIFO (named pipe), not a regular file";
+    if (S_ISCHR(m))
+        return "is a character device, not a regular file";
+    if (S_ISBLK(m))
+        return "is a block device, not a regular file";
+    if (S_ISSOCK(m))
+        return "is a socket, not a regular file";
+    return "is not a regular file";
+}
+
+/* Regular files only, and at most BK_MOTION_MAX_FILE_BYTES. The open is O_NONBLOCK: opening a
+ * FIFO for reading with no writer would block the caller (bezkickd's 50 Hz loop) for ever, and
+ * fstat on the opened descriptor (not stat on the name) checks the file actually read, so a
+ * rename between the two cannot slip a FIFO or device in. O_NONBLOCK has no effect on reads
+ * of a regular file. The read loop stops at the cap + 1 in case the file grows meanwhile. */
 static int bk_read_file(bk_load_ctx *c, const char *path, char **data, size_t *len)
 {
-    FILE *f;
     struct stat st;
     size_t cap = (size_t)BK_MOTION_MAX_FILE_BYTES + 1, n = 0;
     char *buf;
+    int fd;
     *data = NULL;
     *len = 0;
-    if (stat(path, &st) != 0)
+    fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0)
         return bk_fail(c, NULL, "cannot open: %s", strerror(errno));
-    if (S_ISDIR(st.st_mode))
-        return bk_fail(c, NULL, "cannot read: is a directory");
-    if (S_ISREG(st.st_mode) && st.st_size > (off_t)BK_MOTION_MAX_FILE_BYTES)
+    if (fstat(fd, &st) != 0) {
+        int e = errno;
+        close(fd);
+        return bk_fail(c, NULL, "cannot open: %s", strerror(e));
+    }
+    if (!S_ISREG(st.st_mode)) {
+        close(fd);
+        return bk_fail(c, NULL, "cannot read: %s", bk_file_kind(st.st_mode));
+    }
+    if (st.st_size > (off_t)BK_MOTION_MAX_FILE_BYTES) {
+        close(fd);
         return bk_fail(c, NULL, "file too large (%lld bytes, max %d)", (long long)st.st_size,
                        BK_MOTION_MAX_FILE_BYTES);
-    f = fopen(path, "rb");
-    if (f == NULL)
-        return bk_fail(c, NULL, "cannot open: %s", strerror(errno));
+    }
     buf = malloc(cap);
     if (buf == NULL) {
-        fclose(f);
+        close(fd);
         return bk_fail(c, NULL, "out of memory");
     }
     while (n < cap) {
-        size_t got = fread(buf + n, 1, cap - n, f);
+        ssize_t got = read(fd, buf + n, cap - n);
+        if (got < 0 && errno == EINTR)
+            continue;
+        if (got < 0) {
+            int e = errno;
+            close(fd);
+            free(buf);
+            return bk_fail(c, NULL, "cannot read: %s", strerror(e));
+        }
         if (got == 0)
             break;
-        n += got;
+        n += (size_t)got;
     }
-    if (ferror(f)) {
-        int e = errno;
-        fclose(f);
-        free(buf);
-        return bk_fail(c, NULL, "cannot read: %s", strerror(e));
-    }
-    fclose(f);
+    close(fd);
     if (n > (size_t)BK_MOTION_MAX_FILE_BYTES) {
         free(buf);
         return bk_fail(c, NULL, "file too large (more than %d bytes)", BK_MOTION_MAX_FILE_BYTES);

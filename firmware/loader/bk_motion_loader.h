@@ -6,7 +6,9 @@
  * into err (NUL-terminated, truncated to errlen; err may be NULL). On error the output is not
  * touched at all: a motion is parsed into a private copy and written out only when complete.
  *
- * Rejected: files above BK_MOTION_MAX_FILE_BYTES, NUL bytes, invalid UTF-8 (overlong forms,
+ * Rejected: anything but a regular file (FIFOs, devices, sockets, directories: opened
+ * O_NONBLOCK and checked with fstat, so a FIFO cannot block the caller), files above
+ * BK_MOTION_MAX_FILE_BYTES, NUL bytes, invalid UTF-8 (overlong forms,
  * surrogates, above U+10FFFF), escaped NULs, truncated or malformed JSON, trailing garbage,
  * duplicate keys, unknown keys, missing keys, wrong types, non-finite numbers (cJSON reads
  * 1e999 as inf), values out of range, durations <= 0 or above 10 s, empty phase lists, more

@@ -15,6 +15,9 @@
 #   v6        the lockstep scenario with the Nao V6 build (-march=silvermont)
 #   reload    SIGHUP mid-kick with a broken motion file: old set kept, flag + error in
 #             status, the kick unchanged; fixed + a new motion: SIGHUP loads it
+#   fifo      a FIFO named *.json in the motion folder (issue 22): at start bezkickd exits 3
+#             at once naming the file and why; on SIGHUP mid-kick the reload fails the same
+#             way, the old motions are kept and the kick goes on unchanged (before: both hung)
 #   foreign_dds  a newer Cyclone DDS (PyPI cyclonedds 11.0.1, venv made by make) joins the
 #             domain with our four topics while nao_sim stands and bezkick-kick kicks: all of
 #             bezkickd, nao_sim and bezkick-kick live and the kick finishes (Cyclone 0.10.2
@@ -131,6 +134,22 @@ reload)
     kill -HUP "$dpid"
     sleep 0.3
     "$ROBOT" "${KICK[@]}" --motion kick_copy --no-offline
+    stop_daemon
+    ;;
+fifo)
+    mkdir "$work/motions"
+    cp motions/*.json "$work/motions/"
+    mkfifo "$work/motions/x.json"
+    rc=0; timeout 8 "$D" --motions "$work/motions" --max-seconds 1 2> "$work/start.log" || rc=$?
+    cat "$work/start.log"
+    [ "$rc" -eq 3 ] || { echo "bezkickd with a FIFO in its motion folder: exit $rc, expected 3"; exit 1; }
+    grep -q "x.json: cannot read: is a FIFO" "$work/start.log" || { echo "the FIFO was not named"; exit 1; }
+    rm "$work/motions/x.json"
+    start_daemon "$D" --motions "$work/motions"
+    "$ROBOT" --wait-only
+    mkfifo "$work/motions/x.json"
+    "$ROBOT" "${KICK[@]}" --motions motions --hup-at 40 --hup-pid "$dpid"
+    grep -q 'motion reload failed, keeping the old set: .*x.json: cannot read: is a FIFO' "$work/bezkickd.log" || { echo "reload failure not logged"; cat "$work/bezkickd.log"; exit 1; }
     stop_daemon
     ;;
 foreign_dds)

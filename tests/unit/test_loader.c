@@ -277,9 +277,28 @@ static void test_size_cap_and_paths(void **state)
     assert_int_equal(remove(path), 0);
     assert_int_equal(rmdir(dir), 0);
     free(data);
-    /* Endless input stops at the cap. */
+    /* Devices and FIFOs are refused before a byte is read: /dev/zero would be endless, a
+     * FIFO without a writer blocked the open for ever (issue 22). */
     assert_int_equal(bk_motion_load_file("/dev/zero", &m, err, sizeof err), -1);
-    assert_string_equal(err, "/dev/zero: file too large (more than 1048576 bytes)");
+    assert_string_equal(err, "/dev/zero: cannot read: is a character device, not a regular file");
+    {
+        char fdir[] = "build/test-tmp-fifo-XXXXXX", fifo[600];
+        bk_motion_set *set = malloc(sizeof *set);
+        assert_non_null(set);
+        assert_non_null(mkdtemp(fdir));
+        snprintf(fifo, sizeof fifo, "%s/x.json", fdir);
+        assert_int_equal(mkfifo(fifo, 0600), 0);
+        assert_int_equal(bk_motion_load_file(fifo, &m, err, sizeof err), -1);
+        assert_non_null(strstr(err, "/x.json: cannot read: is a FIFO (named pipe), not a regular file"));
+        memset(set, 0, sizeof *set);
+        set->count = 7; /* marker: a failed load leaves the set as it was */
+        assert_int_equal(bk_motion_set_load_dir(set, fdir, err, sizeof err), -1);
+        assert_non_null(strstr(err, "x.json: cannot read: is a FIFO"));
+        assert_int_equal(set->count, 7);
+        assert_int_equal(remove(fifo), 0);
+        assert_int_equal(rmdir(fdir), 0);
+        free(set);
+    }
     assert_int_equal(bk_motion_load_file("motions", &m, err, sizeof err), -1);
     assert_string_equal(err, "motions: cannot read: is a directory");
     assert_int_equal(bk_motion_load_file("no/such/file.json", &m, err, sizeof err), -1);
