@@ -151,7 +151,7 @@ $(BUILD)/rt/rt_logcmp: $(RT_TEST_DIR)/rt_logcmp.c $(BUS_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(RT_CFLAGS) $(CFLAGS_host) $< $(BUS_LIB) $(BUS_LIBS) -o $@
 
-RT_SCENARIOS := lockstep watchdog garbage flood spoof dds log v6 reload fifo cli foreign-dds second restart update ros2 pyclient
+RT_SCENARIOS := lockstep watchdog garbage flood spoof spam dds log v6 reload fifo cli foreign-dds second restart robot-restart update ros2 pyclient
 RT_TEST_DEPS := $(RT_TEST_DIR)/daemon_test.sh $(BUILD)/rt/rt_robot $(BUILD)/rt/rt_logcmp \
 	$(BUILD)/host/bin/bezkickd $(BUILD)/asan/bin/bezkickd $(BUILD)/nao-v6/bin/bezkickd \
 	$(BUILD)/host/bin/bezkick-kick
@@ -163,7 +163,7 @@ PEER_PKGS := cyclonedds==11.0.1 rosbags==0.11.9 lcm==1.5.3
 peer-venv: | $(DEPS_STAMP)
 	@$(RT_TEST_DIR)/peer_venv.sh $(PEER_VENV) $(PEER_PKGS)
 check-runtime-foreign-dds: peer-venv $(BIN)/nao_sim
-check-runtime-second check-runtime-restart check-runtime-update: $(BIN)/nao_sim
+check-runtime-second check-runtime-restart check-runtime-robot-restart check-runtime-update: $(BIN)/nao_sim
 check-runtime-ros2: peer-venv $(BIN)/nao_sim $(BUILD)/rt/dds_capture $(ROS2_STAMP)
 
 # The ROS 2 message package (generated like the IDL; build/gen/ros2/bezkick).

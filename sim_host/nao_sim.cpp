@@ -79,7 +79,13 @@ const char kUsage[] =
     "  --timeout S              longest wait for one command (default 2)\n"
     "  --first-timeout S        longest wait for the firmware's first answer (default 15)\n"
     "  --model FILE             scene (default sim_host/models/scene.xml)\n"
-    "  --help\n";
+    "  --help\n"
+    "exit codes: 0 every trial ran and its request was taken, 1 a trial stopped with an error,\n"
+    "  2 bad command line / model, 3 a request refused or never answered (the outcome's\n"
+    "  request_error says why; the other trials still run), 4 no firmware heard at all\n";
+
+// Exit codes beyond 0 / 1 / 2 (docs/sim.md "Exit status").
+constexpr int kExitRefused = 3, kExitNoFirmware = 4;
 
 bool parse_double(const char *s, double *v)
 {
@@ -383,6 +389,11 @@ int main(int argc, char **argv)
         Outcome o;
         fault_link.reset();
         const bool ok = run_scenario(*world, *active, sc, trace, &o);
+        // Exit codes (--help): 1 error, 3 request refused / unanswered, 4 no firmware heard.
+        if (!ok)
+            o.exit_code = o.firmware_instances == 0 ? kExitNoFirmware : 1;
+        else if (o.request_state == "refused" || o.request_state == "unanswered")
+            o.exit_code = kExitRefused;
         if (trace)
             std::fclose(trace);
         if (t > 0)
@@ -396,9 +407,11 @@ int main(int argc, char **argv)
                      o.wall_seconds > 0 ? o.sim_seconds / o.wall_seconds : 0.0,
                      ok ? "" : " error: ", ok ? "" : o.error.c_str());
         if (!ok) {
-            rc = 1;
+            rc = o.exit_code;
             break;
         }
+        if (o.exit_code != 0 && rc == 0)
+            rc = o.exit_code;  // the other trials still run: each is an outcome
     }
     if (trials > 1)
         json += "]\n";

@@ -177,7 +177,10 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
         if (cmd.sequence >= 0 && !w.push_command(cmd))
             o.error = "frame " + std::to_string(s.sequence) + ": non-finite joint command refused";
         const FirmwareStatus &st = link.status();
-        o.status_flags_seen |= st.flags;
+        // In lockstep the robot clock is sim time, not a wall clock: the firmware's sensor
+        // age (FLAG_SENSOR_DELAYED, 512) then measures this host's load, not the link, and
+        // would make two identical lockstep runs differ; it counts in real time only.
+        o.status_flags_seen |= c.realtime ? st.flags : (st.flags & ~static_cast<int64_t>(512));
 
         // Truth for the outcome, measured at the frame's start.
         const double tilt = w.torso_tilt() * kDeg;
@@ -260,7 +263,8 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
                 req_instance = st.instance_id;
                 o.request_state = st.last_request_result < 0 ? "refused" : "accepted";
                 if (st.last_request_result < 0)
-                    o.request_error = st.last_error.empty() ? "request refused" : st.last_error;
+                    o.request_error = !st.reason.empty() ? st.reason
+                        : (st.last_error.empty() ? "request refused" : st.last_error);
             } else if (request_tries < 10) {
                 // Re-send until the status echoes it (a datagram can be lost at start-up).
                 if (!link.send_kick_request(req, &err)) {
@@ -290,8 +294,9 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
                 else if (st.request_state == 5) {
                     o.request_state = "aborted";
                     o.request_result = -4;
+                    const std::string &why = !st.reason.empty() ? st.reason : st.last_error;
                     o.request_error = "aborted by the firmware (reason " + std::to_string(st.abort_reason) +
-                        (st.last_error.empty() ? "" : ": " + st.last_error) + ")";
+                        (why.empty() ? "" : ": " + why) + ")";
                 } else if (st.request_state == 3)
                     o.request_state = "running";
             }
@@ -416,10 +421,21 @@ std::string outcome_json(const Outcome &o)
     key("request_result", std::to_string(o.request_result));
     key("request_error", o.request_error.empty() ? "null" : str(o.request_error));
     key("request_state", o.request_state.empty() ? "null" : str(o.request_state));
+    key("exit_code", std::to_string(o.exit_code));
     key("two_instance_frames", std::to_string(o.two_instance_frames));
     key("firmware_instances", std::to_string(o.firmware_instances));
     key("kick_frame", o.kick_frame >= 0 ? std::to_string(o.kick_frame) : "null");
-    if (o.has_ball) {
+    // A distance only for a kick the firmware took: a refused or unanswered request (or no
+    // firmware) moved no ball, and where the ball lies is not a distance (issue 22).
+    const bool taken = o.request_state == "accepted" || o.request_state == "running" ||
+        o.request_state == "done" || o.request_state == "aborted";
+    if (o.has_ball && !taken) {
+        key("ball_start_m", "[" + num(o.ball_start[0]) + ", " + num(o.ball_start[1]) + "]");
+        key("ball_perceived_m", "[" + num(o.ball_perceived[0]) + ", " + num(o.ball_perceived[1]) +
+            ", " + num(o.ball_perceived[2]) + "]");
+        key("ball_distance_m", "null");
+        key("ball_direction_deg", "null");
+    } else if (o.has_ball) {
         key("ball_start_m", "[" + num(o.ball_start[0]) + ", " + num(o.ball_start[1]) + "]");
         key("ball_perceived_m", "[" + num(o.ball_perceived[0]) + ", " + num(o.ball_perceived[1]) +
             ", " + num(o.ball_perceived[2]) + "]");

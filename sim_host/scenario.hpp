@@ -23,6 +23,8 @@ struct FirmwareStatus {
     double gyro_offset[2] = {0, 0};// rad: hip roll, hip pitch
     int64_t flags = 0;             // FLAG_* of engine_status_t
     std::string motion, last_error;
+    std::string reason;            // the whole reason text (engine_status_t.reason, issue 22)
+    int reason_code = 0;           // REASON_*
     // issue 13: who answers, and what became of the accepted request
     int64_t instance_id = 0;       // the firmware instance that sent this status
     int64_t accepted_id = -1;      // request_id: the last accepted request
@@ -102,6 +104,7 @@ struct Outcome {
     double substepped_share = 0;       // share of the physics steps run in sub-steps
     double frame_dt_s = kFrameDt;      // s per frame (sim_params.hpp)
     std::string transport;
+    int exit_code = 0;                 // nao_sim's exit code for this trial (nao_sim --help)
 };
 
 // Run one scenario from a reset. Writes one trace row per frame when trace != nullptr.

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <thread>
 
 #include "bk_bus.h"
@@ -48,6 +49,8 @@ void cb_status(void *ctx, const bezkick_engine_status_t *m)
     }
     s.motion = fixed_string(m->motion, sizeof m->motion);
     s.last_error = fixed_string(m->last_error, sizeof m->last_error);
+    s.reason = fixed_string(m->reason, sizeof m->reason);
+    s.reason_code = m->reason_code;
     s.instance_id = m->instance_id;
     s.accepted_id = m->request_id;
     s.request_state = m->request_state;
@@ -136,8 +139,18 @@ bool BusLink::publish(const SensorFrame &s, std::string *err)
 {
     bezkick_sensor_frame_t m;
     std::memset(&m, 0, sizeof m);
+    if (s.sequence == 0 && last_pub_seq_ != 0) {
+        std::random_device rd;
+        const uint64_t v = (static_cast<uint64_t>(rd()) << 32) ^ rd() ^
+            static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+        session_ = static_cast<int64_t>(v & 0x7fffffffffffffffull);
+        if (session_ == 0)
+            session_ = 1;
+    }
+    last_pub_seq_ = s.sequence;
     m.timestamp_us = s.timestamp_us;
     m.sequence = s.sequence;
+    m.robot_session = session_;
     for (int j = 0; j < kNumJoints; ++j) {
         m.joint_position[j] = static_cast<float>(s.joint_position[j]);
         m.joint_current[j] = static_cast<float>(s.joint_current[j]);

@@ -58,6 +58,9 @@ private:
     int n_answer_ids_ = 0, n_instances_ = 0;
     int64_t instances_[8] = {0};
     int64_t double_answered_ = 0, followed_ = 0;
+    // robot_session of the frames sent: a new random one whenever the sequence starts again
+    // at 0 (a new trial or process), so the firmware knows the robot side restarted.
+    int64_t session_ = 0, last_pub_seq_ = -1;
     std::chrono::steady_clock::time_point followed_seen_;
     std::chrono::steady_clock::time_point t0_, last_cmd_at_;
 };

@@ -98,11 +98,15 @@ static const char *abort_name(int r)
     }
 }
 
-static void error_text(const bezkick_engine_status_t *st, char why[97])
+/* The whole reason (engine_status_t.reason, 256 bytes; last_error is its first 95). */
+static void error_text(const bezkick_engine_status_t *st, char why[257])
 {
     int i;
-    for (i = 0; i < 96 && st->last_error[i]; ++i)
-        why[i] = (char)st->last_error[i];
+    for (i = 0; i < 256 && st->reason[i]; ++i)
+        why[i] = (char)st->reason[i];
+    if (i == 0)
+        for (; i < 96 && st->last_error[i]; ++i)
+            why[i] = (char)st->last_error[i];
     why[i] = '\0';
 }
 
@@ -246,7 +250,7 @@ int main(int argc, char **argv)
     while (!g_stop && now_s() - t0 < timeout) {
         int r = bk_bus_wait(bus, 20);
         const bezkick_engine_status_t *st = &w.st;
-        char why[97];
+        char why[257];
         if (r < 0 && errno != EINTR) {
             fprintf(stderr, "bezkick-kick: transport failed: %s\n", strerror(errno));
             bk_bus_close(bus);

@@ -36,14 +36,21 @@ int64_t bk_rt_random_instance(void)
     return v == 0 ? 1 : (int64_t)v;
 }
 
-static void set_error(bk_rt *rt, const char *msg)
+/* The reason of a refusal, abort or failed reload: whole in reason (255 bytes: the longest
+ * message here, a planner refusal with its numbers and the request id, is under 160), its
+ * first 95 bytes in last_error (the older field, kept for its readers). */
+static void set_reason(bk_rt *rt, int code, const char *msg)
 {
-    /* The wire field holds 95 characters; longer messages are cut (the log has them whole). */
     size_t n = strlen(msg);
+    if (n > sizeof rt->reason - 1)
+        n = sizeof rt->reason - 1;
+    memcpy(rt->reason, msg, n);
+    rt->reason[n] = '\0';
     if (n > sizeof rt->last_error - 1)
         n = sizeof rt->last_error - 1;
     memcpy(rt->last_error, msg, n);
     rt->last_error[n] = '\0';
+    rt->reason_code = code;
 }
 
 int bk_rt_init(bk_rt *rt, const bk_robot_model *rm, const char *motions_dir, char *err,
@@ -73,6 +80,7 @@ void bk_rt_attach(bk_rt *rt, bk_bus *bus) { rt->bus = bus; }
 static void h_sensors(void *c, const bezkick_sensor_frame_t *m) { bk_rt_on_sensors(c, m); }
 static void h_request(void *c, const bezkick_kick_request_t *m) { bk_rt_on_kick_request(c, m); }
 static void h_drop(void *c, int channel, int reason) { bk_rt_on_drop(c, channel, reason); }
+static void h_bad_request(void *c, int64_t id, int64_t inst) { bk_rt_on_bad_request(c, id, inst); }
 static void h_command(void *c, const bezkick_joint_command_t *m) { bk_rt_on_command(c, m); }
 static void h_status(void *c, const bezkick_engine_status_t *m) { bk_rt_on_status(c, m); }
 
@@ -84,6 +92,7 @@ bk_bus_handlers bk_rt_handlers(bk_rt *rt)
     h.on_sensors = h_sensors;
     h.on_kick_request = h_request;
     h.on_drop = h_drop;
+    h.on_bad_kick_request = h_bad_request;
     h.on_command = h_command;
     h.on_status = h_status;
     return h;
@@ -136,6 +145,10 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
         flags |= BEZKICK_ENGINE_STATUS_T_FLAG_RELOAD_FAILED;
     if (rt->foreign_instance != 0)
         flags |= ST(FLAG_FOREIGN_FIRMWARE);
+    if (rt->have_age && rt->age_us > BK_RT_SENSOR_AGE_LIMIT_US)
+        flags |= ST(FLAG_SENSOR_DELAYED);
+    if (rt->restarted_frame)
+        flags |= ST(FLAG_ROBOT_RESTARTED);
     st->flags = (int32_t)flags;
     st->sensor_frames = clamp_count(rt->sensor_frames);
     st->dropped_packets = clamp_count(rt->dropped_packets);
@@ -149,6 +162,14 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
     st->latency_max = (float)rt->latency.max_us * 1e-6f;
     for (i = 0; i < 95 && rt->last_error[i]; ++i)
         st->last_error[i] = (int8_t)rt->last_error[i];
+    for (i = 0; i < BK_RT_REASON_LEN - 1 && rt->reason[i]; ++i)
+        st->reason[i] = (int8_t)rt->reason[i];
+    st->reason_code = (int16_t)rt->reason_code;
+    st->robot_session = rt->robot_session;
+    st->robot_restarts = clamp_count(rt->robot_restarts);
+    st->sensor_age = (float)rt->age_us * 1e-6f;
+    st->sensor_age_max = (float)rt->age_max_us * 1e-6f;
+    st->delayed_frames = clamp_count(rt->delayed_frames);
     st->instance_id = rt->instance_id;
     st->request_state = (int8_t)rt->request_state;
     st->abort_reason = (int8_t)rt->abort_reason;
@@ -186,7 +207,7 @@ static void publish_status(bk_rt *rt, int64_t sequence)
 }
 
 /* The running request ended without its DONE. */
-static void abort_request(bk_rt *rt, int reason, const char *why)
+static void abort_request(bk_rt *rt, int reason, int code, const char *why)
 {
     if (rt->request_state != ST(REQ_ACCEPTED) && rt->request_state != ST(REQ_UPDATED) &&
         rt->request_state != ST(REQ_RUNNING))
@@ -195,8 +216,52 @@ static void abort_request(bk_rt *rt, int reason, const char *why)
     rt->abort_reason = reason;
     if (rt->last_request_id == rt->request_id)
         rt->last_request_result = ST(REQUEST_ABORTED);
-    set_error(rt, why);
-    bk_log(BK_LOG_WARN, "request %lld aborted: %s", (long long)rt->request_id, why);
+    {
+        char msg[BK_RT_REASON_LEN];
+        snprintf(msg, sizeof msg, "request %lld aborted: %s", (long long)rt->request_id, why);
+        set_reason(rt, code, msg);
+        bk_log(BK_LOG_WARN, "%s", msg);
+    }
+}
+
+/* A restarted robot side: what the engine knew about the old one (its pose, sensor health
+ * histories, the running motion, the clock) is gone; start as at bezkickd's start. */
+static void robot_restarted(bk_rt *rt, const bezkick_sensor_frame_t *m, int64_t prev_seq,
+                            int new_session)
+{
+    char why[160];
+    snprintf(why, sizeof why, "the robot side restarted (%s, frame %lld after %lld)",
+             new_session ? "new robot session" : "its sequence or clock went back",
+             (long long)m->sequence, (long long)prev_seq);
+    abort_request(rt, ST(ABORT_ROBOT_RESTART), ST(REASON_ABORT_ROBOT_RESTART), why);
+    bk_log(BK_LOG_WARN, "%s: engine and sensor health reset", why);
+    bk_engine_init(&rt->engine, rt->rm);
+    memset(&rt->est, 0, sizeof rt->est);
+    rt->engine_state = BK_ENGINE_STAND;
+    rt->first_ts_us = m->timestamp_us;
+    rt->engine_clock_us = 0;
+    rt->have_age = 0;
+    rt->robot_restarts = bk_rt_add_sat_u32(rt->robot_restarts, 1);
+    rt->restarted_frame = 1;
+}
+
+/* Sensor age of an accepted frame received at rx_us (our clock); see bk_rt_daemon.h. */
+static void sensor_age(bk_rt *rt, int64_t rx_us, int64_t ts_us)
+{
+    const int64_t off = bk_rt_sub_sat(rx_us, ts_us);
+    if (!rt->have_age || off < rt->age_base_us) {
+        rt->age_base_us = off;
+        rt->have_age = 1;
+    } else {
+        rt->age_base_us = bk_rt_sub_sat(rt->age_base_us, -BK_RT_AGE_DRIFT_US);
+        if (rt->age_base_us > off)
+            rt->age_base_us = off;
+    }
+    rt->age_us = bk_rt_sub_sat(off, rt->age_base_us);
+    if (rt->age_us > rt->age_max_us)
+        rt->age_max_us = rt->age_us;
+    if (rt->age_us > BK_RT_SENSOR_AGE_LIMIT_US)
+        rt->delayed_frames = bk_rt_add_sat_u32(rt->delayed_frames, 1);
 }
 
 void bk_rt_on_sensors(bk_rt *rt, const bezkick_sensor_frame_t *m)
@@ -205,12 +270,27 @@ void bk_rt_on_sensors(bk_rt *rt, const bezkick_sensor_frame_t *m)
     bk_sensors s;
     bk_joint_command cmd;
     bezkick_joint_command_t out;
-    int i, resumed, kind, was_running;
-    int64_t dt_us;
+    int i, resumed, kind, was_running, new_session;
+    int64_t dt_us, prev_seq, prev_ts;
     bk_real dt;
 
     if (rt->passive)
         return; /* another instance commands this robot */
+    rt->restarted_frame = 0;
+    new_session = m->robot_session != 0 && m->robot_session != rt->robot_session;
+    if (new_session && rt->have_frame && !rt->stale && rt->robot_session != 0) {
+        /* A live stream is not handed to another robot side: that one waits for the
+         * watchdog (a restart is never quicker than 60 ms). */
+        rt->session_drops = bk_rt_add_sat_u32(rt->session_drops, 1);
+        bk_log(BK_LOG_DEBUG, "frame %lld of robot session %016llx dropped: session %016llx is live",
+               (long long)m->sequence, (unsigned long long)m->robot_session,
+               (unsigned long long)rt->robot_session);
+        return;
+    }
+    prev_seq = rt->last_seq;
+    prev_ts = rt->stream.last_ts_us;
+    if (new_session && rt->have_frame)
+        bk_rt_stream_forget(&rt->stream); /* a new robot side: its first frame starts the stream */
     kind = bk_rt_stream_accept(&rt->stream, m->sequence, rt->stale);
     if (kind == BK_RT_FRAME_DROP) {
         bk_log(BK_LOG_DEBUG, "frame %lld dropped: not after %lld", (long long)m->sequence,
@@ -218,8 +298,13 @@ void bk_rt_on_sensors(bk_rt *rt, const bezkick_sensor_frame_t *m)
         return;
     }
     if (kind == BK_RT_FRAME_RESYNC)
-        bk_log(BK_LOG_WARN, "sequence jumped (%lld after %lld) and was continued: resynchronised",
-               (long long)m->sequence, (long long)rt->last_seq);
+        bk_log(BK_LOG_WARN, "sequence jumped (%lld after %lld) and was continued for %d frames: resynchronised",
+               (long long)m->sequence, (long long)rt->last_seq, BK_RT_RESYNC_RUN);
+    if (rt->have_frame && (new_session || (kind == BK_RT_FRAME_RESYNC &&
+                                           (m->sequence < prev_seq || m->timestamp_us < prev_ts))))
+        robot_restarted(rt, m, prev_seq, new_session);
+    if (m->robot_session != 0)
+        rt->robot_session = m->robot_session;
     resumed = rt->stale;
     if (!rt->have_frame)
         rt->first_ts_us = m->timestamp_us;
@@ -267,6 +352,7 @@ void bk_rt_on_sensors(bk_rt *rt, const bezkick_sensor_frame_t *m)
         rt->commands++;
     }
     t1 = bk_rt_now_us();
+    sensor_age(rt, t0, m->timestamp_us);
     bk_latency_add(&rt->latency, (uint32_t)(t1 - t0 < 0 ? 0 : (t1 - t0 > 100000000 ? 100000000 : t1 - t0)));
 
     rt->have_frame = 1;
@@ -283,7 +369,8 @@ void bk_rt_on_sensors(bk_rt *rt, const bezkick_sensor_frame_t *m)
         if (rt->request_state == ST(REQ_ACCEPTED) || rt->request_state == ST(REQ_UPDATED))
             rt->request_state = ST(REQ_RUNNING);
     } else if (was_running) {
-        abort_request(rt, ST(ABORT_ENGINE), "the engine ended the motion before its end");
+        abort_request(rt, ST(ABORT_ENGINE), ST(REASON_ABORT_ENGINE),
+                      "the engine ended the motion before its end");
     }
     publish_status(rt, m->sequence);
 }
@@ -313,7 +400,8 @@ static void foreign(bk_rt *rt, int64_t id, const bezkick_engine_status_t *st)
            "firmware instance %016llx commands this robot (%d frames answered, we %u): "
            "we stop commanding; restart us when it is gone",
            (unsigned long long)id, (int)st->sensor_frames, rt->sensor_frames);
-    abort_request(rt, ST(ABORT_FOREIGN_FIRMWARE), "another firmware instance commands the robot");
+    abort_request(rt, ST(ABORT_FOREIGN_FIRMWARE), ST(REASON_ABORT_FOREIGN),
+                  "another firmware instance commands the robot");
     rt->last_beat_us = bk_rt_now_us();
     publish_status(rt, rt->last_seq);
 }
@@ -321,13 +409,24 @@ static void foreign(bk_rt *rt, int64_t id, const bezkick_engine_status_t *st)
 void bk_rt_on_command(bk_rt *rt, const bezkick_joint_command_t *m) { foreign(rt, m->instance_id, NULL); }
 void bk_rt_on_status(bk_rt *rt, const bezkick_engine_status_t *m) { foreign(rt, m->instance_id, m); }
 
-static void refuse(bk_rt *rt, int result, const char *why)
+/* Refuse request id (already last_request_id): result REQUEST_*, code REASON_*; why starts
+ * with "request <id>: " (every message here and in bk_rt_request.c does). */
+static void refuse(bk_rt *rt, int64_t id, int result, int code, const char *why)
 {
     rt->last_request_result = result;
-    rt->rejected_requests++;
+    rt->rejected_requests = bk_rt_add_sat_u32(rt->rejected_requests, 1);
     rt->request_rejected = 1;
-    set_error(rt, why);
-    bk_log(BK_LOG_WARN, "kick request refused: %s", why);
+    set_reason(rt, code, why);
+    bk_log(BK_LOG_WARN, "request %lld refused (result %d, reason %d): %s", (long long)id, result,
+           code, why);
+}
+
+/* A motion of an accepted request is under way (until its DONE or abort). */
+static int running(const bk_rt *rt)
+{
+    return rt->engine_state == BK_ENGINE_RUNNING &&
+           (rt->request_state == ST(REQ_ACCEPTED) || rt->request_state == ST(REQ_UPDATED) ||
+            rt->request_state == ST(REQ_RUNNING));
 }
 
 void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
@@ -340,16 +439,28 @@ void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
     rt->last_request_id = m->request_id;
     rc = bk_rt_request_convert(m, &rt->sets[rt->active], &req, err, sizeof err);
     if (rc != 0) {
-        refuse(rt, rc, err);
+        refuse(rt, m->request_id, rc,
+               rc == ST(REQUEST_UNKNOWN_MOTION) ? ST(REASON_UNKNOWN_MOTION) : ST(REASON_INVALID_FIELD),
+               err);
     } else if (rt->passive) {
         snprintf(err, sizeof err, "request %lld: firmware instance %016llx commands this robot",
                  (long long)m->request_id, (unsigned long long)rt->foreign_instance);
-        refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_BUSY, err);
+        refuse(rt, m->request_id, ST(REQUEST_BUSY), ST(REASON_PASSIVE), err);
     } else if (!rt->have_frame || rt->stale) {
         /* A kick needs the measured pose to start from and sensors to balance on. */
         snprintf(err, sizeof err, "request %lld: no sensor stream (%s)", (long long)m->request_id,
                  rt->have_frame ? "stale" : "no frame yet");
-        refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_BUSY, err);
+        refuse(rt, m->request_id, ST(REQUEST_BUSY), ST(REASON_NO_SENSORS), err);
+    } else if (running(rt) && (m->request_id != rt->request_id ||
+                               m->firmware_instance != rt->instance_id)) {
+        /* The running kick belongs to its request: only that request, addressed to us, may
+         * re-plan it; anyone else is told so and changes nothing. */
+        snprintf(err, sizeof err,
+                 "request %lld: busy: motion '%s' of request %lld is running (only request %lld "
+                 "with firmware_instance %016llx may update it)",
+                 (long long)m->request_id, rt->motion, (long long)rt->request_id,
+                 (long long)rt->request_id, (unsigned long long)rt->instance_id);
+        refuse(rt, m->request_id, ST(REQUEST_BUSY), ST(REASON_BUSY), err);
     } else {
         rc = bk_engine_start(&rt->engine, &req);
         if (rc == BK_START_OK || rc == BK_START_UPDATED) {
@@ -360,6 +471,8 @@ void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
             rt->request_state = rc == BK_START_OK ? ST(REQ_ACCEPTED) : ST(REQ_UPDATED);
             rt->abort_reason = ST(ABORT_NONE);
             rt->request_rejected = 0;
+            rt->reason_code = ST(REASON_NONE);
+            rt->reason[0] = '\0';
             rt->kicking_foot = m->kicking_foot;
             for (i = 0; i < 31 && req.motion->name[i]; ++i) /* the chosen one for "kick" */
                 rt->motion[i] = req.motion->name[i];
@@ -374,18 +487,18 @@ void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
         } else if (rc == BK_START_BUSY) {
             snprintf(err, sizeof err, "request %lld: busy: motion '%s' is running",
                      (long long)m->request_id, rt->motion);
-            refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_BUSY, err);
+            refuse(rt, m->request_id, ST(REQUEST_BUSY), ST(REASON_BUSY), err);
         } else if (rc == BK_START_OUT_OF_REGION) {
             const bk_kick_plan_info *pi = bk_engine_plan_info(&rt->engine);
             snprintf(err, sizeof err, "request %lld: %s (%.0f mm along, %.0f mm across the kick line)",
                      (long long)m->request_id, bk_kick_plan_refusal_text(pi->refusal),
                      1000.0 * (double)pi->along_m, 1000.0 * (double)pi->side_m);
-            refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_OUT_OF_REGION, err);
+            refuse(rt, m->request_id, ST(REQUEST_OUT_OF_REGION), ST(REASON_OUT_OF_REGION), err);
         } else {
             snprintf(err, sizeof err,
                      "request %lld: engine refused it (motion, foot, ball or points invalid)",
                      (long long)m->request_id);
-            refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_INVALID, err);
+            refuse(rt, m->request_id, ST(REQUEST_INVALID), ST(REASON_ENGINE), err);
         }
     }
     /* Answer at once (sequence of the last frame), so the sender need not wait a frame. */
@@ -397,13 +510,21 @@ void bk_rt_on_drop(bk_rt *rt, int channel, int reason)
     if (reason == BK_BUS_DROP_NON_FINITE && channel == BK_BUS_SENSORS) {
         rt->rejected_frames_bus++;
         bk_log(BK_LOG_DEBUG, "sensor frame with a non-finite value dropped");
-    } else if (reason == BK_BUS_DROP_NON_FINITE && channel == BK_BUS_KICK_REQUEST) {
-        refuse(rt, BEZKICK_ENGINE_STATUS_T_REQUEST_INVALID, "kick request: non-finite field");
-        publish_status(rt, rt->last_seq);
     } else {
         rt->dropped_packets++;
         bk_log(BK_LOG_DEBUG, "packet dropped on channel %d (reason %d)", channel, reason);
     }
+}
+
+void bk_rt_on_bad_request(bk_rt *rt, int64_t request_id, int64_t firmware_instance)
+{
+    char err[128];
+    if (firmware_instance != 0 && firmware_instance != rt->instance_id)
+        return; /* another instance's, as in bk_rt_on_kick_request */
+    rt->last_request_id = request_id;
+    snprintf(err, sizeof err, "request %lld: a field is NaN or infinite", (long long)request_id);
+    refuse(rt, request_id, ST(REQUEST_INVALID), ST(REASON_NON_FINITE), err);
+    publish_status(rt, rt->last_seq);
 }
 
 void bk_rt_tick(bk_rt *rt, int64_t now_us)
@@ -463,7 +584,7 @@ int bk_rt_reload(bk_rt *rt)
      * copy and only compares the pointer, so overwriting it is safe. */
     if (bk_motion_set_load_dir(&rt->sets[next], rt->motions_dir, err, sizeof err) != 0) {
         rt->reload_failed = 1;
-        set_error(rt, err);
+        set_reason(rt, ST(REASON_RELOAD_FAILED), err);
         bk_log(BK_LOG_ERROR, "motion reload failed, keeping the old set: %s", err);
         return -1;
     }

@@ -19,7 +19,24 @@
  * command answers a frame, and the robot side (the DCM) keeps the last one it got, which is
  * the hold. The engine is not stepped; the next frame resumes it where it stopped.
  * Kick requests are refused (REQUEST_BUSY, "no sensor stream") before the first frame and
- * while stale: a kick starts from the measured pose. */
+ * while stale: a kick starts from the measured pose.
+ * Request ownership (issue 22): while a motion runs, only a request with the running
+ * request's id AND this instance's id in firmware_instance may update it; any other request
+ * is refused REQUEST_BUSY (REASON_BUSY) under its own id and does not touch the engine. Every
+ * answer (accepted or refused, also a request with a NaN field) is a status whose
+ * last_request_id is that request, with reason_code and the whole reason text (256 bytes;
+ * last_error keeps the first 95), and a log line with the id.
+ * Robot-side restart: a frame with a new robot_session (when the stream is stale or none
+ * was accepted yet), or a stream taken over by a resync to an earlier sequence number or an
+ * earlier timestamp, is a restarted robot side: the running request is ABORTED
+ * (ABORT_ROBOT_RESTART), the engine and its sensor health start afresh as at start
+ * (bk_engine_init), the clock and the sensor-age baseline too; FLAG_ROBOT_RESTARTED on that
+ * frame, robot_restarts + 1. A new robot_session while the stream is live is dropped.
+ * Sensor age: offset = our clock at reception - the frame's robot timestamp; the baseline is
+ * the smallest offset seen, let to creep up by BK_RT_AGE_DRIFT_US per frame (clock drift);
+ * the age is offset - baseline, FLAG_SENSOR_DELAYED above BK_RT_SENSOR_AGE_LIMIT_US. The age
+ * is a report, not a gate: the frame is still used (the balancers run on the newest data
+ * there is). */
 #ifndef BK_RT_DAEMON_H
 #define BK_RT_DAEMON_H
 
@@ -33,6 +50,12 @@
 #include "bk_rt_stream.h"
 
 #define BK_RT_ERR_LEN 96
+#define BK_RT_REASON_LEN 256
+/* Sensor age (us): the bound of FLAG_SENSOR_DELAYED (3/4 of a frame: a 30 ms delay is seen,
+ * loopback jitter of a few ms is not), and how fast the baseline may creep up per frame
+ * (100 ppm of 20 ms: quartz drift between the two clocks). */
+#define BK_RT_SENSOR_AGE_LIMIT_US 15000
+#define BK_RT_AGE_DRIFT_US 2
 
 /* 2048 s: a whole number of Q16.16 LSB (2^27), so the fixed build's dt stays exact across
  * the wrap (bk_rt_on_sensors). */
@@ -77,6 +100,17 @@ typedef struct {
     int last_request_result;
     int request_rejected;   /* FLAG_REQUEST_REJECTED sticky until the next accepted request */
     char last_error[BK_RT_ERR_LEN];
+    char reason[BK_RT_REASON_LEN]; /* the whole text of last_error */
+    int reason_code;        /* REASON_* */
+
+    /* Robot side (issue 22). */
+    int64_t robot_session;  /* of the stream followed, 0 when not given */
+    uint32_t robot_restarts, session_drops;
+    int restarted_frame;    /* FLAG_ROBOT_RESTARTED on this frame's status */
+    int have_age;
+    int64_t age_base_us;    /* smallest (reception - robot timestamp), creeping */
+    int64_t age_us, age_max_us;
+    uint32_t delayed_frames;
     bk_engine_status est;   /* engine status of the last step */
     int engine_state;       /* as reported: STAND / RUNNING / DONE */
 
@@ -103,6 +137,8 @@ bk_bus_handlers bk_rt_handlers(bk_rt *rt);
 void bk_rt_on_sensors(bk_rt *rt, const bezkick_sensor_frame_t *m);
 void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m);
 void bk_rt_on_drop(bk_rt *rt, int channel, int reason);
+/* A kick request with a NaN / inf field: refused under its own id (REASON_NON_FINITE). */
+void bk_rt_on_bad_request(bk_rt *rt, int64_t request_id, int64_t firmware_instance);
 /* Commands and statuses heard on the bus (our own echo is ignored). */
 void bk_rt_on_command(bk_rt *rt, const bezkick_joint_command_t *m);
 void bk_rt_on_status(bk_rt *rt, const bezkick_engine_status_t *m);

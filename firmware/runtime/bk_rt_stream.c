@@ -11,32 +11,53 @@ void bk_rt_stream_init(bk_rt_stream *s)
     s->last_seq = -1;
 }
 
+void bk_rt_stream_forget(bk_rt_stream *s)
+{
+    s->have = 0;
+    s->have_candidate = 0;
+    s->candidate_run = 0;
+}
+
+/* A frame outside the stream: one more of the candidate run when it continues it (the next
+ * sequence number), else the start of a new run. A run of BK_RT_RESYNC_RUN frames is taken as
+ * the new stream. */
+static int candidate_frame(bk_rt_stream *s, int64_t seq)
+{
+    if (s->have_candidate && s->candidate != INT64_MAX && seq == s->candidate + 1)
+        s->candidate_run++;
+    else
+        s->candidate_run = 1;
+    s->have_candidate = 1;
+    s->candidate = seq;
+    if (s->candidate_run >= BK_RT_RESYNC_RUN) {
+        s->resyncs = bk_rt_add_sat_u32(s->resyncs, 1);
+        s->have_candidate = 0;
+        s->candidate_run = 0;
+        s->last_seq = seq;
+        return BK_RT_FRAME_RESYNC;
+    }
+    s->out_of_order = bk_rt_add_sat_u32(s->out_of_order, 1);
+    return BK_RT_FRAME_DROP;
+}
+
 int bk_rt_stream_accept(bk_rt_stream *s, int64_t seq, int restart)
 {
-    if (!s->have || restart) {
-        if (s->have && seq > s->last_seq)
-            s->gaps = bk_rt_add_sat_u32(s->gaps, bk_rt_distance(seq, s->last_seq) - 1u);
+    if (!s->have) {
         s->have = 1;
         s->have_candidate = 0;
+        s->candidate_run = 0;
         s->last_seq = seq;
         return BK_RT_FRAME_FIRST;
     }
     if (seq > s->last_seq && bk_rt_distance(seq, s->last_seq) <= BK_RT_MAX_SEQ_JUMP) {
         s->gaps = bk_rt_add_sat_u32(s->gaps, bk_rt_distance(seq, s->last_seq) - 1u);
         s->have_candidate = 0;
+        s->candidate_run = 0;
         s->last_seq = seq;
-        return BK_RT_FRAME_NEXT;
+        /* after a watchdog trip the stream goes on where it stopped: nominal dt */
+        return restart ? BK_RT_FRAME_FIRST : BK_RT_FRAME_NEXT;
     }
-    if (s->have_candidate && s->candidate != INT64_MAX && seq == s->candidate + 1) {
-        s->resyncs = bk_rt_add_sat_u32(s->resyncs, 1);
-        s->have_candidate = 0;
-        s->last_seq = seq;
-        return BK_RT_FRAME_RESYNC;
-    }
-    s->out_of_order = bk_rt_add_sat_u32(s->out_of_order, 1);
-    s->have_candidate = 1;
-    s->candidate = seq;
-    return BK_RT_FRAME_DROP;
+    return candidate_frame(s, seq);
 }
 
 int64_t bk_rt_stream_dt_us(bk_rt_stream *s, int kind, int64_t ts_us)

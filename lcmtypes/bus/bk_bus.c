@@ -91,6 +91,12 @@ void bk_bus_deliver(bk_bus *b, int channel, const bk_bus_msg *m)
      * (firmware/engine/bk_sensor_health.h), so one bad gyro value does not cost the frame's
      * 25 good encoders. Every other channel is dropped here. */
     if (channel != BK_BUS_SENSORS && !msg_finite(channel, m)) {
+        if (channel == BK_BUS_KICK_REQUEST && b->h.on_bad_kick_request) {
+            b->handled++;
+            b->h.on_bad_kick_request(b->h.ctx, m->kick_request.request_id,
+                                     m->kick_request.firmware_instance);
+            return;
+        }
         bk_bus_drop(b, channel, BK_BUS_DROP_NON_FINITE);
         return;
     }

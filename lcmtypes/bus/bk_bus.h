@@ -54,6 +54,10 @@ typedef struct {
     void (*on_kick_request)(void *ctx, const bezkick_kick_request_t *m);
     void (*on_status)(void *ctx, const bezkick_engine_status_t *m);
     void (*on_drop)(void *ctx, int channel, int reason);
+    /* Optional: a kick request that decoded but has a NaN / inf field. When set it is called
+     * (with only the fields a refusal needs) instead of on_drop, so the firmware can refuse
+     * that request under its own id (issue 22); when NULL the request is dropped as before. */
+    void (*on_bad_kick_request)(void *ctx, int64_t request_id, int64_t firmware_instance);
 } bk_bus_handlers;
 
 typedef struct bk_bus bk_bus;

@@ -27,8 +27,15 @@
 #             and flags it; nao_sim counts the frames answered twice; the kick is done
 #   restart   bezkickd is killed mid-kick and another started: nao_sim reports this run's
 #             request aborted (request_result -4, not 1); bezkick-kick exits 5 (aborted)
-#   update    bezkick-kick kicks, a second bezkick-kick updates the running kick: both exit 0
-#             when it ends (the first follows the update)
+#   update    bezkick-kick kicks (id 71); a second bezkick-kick with the same id updates the
+#             running kick: both exit 0 when it ends; a third with another id (73) is refused
+#             busy (exit 3) under its own id and the kick goes on (request ownership, issue 22)
+#   spam      1000 kick requests/s from other senders (other ids, a nearby ball, every 10th
+#             NaN) while a kick runs over LCM: each refused under its own id (busy / NaN), the
+#             kick's commands equal bit for bit the offline engine's without them, DONE
+#   robot_restart  one bezkickd, nao_sim kicks four times in a row (two --realtime runs, two
+#             lockstep runs, each a new robot side): every kick accepted and done, the
+#             firmware logs each restart (issue 22: the second run was refused before)
 #   ros2      live DDS samples of bezkickd, nao_sim and bezkick-kick (recorded as CDR bytes by
 #             dds_capture) decoded with the generated ROS 2 package (rosbags, PyPI venv) and
 #             re-encoded byte for byte
@@ -135,6 +142,32 @@ reload)
     sleep 0.3
     "$ROBOT" "${KICK[@]}" --motion kick_copy --no-offline
     stop_daemon
+    ;;
+spam)
+    start_daemon "$D"
+    "$ROBOT" "${KICK[@]}" --period-ms 20 --spam 1000
+    stop_daemon
+    ;;
+robot_restart)
+    start_daemon "$D" --log-level info
+    n=0
+    for mode in --realtime --realtime --lockstep --lockstep; do
+        n=$((n + 1))
+        rc=0; "$B/bin/nao_sim" --scenario kick $mode --duration 8 --json "$work/sim$n.json" > "$work/sim$n.log" 2>&1 || rc=$?
+        /usr/bin/python3 - "$work/sim$n.json" "$n $mode" "$rc" <<'PY'
+import json, sys
+o = json.load(open(sys.argv[1]))
+print("robot_restart: run %s: exit %s, request %s (%s) %s, ball %s m, fell %s"
+      % (sys.argv[2], sys.argv[3], o["request_state"], o["request_result"], o["request_error"],
+         o["ball_distance_m"], o["fell"]))
+assert sys.argv[3] == "0", "nao_sim exit %s" % sys.argv[3]
+assert o["request_state"] == "done" and o["request_result"] == 1, o["request_error"]
+assert not o["fell"]
+PY
+    done
+    stop_daemon
+    c=$(grep -c "the robot side restarted" "$work/bezkickd.log" || true)
+    [ "$c" -eq 3 ] || { echo "bezkickd logged $c robot-side restarts, expected 3"; cat "$work/bezkickd.log"; exit 1; }
     ;;
 fifo)
     mkdir "$work/motions"
@@ -268,12 +301,15 @@ update)
     K=$B/host/bin/bezkick-kick
     "$K" --ball 0.16,-0.05 --id 71 --timeout 6 > "$work/kick1.txt" 2>&1 & k1=$!
     for _ in $(seq 100); do grep -q "phase 1" "$work/kick1.txt" && break; sleep 0.05; done
-    rc2=0; "$K" --ball 0.16,-0.06 --id 72 --timeout 6 > "$work/kick2.txt" 2>&1 || rc2=$?
+    rc3=0; "$K" --ball 0.16,-0.06 --id 73 --timeout 3 > "$work/kick3.txt" 2>&1 || rc3=$?
+    rc2=0; "$K" --ball 0.16,-0.06 --id 71 --timeout 6 > "$work/kick2.txt" 2>&1 || rc2=$?
     rc1=0; wait "$k1" || rc1=$?
-    cat "$work/kick1.txt" "$work/kick2.txt"
+    cat "$work/kick1.txt" "$work/kick3.txt" "$work/kick2.txt"
     [ "$rc1" -eq 0 ] && [ "$rc2" -eq 0 ] || { echo "update: exits $rc1 and $rc2, expected 0 and 0"; exit 1; }
-    grep -q "updated by request 72" "$work/kick1.txt" || { echo "the first caller did not see the update"; exit 1; }
+    [ "$rc3" -eq 3 ] || { echo "another request while the kick runs: exit $rc3, expected 3 (refused busy)"; exit 1; }
+    grep -q "request 73: refused (-1): request 73: busy: motion 'kick_forward' of request 71 is running" "$work/kick3.txt" || { echo "the busy refusal did not name request 73 and the running request 71"; exit 1; }
     grep -q "updating the running motion" "$work/kick2.txt" || { echo "the update was not an update"; exit 1; }
+    grep -q "request 73 refused" "$work/bezkickd.log" || { echo "the log line of the refusal has no request id"; cat "$work/bezkickd.log"; exit 1; }
     wait "$sp" || true
     stop_daemon
     ;;

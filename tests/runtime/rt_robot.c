@@ -22,6 +22,13 @@
  *   --spoof             forged frames between the real ones: sequence + 10^12 with a far
  *                       timestamp, INT64_MAX / INT64_MIN sequence and timestamp: all dropped
  *                       and counted, no real frame lost, no watchdog trip, no resync
+ *   --spam RATE         while the kick runs, RATE kick requests per second (use with
+ *                       --period-ms 20) from other senders: other ids, half of them addressed
+ *                       to bezkickd's instance, a nearby ball, every 10th with a NaN ball. Each
+ *                       must be answered by a status naming its own id (REQUEST_BUSY /
+ *                       REASON_BUSY, NaN: REQUEST_INVALID / REASON_NON_FINITE) and none may
+ *                       change the kick (the commands equal the offline engine, which never
+ *                       sees them; the kick's request ends DONE)
  *   --transport lcm|dds, --motions DIR, --robot NAME
  * Exit 0 when every check passed, 1 otherwise (the reason on stderr). */
 #define _POSIX_C_SOURCE 200809L
@@ -44,6 +51,9 @@
 #include "bk_rt_stream.h"
 
 #define MAX_FRAMES 12000
+#define SPAM_BASE 700000
+#define SPAM_MAX 20000
+enum { SPAM_BUSY = 1, SPAM_NAN = 2 };
 
 typedef struct {
     /* received */
@@ -55,6 +65,9 @@ typedef struct {
     int drops[BK_BUS_NUM_CHANNELS][BK_BUS_NUM_DROP_REASONS];
     int extra_commands; /* commands that answer nothing we sent, or a second answer */
     int64_t expect_seq;
+    /* --spam: answers seen, by id (SPAM_BASE + k) */
+    unsigned char spam_answer[SPAM_MAX];
+    int spam_bad_answers;
 } robot;
 
 static void on_command(void *c, const bezkick_joint_command_t *m)
@@ -74,6 +87,23 @@ static void on_command(void *c, const bezkick_joint_command_t *m)
 static void on_status(void *c, const bezkick_engine_status_t *m)
 {
     robot *r = c;
+    if (m->last_request_id >= SPAM_BASE && m->last_request_id < SPAM_BASE + SPAM_MAX) {
+        const int k = (int)(m->last_request_id - SPAM_BASE);
+        char want[40];
+        snprintf(want, sizeof want, "request %lld: ", (long long)m->last_request_id);
+        if (m->last_request_result == BEZKICK_ENGINE_STATUS_T_REQUEST_BUSY &&
+            m->reason_code == BEZKICK_ENGINE_STATUS_T_REASON_BUSY &&
+            strncmp((const char *)m->reason, want, strlen(want)) == 0)
+            r->spam_answer[k] |= SPAM_BUSY;
+        else if (m->last_request_result == BEZKICK_ENGINE_STATUS_T_REQUEST_INVALID &&
+                 m->reason_code == BEZKICK_ENGINE_STATUS_T_REASON_NON_FINITE &&
+                 strncmp((const char *)m->reason, want, strlen(want)) == 0)
+            r->spam_answer[k] |= SPAM_NAN;
+        else if (r->spam_bad_answers++ < 3)
+            fprintf(stderr, "rt_robot: spam request %lld answered with result %d reason %d '%.80s'\n",
+                    (long long)m->last_request_id, m->last_request_result, m->reason_code,
+                    (const char *)m->reason);
+    }
     r->st = *m;
     r->new_status = 1;
     r->any_status = 1;
@@ -150,6 +180,7 @@ typedef struct {
     int out_of_order;
     int gaps;
     int sent;
+    int misnamed;       /* refusals that did not name their request */
 } garbage_count;
 
 /* Bad packets of several kinds on every channel; returns how many bytes-level packets went. */
@@ -203,6 +234,21 @@ static void send_bad_requests(bk_bus *bus, robot *r, garbage_count *g, int frame
     g->rejected_requests++;
     r->new_status = 0;
     PUMP_UNTIL(bus, r->new_status && r->st.rejected_requests > before, 2000);
+    /* issue 22: the refusal names this request (also the NaN one), with its whole reason */
+    {
+        char want[40];
+        snprintf(want, sizeof want, "request %lld: ", (long long)q.request_id);
+        if (r->st.last_request_id != q.request_id || r->st.last_request_result >= 0 ||
+            r->st.reason_code == BEZKICK_ENGINE_STATUS_T_REASON_NONE ||
+            strncmp((const char *)r->st.reason, want, strlen(want)) != 0 ||
+            (kind == 2 && r->st.reason_code != BEZKICK_ENGINE_STATUS_T_REASON_NON_FINITE)) {
+            fprintf(stderr, "rt_robot: FAIL: bad request %lld (kind %d) answered as request %lld, "
+                    "result %d, reason %d '%.100s'\n", (long long)q.request_id, kind,
+                    (long long)r->st.last_request_id, r->st.last_request_result,
+                    r->st.reason_code, (const char *)r->st.reason);
+            g->misnamed++;
+        }
+    }
 }
 
 /* ---------------------------------------------------------------- main */
@@ -213,7 +259,7 @@ int main(int argc, char **argv)
     robot *r = calloc(1, sizeof *r);
     int period_ms = 0, no_offline = 0, hup_at = 0, hup_pid = 0, hup_seen = 0;
     int frames = 200, kick_at = 0, stall_at = 0, stall_ms = 0, garbage = 0, wait_only = 0;
-    int flood = 0, spoof = 0, flood_sent = 0, spoof_sent = 0;
+    int flood = 0, spoof = 0, flood_sent = 0, spoof_sent = 0, spam = 0, spam_sent = 0;
     const char *record = NULL, *motions = "motions", *robot_name = "nao_v5", *motion = "kick_forward";
     float ball[3] = {0.16f, -0.05f, -0.1925f}, dir = 0.0f;
     int foot = 1, i, errors = 0, k;
@@ -242,6 +288,7 @@ int main(int argc, char **argv)
         if (strcmp(a, "--frames") == 0) frames = atoi(v);
         else if (strcmp(a, "--kick-at") == 0) kick_at = atoi(v);
         else if (strcmp(a, "--flood") == 0) flood = atoi(v);
+        else if (strcmp(a, "--spam") == 0) spam = atoi(v);
         else if (strcmp(a, "--period-ms") == 0) period_ms = atoi(v);
         else if (strcmp(a, "--hup-at") == 0) hup_at = atoi(v);
         else if (strcmp(a, "--hup-pid") == 0) hup_pid = atoi(v);
@@ -349,6 +396,21 @@ int main(int argc, char **argv)
                 g.gaps += 3;
             }
         }
+        if (spam > 0 && kick_at && i > kick_at && !saw_done) {
+            /* the requests of one frame period (period-ms), other senders' */
+            const int per_frame = spam * (period_ms > 0 ? period_ms : 20) / 1000;
+            for (k = 0; k < per_frame && spam_sent < SPAM_MAX; ++k) {
+                bezkick_kick_request_t o = q;
+                o.request_id = SPAM_BASE + spam_sent;
+                o.firmware_instance = (spam_sent & 1) ? r->st.instance_id : 0;
+                o.ball_position[1] = q.ball_position[1] - 0.01f;
+                o.target_direction = q.target_direction + 0.1f;
+                if (spam_sent % 10 == 9)
+                    o.ball_position[0] = NAN;
+                bk_bus_publish_kick_request(bus, &o);
+                spam_sent++;
+            }
+        }
         if (flood && i > 2) {
             uint8_t junk[1100];
             int n, len;
@@ -444,6 +506,31 @@ int main(int argc, char **argv)
     }
     if (r->extra_commands)
         errors += fail("%lld unexpected or duplicate commands", (long long)(r->extra_commands));
+    if (spam > 0) {
+        int busy = 0, nan = 0, missing = 0;
+        /* the spam stops at the kick's DONE: the frames after it gave the answers time */
+        for (k = 0; k < spam_sent; ++k) {
+            const int want = k % 10 == 9 ? SPAM_NAN : SPAM_BUSY;
+            if (r->spam_answer[k] == want)
+                want == SPAM_NAN ? nan++ : busy++;
+            else
+                missing++;
+        }
+        printf("rt_robot: spam: %d requests from other senders during the kick (%d/s): %d answered "
+               "busy under their own id, %d NaN ones invalid under their own id, %d unanswered or "
+               "misanswered, %d answers naming another request; kick request %lld: state %d\n",
+               spam_sent, spam, busy, nan, missing, r->spam_bad_answers, (long long)q.request_id,
+               r->st.request_state);
+        if (spam_sent < 1000)
+            errors += fail("only %d spam requests sent", spam_sent);
+        /* UDP on loopback may lose a datagram under load; every answer that came must be right */
+        if (missing > spam_sent / 100 || r->spam_bad_answers)
+            errors += fail("%d spam requests without their own answer, %d wrong answers", missing,
+                           r->spam_bad_answers);
+        if (r->st.request_id != q.request_id || r->st.request_state != BEZKICK_ENGINE_STATUS_T_REQ_DONE)
+            errors += fail("the kick's request is not DONE after the spam: request %lld state %d",
+                           (long long)r->st.request_id, r->st.request_state);
+    }
     if (kick_at && !saw_done)
         errors += fail("the kick did not report DONE within %lld frames", (long long)(frames));
     if (r->st.state == 3 || (r->st.flags & BEZKICK_ENGINE_STATUS_T_FLAG_STALE_SENSORS))
@@ -487,6 +574,8 @@ int main(int argc, char **argv)
             errors += fail("out_of_order %lld, sent %lld", (long long)(r->st.out_of_order), (long long)(g.out_of_order));
         if (r->st.sequence_gaps != g.gaps)
             errors += fail("sequence_gaps %lld, made %lld", (long long)(r->st.sequence_gaps), (long long)(g.gaps));
+        if (g.misnamed)
+            errors += fail("%d refusals did not name their own request", g.misnamed);
         if (r->st.rejected_requests != g.rejected_requests)
             errors += fail("rejected_requests %lld, sent %lld", (long long)(r->st.rejected_requests), (long long)(g.rejected_requests));
         if (r->st.sensor_frames != n_sent)

@@ -62,9 +62,12 @@ static void test_stream_extremes(void **state)
                     kind = bk_rt_stream_accept(&s, extremes[j], (int)(l & 1));
                     dt = bk_rt_stream_dt_us(&s, kind, extremes[l]);
                     assert_true(dt >= BK_RT_DT_MIN_US && dt <= BK_RT_DT_MAX_US);
-                    /* a third frame continuing the second: accepted or resync, never a crash */
-                    if (extremes[j] != INT64_MAX)
-                        assert_int_not_equal(bk_rt_stream_accept(&s, extremes[j] + 1, 0), BK_RT_FRAME_DROP);
+                    /* two more frames continuing the second: a run of three, accepted by
+                     * the last at the latest; never a crash */
+                    if (extremes[j] < INT64_MAX - 1) {
+                        (void)bk_rt_stream_accept(&s, extremes[j] + 1, 0);
+                        assert_int_not_equal(bk_rt_stream_accept(&s, extremes[j] + 2, 0), BK_RT_FRAME_DROP);
+                    }
                 }
 }
 
@@ -87,26 +90,64 @@ static void test_forged_frame_dropped(void **state)
     assert_true(s.last_seq == 199);
 }
 
-/* A robot side that restarts its counter is followed after one frame. */
+/* A robot side that restarts its counter is followed after a run of BK_RT_RESYNC_RUN frames. */
 static void test_restart_followed(void **state)
 {
     bk_rt_stream s;
     (void)state;
+    assert_int_equal(BK_RT_RESYNC_RUN, 3);
     bk_rt_stream_init(&s);
     assert_int_equal(bk_rt_stream_accept(&s, 5000, 0), BK_RT_FRAME_FIRST);
     assert_int_equal(bk_rt_stream_accept(&s, 5001, 0), BK_RT_FRAME_NEXT);
     assert_int_equal(bk_rt_stream_accept(&s, 0, 0), BK_RT_FRAME_DROP);
-    assert_int_equal(bk_rt_stream_accept(&s, 1, 0), BK_RT_FRAME_RESYNC);
-    assert_int_equal(bk_rt_stream_accept(&s, 2, 0), BK_RT_FRAME_NEXT);
+    assert_int_equal(bk_rt_stream_accept(&s, 1, 0), BK_RT_FRAME_DROP);
+    assert_int_equal(bk_rt_stream_accept(&s, 2, 0), BK_RT_FRAME_RESYNC);
+    assert_int_equal(bk_rt_stream_accept(&s, 3, 0), BK_RT_FRAME_NEXT);
     assert_int_equal(s.resyncs, 1);
-    /* a forward jump past the limit: confirmed by the next frame */
-    assert_int_equal(bk_rt_stream_accept(&s, 2 + BK_RT_MAX_SEQ_JUMP + 1, 0), BK_RT_FRAME_DROP);
-    assert_int_equal(bk_rt_stream_accept(&s, 2 + BK_RT_MAX_SEQ_JUMP + 2, 0), BK_RT_FRAME_RESYNC);
+    /* a forward jump past the limit: confirmed by the run */
+    assert_int_equal(bk_rt_stream_accept(&s, 3 + BK_RT_MAX_SEQ_JUMP + 1, 0), BK_RT_FRAME_DROP);
+    assert_int_equal(bk_rt_stream_accept(&s, 3 + BK_RT_MAX_SEQ_JUMP + 2, 0), BK_RT_FRAME_DROP);
+    assert_int_equal(bk_rt_stream_accept(&s, 3 + BK_RT_MAX_SEQ_JUMP + 3, 0), BK_RT_FRAME_RESYNC);
     /* a jump within the limit counts its gap */
-    assert_int_equal(bk_rt_stream_accept(&s, 2 + BK_RT_MAX_SEQ_JUMP + 2 + 4, 0), BK_RT_FRAME_NEXT);
+    assert_int_equal(bk_rt_stream_accept(&s, 3 + BK_RT_MAX_SEQ_JUMP + 3 + 4, 0), BK_RT_FRAME_NEXT);
     assert_int_equal(s.gaps, 3);
     /* repeated frame: dropped */
     assert_int_equal(bk_rt_stream_accept(&s, s.last_seq, 0), BK_RT_FRAME_DROP);
+}
+
+/* Issue 22: while the stream is stale (a watchdog trip) one forged full-length frame, or two
+ * consecutive ones, do not take the stream over; the real robot side, continuing its
+ * sequence, is taken back at once. Before, any frame after a trip was accepted. */
+static void test_forged_frame_while_stale(void **state)
+{
+    bk_rt_stream s;
+    int64_t seq;
+    (void)state;
+    bk_rt_stream_init(&s);
+    for (seq = 100; seq <= 150; ++seq)
+        assert_int_not_equal(bk_rt_stream_accept(&s, seq, 0), BK_RT_FRAME_DROP);
+    /* watchdog tripped: restart = 1 until a frame is accepted */
+    assert_int_equal(bk_rt_stream_accept(&s, 1000000000000LL, 1), BK_RT_FRAME_DROP);
+    assert_true(s.last_seq == 150);
+    assert_int_equal(bk_rt_stream_accept(&s, 7, 1), BK_RT_FRAME_DROP);
+    assert_int_equal(bk_rt_stream_accept(&s, 8, 1), BK_RT_FRAME_DROP);
+    assert_true(s.last_seq == 150);
+    assert_int_equal(s.resyncs, 0);
+    /* the real robot side comes back 10 frames on */
+    assert_int_equal(bk_rt_stream_accept(&s, 161, 1), BK_RT_FRAME_FIRST);
+    assert_int_equal(bk_rt_stream_accept(&s, 162, 0), BK_RT_FRAME_NEXT);
+    assert_int_equal(s.gaps, 10);
+    /* the forgeries that followed 8 do not confirm each other across real frames */
+    assert_int_equal(bk_rt_stream_accept(&s, 9, 0), BK_RT_FRAME_DROP);
+    assert_int_equal(bk_rt_stream_accept(&s, 163, 0), BK_RT_FRAME_NEXT);
+    assert_int_equal(bk_rt_stream_accept(&s, 10, 0), BK_RT_FRAME_DROP);
+    assert_true(s.last_seq == 163);
+    assert_int_equal(s.resyncs, 0);
+    /* a restarted robot side (counter from 0) while stale: followed after its run of three */
+    assert_int_equal(bk_rt_stream_accept(&s, 0, 1), BK_RT_FRAME_DROP);
+    assert_int_equal(bk_rt_stream_accept(&s, 1, 1), BK_RT_FRAME_DROP);
+    assert_int_equal(bk_rt_stream_accept(&s, 2, 1), BK_RT_FRAME_RESYNC);
+    assert_int_equal(s.resyncs, 1);
 }
 
 /* dt: the robot's cycle, never a sender's choice. */
@@ -132,7 +173,7 @@ static void test_dt_bounded(void **state)
     assert_int_equal(bk_rt_stream_dt_us(&s, kind, INT64_MIN), BK_RT_FRAME_US);
     kind = bk_rt_stream_accept(&s, 8, 0);
     assert_int_equal(bk_rt_stream_dt_us(&s, kind, INT64_MAX), BK_RT_FRAME_US);
-    kind = bk_rt_stream_accept(&s, 9, 1); /* after a watchdog trip */
+    kind = bk_rt_stream_accept(&s, 9, 1); /* after a watchdog trip, the stream goes on */
     assert_int_equal(kind, BK_RT_FRAME_FIRST);
     assert_int_equal(bk_rt_stream_dt_us(&s, kind, INT64_MAX), BK_RT_FRAME_US);
 }
@@ -145,6 +186,7 @@ int main(void)
         cmocka_unit_test(test_stream_extremes),
         cmocka_unit_test(test_forged_frame_dropped),
         cmocka_unit_test(test_restart_followed),
+        cmocka_unit_test(test_forged_frame_while_stale),
         cmocka_unit_test(test_dt_bounded),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
