@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "bk_bus.h"
 #include "bk_rt_daemon.h"
@@ -35,7 +36,9 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: %s [options]\n"
             "  --transport lcm|dds   message transport (default lcm)\n"
-            "  --lcm-url URL         LCM provider URL (default: $LCM_DEFAULT_URL or LCM's own)\n"
+            "  --lcm-url URL         LCM provider URL (default: $LCM_DEFAULT_URL, else LCM's own\n"
+            "                        udpm://239.255.76.67:7667?ttl=0: multicast that stays on\n"
+            "                        this host; LCM has no authentication, docs/runtime.md)\n"
             "  --dds-domain N        DDS domain id 0..232 (default 0)\n"
             "  --motions DIR         motion directory (default motions/); SIGHUP reloads it\n"
             "  --robot NAME          nao_v5 (default), nao_v4, nao_v33\n"
@@ -45,7 +48,9 @@ static void usage(FILE *f)
             "  --stats-json FILE     write the latency figures and counters at exit\n"
             "  --version             print the version\n"
             "  --help                this text\n"
-            "exit codes: 0 ok, 1 transport error, 2 usage, 3 motions failed to load, 4 stats file\n"
+            "exit codes: 0 ok, 1 transport error (at start: the bus cannot be opened, e.g. no\n"
+            "  LCM tcpq server at the URL), 2 usage, 3 motions failed to load, 4 the --stats-json\n"
+            "  file cannot be written (checked at start, and at exit)\n"
             "engine arithmetic: %s\n",
             BK_REAL_IS_FIXED ? "bezkickd-fixed" : "bezkickd", BK_ARITHMETIC);
 }
@@ -86,6 +91,28 @@ static int write_stats(const char *path, const bk_rt *rt, double seconds)
             rt->stream.resyncs);
     ok = ferror(f) == 0;
     return (fclose(f) == 0 && ok) ? 0 : -1;
+}
+
+/* Can path be written at exit? Checked at start so a wrong path fails at once, not after a
+ * whole session (issue 22). An existing file is left as it is; a new one is removed again. */
+static int check_writable(const char *path)
+{
+    struct stat st;
+    const int existed = stat(path, &st) == 0;
+    FILE *f;
+    if (existed && !S_ISREG(st.st_mode)) {
+        errno = EISDIR;
+        if (!S_ISDIR(st.st_mode))
+            errno = EINVAL;
+        return -1;
+    }
+    f = fopen(path, "a");
+    if (!f)
+        return -1;
+    fclose(f);
+    if (!existed)
+        (void)remove(path);
+    return 0;
 }
 
 int main(int argc, char **argv)
@@ -172,6 +199,11 @@ int main(int argc, char **argv)
     if (!rm) {
         fprintf(stderr, "bezkickd: --robot %s: nao_v5, nao_v4 or nao_v33\n", robot);
         return EXIT_USAGE;
+    }
+
+    if (stats && check_writable(stats) != 0) {
+        bk_log(BK_LOG_ERROR, "--stats-json %s: cannot write: %s", stats, strerror(errno));
+        return EXIT_STATS;
     }
 
     rt = malloc(sizeof *rt); /* large (two motion sets): not on the stack */

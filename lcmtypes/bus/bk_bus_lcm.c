@@ -14,6 +14,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <fcntl.h>
+#include <netdb.h>
+#include <sys/socket.h>
+#include <sys/types.h>
+
 #include <lcm/lcm.h>
 
 /* Largest encoded message of the contract is the sensor frame (< 1 KiB); room to spare. */
@@ -109,6 +114,80 @@ static void on_raw(const lcm_recv_buf_t *rbuf, const char *channel_name, void *u
     bk_bus_lcm_accept(c->b, c->channel, rbuf->data, rbuf->data_size);
 }
 
+/* LCM's tcpq provider returns a handle even when its server cannot be reached and then
+ * retries (and prints) on every call, so a wrong URL would look like a running program with
+ * no traffic (issue 22: ~100 "connecting" lines and exit 0). Connect once ourselves, at most
+ * 2 s, and refuse to open when that fails. 0: reachable (or not a tcpq URL). */
+static int tcpq_probe(const char *url, char *err, size_t errlen)
+{
+    char host[256], port[16] = "7700";
+    const char *p, *end;
+    size_t n;
+    struct addrinfo hints, *res = NULL, *ai;
+    int rc, ok = 0, last = 0;
+    if (url == NULL || strncmp(url, "tcpq://", 7) != 0)
+        return 0;
+    p = url + 7;
+    end = p + strcspn(p, ":/?");
+    n = (size_t)(end - p);
+    if (n == 0 || n >= sizeof host) {
+        snprintf(err, errlen, "lcm: '%s': no host in the tcpq URL", url);
+        return -1;
+    }
+    memcpy(host, p, n);
+    host[n] = '\0';
+    if (*end == ':') {
+        size_t k = strspn(end + 1, "0123456789");
+        if (k == 0 || k >= sizeof port) {
+            snprintf(err, errlen, "lcm: '%s': bad port in the tcpq URL", url);
+            return -1;
+        }
+        memcpy(port, end + 1, k);
+        port[k] = '\0';
+    }
+    memset(&hints, 0, sizeof hints);
+    hints.ai_family = AF_UNSPEC;
+    hints.ai_socktype = SOCK_STREAM;
+    rc = getaddrinfo(host, port, &hints, &res);
+    if (rc != 0) {
+        snprintf(err, errlen, "lcm: '%s': cannot resolve %s: %s", url, host, gai_strerror(rc));
+        return -1;
+    }
+    for (ai = res; ai && !ok; ai = ai->ai_next) {
+        int fd = socket(ai->ai_family, ai->ai_socktype, ai->ai_protocol);
+        if (fd < 0) {
+            last = errno;
+            continue;
+        }
+        (void)fcntl(fd, F_SETFL, O_NONBLOCK);
+        if (connect(fd, ai->ai_addr, ai->ai_addrlen) == 0) {
+            ok = 1;
+        } else if (errno == EINPROGRESS) {
+            struct pollfd pf;
+            int soerr = 0;
+            socklen_t sl = sizeof soerr;
+            pf.fd = fd;
+            pf.events = POLLOUT;
+            pf.revents = 0;
+            if (poll(&pf, 1, 2000) == 1 && getsockopt(fd, SOL_SOCKET, SO_ERROR, &soerr, &sl) == 0 &&
+                soerr == 0)
+                ok = 1;
+            else
+                last = soerr != 0 ? soerr : ETIMEDOUT;
+        } else {
+            last = errno;
+        }
+        close(fd);
+    }
+    freeaddrinfo(res);
+    if (!ok) {
+        snprintf(err, errlen, "lcm: '%s': no LCM tcpq server at %s:%s (%s)", url, host, port,
+                 strerror(last ? last : ECONNREFUSED));
+        return -1;
+    }
+    return 0;
+}
+
 int bk_bus_lcm_open(bk_bus *b, const bk_bus_config *cfg, char *err, size_t errlen)
 {
     struct bk_bus_lcm *l = calloc(1, sizeof *l);
@@ -127,6 +206,10 @@ int bk_bus_lcm_open(bk_bus *b, const bk_bus_config *cfg, char *err, size_t errle
             free(l);
             return -1;
         }
+    }
+    if (tcpq_probe(cfg->lcm_url ? cfg->lcm_url : getenv("LCM_DEFAULT_URL"), err, errlen) != 0) {
+        free(l);
+        return -1;
     }
     /* NULL lets LCM use $LCM_DEFAULT_URL or its built-in default. */
     l->lcm = lcm_create(cfg->lcm_url);

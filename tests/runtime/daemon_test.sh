@@ -42,7 +42,8 @@
 #   pyclient  tools/kick_client.py (Python LCM, PyPI lcm in the venv) kicks through bezkickd
 #             against nao_sim: exit 0 at DONE
 #   cli       bezkick-kick against bezkickd: done (0), refused (3), no bezkickd (4);
-#             bezkickd exit codes 2 (usage) and 3 (motions do not load)
+#             bezkickd exit codes 2 (usage), 3 (motions do not load), and at start 1 (a tcpq
+#             URL with no LCM server) and 4 (a --stats-json path that cannot be written)
 # Environment: BUILD (default build).
 set -euo pipefail
 scenario=${1:?scenario}
@@ -324,6 +325,12 @@ cli)
     [ "$rc" -eq 2 ] || { echo "bezkick-kick bad option: exit $rc, expected 2"; exit 1; }
     rc=0; "$D" --frames 0 2>/dev/null || rc=$?
     [ "$rc" -eq 2 ] || { echo "bezkickd --frames 0: exit $rc, expected 2"; exit 1; }
+    # issue 22: transport errors and output files fail at start, not after a session
+    rc=0; timeout 10 "$D" --lcm-url tcpq://127.0.0.1:7700 --max-seconds 30 2> "$work/tcpq.log" || rc=$?
+    [ "$rc" -eq 1 ] && grep -q "no LCM tcpq server at 127.0.0.1:7700" "$work/tcpq.log" || { echo "bezkickd with no tcpq server: exit $rc, expected 1 at start"; cat "$work/tcpq.log" | head -5; exit 1; }
+    [ "$(wc -l < "$work/tcpq.log")" -le 2 ] || { echo "bezkickd with no tcpq server printed $(wc -l < "$work/tcpq.log") lines"; exit 1; }
+    rc=0; timeout 10 "$D" --stats-json /nonexistent/x.json --max-seconds 30 2> "$work/stats-bad.log" || rc=$?
+    [ "$rc" -eq 4 ] && grep -q -- "--stats-json /nonexistent/x.json: cannot write" "$work/stats-bad.log" || { echo "bezkickd --stats-json /nonexistent/x.json: exit $rc, expected 4 at start"; cat "$work/stats-bad.log"; exit 1; }
     mkdir "$work/bad"; echo '{' > "$work/bad/x.json"
     rc=0; "$D" --motions "$work/bad" 2>/dev/null || rc=$?
     [ "$rc" -eq 3 ] || { echo "bezkickd with a broken motion dir: exit $rc, expected 3"; exit 1; }
