@@ -21,6 +21,7 @@ void bk_sensor_health_init(bk_sensor_health *h, const bk_real q0[BK_NUM_JOINTS])
     h->gyro_bad_frames_left = 0;
     h->gyro_ok = 0;
     h->have_frame = 0;
+    h->last_frame_time_s = BK_R(0.0);
     h->joint_fault_frames = h->joint_deviation_frames = h->gyro_fault_frames = 0;
     h->imu_fault_frames = h->fsr_fault_frames = h->no_frame_frames = 0;
 }
@@ -42,10 +43,28 @@ static bk_real bk_cmd_distance(const bk_real cmd_hist[][BK_NUM_JOINTS], int n, i
     return v < lo ? lo - v : (v > hi ? v - hi : BK_R(0.0));
 }
 
+/* Robot-clock time since the last frame beyond this step's dt (the frames lost in between;
+ * issue 22: 20 % packet loss raised JOINT_FAULT with no encoder fault), 0..
+ * BK_SENSE_JUMP_MAX_GAP_S. The step's dt is bounded by the runtime to one robot cycle, so
+ * it does not say how long the joints had to move. A clock that went back, or the first frame:
+ * nothing added. */
+static bk_real bk_sense_lost_time_s(const bk_sensor_health *h, const bk_sensor_frame *s,
+                                    bk_real dt_s)
+{
+    bk_real gap;
+    if (!h->have_frame)
+        return BK_R(0.0);
+    gap = s->time_s - h->last_frame_time_s - dt_s;
+    if (!(gap > BK_R(0.0)))
+        return BK_R(0.0);
+    return gap < BK_SENSE_JUMP_MAX_GAP_S ? gap : BK_SENSE_JUMP_MAX_GAP_S;
+}
+
 static uint32_t bk_sense_joints(bk_sensor_health *h, const bk_robot_model *rm,
                                 const bk_sensor_frame *s, const bk_real cmd_hist[][BK_NUM_JOINTS],
                                 int n, bk_real dt_s)
 {
+    const bk_real lost_s = bk_sense_lost_time_s(h, s, dt_s);
     uint32_t faults = 0;
     bk_real a = bk_div(dt_s, dt_s + BK_SENSE_FILTER_TAU_S);
     int j;
@@ -54,7 +73,7 @@ static uint32_t bk_sense_joints(bk_sensor_health *h, const bk_robot_model *rm,
         bk_real v = s->joints[j];
         bk_real jump_lim = bk_max(BK_SENSE_JUMP_MIN_RAD,
                                   bk_mul(bk_mul(BK_SENSE_JUMP_SPEED_FACTOR, rm->joint_max_speed[j]),
-                                         bk_mul(dt_s, bk_from_int(h->raw_age[j]))));
+                                         bk_mul(dt_s, bk_from_int(h->raw_age[j])) + lost_s));
         uint32_t bit = (uint32_t)1 << j;
         int plausible = v >= rm->joint_min[j] - BK_SENSE_JOINT_MARGIN_RAD &&
                         v <= rm->joint_max[j] + BK_SENSE_JOINT_MARGIN_RAD;
@@ -152,6 +171,7 @@ uint32_t bk_sensor_health_update(bk_sensor_health *h, const bk_robot_model *rm,
     faults = bk_sense_joints(h, rm, s, cmd_hist, n, dt_s);
     faults |= bk_sense_gyro(h, s->gyro);
     h->have_frame = 1;
+    h->last_frame_time_s = s->time_s;
     if (!bk_abs_le(s->accel.x, BK_SENSE_ACCEL_MAX_M_S2) ||
         !bk_abs_le(s->accel.y, BK_SENSE_ACCEL_MAX_M_S2) ||
         !bk_abs_le(s->accel.z, BK_SENSE_ACCEL_MAX_M_S2) ||

@@ -7,7 +7,9 @@
  * Joint encoders, per joint, each frame:
  * - JOINT_FAULT: not finite, or outside the joint range by more than BK_SENSE_JOINT_MARGIN_RAD,
  *   or a jump from the last reading faster than BK_SENSE_JUMP_SPEED_FACTOR times the joint's
- *   no-load speed over the frames since that reading (no servo moves 1 rad in 20 ms). The reading is not used; the joint's
+ *   no-load speed over the frames since that reading (no servo moves 1 rad in 20 ms); frames
+ *   lost on the way count by the robot clock (time_s), up to BK_SENSE_JUMP_MAX_GAP_S, so a
+ *   joint that moved fast across a lost frame is not an encoder fault. The reading is not used; the joint's
  *   estimate is the last command (the servo follows it), or the last good value before any
  *   command.
  * - JOINT_DEVIATION: the reading is plausible on its own but farther than
@@ -51,6 +53,10 @@
 #define BK_SENSE_TILT_MAX_RAD BK_PI
 #define BK_SENSE_FILTER_TAU_S BK_R(0.06)
 #define BK_SENSE_FOLLOW_RAD BK_R(0.1)        /* filtered reading this close: "follows" */
+/* Lost frames (issue 22): the jump test's time since the last reading includes the robot-clock
+ * time beyond this step's dt (frames that never arrived), at most this much: the 60 ms
+ * watchdog plus one frame. A longer gap is a stall the watchdog handled. */
+#define BK_SENSE_JUMP_MAX_GAP_S BK_R(0.08)
 
 /* Fault kinds (bits of bk_sensor_health_update's result). */
 enum bk_sensor_fault {
@@ -85,6 +91,7 @@ typedef struct {
     int gyro_have_prev, gyro_same_frames, gyro_bad_frames_left;
     int gyro_ok;                       /* 1: the gyro may be used this frame */
     int have_frame;                    /* a frame with joints arrived */
+    bk_real last_frame_time_s;         /* time_s of that frame (the lost-frame allowance) */
     /* Counters of frames with each fault kind. */
     uint32_t joint_fault_frames, joint_deviation_frames, gyro_fault_frames, imu_fault_frames,
         fsr_fault_frames, no_frame_frames;

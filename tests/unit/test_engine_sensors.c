@@ -180,6 +180,59 @@ static void test_held_joint_deviation(void **state)
     assert_false(st.flags & (BK_STATUS_JOINT_DEVIATION | BK_STATUS_JOINT_FAULT));
 }
 
+/* Issue 22: a joint that moves fast across lost frames (the robot clock says 60 ms passed,
+ * the step's dt is one 20 ms cycle) is not an encoder fault; a 1.2 rad jump across the same
+ * gap still is. Before, the bound used only dt x frames received: 20 % packet loss raised
+ * JOINT_FAULT with no encoder fault (2 of 10 SIL kicks here, 5 of 10 in the issue). */
+static void test_fast_joint_across_lost_frames(void **state)
+{
+    const bk_robot_model *rm = &bk_robot_nao_v5;
+    const int j = BK_J_R_KNEE_PITCH;
+    const bk_real v = rm->joint_max_speed[j];
+    bk_sensor_health h;
+    bk_sensor_frame f;
+    bk_real q0[BK_NUM_JOINTS];
+    uint32_t faults;
+    int k;
+    (void)state;
+    for (k = 0; k < BK_NUM_JOINTS; ++k)
+        q0[k] = 0.5f * (rm->joint_min[k] + rm->joint_max[k]);
+    bk_sensor_health_init(&h, q0);
+    memset(&f, 0, sizeof f);
+    memcpy(f.joints, q0, sizeof f.joints);
+    f.accel.z = 9.81f;
+    for (k = 0; k < 8; ++k)
+        f.fsr[k] = 0.6f;
+    f.time_s = 1.0f;
+    faults = bk_sensor_health_update(&h, rm, &f, NULL, 0, BK_FRAME_DT_S);
+    assert_false(faults & BK_SENSE_JOINT_FAULT);
+    f.time_s = 1.02f;
+    faults = bk_sensor_health_update(&h, rm, &f, NULL, 0, BK_FRAME_DT_S);
+    assert_false(faults & BK_SENSE_JOINT_FAULT);
+    /* two frames lost: 60 ms at 1.5 x the no-load speed (0.09 v rad; the old bound was
+     * 2 v x 20 ms = 0.04 v) */
+    assert_true(0.09f * v > BK_SENSE_JUMP_MIN_RAD);
+    f.time_s = 1.08f;
+    f.joints[j] = q0[j] + 0.09f * v;
+    faults = bk_sensor_health_update(&h, rm, &f, NULL, 0, BK_FRAME_DT_S);
+    assert_false(faults & BK_SENSE_JOINT_FAULT);
+    assert_float_equal(h.joints[j], f.joints[j], 1e-6);
+    /* a real jump across a lost frame: still a fault, and not used */
+    f.time_s = 1.14f;
+    f.joints[j] = q0[j] + 0.09f * v - 1.2f;
+    faults = bk_sensor_health_update(&h, rm, &f, NULL, 0, BK_FRAME_DT_S);
+    assert_true(faults & BK_SENSE_JOINT_FAULT);
+    /* the allowance is bounded: a 10 s gap (a stall) adds only BK_SENSE_JUMP_MAX_GAP_S */
+    bk_sensor_health_init(&h, q0);
+    f.joints[j] = q0[j];
+    f.time_s = 1.0f;
+    (void)bk_sensor_health_update(&h, rm, &f, NULL, 0, BK_FRAME_DT_S);
+    f.time_s = 11.0f;
+    f.joints[j] = q0[j] + 2.0f * v * (BK_FRAME_DT_S + BK_SENSE_JUMP_MAX_GAP_S) + 0.05f;
+    faults = bk_sensor_health_update(&h, rm, &f, NULL, 0, BK_FRAME_DT_S);
+    assert_true(faults & BK_SENSE_JOINT_FAULT);
+}
+
 static void test_bad_dt(void **state)
 {
     bk_engine e;
@@ -211,6 +264,7 @@ int main(void)
         cmocka_unit_test(test_bad_frames_during_kick),
         cmocka_unit_test(test_bad_first_frames),
         cmocka_unit_test(test_held_joint_deviation),
+        cmocka_unit_test(test_fast_joint_across_lost_frames),
         cmocka_unit_test(test_bad_dt),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
