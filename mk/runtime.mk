@@ -196,6 +196,18 @@ CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
 
 .PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
 
+# The same fault through nao_sim's --fault and through an LCM proxy on the wire (issue 22):
+# tests/runtime/fault_compare.sh, one target per mode.
+FAULT_MODES := loss reorder accel delay
+$(BUILD)/rt/lcm_fault_proxy: $(RT_TEST_DIR)/lcm_fault_proxy.c $(BUS_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(RT_CFLAGS) $(CFLAGS_host) $< $(BUS_LIB) $(BUS_LIBS) -o $@
+$(addprefix check-fault-,$(FAULT_MODES)): check-fault-%: $(RT_TEST_DIR)/fault_compare.sh \
+	  $(BUILD)/rt/lcm_fault_proxy $(BUILD)/host/bin/bezkickd $(BIN)/nao_sim
+	tools/netns-run.sh env BUILD=$(BUILD) $(RT_TEST_DIR)/fault_compare.sh $*
+CHECK_TARGETS += $(addprefix check-fault-,$(FAULT_MODES))
+.PHONY: $(addprefix check-fault-,$(FAULT_MODES))
+
 # ---------------------------------------------------------------------------- bench
 bench-latency: $(BUILD)/host/bin/bezkickd $(BUILD)/rt/rt_robot
 	@tools/netns-run.sh env BUILD=$(BUILD) bench/bench_latency.sh

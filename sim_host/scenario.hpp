@@ -51,6 +51,26 @@ public:
     // with a message on a fatal error (timeout, transport failure).
     virtual bool exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, std::string *err) = 0;
     virtual bool send_kick_request(const KickRequest &r, std::string *err) = 0;
+    // A frame lost on the wire (sim_fault.hpp): it never reaches the firmware, but its 20 ms
+    // still pass in real time (the firmware's watchdog sees the silence, the deadline is
+    // missed) and whatever command arrives meanwhile is applied. Lockstep: nothing to wait
+    // for, no command (cmd->sequence -1).
+    virtual bool skip_frame(const SensorFrame &s, JointCommand *cmd, bool *fresh, std::string *err)
+    {
+        (void)s;
+        (void)err;
+        cmd->sequence = -1;
+        *fresh = false;
+        return true;
+    }
+    // Put an old frame on the wire now, with no wait for an answer (a reordered packet that
+    // arrives late). Links without a wire of their own (LoLA) ignore it.
+    virtual bool send_late(const SensorFrame &s, std::string *err)
+    {
+        (void)s;
+        (void)err;
+        return true;
+    }
     virtual const FirmwareStatus &status() const = 0;
     virtual int64_t missed_deadlines() const { return 0; }
     // Frames whose sensor data were answered by commands of two or more firmware instances,

@@ -212,19 +212,8 @@ bool BusLink::exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, std
         *fresh = true;
         return true;
     }
-    // Real time: the tick after this frame's is the deadline for its answer.
-    const auto deadline = t0_ + std::chrono::microseconds(static_cast<int64_t>(frames_) * 20000);
-    for (;;) {
-        const auto now = clock::now();
-        if (now >= deadline)
-            break;
-        const int ms = static_cast<int>(std::ceil(std::chrono::duration<double, std::milli>(deadline - now).count()));
-        const int rc = bk_bus_wait(bus_, std::max(1, ms));
-        if (rc < 0 && errno != EINTR) {
-            *err = "bus wait failed";
-            return false;
-        }
-    }
+    if (!wait_tick(err))
+        return false;
     // A real-time run fails like lockstep does when the firmware never answers (the first
     // command is awaited as long as lockstep's first frame) or stops answering.
     const auto now = clock::now();
@@ -246,6 +235,45 @@ bool BusLink::exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, std
         *cmd = newest_;
     else
         cmd->sequence = -1;  // nothing yet: the sim keeps its rest pose
+    return true;
+}
+
+bool BusLink::wait_tick(std::string *err)
+{
+    using clock = std::chrono::steady_clock;
+    // Real time: the tick after this frame's is the deadline for its answer.
+    const auto deadline = t0_ + std::chrono::microseconds(static_cast<int64_t>(frames_) * 20000);
+    for (;;) {
+        const auto now = clock::now();
+        if (now >= deadline)
+            break;
+        const int ms = static_cast<int>(std::ceil(std::chrono::duration<double, std::milli>(deadline - now).count()));
+        const int rc = bk_bus_wait(bus_, std::max(1, ms));
+        if (rc < 0 && errno != EINTR) {
+            *err = "bus wait failed";
+            return false;
+        }
+    }
+    return true;
+}
+
+bool BusLink::skip_frame(const SensorFrame &s, JointCommand *cmd, bool *fresh, std::string *err)
+{
+    if (!c_.realtime)
+        return FirmwareLink::skip_frame(s, cmd, fresh, err);
+    // The frame's tick passes with nothing sent (issue 22: a lost frame used to cost no time,
+    // so a 200 ms blackout tripped the firmware's watchdog 0 times where the wire's trips it
+    // once); no answer can be this frame's: a missed deadline.
+    if (frames_++ == 0)
+        t0_ = std::chrono::steady_clock::now();
+    if (!wait_tick(err))
+        return false;
+    *fresh = false;
+    ++missed_;
+    if (have_cmd_)
+        *cmd = newest_;
+    else
+        cmd->sequence = -1;
     return true;
 }
 

@@ -28,6 +28,8 @@ public:
     ~BusLink() override;
     bool exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, std::string *err) override;
     bool send_kick_request(const KickRequest &r, std::string *err) override;
+    bool skip_frame(const SensorFrame &s, JointCommand *cmd, bool *fresh, std::string *err) override;
+    bool send_late(const SensorFrame &s, std::string *err) override { return publish(s, err); }
     const FirmwareStatus &status() const override { return status_; }
     int64_t missed_deadlines() const override { return missed_; }
     int64_t double_answered_frames() const override { return double_answered_; }
@@ -44,6 +46,8 @@ public:
 private:
     explicit BusLink(const BusLinkConfig &c) : c_(c) {}
     bool publish(const SensorFrame &s, std::string *err);
+    // Real time: handle the bus until this frame's 20 ms tick (frames_ counted first).
+    bool wait_tick(std::string *err);
 
     BusLinkConfig c_;
     bk_bus *bus_ = nullptr;

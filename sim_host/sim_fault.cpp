@@ -105,6 +105,8 @@ bool parse_fault(const std::string &arg, FaultSpec *out, std::string *err)
     const bool packet = f.sensor == FaultSpec::SENSOR_PACKET || f.sensor == FaultSpec::COMMAND_PACKET;
     const std::string &mode = p[k++];
     if (!packet && mode == "off") f.mode = FaultSpec::OFF;
+    else if (!packet && mode == "zero") f.mode = FaultSpec::ZERO;
+    else if (f.sensor == FaultSpec::SENSOR_PACKET && mode == "reorder") f.mode = FaultSpec::REORDER;
     else if (!packet && mode == "stuck") f.mode = FaultSpec::STUCK;
     else if (!packet && mode == "garbage") f.mode = FaultSpec::GARBAGE;
     else if (!packet && (mode == "offset" || mode == "jump")) f.mode = FaultSpec::OFFSET;
@@ -113,7 +115,8 @@ bool parse_fault(const std::string &arg, FaultSpec *out, std::string *err)
     else if (packet && mode == "dup") f.mode = FaultSpec::DUP;
     else {
         *err = "--fault '" + arg + "': mode '" + mode + "' does not apply (" +
-               (packet ? "packets: loss, delay:N, dup" : "sensors: off, stuck, garbage[:R], offset:V, jump:V, delay:S") + ")";
+               (packet ? "packets: loss, delay:N, dup; sensors also reorder"
+                       : "sensors: off, zero, stuck, garbage[:R], offset:V, jump:V, delay:S") + ")";
         return false;
     }
     for (; k < p.size(); ++k) {
@@ -148,6 +151,7 @@ void FaultLink::reset()
 {
     history_.clear();
     cmd_history_.clear();
+    have_held_ = false;
     request_time_ = -1;
     last_time_ = 0;
     std::fill(stuck_set_.begin(), stuck_set_.end(), false);
@@ -183,6 +187,7 @@ void FaultLink::apply_sensor(size_t i, SensorFrame *f, double t)
     auto one = [&](double *v, double held, double range) {
         switch (s.mode) {
         case FaultSpec::OFF: *v = kNan; break;
+        case FaultSpec::ZERO: *v = 0.0; break;
         case FaultSpec::STUCK: case FaultSpec::DELAY: *v = held; break;
         case FaultSpec::GARBAGE: {
             const double r = s.value_given ? s.value : range;
@@ -233,6 +238,7 @@ bool FaultLink::exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, s
         history_.pop_front();
     SensorFrame out = s;
     bool any = false, lose_sensors = false, lose_command = false, dup_command = false;
+    bool reorder = false;
     int cmd_delay = 0;
     for (size_t i = 0; i < faults_.size(); ++i) {
         if (!active(i, t)) {
@@ -245,6 +251,8 @@ bool FaultLink::exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, s
         if (f.sensor == FaultSpec::SENSOR_PACKET) {
             if (f.mode == FaultSpec::LOSS)
                 lose_sensors = true;
+            else if (f.mode == FaultSpec::REORDER)
+                reorder = true;
             else {
                 const size_t back = f.mode == FaultSpec::DUP ? 1 : static_cast<size_t>(f.value);
                 const SensorFrame &old = back_frame(history_, back);
@@ -263,14 +271,22 @@ bool FaultLink::exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, s
     }
     if (any)
         ++faulty_frames_;
-    if (lose_sensors) {
-        // The firmware never sees this frame: no answer, the sim keeps its command.
-        cmd->sequence = -1;
-        *fresh = false;
-        return true;
+    if (lose_sensors)  // the firmware never sees this frame; its 20 ms still pass in real time
+        return inner_.skip_frame(out, cmd, fresh, err);
+    if (reorder && !have_held_) {
+        // The first of a pair: held back, so for now the firmware gets nothing.
+        held_ = out;
+        have_held_ = true;
+        return inner_.skip_frame(out, cmd, fresh, err);
     }
     if (!inner_.exchange(out, cmd, fresh, err))
         return false;
+    if (have_held_) {
+        // The held frame arrives after the newer one (the window's last pair, or its end).
+        have_held_ = false;
+        if (!inner_.send_late(held_, err))
+            return false;
+    }
     if (cmd->sequence >= 0)
         cmd_history_.push_back(*cmd);
     while (cmd_history_.size() > 300)

@@ -10,11 +10,16 @@
 //   MODE    for a sensor: off (reads NaN) | stuck (holds the value of T0) | garbage[:RANGE]
 //           (uniform in +-RANGE; default the sensor's range) | offset:V | jump:V (the same
 //           injection: V added from T0 on; "jump" names a sudden step) | delay:S (the value
-//           of S seconds ago)
+//           of S seconds ago) | zero (reads exactly 0 on every axis: accel:zero is an IMU
+//           that reads zeros, issue 22)
 //           for a packet: loss (not delivered: the firmware gets no frame, or the sim keeps the
 //           previous command) | delay:N (N frames late) | dup (the previous packet's content
 //           again; the sensor packet keeps its new sequence number, since lockstep needs an
-//           answer per frame)
+//           answer per frame) | reorder (sensors only: frames swapped in pairs; the first of
+//           a pair is held - the firmware gets no frame - and sent right after the second,
+//           where the firmware drops it as out of order; as through an LCM proxy)
+//   A lost sensor packet costs its 20 ms in --realtime (FirmwareLink::skip_frame), as on
+//   the wire.
 //   p=PROB  intermittent: each frame the fault acts with probability PROB (seeded)
 //   T0, T1  seconds of sim time; with an m prefix (m0.6) seconds after the scenario's request
 //           (kick or one-leg stand). No T1: to the end.
@@ -31,7 +36,7 @@ namespace naosim {
 
 struct FaultSpec {
     enum Sensor { GYRO, ACCEL, FSR, JOINT, ANGLE, SENSOR_PACKET, COMMAND_PACKET } sensor = GYRO;
-    enum Mode { OFF, STUCK, GARBAGE, OFFSET, DELAY, LOSS, DUP } mode = OFF;
+    enum Mode { OFF, STUCK, GARBAGE, OFFSET, DELAY, LOSS, DUP, ZERO, REORDER } mode = OFF;
     int joint = -1;
     double value = 0;       // offset / range / delay seconds / delay frames
     bool value_given = false;
@@ -69,6 +74,8 @@ private:
     std::vector<bool> stuck_set_;
     std::deque<SensorFrame> history_;      // true frames, newest last (delays, dup)
     std::deque<JointCommand> cmd_history_; // commands received, newest last
+    SensorFrame held_;                     // reorder: the first frame of a pair
+    bool have_held_ = false;
     double request_time_ = -1;
     double last_time_ = 0;
     int64_t faulty_frames_ = 0;

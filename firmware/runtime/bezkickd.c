@@ -80,7 +80,8 @@ static int write_stats(const char *path, const bk_rt *rt, double seconds)
             " \"out_of_order\": %u, \"rejected_requests\": %u, \"watchdog_trips\": %u,\n"
             " \"publish_errors\": %u, \"instance_id\": \"%016llx\", \"passive\": %d,\n"
             " \"foreign_instance\": \"%016llx\", \"foreign_packets\": %u, \"queue_drops\": %u,\n"
-            " \"resyncs\": %u}\n",
+            " \"resyncs\": %u, \"robot_restarts\": %u, \"session_drops\": %u,\n"
+            " \"delayed_frames\": %u, \"sensor_age_max_us\": %lld}\n",
             rt->sensor_frames, (unsigned long long)rt->commands, seconds,
             bk_latency_quantile_us(&rt->latency, 0.5), bk_latency_quantile_us(&rt->latency, 0.99),
             rt->latency.max_us, (unsigned long long)rt->latency.count, rt->dropped_packets,
@@ -88,7 +89,8 @@ static int write_stats(const char *path, const bk_rt *rt, double seconds)
             rt->stream.out_of_order, rt->rejected_requests, rt->watchdog_trips, rt->publish_errors,
             (unsigned long long)rt->instance_id, rt->passive,
             (unsigned long long)rt->foreign_instance, rt->foreign_packets, rt->queue_drops,
-            rt->stream.resyncs);
+            rt->stream.resyncs, rt->robot_restarts, rt->session_drops, rt->delayed_frames,
+            (long long)rt->age_max_us);
     ok = ferror(f) == 0;
     return (fclose(f) == 0 && ok) ? 0 : -1;
 }
