@@ -403,8 +403,11 @@ int main(int argc, char **argv)
         json += outcome_json(o);
         std::fprintf(stderr, "nao_sim: trial %lld: %s fell=%s max_tilt=%.2f deg", t, o.scenario.c_str(),
                      o.fell ? "yes" : "no", o.max_torso_tilt_deg);
-        if (o.has_ball)
+        if (o.has_ball && (o.request_state == "done" || o.request_state == "running" ||
+                           o.request_state == "aborted"))
             std::fprintf(stderr, " ball %.3f m at %.2f deg", o.ball_distance_m, o.ball_direction_deg);
+        else if (!o.request_state.empty())
+            std::fprintf(stderr, " request %s", o.request_state.c_str());
         std::fprintf(stderr, " frames=%lld rtf=%.1f%s%s\n", static_cast<long long>(o.frames),
                      o.wall_seconds > 0 ? o.sim_seconds / o.wall_seconds : 0.0,
                      ok ? "" : " error: ", ok ? "" : o.error.c_str());

@@ -304,8 +304,17 @@ def write(res, out_dir):
                   "packet faults: a lost sensor packet makes the next engine step 40 ms long)." %
                   (fa["largest_balancer_step_rad"], fa.get("largest_balancer_step_no_packet_rad", 0.0)), ""]
     os.makedirs(out_dir, exist_ok=True)
-    with open(os.path.join(out_dir, "balance.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
+    path = os.path.join(out_dir, "balance.md")
+    # The section between the fault-paths markers is measured by make check-fault-* (issue 22,
+    # tests/runtime/fault_compare.sh), not here: kept as it is.
+    kept = ""
+    if os.path.exists(path):
+        old = open(path).read()
+        a, b = old.find("<!-- fault-paths -->"), old.find("<!-- /fault-paths -->")
+        if 0 <= a < b:
+            kept = "\n" + old[a:b + len("<!-- /fault-paths -->")] + "\n"
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n" + kept)
     with open(os.path.join(out_dir, "balance.json"), "w") as f:
         json.dump(res, f, indent=1, sort_keys=True)
     if ms:

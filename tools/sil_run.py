@@ -32,6 +32,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PYTHON = "/usr/bin/python3"
 NETNS = os.path.join(ROOT, "tools", "netns-run.sh")
 SIM_BIN = os.path.join(ROOT, "build", "bin", "nao_sim")
+# nao_sim's exit code for a request the firmware refused (or never answered): the trial ran
+# and its outcome (request_result, request_error) is a result, as experiments count refused
+# balls; 4 (no firmware heard) and 1 stay errors (nao_sim --help, docs/sim.md).
+SIM_EXIT_REFUSED = 3
 FIRMWARE_BIN = os.path.join(ROOT, "build", "bin", "bezkickd")
 MOTIONS_DIR = os.path.join(ROOT, "motions")
 
@@ -345,7 +349,7 @@ def _collect(r, msg):
     r["error"] = None
     if msg["timed_out"]:
         r["error"] = "nao_sim timed out (log %s)" % r["log"]
-    elif msg["rc"] != 0:
+    elif msg["rc"] not in (0, SIM_EXIT_REFUSED):
         r["error"] = "nao_sim exited with code %s (log %s)" % (msg["rc"], r["log"])
     try:
         with open(r["json"]) as f:

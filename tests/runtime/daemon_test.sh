@@ -35,7 +35,9 @@
 #             kick's commands equal bit for bit the offline engine's without them, DONE
 #   robot_restart  one bezkickd, nao_sim kicks four times in a row (two --realtime runs, two
 #             lockstep runs, each a new robot side): every kick accepted and done, the
-#             firmware logs each restart (issue 22: the second run was refused before)
+#             firmware logs each restart (issue 22: the second run was refused before); a
+#             fifth run with a ball out of reach is refused: nao_sim exit 3, the whole reason
+#             in its JSON, no ball distance
 #   ros2      live DDS samples of bezkickd, nao_sim and bezkick-kick (recorded as CDR bytes by
 #             dds_capture) decoded with the generated ROS 2 package (rosbags, PyPI venv) and
 #             re-encoded byte for byte
@@ -166,9 +168,21 @@ assert o["request_state"] == "done" and o["request_result"] == 1, o["request_err
 assert not o["fell"]
 PY
     done
+    # a refused kick: exit 3, the whole reason in the JSON, no distance (issue 22)
+    rc=0; "$B/bin/nao_sim" --scenario kick --ball 0.40,-0.05 --duration 4 --json "$work/refused.json" > "$work/refused.log" 2>&1 || rc=$?
+    /usr/bin/python3 - "$work/refused.json" "$rc" <<'PY'
+import json, sys
+o = json.load(open(sys.argv[1]))
+print("robot_restart: a ball 0.40 m ahead: exit %s, %s: %s (%d characters), ball_distance_m %s"
+      % (sys.argv[2], o["request_state"], o["request_error"], len(o["request_error"] or ""), o["ball_distance_m"]))
+assert sys.argv[2] == "3" and o["exit_code"] == 3, "exit %s" % sys.argv[2]
+assert o["request_state"] == "refused" and o["request_result"] == -6, o
+assert o["request_error"].endswith("across the kick line)"), "reason cut: %r" % o["request_error"]
+assert o["ball_distance_m"] is None
+PY
     stop_daemon
     c=$(grep -c "the robot side restarted" "$work/bezkickd.log" || true)
-    [ "$c" -eq 3 ] || { echo "bezkickd logged $c robot-side restarts, expected 3"; cat "$work/bezkickd.log"; exit 1; }
+    [ "$c" -eq 4 ] || { echo "bezkickd logged $c robot-side restarts, expected 4"; cat "$work/bezkickd.log"; exit 1; }
     ;;
 fifo)
     mkdir "$work/motions"
