@@ -198,7 +198,7 @@ CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
 
 # The same fault through nao_sim's --fault and through an LCM proxy on the wire (issue 22):
 # tests/runtime/fault_compare.sh, one target per mode.
-FAULT_MODES := loss reorder accel delay
+FAULT_MODES := loss reorder accel delay loss20
 $(BUILD)/rt/lcm_fault_proxy: $(RT_TEST_DIR)/lcm_fault_proxy.c $(BUS_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(RT_CFLAGS) $(CFLAGS_host) $< $(BUS_LIB) $(BUS_LIBS) -o $@

@@ -15,6 +15,10 @@
 #            values under a new timestamp, which no firmware can tell from fresh data): the
 #            firmware flags FLAG_SENSOR_DELAYED on most of the 75 delayed frames; the same run
 #            without the delay flags almost none.
+#   loss20   not a comparison: 10 lockstep kicks (seeds 1..10) with 20 % of the sensor frames
+#            lost (sensors:loss:p=0.2@0) against one bezkickd: every kick done, no fall, and no
+#            FLAG_JOINT_FAULT (no encoder is faulty; before issue 22: 2 of 10 here, 5 of 10 in
+#            the issue's runs through a proxy).
 # Environment: BUILD (default build).
 set -euo pipefail
 mode=${1:?mode}
@@ -52,6 +56,28 @@ run() {
     if [ "$path" = proxy ]; then kill "$p" 2>/dev/null || true; wait "$p" || true; fi
 }
 
+if [ "$mode" = loss20 ]; then
+    "$D" --log-level warn 2> "$work/fw.log" & d=$!; pids+=("$d")
+    sleep 0.3
+    for seed in 1 2 3 4 5 6 7 8 9 10; do
+        rc=0; "$SIM" --scenario kick --seed "$seed" --fault sensors:loss:p=0.2@0 --json "$work/k$seed.json" > "$work/k$seed.log" 2>&1 || rc=$?
+        [ "$rc" -eq 0 ] || { echo "loss20 seed $seed: nao_sim exited $rc"; cat "$work/k$seed.log"; exit 1; }
+    done
+    kill -TERM "$d"; wait "$d" || true
+    /usr/bin/python3 - "$work" <<'PY'
+import json, os, sys
+JOINT_FAULT = 4194304
+rows = [json.load(open(os.path.join(sys.argv[1], "k%d.json" % s))) for s in range(1, 11)]
+jf = sum(1 for o in rows if o["status_flags_seen"] & JOINT_FAULT)
+done = sum(1 for o in rows if o["request_state"] == "done")
+fell = sum(1 for o in rows if o["fell"])
+print("loss20: 10 lockstep kicks with 20 %% sensor loss: %d done, %d fell, JOINT_FAULT in %d; ball %s m"
+      % (done, fell, jf, " ".join("%.2f" % o["ball_distance_m"] for o in rows)))
+sys.exit(0 if jf == 0 and done == 10 and fell == 0 else 1)
+PY
+    rm -rf "$work"
+    exit 0
+fi
 case "$mode" in
 loss) SPEC=sensors:loss@1.5-1.7 ;;
 reorder) SPEC=sensors:reorder@1.5-2.5 ;;
