@@ -42,6 +42,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <lcm/lcm.h>
 
@@ -144,6 +145,10 @@ static int fail(const char *fmt, ...)
             bk_bus_wait((bus), 5);                                                             \
     } while (0)
 
+/* This robot side's robot_session (sensor_frame_t): one per process, as a real robot side
+ * draws one per start, so bezkickd recognises each run as a new robot side. */
+static int64_t g_session = 1;
+
 /* Frame k from the last command (or the start pose), robot timestamp ts. */
 static void build_frame(bezkick_sensor_frame_t *f, int64_t seq, int64_t ts,
                         const bezkick_joint_command_t *cmd)
@@ -152,6 +157,7 @@ static void build_frame(bezkick_sensor_frame_t *f, int64_t seq, int64_t ts,
     memset(f, 0, sizeof *f);
     f->timestamp_us = ts;
     f->sequence = seq;
+    f->robot_session = g_session;
     for (i = 0; i < 25; ++i) {
         f->joint_position[i] = cmd ? cmd->joint_position[i] : 0.0f;
         f->joint_stiffness[i] = cmd ? cmd->joint_stiffness[i] : 0.0f;
@@ -278,6 +284,14 @@ int main(int argc, char **argv)
 
     memset(&cfg, 0, sizeof cfg);
     memset(&g, 0, sizeof g);
+    {
+        struct timespec t;
+        clock_gettime(CLOCK_REALTIME, &t);
+        g_session = (((int64_t)t.tv_sec * 1000000007LL) ^ t.tv_nsec ^ ((int64_t)getpid() << 20)) &
+                    INT64_MAX;
+        if (g_session == 0)
+            g_session = 1;
+    }
     for (i = 1; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : "";
         if (strcmp(a, "--garbage") == 0) { garbage = 1; continue; }

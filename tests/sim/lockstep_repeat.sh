@@ -17,9 +17,12 @@ run() {  # run NAME TRANSPORT NAO_SIM_ARGS...
     $fw --transport "$tr" >"$out/$name.fw.log" 2>&1 &
     local fwpid=$!
     sleep 0.3
-    if ! "$sim" --transport "$tr" --lockstep --json "$out/$name.json" --trace "$out/$name.csv" "$@" \
-        2>"$out/$name.log"; then
-        echo "FAIL $name: nao_sim failed:"; cat "$out/$name.log"; fail=1
+    local rc=0
+    "$sim" --transport "$tr" --lockstep --json "$out/$name.json" --trace "$out/$name.csv" "$@" \
+        2>"$out/$name.log" || rc=$?
+    # exit 3: the request was refused (stand_responder takes no kick): an outcome, compared too
+    if [ "$rc" -ne 0 ] && [ "$rc" -ne 3 ]; then
+        echo "FAIL $name: nao_sim failed (exit $rc):"; cat "$out/$name.log"; fail=1
     fi
     kill "$fwpid" 2>/dev/null || true
     wait "$fwpid" 2>/dev/null || true
