@@ -278,10 +278,11 @@ void bk_rt_on_sensors(bk_rt *rt, const bezkick_sensor_frame_t *m)
         return; /* another instance commands this robot */
     rt->restarted_frame = 0;
     new_session = m->robot_session != 0 && m->robot_session != rt->robot_session;
-    if (new_session && rt->have_frame && !rt->stale && rt->robot_session != 0) {
+    if (new_session && rt->have_frame && !rt->stale) {
         /* A live stream is not handed to another robot side: that one waits for the
          * watchdog (a restart is never quicker than 60 ms). */
         rt->session_drops = bk_rt_add_sat_u32(rt->session_drops, 1);
+        rt->stream.out_of_order = bk_rt_add_sat_u32(rt->stream.out_of_order, 1);
         bk_log(BK_LOG_DEBUG, "frame %lld of robot session %016llx dropped: session %016llx is live",
                (long long)m->sequence, (unsigned long long)m->robot_session,
                (unsigned long long)rt->robot_session);

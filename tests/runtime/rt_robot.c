@@ -20,7 +20,8 @@
  *   --flood N           N junk packets on BEZKICK_SENSORS before every frame: every frame
  *                       must still be answered and every junk packet counted, none lost
  *   --spoof             forged frames between the real ones: sequence + 10^12 with a far
- *                       timestamp, INT64_MAX / INT64_MIN sequence and timestamp: all dropped
+ *                       timestamp, INT64_MAX / INT64_MIN sequence and timestamp, the next
+ *                       sequence from another robot_session: all dropped
  *                       and counted, no real frame lost, no watchdog trip, no resync
  *   --spam RATE         while the kick runs, RATE kick requests per second (use with
  *                       --period-ms 20) from other senders: other ids, half of them addressed
@@ -443,9 +444,16 @@ int main(int argc, char **argv)
                                              {INT64_MAX, INT64_MIN},
                                              {INT64_MIN, INT64_MAX},
                                              {BK_RT_MAX_SEQ_JUMP + 2, 60000}};
-            const int w = (i / 5) % 4;
-            build_frame(&f, w == 0 || w == 3 ? seq + fs[w][0] : fs[w][0],
-                        w == 0 || w == 3 ? ts + fs[w][1] : fs[w][1], n_sent > 0 ? &got[n_sent - 1] : NULL);
+            const int w = (i / 5) % 5;
+            if (w < 4) {
+                build_frame(&f, w == 0 || w == 3 ? seq + fs[w][0] : fs[w][0],
+                            w == 0 || w == 3 ? ts + fs[w][1] : fs[w][1], n_sent > 0 ? &got[n_sent - 1] : NULL);
+            } else {
+                /* the very next sequence and time, from another robot_session: a live stream
+                 * is not handed over (issue 22) */
+                build_frame(&f, seq + 1, ts + 20000, n_sent > 0 ? &got[n_sent - 1] : NULL);
+                f.robot_session = g_session ^ 0x5a5a5a5a5a5aLL;
+            }
             r->expect_seq = seq; /* an answer to it would be counted as unexpected */
             bk_bus_publish_sensors(bus, &f);
             spoof_sent++;
@@ -566,6 +574,8 @@ int main(int argc, char **argv)
             errors += fail("dropped_packets %lld, flooded %lld", (long long)r->st.dropped_packets, (long long)flood_sent);
         if (r->st.out_of_order != spoof_sent)
             errors += fail("out_of_order %lld, forged %lld", (long long)r->st.out_of_order, (long long)spoof_sent);
+        if (r->st.robot_restarts != 0)
+            errors += fail("robot_restarts %d: a forged frame restarted the robot side", r->st.robot_restarts);
         if (r->st.resyncs != 0 || r->st.watchdog_trips != 0 || r->st.queue_drops != 0)
             errors += fail("resyncs %lld, watchdog trips %lld, queue drops %lld: expected 0",
                            (long long)r->st.resyncs, (long long)r->st.watchdog_trips, (long long)r->st.queue_drops);
