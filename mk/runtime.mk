@@ -133,6 +133,17 @@ check-runtime-stream: $(BUILD)/asan/rt/test_rt_stream
 	env $(RT_ASAN_ENV) $<
 CHECK_TARGETS += check-runtime-stream
 
+# bezkickd's core without a network (LCM memq): restarts, NaN requests, sensor age (issue 22).
+$(BUILD)/asan/rt/test_rt_daemon: $(RT_TEST_DIR)/test_rt_daemon.c $(BUILD)/asan/libbezkick_runtime.a \
+	  $(BUILD)/asan/libbezkick_loader.a $(BUILD)/asan/libbezkick.a $(BUILD)/asan/libbezkick_bus.a
+	@mkdir -p $(@D)
+	$(CC) $(RT_CFLAGS) -I$(RT_DIR) $(CFLAGS_asan) $< $(BUILD)/asan/libbezkick_runtime.a \
+	  $(BUILD)/asan/libbezkick_loader.a $(BUILD)/asan/libbezkick.a $(BUILD)/asan/libbezkick_bus.a \
+	  $(LDFLAGS_asan) $(BUS_LIBS) -lcjson -lcmocka -lm -o $@
+check-runtime-daemon: $(BUILD)/asan/rt/test_rt_daemon
+	env $(RT_ASAN_ENV) $<
+CHECK_TARGETS += check-runtime-daemon
+
 # --version, --help and refusal of unknown arguments for every program and tool.
 check-cli: all
 	@BUILD=$(BUILD) $(RT_TEST_DIR)/cli_test.sh
@@ -194,7 +205,7 @@ $(addprefix check-runtime-,$(RT_SCENARIOS)): check-runtime-%: $(RT_TEST_DEPS)
 	tools/netns-run.sh env $(RT_ASAN_ENV) BUILD=$(BUILD) $(RT_TEST_DIR)/daemon_test.sh $(subst -,_,$*)
 CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
 
-.PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
+.PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-daemon check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
 
 # The same fault through nao_sim's --fault and through an LCM proxy on the wire (issue 22):
 # tests/runtime/fault_compare.sh, one target per mode.
