@@ -7,6 +7,7 @@ set -euo pipefail
 case "${1:-}" in
 --help|-h)
     sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
+    echo "  --help, --version: this text, the version. exit codes: 0 everything there (or installed), 1 missing (--check) or install failed, 2 usage"
     exit 0 ;;
 --version) echo "install-deps.sh 1.0"; exit 0 ;;
 ""|--check) ;;
@@ -30,7 +31,8 @@ PKGS=(build-essential gcc-multilib g++-multilib pkg-config
       valgrind iproute2 util-linux
       libfixmath-dev
       libegl-dev libegl-mesa0 libgl1-mesa-dri libpng-dev  # nao_replay: headless EGL rendering to PNG
-      libmsgpack-dev python3-msgpack)  # bezkick-lola and nao_sim --transport lola
+      libmsgpack-dev python3-msgpack  # bezkick-lola and nao_sim --transport lola
+      python3-pil)  # make demo: the kick animation (GIF)
 # i386 packages: the 32-bit (Nao V3-V5) unit tests link cmocka and cJSON; the 32-bit bezkickd
 # links glib (for LCM built from source, mk/runtime_v5.mk) and Cyclone DDS; the 32-bit fixed
 # build links libfixmath.

@@ -485,7 +485,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
     bk_vec3 limbs[BK_NUM_LIMBS];
     bk_pose soles[2];
     bk_real q[BK_NUM_JOINTS];
-    uint32_t flags;
+    uint32_t flags, ik_flags;
     int j, running, finished = 0, stand_case = BK_STAND_BOTH, phase_changed = 0, had_meas;
     int capturing = 0;
     bk_real clearance = BK_R(0.0);
@@ -554,13 +554,22 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
             q[bk_stand_free_joints[j]] = e->run_free[j];
     } else {
         bk_stand_step(&e->stand, dt_s, limbs, q);
-        bk_poses_from_limbs(limbs, soles);
         e->com_tilt[0] = e->com_tilt[1] = BK_R(0.0);
     }
 
-    /* Lines 16-17: leg IK (the standing foot is the HipYawPitch master) and arm IK. */
-    flags |= bk_engine_ik(e->rm, soles, running ? e->support_foot : BK_FOOT_LEFT, limbs, q,
-                          &e->yaw_residual_rad);
+    /* Lines 16-17: leg IK (the standing foot is the HipYawPitch master) and arm IK. Standing,
+     * a pose held is not solved again: the same limb targets give the same joints
+     * (bk_ik_cache.h; the sole poses are only formed when the IK runs). */
+    if (running) {
+        flags |= bk_engine_ik(e->rm, soles, e->support_foot, limbs, q, &e->yaw_residual_rad);
+    } else if (!bk_ik_cache_lookup(&e->ik_cache, e->rm, limbs, q, &ik_flags, &e->yaw_residual_rad)) {
+        bk_poses_from_limbs(limbs, soles);
+        ik_flags = bk_engine_ik(e->rm, soles, BK_FOOT_LEFT, limbs, q, &e->yaw_residual_rad);
+        bk_ik_cache_store(&e->ik_cache, e->rm, limbs, q, ik_flags, e->yaw_residual_rad);
+        flags |= ik_flags;
+    } else {
+        flags |= ik_flags;
+    }
     /* Section 4.2: gyro balancing on the standing hip(s). */
     if (running)
         bk_gyro_balancer_stage(&e->gyro, &e->motion.balance, stand_case,

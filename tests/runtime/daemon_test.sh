@@ -237,7 +237,7 @@ ros2)
     cat "$work/capture.log"
     wait "$sp" || true
     stop_daemon
-    "$V/bin/python" tests/runtime/ros2_decode.py "$B/gen/ros2/bezkick" "$work/capture.txt"
+    "$V/bin/python" tests/runtime/ros2_decode.py "$B/gen/ros2/bezkick_msgs" "$work/capture.txt"
     grep -q "rt/bezkick/kick_request" "$work/capture.txt" || { echo "no kick request captured"; exit 1; }
     ;;
 pyclient)
@@ -315,14 +315,14 @@ update)
     sleep 1
     K=$B/host/bin/bezkick-kick
     "$K" --ball 0.16,-0.05 --id 71 --timeout 6 > "$work/kick1.txt" 2>&1 & k1=$!
-    for _ in $(seq 100); do grep -q "phase 1" "$work/kick1.txt" && break; sleep 0.05; done
+    for _ in $(seq 100); do grep -q "phase lift_foot" "$work/kick1.txt" && break; sleep 0.05; done
     rc3=0; "$K" --ball 0.16,-0.06 --id 73 --timeout 3 > "$work/kick3.txt" 2>&1 || rc3=$?
     rc2=0; "$K" --ball 0.16,-0.06 --id 71 --timeout 6 > "$work/kick2.txt" 2>&1 || rc2=$?
     rc1=0; wait "$k1" || rc1=$?
     cat "$work/kick1.txt" "$work/kick3.txt" "$work/kick2.txt"
     [ "$rc1" -eq 0 ] && [ "$rc2" -eq 0 ] || { echo "update: exits $rc1 and $rc2, expected 0 and 0"; exit 1; }
     [ "$rc3" -eq 3 ] || { echo "another request while the kick runs: exit $rc3, expected 3 (refused busy)"; exit 1; }
-    grep -q "request 73: refused (-1): request 73: busy: motion 'kick_forward' of request 71 is running" "$work/kick3.txt" || { echo "the busy refusal did not name request 73 and the running request 71"; exit 1; }
+    grep -q "request 73: refused (busy): request 73: busy: motion 'kick_forward' of request 71 is running" "$work/kick3.txt" || { echo "the busy refusal did not name request 73 and the running request 71"; exit 1; }
     grep -q "updating the running motion" "$work/kick2.txt" || { echo "the update was not an update"; exit 1; }
     grep -q "request 73 refused" "$work/bezkickd.log" || { echo "the log line of the refusal has no request id"; cat "$work/bezkickd.log"; exit 1; }
     wait "$sp" || true
@@ -357,6 +357,9 @@ cli)
     "$K" --ball 0.179,-0.025 --direction 10 --timeout 10 > "$work/kick.txt"
     grep -q 'kick done' "$work/kick.txt" || { echo "no 'kick done'"; exit 1; }
     cat "$work/kick.txt"
+    # Issue 23: the lifecycle names phases and flags (read from motions/), not raw numbers.
+    grep -q "motion kick_forward  phase strike_out" "$work/kick.txt" || { echo "bezkick-kick: no phase names"; exit 1; }
+    if grep -qE "phase [0-9]|flags 0x" "$work/kick.txt"; then echo "bezkick-kick: a raw phase number or flag word"; exit 1; fi
     wait "$rp"
     stop_daemon
     ;;
