@@ -15,6 +15,9 @@
 #   v6        the lockstep scenario with the Nao V6 build (-march=silvermont)
 #   reload    SIGHUP mid-kick with a broken motion file: old set kept, flag + error in
 #             status, the kick unchanged; fixed + a new motion: SIGHUP loads it
+#   fifo      a FIFO named *.json in the motion folder (issue 22): at start bezkickd exits 3
+#             at once naming the file and why; on SIGHUP mid-kick the reload fails the same
+#             way, the old motions are kept and the kick goes on unchanged (before: both hung)
 #   foreign_dds  a newer Cyclone DDS (PyPI cyclonedds 11.0.1, venv made by make) joins the
 #             domain with our four topics while nao_sim stands and bezkick-kick kicks: all of
 #             bezkickd, nao_sim and bezkick-kick live and the kick finishes (Cyclone 0.10.2
@@ -24,15 +27,25 @@
 #             and flags it; nao_sim counts the frames answered twice; the kick is done
 #   restart   bezkickd is killed mid-kick and another started: nao_sim reports this run's
 #             request aborted (request_result -4, not 1); bezkick-kick exits 5 (aborted)
-#   update    bezkick-kick kicks, a second bezkick-kick updates the running kick: both exit 0
-#             when it ends (the first follows the update)
+#   update    bezkick-kick kicks (id 71); a second bezkick-kick with the same id updates the
+#             running kick: both exit 0 when it ends; a third with another id (73) is refused
+#             busy (exit 3) under its own id and the kick goes on (request ownership, issue 22)
+#   spam      1000 kick requests/s from other senders (other ids, a nearby ball, every 10th
+#             NaN) while a kick runs over LCM: each refused under its own id (busy / NaN), the
+#             kick's commands equal bit for bit the offline engine's without them, DONE
+#   robot_restart  one bezkickd, nao_sim kicks four times in a row (two --realtime runs, two
+#             lockstep runs, each a new robot side): every kick accepted and done, the
+#             firmware logs each restart (issue 22: the second run was refused before); a
+#             fifth run with a ball out of reach is refused: nao_sim exit 3, the whole reason
+#             in its JSON, no ball distance
 #   ros2      live DDS samples of bezkickd, nao_sim and bezkick-kick (recorded as CDR bytes by
 #             dds_capture) decoded with the generated ROS 2 package (rosbags, PyPI venv) and
 #             re-encoded byte for byte
 #   pyclient  tools/kick_client.py (Python LCM, PyPI lcm in the venv) kicks through bezkickd
 #             against nao_sim: exit 0 at DONE
 #   cli       bezkick-kick against bezkickd: done (0), refused (3), no bezkickd (4);
-#             bezkickd exit codes 2 (usage) and 3 (motions do not load)
+#             bezkickd exit codes 2 (usage), 3 (motions do not load), and at start 1 (a tcpq
+#             URL with no LCM server) and 4 (a --stats-json path that cannot be written)
 # Environment: BUILD (default build).
 set -euo pipefail
 scenario=${1:?scenario}
@@ -131,6 +144,60 @@ reload)
     kill -HUP "$dpid"
     sleep 0.3
     "$ROBOT" "${KICK[@]}" --motion kick_copy --no-offline
+    stop_daemon
+    ;;
+spam)
+    start_daemon "$D"
+    "$ROBOT" "${KICK[@]}" --period-ms 20 --spam 1000
+    stop_daemon
+    ;;
+robot_restart)
+    start_daemon "$D" --log-level info
+    n=0
+    for mode in --realtime --realtime --lockstep --lockstep; do
+        n=$((n + 1))
+        rc=0; "$B/bin/nao_sim" --scenario kick $mode --duration 8 --json "$work/sim$n.json" > "$work/sim$n.log" 2>&1 || rc=$?
+        /usr/bin/python3 - "$work/sim$n.json" "$n $mode" "$rc" <<'PY'
+import json, sys
+o = json.load(open(sys.argv[1]))
+print("robot_restart: run %s: exit %s, request %s (%s) %s, ball %s m, fell %s"
+      % (sys.argv[2], sys.argv[3], o["request_state"], o["request_result"], o["request_error"],
+         o["ball_distance_m"], o["fell"]))
+assert sys.argv[3] == "0", "nao_sim exit %s" % sys.argv[3]
+assert o["request_state"] == "done" and o["request_result"] == 1, o["request_error"]
+assert not o["fell"]
+PY
+    done
+    # a refused kick: exit 3, the whole reason in the JSON, no distance (issue 22)
+    rc=0; "$B/bin/nao_sim" --scenario kick --ball 0.40,-0.05 --duration 4 --json "$work/refused.json" > "$work/refused.log" 2>&1 || rc=$?
+    /usr/bin/python3 - "$work/refused.json" "$rc" <<'PY'
+import json, sys
+o = json.load(open(sys.argv[1]))
+print("robot_restart: a ball 0.40 m ahead: exit %s, %s: %s (%d characters), ball_distance_m %s"
+      % (sys.argv[2], o["request_state"], o["request_error"], len(o["request_error"] or ""), o["ball_distance_m"]))
+assert sys.argv[2] == "3" and o["exit_code"] == 3, "exit %s" % sys.argv[2]
+assert o["request_state"] == "refused" and o["request_result"] == -6, o
+assert o["request_error"].endswith("across the kick line)"), "reason cut: %r" % o["request_error"]
+assert o["ball_distance_m"] is None
+PY
+    stop_daemon
+    c=$(grep -c "the robot side restarted" "$work/bezkickd.log" || true)
+    [ "$c" -eq 4 ] || { echo "bezkickd logged $c robot-side restarts, expected 4"; cat "$work/bezkickd.log"; exit 1; }
+    ;;
+fifo)
+    mkdir "$work/motions"
+    cp motions/*.json "$work/motions/"
+    mkfifo "$work/motions/x.json"
+    rc=0; timeout 8 "$D" --motions "$work/motions" --max-seconds 1 2> "$work/start.log" || rc=$?
+    cat "$work/start.log"
+    [ "$rc" -eq 3 ] || { echo "bezkickd with a FIFO in its motion folder: exit $rc, expected 3"; exit 1; }
+    grep -q "x.json: cannot read: is a FIFO" "$work/start.log" || { echo "the FIFO was not named"; exit 1; }
+    rm "$work/motions/x.json"
+    start_daemon "$D" --motions "$work/motions"
+    "$ROBOT" --wait-only
+    mkfifo "$work/motions/x.json"
+    "$ROBOT" "${KICK[@]}" --motions motions --hup-at 40 --hup-pid "$dpid"
+    grep -q 'motion reload failed, keeping the old set: .*x.json: cannot read: is a FIFO' "$work/bezkickd.log" || { echo "reload failure not logged"; cat "$work/bezkickd.log"; exit 1; }
     stop_daemon
     ;;
 foreign_dds)
@@ -249,12 +316,15 @@ update)
     K=$B/host/bin/bezkick-kick
     "$K" --ball 0.16,-0.05 --id 71 --timeout 6 > "$work/kick1.txt" 2>&1 & k1=$!
     for _ in $(seq 100); do grep -q "phase lift_foot" "$work/kick1.txt" && break; sleep 0.05; done
-    rc2=0; "$K" --ball 0.16,-0.06 --id 72 --timeout 6 > "$work/kick2.txt" 2>&1 || rc2=$?
+    rc3=0; "$K" --ball 0.16,-0.06 --id 73 --timeout 3 > "$work/kick3.txt" 2>&1 || rc3=$?
+    rc2=0; "$K" --ball 0.16,-0.06 --id 71 --timeout 6 > "$work/kick2.txt" 2>&1 || rc2=$?
     rc1=0; wait "$k1" || rc1=$?
-    cat "$work/kick1.txt" "$work/kick2.txt"
+    cat "$work/kick1.txt" "$work/kick3.txt" "$work/kick2.txt"
     [ "$rc1" -eq 0 ] && [ "$rc2" -eq 0 ] || { echo "update: exits $rc1 and $rc2, expected 0 and 0"; exit 1; }
-    grep -q "updated by request 72" "$work/kick1.txt" || { echo "the first caller did not see the update"; exit 1; }
+    [ "$rc3" -eq 3 ] || { echo "another request while the kick runs: exit $rc3, expected 3 (refused busy)"; exit 1; }
+    grep -q "request 73: refused (busy): request 73: busy: motion 'kick_forward' of request 71 is running" "$work/kick3.txt" || { echo "the busy refusal did not name request 73 and the running request 71"; exit 1; }
     grep -q "updating the running motion" "$work/kick2.txt" || { echo "the update was not an update"; exit 1; }
+    grep -q "request 73 refused" "$work/bezkickd.log" || { echo "the log line of the refusal has no request id"; cat "$work/bezkickd.log"; exit 1; }
     wait "$sp" || true
     stop_daemon
     ;;
@@ -269,6 +339,12 @@ cli)
     [ "$rc" -eq 2 ] || { echo "bezkick-kick bad option: exit $rc, expected 2"; exit 1; }
     rc=0; "$D" --frames 0 2>/dev/null || rc=$?
     [ "$rc" -eq 2 ] || { echo "bezkickd --frames 0: exit $rc, expected 2"; exit 1; }
+    # issue 22: transport errors and output files fail at start, not after a session
+    rc=0; timeout 10 "$D" --lcm-url tcpq://127.0.0.1:7700 --max-seconds 30 2> "$work/tcpq.log" || rc=$?
+    [ "$rc" -eq 1 ] && grep -q "no LCM tcpq server at 127.0.0.1:7700" "$work/tcpq.log" || { echo "bezkickd with no tcpq server: exit $rc, expected 1 at start"; cat "$work/tcpq.log" | head -5; exit 1; }
+    [ "$(wc -l < "$work/tcpq.log")" -le 2 ] || { echo "bezkickd with no tcpq server printed $(wc -l < "$work/tcpq.log") lines"; exit 1; }
+    rc=0; timeout 10 "$D" --stats-json /nonexistent/x.json --max-seconds 30 2> "$work/stats-bad.log" || rc=$?
+    [ "$rc" -eq 4 ] && grep -q -- "--stats-json /nonexistent/x.json: cannot write" "$work/stats-bad.log" || { echo "bezkickd --stats-json /nonexistent/x.json: exit $rc, expected 4 at start"; cat "$work/stats-bad.log"; exit 1; }
     mkdir "$work/bad"; echo '{' > "$work/bad/x.json"
     rc=0; "$D" --motions "$work/bad" 2>/dev/null || rc=$?
     [ "$rc" -eq 3 ] || { echo "bezkickd with a broken motion dir: exit $rc, expected 3"; exit 1; }
