@@ -2,16 +2,24 @@
 # Install the Debian 12 packages bezkick needs, only those that are missing.
 #   tools/install-deps.sh          install what is missing (root), or print the apt-get line
 #   tools/install-deps.sh --check  exit 0 when everything is there, 1 otherwise (no changes)
+#   tools/install-deps.sh --designer [--check]  the same for the kick designer's packages only
+#                                  (mk/designer.mk: emscripten, chromium, node and npm, dpkg-dev)
 #   tools/install-deps.sh --help | --version
 set -euo pipefail
 case "${1:-}" in
 --help|-h)
-    sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
     exit 0 ;;
 --version) echo "install-deps.sh 1.0"; exit 0 ;;
-""|--check) ;;
-*) echo "install-deps.sh: unknown argument '$1' (--check, --help, --version)" >&2; exit 2 ;;
+""|--check|--designer) ;;
+*) echo "install-deps.sh: unknown argument '$1' (--check, --designer, --help, --version)" >&2; exit 2 ;;
 esac
+designer=0
+if [ "${1:-}" = "--designer" ]; then
+    designer=1
+    shift
+    case "${1:-}" in ""|--check) ;; *) echo "install-deps.sh: --designer takes only --check" >&2; exit 2 ;; esac
+fi
 
 # amd64 packages: compiler and 32-bit multilib, test framework, wire (LCM, Cyclone DDS),
 # JSON, simulator (MuJoCo 2.2 and its sample programs, which ship mujoco-simulate), Eigen,
@@ -36,6 +44,16 @@ PKGS=(build-essential gcc-multilib g++-multilib pkg-config
 # build links libfixmath.
 PKGS_I386=(libcmocka-dev:i386 libcjson-dev:i386
            libglib2.0-dev:i386 cyclonedds-dev:i386 libfixmath-dev:i386)
+
+# The kick designer (mk/designer.mk, its own list: make all does not need it): Emscripten
+# for the WebAssembly build of the engine, Chromium for its browser test, node and npm for the
+# front end's packages, dpkg-dev (dpkg-source) for cJSON's Debian source. npm comes with
+# nodesource's nodejs, where Debian's npm package would conflict: asked for only when missing.
+if [ $designer -eq 1 ]; then
+    PKGS=(emscripten node-acorn chromium nodejs dpkg-dev)
+    command -v npm >/dev/null 2>&1 || PKGS+=(npm)
+    PKGS_I386=()
+fi
 
 missing=()
 for p in "${PKGS[@]}" "${PKGS_I386[@]}"; do
