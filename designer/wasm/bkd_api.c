@@ -338,7 +338,7 @@ static void frame_joints(const bk_robot_model *rm, const bk_vec3 pos[BK_NUM_LIMB
  *   robot       model name (nao_v5, nao_v4, nao_v33)
  * Returns {"error": msg} or {"motion", "phases", "robot", "region", "plan", "cp_authored",
  * "cp", "frames": [{"t", "phase", "pos"[6], "q"[25], "ik"[4], "yaw_res", "links"[25],
- * "sole"[2], "hand"[2], "com"}]}. Frames sample the bent curves when the ball was accepted,
+ * "sole"[2], "hand"[2], "com"}], "authored_pos": [[t, pos[6]], ...] (only when bent)}. Frames sample the bent curves when the ball was accepted,
  * else the authored ones, from the reference pose (the end of the last phase), every dt plus
  * the exact end, as `bezkick-motion sample` does. */
 EMSCRIPTEN_KEEPALIVE const char *bkd_evaluate(bkd_ctx *c, const char *json, int mirror,
@@ -503,6 +503,19 @@ EMSCRIPTEN_KEEPALIVE const char *bkd_evaluate(bkd_ctx *c, const char *json, int 
         out_printf(c, "],\"com\":");
         out_vec(c, com.com);
         out_printf(c, "}");
+    }
+    out_printf(c, "]");
+    /* The authored curves under the bent ones (the page draws both), every dt. */
+    out_printf(c, ",\"authored_pos\":[");
+    for (r = 0; bent && r < rows; ++r) {
+        bk_vec3 pos[BK_NUM_LIMBS];
+        bk_trajectory_sample(&c->authored, (bk_real)((double)r * dt), pos, NULL);
+        out_printf(c, "%s[%.9g", r ? "," : "", (double)r * dt);
+        for (l = 0; l < BK_NUM_LIMBS; ++l) {
+            out_printf(c, ",");
+            out_vec(c, pos[l]);
+        }
+        out_printf(c, "]");
     }
     out_printf(c, "]}");
     return finish(c);

@@ -1,0 +1,199 @@
+// designer_test.mjs - make designer-test: the kick designer in a real browser (Debian's
+// headless Chromium driven by playwright-core over CDP; no browser is downloaded).
+//
+//   node designer/test/designer_test.mjs --site build/designer/site --out build/designer
+//        --motion-tool build/bin/bezkick-motion --npm build/designer/npm/node_modules
+//
+// Loads motions/kick_long.json in the page, writes the page's joint angles of the unedited
+// motion (every 20 ms, LoLA order) to OUT/joints.json and checks them against
+// `bezkick-motion sample --joints` within 1e-4 rad; places a ball (by number and by
+// shift-click), checks an accepted and a refused ball, plays at real speed, steps a frame,
+// edits one control point by dragging its handle, rejects a bad duration, undoes an edit,
+// saves through the page's save dialog (validated by the WASM loader) and checks the saved
+// file with `bezkick-motion check`. Leaves OUT/screenshot.png and OUT/saved.json.
+import { spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import http from 'node:http';
+import os from 'node:os';
+import path from 'node:path';
+import { createRequire } from 'node:module';
+
+const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) => {
+  if (a.startsWith('--')) acc.push([a.slice(2), all[i + 1]]);
+  return acc;
+}, []));
+for (const k of ['site', 'out', 'motion-tool', 'npm'])
+  if (!args[k]) { console.error(`designer_test: --${k} missing`); process.exit(2); }
+const require = createRequire(path.join(path.resolve(args.npm), 'x.js'));
+const { chromium } = require('playwright-core');
+
+const TOL = 1e-4; // rad
+const failures = [];
+const check = (ok, what) => { console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`); if (!ok) failures.push(what); };
+
+// A static server on loopback for the built site.
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.json': 'application/json', '.wasm': 'application/wasm' };
+const site = path.resolve(args.site);
+const server = http.createServer((req, res) => {
+  const p = path.join(site, decodeURIComponent(new URL(req.url, 'http://x').pathname));
+  const file = p.endsWith('/') ? path.join(p, 'index.html') : p;
+  if (!file.startsWith(site) || !fs.existsSync(file) || !fs.statSync(file).isFile()) { res.writeHead(404); res.end(); return; }
+  res.writeHead(200, { 'Content-Type': TYPES[path.extname(file)] || 'application/octet-stream' });
+  fs.createReadStream(file).pipe(res);
+});
+await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const url = `http://127.0.0.1:${server.address().port}/`;
+
+const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'bk-designer-chromium-'));
+let ctx;
+try {
+  ctx = await chromium.launchPersistentContext(profile, {
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    acceptDownloads: true,
+    viewport: { width: 1600, height: 1000 },
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  });
+  const page = ctx.pages()[0] || await ctx.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await page.goto(url);
+  await page.waitForSelector('body[data-ready="1"]', { timeout: 30000 });
+  const status = () => page.textContent('#status');
+
+  // 1. load kick_long from the motion list (another motion first: the list really switches)
+  await page.selectOption('#motion-select', 'kick_fast.json');
+  await page.waitForSelector('body[data-loaded="kick_fast.json"]');
+  await page.selectOption('#motion-select', 'kick_long.json');
+  await page.waitForSelector('body[data-loaded="kick_long.json"]');
+  check((await page.evaluate(() => window.bkDesigner.motionName())) === 'kick_long', 'kick_long.json loaded from the motion list');
+  const phaseRows = await page.$$eval('#phase-table tbody tr', (rows) => rows.map((r) => r.children[1].textContent));
+  check(phaseRows.length === 7 && phaseRows[3] === 'kick', `phase list shows the 7 phases (${phaseRows.join(', ')})`);
+
+  // 2. the page's joint angles of the unedited motion against the firmware's CLI
+  const frames = await page.evaluate(() => window.bkDesigner.frames());
+  fs.mkdirSync(args.out, { recursive: true });
+  fs.writeFileSync(path.join(args.out, 'joints.json'), JSON.stringify({ motion: 'kick_long', frames }));
+  const cli = spawnSync(args['motion-tool'], ['sample', 'motions/kick_long.json', '--joints'], { encoding: 'utf8' });
+  check(cli.status === 0, 'bezkick-motion sample --joints ran');
+  const lines = cli.stdout.trim().split('\n');
+  const head = lines[0].split(',');
+  const names = ['HeadYaw', 'HeadPitch', 'LShoulderPitch', 'LShoulderRoll', 'LElbowYaw', 'LElbowRoll', 'LWristYaw',
+    'LHipYawPitch', 'LHipRoll', 'LHipPitch', 'LKneePitch', 'LAnklePitch', 'LAnkleRoll', 'RHipRoll', 'RHipPitch',
+    'RKneePitch', 'RAnklePitch', 'RAnkleRoll', 'RShoulderPitch', 'RShoulderRoll', 'RElbowYaw', 'RElbowRoll',
+    'RWristYaw', 'LHand', 'RHand'];
+  const cols = names.map((n) => head.indexOf(n));
+  check(cols.every((c) => c > 0), 'the CLI prints all 25 LoLA joint columns');
+  const rows = lines.slice(1).map((l) => l.split(','));
+  check(rows.length === frames.length, `same frame count: page ${frames.length}, CLI ${rows.length}`);
+  let maxErr = 0, maxDt = 0;
+  for (let i = 0; i < Math.min(rows.length, frames.length); ++i) {
+    maxDt = Math.max(maxDt, Math.abs(parseFloat(rows[i][0]) - frames[i][0]));
+    for (let j = 0; j < 25; ++j) maxErr = Math.max(maxErr, Math.abs(parseFloat(rows[i][cols[j]]) - frames[i][1 + j]));
+  }
+  check(maxErr <= TOL && maxDt <= 1e-6, `page joints = bezkick-motion sample --joints: max |dq| ${maxErr.toExponential(2)} rad (<= ${TOL}), max |dt| ${maxDt.toExponential(1)} s`);
+  check(frames.length > 100 && Math.abs(frames[1][0] - frames[0][0] - 0.02) < 1e-9, 'frames every 20 ms');
+
+  // 3. a ball: accepted at the nominal position, refused too far ahead (reason shown)
+  await page.check('#use-ball');
+  await page.fill('#ball-x', '0.35');
+  await page.dispatchEvent('#ball-x', 'change');
+  const refused = await page.textContent('#plan-result');
+  check(/refused: ball too far ahead/.test(refused), `ball 0.35 m ahead refused with its reason: "${refused.slice(0, 60)}"`);
+  const canvas = await page.$('#view3d');
+  const box = await canvas.boundingBox();
+  const before = await page.inputValue('#ball-x');
+  await page.keyboard.down('Shift');
+  await page.mouse.click(box.x + box.width * 0.5, box.y + box.height * 0.62);
+  await page.keyboard.up('Shift');
+  check((await page.inputValue('#ball-x')) !== before, `shift-click placed the ball at (${await page.inputValue('#ball-x')}, ${await page.inputValue('#ball-y')})`);
+  await page.fill('#ball-x', '0.175');
+  await page.fill('#ball-y', '-0.045');
+  await page.fill('#ball-dir', '10');
+  await page.dispatchEvent('#ball-dir', 'change');
+  const plan = await page.evaluate(() => window.bkDesigner.plan());
+  check(plan && !plan.refused && plan.points.length > 0, `ball (0.175, -0.045) at 10 deg accepted: ${plan && plan.points.length} dynamic points, "${(await page.textContent('#plan-result')).slice(0, 70)}"`);
+  check(await page.$$eval('#legend span', (s) => s.length) === 7, 'region map legend names every refusal reason');
+
+  // 4. play at real speed, then step one frame back
+  const t0 = Date.now();
+  await page.click('#play-btn');
+  await page.waitForSelector('body[data-played="1"]', { timeout: 30000 });
+  const played = (Date.now() - t0) / 1000;
+  const duration = frames[frames.length - 1][0];
+  check(played >= 0.95 * duration, `played ${duration.toFixed(2)} s of motion in ${played.toFixed(2)} s of wall time (real speed, not faster)`);
+  const last = await page.evaluate(() => window.bkDesigner.frame());
+  await page.click('#step-back');
+  check((await page.evaluate(() => window.bkDesigner.frame())) === last - 1, 'frame step back');
+
+  // 5. bad input is refused and leaves the motion as it was
+  const doc0 = await page.evaluate(() => window.bkDesigner.doc());
+  await page.fill('#phase-table input.duration[data-phase="0"]', '-1');
+  await page.dispatchEvent('#phase-table input.duration[data-phase="0"]', 'change');
+  check(/not applied: .*phases\[0\]\.duration/.test(await status()), `a negative duration is refused by the loader: "${(await status()).slice(0, 80)}"`);
+  check(JSON.stringify(await page.evaluate(() => window.bkDesigner.doc())) === JSON.stringify(doc0), 'the motion is unchanged after the refused edit');
+
+  // 6. undo: a typed edit, then undo restores it
+  await page.fill('input[data-cp="0.left_hand_pos.p3.2"]', '0.01');
+  await page.dispatchEvent('input[data-cp="0.left_hand_pos.p3.2"]', 'change');
+  const typed = await page.evaluate(() => window.bkDesigner.doc().phases[0].curves.left_hand_pos.p3[2]);
+  await page.click('#undo-btn');
+  const undone = await page.evaluate(() => window.bkDesigner.doc());
+  check(typed === 0.01 && JSON.stringify(undone) === JSON.stringify(doc0), 'typed edit applied, undo restored the motion');
+
+  // 7. edit one control point by dragging its handle: kick phase, right foot P2, z
+  await page.fill('#ball-dir', '0');
+  await page.uncheck('#use-ball');
+  await page.dispatchEvent('#use-ball', 'change');
+  const h = await page.evaluate(() => window.bkDesigner.handlePosition(3, 'right_foot_pos', 'p2', 2));
+  check(!!h, 'the kick phase right_foot_pos P2 z handle is drawn');
+  await page.mouse.move(h.x, h.y);
+  await page.mouse.down();
+  await page.mouse.move(h.x, h.y - 6, { steps: 3 });
+  await page.mouse.move(h.x, h.y - 12, { steps: 3 });
+  await page.mouse.up();
+  const doc1 = await page.evaluate(() => window.bkDesigner.doc());
+  const z0 = doc0.phases[3].curves.right_foot_pos.p2[2], z1 = doc1.phases[3].curves.right_foot_pos.p2[2];
+  const rest = JSON.parse(JSON.stringify(doc1));
+  rest.phases[3].curves.right_foot_pos.p2[2] = z0;
+  check(z1 > z0 && JSON.stringify(rest) === JSON.stringify(doc0), `dragging moved only that control point: z ${z0} -> ${z1} m`);
+  check(!(await page.$eval('#status', (s) => s.classList.contains('error'))), `edit accepted: "${(await status()).slice(0, 80)}"`);
+
+  // 8. save: validated by the WASM loader, diff shown, file written, checked by the CLI
+  await page.click('#save-btn');
+  const saveCheck = await page.textContent('#save-check');
+  check(/WASM loader: ok \(kick_long, 7 phases/.test(saveCheck), `save dialog: "${saveCheck}"`);
+  const diffAdds = await page.$$eval('#diff .add', (s) => s.map((x) => x.textContent.trim()));
+  const diffDels = await page.$$eval('#diff .del', (s) => s.map((x) => x.textContent.trim()));
+  check(diffAdds.length === 1 && diffDels.length === 1, `diff against the loaded file: ${diffDels.join(' | ')}  ->  ${diffAdds.join(' | ')}`);
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#save-download')]);
+  const saved = path.join(args.out, 'saved.json');
+  await dl.saveAs(saved);
+  const chk = spawnSync(args['motion-tool'], ['check', saved], { encoding: 'utf8' });
+  check(chk.status === 0, `bezkick-motion check ${saved}: ${chk.stdout.trim()}${chk.stderr.trim()}`);
+  const savedDoc = JSON.parse(fs.readFileSync(saved, 'utf8'));
+  check(savedDoc.phases[3].curves.right_foot_pos.p2[2] === z1, 'the saved file carries the dragged value');
+  await page.click('#save-close');
+
+  // 9. the screenshot: a ball, its region map, the kick under way
+  await page.check('#use-ball');
+  await page.dispatchEvent('#use-ball', 'change');
+  await page.evaluate(() => { const s = document.getElementById('scrub'); s.value = 66; s.dispatchEvent(new Event('input')); });
+  await page.screenshot({ path: path.join(args.out, 'screenshot.png') });
+  check(errors.length === 0, `no page errors${errors.length ? ': ' + errors.join('; ') : ''}`);
+} catch (e) {
+  failures.push(String(e && e.stack || e));
+  console.error(e);
+} finally {
+  if (ctx) await ctx.close();
+  server.close();
+  fs.rmSync(profile, { recursive: true, force: true });
+}
+if (failures.length) {
+  console.error(`designer-test: ${failures.length} failure(s)`);
+  process.exit(1);
+}
+console.log(`designer-test: all passed (${path.join(args.out, 'screenshot.png')}, joints.json, saved.json)`);
