@@ -329,6 +329,7 @@ window.bkDesigner = {
   motionName: () => st.result.motion.name,
   plan: () => st.result.plan,
   frame: () => st.frame,
+  controlPoints: () => ({ cp: st.result.cp, cp_authored: st.result.cp_authored, phases: st.result.phases }),
   doc: () => clone(st.doc),
   handlePosition(phase, limb, which, axis) {
     const p = curves.handlePosition(phase, limb, which, axis);

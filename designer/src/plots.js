@@ -285,8 +285,10 @@ export class JointPlots {
       g.strokeStyle = '#000';
       g.beginPath(); g.moveTo(X(this.time), b.y); g.lineTo(X(this.time), b.y + b.h); g.stroke();
       g.fillStyle = m.clamped.length || m.fast.length ? '#b00' : '#333';
-      const speed = `${(m.peakSpeed).toFixed(1)}/${rb.joint_max_speed[j].toFixed(1)} rad/s`;
-      g.fillText(`${rb.joint_names[j]}  ${speed}`, bx + 4, by + 10);
+      // peak speed / the model's limit (rad/s)
+      const speed = `${(m.peakSpeed).toFixed(1)}/${rb.joint_max_speed[j].toFixed(1)}`;
+      g.fillText(rb.joint_names[j], bx + 4, by + 10);
+      g.fillText(speed, bx + pw - 8 - g.measureText(speed).width, by + 10);
     }
   }
 }

@@ -37,7 +37,7 @@ export class View3D {
     this.scene.background = new THREE.Color(0xf4f6f8);
     this.camera = new THREE.PerspectiveCamera(35, 1, 0.01, 20);
     this.camera.up.set(0, 0, 1);
-    this.orbit = { yaw: -2.2, pitch: 0.35, dist: 1.25, target: new THREE.Vector3(0.04, 0, -0.06) };
+    this.orbit = { yaw: -2.15, pitch: 0.3, dist: 1.3, target: new THREE.Vector3(0.06, 0, -0.01) };
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8090a0, 1.6));
     const sun = new THREE.DirectionalLight(0xffffff, 1.4);
     sun.position.set(1, -1, 2);
@@ -175,7 +175,7 @@ export class View3D {
     }
     if (ghosts) {
       // the pose at every phase boundary (the first frame at or after each phase's start)
-      const mat = new THREE.LineBasicMaterial({ color: 0x7f8c99, transparent: true, opacity: 0.45 });
+      const mat = new THREE.LineBasicMaterial({ color: 0x56626e, transparent: true, opacity: 0.7 });
       for (const ph of result.phases.slice(1).concat([{ start: result.motion.duration }])) {
         const f = frames.reduce((best, x) => (Math.abs(x.t - ph.start) < Math.abs(best.t - ph.start) ? x : best));
         const pts = [];

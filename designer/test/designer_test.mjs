@@ -77,24 +77,27 @@ try {
   const frames = await page.evaluate(() => window.bkDesigner.frames());
   fs.mkdirSync(args.out, { recursive: true });
   fs.writeFileSync(path.join(args.out, 'joints.json'), JSON.stringify({ motion: 'kick_long', frames }));
-  const cli = spawnSync(args['motion-tool'], ['sample', 'motions/kick_long.json', '--joints'], { encoding: 'utf8' });
-  check(cli.status === 0, 'bezkick-motion sample --joints ran');
-  const lines = cli.stdout.trim().split('\n');
-  const head = lines[0].split(',');
   const names = ['HeadYaw', 'HeadPitch', 'LShoulderPitch', 'LShoulderRoll', 'LElbowYaw', 'LElbowRoll', 'LWristYaw',
     'LHipYawPitch', 'LHipRoll', 'LHipPitch', 'LKneePitch', 'LAnklePitch', 'LAnkleRoll', 'RHipRoll', 'RHipPitch',
     'RKneePitch', 'RAnklePitch', 'RAnkleRoll', 'RShoulderPitch', 'RShoulderRoll', 'RElbowYaw', 'RElbowRoll',
     'RWristYaw', 'LHand', 'RHand'];
-  const cols = names.map((n) => head.indexOf(n));
-  check(cols.every((c) => c > 0), 'the CLI prints all 25 LoLA joint columns');
-  const rows = lines.slice(1).map((l) => l.split(','));
-  check(rows.length === frames.length, `same frame count: page ${frames.length}, CLI ${rows.length}`);
-  let maxErr = 0, maxDt = 0;
-  for (let i = 0; i < Math.min(rows.length, frames.length); ++i) {
-    maxDt = Math.max(maxDt, Math.abs(parseFloat(rows[i][0]) - frames[i][0]));
-    for (let j = 0; j < 25; ++j) maxErr = Math.max(maxErr, Math.abs(parseFloat(rows[i][cols[j]]) - frames[i][1 + j]));
-  }
-  check(maxErr <= TOL && maxDt <= 1e-6, `page joints = bezkick-motion sample --joints: max |dq| ${maxErr.toExponential(2)} rad (<= ${TOL}), max |dt| ${maxDt.toExponential(1)} s`);
+  const compareCli = (pageFrames, extra, label) => {
+    const cli = spawnSync(args['motion-tool'], ['sample', 'motions/kick_long.json', '--joints', ...extra], { encoding: 'utf8' });
+    check(cli.status === 0, `bezkick-motion sample --joints ${extra.join(' ')} ran`);
+    const lines = cli.stdout.trim().split('\n');
+    const head = lines[0].split(',');
+    const cols = names.map((n) => head.indexOf(n));
+    check(cols.every((c) => c > 0), 'the CLI prints all 25 LoLA joint columns');
+    const rows = lines.slice(1).map((l) => l.split(','));
+    check(rows.length === pageFrames.length, `${label}: same frame count: page ${pageFrames.length}, CLI ${rows.length}`);
+    let maxErr = 0, maxDt = 0;
+    for (let i = 0; i < Math.min(rows.length, pageFrames.length); ++i) {
+      maxDt = Math.max(maxDt, Math.abs(parseFloat(rows[i][0]) - pageFrames[i][0]));
+      for (let j = 0; j < 25; ++j) maxErr = Math.max(maxErr, Math.abs(parseFloat(rows[i][cols[j]]) - pageFrames[i][1 + j]));
+    }
+    check(maxErr <= TOL && maxDt <= 1e-6, `${label}: page joints = bezkick-motion sample --joints ${extra.join(' ')}: max |dq| ${maxErr.toExponential(2)} rad (<= ${TOL}), max |dt| ${maxDt.toExponential(1)} s`);
+  };
+  compareCli(frames, [], 'kick_long');
   check(frames.length > 100 && Math.abs(frames[1][0] - frames[0][0] - 0.02) < 1e-9, 'frames every 20 ms');
 
   // 3. a ball: accepted at the nominal position, refused too far ahead (reason shown)
@@ -117,6 +120,19 @@ try {
   const plan = await page.evaluate(() => window.bkDesigner.plan());
   check(plan && !plan.refused && plan.points.length > 0, `ball (0.175, -0.045) at 10 deg accepted: ${plan && plan.points.length} dynamic points, "${(await page.textContent('#plan-result')).slice(0, 70)}"`);
   check(await page.$$eval('#legend span', (s) => s.length) === 7, 'region map legend names every refusal reason');
+  const cps = await page.evaluate(() => window.bkDesigner.controlPoints());
+  const bentPhases = cps.phases.map((ph, k) => (JSON.stringify(cps.cp[k]) !== JSON.stringify(cps.cp_authored[k]) ? ph.name : null)).filter(Boolean);
+  check(bentPhases.includes('kick') && bentPhases.includes('strike_out'), `the ball bends the curves of: ${bentPhases.join(', ')}`);
+  // the page's joints for the planned ball against the CLI with the same ball and direction
+  compareCli(await page.evaluate(() => window.bkDesigner.frames()), ['--ball', '0.175,-0.045,-0.1925', '--direction', '10'], 'planned ball');
+  // run for the other foot: the engine's mirror, as `sample --mirror`
+  await page.uncheck('#use-ball');
+  await page.check('#run-mirrored');
+  await page.dispatchEvent('#run-mirrored', 'change');
+  compareCli(await page.evaluate(() => window.bkDesigner.frames()), ['--mirror'], 'run for the other foot');
+  await page.uncheck('#run-mirrored');
+  await page.check('#use-ball');
+  await page.dispatchEvent('#use-ball', 'change');
 
   // 4. play at real speed, then step one frame back
   const t0 = Date.now();
@@ -161,6 +177,17 @@ try {
   rest.phases[3].curves.right_foot_pos.p2[2] = z0;
   check(z1 > z0 && JSON.stringify(rest) === JSON.stringify(doc0), `dragging moved only that control point: z ${z0} -> ${z1} m`);
   check(!(await page.$eval('#status', (s) => s.classList.contains('error'))), `edit accepted: "${(await status()).slice(0, 80)}"`);
+  // the joins stay C1 (equation 6): (P3 - P2) / d_k = (Q1 - Q0) / d_k+1 at every phase change
+  const c1 = await page.evaluate(() => window.bkDesigner.controlPoints());
+  let c1err = 0;
+  for (let k = 0; k + 1 < c1.phases.length; ++k)
+    for (let l = 0; l < 6; ++l)
+      for (let a = 0; a < 3; ++a) {
+        const P = c1.cp_authored[k][l], Q = c1.cp_authored[k + 1][l];
+        c1err = Math.max(c1err, Math.abs(Q[0][a] - P[3][a]),
+          Math.abs((P[3][a] - P[2][a]) / c1.phases[k].duration - (Q[1][a] - Q[0][a]) / c1.phases[k + 1].duration));
+      }
+  check(c1err < 1e-4, `after the drag every join is still C1: max velocity jump ${c1err.toExponential(1)} m/s or rad/s`);
 
   // 8. save: validated by the WASM loader, diff shown, file written, checked by the CLI
   await page.click('#save-btn');
@@ -178,10 +205,33 @@ try {
   check(savedDoc.phases[3].curves.right_foot_pos.p2[2] === z1, 'the saved file carries the dragged value');
   await page.click('#save-close');
 
-  // 9. the screenshot: a ball, its region map, the kick under way
+  // 9. mirror the motion (checked against the engine's bk_motion_mirror), then undo it
+  const docEdited = await page.evaluate(() => window.bkDesigner.doc());
+  await page.click('#mirror-btn');
+  check(/mirrored for the left foot; the engine's bk_motion_mirror agrees exactly/.test(await status()), `mirror motion: "${(await status()).slice(0, 80)}"`);
+  const mdoc = await page.evaluate(() => window.bkDesigner.doc());
+  check(mdoc.kicking_foot === 'left' && mdoc.phases[1].stand === 'right', 'the mirrored motion kicks with the left foot, stands on the right');
+  await page.click('#undo-btn');
+  check(JSON.stringify(await page.evaluate(() => window.bkDesigner.doc())) === JSON.stringify(docEdited), 'undo restored the unmirrored motion');
+
+  // 10. a broken file from the file picker: the loader's message, the loaded motion kept
+  const bad = path.join(args.out, 'broken-motion.json');
+  fs.writeFileSync(bad, JSON.stringify({ ...doc0, phases: [] }));
+  await page.setInputFiles('#file-input', bad);
+  await page.waitForFunction(() => document.getElementById('status').classList.contains('error'));
+  check(/broken-motion\.json: phases/.test(await status()), `a broken file is refused: "${(await status()).slice(0, 80)}"`);
+  check(JSON.stringify(await page.evaluate(() => window.bkDesigner.doc())) === JSON.stringify(docEdited), 'the loaded motion is kept');
+  fs.rmSync(bad);
+  // ... and undo of the drag brings the authored kick back for the screenshot
+  await page.click('#undo-btn');
+  check(JSON.stringify(await page.evaluate(() => window.bkDesigner.doc())) === JSON.stringify(doc0), 'undo of the drag restored the loaded motion');
+
+  // 11. the screenshot: a ball, its region map, the kick under way
   await page.check('#use-ball');
-  await page.dispatchEvent('#use-ball', 'change');
-  await page.evaluate(() => { const s = document.getElementById('scrub'); s.value = 66; s.dispatchEvent(new Event('input')); });
+  await page.fill('#ball-dir', '10');
+  await page.dispatchEvent('#ball-dir', 'change');
+  await page.click('#phase-table tbody tr:nth-child(4) td:nth-child(2)');
+  await page.evaluate(() => { const s = document.getElementById('scrub'); s.value = 74; s.dispatchEvent(new Event('input')); });
   await page.screenshot({ path: path.join(args.out, 'screenshot.png') });
   check(errors.length === 0, `no page errors${errors.length ? ': ' + errors.join('; ') : ''}`);
 } catch (e) {
