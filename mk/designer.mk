@@ -19,6 +19,9 @@ DESIGNER_SITE := $(DESIGNER_DIR)/site
 DESIGNER_NPM := $(DESIGNER_DIR)/npm
 DESIGNER_PORT ?= 8642
 DESIGNER_DEPS_STAMP := $(DESIGNER_DIR)/.deps-ok
+# mk/motion.mk is included after this file: its variables are not set yet here.
+DESIGNER_MOTION_TOOL := $(BIN)/bezkick-motion
+DESIGNER_MOTIONS := $(filter-out %.schema.json,$(wildcard motions/*.json))
 CJSON_SRC_DIR := $(DESIGNER_DIR)/cjson
 # Debian's node (nodesource's too) does not look in /usr/share/nodejs, where Debian's
 # emscripten finds its acorn (node-acorn).
@@ -60,13 +63,13 @@ $(DESIGNER_SITE)/main.js: $(DESIGNER_JS) $(DESIGNER_NPM)/.ok
 		designer/src/main.js --bundle --format=esm --target=es2020 --log-level=warning --outfile=$@
 
 # The page's motion list: every motion of motions/ (the same files bezkickd loads).
-$(DESIGNER_SITE)/.static: designer/index.html designer/style.css $(MOTION_FILES)
+$(DESIGNER_SITE)/.static: designer/index.html designer/style.css $(DESIGNER_MOTIONS)
 	@mkdir -p $(DESIGNER_SITE)/motions
 	cp designer/index.html designer/style.css $(DESIGNER_SITE)/
 	rm -f $(DESIGNER_SITE)/motions/*.json
-	cp $(MOTION_FILES) $(DESIGNER_SITE)/motions/
+	cp $(DESIGNER_MOTIONS) $(DESIGNER_SITE)/motions/
 	$(PYTHON) -c 'import json,sys; print(json.dumps(sorted(a.rsplit("/",1)[-1] for a in sys.argv[1:])))' \
-		$(MOTION_FILES) > $(DESIGNER_SITE)/motions/index.json
+		$(DESIGNER_MOTIONS) > $(DESIGNER_SITE)/motions/index.json
 	@touch $@
 
 designer-site: $(DESIGNER_SITE)/bezkick.js $(DESIGNER_SITE)/main.js $(DESIGNER_SITE)/.static
@@ -74,9 +77,9 @@ designer-site: $(DESIGNER_SITE)/bezkick.js $(DESIGNER_SITE)/main.js $(DESIGNER_S
 designer: designer-site
 	$(PYTHON) designer/serve.py --port $(DESIGNER_PORT) $(DESIGNER_SITE)
 
-designer-test: designer-site $(MOTION_TOOL)
+designer-test: designer-site $(DESIGNER_MOTION_TOOL)
 	node designer/test/designer_test.mjs --site $(DESIGNER_SITE) --out $(DESIGNER_DIR) \
-		--motion-tool $(MOTION_TOOL) --npm $(abspath $(DESIGNER_NPM))/node_modules
+		--motion-tool $(DESIGNER_MOTION_TOOL) --npm $(abspath $(DESIGNER_NPM))/node_modules
 
 CHECK_TARGETS += designer-test
 .PHONY: designer designer-site designer-test designer-deps

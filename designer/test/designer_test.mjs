@@ -83,7 +83,8 @@ try {
     'RWristYaw', 'LHand', 'RHand'];
   const compareCli = (pageFrames, extra, label) => {
     const cli = spawnSync(args['motion-tool'], ['sample', 'motions/kick_long.json', '--joints', ...extra], { encoding: 'utf8' });
-    check(cli.status === 0, `bezkick-motion sample --joints ${extra.join(' ')} ran`);
+    check(cli.status === 0, `bezkick-motion sample --joints ${extra.join(' ')} ran${cli.error ? ': ' + cli.error.message : ''}`);
+    if (cli.status !== 0) return;
     const lines = cli.stdout.trim().split('\n');
     const head = lines[0].split(',');
     const cols = names.map((n) => head.indexOf(n));
@@ -200,7 +201,7 @@ try {
   const saved = path.join(args.out, 'saved.json');
   await dl.saveAs(saved);
   const chk = spawnSync(args['motion-tool'], ['check', saved], { encoding: 'utf8' });
-  check(chk.status === 0, `bezkick-motion check ${saved}: ${chk.stdout.trim()}${chk.stderr.trim()}`);
+  check(chk.status === 0, `bezkick-motion check ${saved}: ${chk.error ? chk.error.message : chk.stdout.trim() + chk.stderr.trim()}`);
   const savedDoc = JSON.parse(fs.readFileSync(saved, 'utf8'));
   check(savedDoc.phases[3].curves.right_foot_pos.p2[2] === z1, 'the saved file carries the dragged value');
   await page.click('#save-close');
