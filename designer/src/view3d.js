@@ -37,7 +37,7 @@ export class View3D {
     this.scene.background = new THREE.Color(0xf4f6f8);
     this.camera = new THREE.PerspectiveCamera(35, 1, 0.01, 20);
     this.camera.up.set(0, 0, 1);
-    this.orbit = { yaw: -2.15, pitch: 0.3, dist: 1.3, target: new THREE.Vector3(0.06, 0, -0.01) };
+    this.orbit = { yaw: -0.75, pitch: 0.42, dist: 1.3, target: new THREE.Vector3(0.06, -0.02, -0.03) };
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8090a0, 1.6));
     const sun = new THREE.DirectionalLight(0xffffff, 1.4);
     sun.position.set(1, -1, 2);
@@ -64,7 +64,7 @@ export class View3D {
       return m;
     });
     this.ball = new THREE.Mesh(new THREE.SphereGeometry(0.0325, 24, 16),
-      new THREE.MeshStandardMaterial({ color: 0xff7f0e, roughness: 0.4 }));
+      new THREE.MeshStandardMaterial({ color: 0xff7f0e, roughness: 0.4, transparent: true, opacity: 0.7 }));
     this.ball.visible = false;
     this.scene.add(this.ball);
     this.arrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 0.25, 0xd62728, 0.05, 0.03);
@@ -196,7 +196,7 @@ export class View3D {
       const g = new THREE.BufferGeometry();
       g.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
       g.setAttribute('color', new THREE.Float32BufferAttribute(col, 3));
-      this.dynamic.add(new THREE.Points(g, new THREE.PointsMaterial({ size: 0.006, vertexColors: true })));
+      this.dynamic.add(new THREE.Points(g, new THREE.PointsMaterial({ size: 0.0045, vertexColors: true })));
     }
     const reg = result.region;
     if (reg && reg.kick_position) {

@@ -132,6 +132,10 @@ try {
   await page.dispatchEvent('#run-mirrored', 'change');
   compareCli(await page.evaluate(() => window.bkDesigner.frames()), ['--mirror'], 'run for the other foot');
   await page.uncheck('#run-mirrored');
+  // another robot model: its own lengths and limits
+  await page.selectOption('#robot-select', 'nao_v33');
+  compareCli(await page.evaluate(() => window.bkDesigner.frames()), ['--robot', 'nao_v33'], 'robot nao_v33');
+  await page.selectOption('#robot-select', 'nao_v5');
   await page.check('#use-ball');
   await page.dispatchEvent('#use-ball', 'change');
 
