@@ -81,8 +81,8 @@ try {
     'LHipYawPitch', 'LHipRoll', 'LHipPitch', 'LKneePitch', 'LAnklePitch', 'LAnkleRoll', 'RHipRoll', 'RHipPitch',
     'RKneePitch', 'RAnklePitch', 'RAnkleRoll', 'RShoulderPitch', 'RShoulderRoll', 'RElbowYaw', 'RElbowRoll',
     'RWristYaw', 'LHand', 'RHand'];
-  const compareCli = (pageFrames, extra, label) => {
-    const cli = spawnSync(args['motion-tool'], ['sample', 'motions/kick_long.json', '--joints', ...extra], { encoding: 'utf8' });
+  const compareCli = (pageFrames, extra, label, file = 'motions/kick_long.json') => {
+    const cli = spawnSync(args['motion-tool'], ['sample', file, '--joints', ...extra], { encoding: 'utf8' });
     check(cli.status === 0, `bezkick-motion sample --joints ${extra.join(' ')} ran${cli.error ? ': ' + cli.error.message : ''}`);
     if (cli.status !== 0) return;
     const lines = cli.stdout.trim().split('\n');
@@ -99,6 +99,21 @@ try {
     check(maxErr <= TOL && maxDt <= 1e-6, `${label}: page joints = bezkick-motion sample --joints ${extra.join(' ')}: max |dq| ${maxErr.toExponential(2)} rad (<= ${TOL}), max |dt| ${maxDt.toExponential(1)} s`);
   };
   compareCli(frames, [], 'kick_long');
+
+  // every other motion of the list: the page agrees with the CLI, and saving it unedited
+  // reproduces the file byte for byte (the diff is empty)
+  const list = await page.$$eval('#motion-select option', (o) => o.map((x) => x.value));
+  for (const f of list) {
+    await page.selectOption('#motion-select', f);
+    await page.waitForSelector(`body[data-loaded="${f}"]`);
+    if (f !== 'kick_long.json') compareCli(await page.evaluate(() => window.bkDesigner.frames()), [], f.replace('.json', ''), `motions/${f}`);
+    await page.click('#save-btn');
+    const same = await page.textContent('#diff');
+    check(same === 'no change against the loaded file', `${f}: saved unedited, the text is the file's byte for byte`);
+    await page.click('#save-close');
+  }
+  await page.selectOption('#motion-select', 'kick_long.json');
+  await page.waitForSelector('body[data-loaded="kick_long.json"]');
   check(frames.length > 100 && Math.abs(frames[1][0] - frames[0][0] - 0.02) < 1e-9, 'frames every 20 ms');
 
   // 3. a ball: accepted at the nominal position, refused too far ahead (reason shown)
