@@ -125,6 +125,7 @@ function refresh() {
   $('joint-summary').textContent = `${jm.clamped} clamped joint-frames, ${jm.fast} above the speed limit`;
   $('scrub').max = r.frames.length - 1;
   view.setScene(r, { ball: opts().ball, direction: opts().direction, regionCells: st.regionCells });
+  updateHandles();
   showFrame();
 }
 
@@ -201,19 +202,46 @@ function play() {
   requestAnimationFrame(tick);
 }
 
-function onPlotEdit(e, final) {
+// A drag (in the plots or the 3D view) is one undo step: the document before it is pushed
+// at its first move and dropped again when the drag changed nothing.
+function dragEdit(makeDoc, final) {
   if (opts().mirror) { status("editing is off while the motion runs for the other foot ('mirror motion' edits the other foot's file)", true); return; }
-  if (!st.dragUndo) { st.undo.push(st.doc); st.dragUndo = true; }
-  const doc = e.kind === 'duration' ? setDuration(st.doc, e.phase, e.value)
-    : setControlPoint(st.doc, e.phase, e.limb, e.which, e.axis, e.value);
-  const before = st.doc;
-  apply(doc, { quiet: !final });
+  if (!st.dragUndo) { st.dragUndo = st.doc; st.undo.push(st.doc); }
+  const doc = makeDoc();
+  if (doc) apply(doc, { quiet: !final });
   if (final) {
+    if (st.undo.length && st.undo[st.undo.length - 1] === st.dragUndo &&
+        serialize(st.dragUndo, st.style) === serialize(st.doc, st.style)) st.undo.pop();
     st.dragUndo = false;
-    if (st.undo.length && st.undo[st.undo.length - 1] === before && before === st.doc) st.undo.pop(); // nothing changed
-    if (e.kind === 'point') st.phase = e.phase;
     refresh();
   }
+}
+
+function onPlotEdit(e, final) {
+  if (e.kind === 'point') st.phase = e.phase;
+  dragEdit(() => (e.kind === 'duration' ? setDuration(st.doc, e.phase, e.value)
+    : setControlPoint(st.doc, e.phase, e.limb, e.which, e.axis, e.value)), final);
+}
+
+// 3D handle: key "limb|p2" or "limb|p3" of the selected phase, pos [x, y, z] m
+function onHandleDrag(key, pos, final) {
+  const [limb, which] = key.split('|');
+  dragEdit(() => {
+    if (!pos) return null;
+    let d = st.doc;
+    for (let a = 0; a < 3; ++a) d = setControlPoint(d, st.phase, limb, which, a, pos[a]);
+    return d;
+  }, final);
+}
+
+function updateHandles() {
+  const r = st.result;
+  const curves = [];
+  if (!opts().mirror)
+    LIMBS.forEach((limb, l) => {
+      if (!isRotation(limb)) curves.push({ limb, points: r.cp_authored[st.phase][l], editable: true });
+    });
+  view.setHandles(curves);
 }
 
 async function loadText(name, text) {
@@ -282,6 +310,7 @@ function mirror() {
 }
 
 const view = new View3D($('view3d'));
+view.onHandleDrag = onHandleDrag;
 const curves = new CurvePlots($('curves'), onPlotEdit, (k) => selectPhase(k));
 const joints = new JointPlots($('joints'));
 
@@ -337,6 +366,8 @@ window.bkDesigner = {
     const r = $('curves').getBoundingClientRect();
     return { x: r.left + p.x, y: r.top + p.y };
   },
+  handle3d: (key) => view.handleScreen(key),
+  selectedPhase: () => st.phase,
 };
 
 main().catch((e) => { status(`designer failed: ${e.message}`, true); console.error(e); });

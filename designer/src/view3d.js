@@ -47,6 +47,9 @@ export class View3D {
     this.scene.add(this.dynamic);
     this.robot = new THREE.Group();
     this.scene.add(this.robot);
+    this.handleGroup = new THREE.Group(); // the selected phase's control points
+    this.scene.add(this.handleGroup);
+    this.handleMeshes = [];
     this.capsules = SEGMENTS.map(([, , r], k) => {
       const m = new THREE.Mesh(new THREE.CapsuleGeometry(r, 1, 4, 12),
         new THREE.MeshStandardMaterial({ color: k < 3 ? 0x5a6b7d : 0x2f7fd0, roughness: 0.6 }));
@@ -78,20 +81,53 @@ export class View3D {
     new ResizeObserver(() => { this.resize(); this.render(); }).observe(canvas);
   }
 
+  ray(clientX, clientY) {
+    const r = this.canvas.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((clientX - r.left) / r.width) * 2 - 1, -((clientY - r.top) / r.height) * 2 + 1);
+    const ray = new THREE.Raycaster();
+    ray.setFromCamera(ndc, this.camera);
+    return ray;
+  }
+
   installOrbit() {
-    let drag = null;
+    let drag = null, hdrag = null;
     this.canvas.addEventListener('pointerdown', (e) => {
       if (e.button !== 0 || this.onGroundClick && e.shiftKey) return;
-      drag = { x: e.clientX, y: e.clientY, yaw: this.orbit.yaw, pitch: this.orbit.pitch };
       this.canvas.setPointerCapture(e.pointerId);
+      // a control point under the pointer: drag it in the plane facing the camera
+      // P2 = P3 (a curve coming to rest) puts two handles in one place: P3 first
+      const hits = this.ray(e.clientX, e.clientY).intersectObjects(this.handleMeshes);
+      const hit = hits.find((h) => h.object.userData.key.endsWith('p3') &&
+        h.object.position.distanceTo(hits[0].object.position) < 1e-3) || hits[0];
+      if (hit && this.onHandleDrag) {
+        const n = new THREE.Vector3();
+        this.camera.getWorldDirection(n);
+        const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(n, hit.object.position);
+        const p0 = new THREE.Vector3();
+        this.ray(e.clientX, e.clientY).ray.intersectPlane(plane, p0);
+        // keep the grab offset: a click without a move leaves the point where it is
+        hdrag = { key: hit.object.userData.key, plane, offset: hit.object.position.clone().sub(p0) };
+        return;
+      }
+      drag = { x: e.clientX, y: e.clientY, yaw: this.orbit.yaw, pitch: this.orbit.pitch };
     });
+    const handleAt = (e) => {
+      const p = new THREE.Vector3();
+      if (!this.ray(e.clientX, e.clientY).ray.intersectPlane(hdrag.plane, p)) return null;
+      p.add(hdrag.offset);
+      return [p.x, p.y, p.z];
+    };
     this.canvas.addEventListener('pointermove', (e) => {
+      if (hdrag) { const p = handleAt(e); if (p) this.onHandleDrag(hdrag.key, p, false); return; }
       if (!drag) return;
       this.orbit.yaw = drag.yaw - (e.clientX - drag.x) * 0.01;
       this.orbit.pitch = Math.max(-0.2, Math.min(1.5, drag.pitch + (e.clientY - drag.y) * 0.01));
       this.render();
     });
-    this.canvas.addEventListener('pointerup', () => { drag = null; });
+    this.canvas.addEventListener('pointerup', (e) => {
+      if (hdrag) { const p = handleAt(e); const k = hdrag.key; hdrag = null; this.onHandleDrag(k, p, true); }
+      drag = null;
+    });
     this.canvas.addEventListener('wheel', (e) => {
       e.preventDefault();
       this.orbit.dist = Math.max(0.3, Math.min(4, this.orbit.dist * Math.exp(e.deltaY * 0.001)));
@@ -106,10 +142,7 @@ export class View3D {
   }
 
   groundPoint(clientX, clientY) {
-    const r = this.canvas.getBoundingClientRect();
-    const ndc = new THREE.Vector2(((clientX - r.left) / r.width) * 2 - 1, -((clientY - r.top) / r.height) * 2 + 1);
-    const ray = new THREE.Raycaster();
-    ray.setFromCamera(ndc, this.camera);
+    const ray = this.ray(clientX, clientY);
     const plane = new THREE.Plane(new THREE.Vector3(0, 0, 1), -this.groundZ);
     const hit = new THREE.Vector3();
     return ray.ray.intersectPlane(plane, hit) ? hit : null;
@@ -214,6 +247,35 @@ export class View3D {
       this.arrow.position.set(ball[0], ball[1], this.groundZ + 0.003);
       this.arrow.setDirection(new THREE.Vector3(Math.cos(direction), Math.sin(direction), 0));
     }
+  }
+
+  // The control polygons of the selected phase's position curves: curves = [{limb, points:
+  // [P0..P3], editable}]; P2 and P3 of editable curves are draggable spheres (key limb|p2 ...).
+  setHandles(curves) {
+    this.handleGroup.clear();
+    this.handleMeshes = [];
+    const geo = new THREE.SphereGeometry(0.009, 14, 10), small = new THREE.SphereGeometry(0.005, 10, 8);
+    for (const c of curves) {
+      const pts = c.points.map(v3);
+      const g = new THREE.BufferGeometry().setFromPoints(pts);
+      this.handleGroup.add(new THREE.Line(g, new THREE.LineDashedMaterial({ color: 0x333333, dashSize: 0.01, gapSize: 0.006 })).computeLineDistances());
+      pts.forEach((p, q) => {
+        const editable = c.editable && q >= 2;
+        const m = new THREE.Mesh(editable ? geo : small, new THREE.MeshBasicMaterial({ color: editable ? 0xffc107 : 0x888888 }));
+        m.position.copy(p);
+        m.userData.key = `${c.limb}|p${q}`;
+        this.handleGroup.add(m);
+        if (editable) this.handleMeshes.push(m);
+      });
+    }
+  }
+
+  // screen position (page pixels) of a handle, for the browser test
+  handleScreen(key) {
+    const m = this.handleMeshes.find((h) => h.userData.key === key);
+    if (!m) return null;
+    const p = m.position.clone().project(this.camera), r = this.canvas.getBoundingClientRect();
+    return { x: r.left + ((p.x + 1) / 2) * r.width, y: r.top + ((1 - p.y) / 2) * r.height };
   }
 
   render() {

@@ -209,6 +209,26 @@ try {
       }
   check(c1err < 1e-4, `after the drag every join is still C1: max velocity jump ${c1err.toExponential(1)} m/s or rad/s`);
 
+  // 7b. drag a control point in the 3D view: strike_out, right foot P3 (all three axes move
+  // in the plane facing the camera); then undo it
+  await page.click('#phase-table tbody tr:nth-child(3) td:nth-child(2)');
+  const h3 = await page.evaluate(() => window.bkDesigner.handle3d('right_foot_pos|p3'));
+  check(!!h3 && (await page.evaluate(() => window.bkDesigner.selectedPhase())) === 2, 'strike_out selected, its right_foot_pos P3 handle drawn in 3D');
+  const docA = await page.evaluate(() => window.bkDesigner.doc());
+  await page.mouse.move(h3.x, h3.y);
+  await page.mouse.down();
+  await page.mouse.move(h3.x + 5, h3.y - 4, { steps: 3 });
+  await page.mouse.move(h3.x + 10, h3.y - 8, { steps: 3 });
+  await page.mouse.up();
+  const docB = await page.evaluate(() => window.bkDesigner.doc());
+  const pA = docA.phases[2].curves.right_foot_pos.p3, pB = docB.phases[2].curves.right_foot_pos.p3;
+  const restB = JSON.parse(JSON.stringify(docB));
+  restB.phases[2].curves.right_foot_pos.p3 = pA;
+  const moved = Math.hypot(pB[0] - pA[0], pB[1] - pA[1], pB[2] - pA[2]);
+  check(moved > 0.003 && JSON.stringify(restB) === JSON.stringify(docA), `3D drag moved only strike_out right_foot_pos P3: [${pA}] -> [${pB}] (${(moved * 1000).toFixed(1)} mm)`);
+  await page.click('#undo-btn');
+  check(JSON.stringify(await page.evaluate(() => window.bkDesigner.doc())) === JSON.stringify(docA), 'undo took the 3D drag back in one step');
+
   // 8. save: validated by the WASM loader, diff shown, file written, checked by the CLI
   await page.click('#save-btn');
   const saveCheck = await page.textContent('#save-check');
