@@ -98,7 +98,8 @@ function refresh() {
       if (!apply(setDuration(st.doc, k, v), { pushUndo: true })) refresh();
     });
     tr.children[2].appendChild(inp);
-    tr.addEventListener('click', (e) => { if (e.target !== inp) selectPhase(k); });
+    // on mousedown: before a focused number field's change (fired on blur) rebuilds the table
+    tr.addEventListener('mousedown', (e) => { if (e.target !== inp) selectPhase(k); });
     tb.appendChild(tr);
   });
   $('phase-desc').textContent = `${r.phases[st.phase].name}: ${r.phases[st.phase].description}`;
@@ -343,6 +344,14 @@ async function main() {
     if (prev) apply(prev);
   });
   $('mirror-btn').addEventListener('click', mirror);
+  // keys (not while typing in a field): space play/pause, arrows step a frame, ctrl-z undo
+  document.addEventListener('keydown', (e) => {
+    if (!st.result || e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT' || $('save-dialog').open) return;
+    if (e.key === ' ') { e.preventDefault(); play(); }
+    else if (e.key === 'ArrowRight') $('step-fwd').click();
+    else if (e.key === 'ArrowLeft') $('step-back').click();
+    else if (e.key === 'z' && (e.ctrlKey || e.metaKey)) { e.preventDefault(); $('undo-btn').click(); }
+  });
   $('save-btn').addEventListener('click', save);
   $('save-download').addEventListener('click', download);
   $('save-close').addEventListener('click', () => $('save-dialog').close());

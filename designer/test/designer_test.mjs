@@ -269,8 +269,9 @@ try {
   // 11. the screenshot: a ball, its region map, the kick under way
   await page.check('#use-ball');
   await page.fill('#ball-dir', '10');
-  await page.dispatchEvent('#ball-dir', 'change');
+  await page.press('#ball-dir', 'Tab');
   await page.click('#phase-table tbody tr:nth-child(4) td:nth-child(2)');
+  check((await page.evaluate(() => window.bkDesigner.selectedPhase())) === 3, 'kick phase selected for the screenshot');
   await page.evaluate(() => { const s = document.getElementById('scrub'); s.value = 74; s.dispatchEvent(new Event('input')); });
   await page.screenshot({ path: path.join(args.out, 'screenshot.png') });
   check(errors.length === 0, `no page errors${errors.length ? ': ' + errors.join('; ') : ''}`);
