@@ -377,6 +377,9 @@ window.bkDesigner = {
   },
   handle3d: (key) => view.handleScreen(key),
   selectedPhase: () => st.phase,
+  clampedFrames: () => st.result.frames.filter((f) => (f.ik[0] | f.ik[1] | f.ik[2] | f.ik[3]) & 7).length,
+  firstClampedFrame: () => st.result.frames.findIndex((f) => (f.ik[0] | f.ik[1] | f.ik[2] | f.ik[3]) & 7),
+  capsuleColors: () => view.capsules.map((m) => m.material.color.getHex()),
 };
 
 main().catch((e) => { status(`designer failed: ${e.message}`, true); console.error(e); });

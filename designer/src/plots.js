@@ -139,6 +139,9 @@ export class CurvePlots {
           }
         });
       }
+      // frames the IK clamped (any limb): red ticks under the plot
+      g.fillStyle = '#d62728';
+      res.frames.forEach((f) => { if ((f.ik[0] | f.ik[1] | f.ik[2] | f.ik[3]) & 7) g.fillRect(X(f.t) - 1, b.y + b.h - 3, 2, 3); });
       // time cursor
       g.strokeStyle = '#000';
       g.beginPath(); g.moveTo(X(this.time), b.y); g.lineTo(X(this.time), b.y + b.h); g.stroke();

@@ -183,6 +183,13 @@ export class View3D {
 
   showFrame(frame, robot) {
     SEGMENTS.forEach(([a, b], k) => this.placeCapsule(this.capsules[k], point(frame, a), point(frame, b)));
+    // a limb the IK clamped in this frame (out of reach, at a limit, bad input) turns red;
+    // segments 3-5 left leg, 6-8 right leg, 9-11 left arm, 12-14 right arm (bk_ik_report order)
+    this.capsules.forEach((m, k) => {
+      const limb = k < 3 ? -1 : Math.floor((k - 3) / 3);
+      const bad = limb >= 0 && (frame.ik[limb] & 7);
+      m.material.color.setHex(bad ? 0xd62728 : k < 3 ? 0x5a6b7d : 0x2f7fd0);
+    });
     this.head.position.copy(v3(frame.links[L.NECK])).add(new THREE.Vector3(0, 0, 0.065));
     this.feet.forEach((m, f) => this.placeFoot(m, frame.sole[f], robot));
     this.render();

@@ -180,6 +180,26 @@ try {
   const undone = await page.evaluate(() => window.bkDesigner.doc());
   check(typed === 0.01 && JSON.stringify(undone) === JSON.stringify(doc0), 'typed edit applied, undo restored the motion');
 
+  // 6b. an unreachable kick target: the page marks the clamped frames, as many as the CLI counts
+  await page.uncheck('#use-ball');
+  await page.dispatchEvent('#use-ball', 'change');
+  await page.click('#phase-table tbody tr:nth-child(4) td:nth-child(2)');
+  await page.fill('input[data-cp="3.right_foot_pos.p3.0"]', '0.3');
+  await page.press('input[data-cp="3.right_foot_pos.p3.0"]', 'Tab');
+  const nPage = await page.evaluate(() => window.bkDesigner.clampedFrames());
+  const far = path.join(args.out, 'unreachable.json');
+  fs.writeFileSync(far, JSON.stringify(await page.evaluate(() => window.bkDesigner.doc())));
+  const farCli = spawnSync(args['motion-tool'], ['sample', far, '--joints'], { encoding: 'utf8' });
+  const mCli = /(\d+) of (\d+) frames unreachable/.exec(farCli.stderr || '');
+  check(nPage > 0 && mCli && parseInt(mCli[1], 10) === nPage, `kick P3 x = 0.3 m: ${nPage} clamped frames marked, the CLI counts ${mCli ? mCli[1] : '?'} unreachable`);
+  check(/^[1-9]\d* clamped joint-frames/.test(await page.textContent('#joint-summary')), `joint plots: "${await page.textContent('#joint-summary')}"`);
+  const kickFrame = await page.evaluate(() => window.bkDesigner.firstClampedFrame());
+  await page.evaluate((i) => { const s = document.getElementById('scrub'); s.value = i; s.dispatchEvent(new Event('input')); }, kickFrame);
+  check((await page.evaluate(() => window.bkDesigner.capsuleColors())).includes(0xd62728), 'the clamped leg is drawn red in the 3D view');
+  fs.rmSync(far);
+  await page.click('#undo-btn');
+  check(JSON.stringify(await page.evaluate(() => window.bkDesigner.doc())) === JSON.stringify(doc0), 'undo restored the reachable kick');
+
   // 7. edit one control point by dragging its handle: kick phase, right foot P2, z
   await page.fill('#ball-dir', '0');
   await page.uncheck('#use-ball');
