@@ -11,14 +11,19 @@
  *
  * State: one caller-owned bkd_ctx (bkd_create / bkd_destroy) holding the parsed motion and
  * the output text, so no globals. Outside the pure engine (like the loader), so malloc and
- * snprintf are fine here. */
+ * snprintf are fine here. tests/unit/test_designer_api.c runs the same file natively (under
+ * ASan/UBSan and as a 32-bit build). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#ifdef __EMSCRIPTEN__
 #include <emscripten/emscripten.h>
+#else /* the native build of tests/unit/test_designer_api.c (ASan, 32-bit) */
+#define EMSCRIPTEN_KEEPALIVE
+#endif
 
 #include "bk_kick_planner.h"
 #include "bk_kinematics.h"
@@ -127,7 +132,7 @@ static const char *finish(bkd_ctx *c)
     return c->buf;
 }
 
-static const char *fail(bkd_ctx *c, const char *msg)
+static const char *out_error(bkd_ctx *c, const char *msg)
 {
     out_reset(c);
     out_printf(c, "{\"error\":");
@@ -188,7 +193,7 @@ EMSCRIPTEN_KEEPALIVE const char *bkd_validate(bkd_ctx *c, const char *json)
     if (c == NULL)
         return "{\"error\":\"designer: no context\"}";
     if (parse_motion(c, json, 0) != 0)
-        return fail(c, c->err);
+        return out_error(c, c->err);
     out_reset(c);
     snprintf(c->err, sizeof c->err, "ok (%s, %d phases, %.3f s)", c->file.motion.name,
              c->file.motion.num_phases, (double)bk_motion_duration(&c->file.motion));
@@ -201,27 +206,33 @@ EMSCRIPTEN_KEEPALIVE const char *bkd_validate(bkd_ctx *c, const char *json)
 /* Largest difference between the engine's bk_motion_mirror(a) and b over every control
  * point, duration, stand case, dynamic bit, the kicking foot and the nominal ball (the
  * page's own mirror of the file text is checked against the engine's with this). -1 when a
- * text does not parse. */
+ * text does not parse, 1e9 when the phase count, foot, stand cases or dynamic curves differ. */
 EMSCRIPTEN_KEEPALIVE double bkd_mirror_difference(bkd_ctx *c, const char *a, const char *b)
 {
+    /* Parsed into scratch copies: the context's motion (for bkd_region_grid) stays. */
+    bk_motion_file *fa = malloc(sizeof *fa), *fb = malloc(sizeof *fb);
     bk_motion ma, mb;
-    double d = 0.0;
+    double d = -1.0;
     int i, l;
-    if (c == NULL || parse_motion(c, a, 1) != 0)
-        return -1.0;
-    ma = c->run;
-    if (parse_motion(c, b, 0) != 0)
-        return -1.0;
-    mb = c->run;
+    if (c == NULL || a == NULL || b == NULL || fa == NULL || fb == NULL ||
+        bk_motion_file_parse("<a>", a, strlen(a), fa, c->err, sizeof c->err) != 0 ||
+        bk_motion_file_parse("<b>", b, strlen(b), fb, c->err, sizeof c->err) != 0)
+        goto done;
+    bk_motion_mirror(&ma, &fa->motion);
+    mb = fb->motion;
+    d = 1e9;
     if (ma.num_phases != mb.num_phases || ma.kicking_foot != mb.kicking_foot)
-        return 1e9;
+        goto done;
+    d = 0.0;
     d = fmax(d, fabs((double)(ma.nominal_ball.x - mb.nominal_ball.x)));
     d = fmax(d, fabs((double)(ma.nominal_ball.y - mb.nominal_ball.y)));
     d = fmax(d, fabs((double)(ma.nominal_ball.z - mb.nominal_ball.z)));
     for (i = 0; i < ma.num_phases; ++i) {
         const bk_phase *pa = &ma.phases[i], *pb = &mb.phases[i];
-        if (pa->stand != pb->stand || pa->dynamic_limbs != pb->dynamic_limbs)
-            return 1e9;
+        if (pa->stand != pb->stand || pa->dynamic_limbs != pb->dynamic_limbs) {
+            d = 1e9;
+            goto done;
+        }
         d = fmax(d, fabs((double)(pa->duration_s - pb->duration_s)));
         for (l = 0; l < BK_NUM_LIMBS; ++l) {
             d = fmax(d, fabs((double)(pa->p2[l].x - pb->p2[l].x)));
@@ -232,6 +243,9 @@ EMSCRIPTEN_KEEPALIVE double bkd_mirror_difference(bkd_ctx *c, const char *a, con
             d = fmax(d, fabs((double)(pa->p3[l].z - pb->p3[l].z)));
         }
     }
+done:
+    free(fa);
+    free(fb);
     return d;
 }
 
@@ -355,15 +369,15 @@ EMSCRIPTEN_KEEPALIVE const char *bkd_evaluate(bkd_ctx *c, const char *json, int 
     if (c == NULL)
         return "{\"error\":\"designer: no context\"}";
     if (rm == NULL)
-        return fail(c, "designer: unknown robot model (nao_v5, nao_v4, nao_v33)");
+        return out_error(c, "designer: unknown robot model (nao_v5, nao_v4, nao_v33)");
     if (!(dt >= 1e-3 && dt <= 1.0))
-        return fail(c, "designer: sample period must be within [0.001, 1] s");
+        return out_error(c, "designer: sample period must be within [0.001, 1] s");
     if (use_ball && !(isfinite(bx) && isfinite(by) && isfinite(bz) && isfinite(dir_rad)))
-        return fail(c, "designer: ball and direction must be finite numbers");
+        return out_error(c, "designer: ball and direction must be finite numbers");
     if (parse_motion(c, json, mirror) != 0)
-        return fail(c, c->err);
+        return out_error(c, c->err);
     if (bk_trajectory_init(&c->authored, &c->run, c->run.phases[c->run.num_phases - 1].p3) != 0)
-        return fail(c, "designer: cannot start the trajectory");
+        return out_error(c, "designer: cannot start the trajectory");
     c->bent = c->authored;
     memset(&info, 0, sizeof info);
     if (use_ball) {
@@ -374,7 +388,7 @@ EMSCRIPTEN_KEEPALIVE const char *bkd_evaluate(bkd_ctx *c, const char *json, int 
             bent = 1;
             for (k = 0; k < n; ++k)
                 if (bk_trajectory_apply_dynamic_point(&c->bent, &pts[k]) != 0)
-                    return fail(c, "designer: a dynamic point was rejected");
+                    return out_error(c, "designer: a dynamic point was rejected");
         }
     }
 
@@ -450,7 +464,7 @@ EMSCRIPTEN_KEEPALIVE const char *bkd_evaluate(bkd_ctx *c, const char *json, int 
     total = (double)bk_trajectory_duration(&c->bent);
     rows = (long)floor(total / dt + 1e-9) + 1;
     if (rows > BKD_MAX_FRAMES)
-        return fail(c, "designer: too many frames for this sample period");
+        return out_error(c, "designer: too many frames for this sample period");
     out_printf(c, ",\"frames\":[");
     for (r = 0; r <= rows; ++r) {
         bk_vec3 pos[BK_NUM_LIMBS];
@@ -534,12 +548,12 @@ EMSCRIPTEN_KEEPALIVE const char *bkd_region_grid(bkd_ctx *c, double x0, double x
     if (c == NULL)
         return "{\"error\":\"designer: no context\"}";
     if (rm == NULL)
-        return fail(c, "designer: unknown robot model");
+        return out_error(c, "designer: unknown robot model");
     if (nx < 2 || ny < 2 || (long)nx * ny > BKD_GRID_MAX || !isfinite(x0) || !isfinite(x1) ||
         !isfinite(y0) || !isfinite(y1) || !isfinite(z) || !isfinite(dir_rad))
-        return fail(c, "designer: bad region grid");
+        return out_error(c, "designer: bad region grid");
     if (!bk_motion_valid(&c->run))
-        return fail(c, "designer: no motion evaluated yet");
+        return out_error(c, "designer: no motion evaluated yet");
     out_reset(c);
     out_printf(c, "{\"codes\":[");
     for (iy = 0; iy < ny; ++iy)
