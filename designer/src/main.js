@@ -86,7 +86,8 @@ function refresh() {
     const tr = document.createElement('tr');
     tr.className = k === st.phase ? 'sel' : '';
     tr.title = ph.description;
-    tr.innerHTML = `<td>${k}</td><td>${ph.name}</td><td></td><td>${ph.stand}</td><td>${ph.dynamic.map((d) => d.replace('_pos', '')).join(' ')}</td>`;
+    tr.innerHTML = `<td>${k}</td><td>${ph.name}<div class="pdesc"></div></td><td></td><td>${ph.stand}</td><td>${ph.dynamic.map((d) => d.replace('_pos', '')).join(' ')}</td>`;
+    tr.querySelector('.pdesc').textContent = ph.description;
     const inp = document.createElement('input');
     inp.type = 'number'; inp.step = '0.01'; inp.min = '0.001'; inp.max = '10';
     inp.value = st.doc.phases[k].duration;

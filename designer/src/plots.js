@@ -148,9 +148,10 @@ export class CurvePlots {
     });
   }
 
-  // the screen position of a handle (for the browser test)
+  // the screen position of a handle (for the browser test); limb null: the phase's end marker
   handlePosition(phase, limb, which, axis) {
-    const h = this.handles.find((q) => q.kind === 'point' && q.phase === phase && q.limb === limb && q.which === which && q.axis === axis);
+    const h = this.handles.find((q) => (limb === null ? q.kind === 'duration' && q.phase === phase
+      : q.kind === 'point' && q.phase === phase && q.limb === limb && q.which === which && q.axis === axis));
     return h ? { x: h.x, y: h.y } : null;
   }
 

@@ -70,7 +70,7 @@ try {
   await page.selectOption('#motion-select', 'kick_long.json');
   await page.waitForSelector('body[data-loaded="kick_long.json"]');
   check((await page.evaluate(() => window.bkDesigner.motionName())) === 'kick_long', 'kick_long.json loaded from the motion list');
-  const phaseRows = await page.$$eval('#phase-table tbody tr', (rows) => rows.map((r) => r.children[1].textContent));
+  const phaseRows = await page.$$eval('#phase-table tbody tr', (rows) => rows.map((r) => r.children[1].firstChild.textContent));
   check(phaseRows.length === 7 && phaseRows[3] === 'kick', `phase list shows the 7 phases (${phaseRows.join(', ')})`);
 
   // 2. the page's joint angles of the unedited motion against the firmware's CLI
@@ -228,6 +228,19 @@ try {
           Math.abs((P[3][a] - P[2][a]) / c1.phases[k].duration - (Q[1][a] - Q[0][a]) / c1.phases[k + 1].duration));
       }
   check(c1err < 1e-4, `after the drag every join is still C1: max velocity jump ${c1err.toExponential(1)} m/s or rad/s`);
+
+  // 7a. drag the end of the kick phase in the curve plot: its duration (0.01 s steps), then undo
+  const e3 = await page.evaluate(() => window.bkDesigner.handlePosition(3, null));
+  await page.mouse.move(e3.x, e3.y);
+  await page.mouse.down();
+  await page.mouse.move(e3.x + 15, e3.y, { steps: 3 });
+  await page.mouse.up();
+  const dur = (await page.evaluate(() => window.bkDesigner.doc())).phases[3].duration;
+  const total = await page.evaluate(() => window.bkDesigner.frames().slice(-1)[0][0]);
+  check(dur > 0.15 && Math.abs(dur * 100 - Math.round(dur * 100)) < 1e-9 && Math.abs(total - (2.8 + dur)) < 1e-6,
+    `dragging the kick phase's end: duration 0.15 -> ${dur} s, motion ${total.toFixed(2)} s`);
+  await page.click('#undo-btn');
+  check((await page.evaluate(() => window.bkDesigner.doc())).phases[3].duration === 0.15, 'undo restored the duration');
 
   // 7b. drag a control point in the 3D view: strike_out, right foot P3 (all three axes move
   // in the plane facing the camera); then undo it
