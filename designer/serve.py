@@ -7,7 +7,11 @@
 import argparse
 import functools
 import http.server
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+import bk_version  # noqa: E402
 
 
 class Handler(http.server.SimpleHTTPRequestHandler):
@@ -24,7 +28,10 @@ def main():
     ap = argparse.ArgumentParser(description="Serve the kick designer on 127.0.0.1.")
     ap.add_argument("--port", type=int, default=8642, help="TCP port (0: any free one)")
     ap.add_argument("dir", help="the built site, build/designer/site")
+    bk_version.add_version_argument(ap)
     a = ap.parse_args()
+    if not os.path.isfile(os.path.join(a.dir, "index.html")):
+        ap.error(f"{a.dir}: no index.html (make designer-site builds the site)")
     if not 0 <= a.port <= 65535:
         ap.error("--port must be within 0..65535")
     handler = functools.partial(Handler, directory=a.dir)
