@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace naosim {
 
@@ -92,9 +93,67 @@ bool fit_direction(const std::vector<Eigen::Vector2d> &path, double *angle_rad)
     return true;
 }
 
+namespace {
+// The per-frame trace (--trace), kept as numbers during the run and formatted in blocks of
+// kRows frames (issue 25: its fprintf calls were two thirds of nao_sim's cost outside mj_step,
+// inside the lockstep loop). Each frame's columns are those of trace_header, each with its
+// printf conversion; the file's bytes are what the per-frame fprintf wrote. Whatever is left
+// is written when the run ends (the destructor: on every return of run_scenario).
+class TraceBuffer {
+public:
+    enum Kind : char { I64, F3, G5, G6, G7, INT };
+    explicit TraceBuffer(FILE *f) : f_(f) {}
+    ~TraceBuffer() { flush(); }
+    TraceBuffer(const TraceBuffer &) = delete;
+    TraceBuffer &operator=(const TraceBuffer &) = delete;
+    void put(double v, Kind k)
+    {
+        vals_.push_back(v);
+        if (rows_ == 0)
+            kinds_.push_back(k);  // the same columns every frame: kinds of the first
+    }
+    void end_row()
+    {
+        if (rows_ == 0)
+            width_ = vals_.size();
+        if (++rows_ % kRows == 0)
+            flush();
+    }
+    void flush()
+    {
+        if (!f_ || width_ == 0)
+            return;
+        for (size_t i = 0; i + width_ <= vals_.size(); i += width_) {
+            for (size_t c = 0; c < width_; ++c) {
+                const double v = vals_[i + c];
+                const char *sep = c == 0 ? "" : ",";
+                switch (kinds_[c]) {
+                case I64: std::fprintf(f_, "%s%lld", sep, static_cast<long long>(v)); break;
+                case F3: std::fprintf(f_, "%s%.3f", sep, v); break;
+                case G5: std::fprintf(f_, "%s%.5g", sep, v); break;
+                case G6: std::fprintf(f_, "%s%.6g", sep, v); break;
+                case G7: std::fprintf(f_, "%s%.7g", sep, v); break;
+                case INT: std::fprintf(f_, "%s%d", sep, static_cast<int>(v)); break;
+                }
+            }
+            std::fputc('\n', f_);
+        }
+        vals_.clear();
+    }
+
+private:
+    static constexpr size_t kRows = 4096;  // frames per block: 80 s of trace, ~3 MB
+    FILE *f_;
+    std::vector<double> vals_;
+    std::vector<Kind> kinds_;
+    size_t width_ = 0, rows_ = 0;
+};
+}  // namespace
+
 bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE *trace,
                   Outcome *out)
 {
+    TraceBuffer tb(trace);
     Outcome &o = *out;
     o = Outcome{};
     o.scenario = c.scenario;
@@ -198,25 +257,36 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
             const Eigen::Vector3d g = w.true_gyro();
             const Eigen::Vector3d b = w.ball_pos();
             const Eigen::Matrix3d R = w.torso_rot();
-            std::fprintf(trace, "%lld,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.5g,%.6g,%.6g,%.6g,%.6g,%d,%d,%.6g,%.6g,%d",
-                         static_cast<long long>(s.sequence), t, g.x(), g.y(), g.z(), s.gyro[0],
-                         s.gyro[1], s.gyro[2], std::atan2(R(2, 1), R(2, 2)),
-                         std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), tilt, st.com_tilt[0],
-                         st.com_tilt[1], st.gyro_offset[0], st.gyro_offset[1], st.state, st.phase,
-                         b.x(), b.y(), contact ? 1 : 0);
+            using K = TraceBuffer;
+            const double head[20] = {static_cast<double>(s.sequence), t, g.x(), g.y(), g.z(),
+                                     s.gyro[0], s.gyro[1], s.gyro[2], std::atan2(R(2, 1), R(2, 2)),
+                                     std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), tilt, st.com_tilt[0],
+                                     st.com_tilt[1], st.gyro_offset[0], st.gyro_offset[1],
+                                     static_cast<double>(st.state), static_cast<double>(st.phase),
+                                     b.x(), b.y(), contact ? 1.0 : 0.0};
+            static const K::Kind head_kind[20] = {K::I64, K::F3, K::G6, K::G6, K::G6, K::G6, K::G6,
+                                                  K::G6, K::G6, K::G6, K::G5, K::G6, K::G6, K::G6,
+                                                  K::G6, K::INT, K::INT, K::G6, K::G6, K::INT};
+            for (int i = 0; i < 20; ++i)
+                tb.put(head[i], head_kind[i]);
             const JointCommand &a = cmd.sequence >= 0 ? cmd : w.active_command();
             for (int j = 0; j < kNumJoints; ++j)
-                std::fprintf(trace, ",%.6g", a.position[j]);
+                tb.put(a.position[j], K::G6);
             for (int j = 0; j < kNumJoints; ++j)
-                std::fprintf(trace, ",%.6g", s.joint_position[j]);
+                tb.put(s.joint_position[j], K::G6);
             const Eigen::Vector3d tp = w.torso_pos();
             const Eigen::Quaterniond tq(R);
             const Eigen::Vector4d bq = w.ball_quat();
             const Eigen::Vector3d rig = w.pendulum_rig_pose();
-            std::fprintf(trace, ",%.6g,%.6g,%.6g,%.7g,%.7g,%.7g,%.7g,%.6g,%.7g,%.7g,%.7g,%.7g,%.6g,%.6g,%.6g,%.6g",
-                         tp.x(), tp.y(), tp.z(), tq.w(), tq.x(), tq.y(), tq.z(), b.z(), bq[0], bq[1],
-                         bq[2], bq[3], rig.x(), rig.y(), rig.z(), w.pendulum_angle());
-            std::fprintf(trace, "\n");
+            const double tail[16] = {tp.x(), tp.y(), tp.z(), tq.w(), tq.x(), tq.y(), tq.z(), b.z(),
+                                     bq[0], bq[1], bq[2], bq[3], rig.x(), rig.y(), rig.z(),
+                                     w.pendulum_angle()};
+            static const K::Kind tail_kind[16] = {K::G6, K::G6, K::G6, K::G7, K::G7, K::G7, K::G7,
+                                                  K::G6, K::G7, K::G7, K::G7, K::G7, K::G6, K::G6,
+                                                  K::G6, K::G6};
+            for (int i = 0; i < 16; ++i)
+                tb.put(tail[i], tail_kind[i]);
+            tb.end_row();
         }
 
         // Scenario logic.
