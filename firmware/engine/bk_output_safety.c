@@ -13,6 +13,7 @@ void bk_output_safety_init(bk_output_safety *o)
     for (j = 0; j < BK_NUM_JOINTS; ++j)
         o->prev[j] = o->vel[j] = o->ramp[j] = o->target[j] = BK_R(0.0);
     o->started = 0;
+    o->ramped = 0;
     o->have_target = 0;
     o->clamped_joints = o->speed_limited_joints = o->accel_limited_joints = 0;
     o->swing_scaled_frames = 0;
@@ -137,6 +138,7 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
             o->prev[j] = bk_clamp(meas[j], rm->joint_min[j], rm->joint_max[j]);
             o->vel[j] = BK_R(0.0);
             o->ramp[j] = BK_R(0.0);
+            o->ramped &= ~bit;
             o->started |= bit;
         }
     }
@@ -172,11 +174,15 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
             q[j] = bk_limit_joint(o, rm, j, dt_s, q[j], &flags);
         else
             o->target[j] = q[j];
+        if (o->ramped & bit)
+            continue; /* ramp at 1: the stiffness stays as it is (x * 1 is x) */
         if (o->ramp[j] < BK_R(1.0)) {
             o->ramp[j] = bk_min(BK_R(1.0), o->ramp[j] + o->ramp_step);
             flags |= BK_SAFETY_SAFE_START;
         }
         stiffness[j] = bk_mul(stiffness[j], o->ramp[j]);
+        if (!(o->ramp[j] < BK_R(1.0)))
+            o->ramped |= bit;
     }
     return flags;
 }

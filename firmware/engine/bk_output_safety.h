@@ -59,6 +59,7 @@ typedef struct {
     bk_real target[BK_NUM_JOINTS];  /* last frame's target (before these rules), rad */
     uint32_t started;               /* bit j: prev[j] is a real position (command or reading) */
     uint32_t have_target;           /* bit j: target[j] is set */
+    uint32_t ramped;                /* bit j: ramp[j] has reached 1 */
     uint32_t clamped_joints, speed_limited_joints, accel_limited_joints, swing_scaled_frames;
     /* Constants of the rules for const_rm and const_dt_s, computed once per model and dt: */
     const bk_robot_model *const_rm;
