@@ -42,12 +42,21 @@ static int bk_engine_ok(const bk_engine *e)
     return e != NULL && e->magic == BK_ENGINE_MAGIC && e->rm != NULL;
 }
 
-static void bk_poses_from_limbs(const bk_vec3 limbs[BK_NUM_LIMBS], bk_pose soles[2])
+/* memo (may be NULL): the last rotations, [BK_FOOT_LEFT] / [BK_FOOT_RIGHT] (bk_ik_cache.h). */
+static void bk_poses_from_limbs_memo(bk_rpy_memo *memo, const bk_vec3 limbs[BK_NUM_LIMBS],
+                                     bk_pose soles[2])
 {
     soles[BK_FOOT_LEFT].pos = limbs[BK_LIMB_LEFT_FOOT_POS];
-    soles[BK_FOOT_LEFT].rot = bk_m3_from_rpy(limbs[BK_LIMB_LEFT_FOOT_ROT]);
+    soles[BK_FOOT_LEFT].rot = bk_m3_from_rpy_memo(memo != NULL ? &memo[BK_FOOT_LEFT] : NULL,
+                                                  limbs[BK_LIMB_LEFT_FOOT_ROT]);
     soles[BK_FOOT_RIGHT].pos = limbs[BK_LIMB_RIGHT_FOOT_POS];
-    soles[BK_FOOT_RIGHT].rot = bk_m3_from_rpy(limbs[BK_LIMB_RIGHT_FOOT_ROT]);
+    soles[BK_FOOT_RIGHT].rot = bk_m3_from_rpy_memo(memo != NULL ? &memo[BK_FOOT_RIGHT] : NULL,
+                                                   limbs[BK_LIMB_RIGHT_FOOT_ROT]);
+}
+
+static void bk_poses_from_limbs(const bk_vec3 limbs[BK_NUM_LIMBS], bk_pose soles[2])
+{
+    bk_poses_from_limbs_memo(NULL, limbs, soles);
 }
 
 /* Limb targets (bk_limb.h) of a joint vector, by forward kinematics. */
@@ -379,7 +388,7 @@ static void bk_engine_limp(bk_joint_command *cmd)
 static int bk_engine_sample(bk_engine *e, bk_vec3 limbs[BK_NUM_LIMBS], bk_pose soles[2])
 {
     (void)bk_trajectory_sample_phase(&e->traj, e->phase, e->phase_time_s, limbs, NULL);
-    bk_poses_from_limbs(limbs, soles);
+    bk_poses_from_limbs_memo(e->sole_rot_memo, limbs, soles);
     return e->traj.stand[e->phase];
 }
 

@@ -67,7 +67,8 @@ typedef struct bk_engine {
     int num_cmd_hist;
 
     /* Output. */
-    bk_ik_cache ik_cache;      /* the last IK's inputs and result (bk_ik_cache.h) */
+    bk_ik_cache ik_cache;      /* the last standing IK's inputs and result (bk_ik_cache.h) */
+    bk_rpy_memo sole_rot_memo[2]; /* the sampled soles' last rotations (bk_ik_cache.h) */
     bk_output_safety safety;
     bk_joint_command last_cmd;
     int have_cmd;

@@ -49,3 +49,15 @@ void bk_ik_cache_store(bk_ik_cache *c, const bk_robot_model *rm,
     c->yaw_residual_rad = yaw_residual_rad;
     c->valid = 1;
 }
+
+bk_mat3 bk_m3_from_rpy_memo(bk_rpy_memo *m, bk_vec3 rpy)
+{
+    if (m == NULL)
+        return bk_m3_from_rpy(rpy);
+    if (!m->valid || memcmp(&m->rpy, &rpy, sizeof rpy) != 0) {
+        m->rot = bk_m3_from_rpy(rpy);
+        m->rpy = rpy;
+        m->valid = 1;
+    }
+    return m->rot;
+}

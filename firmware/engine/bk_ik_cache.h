@@ -34,6 +34,18 @@ typedef struct {
 
 void bk_ik_cache_reset(bk_ik_cache *c);
 
+/* A sole's rotation matrix from its roll-pitch-yaw target (bk_m3_from_rpy, 3 sin/cos pairs),
+ * kept for the next frame: a sole's orientation is often held (the standing sole's through
+ * whole phases), and then the same angles come again. */
+typedef struct {
+    int valid;
+    bk_vec3 rpy;
+    bk_mat3 rot;
+} bk_rpy_memo;
+
+/* bk_m3_from_rpy(rpy), bit for bit; m (may be NULL) remembers the last one. */
+bk_mat3 bk_m3_from_rpy_memo(bk_rpy_memo *m, bk_vec3 rpy);
+
 /* 1 when the inputs are those of the last bk_ik_cache_store: q's IK joints, *flags and
  * *yaw_residual_rad (may be NULL) are then set to the stored result. 0 otherwise (nothing
  * written). */
