@@ -428,9 +428,8 @@ static uint32_t bk_engine_safety(bk_engine *e, int running, int stand_case, bk_r
 /* The command history the sense stage compares with, newest first. */
 static void bk_engine_remember(bk_engine *e, const bk_real q[BK_NUM_JOINTS])
 {
-    int k;
-    for (k = BK_SENSE_CMD_HISTORY - 1; k > 0; --k)
-        memcpy(e->cmd_hist[k], e->cmd_hist[k - 1], sizeof e->cmd_hist[k]);
+    /* one move of the older entries (not one copy each) */
+    memmove(e->cmd_hist[1], e->cmd_hist[0], (BK_SENSE_CMD_HISTORY - 1) * sizeof e->cmd_hist[0]);
     memcpy(e->cmd_hist[0], q, sizeof e->cmd_hist[0]);
     if (e->num_cmd_hist < BK_SENSE_CMD_HISTORY)
         e->num_cmd_hist++;

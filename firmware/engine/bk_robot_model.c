@@ -27,17 +27,15 @@ int bk_robot_clamp_joints(const bk_robot_model *rm, bk_real q[BK_NUM_JOINTS])
     int i, n = 0;
     if (rm == NULL || q == NULL)
         return -1;
+    /* Written without a branch per joint (issue 25: the compiler turns it into selects; the
+     * same values and count as clamping each joint in turn). */
     for (i = 0; i < BK_NUM_JOINTS; ++i) {
-        bk_real v = q[i];
+        const bk_real v = q[i];
         /* A NaN/inf angle has no nearest limit; 0 clamped into the range is a defined pose. */
-        if (!bk_is_sane(v)) {
-            q[i] = bk_clamp(BK_R(0.0), rm->joint_min[i], rm->joint_max[i]);
-            ++n;
-            continue;
-        }
-        q[i] = bk_clamp(v, rm->joint_min[i], rm->joint_max[i]);
-        if (q[i] != v)
-            ++n;
+        const int sane = bk_is_sane(v);
+        const bk_real c = bk_clamp(sane ? v : BK_R(0.0), rm->joint_min[i], rm->joint_max[i]);
+        n += !sane || c != v;
+        q[i] = c;
     }
     return n;
 }
