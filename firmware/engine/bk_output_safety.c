@@ -17,29 +17,36 @@ void bk_output_safety_init(bk_output_safety *o)
     o->have_target = 0;
     o->clamped_joints = o->speed_limited_joints = o->accel_limited_joints = 0;
     o->swing_scaled_frames = 0;
-    o->const_rm = NULL;
-    o->const_dt_s = BK_R(0.0);
+    o->consts[0].rm = o->consts[1].rm = NULL;
+    o->consts_next = 0;
 }
 
-/* The per-joint constants of rules 3-5 for this model and dt, computed once when either
- * changes (issue 25: they were recomputed for every joint of every frame, 3 divisions and 4
- * products a joint). The same expressions as before, so the results are bit-identical. */
-static void bk_safety_constants(bk_output_safety *o, const bk_robot_model *rm, bk_real dt_s)
+/* The per-joint constants of rules 3-5 for this model and dt, computed once for each (issue 25:
+ * they were recomputed for every joint of every frame, 3 divisions and 4 products a joint). The
+ * same expressions as before, so the results are bit-identical. A dt that changes every frame
+ * (a robot's jittering frame times) recomputes them every frame: the cost of before. */
+static const struct bk_safety_consts *bk_safety_constants(bk_output_safety *o,
+                                                          const bk_robot_model *rm, bk_real dt_s)
 {
+    struct bk_safety_consts *k;
     int j;
-    if (o->const_rm == rm && o->const_dt_s == dt_s)
-        return;
+    for (j = 0; j < 2; ++j)
+        if (o->consts[j].rm == rm && o->consts[j].dt_s == dt_s)
+            return &o->consts[j];
+    k = &o->consts[o->consts_next];
+    o->consts_next = 1 - o->consts_next;
     for (j = 0; j < BK_NUM_JOINTS; ++j) {
         bk_real vmax = rm->joint_max_speed[j], a = bk_output_safety_max_accel(rm, j);
         bk_real vmax2 = bk_mul(BK_R(2.0), vmax);
-        o->amax[j] = a;
-        o->amax_dt[j] = bk_mul(a, dt_s);
-        o->brake_full[j] = bk_mul(vmax, dt_s + bk_div(bk_mul(BK_R(0.5), vmax), a));
-        o->brake_full2[j] = bk_mul(vmax2, dt_s + bk_div(bk_mul(BK_R(0.5), vmax2), a));
+        k->amax[j] = a;
+        k->amax_dt[j] = bk_mul(a, dt_s);
+        k->brake_full[j] = bk_mul(vmax, dt_s + bk_div(bk_mul(BK_R(0.5), vmax), a));
+        k->brake_full2[j] = bk_mul(vmax2, dt_s + bk_div(bk_mul(BK_R(0.5), vmax2), a));
     }
-    o->ramp_step = bk_div(dt_s, BK_SAFETY_STIFFNESS_RAMP_S);
-    o->const_rm = rm;
-    o->const_dt_s = dt_s;
+    k->ramp_step = bk_div(dt_s, BK_SAFETY_STIFFNESS_RAMP_S);
+    k->rm = rm;
+    k->dt_s = dt_s;
+    return k;
 }
 
 bk_real bk_output_safety_max_accel(const bk_robot_model *rm, int j)
@@ -80,11 +87,12 @@ static bk_real bk_brake_speed(bk_real a, bk_real dt_s, bk_real dist, bk_real cap
 }
 
 /* Rules 4 and 5 for one joint: the command for target q_j (bits into *flags). */
-static bk_real bk_limit_joint(bk_output_safety *o, const bk_robot_model *rm, int j, bk_real dt_s,
-                              bk_real q_j, uint32_t *flags)
+static bk_real bk_limit_joint(bk_output_safety *o, const struct bk_safety_consts *k,
+                              const bk_robot_model *rm, int j, bk_real dt_s, bk_real q_j,
+                              uint32_t *flags)
 {
     uint32_t bit = (uint32_t)1 << j;
-    bk_real vmax = rm->joint_max_speed[j], amax = o->amax[j], amax_dt = o->amax_dt[j];
+    bk_real vmax = rm->joint_max_speed[j], amax = k->amax[j], amax_dt = k->amax_dt[j];
     bk_real dist = q_j - o->prev[j], v_want = bk_div(dist, dt_s), v_tgt, v_stop, v, out;
     /* (a swing-scaled step sits on the limit up to rounding: not a second limit) */
     if (v_want > vmax + BK_R(1e-4) || v_want < -vmax - BK_R(1e-4)) {
@@ -98,11 +106,11 @@ static bk_real bk_limit_joint(bk_output_safety *o, const bk_robot_model *rm, int
      * below, whenever the true braking speed is larger.) */
     v_tgt = o->have_target & bit ? bk_clamp(bk_div(q_j - o->target[j], dt_s), -vmax, vmax) : BK_R(0.0);
     v_stop = (dist >= BK_R(0.0)) == (v_tgt >= BK_R(0.0))
-                 ? bk_brake_speed(amax, dt_s, bk_fabs(dist), vmax, o->brake_full[j])
-                 : bk_brake_speed(amax, dt_s, bk_fabs(dist), bk_mul(BK_R(2.0), vmax), o->brake_full2[j]);
+                 ? bk_brake_speed(amax, dt_s, bk_fabs(dist), vmax, k->brake_full[j])
+                 : bk_brake_speed(amax, dt_s, bk_fabs(dist), bk_mul(BK_R(2.0), vmax), k->brake_full2[j]);
     v = dist >= BK_R(0.0) ? bk_min(v_want, v_tgt + v_stop) : bk_max(v_want, v_tgt - v_stop);
-    v = bk_clamp(v, -bk_brake_speed(amax, dt_s, o->prev[j] - rm->joint_min[j], vmax, o->brake_full[j]),
-                 bk_brake_speed(amax, dt_s, rm->joint_max[j] - o->prev[j], vmax, o->brake_full[j]));
+    v = bk_clamp(v, -bk_brake_speed(amax, dt_s, o->prev[j] - rm->joint_min[j], vmax, k->brake_full[j]),
+                 bk_brake_speed(amax, dt_s, rm->joint_max[j] - o->prev[j], vmax, k->brake_full[j]));
     v = bk_clamp(v, o->vel[j] - amax_dt, o->vel[j] + amax_dt);
     v = bk_clamp(v, -vmax, vmax);
     if (bk_fabs(v - bk_clamp(v_want, -vmax, vmax)) > BK_R(1e-4)) {
@@ -125,7 +133,7 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
     uint32_t flags = 0;
     bk_real s = BK_R(1.0);
     int j, clamped = bk_robot_clamp_joints(rm, q);
-    bk_safety_constants(o, rm, dt_s);
+    const struct bk_safety_consts *k = bk_safety_constants(o, rm, dt_s);
     if (clamped > 0) {
         flags |= BK_SAFETY_JOINT_LIMIT;
         o->clamped_joints += (uint32_t)clamped;
@@ -171,13 +179,13 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
         }
         /* A joint at rest on its target (head, hands, ...) meets every rule as it is. */
         if (!(q[j] == o->prev[j] && o->vel[j] == BK_R(0.0) && (o->have_target & bit)))
-            q[j] = bk_limit_joint(o, rm, j, dt_s, q[j], &flags);
+            q[j] = bk_limit_joint(o, k, rm, j, dt_s, q[j], &flags);
         else
             o->target[j] = q[j];
         if (o->ramped & bit)
             continue; /* ramp at 1: the stiffness stays as it is (x * 1 is x) */
         if (o->ramp[j] < BK_R(1.0)) {
-            o->ramp[j] = bk_min(BK_R(1.0), o->ramp[j] + o->ramp_step);
+            o->ramp[j] = bk_min(BK_R(1.0), o->ramp[j] + k->ramp_step);
             flags |= BK_SAFETY_SAFE_START;
         }
         stiffness[j] = bk_mul(stiffness[j], o->ramp[j]);

@@ -61,14 +61,19 @@ typedef struct {
     uint32_t have_target;           /* bit j: target[j] is set */
     uint32_t ramped;                /* bit j: ramp[j] has reached 1 */
     uint32_t clamped_joints, speed_limited_joints, accel_limited_joints, swing_scaled_frames;
-    /* Constants of the rules for const_rm and const_dt_s, computed once per model and dt: */
-    const bk_robot_model *const_rm;
-    bk_real const_dt_s;
-    bk_real amax[BK_NUM_JOINTS];        /* bk_output_safety_max_accel, rad/s^2 */
-    bk_real amax_dt[BK_NUM_JOINTS];     /* its velocity change per frame, rad/s */
-    bk_real brake_full[BK_NUM_JOINTS];  /* distance braking from v_max needs, rad */
-    bk_real brake_full2[BK_NUM_JOINTS]; /* the same from 2 v_max, rad */
-    bk_real ramp_step;                  /* stiffness ramp per frame */
+    /* Constants of the rules per model and dt, computed once for each (bk_output_safety.c):
+     * two slots, so a dt that alternates between two values (bezkickd-fixed's 1310 / 1311 LSB,
+     * bk_real.h) finds both. */
+    struct bk_safety_consts {
+        const bk_robot_model *rm;
+        bk_real dt_s;
+        bk_real amax[BK_NUM_JOINTS];        /* bk_output_safety_max_accel, rad/s^2 */
+        bk_real amax_dt[BK_NUM_JOINTS];     /* its velocity change per frame, rad/s */
+        bk_real brake_full[BK_NUM_JOINTS];  /* distance braking from v_max needs, rad */
+        bk_real brake_full2[BK_NUM_JOINTS]; /* the same from 2 v_max, rad */
+        bk_real ramp_step;                  /* stiffness ramp per frame */
+    } consts[2];
+    int consts_next;                        /* the slot a new (model, dt) replaces */
 } bk_output_safety;
 
 void bk_output_safety_init(bk_output_safety *o);
