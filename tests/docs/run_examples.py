@@ -92,6 +92,10 @@ def run_one(path, line, opts, code, work):
         try:
             if opts["python"]:
                 py = os.environ.get("PY", os.path.join(ROOT, "build/venv/peer/bin/python"))
+                skip = os.path.join(os.path.dirname(os.path.dirname(py)), "SKIP")
+                if os.path.exists(skip):  # the venv could not be made (no PyPI): say so
+                    print("SKIP %s:%d: %s" % (os.path.relpath(path, ROOT), line, open(skip).read().strip()))
+                    return True
                 env["PYTHONPATH"] = os.path.join(ROOT, "build/gen/lcm-py")
                 argv = [py, "-c", code]
             else:
