@@ -39,7 +39,9 @@ FUZZ_INC := -I$(ENGINE_DIR) -I$(LOADER_DIR) -Ifirmware/runtime -Ilcmtypes/bus -I
 # Everything the harnesses reach, compiled with coverage and the sanitizers.
 FUZZ_SRC := $(ENGINE_SRC) $(LOADER_SRC) $(sort $(wildcard lcmtypes/bus/*.c)) \
 	$(filter-out firmware/runtime/bezkickd.c firmware/runtime/bezkick_kick.c,$(sort $(wildcard firmware/runtime/*.c)))
-FUZZ_GEN_SRC := $(patsubst lcmtypes/%.lcm,$(FUZZ_GEN)/lcm/bezkick_%.c,$(sort $(wildcard lcmtypes/*.lcm))) \
+# The bus's types (mk/runtime.mk's LCM_TYPES): lcmtypes/lola_status_t.lcm is bezkick-lola's own.
+FUZZ_LCM_TYPES := $(filter-out lcmtypes/lola_status_t.lcm,$(sort $(wildcard lcmtypes/*.lcm)))
+FUZZ_GEN_SRC := $(patsubst lcmtypes/%.lcm,$(FUZZ_GEN)/lcm/bezkick_%.c,$(FUZZ_LCM_TYPES)) \
 	$(FUZZ_GEN)/bus/bk_bus_fields.c $(FUZZ_GEN)/dds/bezkick.c $(FUZZ_GEN)/dds/bk_bus_dds_conv.c
 FUZZ_OBJ := $(patsubst %.c,$(FUZZ_BUILD)/obj/%.o,$(FUZZ_SRC)) \
 	$(patsubst $(FUZZ_GEN)/%.c,$(FUZZ_BUILD)/obj/gen/%.o,$(FUZZ_GEN_SRC))
@@ -62,7 +64,7 @@ fuzz-build: $(FUZZ_BINS)
 $(FUZZ_BUILD)/make_seeds: $(FUZZ_DIR)/make_seeds.c | $(FUZZ_GEN_STAMPS)
 	@mkdir -p $(@D)
 	$(CC) -std=c99 -Wall -Wextra -Werror -I$(FUZZ_GEN)/lcm -c $< -o $@.o
-	$(CC) -w $@.o $(patsubst lcmtypes/%.lcm,$(FUZZ_GEN)/lcm/bezkick_%.c,$(sort $(wildcard lcmtypes/*.lcm))) -llcm -o $@
+	$(CC) -w $@.o $(patsubst lcmtypes/%.lcm,$(FUZZ_GEN)/lcm/bezkick_%.c,$(FUZZ_LCM_TYPES)) -llcm -o $@
 fuzz-seeds: $(FUZZ_BUILD)/make_seeds
 	mkdir -p $(addprefix $(FUZZ_DIR)/corpus/,packet request engine)
 	$< $(FUZZ_DIR)/corpus

@@ -223,17 +223,18 @@ def cmd_serve(a, types):
     lc = _lcm(a.lcm_url)
     stop = _stop_on_term()
     server = foxglove.start_server(host=a.host, port=a.port, name="bezkick")
-    chans = {}
+    # Every topic advertised from the start: a client sees (and subscribes to) them before
+    # the first message, and none of a short burst is lost.
+    chans = {ch: Channel(topic, message_encoding="json",
+                         schema=Schema(name="bezkick." + name, encoding="jsonschema",
+                                       data=json.dumps(types.schema(name)).encode()))
+             for ch, (name, topic) in CHANNELS.items()}
     n = [0]
 
     def on(ch, data):
         if ch not in CHANNELS:
             return
-        name, topic = CHANNELS[ch]
-        if ch not in chans:
-            chans[ch] = Channel(topic, message_encoding="json",
-                                schema=Schema(name="bezkick." + name, encoding="jsonschema",
-                                              data=json.dumps(types.schema(name)).encode()))
+        name, _topic = CHANNELS[ch]
         t = time.time_ns()
         chans[ch].log(json.dumps(types.to_dict(name, data, t), separators=(",", ":")).encode(), log_time=t)
         n[0] += 1
@@ -241,7 +242,7 @@ def cmd_serve(a, types):
     print("bk_logs: serving the LCM channels to Foxglove at ws://%s:%d" % (a.host, server.port), flush=True)
     _pump(lc, stop, a.seconds)
     server.stop()
-    print("bk_logs: served %d messages on %d topics" % (n[0], len(chans)))
+    print("bk_logs: served %d messages" % n[0])
     return 0
 
 

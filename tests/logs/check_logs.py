@@ -177,8 +177,21 @@ def check_foxglove(url, out):
             time.sleep(0.2)
     fr = Frames(sock, rest)
     chans, subscribed, got, info = {}, {}, {}, None
-    sock.settimeout(2.0)
+    asked = {}  # topic -> when it was last subscribed
+    sock.settimeout(0.5)
+
+    def subscribe(c):
+        sid = len([k for k in subscribed if k.startswith("#")]) + 1
+        subscribed["#%d" % sid] = c["topic"]
+        subscribed[c["topic"]] = c["id"]
+        asked[c["topic"]] = time.monotonic()
+        fr.send_text(json.dumps({"op": "subscribe", "subscriptions": [{"id": sid, "channelId": c["id"]}]}))
     while time.monotonic() < t_end:
+        # A subscription sent right after a new channel's advertisement can reach the server
+        # before the channel is registered for this client ("unknown channel"): ask again.
+        for t, when in list(asked.items()):
+            if not got.get(t) and time.monotonic() - when > 1.0:
+                subscribe(next(c for c in chans.values() if c["topic"] == t))
         try:
             op, payload = fr.next()
         except socket.timeout:
@@ -192,11 +205,8 @@ def check_foxglove(url, out):
             elif m.get("op") == "advertise":
                 for c in m["channels"]:
                     chans[c["id"]] = c
-                    if c["topic"] in TOPICS and c["id"] not in subscribed.values():
-                        sid = len(subscribed) + 1
-                        subscribed[c["topic"]] = c["id"]
-                        fr.send_text(json.dumps({"op": "subscribe", "subscriptions": [{"id": sid, "channelId": c["id"]}]}))
-                        subscribed["#%d" % sid] = c["topic"]
+                    if c["topic"] in TOPICS and c["topic"] not in asked:
+                        subscribe(c)
         elif op == 2 and payload[:1] == b"\x01":
             sid = struct.unpack("<I", payload[1:5])[0]
             topic = subscribed.get("#%d" % sid)

@@ -21,8 +21,8 @@ lcm-logger -q "$out/session.lcm" & pids+=($!)
 "$B/bin/bezkickd" --motions motions --log-level warn & pids+=($!)
 "$PY" tools/bk_logs.py serve --port 18765 --seconds 60 > "$out/serve.log" 2>&1 & srv=$!
 "$PY" tests/logs/check_logs.py foxglove ws://127.0.0.1:18765 "$out/foxglove.json" > "$out/client.log" 2>&1 & cli=$!
-sleep 1.5
-"$B/bin/nao_sim" --scenario kick --ball 0.17,-0.05 --direction 0 --duration 5 --seed 4 --realtime \
+sleep 2  # the recorders and the Foxglove client are listening
+"$B/bin/nao_sim" --scenario kick --ball 0.17,-0.05 --direction 0 --duration 5 --seed 4 \
     --trace "$out/sim.csv" --json "$out/sim.json" 2> "$out/sim.log"
 sleep 0.5
 cleanup
