@@ -13,7 +13,9 @@
 set -euo pipefail
 case "${1:-}" in
 "") echo "usage: $0 DEST_DIR" >&2; exit 2 ;;
---help|-h) echo "usage: $0 DEST_DIR"; sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+--help|-h) echo "usage: $0 DEST_DIR"; sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+    echo "  --help, --version: this text, the version. exit codes: 0 fetched (or already there), 1 not found, download or checksum failed, 2 usage"
+    exit 0 ;;
 --version) echo "fetch-cjson-source.sh 1.0 (cjson 1.7.15-1+deb12u4)"; exit 0 ;;
 -*) echo "fetch-cjson-source.sh: unknown option '$1' (--help)" >&2; exit 2 ;;
 esac
