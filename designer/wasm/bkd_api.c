@@ -346,7 +346,7 @@ static void frame_joints(const bk_robot_model *rm, const bk_vec3 pos[BK_NUM_LIMB
 
 /* Everything the page draws for one motion text:
  *   json        the motion file text (parsed by the firmware's loader)
- *   mirror      1: run it for the other foot (bk_motion_mirror, as `sample --mirror`)
+ *   mirror      1: run it for the other foot (bk_motion_mirror, as `sample --foot left`)
  *   use_ball    1: plan dynamic points for ball (robot frame, m) and direction (rad)
  *   dt          sample period, s (0.02 = the engine's frame)
  *   robot       model name (nao_v5, nao_v4, nao_v33)
