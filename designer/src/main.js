@@ -27,7 +27,8 @@ function opts() {
   const useBall = $('use-ball').checked;
   const z = st.doc ? st.doc.nominal_ball[2] : -0.1925;
   return {
-    mirror: $('run-mirrored').checked,
+    // the kicking foot asked for; the other one than the file's runs the motion mirrored
+    mirror: !!st.doc && $('kick-foot').value !== st.doc.kicking_foot,
     ball: useBall ? [parseFloat($('ball-x').value), parseFloat($('ball-y').value), z] : null,
     direction: (parseFloat($('ball-dir').value) || 0) * Math.PI / 180,
     dt: DT,
@@ -207,7 +208,7 @@ function play() {
 // A drag (in the plots or the 3D view) is one undo step: the document before it is pushed
 // at its first move and dropped again when the drag changed nothing.
 function dragEdit(makeDoc, final) {
-  if (opts().mirror) { status("editing is off while the motion runs for the other foot ('mirror motion' edits the other foot's file)", true); return; }
+  if (opts().mirror) { status("editing is off while the motion runs mirrored for the other foot than the file's ('mirror motion' makes the other foot's file)", true); return; }
   if (!st.dragUndo) { st.dragUndo = st.doc; st.undo.push(st.doc); }
   const doc = makeDoc();
   if (doc) apply(doc, { quiet: !final });
@@ -251,15 +252,21 @@ async function loadText(name, text) {
   try { doc = JSON.parse(text); } catch (e) { status(`${name}: not JSON: ${e.message}`, true); return false; }
   const v = st.engine.validate(text);
   if (v.error) { status(`${name}: ${v.error.replace('<designer>: ', '')}`, true); return false; }
-  const prev = { doc: st.doc, undo: st.undo, style: st.style };
+  const prev = { doc: st.doc, undo: st.undo, style: st.style, foot: $('kick-foot').value };
   st.style = detectStyle(text);
+  $('kick-foot').value = doc.kicking_foot; // run the new file for its own foot
   st.doc = null;
   st.undo = [];
   st.frame = 0;
   st.phase = 0;
-  if (!apply(doc)) { st.doc = prev.doc; st.undo = prev.undo; st.style = prev.style; return false; }
+  if (!apply(doc)) {
+    st.doc = prev.doc; st.undo = prev.undo; st.style = prev.style;
+    if (st.doc) $('kick-foot').value = prev.foot;
+    return false;
+  }
   st.loadedText = text;
   st.loadedName = name;
+  $('kick-foot').value = st.doc.kicking_foot;
   document.body.dataset.loaded = name;
   return true;
 }
@@ -307,8 +314,11 @@ function mirror() {
   const m = mirrorMotion(st.doc);
   const d = st.engine.mirrorDifference(serialize(st.doc, st.style), serialize(m, st.style));
   if (d !== 0) { status(`mirror not applied: it differs from the engine's bk_motion_mirror by ${d}`, true); return; }
+  const foot = $('kick-foot').value;
+  $('kick-foot').value = m.kicking_foot; // show the new file for its own foot
   if (apply(m, { pushUndo: true, quiet: true }))
     status(`mirrored for the ${m.kicking_foot} foot; the engine's bk_motion_mirror agrees exactly`);
+  else $('kick-foot').value = foot;
 }
 
 const view = new View3D($('view3d'));
@@ -328,7 +338,7 @@ async function main() {
     if (f) await loadText(f.name, await f.text());
   });
   const reeval = () => { if (st.doc) apply(st.doc, { quiet: false }); };
-  for (const id of ['robot-select', 'run-mirrored', 'use-ball', 'ball-x', 'ball-y', 'ball-dir', 'show-grid'])
+  for (const id of ['robot-select', 'kick-foot', 'use-ball', 'ball-x', 'ball-y', 'ball-dir', 'show-grid'])
     $(id).addEventListener('change', reeval);
   view.onGroundClick = (p) => {
     $('use-ball').checked = true;
@@ -342,7 +352,9 @@ async function main() {
   $('scrub').addEventListener('input', () => { st.frame = parseInt($('scrub').value, 10); showFrame(); });
   $('undo-btn').addEventListener('click', () => {
     const prev = st.undo.pop();
-    if (prev) apply(prev);
+    if (!prev) return;
+    if (prev.kicking_foot !== st.doc.kicking_foot) $('kick-foot').value = prev.kicking_foot; // undoing a mirror
+    apply(prev);
   });
   $('mirror-btn').addEventListener('click', mirror);
   // keys (not while typing in a field): space play/pause, arrows step a frame, ctrl-z undo

@@ -141,12 +141,11 @@ try {
   check(bentPhases.includes('kick') && bentPhases.includes('strike_out'), `the ball bends the curves of: ${bentPhases.join(', ')}`);
   // the page's joints for the planned ball against the CLI with the same ball and direction
   compareCli(await page.evaluate(() => window.bkDesigner.frames()), ['--ball', '0.175,-0.045,-0.1925', '--direction', '10'], 'planned ball');
-  // run for the other foot: the engine's mirror, as `sample --mirror`
+  // the other kicking foot: the engine's mirror, as `sample --foot left`
   await page.uncheck('#use-ball');
-  await page.check('#run-mirrored');
-  await page.dispatchEvent('#run-mirrored', 'change');
-  compareCli(await page.evaluate(() => window.bkDesigner.frames()), ['--mirror'], 'run for the other foot');
-  await page.uncheck('#run-mirrored');
+  await page.selectOption('#kick-foot', 'left');
+  compareCli(await page.evaluate(() => window.bkDesigner.frames()), ['--foot', 'left'], 'kicking foot left (mirrored)');
+  await page.selectOption('#kick-foot', 'right');
   // another robot model: its own lengths and limits
   await page.selectOption('#robot-select', 'nao_v33');
   compareCli(await page.evaluate(() => window.bkDesigner.frames()), ['--robot', 'nao_v33'], 'robot nao_v33');
