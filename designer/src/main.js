@@ -4,12 +4,11 @@
 import { loadEngine } from './engine.js';
 import { LIMBS, isRotation, serialize, detectStyle, clone, round4, setControlPoint, setDuration, mirrorMotion,
   lineDiff, diffHunks } from './motion_edit.js';
-import { View3D } from './view3d.js';
+import { View3D, REFUSAL_COLORS } from './view3d.js';
 import { CurvePlots, JointPlots, jointMarks } from './plots.js';
 
 const $ = (id) => document.getElementById(id);
 const DT = 0.02; // the engine's frame, s
-const REFUSAL_COLORS = ['#2ca02c', '#8c8c8c', '#d62728', '#1f77b4', '#ff7f0e', '#9467bd', '#8c564b'];
 
 const st = {
   engine: null, doc: null, loadedText: '', loadedName: '', result: null, undo: [],

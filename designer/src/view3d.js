@@ -28,6 +28,9 @@ function point(frame, p) {
 }
 const UP = new THREE.Vector3(0, 1, 0);
 
+// Region map colours by bk_plan_refusal code (0 = accepted), shared with the page's legend.
+export const REFUSAL_COLORS = ['#2ca02c', '#8c8c8c', '#d62728', '#1f77b4', '#ff7f0e', '#9467bd', '#8c564b'];
+
 export class View3D {
   constructor(canvas) {
     this.canvas = canvas;
@@ -226,12 +229,10 @@ export class View3D {
     }
     if (regionCells) {
       const pos = [], col = [];
-      const palette = [[0.17, 0.63, 0.17], [0.55, 0.55, 0.55], [0.84, 0.15, 0.16], [0.12, 0.47, 0.71],
-        [1.0, 0.5, 0.05], [0.58, 0.4, 0.74], [0.55, 0.34, 0.29]];
       for (const c of regionCells) {
         pos.push(c.x, c.y, this.groundZ + 0.001);
-        const p = palette[c.code] || [0, 0, 0];
-        col.push(p[0], p[1], p[2]);
+        const p = new THREE.Color(REFUSAL_COLORS[c.code] || '#000000');
+        col.push(p.r, p.g, p.b);
       }
       const g = new THREE.BufferGeometry();
       g.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
