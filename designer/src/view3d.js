@@ -239,6 +239,17 @@ export class View3D {
       g.setAttribute('color', new THREE.Float32BufferAttribute(col, 3));
       this.dynamic.add(new THREE.Points(g, new THREE.PointsMaterial({ size: 0.0045, vertexColors: true })));
     }
+    // the planner's dynamic points: where the bent position curves end (orange)
+    if (result.plan && result.plan.points) {
+      const geo = new THREE.OctahedronGeometry(0.007);
+      const mat = new THREE.MeshBasicMaterial({ color: 0xff7f0e });
+      for (const p of result.plan.points) {
+        if (!p.limb.endsWith('_pos')) continue;
+        const m = new THREE.Mesh(geo, mat);
+        m.position.copy(v3(p.target));
+        this.dynamic.add(m);
+      }
+    }
     const reg = result.region;
     if (reg && reg.kick_position) {
       // the accepted box in the kick frame: back/forward along the direction, side either way
