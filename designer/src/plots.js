@@ -178,7 +178,9 @@ export class CurvePlots {
       }
       return;
     }
-    this.drag = { h: best, start: this.result.phases[best.phase] };
+    // grab offset kept: a press without a move leaves the point where it is
+    const r = this.canvas.getBoundingClientRect();
+    this.drag = { h: best, start: this.result.phases[best.phase], y0: e.clientY, off: best.y - (e.clientY - r.top) };
     this.canvas.setPointerCapture(e.pointerId);
   }
 
@@ -189,7 +191,9 @@ export class CurvePlots {
       const t = ((e.clientX - r.left - b.x) / b.w) * b.T;
       return { kind: 'duration', phase: h.phase, value: Math.max(0.01, Math.round((t - this.drag.start.start) * 100) / 100) };
     }
-    const v = b.lo + ((b.y + b.h - (e.clientY - r.top)) / b.h) * (b.hi - b.lo);
+    // shift: a tenth of the speed, for fine steps
+    const y = e.shiftKey ? this.drag.y0 + (e.clientY - this.drag.y0) / 10 : e.clientY;
+    const v = b.lo + ((b.y + b.h - (y - r.top + this.drag.off)) / b.h) * (b.hi - b.lo);
     return { kind: 'point', phase: h.phase, limb: h.limb, which: h.which, axis: h.axis, value: v };
   }
 
