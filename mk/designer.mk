@@ -7,7 +7,8 @@
 #                        load motions/kick_long.json, place a ball, play, edit a control point,
 #                        save; the page's joint angles must equal `bezkick-motion sample
 #                        --joints` within 1e-4 rad and the saved file must pass
-#                        `bezkick-motion check`. Leaves build/designer/screenshot.png,
+#                        `bezkick-motion check` and bezkickd (in a private network
+#                        namespace) must load it. Leaves build/designer/screenshot.png,
 #                        joints.json and saved.json.
 # Dependencies install themselves: Debian's emscripten, chromium, dpkg-dev (designer-deps,
 # tools/install-deps.sh --designer), cJSON's source from Debian (tools/fetch-cjson-source.sh),
@@ -21,6 +22,7 @@ DESIGNER_PORT ?= 8642
 DESIGNER_DEPS_STAMP := $(DESIGNER_DIR)/.deps-ok
 # mk/motion.mk is included after this file: its variables are not set yet here.
 DESIGNER_MOTION_TOOL := $(BIN)/bezkick-motion
+DESIGNER_BEZKICKD := $(BIN)/bezkickd
 DESIGNER_MOTIONS := $(filter-out %.schema.json,$(wildcard motions/*.json))
 CJSON_SRC_DIR := $(DESIGNER_DIR)/cjson
 # Debian's node (nodesource's too) does not look in /usr/share/nodejs, where Debian's
@@ -77,9 +79,9 @@ designer-site: $(DESIGNER_SITE)/bezkick.js $(DESIGNER_SITE)/main.js $(DESIGNER_S
 designer: designer-site
 	$(PYTHON) designer/serve.py --port $(DESIGNER_PORT) $(DESIGNER_SITE)
 
-designer-test: designer-site $(DESIGNER_MOTION_TOOL)
+designer-test: designer-site $(DESIGNER_MOTION_TOOL) $(DESIGNER_BEZKICKD)
 	node designer/test/designer_test.mjs --site $(DESIGNER_SITE) --out $(DESIGNER_DIR) \
-		--motion-tool $(DESIGNER_MOTION_TOOL) --npm $(abspath $(DESIGNER_NPM))/node_modules
+		--motion-tool $(DESIGNER_MOTION_TOOL) --bezkickd $(DESIGNER_BEZKICKD) --npm $(abspath $(DESIGNER_NPM))/node_modules
 
 CHECK_TARGETS += designer-test
 .PHONY: designer designer-site designer-test designer-deps

@@ -2,7 +2,8 @@
 // headless Chromium driven by playwright-core over CDP; no browser is downloaded).
 //
 //   node designer/test/designer_test.mjs --site build/designer/site --out build/designer
-//        --motion-tool build/bin/bezkick-motion --npm build/designer/npm/node_modules
+//        --motion-tool build/bin/bezkick-motion --bezkickd build/bin/bezkickd
+//        --npm build/designer/npm/node_modules
 //
 // Loads motions/kick_long.json in the page, writes the page's joint angles of the unedited
 // motion (every 20 ms, LoLA order) to OUT/joints.json and checks them against
@@ -10,7 +11,8 @@
 // shift-click), checks an accepted and a refused ball, plays at real speed, steps a frame,
 // edits one control point by dragging its handle, rejects a bad duration, undoes an edit,
 // saves through the page's save dialog (validated by the WASM loader) and checks the saved
-// file with `bezkick-motion check`. Leaves OUT/screenshot.png and OUT/saved.json.
+// file with `bezkick-motion check` and by loading it in bezkickd (tools/netns-run.sh: a
+// private network namespace, loopback only). Leaves OUT/screenshot.png and OUT/saved.json.
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import http from 'node:http';
@@ -22,7 +24,7 @@ const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) =>
   if (a.startsWith('--')) acc.push([a.slice(2), all[i + 1]]);
   return acc;
 }, []));
-for (const k of ['site', 'out', 'motion-tool', 'npm'])
+for (const k of ['site', 'out', 'motion-tool', 'bezkickd', 'npm'])
   if (!args[k]) { console.error(`designer_test: --${k} missing`); process.exit(2); }
 const require = createRequire(path.join(path.resolve(args.npm), 'x.js'));
 const { chromium } = require('playwright-core');
@@ -275,6 +277,13 @@ try {
   check(chk.status === 0, `bezkick-motion check ${saved}: ${chk.error ? chk.error.message : chk.stdout.trim() + chk.stderr.trim()}`);
   const savedDoc = JSON.parse(fs.readFileSync(saved, 'utf8'));
   check(savedDoc.phases[3].curves.right_foot_pos.p2[2] === z1, 'the saved file carries the dragged value');
+  // bezkickd loads it from its motion directory (exit 3 would mean the motions failed to load)
+  const mdir = fs.mkdtempSync(path.join(path.resolve(args.out), 'saved-motions-'));
+  fs.copyFileSync(saved, path.join(mdir, 'kick_long.json'));
+  const daemon = spawnSync('tools/netns-run.sh', [args.bezkickd, '--motions', mdir, '--max-seconds', '0.5'], { encoding: 'utf8', timeout: 30000 });
+  check(daemon.status === 0 && /1 motion\(s\) from/.test(daemon.stderr + daemon.stdout),
+    `bezkickd --motions (the saved file): exit ${daemon.status}${daemon.status === 0 ? ', 1 motion loaded' : ': ' + (daemon.stderr || '').trim().split('\n').pop()}`);
+  fs.rmSync(mdir, { recursive: true, force: true });
   await page.click('#save-close');
 
   // 9. mirror the motion (checked against the engine's bk_motion_mirror), then undo it
