@@ -113,7 +113,8 @@ export class CurvePlots {
         g.stroke();
         g.lineWidth = 1;
         g.fillStyle = AXIS_COLORS[a];
-        g.fillText(names[a], b.x + b.w - 70 + a * 24, b.y - 4);
+        // the axis names where the title leaves room for them
+        if (g.measureText(`${LIMBS[l]} (rad)`).width + 84 <= b.w) g.fillText(names[a], b.x + b.w - 70 + a * 24, b.y - 4);
         // control polygons: P0..P3 at 0, 1/3, 2/3, 1 of the phase (a cubic Bezier in time is
         // its own graph's control polygon there), P2 and P3 draggable (the authored ones)
         res.phases.forEach((ph, k) => {
@@ -296,7 +297,9 @@ export class JointPlots {
       // peak speed / the model's limit (rad/s)
       const speed = `${(m.peakSpeed).toFixed(1)}/${rb.joint_max_speed[j].toFixed(1)}`;
       g.fillText(rb.joint_names[j], bx + 4, by + 10);
-      g.fillText(speed, bx + pw - 8 - g.measureText(speed).width, by + 10);
+      const sw = g.measureText(speed).width;
+      if (g.measureText(rb.joint_names[j]).width + sw + 12 <= pw - 8) g.fillText(speed, bx + pw - 8 - sw, by + 10);
+      else g.fillText(speed, b.x + b.w - sw - 2, b.y + b.h - 3); // narrow: inside the plot
     }
   }
 }
