@@ -228,11 +228,18 @@ ros2)
     V=$B/venv/peer
     if [ -f "$V/SKIP" ]; then echo "ros2: SKIPPED: $(cat "$V/SKIP")"; rm -rf "$work"; exit 0; fi
     start_daemon "$D" --transport dds
-    "$B/bin/nao_sim" --scenario stand --realtime --transport dds --duration 7 --no-noise \
+    "$B/bin/nao_sim" --scenario stand --realtime --transport dds --duration 13 --no-noise \
         > "$work/sim.log" 2>&1 & sp=$!; pids+=("$sp")
-    "$B/rt/dds_capture" 6 150 > "$work/capture.txt" 2> "$work/capture.log" & cp=$!
+    "$B/rt/dds_capture" 12 150 > "$work/capture.txt" 2> "$work/capture.log" & cp=$!
     sleep 1.5
-    "$B/host/bin/bezkick-kick" --transport dds --ball 0.16,-0.05 --timeout 4 > "$work/kick.txt" 2>&1 || true
+    # A kick request is one sample, sent once bezkick-kick has heard bezkickd; a loaded machine
+    # can let it be taken before the capture's participant has discovered the new client. Ask
+    # again (a new client, a new request) until the capture holds one.
+    for try in 1 2 3 4; do
+        "$B/host/bin/bezkick-kick" --transport dds --ball 0.16,-0.05 --timeout 2 >> "$work/kick.txt" 2>&1 || true
+        grep -q "rt/bezkick/kick_request" "$work/capture.txt" && break
+        echo "ros2: no kick request captured on try $try; again"
+    done
     wait "$cp"
     cat "$work/capture.log"
     wait "$sp" || true

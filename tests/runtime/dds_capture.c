@@ -70,6 +70,8 @@ int main(int argc, char **argv)
                     for (k = 0; k < n; ++k)
                         printf("%02x", buf[k]);
                     printf("\n");
+                    if (i == 2)
+                        fflush(stdout); /* the test waits for the kick request in the file */
                     free(buf);
                     got[i]++;
                 }
