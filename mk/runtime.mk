@@ -137,6 +137,16 @@ check-runtime-stream: $(BUILD)/asan/rt/test_rt_stream
 	env $(RT_ASAN_ENV) $<
 CHECK_TARGETS += check-runtime-stream
 
+# bezkickd's core without a network (LCM memq): restarts, NaN requests, sensor age (issue 22).
+$(BUILD)/asan/rt/test_rt_daemon: $(RT_TEST_DIR)/test_rt_daemon.c $(BUILD)/asan/libbezkick_runtime.a \
+	  $(BUILD)/asan/libbezkick_loader.a $(BUILD)/asan/libbezkick.a $(BUILD)/asan/libbezkick_bus.a
+	@mkdir -p $(@D)
+	$(CC) $(RT_CFLAGS) -I$(RT_DIR) $(CFLAGS_asan) $< $(BUILD)/asan/libbezkick_runtime.a \
+	  $(BUILD)/asan/libbezkick_loader.a $(BUILD)/asan/libbezkick.a $(BUILD)/asan/libbezkick_bus.a \
+	  $(LDFLAGS_asan) $(BUS_LIBS) -lcjson -lcmocka -lm -o $@
+check-runtime-daemon: $(BUILD)/asan/rt/test_rt_daemon
+	env $(RT_ASAN_ENV) $<
+CHECK_TARGETS += check-runtime-daemon
 # The latency statistics (issue 25: bounded cost, once-a-second summary), under ASan+UBSan.
 $(BUILD)/asan/rt/test_rt_latency: $(RT_TEST_DIR)/test_rt_latency.c $(BUILD)/asan/libbezkick_runtime.a
 	@mkdir -p $(@D)
@@ -163,7 +173,7 @@ $(BUILD)/rt/rt_logcmp: $(RT_TEST_DIR)/rt_logcmp.c $(BUS_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(RT_CFLAGS) $(CFLAGS_host) $< $(BUS_LIB) $(BUS_LIBS) -o $@
 
-RT_SCENARIOS := lockstep watchdog garbage flood spoof dds log v6 reload cli foreign-dds second restart update ros2 pyclient
+RT_SCENARIOS := lockstep watchdog garbage flood spoof spam dds log v6 reload fifo cli foreign-dds second restart robot-restart update ros2 pyclient
 RT_TEST_DEPS := $(RT_TEST_DIR)/daemon_test.sh $(BUILD)/rt/rt_robot $(BUILD)/rt/rt_logcmp \
 	$(BUILD)/host/bin/bezkickd $(BUILD)/asan/bin/bezkickd $(BUILD)/nao-v6/bin/bezkickd \
 	$(BUILD)/host/bin/bezkick-kick
@@ -175,7 +185,7 @@ PEER_PKGS := cyclonedds==11.0.1 rosbags==0.11.9 lcm==1.5.3
 peer-venv: | $(DEPS_STAMP)
 	@$(RT_TEST_DIR)/peer_venv.sh $(PEER_VENV) $(PEER_PKGS)
 check-runtime-foreign-dds: peer-venv $(BIN)/nao_sim
-check-runtime-second check-runtime-restart check-runtime-update: $(BIN)/nao_sim
+check-runtime-second check-runtime-restart check-runtime-robot-restart check-runtime-update: $(BIN)/nao_sim
 check-runtime-ros2: peer-venv $(BIN)/nao_sim $(BUILD)/rt/dds_capture $(ROS2_STAMP)
 
 # The ROS 2 message package (generated like the IDL; build/gen/ros2/bezkick_msgs).
@@ -206,7 +216,19 @@ $(addprefix check-runtime-,$(RT_SCENARIOS)): check-runtime-%: $(RT_TEST_DEPS)
 	tools/netns-run.sh env $(RT_ASAN_ENV) BUILD=$(BUILD) $(RT_TEST_DIR)/daemon_test.sh $(subst -,_,$*)
 CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
 
-.PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-latency check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
+.PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-daemon check-runtime-latency check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
+
+# The same fault through nao_sim's --fault and through an LCM proxy on the wire (issue 22):
+# tests/runtime/fault_compare.sh, one target per mode.
+FAULT_MODES := loss reorder accel delay loss20
+$(BUILD)/rt/lcm_fault_proxy: $(RT_TEST_DIR)/lcm_fault_proxy.c $(BUS_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(RT_CFLAGS) $(CFLAGS_host) $< $(BUS_LIB) $(BUS_LIBS) -o $@
+$(addprefix check-fault-,$(FAULT_MODES)): check-fault-%: $(RT_TEST_DIR)/fault_compare.sh \
+	  $(BUILD)/rt/lcm_fault_proxy $(BUILD)/host/bin/bezkickd $(BIN)/nao_sim
+	tools/netns-run.sh env BUILD=$(BUILD) $(RT_TEST_DIR)/fault_compare.sh $*
+CHECK_TARGETS += $(addprefix check-fault-,$(FAULT_MODES))
+.PHONY: $(addprefix check-fault-,$(FAULT_MODES))
 
 # ---------------------------------------------------------------------------- bench
 bench-latency: $(BUILD)/host/bin/bezkickd $(BUILD)/rt/rt_robot

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace naosim {
 
@@ -92,9 +93,67 @@ bool fit_direction(const std::vector<Eigen::Vector2d> &path, double *angle_rad)
     return true;
 }
 
+namespace {
+// The per-frame trace (--trace), kept as numbers during the run and formatted in blocks of
+// kRows frames (issue 25: its fprintf calls were two thirds of nao_sim's cost outside mj_step,
+// inside the lockstep loop). Each frame's columns are those of trace_header, each with its
+// printf conversion; the file's bytes are what the per-frame fprintf wrote. Whatever is left
+// is written when the run ends (the destructor: on every return of run_scenario).
+class TraceBuffer {
+public:
+    enum Kind : char { I64, F3, G5, G6, G7, INT };
+    explicit TraceBuffer(FILE *f) : f_(f) {}
+    ~TraceBuffer() { flush(); }
+    TraceBuffer(const TraceBuffer &) = delete;
+    TraceBuffer &operator=(const TraceBuffer &) = delete;
+    void put(double v, Kind k)
+    {
+        vals_.push_back(v);
+        if (rows_ == 0)
+            kinds_.push_back(k);  // the same columns every frame: kinds of the first
+    }
+    void end_row()
+    {
+        if (rows_ == 0)
+            width_ = vals_.size();
+        if (++rows_ % kRows == 0)
+            flush();
+    }
+    void flush()
+    {
+        if (!f_ || width_ == 0)
+            return;
+        for (size_t i = 0; i + width_ <= vals_.size(); i += width_) {
+            for (size_t c = 0; c < width_; ++c) {
+                const double v = vals_[i + c];
+                const char *sep = c == 0 ? "" : ",";
+                switch (kinds_[c]) {
+                case I64: std::fprintf(f_, "%s%lld", sep, static_cast<long long>(v)); break;
+                case F3: std::fprintf(f_, "%s%.3f", sep, v); break;
+                case G5: std::fprintf(f_, "%s%.5g", sep, v); break;
+                case G6: std::fprintf(f_, "%s%.6g", sep, v); break;
+                case G7: std::fprintf(f_, "%s%.7g", sep, v); break;
+                case INT: std::fprintf(f_, "%s%d", sep, static_cast<int>(v)); break;
+                }
+            }
+            std::fputc('\n', f_);
+        }
+        vals_.clear();
+    }
+
+private:
+    static constexpr size_t kRows = 4096;  // frames per block: 80 s of trace, ~3 MB
+    FILE *f_;
+    std::vector<double> vals_;
+    std::vector<Kind> kinds_;
+    size_t width_ = 0, rows_ = 0;
+};
+}  // namespace
+
 bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE *trace,
                   Outcome *out)
 {
+    TraceBuffer tb(trace);
     Outcome &o = *out;
     o = Outcome{};
     o.scenario = c.scenario;
@@ -177,7 +236,10 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
         if (cmd.sequence >= 0 && !w.push_command(cmd))
             o.error = "frame " + std::to_string(s.sequence) + ": non-finite joint command refused";
         const FirmwareStatus &st = link.status();
-        o.status_flags_seen |= st.flags;
+        // In lockstep the robot clock is sim time, not a wall clock: the firmware's sensor
+        // age (FLAG_SENSOR_DELAYED, 512) then measures this host's load, not the link, and
+        // would make two identical lockstep runs differ; it counts in real time only.
+        o.status_flags_seen |= c.realtime ? st.flags : (st.flags & ~static_cast<int64_t>(512));
 
         // Truth for the outcome, measured at the frame's start.
         const double tilt = w.torso_tilt() * kDeg;
@@ -198,25 +260,36 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
             const Eigen::Vector3d g = w.true_gyro();
             const Eigen::Vector3d b = w.ball_pos();
             const Eigen::Matrix3d R = w.torso_rot();
-            std::fprintf(trace, "%lld,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.5g,%.6g,%.6g,%.6g,%.6g,%d,%d,%.6g,%.6g,%d",
-                         static_cast<long long>(s.sequence), t, g.x(), g.y(), g.z(), s.gyro[0],
-                         s.gyro[1], s.gyro[2], std::atan2(R(2, 1), R(2, 2)),
-                         std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), tilt, st.com_tilt[0],
-                         st.com_tilt[1], st.gyro_offset[0], st.gyro_offset[1], st.state, st.phase,
-                         b.x(), b.y(), contact ? 1 : 0);
+            using K = TraceBuffer;
+            const double head[20] = {static_cast<double>(s.sequence), t, g.x(), g.y(), g.z(),
+                                     s.gyro[0], s.gyro[1], s.gyro[2], std::atan2(R(2, 1), R(2, 2)),
+                                     std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), tilt, st.com_tilt[0],
+                                     st.com_tilt[1], st.gyro_offset[0], st.gyro_offset[1],
+                                     static_cast<double>(st.state), static_cast<double>(st.phase),
+                                     b.x(), b.y(), contact ? 1.0 : 0.0};
+            static const K::Kind head_kind[20] = {K::I64, K::F3, K::G6, K::G6, K::G6, K::G6, K::G6,
+                                                  K::G6, K::G6, K::G6, K::G5, K::G6, K::G6, K::G6,
+                                                  K::G6, K::INT, K::INT, K::G6, K::G6, K::INT};
+            for (int i = 0; i < 20; ++i)
+                tb.put(head[i], head_kind[i]);
             const JointCommand &a = cmd.sequence >= 0 ? cmd : w.active_command();
             for (int j = 0; j < kNumJoints; ++j)
-                std::fprintf(trace, ",%.6g", a.position[j]);
+                tb.put(a.position[j], K::G6);
             for (int j = 0; j < kNumJoints; ++j)
-                std::fprintf(trace, ",%.6g", s.joint_position[j]);
+                tb.put(s.joint_position[j], K::G6);
             const Eigen::Vector3d tp = w.torso_pos();
             const Eigen::Quaterniond tq(R);
             const Eigen::Vector4d bq = w.ball_quat();
             const Eigen::Vector3d rig = w.pendulum_rig_pose();
-            std::fprintf(trace, ",%.6g,%.6g,%.6g,%.7g,%.7g,%.7g,%.7g,%.6g,%.7g,%.7g,%.7g,%.7g,%.6g,%.6g,%.6g,%.6g",
-                         tp.x(), tp.y(), tp.z(), tq.w(), tq.x(), tq.y(), tq.z(), b.z(), bq[0], bq[1],
-                         bq[2], bq[3], rig.x(), rig.y(), rig.z(), w.pendulum_angle());
-            std::fprintf(trace, "\n");
+            const double tail[16] = {tp.x(), tp.y(), tp.z(), tq.w(), tq.x(), tq.y(), tq.z(), b.z(),
+                                     bq[0], bq[1], bq[2], bq[3], rig.x(), rig.y(), rig.z(),
+                                     w.pendulum_angle()};
+            static const K::Kind tail_kind[16] = {K::G6, K::G6, K::G6, K::G7, K::G7, K::G7, K::G7,
+                                                  K::G6, K::G7, K::G7, K::G7, K::G7, K::G6, K::G6,
+                                                  K::G6, K::G6};
+            for (int i = 0; i < 16; ++i)
+                tb.put(tail[i], tail_kind[i]);
+            tb.end_row();
         }
 
         // Scenario logic.
@@ -260,7 +333,8 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
                 req_instance = st.instance_id;
                 o.request_state = st.last_request_result < 0 ? "refused" : "accepted";
                 if (st.last_request_result < 0)
-                    o.request_error = st.last_error.empty() ? "request refused" : st.last_error;
+                    o.request_error = !st.reason.empty() ? st.reason
+                        : (st.last_error.empty() ? "request refused" : st.last_error);
             } else if (request_tries < 10) {
                 // Re-send until the status echoes it (a datagram can be lost at start-up).
                 if (!link.send_kick_request(req, &err)) {
@@ -290,8 +364,9 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
                 else if (st.request_state == 5) {
                     o.request_state = "aborted";
                     o.request_result = -4;
+                    const std::string &why = !st.reason.empty() ? st.reason : st.last_error;
                     o.request_error = "aborted by the firmware (reason " + std::to_string(st.abort_reason) +
-                        (st.last_error.empty() ? "" : ": " + st.last_error) + ")";
+                        (why.empty() ? "" : ": " + why) + ")";
                 } else if (st.request_state == 3)
                     o.request_state = "running";
             }
@@ -416,10 +491,21 @@ std::string outcome_json(const Outcome &o)
     key("request_result", std::to_string(o.request_result));
     key("request_error", o.request_error.empty() ? "null" : str(o.request_error));
     key("request_state", o.request_state.empty() ? "null" : str(o.request_state));
+    key("exit_code", std::to_string(o.exit_code));
     key("two_instance_frames", std::to_string(o.two_instance_frames));
     key("firmware_instances", std::to_string(o.firmware_instances));
     key("kick_frame", o.kick_frame >= 0 ? std::to_string(o.kick_frame) : "null");
-    if (o.has_ball) {
+    // A distance only for a kick the firmware took: a refused or unanswered request (or no
+    // firmware) moved no ball, and where the ball lies is not a distance (issue 22).
+    const bool taken = o.request_state == "accepted" || o.request_state == "running" ||
+        o.request_state == "done" || o.request_state == "aborted";
+    if (o.has_ball && !taken) {
+        key("ball_start_m", "[" + num(o.ball_start[0]) + ", " + num(o.ball_start[1]) + "]");
+        key("ball_perceived_m", "[" + num(o.ball_perceived[0]) + ", " + num(o.ball_perceived[1]) +
+            ", " + num(o.ball_perceived[2]) + "]");
+        key("ball_distance_m", "null");
+        key("ball_direction_deg", "null");
+    } else if (o.has_ball) {
         key("ball_start_m", "[" + num(o.ball_start[0]) + ", " + num(o.ball_start[1]) + "]");
         key("ball_perceived_m", "[" + num(o.ball_perceived[0]) + ", " + num(o.ball_perceived[1]) +
             ", " + num(o.ball_perceived[2]) + "]");
