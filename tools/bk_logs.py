@@ -154,18 +154,28 @@ def _stop_on_term():
     return stop
 
 
-def _pump(lc, stop, seconds):
-    """Handle LCM messages until the flag is set or the time is up."""
+def _pump(lc, stop, seconds, idle=None):
+    """Handle LCM messages until the flag is set or the time is up. Every packet waiting on
+    the socket is taken before idle() runs (the slow part: JSON, writing), so a burst (a
+    lockstep SIL run sends thousands per second) is not lost in the kernel's buffer."""
+    import select
     t_end = time.monotonic() + seconds if seconds else None
     while not stop[0] and (t_end is None or time.monotonic() < t_end):
         try:
-            lc.handle_timeout(50)
+            ready = select.select([lc.fileno()], [], [], 0.05)[0]
+            if ready:
+                lc.handle()
+                continue
         except OSError:
-            # a signal interrupts LCM's wait (-1) before Python runs its handler: let it run
+            # a signal interrupts LCM's read before Python runs its handler: let it run
             time.sleep(0.01)
             if stop[0]:
                 break
             raise
+        if idle:
+            idle()
+    if idle:
+        idle()
 
 
 def _lcm(url):
@@ -180,13 +190,18 @@ def cmd_record(a, types):
     lc = _lcm(a.lcm_url)
     stop = _stop_on_term()
     out = McapOut(a.out, types)
-    n = [0]
+    n, pending = [0], []
 
     def on(ch, data):
-        if out.write(ch, data, time.time_ns()):
-            n[0] += 1
+        pending.append((ch, bytes(data), time.time_ns()))  # stamped on arrival, written when idle
+
+    def drain():
+        while pending:
+            ch, data, t = pending.pop(0)
+            if out.write(ch, data, t):
+                n[0] += 1
     lc.subscribe("BEZKICK_.*", on)
-    _pump(lc, stop, a.seconds)
+    _pump(lc, stop, a.seconds, drain)
     out.close()
     print("bk_logs: %d messages on %d topics -> %s" % (n[0], len(out.chan), a.out))
     return 0
