@@ -39,6 +39,8 @@ static const struct bk_safety_consts *bk_safety_constants(bk_output_safety *o,
         bk_real vmax = rm->joint_max_speed[j], a = bk_output_safety_max_accel(rm, j);
         bk_real vmax2 = bk_mul(BK_R(2.0), vmax);
         k->amax[j] = a;
+        k->vmax2[j] = vmax2;
+        k->vmax_tol[j] = vmax + BK_R(1e-4);
         k->amax_dt[j] = bk_mul(a, dt_s);
         k->brake_full[j] = bk_mul(vmax, dt_s + bk_div(bk_mul(BK_R(0.5), vmax), a));
         k->brake_full2[j] = bk_mul(vmax2, dt_s + bk_div(bk_mul(BK_R(0.5), vmax2), a));
@@ -95,7 +97,7 @@ static bk_real bk_limit_joint(bk_output_safety *o, const struct bk_safety_consts
     bk_real vmax = rm->joint_max_speed[j], amax = k->amax[j], amax_dt = k->amax_dt[j];
     bk_real dist = q_j - o->prev[j], v_want = bk_div(dist, dt_s), v_tgt, v_stop, v, out;
     /* (a swing-scaled step sits on the limit up to rounding: not a second limit) */
-    if (v_want > vmax + BK_R(1e-4) || v_want < -vmax - BK_R(1e-4)) {
+    if (v_want > k->vmax_tol[j] || v_want < -k->vmax_tol[j]) {
         v_want = bk_clamp(v_want, -vmax, vmax);
         *flags |= BK_SAFETY_SPEED_LIMITED;
         o->speed_limited_joints++;
@@ -107,7 +109,7 @@ static bk_real bk_limit_joint(bk_output_safety *o, const struct bk_safety_consts
     v_tgt = o->have_target & bit ? bk_clamp(bk_div(q_j - o->target[j], dt_s), -vmax, vmax) : BK_R(0.0);
     v_stop = (dist >= BK_R(0.0)) == (v_tgt >= BK_R(0.0))
                  ? bk_brake_speed(amax, dt_s, bk_fabs(dist), vmax, k->brake_full[j])
-                 : bk_brake_speed(amax, dt_s, bk_fabs(dist), bk_mul(BK_R(2.0), vmax), k->brake_full2[j]);
+                 : bk_brake_speed(amax, dt_s, bk_fabs(dist), k->vmax2[j], k->brake_full2[j]);
     v = dist >= BK_R(0.0) ? bk_min(v_want, v_tgt + v_stop) : bk_max(v_want, v_tgt - v_stop);
     v = bk_clamp(v, -bk_brake_speed(amax, dt_s, o->prev[j] - rm->joint_min[j], vmax, k->brake_full[j]),
                  bk_brake_speed(amax, dt_s, rm->joint_max[j] - o->prev[j], vmax, k->brake_full[j]));

@@ -68,6 +68,8 @@ typedef struct {
         const bk_robot_model *rm;
         bk_real dt_s;
         bk_real amax[BK_NUM_JOINTS];        /* bk_output_safety_max_accel, rad/s^2 */
+        bk_real vmax2[BK_NUM_JOINTS];       /* 2 v_max, rad/s */
+        bk_real vmax_tol[BK_NUM_JOINTS];    /* v_max + 1e-4: beyond it a step is speed limited */
         bk_real amax_dt[BK_NUM_JOINTS];     /* its velocity change per frame, rad/s */
         bk_real brake_full[BK_NUM_JOINTS];  /* distance braking from v_max needs, rad */
         bk_real brake_full2[BK_NUM_JOINTS]; /* the same from 2 v_max, rad */
