@@ -1,7 +1,7 @@
 /* bench_engine.c - cost of bk_engine_step over the whole forward kick (a benchmark, not a
  * test). The kick: motions/kick_forward.json, right foot, planned ball (0.16, -0.045) m at
  * 0.1 rad as in the golden test, both balancers on, sensors echoing the last command.
- *   bench_engine --time      many repetitions; median and 99th percentile ns per frame, and
+ *   bench_engine --time      many repetitions; mean, median and 99th percentile ns per frame, and
  *                            sizeof(bk_engine)
  *   bench_engine --count 1   one kick with the engine stepping (for callgrind)
  *   bench_engine --count 0   the same loop without bk_engine_step (callgrind baseline)
@@ -148,11 +148,16 @@ int main(int argc, char **argv)
             for (i = 0; i < frames; ++i)
                 ns[n++] = frame_ns[i];
         }
-        qsort(ns, (size_t)n, sizeof ns[0], cmp_long);
-        printf("bench-engine: bk_engine_step over the forward kick (%d frames x %d runs, both "
-               "balancers, planned ball): median %ld ns, p99 %ld ns per frame (aim < 10000); "
-               "sizeof(bk_engine) %zu bytes\n",
-               frames, REPS, ns[n / 2], ns[(size_t)n * 99 / 100], sizeof(bk_engine));
+        {
+            double sum = 0.0;
+            for (i = 0; i < n; ++i)
+                sum += (double)ns[i];
+            qsort(ns, (size_t)n, sizeof ns[0], cmp_long);
+            printf("bench-engine: bk_engine_step over the forward kick (%d frames x %d runs, both "
+                   "balancers, planned ball): mean %.0f ns, median %ld ns, p99 %ld ns per frame "
+                   "(aim < 10000); sizeof(bk_engine) %zu bytes\n",
+                   frames, REPS, sum / (double)n, ns[n / 2], ns[(size_t)n * 99 / 100], sizeof(bk_engine));
+        }
         return 0;
     }
     fprintf(stderr, "usage: bench_engine --time | [--stand] --count 0|1 | [--stand] --frames | --dump\n");

@@ -158,7 +158,7 @@ bench-fixed: $(BENCH_ENGINE) $(BENCH_ENGINE_FIXED)
 	  f=$$($$p --frames); i1=$$(grep -m1 '^summary:' $$d/cg.$$n.1.out | awk '{print $$2}'); \
 	  i0=$$(grep -m1 '^summary:' $$d/cg.$$n.0.out | awk '{print $$2}'); \
 	  line="$$line $$n $$(( (i1 - i0) / f ))"; done; \
-	echo "$$line (over the forward kick, both balancers; host -O2; the fixed build as it would run without an FPU)"; \
+	echo "$$line (over the forward kick, both balancers; host build, engine at -O3; the fixed build as it would run without an FPU)"; \
 	$(BENCH_ENGINE_FIXED) --time | sed 's/^bench-engine:/bench-fixed (Q16.16):/'
 ALL_TARGETS += $(BENCH_ENGINE_FIXED)
 BENCH_TARGETS += bench-fixed
