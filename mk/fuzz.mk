@@ -39,7 +39,8 @@ FUZZ_INC := -I$(ENGINE_DIR) -I$(LOADER_DIR) -Ifirmware/runtime -Ilcmtypes/bus -I
 # Everything the harnesses reach, compiled with coverage and the sanitizers.
 FUZZ_SRC := $(ENGINE_SRC) $(LOADER_SRC) $(sort $(wildcard lcmtypes/bus/*.c)) \
 	$(filter-out firmware/runtime/bezkickd.c firmware/runtime/bezkick_kick.c,$(sort $(wildcard firmware/runtime/*.c)))
-FUZZ_GEN_SRC := $(patsubst lcmtypes/%.lcm,$(FUZZ_GEN)/lcm/bezkick_%.c,$(sort $(wildcard lcmtypes/*.lcm))) \
+# (lola_status_t is generated elsewhere, mk/runtime_lola.mk, and no harness reaches it)
+FUZZ_GEN_SRC := $(patsubst lcmtypes/%.lcm,$(FUZZ_GEN)/lcm/bezkick_%.c,$(filter-out lcmtypes/lola_status_t.lcm,$(sort $(wildcard lcmtypes/*.lcm)))) \
 	$(FUZZ_GEN)/bus/bk_bus_fields.c $(FUZZ_GEN)/dds/bezkick.c $(FUZZ_GEN)/dds/bk_bus_dds_conv.c
 FUZZ_OBJ := $(patsubst %.c,$(FUZZ_BUILD)/obj/%.o,$(FUZZ_SRC)) \
 	$(patsubst $(FUZZ_GEN)/%.c,$(FUZZ_BUILD)/obj/gen/%.o,$(FUZZ_GEN_SRC))
