@@ -228,7 +228,10 @@ $(addprefix check-fault-,$(FAULT_MODES)): check-fault-%: $(RT_TEST_DIR)/fault_co
 	  $(BUILD)/rt/lcm_fault_proxy $(BUILD)/host/bin/bezkickd $(BIN)/nao_sim
 	tools/netns-run.sh env BUILD=$(BUILD) $(RT_TEST_DIR)/fault_compare.sh $*
 CHECK_TARGETS += $(addprefix check-fault-,$(FAULT_MODES))
-.PHONY: $(addprefix check-fault-,$(FAULT_MODES))
+# 20 % loss through the proxy in real time, 10 kicks (~70 s): a measurement, not in make check.
+fault-loss20-wire: $(RT_TEST_DIR)/fault_compare.sh $(BUILD)/rt/lcm_fault_proxy $(BUILD)/host/bin/bezkickd $(BIN)/nao_sim
+	tools/netns-run.sh env BUILD=$(BUILD) $(RT_TEST_DIR)/fault_compare.sh loss20wire
+.PHONY: $(addprefix check-fault-,$(FAULT_MODES)) fault-loss20-wire
 
 # ---------------------------------------------------------------------------- bench
 bench-latency: $(BUILD)/host/bin/bezkickd $(BUILD)/rt/rt_robot

@@ -19,6 +19,9 @@
 #            lost (sensors:loss:p=0.2@0) against one bezkickd: every kick done, no fall, and no
 #            FLAG_JOINT_FAULT (no encoder is faulty; before issue 22: 2 of 10 here, 5 of 10 in
 #            the issue's runs through a proxy).
+#   loss20wire  the same through the LCM proxy in real time (sensors:loss:p=0.2, proxy seed =
+#            nao_sim seed 1..10), one bezkickd; about 70 s, so not in make check
+#            (make fault-loss20-wire).
 # Environment: BUILD (default build).
 set -euo pipefail
 mode=${1:?mode}
@@ -56,23 +59,35 @@ run() {
     if [ "$path" = proxy ]; then kill "$p" 2>/dev/null || true; wait "$p" || true; fi
 }
 
-if [ "$mode" = loss20 ]; then
-    "$D" --log-level warn 2> "$work/fw.log" & d=$!; pids+=("$d")
+if [ "$mode" = loss20 ] || [ "$mode" = loss20wire ]; then
+    "$D" --log-level warn --lcm-url "$FW_URL" 2> "$work/fw.log" & d=$!; pids+=("$d")
     sleep 0.3
     for seed in 1 2 3 4 5 6 7 8 9 10; do
-        rc=0; "$SIM" --scenario kick --seed "$seed" --fault sensors:loss:p=0.2@0 --json "$work/k$seed.json" > "$work/k$seed.log" 2>&1 || rc=$?
-        [ "$rc" -eq 0 ] || { echo "loss20 seed $seed: nao_sim exited $rc"; cat "$work/k$seed.log"; exit 1; }
+        rc=0
+        if [ "$mode" = loss20 ]; then
+            "$SIM" --scenario kick --seed "$seed" --fault sensors:loss:p=0.2@0 --lcm-url "$FW_URL" \
+                --json "$work/k$seed.json" > "$work/k$seed.log" 2>&1 || rc=$?
+        else
+            "$P" --robot-url "$ROBOT_URL" --fw-url "$FW_URL" --fault sensors:loss:p=0.2@0-1000 \
+                --seed "$seed" --seconds 60 & px=$!; pids+=("$px")
+            sleep 0.3
+            "$SIM" --scenario kick --realtime --duration 6 --seed "$seed" --lcm-url "$ROBOT_URL" \
+                --json "$work/k$seed.json" > "$work/k$seed.log" 2>&1 || rc=$?
+            kill "$px" 2>/dev/null || true; wait "$px" || true
+        fi
+        [ "$rc" -eq 0 ] || { echo "$mode seed $seed: nao_sim exited $rc"; cat "$work/k$seed.log"; exit 1; }
     done
     kill -TERM "$d"; wait "$d" || true
-    /usr/bin/python3 - "$work" <<'PY'
+    /usr/bin/python3 - "$work" "$mode" <<'PY'
 import json, os, sys
 JOINT_FAULT = 4194304
 rows = [json.load(open(os.path.join(sys.argv[1], "k%d.json" % s))) for s in range(1, 11)]
 jf = sum(1 for o in rows if o["status_flags_seen"] & JOINT_FAULT)
 done = sum(1 for o in rows if o["request_state"] == "done")
 fell = sum(1 for o in rows if o["fell"])
-print("loss20: 10 lockstep kicks with 20 %% sensor loss: %d done, %d fell, JOINT_FAULT in %d; ball %s m"
-      % (done, fell, jf, " ".join("%.2f" % o["ball_distance_m"] for o in rows)))
+print("%s: 10 kicks with 20 %% sensor loss (%s): %d done, %d fell, JOINT_FAULT in %d; ball %s m"
+      % (sys.argv[2], "nao_sim --fault, lockstep" if sys.argv[2] == "loss20" else "LCM proxy, real time",
+         done, fell, jf, " ".join("%.2f" % o["ball_distance_m"] for o in rows)))
 sys.exit(0 if jf == 0 and done == 10 and fell == 0 else 1)
 PY
     rm -rf "$work"

@@ -3,14 +3,15 @@
  * firmware's (bezkickd), forwards BEZKICK_SENSORS and BEZKICK_KICK_REQUEST from the robot to
  * the firmware and BEZKICK_COMMAND and BEZKICK_STATUS back, and applies one fault to the
  * sensor frames whose robot timestamp (nao_sim's sim time) is inside [T0, T1):
- *   sensors:loss@T0-T1          the frame is not forwarded
+ *   sensors:loss@T0-T1          the frame is not forwarded (sensors:loss:p=P@T0-T1: each
+ *                               frame with probability P, from a fixed-seed generator)
  *   sensors:reorder@T0-T1       frames are swapped in pairs: the first of a pair is held and
  *                               sent right after the second
  *   sensors:delay_ms:MS@T0-T1   the frame is forwarded MS ms late (a slower link)
  *   accel:zero@T0-T1            the accelerometer reads 0, 0, 0
  * The same specs as nao_sim's --fault (sim_host/sim_fault.hpp), so a test can compare the two
  * injection paths. Options: --robot-url URL --fw-url URL --fault SPEC --seconds S
- * (default 30) --stats FILE (JSON counts at exit). Loopback only (run under netns-run.sh).
+ * (default 30) --stats FILE (JSON counts at exit) --seed N (the loss generator). Loopback only (run under netns-run.sh).
  * Exit 0, 2 on a bad command line, 1 when LCM cannot be opened. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -39,7 +40,8 @@ typedef struct {
 typedef struct {
     lcm_t *robot, *fw;
     int mode;
-    double t0, t1, delay_ms;
+    double t0, t1, delay_ms, prob;
+    uint32_t rng;
     /* reorder: the first frame of a pair */
     held_pkt pair;
     int have_pair;
@@ -98,6 +100,13 @@ static void on_sensors(const lcm_recv_buf_t *rb, const char *ch, void *user)
     }
     switch (p->mode) {
     case F_LOSS:
+        if (p->prob < 1.0) {
+            p->rng = p->rng * 1664525u + 1013904223u;
+            if ((double)(p->rng >> 8) / 16777216.0 >= p->prob) {
+                to_fw(p, "BEZKICK_SENSORS", rb->data, (int)rb->data_size);
+                return;
+            }
+        }
         p->lost++;
         return;
     case F_REORDER:
@@ -160,8 +169,15 @@ static int parse_fault(const char *spec, proxy *p)
     char *end;
     if (!at)
         return -1;
+    p->prob = 1.0;
     if (strncmp(spec, "sensors:loss@", 13) == 0)
         p->mode = F_LOSS;
+    else if (strncmp(spec, "sensors:loss:p=", 15) == 0) {
+        p->mode = F_LOSS;
+        p->prob = strtod(spec + 15, &end);
+        if (end != at || !(p->prob > 0 && p->prob <= 1))
+            return -1;
+    }
     else if (strncmp(spec, "sensors:reorder@", 16) == 0)
         p->mode = F_REORDER;
     else if (strncmp(spec, "accel:zero@", 11) == 0)
@@ -195,12 +211,13 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--fault") == 0) fault = argv[i + 1];
         else if (strcmp(argv[i], "--seconds") == 0) seconds = atof(argv[i + 1]);
         else if (strcmp(argv[i], "--stats") == 0) stats = argv[i + 1];
+        else if (strcmp(argv[i], "--seed") == 0) p.rng = (uint32_t)strtoul(argv[i + 1], NULL, 10);
         else break;
     }
     if (i != argc || !robot_url || !fw_url || !fault || parse_fault(fault, &p) != 0 || !(seconds > 0)) {
         fprintf(stderr, "usage: lcm_fault_proxy --robot-url URL --fw-url URL --fault "
-                        "sensors:loss|sensors:reorder|sensors:delay_ms:MS|accel:zero@T0-T1 "
-                        "[--seconds S] [--stats FILE]\n");
+                        "sensors:loss[:p=P]|sensors:reorder|sensors:delay_ms:MS|accel:zero@T0-T1 "
+                        "[--seconds S] [--stats FILE] [--seed N]\n");
         return 2;
     }
     p.robot = lcm_create(robot_url);
