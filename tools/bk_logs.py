@@ -154,18 +154,28 @@ def _stop_on_term():
     return stop
 
 
-def _pump(lc, stop, seconds):
-    """Handle LCM messages until the flag is set or the time is up."""
+def _pump(lc, stop, seconds, idle=None):
+    """Handle LCM messages until the flag is set or the time is up. Every packet waiting on
+    the socket is taken before idle() runs (the slow part: JSON, writing), so a burst (a
+    lockstep SIL run sends thousands per second) is not lost in the kernel's buffer."""
+    import select
     t_end = time.monotonic() + seconds if seconds else None
     while not stop[0] and (t_end is None or time.monotonic() < t_end):
         try:
-            lc.handle_timeout(50)
+            ready = select.select([lc.fileno()], [], [], 0.05)[0]
+            if ready:
+                lc.handle()
+                continue
         except OSError:
-            # a signal interrupts LCM's wait (-1) before Python runs its handler: let it run
+            # a signal interrupts LCM's read before Python runs its handler: let it run
             time.sleep(0.01)
             if stop[0]:
                 break
             raise
+        if idle:
+            idle()
+    if idle:
+        idle()
 
 
 def _lcm(url):
@@ -180,13 +190,18 @@ def cmd_record(a, types):
     lc = _lcm(a.lcm_url)
     stop = _stop_on_term()
     out = McapOut(a.out, types)
-    n = [0]
+    n, pending = [0], []
 
     def on(ch, data):
-        if out.write(ch, data, time.time_ns()):
-            n[0] += 1
+        pending.append((ch, bytes(data), time.time_ns()))  # stamped on arrival, written when idle
+
+    def drain():
+        while pending:
+            ch, data, t = pending.pop(0)
+            if out.write(ch, data, t):
+                n[0] += 1
     lc.subscribe("BEZKICK_.*", on)
-    _pump(lc, stop, a.seconds)
+    _pump(lc, stop, a.seconds, drain)
     out.close()
     print("bk_logs: %d messages on %d topics -> %s" % (n[0], len(out.chan), a.out))
     return 0
@@ -223,17 +238,18 @@ def cmd_serve(a, types):
     lc = _lcm(a.lcm_url)
     stop = _stop_on_term()
     server = foxglove.start_server(host=a.host, port=a.port, name="bezkick")
-    chans = {}
+    # Every topic advertised from the start: a client sees (and subscribes to) them before
+    # the first message, and none of a short burst is lost.
+    chans = {ch: Channel(topic, message_encoding="json",
+                         schema=Schema(name="bezkick." + name, encoding="jsonschema",
+                                       data=json.dumps(types.schema(name)).encode()))
+             for ch, (name, topic) in CHANNELS.items()}
     n = [0]
 
     def on(ch, data):
         if ch not in CHANNELS:
             return
-        name, topic = CHANNELS[ch]
-        if ch not in chans:
-            chans[ch] = Channel(topic, message_encoding="json",
-                                schema=Schema(name="bezkick." + name, encoding="jsonschema",
-                                              data=json.dumps(types.schema(name)).encode()))
+        name, _topic = CHANNELS[ch]
         t = time.time_ns()
         chans[ch].log(json.dumps(types.to_dict(name, data, t), separators=(",", ":")).encode(), log_time=t)
         n[0] += 1
@@ -241,7 +257,7 @@ def cmd_serve(a, types):
     print("bk_logs: serving the LCM channels to Foxglove at ws://%s:%d" % (a.host, server.port), flush=True)
     _pump(lc, stop, a.seconds)
     server.stop()
-    print("bk_logs: served %d messages on %d topics" % (n[0], len(chans)))
+    print("bk_logs: served %d messages" % n[0])
     return 0
 
 

@@ -32,6 +32,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PYTHON = "/usr/bin/python3"
 NETNS = os.path.join(ROOT, "tools", "netns-run.sh")
 SIM_BIN = os.path.join(ROOT, "build", "bin", "nao_sim")
+# nao_sim's exit code for a request the firmware refused (or never answered): the trial ran
+# and its outcome (request_result, request_error) is a result, as experiments count refused
+# balls; 4 (no firmware heard) and 1 stay errors (nao_sim --help, docs/sim.md).
+SIM_EXIT_REFUSED = 3
 FIRMWARE_BIN = os.path.join(ROOT, "build", "bin", "bezkickd")
 MOTIONS_DIR = os.path.join(ROOT, "motions")
 
@@ -354,7 +358,7 @@ def _collect(r, msg):
     r["error"] = None
     if msg["timed_out"]:
         r["error"] = "nao_sim timed out (log %s)" % r["log"]
-    elif msg["rc"] != 0:
+    elif msg["rc"] not in (0, SIM_EXIT_REFUSED):
         r["error"] = "nao_sim exited with code %s (log %s)" % (msg["rc"], r["log"])
     try:
         with open(r["json"]) as f:
@@ -379,12 +383,12 @@ def _collect(r, msg):
 
 def _engine_gave_up(o):
     """The motion ran and the engine ended it early (ABORT_ENGINE = 2, e.g. a capture step,
-    bk_capture_step.h; ABORT_FELL = 4, the robot fell, bk_fall_detect.h): a result of the
+    bk_capture_step.h; ABORT_FELL = 5, the robot fell, bk_fall_detect.h): a result of the
     trial, not a failure to run it."""
     err = str(o.get("request_error", ""))
     return (o.get("request_state") == "aborted" and
             (err.startswith("aborted by the firmware (reason 2") or
-             err.startswith("aborted by the firmware (reason 4")))
+             err.startswith("aborted by the firmware (reason 5")))
 
 
 def read_trace(path):
