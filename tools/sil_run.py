@@ -372,6 +372,8 @@ def _collect(r, msg):
         # The request id is time-based (unique across firmware restarts); results tables must
         # not change from run to run, so the reason is kept without it.
         o["request_error"] = re.sub(r"^request [0-9]+: ", "", str(o["request_error"]))
+        # ... also inside an abort's reason ("request N aborted: fell").
+        o["request_error"] = re.sub(r"\brequest [0-9]+ aborted: ", "", o["request_error"])
     if not isinstance(o, dict):
         r["outcome"] = None
         r["error"] = r["error"] or "outcome file is not a JSON object"
