@@ -174,7 +174,7 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
     st->instance_id = rt->instance_id;
     st->request_state = (int8_t)rt->request_state;
     st->abort_reason = (int8_t)rt->abort_reason;
-    st->fallen = (int8_t)rt->est.fall_state;
+    st->fallen = (int32_t)rt->est.fall_state;
     st->foreign_instance = rt->foreign_instance;
     st->foreign_packets = clamp_count(rt->foreign_packets);
     st->queue_drops = clamp_count(rt->queue_drops);
