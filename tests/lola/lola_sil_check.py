@@ -129,9 +129,11 @@ def silence_inner(out):
                                             "--trace", os.path.join(out, "bridge.csv"),
                                             "--stats-json", os.path.join(out, "bridge.json")],
                                            stdout=logs["bridge"], stderr=subprocess.STDOUT)
-        ball = lola_sil.kick_spec("k", SEED)["ball"]
+        spec = lola_sil.kick_spec("k", SEED)
+        ball = spec["ball"]
         procs["nao_sim"] = subprocess.Popen(
-            [os.path.join(BIN, "nao_sim"), "--scenario", "kick", "--realtime", "--transport", "lola",
+            [os.path.join(BIN, "nao_sim"), "--scenario", "kick", "--motion", spec["motion"],
+             "--realtime", "--transport", "lola",
              "--lola-socket", sock, "--seed", str(SEED), "--ball", "%.6f,%.6f" % tuple(ball),
              "--duration", "7", "--json", os.path.join(out, "nao_sim.json"),
              "--trace", os.path.join(out, "nao_sim.csv")],
