@@ -28,6 +28,7 @@
 #include "bk_bus.h"
 #include "bk_lola_bridge.h"
 #include "bk_lola_output.h"
+#include "bk_lola_stream.h"
 #include "bk_lola_wire.h"
 #include "bk_joints.h"
 #include "bk_rt_log.h"
@@ -38,7 +39,6 @@
 #define STATUS_CHANNEL "BEZKICK_LOLA_STATUS"
 #define STATUS_EVERY_CYCLES 10
 #define STALL_MS 100
-#define MAX_PACKET_BYTES 65536 /* LoLA's packets are 896 bytes; more unparsed is garbage */
 
 static volatile sig_atomic_t g_stop = 0;
 static void on_signal(int sig)
@@ -67,7 +67,7 @@ typedef struct {
     bk_bus *bus;
     lcm_t *lcm; /* lola_status_t (LCM transport only) */
     int fd;
-    msgpack_unpacker unp;
+    bk_lola_stream in; /* received bytes: LoLA's packets found in them (bk_lola_stream.h) */
     msgpack_sbuffer sb;
     bk_lola_output out;
     bk_lola_imu_check imu;
@@ -84,6 +84,8 @@ typedef struct {
     int have_last;
     int stalled, health, imu_stuck, hot_logged, exiting;
     int64_t last_fault_cycle;
+    int64_t frames_skipped; /* valid frames not answered: newer ones had arrived with them */
+    int64_t rejected_maps;  /* complete maps that were no LoLA packet (garbage, truncation) */
     struct timespec last_packet;
     bezkick_lola_status_t st;
 } bridge;
@@ -216,8 +218,7 @@ static void lola_close(bridge *b, const char *why)
         close(b->fd);
     }
     b->fd = -1;
-    msgpack_unpacker_destroy(&b->unp);
-    msgpack_unpacker_init(&b->unp, 4096);
+    bk_lola_stream_reset(&b->in);
     bk_lola_output_restart(&b->out);
     b->have_last = 0;
     memset(&b->imu, 0, sizeof b->imu);
@@ -275,7 +276,7 @@ static void publish_status(bridge *b)
     st->max_position_step = b->out.max_step;
     st->max_step_ratio = b->out.max_step_ratio;
     int32_t flags = 0;
-    if (b->out.state == BK_LOLA_OUT_HOLD || b->out.state == BK_LOLA_OUT_LOWER)
+    if (b->out.state == BK_LOLA_OUT_HOLD || b->out.state == BK_LOLA_OUT_LOWER || b->out.state == BK_LOLA_OUT_CROUCH)
         flags |= BEZKICK_LOLA_STATUS_T_FLAG_FIRMWARE_SILENT;
     if (b->stalled)
         flags |= BEZKICK_LOLA_STATUS_T_FLAG_LOLA_STALLED;
@@ -332,17 +333,17 @@ static void update_health(bridge *b, const bk_lola_sensors *s)
     b->health = h;
 }
 
-/* One LoLA packet: decode, maybe publish, answer. */
-static int handle_packet(bridge *b, const msgpack_object *o)
+/* The newest valid LoLA frame, standing for `ncycles` LoLA cycles (the valid frames read since
+ * the last answer: more than 1 only when the bridge fell behind): maybe publish it, answer it
+ * once. 0, or -1 when the answer could not be written. */
+static int handle_frame(bridge *b, const bk_lola_sensors *sp, int ncycles)
 {
-    bk_lola_sensors s;
-    char err[160];
-    const int ok = bk_lola_decode_sensors(o, &s, err, sizeof err) == 0;
-    b->st.unknown_keys += s.unknown_keys;
+    const bk_lola_sensors s = *sp;
+    b->cycles += ncycles - 1; /* the robot's clock: one cycle per frame LoLA sent */
     const int64_t t_us = b->cycles * BK_LOLA_CYCLE_US;
     drain_bus(b);
     b->got_cmd_this_cycle = 0;
-    if (ok) {
+    {
         const int stuck = bk_lola_imu_check_feed(&b->imu, s.accelerometer, s.gyroscope);
         if (stuck && !b->imu_stuck) {
             b->st.imu_stuck++;
@@ -368,24 +369,22 @@ static int handle_packet(bridge *b, const msgpack_object *o)
                 b->next_frame_us = t_us + period;
             publish_frame(b, &s, stamp);
         }
-    } else {
-        b->st.malformed_packets++;
-        b->last_fault_cycle = b->cycles;
-        if (b->st.malformed_packets <= 10 || b->st.malformed_packets % 100 == 0)
-            bk_log(BK_LOG_WARN, "LoLA packet %lld %s (%d so far); holding", (long long)b->cycles, err,
-                   b->st.malformed_packets);
-        set_error(b, err);
     }
 
     float pos[BK_LOLA_NUM_JOINTS], stiff[BK_LOLA_NUM_JOINTS];
     const int prev_state = b->out.state;
-    bk_lola_output_step(&b->out, ok ? s.position : NULL, ok ? s.stiffness : NULL, pos, stiff);
+    if (bk_lola_output_step(&b->out, s.position, s.stiffness, ncycles, pos, stiff) != 0) {
+        ++b->cycles; /* cannot happen: a valid frame always carries the pose */
+        return 0;
+    }
     if (b->out.state != prev_state) {
         const int lvl = b->out.state == BK_LOLA_OUT_ACTIVE ? BK_LOG_INFO : BK_LOG_WARN;
         bk_log(lvl, "output %s -> %s at cycle %lld", bk_lola_output_state_name(prev_state),
                bk_lola_output_state_name(b->out.state), (long long)b->cycles);
         if (b->out.state == BK_LOLA_OUT_HOLD)
             set_error(b, "firmware silent: holding the last pose");
+        if (b->out.state == BK_LOLA_OUT_CROUCH)
+            set_error(b, "firmware silent: sitting down");
     }
     bk_lola_command c;
     memset(&c, 0, sizeof c);
@@ -404,64 +403,89 @@ static int handle_packet(bridge *b, const msgpack_object *o)
     return lola_send(b);
 }
 
-/* Read what is there; handle every complete map. -1: connection lost. */
+/* A complete map that is no LoLA sensor packet: counted, logged (rate-limited), never
+ * answered and never a cycle. */
+static void reject_map(bridge *b, const char *err)
+{
+    b->st.malformed_packets++;
+    b->last_fault_cycle = b->cycles > 0 ? b->cycles : 1;
+    if (b->st.malformed_packets <= 10 || b->st.malformed_packets % 100 == 0)
+        bk_log(BK_LOG_WARN, "LoLA map after cycle %lld %s (%d so far); not a frame: not answered, the clock does not move",
+               (long long)b->cycles, err, b->st.malformed_packets);
+    set_error(b, err);
+}
+
+/* Read what is there (a bounded number of reads, so a flood cannot starve the answer), find the
+ * LoLA frames in it, answer the newest once. Garbage, truncated and malformed packets are
+ * dropped without advancing the clock. -1: connection lost. */
 static int lola_read(bridge *b)
 {
-    for (;;) {
-        if (!msgpack_unpacker_reserve_buffer(&b->unp, 4096))
-            return -1;
-        ssize_t n = recv(b->fd, msgpack_unpacker_buffer(&b->unp), msgpack_unpacker_buffer_capacity(&b->unp), 0);
+    bk_lola_sensors newest, s;
+    memset(&newest, 0, sizeof newest);
+    int nvalid = 0;
+    const uint64_t dropped0 = b->in.dropped_bytes;
+    int rc = 0;
+    for (int reads = 0; reads < 64; ++reads) {
+        size_t cap;
+        char *dst = bk_lola_stream_space(&b->in, &cap);
+        ssize_t n = recv(b->fd, dst, cap, 0);
         if (n == 0) {
-            lola_close(b, "LoLA closed the socket");
-            return -1;
+            rc = -1;
+            break;
         }
         if (n < 0) {
             if (errno == EINTR)
                 continue;
-            if (errno == EAGAIN || errno == EWOULDBLOCK)
-                return 0;
-            lola_close(b, strerror(errno));
-            return -1;
+            if (errno != EAGAIN && errno != EWOULDBLOCK)
+                rc = -2;
+            break;
         }
-        msgpack_unpacker_buffer_consumed(&b->unp, (size_t)n);
+        bk_lola_stream_added(&b->in, (size_t)n);
         clock_gettime(CLOCK_MONOTONIC, &b->last_packet);
         msgpack_unpacked res;
         msgpack_unpacked_init(&res);
-        for (;;) {
-            const msgpack_unpack_return r = msgpack_unpacker_next(&b->unp, &res);
-            if (r == MSGPACK_UNPACK_SUCCESS) {
-                if (handle_packet(b, &res.data) != 0) {
-                    msgpack_unpacked_destroy(&res);
-                    lola_close(b, "cannot write to LoLA");
-                    return -1;
-                }
-                continue;
+        while (bk_lola_stream_next(&b->in, &res)) {
+            char err[160];
+            const int ok = bk_lola_decode_sensors(&res.data, &s, err, sizeof err) == 0;
+            b->st.unknown_keys += s.unknown_keys;
+            if (ok) {
+                bk_lola_stream_accept(&b->in);
+                if (nvalid > 0)
+                    ++b->frames_skipped;
+                newest = s;
+                ++nvalid;
+            } else {
+                bk_lola_stream_reject(&b->in);
+                ++b->rejected_maps;
+                reject_map(b, err);
             }
-            if (r == MSGPACK_UNPACK_CONTINUE) {
-                if (msgpack_unpacker_message_size(&b->unp) > MAX_PACKET_BYTES) {
-                    b->st.parse_errors++;
-                    bk_log(BK_LOG_WARN, "LoLA sent %zu bytes without a complete map; discarded",
-                           msgpack_unpacker_message_size(&b->unp));
-                    msgpack_unpacker_reset(&b->unp);
-                    msgpack_unpacker_destroy(&b->unp);
-                    msgpack_unpacker_init(&b->unp, 4096);
-                }
-                break;
-            }
-            /* Not MessagePack (or out of memory): drop what is buffered and resynchronise on
-             * the next read, which starts a new packet when LoLA writes whole packets. */
-            b->st.parse_errors++;
-            b->last_fault_cycle = b->cycles > 0 ? b->cycles : 1;
-            if (b->st.parse_errors <= 10 || b->st.parse_errors % 100 == 0)
-                bk_log(BK_LOG_WARN, "LoLA stream is not MessagePack (%d so far); discarding buffered bytes",
-                       b->st.parse_errors);
-            set_error(b, "LoLA stream is not MessagePack");
-            msgpack_unpacker_destroy(&b->unp);
-            msgpack_unpacker_init(&b->unp, 4096);
-            break;
         }
         msgpack_unpacked_destroy(&res);
     }
+    const uint64_t dropped = b->in.dropped_bytes - dropped0;
+    if (dropped > 0) {
+        b->st.parse_errors++;
+        b->last_fault_cycle = b->cycles > 0 ? b->cycles : 1;
+        if (b->st.parse_errors <= 10 || b->st.parse_errors % 100 == 0)
+            bk_log(BK_LOG_WARN, "LoLA stream: %llu bytes that are not LoLA packets dropped (%d times so far); resynchronised",
+                   (unsigned long long)dropped, b->st.parse_errors);
+        set_error(b, "LoLA stream: bytes that are not LoLA packets dropped");
+    }
+    if (nvalid > 1)
+        bk_log(BK_LOG_DEBUG, "%d LoLA frames arrived together: answering the newest once", nvalid);
+    if (nvalid > 0 && handle_frame(b, &newest, nvalid) != 0) {
+        lola_close(b, "cannot write to LoLA");
+        return -1;
+    }
+    if (rc == -1) {
+        lola_close(b, "LoLA closed the socket");
+        return -1;
+    }
+    if (rc == -2) {
+        lola_close(b, strerror(errno));
+        return -1;
+    }
+    return 0;
 }
 
 /* ------------------------------------------------------------------ command line */
@@ -487,6 +511,9 @@ static void usage(FILE *f)
             "                          status (SIL: a deterministic start; default 0)\n"
             "  --silence-ms MS         no command for longer: hold the pose (default 96)\n"
             "  --hold-ms MS            then hold this long before lowering stiffness (default 504)\n"
+            "  --after-hold crouch|freeze  after the hold: sit down into a crouch at a safe speed, then\n"
+            "                          lower the stiffness (default), or lower it where the robot stands\n"
+            "  --crouch-speed RAD_S    sit-down speed of the joint that moves most (default 0.5)\n"
             "  --stiffness-rate R      stiffness change per second at most, both ways (default 0.5)\n"
             "  --stiffness-floor S     lowering ends here (default 0)\n"
             "  --max-stiffness S       never send more stiffness than S, 0..1 (default 1; first trials\n"
@@ -608,6 +635,18 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (strcmp(a, "--hold-ms") == 0) {
             NUM(0, 60000);
             o->out.hold_cycles = (int)lround(d / 12.0);
+        } else if (strcmp(a, "--after-hold") == 0) {
+            if (strcmp(v, "crouch") == 0)
+                o->out.sit_down = 1;
+            else if (strcmp(v, "freeze") == 0)
+                o->out.sit_down = 0;
+            else {
+                fprintf(stderr, "bezkick-lola: --after-hold wants crouch or freeze, got '%s'\n", v);
+                return -1;
+            }
+        } else if (strcmp(a, "--crouch-speed") == 0) {
+            NUM(0.05, 2);
+            o->out.crouch_speed = d;
         } else if (strcmp(a, "--stiffness-rate") == 0) {
             NUM(0.01, 10);
             o->out.stiffness_rate = d;
@@ -660,12 +699,14 @@ static int write_stats(const bridge *b)
             "  \"unknown_keys\": %d,\n  \"connects\": %d,\n  \"stalls\": %d,\n  \"silences\": %lld,\n"
             "  \"imu_stuck\": %d,\n  \"hot_warnings\": %d,\n  \"limited_steps\": %lld,\n"
             "  \"max_position_step_rad\": %.6f,\n  \"max_step_ratio\": %.6f,\n"
-            "  \"max_stiffness_step\": %.6f,\n  \"between\": \"%s\",\n  \"firmware_rate_hz\": %.3f\n}\n",
+            "  \"max_stiffness_step\": %.6f,\n  \"between\": \"%s\",\n  \"firmware_rate_hz\": %.3f,\n"
+            "  \"dropped_bytes\": %llu,\n  \"rejected_maps\": %lld,\n  \"frames_skipped\": %lld\n}\n",
             (long long)b->cycles, bk_lola_output_state_name(b->out.state), st->frames_published,
             st->commands_received, st->malformed_packets, st->parse_errors, st->unknown_keys, st->connects,
             st->stalls, (long long)b->out.silences, st->imu_stuck, st->hot_warnings, (long long)b->out.limited_steps,
             b->out.max_step, b->out.max_step_ratio, b->out.max_stiff_step,
-            b->opt.out.between == BK_LOLA_INTERPOLATE ? "interpolate" : "hold", b->opt.firmware_hz);
+            b->opt.out.between == BK_LOLA_INTERPOLATE ? "interpolate" : "hold", b->opt.firmware_hz,
+            (unsigned long long)b->in.dropped_bytes, (long long)b->rejected_maps, (long long)b->frames_skipped);
     return fclose(f) == 0 ? 0 : -1;
 }
 
@@ -682,7 +723,7 @@ int main(int argc, char **argv)
     b.st.hottest_joint = -1;
     b.st.firmware_state = -1;
     bk_lola_output_init(&b.out, &b.opt.out);
-    msgpack_unpacker_init(&b.unp, 4096);
+    bk_lola_stream_init(&b.in);
     msgpack_sbuffer_init(&b.sb);
 
     struct sigaction sa;
@@ -819,7 +860,6 @@ int main(int argc, char **argv)
         close(b.fd);
     if (b.trace)
         fclose(b.trace);
-    msgpack_unpacker_destroy(&b.unp);
     msgpack_sbuffer_destroy(&b.sb);
     if (b.lcm)
         lcm_destroy(b.lcm);

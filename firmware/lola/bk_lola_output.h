@@ -2,18 +2,25 @@
  * firmware command (held or interpolated), inside the joint limits, slew-limited, and the
  * silence policy when the firmware stops answering. Pure logic: no I/O, caller-owned state.
  *
- * Time is counted in LoLA cycles (12 ms each on the robot), so lockstep SIL and the robot
- * behave alike. Policy (docs/robot.md "Safety"):
- *   WAITING  no firmware command yet: hold the pose measured at the first cycle at the
- *            stiffness measured then (a limp robot stays limp);
+ * Time is counted in LoLA cycles (12 ms each on the robot): the caller says how many cycles
+ * each step covers (the valid LoLA frames since the last step; garbage never counts), so
+ * lockstep SIL and the robot behave alike and the timers run on the robot's clock. Each step is
+ * one answer to LoLA, and its changes are bounded by ONE cycle's limits however many cycles it
+ * covers, so at most one answer per 12 ms frame means the limits hold per wall-clock time.
+ * Policy (docs/robot.md "Safety"):
+ *   WAITING  no firmware command yet: hold the pose measured in the first valid frame at the
+ *            stiffness measured then (a limp robot stays limp); nothing before that frame;
  *   ACTIVE   follow the firmware;
  *   HOLD     no new command for silence_cycles: freeze the last output pose, keep stiffness;
- *   LOWER    after hold_cycles more: stiffness falls by stiffness_rate per second to
- *            stiffness_floor, positions still frozen;
- *   a command in HOLD/LOWER returns to ACTIVE; positions and stiffness slew there.
- * Always: every position inside [joint_min, joint_max], every per-cycle position change at most
+ *   CROUCH   after hold_cycles more (sit_down on): move to the crouch pose at crouch_speed,
+ *            stiffness kept: first the lifted leg (if one is lifted) to the standing leg's
+ *            angles, so both feet are down, then every joint together to crouch_pose;
+ *   LOWER    then (or after HOLD without sit_down): stiffness falls by stiffness_rate per
+ *            second to stiffness_floor, positions frozen;
+ *   a command in HOLD/CROUCH/LOWER returns to ACTIVE; positions and stiffness slew there.
+ * Always: every position inside [joint_min, joint_max], every per-step position change at most
  * joint_max_speed * cycle * speed_scale, stiffness inside [0, 1] and changing by at most
- * stiffness_rate * cycle per cycle. */
+ * stiffness_rate * cycle per step. */
 #ifndef BK_LOLA_OUTPUT_H
 #define BK_LOLA_OUTPUT_H
 
@@ -25,7 +32,8 @@ enum bk_lola_out_state {
     BK_LOLA_OUT_WAITING = 0,
     BK_LOLA_OUT_ACTIVE = 1,
     BK_LOLA_OUT_HOLD = 2,
-    BK_LOLA_OUT_LOWER = 3
+    BK_LOLA_OUT_LOWER = 3,
+    BK_LOLA_OUT_CROUCH = 4
 };
 
 enum bk_lola_between { BK_LOLA_HOLD_COMMAND = 0, BK_LOLA_INTERPOLATE = 1 };
@@ -41,6 +49,10 @@ typedef struct {
     double speed_scale;     /* per-cycle step limit = joint_max_speed * cycle_s * speed_scale */
     float joint_min[BK_LOLA_OUT_JOINTS], joint_max[BK_LOLA_OUT_JOINTS];
     float joint_max_speed[BK_LOLA_OUT_JOINTS]; /* rad/s */
+    int sit_down;           /* 1: HOLD -> CROUCH -> LOWER; 0: HOLD -> LOWER where it stands */
+    double crouch_speed;    /* rad/s of the joint that moves most (all move in step) */
+    double crouch_settle_s; /* stay stiff this long in the crouch before LOWER */
+    float crouch_pose[BK_LOLA_OUT_JOINTS]; /* rad, LoLA order */
 } bk_lola_output_cfg;
 
 typedef struct {
@@ -54,6 +66,12 @@ typedef struct {
     int have_cmd, have_prev;
     int64_t cmd_cycle, prev_cycle; /* cycles at which they arrived */
     int64_t silent_since;          /* cycle HOLD began */
+    /* CROUCH: phase 0 lifted leg down, 1 to the crouch pose, 2 settle; each phase a straight
+     * line in joint space from from[] to to[] over [t0, t0 + dur] cycles. */
+    int crouch_phase;
+    int64_t crouch_t0, crouch_done;
+    double crouch_dur;
+    float crouch_from[BK_LOLA_OUT_JOINTS], crouch_to[BK_LOLA_OUT_JOINTS];
     /* Figures. */
     int64_t limited_steps;    /* joint-cycles where the step limit cut the change */
     int64_t silences;         /* ACTIVE -> HOLD transitions */
@@ -62,8 +80,9 @@ typedef struct {
     float max_stiff_step;     /* largest |stiffness change| in one cycle */
 } bk_lola_output;
 
-/* Defaults: interpolate, silence 100 ms, hold 500 ms, 0.5 /s, floor 0, speed scale 1, the Nao's limits
- * and no-load speeds from the engine's robot model (V5 table; the V6 joints are the same). */
+/* Defaults: interpolate, silence 96 ms, hold 504 ms, sit down at 0.5 rad/s and settle 0.5 s,
+ * 0.5 /s, floor 0, speed scale 1, the Nao's limits and no-load speeds from the engine's robot
+ * model (V5 table; the V6 joints are the same). */
 void bk_lola_output_default_cfg(bk_lola_output_cfg *cfg);
 void bk_lola_output_init(bk_lola_output *o, const bk_lola_output_cfg *cfg);
 /* Forget the robot (a LoLA reconnect): the next step latches the measured pose again. The
@@ -72,10 +91,12 @@ void bk_lola_output_restart(bk_lola_output *o);
 /* A firmware command arrived during the current cycle (before bk_lola_output_step). */
 void bk_lola_output_command(bk_lola_output *o, const float pos[BK_LOLA_OUT_JOINTS],
                             const float stiff[BK_LOLA_OUT_JOINTS]);
-/* One LoLA cycle: measured may be NULL when this cycle's sensor packet was unusable. Writes the
- * positions and stiffness to send. */
-void bk_lola_output_step(bk_lola_output *o, const float *measured_pos, const float *measured_stiff,
-                         float pos[BK_LOLA_OUT_JOINTS], float stiff[BK_LOLA_OUT_JOINTS]);
+/* One answer to LoLA covering `cycles` LoLA cycles (>= 1: the valid frames since the last
+ * answer). measured_* are the newest frame's joints (NULL: none). Writes the positions and
+ * stiffness to send and returns 0; returns -1 and writes nothing while no measured pose was
+ * ever given (nothing may be sent before the robot's pose is known). */
+int bk_lola_output_step(bk_lola_output *o, const float *measured_pos, const float *measured_stiff,
+                        int cycles, float pos[BK_LOLA_OUT_JOINTS], float stiff[BK_LOLA_OUT_JOINTS]);
 /* Stop following the firmware and lower the stiffness to 0 from the next cycle on, positions
  * frozen (the bridge's exit). */
 void bk_lola_output_lower_now(bk_lola_output *o);

@@ -677,11 +677,8 @@ static void test_malformed(void **state)
     msgpack_pack_array(&pk, 2);
     msgpack_pack_int(&pk, 1);
     msgpack_pack_int(&pk, 2);
-    assert_int_equal(peer_cycle_raw(&p, sb.data, sb.size, &c, 3.0), 1);
-    ++malformed;
-    assert_true(c.ok);
-    assert_safe(&c, &prev);
-    prev = c;
+    /* Not a LoLA packet: never answered (one answer per LoLA frame; garbage is no frame). */
+    assert_int_equal(peer_cycle_raw(&p, sb.data, sb.size, &c, 0.1), 0);
     /* 2..6: a required key missing, a short array, strings for numbers, NaN, nested maps. */
     for (int variant = 0; variant < 5; ++variant) {
         sensors_default(&s, 100 + variant);
@@ -725,15 +722,17 @@ static void test_malformed(void **state)
             msgpack_pack_int(&pk, 7); /* a non-string key */
             msgpack_pack_true(&pk);
         }
-        assert_int_equal(peer_cycle_raw(&p, sb.data, sb.size, &c, 3.0), 1);
+        /* Rejected: no answer, no cycle, no frame to the firmware. */
+        assert_int_equal(peer_cycle_raw(&p, sb.data, sb.size, &c, 0.1), 0);
         ++malformed;
-        if (!c.ok)
-            fail_msg("variant %d: %s", variant, c.why);
-        assert_safe(&c, &prev);
-        /* Holding: the firmware got no frame for a rejected packet. */
         assert_int_equal(p.nframes, frames_before);
-        prev = c;
     }
+    /* The next good packet is answered, within the limits of the last answer. */
+    sensors_default(&s, 150);
+    assert_int_equal(peer_cycle(&p, &s, &c), 1);
+    assert_true(c.ok);
+    assert_safe(&c, &prev);
+    prev = c;
     /* 7: bytes that are not MessagePack (0xc1 is never used): no map, so no answer; the bridge
      * drops what it buffered and resynchronises. */
     const unsigned char junk[] = {0xc1, 0xc1, 0xc1, 0xc1};
@@ -786,7 +785,7 @@ static void test_malformed(void **state)
     assert_true((int)stat_num(j, "unknown_keys") >= 1);
     assert_true(log_has(&p, "Position missing"));
     assert_true(log_has(&p, "Gyroscope malformed"));
-    assert_true(log_has(&p, "not MessagePack"));
+    assert_true(log_has(&p, "not LoLA packets dropped"));
     cleanup(&p, j);
 }
 
@@ -888,7 +887,7 @@ static void test_silence_policy(void **state)
 {
     (void)state;
     peer p;
-    peer_start(&p, "--answer-wait-ms", "50", NULL);
+    peer_start(&p, "--answer-wait-ms", "50", "--after-hold", "freeze", NULL);
     sensors s;
     command c, prev;
     int k = 0;
@@ -1135,6 +1134,288 @@ static void test_exit_ramp(void **state)
     cleanup(&p, j);
 }
 
+/* ------------------------------------------------------------------ real time, garbled input */
+
+static double mono_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+typedef struct {
+    double t; /* wall clock when the peer read it */
+    command c;
+} answer;
+#define MAX_ANSWERS 3000
+
+/* Read every command map that has arrived, without waiting; stamp each. Returns the count. */
+static int collect(peer *p, answer *a, int n)
+{
+    for (;;) {
+        msgpack_unpacked u;
+        msgpack_unpacked_init(&u);
+        const int got = msgpack_unpacker_next(&p->unp, &u) == MSGPACK_UNPACK_SUCCESS;
+        if (got && n < MAX_ANSWERS) {
+            decode_command(&u.data, &a[n].c);
+            a[n].t = mono_s();
+            ++n;
+            p->commands++;
+        }
+        msgpack_unpacked_destroy(&u);
+        if (got)
+            continue;
+        msgpack_unpacker_reserve_buffer(&p->unp, 4096);
+        const ssize_t r = recv(p->fd, msgpack_unpacker_buffer(&p->unp), msgpack_unpacker_buffer_capacity(&p->unp),
+                               MSG_DONTWAIT);
+        if (r <= 0)
+            return n;
+        msgpack_unpacker_buffer_consumed(&p->unp, (size_t)r);
+    }
+}
+
+/* Write all bytes, answering the firmware role and collecting answers meanwhile. */
+static void send_collecting(peer *p, const void *data, size_t len, answer *a, int *n)
+{
+    size_t off = 0;
+    while (off < len) {
+        const ssize_t r = send(p->fd, (const char *)data + off, len - off, MSG_NOSIGNAL | MSG_DONTWAIT);
+        if (r > 0) {
+            off += (size_t)r;
+            continue;
+        }
+        assert_true(r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK));
+        pump(p, 0);
+        *n = collect(p, a, *n);
+        poll(&(struct pollfd){p->fd, POLLOUT, 0}, 1, 2);
+    }
+}
+
+/* Until wall time `until`: serve the firmware role and collect answers. */
+static void idle_until(peer *p, double until, answer *a, int *n)
+{
+    while (mono_s() < until) {
+        pump(p, 1);
+        *n = collect(p, a, *n);
+    }
+    *n = collect(p, a, *n);
+}
+
+static void random_bytes(unsigned char *b, size_t n, unsigned *seed)
+{
+    for (size_t i = 0; i < n; ++i) {
+        *seed = *seed * 1103515245u + 12345u;
+        b[i] = (unsigned char)(*seed >> 16);
+    }
+}
+
+/* Every pair of answers: no joint faster than its no-load speed and no stiffness change faster
+ * than 0.5/s, per wall-clock time (one cycle of slack for the answer in flight). */
+static void assert_wallclock_limits(const answer *a, int n, int from)
+{
+    const bk_robot_model *rm = model();
+    for (int i = from; i < n; ++i)
+        for (int k = i + 1; k < n; ++k) {
+            const double dt = a[k].t - a[i].t + CYCLE_S + 2e-3;
+            for (int j = 0; j < NJ; ++j) {
+                const double dq = fabs((double)a[k].c.pos[j] - (double)a[i].c.pos[j]);
+                if (dq > rm->joint_max_speed[j] * dt + 1e-5)
+                    fail_msg("joint %d moved %.4f rad in %.1f ms between answers %d and %d (limit %.2f rad/s)", j, dq,
+                             1e3 * (a[k].t - a[i].t), i, k, rm->joint_max_speed[j]);
+                const double ds = fabs((double)a[k].c.stiff[j] - (double)a[i].c.stiff[j]);
+                if (ds > 0.5 * dt + 1e-5)
+                    fail_msg("stiffness %d changed %.4f in %.1f ms between answers %d and %d (limit 0.5/s)", j, ds,
+                             1e3 * (a[k].t - a[i].t), i, k);
+            }
+        }
+}
+
+/* LoLA's 12 ms frames in real time with 1 MB of random bytes between two of them, truncated
+ * packets and malformed maps among them, the firmware silent: the bridge answers at most once
+ * per valid frame, its clock counts only the valid frames, HOLD lasts its 504 ms of wall-clock
+ * time, the sit-down and the stiffness ramp keep their limits per wall-clock time. */
+static void test_garbled_realtime(void **state)
+{
+    (void)state;
+    static answer a[MAX_ANSWERS];
+    int n = 0;
+    peer p;
+    peer_start(&p, "--answer-wait-ms", "4", NULL);
+    sensors s;
+    command c;
+    int valid = 0, k = 0;
+    for (; k < 20; ++k, ++valid) {
+        sensors_default(&s, k);
+        assert_int_equal(peer_cycle(&p, &s, &c), 1);
+    }
+    assert_float_equal(c.stiff[0], 1.0, 1e-6);
+    static unsigned char junk[1 << 20];
+    unsigned seed = 21;
+    msgpack_sbuffer sb;
+    msgpack_sbuffer_init(&sb);
+    const double t0 = mono_s();
+    double t_silent = -1;
+    int garbage_mb = 0, truncated = 0, malformed = 0;
+    for (int f = 0; mono_s() - t0 < 9.0; ++f, ++k) {
+        idle_until(&p, t0 + f * CYCLE_S, a, &n);
+        if (f == 10) {
+            p.answer = 0; /* the firmware falls silent */
+            t_silent = mono_s();
+        }
+        if (f % 60 == 15) { /* 1 MB of random bytes between two frames */
+            random_bytes(junk, sizeof junk, &seed);
+            send_collecting(&p, junk, sizeof junk, a, &n);
+            ++garbage_mb;
+        } else if (f % 60 == 35) { /* a packet cut short, then the next one whole */
+            sensors_default(&s, k);
+            build_sensors(&sb, &s);
+            send_collecting(&p, sb.data, sb.size / 2, a, &n);
+            ++truncated;
+        } else if (f % 60 == 50) { /* a map without Position */
+            sensors_default(&s, k);
+            s.omit = 1u << K_POSITION;
+            build_sensors(&sb, &s);
+            send_collecting(&p, sb.data, sb.size, a, &n);
+            ++malformed;
+        }
+        sensors_default(&s, k);
+        build_sensors(&sb, &s);
+        send_collecting(&p, sb.data, sb.size, a, &n);
+        ++valid;
+        if (n > 0 && a[n - 1].c.stiff[0] <= 0.0f && a[n - 1].c.stiff[10] <= 0.0f)
+            break;
+    }
+    idle_until(&p, mono_s() + 0.05, a, &n);
+    msgpack_sbuffer_destroy(&sb);
+    const int frames_rt = valid - 20;
+    /* At most one answer per valid frame (the old bridge: 190 for one frame after 1 MB). */
+    assert_true(n <= frames_rt);
+    assert_true(n >= frames_rt - 3 * garbage_mb - 2 * truncated);
+    /* Hold, then crouch: no position change for 96 + 504 ms of wall-clock time after the
+     * firmware's last command. */
+    int first_move = -1;
+    for (int i = 1; i < n && first_move < 0; ++i)
+        for (int j = 0; j < NJ; ++j)
+            if (fabsf(a[i].c.pos[j] - a[i - 1].c.pos[j]) > 1e-6f) {
+                first_move = i;
+                break;
+            }
+    assert_true(first_move > 0);
+    const double hold_s = a[first_move].t - t_silent;
+    fprintf(stderr, "garbled: %d valid frames, %d answers, %d MB garbage, %d truncated, %d malformed; "
+                    "pose held %.0f ms after the firmware fell silent\n",
+            frames_rt, n, garbage_mb, truncated, malformed, 1e3 * hold_s);
+    assert_true(hold_s >= 0.096 + 0.504 - 0.015);
+    assert_true(hold_s <= 0.096 + 0.504 + 0.25);
+    /* Stiffness kept until the crouch is reached. */
+    for (int i = 0; i < n; ++i)
+        if (a[i].c.pos[10] < 2.0f - 1e-4f)
+            assert_float_equal(a[i].c.stiff[10], 1.0, 1e-6);
+    assert_float_equal(a[n - 1].c.pos[10], 2.0, 1e-4); /* knees in the crouch */
+    assert_float_equal(a[n - 1].c.stiff[10], 0.0, 1e-6);
+    assert_wallclock_limits(a, n, 0);
+    cJSON *j = peer_stop(&p);
+    /* The clock counted valid frames only. */
+    assert_int_equal((int)stat_num(j, "cycles"), valid);
+    assert_true(stat_num(j, "dropped_bytes") >= 0.9 * garbage_mb * (double)sizeof junk);
+    assert_true(stat_num(j, "malformed_packets") >= malformed);
+    assert_true(log_has(&p, "hold -> crouch"));
+    assert_true(log_has(&p, "crouch -> lower"));
+    cleanup(&p, j);
+}
+
+/* The first packets are garbage, a truncated packet and a malformed map, the robot stands at
+ * stiffness 1.0: nothing is sent until a valid frame; then the measured pose at the measured
+ * stiffness (the old bridge sent positions 0 at stiffness 0). */
+static void test_malformed_first_packet(void **state)
+{
+    (void)state;
+    peer p;
+    peer_start(&p, "--answer-wait-ms", "4", NULL);
+    p.answer = 0;
+    sensors s;
+    command c;
+    msgpack_sbuffer sb;
+    msgpack_sbuffer_init(&sb);
+    sensors_default(&s, 0);
+    s.omit = 1u << K_STIFFNESS;
+    build_sensors(&sb, &s);
+    assert_int_equal(peer_cycle_raw(&p, sb.data, sb.size, &c, 0.2), 0);
+    const unsigned char junk[] = {0xc1, 0x8d, 0xa3, 'F', 'S', 'R', 0xdd, 0xff, 0xff, 0xff, 0xff, 0x00};
+    assert_int_equal(peer_cycle_raw(&p, junk, sizeof junk, &c, 0.2), 0);
+    sensors_default(&s, 1);
+    for (int j = 0; j < NJ; ++j)
+        s.pos[j] = 0.02f * (float)(j % 7) - 0.05f;
+    s.pos[10] = s.pos[15] = 0.9f;
+    build_sensors(&sb, &s);
+    assert_int_equal(peer_cycle_raw(&p, sb.data, sb.size / 3, &c, 0.2), 0);
+    int answers = 0;
+    for (int k = 0; k < 30; ++k) {
+        sensors_default(&s, 2 + k);
+        for (int j = 0; j < NJ; ++j)
+            s.pos[j] = 0.02f * (float)(j % 7) - 0.05f;
+        s.pos[10] = s.pos[15] = 0.9f;
+        build_sensors(&sb, &s);
+        const int r = peer_cycle_raw(&p, sb.data, sb.size, &c, 1.0);
+        if (k == 0 && r == 0)
+            continue; /* the truncated packet's rest may swallow this one: dropped, not answered */
+        assert_int_equal(r, 1);
+        ++answers;
+        assert_true(c.ok);
+        for (int j = 0; j < NJ; ++j) {
+            const bk_robot_model *rm = model();
+            const float want = fminf(fmaxf(s.pos[j], (float)rm->joint_min[j]), (float)rm->joint_max[j]);
+            assert_float_equal(c.pos[j], want, 1e-6);  /* the measured pose */
+            assert_float_equal(c.stiff[j], 1.0, 1e-6); /* at the measured stiffness */
+        }
+    }
+    assert_true(answers >= 29);
+    msgpack_sbuffer_destroy(&sb);
+    cJSON *j = peer_stop(&p);
+    assert_true(stat_num(j, "malformed_packets") >= 1);
+    assert_true(stat_num(j, "dropped_bytes") >= (double)sizeof junk);
+    cleanup(&p, j);
+}
+
+/* One truncated packet between whole ones (lockstep): exactly one answer per whole packet,
+ * one cycle each (the old bridge answered 9 times for it). */
+static void test_truncated_packet(void **state)
+{
+    (void)state;
+    peer p;
+    peer_start(&p, NULL);
+    sensors s;
+    command c;
+    msgpack_sbuffer sb;
+    msgpack_sbuffer_init(&sb);
+    int valid = 0;
+    for (int k = 0; k < 10; ++k, ++valid) {
+        sensors_default(&s, k);
+        assert_int_equal(peer_cycle(&p, &s, &c), 1);
+    }
+    for (int cut = 1; cut < 900; cut += 97) {
+        sensors_default(&s, 100 + cut);
+        build_sensors(&sb, &s);
+        if ((size_t)cut >= sb.size)
+            break;
+        assert_int_equal(peer_cycle_raw(&p, sb.data, (size_t)cut, &c, 0.05), 0);
+        int got = 0;
+        for (int k = 0; k < 3; ++k, ++valid) {
+            sensors_default(&s, 200 + k);
+            build_sensors(&sb, &s);
+            got += peer_cycle_raw(&p, sb.data, sb.size, &c, 0.5);
+        }
+        /* The packet right behind the cut may be lost with it; never more answers than frames. */
+        assert_true(got >= 2 && got <= 3);
+    }
+    msgpack_sbuffer_destroy(&sb);
+    cJSON *j = peer_stop(&p);
+    assert_true((int)stat_num(j, "cycles") <= valid);
+    assert_true((int)stat_num(j, "cycles") >= valid - 10);
+    assert_int_equal((int)stat_num(j, "commands_received") > 0, 1);
+    cleanup(&p, j);
+}
+
 /* Command-line errors: exit 2 with a message. */
 static void test_usage(void **state)
 {
@@ -1184,6 +1465,9 @@ int main(void)
         cmocka_unit_test_teardown(test_max_stiffness, teardown),
         cmocka_unit_test_teardown(test_health_and_imu, teardown),
         cmocka_unit_test_teardown(test_exit_ramp, teardown),
+        cmocka_unit_test_teardown(test_garbled_realtime, teardown),
+        cmocka_unit_test_teardown(test_malformed_first_packet, teardown),
+        cmocka_unit_test_teardown(test_truncated_packet, teardown),
         cmocka_unit_test_teardown(test_usage, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
