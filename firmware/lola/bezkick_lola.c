@@ -82,8 +82,9 @@ typedef struct {
     int64_t cycles;
     bk_lola_sensors last;
     int have_last;
-    int stalled, health, imu_stuck, hot_logged, exiting;
+    int stalled, health, imu_stuck, hot_logged, exiting, bus_down;
     int64_t last_fault_cycle;
+    int64_t publish_errors; /* sensor frames the bus would not take */
     int64_t frames_skipped; /* valid frames not answered: newer ones had arrived with them */
     int64_t rejected_maps;  /* complete maps that were no LoLA packet (garbage, truncation) */
     struct timespec last_packet;
@@ -158,9 +159,19 @@ static void publish_frame(bridge *b, const bk_lola_sensors *s, int64_t t_us)
     if (b->imu_stuck)
         memset(f.gyro, 0, sizeof f.gyro); /* no gyro feedback on a frozen IMU */
     if (bk_bus_publish_sensors(b->bus, &f) != 0) {
-        bk_log(BK_LOG_WARN, "publishing sensor frame %lld failed", (long long)b->next_seq);
+        /* The bus is gone (e.g. the multicast route was removed): the firmware gets nothing, so
+         * its commands stop and the silence policy takes over; said once per outage. */
+        if (!b->bus_down)
+            bk_log(BK_LOG_ERROR, "publishing sensor frame %lld failed (%s): the firmware bus is down; "
+                   "is the multicast route there? (docs/robot.md \"The bus on the robot\")",
+                   (long long)b->next_seq, strerror(errno));
+        b->bus_down = 1;
+        ++b->publish_errors;
         return;
     }
+    if (b->bus_down)
+        bk_log(BK_LOG_INFO, "the firmware bus works again (frame %lld)", (long long)b->next_seq);
+    b->bus_down = 0;
     b->last_published_seq = b->next_seq++;
     b->st.frames_published++;
     if (!b->firmware_answering || b->opt.answer_wait_ms <= 0)
@@ -514,6 +525,8 @@ static void usage(FILE *f)
             "  --after-hold crouch|freeze  after the hold: sit down into a crouch at a safe speed, then\n"
             "                          lower the stiffness (default), or lower it where the robot stands\n"
             "  --crouch-speed RAD_S    sit-down speed of the joint that moves most (default 0.5)\n"
+            "  --crouch-stiffness S    in the crouch, lower the stiffness to S (default 0.1: at 0 the\n"
+            "                          crouch folds forward in SIL)\n"
             "  --stiffness-rate R      stiffness change per second at most, both ways (default 0.5)\n"
             "  --stiffness-floor S     lowering ends here (default 0)\n"
             "  --max-stiffness S       never send more stiffness than S, 0..1 (default 1; first trials\n"
@@ -647,6 +660,9 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (strcmp(a, "--crouch-speed") == 0) {
             NUM(0.05, 2);
             o->out.crouch_speed = d;
+        } else if (strcmp(a, "--crouch-stiffness") == 0) {
+            NUM(0, 1);
+            o->out.crouch_stiffness = d;
         } else if (strcmp(a, "--stiffness-rate") == 0) {
             NUM(0.01, 10);
             o->out.stiffness_rate = d;
@@ -700,13 +716,15 @@ static int write_stats(const bridge *b)
             "  \"imu_stuck\": %d,\n  \"hot_warnings\": %d,\n  \"limited_steps\": %lld,\n"
             "  \"max_position_step_rad\": %.6f,\n  \"max_step_ratio\": %.6f,\n"
             "  \"max_stiffness_step\": %.6f,\n  \"between\": \"%s\",\n  \"firmware_rate_hz\": %.3f,\n"
-            "  \"dropped_bytes\": %llu,\n  \"rejected_maps\": %lld,\n  \"frames_skipped\": %lld\n}\n",
+            "  \"dropped_bytes\": %llu,\n  \"rejected_maps\": %lld,\n  \"frames_skipped\": %lld,\n"
+            "  \"publish_errors\": %lld\n}\n",
             (long long)b->cycles, bk_lola_output_state_name(b->out.state), st->frames_published,
             st->commands_received, st->malformed_packets, st->parse_errors, st->unknown_keys, st->connects,
             st->stalls, (long long)b->out.silences, st->imu_stuck, st->hot_warnings, (long long)b->out.limited_steps,
             b->out.max_step, b->out.max_step_ratio, b->out.max_stiff_step,
             b->opt.out.between == BK_LOLA_INTERPOLATE ? "interpolate" : "hold", b->opt.firmware_hz,
-            (unsigned long long)b->in.dropped_bytes, (long long)b->rejected_maps, (long long)b->frames_skipped);
+            (unsigned long long)b->in.dropped_bytes, (long long)b->rejected_maps, (long long)b->frames_skipped,
+            (long long)b->publish_errors);
     return fclose(f) == 0 ? 0 : -1;
 }
 

@@ -20,6 +20,7 @@ void bk_lola_output_default_cfg(bk_lola_output_cfg *cfg)
     cfg->sit_down = 1;
     cfg->crouch_speed = 0.5;   /* rad/s: knee 0.9 -> 2.0 rad in about 2 s */
     cfg->crouch_settle_s = 0.5;
+    cfg->crouch_stiffness = 0.1;
     /* A deep crouch with the torso upright: hip + knee + ankle pitch = 0 keeps the torso
      * parallel to the soles, and the hip ends about 2 cm ahead of the ankle (thigh 100 mm,
      * tibia 102.9 mm: docs/NAO_FACTS.md), over the foot; HipRoll/AnkleRoll 0 puts the centre
@@ -29,8 +30,8 @@ void bk_lola_output_default_cfg(bk_lola_output_cfg *cfg)
         0.0f, 0.0f,                                  /* HeadYaw, HeadPitch */
         1.4f, 0.15f, -1.2f, -0.5f, 0.0f,             /* LShoulderPitch, Roll, LElbowYaw, Roll, LWristYaw */
         0.0f,                                        /* HipYawPitch */
-        0.0f, -0.85f, 2.0f, -1.15f, 0.0f,            /* LHipRoll, Pitch, LKneePitch, LAnklePitch, Roll */
-        0.0f, -0.85f, 2.0f, -1.15f, 0.0f,            /* R leg */
+        0.0f, -1.05f, 2.1f, -1.18f, 0.0f,            /* LHipRoll, Pitch, LKneePitch, LAnklePitch, Roll */
+        0.0f, -1.05f, 2.1f, -1.18f, 0.0f,            /* R leg */
         1.4f, -0.15f, 1.2f, 0.5f, 0.0f,              /* R arm */
         0.0f, 0.0f};                                 /* hands: closed */
     memcpy(cfg->crouch_pose, crouch, sizeof crouch);
@@ -71,6 +72,7 @@ void bk_lola_output_command(bk_lola_output *o, const float pos[BK_LOLA_OUT_JOINT
     memcpy(o->cmd_stiff, stiff, sizeof o->cmd_stiff);
     o->have_cmd = 1;
     o->cmd_cycle = o->cycle;
+    o->crouch_done = 0;
     if (o->state != BK_LOLA_OUT_ACTIVE && o->started)
         o->have_prev = 0;
     o->state = BK_LOLA_OUT_ACTIVE;
@@ -207,9 +209,10 @@ int bk_lola_output_step(bk_lola_output *o, const float *measured_pos, const floa
         for (int j = 0; j < BK_LOLA_OUT_JOINTS; ++j)
             tgt_pos[j] = (float)(o->crouch_from[j] + a * (o->crouch_to[j] - o->crouch_from[j]));
     } else if (o->state == BK_LOLA_OUT_LOWER) {
+        const float floor = (float)(o->crouch_done > 0 ? c->crouch_stiffness : c->stiffness_floor);
         for (int j = 0; j < BK_LOLA_OUT_JOINTS; ++j)
-            if (tgt_stiff[j] > (float)c->stiffness_floor)
-                tgt_stiff[j] = (float)c->stiffness_floor;
+            if (tgt_stiff[j] > floor)
+                tgt_stiff[j] = floor;
     }
     /* HOLD and WAITING keep the last output. */
 
@@ -250,6 +253,7 @@ int bk_lola_output_step(bk_lola_output *o, const float *measured_pos, const floa
 void bk_lola_output_lower_now(bk_lola_output *o)
 {
     o->state = BK_LOLA_OUT_LOWER;
+    o->crouch_done = 0;
     o->cfg.stiffness_floor = 0.0;
 }
 

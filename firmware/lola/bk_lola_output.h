@@ -16,7 +16,9 @@
  *            stiffness kept: first the lifted leg (if one is lifted) to the standing leg's
  *            angles, so both feet are down, then every joint together to crouch_pose;
  *   LOWER    then (or after HOLD without sit_down): stiffness falls by stiffness_rate per
- *            second to stiffness_floor, positions frozen;
+ *            second to crouch_stiffness after a crouch (the crouch rests on the knee and ankle
+ *            stops and needs little torque, but none at all lets it fold: docs/robot.md), else
+ *            to stiffness_floor; positions frozen;
  *   a command in HOLD/CROUCH/LOWER returns to ACTIVE; positions and stiffness slew there.
  * Always: every position inside [joint_min, joint_max], every per-step position change at most
  * joint_max_speed * cycle * speed_scale, stiffness inside [0, 1] and changing by at most
@@ -52,6 +54,7 @@ typedef struct {
     int sit_down;           /* 1: HOLD -> CROUCH -> LOWER; 0: HOLD -> LOWER where it stands */
     double crouch_speed;    /* rad/s of the joint that moves most (all move in step) */
     double crouch_settle_s; /* stay stiff this long in the crouch before LOWER */
+    double crouch_stiffness; /* LOWER after the crouch ends here, not at stiffness_floor */
     float crouch_pose[BK_LOLA_OUT_JOINTS]; /* rad, LoLA order */
 } bk_lola_output_cfg;
 

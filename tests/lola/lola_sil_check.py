@@ -6,10 +6,13 @@ bezkickd, the real programs in a private network namespace.
                                            bridge: the robot stays up, the kick meets the short
                                            SIL test's bounds, every frame answered, no packet
                                            rejected, nothing silent
-    tests/lola/lola_sil_check.py silence   real time: bezkickd is killed mid-kick; the bridge
-                                           holds the pose for the documented time, then lowers
-                                           the stiffness at the documented rate; no per-cycle
-                                           position step above the limit, before or after
+    tests/lola/lola_sil_check.py silence   real time, three cases: bezkickd killed while the
+                                           robot is on one leg (1 s into the kick), killed while
+                                           it stands, and the bus lost (multicast route removed)
+                                           1 s into the kick; the bridge holds the pose for the
+                                           documented time, sits down at 0.5 rad/s, only then
+                                           lowers the stiffness; the robot ends in a crouch, torso
+                                           tilt under 30 deg, not fallen
 
 Exit 0 when every assertion holds, 1 with one line per failure, 2 when it could not run.
 Files: build/lola/check/.
@@ -38,6 +41,7 @@ SEED = 7
 SILENCE_CYCLES = 8
 HOLD_CYCLES = 42
 STIFFNESS_STEP = 0.5 * 0.012
+CROUCH_STIFFNESS = 0.1  # --crouch-stiffness default
 
 
 def limits():
@@ -113,8 +117,23 @@ def check_kick():
 
 # --------------------------------------------------------------------------- silence
 
-def silence_inner(out):
-    """Inside the namespace: the three programs in real time, bezkickd killed mid-kick."""
+# The sit-down cases: what breaks, and when (docs/robot.md "Sit down, then go soft").
+SILENCE_CASES = {
+    # bezkickd killed 1 s into the kick: the robot is on its left leg (kick phases 0.6 s shift,
+    # 0.4 s lift, 0.4 s strike out ...).
+    "one_leg": {"scenario": "kick", "after": "-> running", "delay": 1.0, "how": "kill"},
+    # bezkickd killed while the robot stands on both feet (no kick).
+    "standing": {"scenario": "stand", "after": "firmware answering", "delay": 1.5, "how": "kill"},
+    # The bus breaks 1 s into the kick: the multicast route is removed inside the namespace,
+    # bezkickd keeps running but hears nothing.
+    "bus_lost": {"scenario": "kick", "after": "-> running", "delay": 1.0, "how": "route"},
+}
+SIM_SECONDS = 12.0
+
+
+def silence_inner(out, case):
+    """Inside the namespace: the three programs in real time, the firmware lost as `case` says."""
+    c = SILENCE_CASES[case]
     d = tempfile.mkdtemp(prefix="bk-lola-")
     sock = os.path.join(d, "robocup")
     logs = {n: open(os.path.join(out, n + ".log"), "wb") for n in ("bezkickd", "bridge", "nao_sim")}
@@ -131,31 +150,32 @@ def silence_inner(out):
                                            stdout=logs["bridge"], stderr=subprocess.STDOUT)
         ball = lola_sil.kick_spec("k", SEED)["ball"]
         procs["nao_sim"] = subprocess.Popen(
-            [os.path.join(BIN, "nao_sim"), "--scenario", "kick", "--realtime", "--transport", "lola",
+            [os.path.join(BIN, "nao_sim"), "--scenario", c["scenario"], "--realtime", "--transport", "lola",
              "--lola-socket", sock, "--seed", str(SEED), "--ball", "%.6f,%.6f" % tuple(ball),
-             "--duration", "7", "--json", os.path.join(out, "nao_sim.json"),
+             "--duration", str(SIM_SECONDS), "--json", os.path.join(out, "nao_sim.json"),
              "--trace", os.path.join(out, "nao_sim.csv")],
             stdout=logs["nao_sim"], stderr=subprocess.STDOUT)
-        # Wait for the kick: the bridge logs the firmware's state changes.
+        # Wait for the moment: the bridge logs the firmware's answers and state changes.
         t0 = time.monotonic()
-        kicked = False
+        seen = False
         while time.monotonic() - t0 < 20 and procs["nao_sim"].poll() is None:
             with open(os.path.join(out, "bridge.log")) as f:
-                if "-> running" in f.read():
-                    kicked = True
+                if c["after"] in f.read():
+                    seen = True
                     break
             time.sleep(0.01)
-        if not kicked:
-            return {"error": "the kick never started (see %s)" % out}
-        time.sleep(1.0)  # 1 s into the 3 s kick
-        procs["bezkickd"].send_signal(signal.SIGKILL)
-        procs["bezkickd"].wait()
-        killed_at = time.monotonic() - t0
+        if not seen:
+            return {"error": "%s: '%s' never logged (see %s)" % (case, c["after"], out)}
+        time.sleep(c["delay"])
+        if c["how"] == "kill":
+            procs["bezkickd"].send_signal(signal.SIGKILL)
+            procs["bezkickd"].wait()
+        else:
+            subprocess.run(["ip", "route", "del", "224.0.0.0/4", "dev", "lo"], check=True)
         procs["nao_sim"].wait(timeout=60)
         procs["bridge"].send_signal(signal.SIGTERM)
         rc = procs["bridge"].wait(timeout=10)
-        return {"error": None, "killed_after_kick_start_s": 1.0, "killed_at_s": killed_at,
-                "bridge_rc": rc, "sim_rc": procs["nao_sim"].returncode}
+        return {"error": None, "bridge_rc": rc, "sim_rc": procs["nao_sim"].returncode}
     finally:
         for p in procs.values():
             if p.poll() is None:
@@ -170,82 +190,125 @@ def silence_inner(out):
         os.rmdir(d)
 
 
-def check_silence():
-    out = os.path.join(OUT, "silence")
+def check_silence_case(case):
+    out = os.path.join(OUT, "silence", case)
     os.makedirs(out, exist_ok=True)
     for f in os.listdir(out):
         os.remove(os.path.join(out, f))
     p = subprocess.run([os.path.join(ROOT, "tools", "netns-run.sh"), "/usr/bin/python3",
-                        os.path.abspath(__file__), "--silence-inner", out],
+                        os.path.abspath(__file__), "--silence-inner", out, case],
                        capture_output=True, text=True, timeout=120)
     try:
         info = json.loads(p.stdout.strip().splitlines()[-1])
     except (ValueError, IndexError):
         print(p.stdout + p.stderr)
-        return None, ["silence run produced no result"]
+        return None, ["%s: run produced no result" % case]
     if info.get("error"):
         return None, [info["error"]]
     fails = []
     if info["bridge_rc"] != 0:
         fails.append("bridge exited %s" % info["bridge_rc"])
-    header, rows = read_bridge_trace(os.path.join(out, "bridge.csv"))
+    _header, rows = read_bridge_trace(os.path.join(out, "bridge.csv"))
     lim = limits()
     P, S = 3, 28  # first position and stiffness columns
     # The last cycle whose command sequence is new: the firmware's last answer.
     last_cmd = max(i for i in range(1, len(rows)) if rows[i][2] != rows[i - 1][2])
     states = [int(r[1]) for r in rows]
-    hold = next((i for i in range(last_cmd, len(rows)) if states[i] == 2), None)
-    lower = next((i for i in range(last_cmd, len(rows)) if states[i] == 3), None)
-    if hold is None or lower is None:
-        return info, fails + ["the bridge never went to HOLD and LOWER after the kill"]
-    limp = next((i for i in range(lower, len(rows)) if max(rows[i][S:S + 25]) <= 0.0), None)
-    # Figures.
-    before, ratio_before = max_steps(rows[:last_cmd + 1], P, lim)
-    after, ratio_after = max_steps(rows[last_cmd:], P, lim)
-    settle = max(max(abs(rows[i][P + j] - rows[i - 1][P + j]) for j in range(25))
-                 for i in range(hold + 1, len(rows)))
+    first = lambda st, frm: next((i for i in range(frm, len(rows)) if states[i] == st), None)  # noqa: E731
+    hold = first(2, last_cmd)
+    crouch = first(4, last_cmd)
+    lower = first(3, last_cmd)
+    if hold is None or crouch is None or lower is None:
+        return None, ["%s: the bridge never went HOLD -> CROUCH -> LOWER after the loss" % case]
+    limp = next((i for i in range(lower, len(rows)) if max(rows[i][S:S + 25]) <= CROUCH_STIFFNESS + 1e-6), None)
+    _b, ratio_before = max_steps(rows[:last_cmd + 1], P, lim)
+    _a, ratio_after = max_steps(rows[last_cmd:], P, lim)
+    moved_in_hold = max(max(abs(rows[i][P + j] - rows[hold][P + j]) for j in range(25)) for i in range(hold, crouch))
+    moved_in_lower = max(max(abs(rows[i][P + j] - rows[lower][P + j]) for j in range(25))
+                         for i in range(lower, len(rows)))
+    stiff_change_before_lower = max(abs(rows[i][S + j] - rows[hold][S + j]) for i in range(hold, lower)
+                                    for j in range(25))
     st_steps = [max(abs(rows[i][S + j] - rows[i - 1][S + j]) for j in range(25)) for i in range(1, len(rows))]
     st_rise_after = max(rows[i][S + j] - rows[i - 1][S + j] for i in range(last_cmd + 1, len(rows))
                         for j in range(25))
-    hold_stiff_change = max(abs(rows[i][S + j] - rows[hold][S + j]) for i in range(hold, lower)
-                            for j in range(25))
-    fig = {"last_command_cycle": last_cmd, "hold_cycle": hold, "lower_cycle": lower, "limp_cycle": limp,
-           "silence_ms": (hold - last_cmd) * 12, "hold_ms": (lower - hold) * 12,
-           "lower_ms": None if limp is None else (limp - lower + 1) * 12,
-           "stiffness_at_hold": max(rows[hold][S:S + 25]),
-           "max_step_ratio_kick": ratio_before, "max_step_ratio_after_kill": ratio_after,
-           "max_step_rad_after_hold": settle, "max_stiffness_step": max(st_steps),
-           "stiffness_rise_after_kill": st_rise_after, "cycles": len(rows)}
+    # The crouch's joint speed: largest per-cycle step / 12 ms.
+    crouch_speed = max(max(abs(rows[i][P + j] - rows[i - 1][P + j]) for j in range(25))
+                       for i in range(crouch + 1, lower + 1)) / 0.012
     with open(os.path.join(out, "nao_sim.json")) as f:
         sim = json.load(f)
-    fig["robot_fell"] = sim.get("fell")
-    fig["fall_time_s"] = sim.get("fall_time_s")
-    # Assertions: the documented policy.
+    with open(os.path.join(out, "nao_sim.csv")) as f:
+        sim_rows = list(csv.DictReader(f))
+    t_loss = last_cmd * 0.012
+    after = [r for r in sim_rows if float(r["time_s"]) >= t_loss]
+    tilt_after = max(float(r["torso_tilt_deg"]) for r in after)
+    z_before = float(sim_rows[0]["torso_z"])
+    z_end = float(sim_rows[-1]["torso_z"])
+    knee_end = 0.5 * (float(sim_rows[-1]["meas_LKneePitch"]) + float(sim_rows[-1]["meas_RKneePitch"]))
+    fig = {"case": case, "loss_sim_time_s": t_loss,
+           "silence_ms": (hold - last_cmd) * 12, "hold_ms": (crouch - hold) * 12,
+           "crouch_ms": (lower - crouch) * 12, "time_to_crouch_ms": (lower - last_cmd) * 12,
+           "lower_ms": None if limp is None else (limp - lower + 1) * 12,
+           "stiffness_at_hold": max(rows[hold][S:S + 25]), "crouch_speed_rad_s": crouch_speed,
+           "max_tilt_after_loss_deg": tilt_after, "final_tilt_deg": float(sim_rows[-1]["torso_tilt_deg"]),
+           "torso_z_start_m": z_before, "torso_z_end_m": z_end, "knee_end_rad": knee_end,
+           "robot_fell": sim.get("fell"), "fall_time_s": sim.get("fall_time_s"),
+           "max_step_ratio_before": ratio_before, "max_step_ratio_after_loss": ratio_after,
+           "max_stiffness_step": max(st_steps)}
+    # The documented policy.
     if not (SILENCE_CYCLES <= hold - last_cmd <= SILENCE_CYCLES + 2):
         fails.append("HOLD %d cycles after the last command (documented: %d)" % (hold - last_cmd, SILENCE_CYCLES + 1))
-    if lower - hold != HOLD_CYCLES:
-        fails.append("LOWER %d cycles after HOLD (documented: %d)" % (lower - hold, HOLD_CYCLES))
-    if hold_stiff_change > 1e-6:
-        fails.append("stiffness changed by %.4f while holding" % hold_stiff_change)
-    if settle > 1e-6:
-        fails.append("a position moved by %.5f rad after HOLD" % settle)
+    if crouch - hold != HOLD_CYCLES:
+        fails.append("CROUCH %d cycles after HOLD (documented: %d)" % (crouch - hold, HOLD_CYCLES))
+    if moved_in_hold > 1e-6:
+        fails.append("a position moved by %.5f rad while holding" % moved_in_hold)
+    if moved_in_lower > 1e-6:
+        fails.append("a position moved by %.5f rad while lowering the stiffness" % moved_in_lower)
+    if stiff_change_before_lower > 1e-6:
+        fails.append("stiffness changed by %.4f before the crouch was reached" % stiff_change_before_lower)
+    if crouch_speed > 0.5 + 1e-3:
+        fails.append("the crouch moved a joint at %.3f rad/s (documented 0.5)" % crouch_speed)
     if max(st_steps) > STIFFNESS_STEP + 1e-6:
         fails.append("a stiffness step of %.4f per cycle (limit %.4f)" % (max(st_steps), STIFFNESS_STEP))
     if st_rise_after > 1e-6:
-        fails.append("stiffness rose by %.4f after the kill" % st_rise_after)
+        fails.append("stiffness rose by %.4f after the loss" % st_rise_after)
     if limp is None:
-        fails.append("stiffness never reached 0")
-    elif abs((limp - lower + 1) - fig["stiffness_at_hold"] / STIFFNESS_STEP) > 2:
-        fails.append("lowering took %d cycles, %.2f / %.4f per cycle is %.0f" % (
-            limp - lower + 1, fig["stiffness_at_hold"], STIFFNESS_STEP, fig["stiffness_at_hold"] / STIFFNESS_STEP))
-    for name, r in (("kick", ratio_before), ("after the kill", ratio_after)):
+        fails.append("stiffness never came down to %.2f" % CROUCH_STIFFNESS)
+    for name, r in (("before", ratio_before), ("after the loss", ratio_after)):
         if r > 1.0 + 1e-4:
             fails.append("largest per-cycle step %s: %.3f x the limit" % (name, r))
-    # At the robot (real time: a late answer lets two commands' change land in one cycle, as on
-    # LoLA; reported, asserted in the lockstep kick instead).
-    fig["max_step_ratio_at_robot"] = robot_step_ratio(os.path.join(out, "nao_sim.csv"), lim)
-    fig["kill_sim_time_s"] = last_cmd * 0.012
-    return fig, fails
+    # At the robot: down in a crouch, upright, not fallen.
+    if sim.get("fell"):
+        fails.append("the robot fell at %s s" % sim.get("fall_time_s"))
+    if tilt_after >= 30.0:
+        fails.append("torso tilt reached %.1f deg after the loss (limit 30)" % tilt_after)
+    if knee_end < 1.6:
+        fails.append("knees at %.2f rad at the end: not in a crouch" % knee_end)
+    if z_end > z_before - 0.05:
+        fails.append("torso at %.3f m at the end (%.3f m standing): not down" % (z_end, z_before))
+    if case == "bus_lost":
+        with open(os.path.join(out, "bridge.log")) as f:
+            if "firmware bus is down" not in f.read():
+                fails.append("the bridge did not say the bus is down")
+    return fig, ["%s: %s" % (case, f) for f in fails]
+
+
+def check_silence():
+    figs, fails = [], []
+    for case in SILENCE_CASES:
+        fig, f = check_silence_case(case)
+        fails += f
+        if fig:
+            figs.append(fig)
+            print("lola-sil: silence %-8s: firmware lost at sim %.2f s; HOLD %d ms after the last command, "
+                  "held %d ms, crouch %d ms (down %d ms after the loss, %.2f rad/s), stiffness %.2f -> 0.1 in %s ms; "
+                  "max tilt %.1f deg, final %.1f deg, torso %.3f -> %.3f m, knees %.2f rad, fell: %s"
+                  % (case, fig["loss_sim_time_s"], fig["silence_ms"], fig["hold_ms"], fig["crouch_ms"],
+                     fig["time_to_crouch_ms"], fig["crouch_speed_rad_s"], fig["stiffness_at_hold"], fig["lower_ms"],
+                     fig["max_tilt_after_loss_deg"], fig["final_tilt_deg"], fig["torso_z_start_m"],
+                     fig["torso_z_end_m"], fig["knee_end_rad"], fig["robot_fell"]))
+    with open(os.path.join(OUT, "silence.json"), "w") as f:
+        json.dump(figs, f, indent=1)
+    return fails
 
 
 def robot_step_ratio(trace, lim):
@@ -258,8 +321,8 @@ def robot_step_ratio(trace, lim):
 
 
 def main(argv):
-    if len(argv) >= 3 and argv[1] == "--silence-inner":
-        print(json.dumps(silence_inner(argv[2])))
+    if len(argv) >= 4 and argv[1] == "--silence-inner":
+        print(json.dumps(silence_inner(argv[2], argv[3])))
         return 0
     if len(argv) != 2 or argv[1] not in ("kick", "silence"):
         print(__doc__)
@@ -271,18 +334,7 @@ def main(argv):
         if argv[1] == "kick":
             fails = check_kick()
         else:
-            fig, fails = check_silence()
-            if fig:
-                print("lola-sil: silence: bezkickd killed 1 s into the kick; HOLD %d ms after the last "
-                      "command, LOWER %d ms later, stiffness %.2f -> 0 in %s ms; largest step / limit: "
-                      "kick %.3f, after the kill %.3f, at the robot %.3f; largest stiffness step %.4f/cycle; "
-                      "killed at sim time %.2f s, robot fell: %s (at %s s)"
-                      % (fig["silence_ms"], fig["hold_ms"], fig["stiffness_at_hold"], fig["lower_ms"],
-                         fig["max_step_ratio_kick"], fig["max_step_ratio_after_kill"],
-                         fig["max_step_ratio_at_robot"], fig["max_stiffness_step"], fig["kill_sim_time_s"], fig["robot_fell"],
-                         fig["fall_time_s"]))
-                with open(os.path.join(OUT, "silence.json"), "w") as f:
-                    json.dump(fig, f, indent=1)
+            fails = check_silence()
     except sil_run.SilError as e:
         print("lola-sil: could not run: %s" % e)
         return 2

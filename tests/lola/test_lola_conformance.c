@@ -1282,8 +1282,8 @@ static void test_garbled_realtime(void **state)
         build_sensors(&sb, &s);
         send_collecting(&p, sb.data, sb.size, a, &n);
         ++valid;
-        if (n > 0 && a[n - 1].c.stiff[0] <= 0.0f && a[n - 1].c.stiff[10] <= 0.0f)
-            break;
+        if (n > 0 && a[n - 1].c.stiff[0] <= 0.1f + 1e-6f && a[n - 1].c.stiff[10] <= 0.1f + 1e-6f)
+            break; /* down in the crouch at --crouch-stiffness 0.1 */
     }
     idle_until(&p, mono_s() + 0.05, a, &n);
     msgpack_sbuffer_destroy(&sb);
@@ -1309,10 +1309,10 @@ static void test_garbled_realtime(void **state)
     assert_true(hold_s <= 0.096 + 0.504 + 0.25);
     /* Stiffness kept until the crouch is reached. */
     for (int i = 0; i < n; ++i)
-        if (a[i].c.pos[10] < 2.0f - 1e-4f)
+        if (a[i].c.pos[10] < 2.1f - 1e-4f)
             assert_float_equal(a[i].c.stiff[10], 1.0, 1e-6);
-    assert_float_equal(a[n - 1].c.pos[10], 2.0, 1e-4); /* knees in the crouch */
-    assert_float_equal(a[n - 1].c.stiff[10], 0.0, 1e-6);
+    assert_float_equal(a[n - 1].c.pos[10], 2.1, 1e-4); /* knees in the crouch */
+    assert_float_equal(a[n - 1].c.stiff[10], 0.1, 1e-6);
     assert_wallclock_limits(a, n, 0);
     cJSON *j = peer_stop(&p);
     /* The clock counted valid frames only. */
