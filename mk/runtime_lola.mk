@@ -80,7 +80,15 @@ lola-compare: $(LOLA_SIL_BINS) | $(DEPS_STAMP)
 # bezkick-lola takes part in the command-line consistency test (tests/runtime/cli_test.sh).
 check-cli: $(BIN)/bezkick-lola
 
-# Everything a V6 needs in one directory (docs/robot.md "What to copy").
-nao-bundle: $(BUILD)/nao-v6/bin/bezkickd $(BUILD)/nao-v6/bin/bezkick-lola $(BUILD)/nao-v6/bin/bezkick-kick
+# Everything a V6 needs in one directory (docs/robot.md "What to copy"): the programs, every
+# library they load with the C library and its loader (the programs name it as their ELF
+# interpreter), motions, units, robot configs.
+NAO_BUNDLE_BINS := $(BUILD)/nao-v6/bin/bezkickd $(BUILD)/nao-v6/bin/bezkick-lola $(BUILD)/nao-v6/bin/bezkick-kick
+nao-bundle: $(NAO_BUNDLE_BINS)
 	BUILD=$(BUILD) tools/nao-bundle.sh $(BUILD)/nao-v6/bundle
-.PHONY: nao-bundle
+# The bundle in a root file system that holds only it: each program runs (--version, --help),
+# then a LoLA SIL kick through the chrooted bezkickd and bezkick-lola (tests/lola/bundle_chroot_test.sh).
+check-nao-bundle: nao-bundle $(BIN)/nao_sim
+	tools/netns-run.sh tests/lola/bundle_chroot_test.sh $(BUILD)/nao-v6/bundle $(BIN)/nao_sim
+CHECK_TARGETS += check-nao-bundle
+.PHONY: nao-bundle check-nao-bundle

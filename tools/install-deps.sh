@@ -30,7 +30,8 @@ PKGS=(build-essential gcc-multilib g++-multilib pkg-config
       valgrind iproute2 util-linux
       libfixmath-dev
       libegl-dev libegl-mesa0 libgl1-mesa-dri libpng-dev  # nao_replay: headless EGL rendering to PNG
-      libmsgpack-dev python3-msgpack)  # bezkick-lola and nao_sim --transport lola
+      libmsgpack-dev python3-msgpack  # bezkick-lola and nao_sim --transport lola
+      patchelf)  # make nao-bundle: the V6 bundle names its own loader (tools/nao-bundle.sh)
 # i386 packages: the 32-bit (Nao V3-V5) unit tests link cmocka and cJSON; the 32-bit bezkickd
 # links glib (for LCM built from source, mk/runtime_v5.mk) and Cyclone DDS; the 32-bit fixed
 # build links libfixmath.
