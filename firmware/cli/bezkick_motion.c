@@ -54,7 +54,7 @@ static const char usage_text[] =
     "                  the kicking foot's yaw residual (rad) and the IK flags (ok, or\n"
     "                  limb:reach+limit+bad_input+yaw); a note on stderr counts the\n"
     "                  unreachable frames\n"
-    "  --robot NAME    robot model for --joints: nao_v5 (default), nao_v4, nao_v33\n"
+    "  --robot NAME    robot model for --joints: nao_v5 (default), nao_v6, nao_v4, nao_v33\n"
     "region    the kick planner's region for one direction (default 0): one line\n"
     "          'kick_position X Y stand_yaw S back B forward F side W' (m, rad; robot\n"
     "          frame of the reference pose); exit 1 when the direction is refused.\n";
@@ -253,7 +253,7 @@ static int cmd_sample(int argc, char **argv)
             opts.joints = 1;
         } else if (strcmp(a, "--robot") == 0) {
             if (++i >= argc)
-                return usage_error("--robot needs a model name (nao_v5, nao_v4, nao_v33)");
+                return usage_error("--robot needs a model name (nao_v5, nao_v6, nao_v4, nao_v33)");
             robot_name = argv[i];
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "bezkick-motion: sample: unknown option %s\n", a);

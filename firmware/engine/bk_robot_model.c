@@ -11,6 +11,7 @@ const bk_robot_model *bk_robot_model_by_name(const char *name)
         const bk_robot_model *model;
     } table[] = {
         {"nao_v5", &bk_robot_nao_v5}, {"v5", &bk_robot_nao_v5},
+        {"nao_v6", &bk_robot_nao_v6}, {"v6", &bk_robot_nao_v6},
         {"nao_v4", &bk_robot_nao_v4}, {"v4", &bk_robot_nao_v4},
         {"nao_v33", &bk_robot_nao_v33}, {"v33", &bk_robot_nao_v33}, {"v3.3", &bk_robot_nao_v33}};
     size_t i;

@@ -1,5 +1,5 @@
 /* bk_robot_model.h - the Nao's kinematic and mass model as data, one table per variant
- * (bk_robot_model_nao_v5.c, _v4.c, _v33.c), every number with its source. The engine takes a
+ * (bk_robot_model_nao_v5.c, _v6.c, _v4.c, _v33.c), every number with its source. The engine takes a
  * `const bk_robot_model *` wherever it needs one; there is no global model. */
 #ifndef BK_ROBOT_MODEL_H
 #define BK_ROBOT_MODEL_H
@@ -39,7 +39,7 @@ enum bk_link {
 };
 
 typedef struct {
-    const char *name; /* "nao_v5", "nao_v4", "nao_v33" */
+    const char *name; /* "nao_v5", "nao_v6", "nao_v4", "nao_v33" */
     /* Lengths, m (NAO_FACTS.md "Lengths", Aldebaran links page). */
     bk_real neck_offset_z, shoulder_offset_y, shoulder_offset_z, upper_arm_length,
         elbow_offset_y, lower_arm_length, hand_offset_x, hand_offset_z, hip_offset_y,
@@ -58,6 +58,7 @@ typedef struct {
 
 extern const bk_robot_model bk_robot_nao_v5; /* default */
 extern const bk_robot_model bk_robot_nao_v4;
+extern const bk_robot_model bk_robot_nao_v6;
 extern const bk_robot_model bk_robot_nao_v33;
 /* By name ("nao_v5", "v5", ...); NULL when unknown. */
 const bk_robot_model *bk_robot_model_by_name(const char *name);

@@ -79,11 +79,13 @@
 
 /* Link COMs of the V5, m, in each link's URDF frame [URDF naoV50]; V4 uses the same (its
  * URDF agrees where checked). */
-#define BK_NAO_V5_LINK_COM \
+#define BK_NAO_V5_LINK_COM BK_NAO_LINK_COM_HEAD(BK_R(-0.00112), BK_R(0.0), BK_R(0.05258))
+/* The same with another head COM (V6: NAO_FACTS.md "V6: head ... other links as V5"). */
+#define BK_NAO_LINK_COM_HEAD(hx, hy, hz) \
     .link_com = { \
         [BK_LINK_TORSO] = {BK_R(-0.00413), BK_R(0.0), BK_R(0.04342)}, \
         [BK_LINK_NECK] = {BK_R(-1e-05), BK_R(0.0), BK_R(-0.02742)}, \
-        [BK_LINK_HEAD] = {BK_R(-0.00112), BK_R(0.0), BK_R(0.05258)}, \
+        [BK_LINK_HEAD] = {hx, hy, hz}, \
         [BK_LINK_L_SHOULDER] = {BK_R(-0.00165), BK_R(-0.02663), BK_R(0.00014)}, \
         [BK_LINK_L_BICEP] = {BK_R(0.02455), BK_R(0.00563), BK_R(0.0033)}, \
         [BK_LINK_L_ELBOW] = {BK_R(-0.02744), BK_R(0.0), BK_R(-0.00014)}, \

@@ -27,10 +27,12 @@
 #include "bezkick_lola_status_t.h"
 #include "bk_bus.h"
 #include "bk_lola_bridge.h"
+#include "bk_lola_calib.h"
 #include "bk_lola_output.h"
 #include "bk_lola_stream.h"
 #include "bk_lola_wire.h"
 #include "bk_joints.h"
+#include "bk_robot_model.h"
 #include "bk_rt_log.h"
 #include "bk_version.h"
 
@@ -59,6 +61,7 @@ typedef struct {
     long long max_cycles;
     double max_seconds;
     const char *stats_json, *trace;
+    const char *robot_dir; /* per-robot calibration files, BODY_ID.conf */
     bk_lola_output_cfg out;
 } options;
 
@@ -85,6 +88,8 @@ typedef struct {
     int stalled, health, imu_stuck, hot_logged, exiting, bus_down;
     int64_t last_fault_cycle;
     int64_t publish_errors; /* sensor frames the bus would not take */
+    bk_lola_calib calib;    /* this robot's (bk_lola_calib.h); default until RobotConfig is read */
+    char calib_body[32];    /* the body id it was looked up for, "" not yet */
     int64_t frames_skipped; /* valid frames not answered: newer ones had arrived with them */
     int64_t rejected_maps;  /* complete maps that were no LoLA packet (garbage, truncation) */
     struct timespec last_packet;
@@ -344,12 +349,68 @@ static void update_health(bridge *b, const bk_lola_sensors *s)
     b->health = h;
 }
 
+/* Look up the calibration of the robot whose body id LoLA reports (RobotConfig[0]): a file
+ * DIR/BODY_ID.conf. Missing or broken: said, offsets 0 (the bridge runs uncalibrated). */
+static void load_calibration(bridge *b, const char *body)
+{
+    snprintf(b->calib_body, sizeof b->calib_body, "%s", body);
+    bk_lola_calib_default(&b->calib);
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.conf", b->opt.robot_dir, body);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        bk_log(BK_LOG_WARN, "no calibration for body %s (%s: %s): joint offsets 0, limits of %s", body, path,
+               strerror(errno), "nao_v6");
+        return;
+    }
+    static char text[16384];
+    const size_t n = fread(text, 1, sizeof text - 1, f);
+    const int too_long = !feof(f);
+    fclose(f);
+    text[n] = 0;
+    char err[200];
+    bk_lola_calib c;
+    if (too_long || bk_lola_calib_parse(text, &c, err, sizeof err) != 0) {
+        bk_log(BK_LOG_ERROR, "calibration %s not used: %s; joint offsets 0", path, too_long ? "longer than 16 KB" : err);
+        return;
+    }
+    if (c.robot[0]) {
+        const bk_robot_model *rm = bk_robot_model_by_name(c.robot);
+        if (!rm) {
+            bk_log(BK_LOG_ERROR, "calibration %s not used: unknown robot model '%s'; joint offsets 0", path, c.robot);
+            return;
+        }
+        for (int j = 0; j < BK_LOLA_NUM_JOINTS; ++j) {
+            b->out.cfg.joint_min[j] = (float)rm->joint_min[j];
+            b->out.cfg.joint_max[j] = (float)rm->joint_max[j];
+            b->out.cfg.joint_max_speed[j] = (float)rm->joint_max_speed[j];
+        }
+    }
+    b->calib = c;
+    int big = 0;
+    for (int j = 1; j < BK_LOLA_NUM_JOINTS; ++j)
+        if (fabsf(c.offset[j]) > fabsf(c.offset[big]))
+            big = j;
+    bk_log(BK_LOG_INFO, "calibration for body %s from %s: robot %s, %d joint offsets (largest %+.4f rad %s), %d stiffness caps",
+           body, path, c.robot[0] ? c.robot : "(not named)", c.n_offsets, c.offset[big], bk_joint_name(big), c.n_caps);
+}
+
 /* The newest valid LoLA frame, standing for `ncycles` LoLA cycles (the valid frames read since
  * the last answer: more than 1 only when the bridge fell behind): maybe publish it, answer it
  * once. 0, or -1 when the answer could not be written. */
 static int handle_frame(bridge *b, const bk_lola_sensors *sp, int ncycles)
 {
-    const bk_lola_sensors s = *sp;
+    bk_lola_sensors s = *sp;
+    if (s.present & (1u << BK_LOLA_S_ROBOT_CONFIG)) {
+        if (strcmp(s.robot_config[0], b->calib_body) != 0)
+            load_calibration(b, s.robot_config[0]);
+    } else if (!b->calib_body[0]) {
+        bk_log(BK_LOG_WARN, "LoLA sends no RobotConfig: no calibration, joint offsets 0");
+        snprintf(b->calib_body, sizeof b->calib_body, "?");
+    }
+    /* Calibrated angles: what the firmware sees and the output stage works in. */
+    for (int j = 0; j < BK_LOLA_NUM_JOINTS; ++j)
+        s.position[j] -= b->calib.offset[j];
     b->cycles += ncycles - 1; /* the robot's clock: one cycle per frame LoLA sent */
     const int64_t t_us = b->cycles * BK_LOLA_CYCLE_US;
     drain_bus(b);
@@ -399,7 +460,11 @@ static int handle_frame(bridge *b, const bk_lola_sensors *sp, int ncycles)
     }
     bk_lola_command c;
     memset(&c, 0, sizeof c);
-    memcpy(c.position, pos, sizeof pos);
+    for (int j = 0; j < BK_LOLA_NUM_JOINTS; ++j) {
+        if (stiff[j] > b->calib.max_stiffness[j])
+            stiff[j] = b->calib.max_stiffness[j]; /* the robot's gain override */
+        c.position[j] = pos[j] + b->calib.offset[j]; /* back to the robot's raw angles */
+    }
     memcpy(c.stiffness, stiff, sizeof stiff);
     bk_lola_led_input li = {b->out.state, b->firmware_state == BEZKICK_ENGINE_STATUS_T_STATE_RUNNING,
                             b->last_fault_cycle > 0 && b->cycles - b->last_fault_cycle < 83, b->health,
@@ -531,6 +596,8 @@ static void usage(FILE *f)
             "  --stiffness-floor S     lowering ends here (default 0)\n"
             "  --max-stiffness S       never send more stiffness than S, 0..1 (default 1; first trials\n"
             "                          on a robot held in the air: e.g. 0.3)\n"
+            "  --robot-dir DIR         per-robot calibration files DIR/BODY_ID.conf, picked by the body\n"
+            "                          id in LoLA's RobotConfig (default /home/nao/bezkick/robots)\n"
             "  --hot-temp C            warn when a joint reaches C degC (default 70)\n"
             "  --log-level LEVEL       error | warn | info (default) | debug\n"
             "  --cycles N              exit after N LoLA cycles\n"
@@ -555,6 +622,7 @@ static int parse_args(int argc, char **argv, options *o)
 {
     memset(o, 0, sizeof *o);
     o->socket_path = "/tmp/robocup";
+    o->robot_dir = "/home/nao/bezkick/robots";
     o->bus.transport = BK_BUS_LCM;
     o->firmware_hz = 50;
     o->answer_wait_ms = 4;
@@ -672,6 +740,8 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (strcmp(a, "--max-stiffness") == 0) {
             NUM(0, 1);
             o->out.stiffness_max = d;
+        } else if (strcmp(a, "--robot-dir") == 0) {
+            o->robot_dir = v;
         } else if (strcmp(a, "--hot-temp") == 0) {
             NUM(20, 150);
             o->hot_temp_c = d;
@@ -741,6 +811,7 @@ int main(int argc, char **argv)
     b.st.hottest_joint = -1;
     b.st.firmware_state = -1;
     bk_lola_output_init(&b.out, &b.opt.out);
+    bk_lola_calib_default(&b.calib);
     bk_lola_stream_init(&b.in);
     msgpack_sbuffer_init(&b.sb);
 

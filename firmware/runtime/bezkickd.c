@@ -38,7 +38,7 @@ static void usage(FILE *f)
             "  --lcm-url URL         LCM provider URL (default: $LCM_DEFAULT_URL or LCM's own)\n"
             "  --dds-domain N        DDS domain id 0..232 (default 0)\n"
             "  --motions DIR         motion directory (default motions/); SIGHUP reloads it\n"
-            "  --robot NAME          nao_v5 (default), nao_v4, nao_v33\n"
+            "  --robot NAME          nao_v5 (default), nao_v6, nao_v4, nao_v33\n"
             "  --log-level LEVEL     error, warn, info (default), debug\n"
             "  --frames N            exit after answering N sensor frames\n"
             "  --max-seconds S       exit after S seconds\n"
@@ -170,7 +170,7 @@ int main(int argc, char **argv)
     bk_log_setup("bezkickd", level);
     rm = bk_robot_model_by_name(robot);
     if (!rm) {
-        fprintf(stderr, "bezkickd: --robot %s: nao_v5, nao_v4 or nao_v33\n", robot);
+        fprintf(stderr, "bezkickd: --robot %s: nao_v5, nao_v6, nao_v4 or nao_v33\n", robot);
         return EXIT_USAGE;
     }
 

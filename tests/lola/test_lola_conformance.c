@@ -1416,6 +1416,67 @@ static void test_truncated_packet(void **state)
     cleanup(&p, j);
 }
 
+/* Per-robot calibration, picked by RobotConfig's body id: offsets applied both ways, the
+ * stiffness cap, the model named; a missing or broken file is said and the bridge runs on. */
+static void test_calibration(void **state)
+{
+    (void)state;
+    char dir[64] = "/tmp/bkl-robots-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[128];
+    snprintf(path, sizeof path, "%s/P0000073A03S83I00011.conf", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "# test robot\nrobot nao_v6\noffset LShoulderPitch 0.1  # reads 0.1 rad too much\n"
+               "max_stiffness RAnklePitch 0.5\n");
+    fclose(f);
+    peer p;
+    peer_start(&p, "--robot-dir", dir, NULL);
+    sensors s;
+    command c;
+    for (int k = 0; k < 40; ++k) {
+        sensors_default(&s, k);
+        assert_int_equal(peer_cycle(&p, &s, &c), 1);
+        assert_true(c.stiff[16] <= 0.5f + 1e-6f);
+    }
+    assert_true(p.nframes > 0);
+    /* The firmware sees the true angle: measured 0 - offset 0.1. */
+    assert_float_equal(p.frames[p.nframes - 1].joint_position[2], -0.1, 1e-6);
+    /* The robot gets the firmware's 0 + offset 0.1. */
+    assert_float_equal(c.pos[2], 0.1, 1e-5);
+    assert_float_equal(c.stiff[16], 0.5, 1e-6);
+    assert_float_equal(c.stiff[15], 1.0, 1e-6);
+    cJSON *j = peer_stop(&p);
+    assert_true(log_has(&p, "calibration for body P0000073A03S83I00011"));
+    assert_true(log_has(&p, "robot nao_v6, 1 joint offsets (largest +0.1000 rad LShoulderPitch), 1 stiffness caps"));
+    cleanup(&p, j);
+    /* A broken file: said, not used, the bridge runs. */
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "offset LShoulderPitch 0.5\n");
+    fclose(f);
+    peer_start(&p, "--robot-dir", dir, NULL);
+    for (int k = 0; k < 5; ++k) {
+        sensors_default(&s, k);
+        assert_int_equal(peer_cycle(&p, &s, &c), 1);
+    }
+    assert_float_equal(p.frames[p.nframes - 1].joint_position[2], 0.0, 1e-6);
+    j = peer_stop(&p);
+    assert_true(log_has(&p, "not used: line 1: offset LShoulderPitch wants a number in [-0.2, 0.2], got '0.5'"));
+    cleanup(&p, j);
+    /* None for this robot: said, not fatal. */
+    unlink(path);
+    peer_start(&p, "--robot-dir", dir, NULL);
+    for (int k = 0; k < 5; ++k) {
+        sensors_default(&s, k);
+        assert_int_equal(peer_cycle(&p, &s, &c), 1);
+    }
+    j = peer_stop(&p);
+    assert_true(log_has(&p, "no calibration for body P0000073A03S83I00011"));
+    cleanup(&p, j);
+    rmdir(dir);
+}
+
 /* Command-line errors: exit 2 with a message. */
 static void test_usage(void **state)
 {
@@ -1468,6 +1529,7 @@ int main(void)
         cmocka_unit_test_teardown(test_garbled_realtime, teardown),
         cmocka_unit_test_teardown(test_malformed_first_packet, teardown),
         cmocka_unit_test_teardown(test_truncated_packet, teardown),
+        cmocka_unit_test_teardown(test_calibration, teardown),
         cmocka_unit_test_teardown(test_usage, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

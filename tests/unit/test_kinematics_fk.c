@@ -34,7 +34,9 @@ static void test_model_lookup(void **st)
     assert_ptr_equal(bk_robot_model_by_name("nao_v4"), &bk_robot_nao_v4);
     assert_ptr_equal(bk_robot_model_by_name("v33"), &bk_robot_nao_v33);
     assert_ptr_equal(bk_robot_model_by_name("nao_v33"), &bk_robot_nao_v33);
-    assert_null(bk_robot_model_by_name("nao_v6"));
+    assert_ptr_equal(bk_robot_model_by_name("nao_v6"), &bk_robot_nao_v6);
+    assert_ptr_equal(bk_robot_model_by_name("v6"), &bk_robot_nao_v6);
+    assert_null(bk_robot_model_by_name("nao_v7"));
     assert_null(bk_robot_model_by_name(""));
     assert_null(bk_robot_model_by_name(NULL));
     assert_string_equal(bk_robot_nao_v5.name, "nao_v5");
@@ -43,11 +45,17 @@ static void test_model_lookup(void **st)
 /* total_mass equals the sum of the links, and the sums match NAO_FACTS.md. */
 static void test_total_mass(void **st)
 {
-    const bk_robot_model *m[3] = {&bk_robot_nao_v5, &bk_robot_nao_v4, &bk_robot_nao_v33};
-    const double facts[3] = {5.3054, 5.1954, 5.0060};
+    /* V6: V5 with the 0.65973 kg head (NAO_FACTS.md): 5.30535 - 0.60533 + 0.65973. */
+    const bk_robot_model *m[4] = {&bk_robot_nao_v5, &bk_robot_nao_v4, &bk_robot_nao_v33, &bk_robot_nao_v6};
+    const double facts[4] = {5.3054, 5.1954, 5.0060, 5.35975};
     int k, i;
     (void)st;
-    for (k = 0; k < 3; ++k) {
+    for (i = 0; i < BK_NUM_LINKS; ++i)
+        if (i != BK_LINK_HEAD)
+            assert_true(bk_robot_nao_v6.link_mass[i] == bk_robot_nao_v5.link_mass[i]);
+    assert_true(fabs(bk_robot_nao_v6.link_mass[BK_LINK_HEAD] - 0.65973) < 1e-6);
+    assert_true(fabs(bk_robot_nao_v6.link_com[BK_LINK_HEAD][2] - 0.05719) < 1e-6);
+    for (k = 0; k < 4; ++k) {
         double sum = 0.0;
         for (i = 0; i < BK_NUM_LINKS; ++i) {
             assert_true(m[k]->link_mass[i] > 0.0f);
