@@ -54,7 +54,7 @@ static void test_total_mass(void **st)
         if (i != BK_LINK_HEAD)
             assert_true(bk_robot_nao_v6.link_mass[i] == bk_robot_nao_v5.link_mass[i]);
     assert_true(fabs(bk_robot_nao_v6.link_mass[BK_LINK_HEAD] - 0.65973) < 1e-6);
-    assert_true(fabs(bk_robot_nao_v6.link_com[BK_LINK_HEAD][2] - 0.05719) < 1e-6);
+    assert_true(fabs(bk_robot_nao_v6.link_com[BK_LINK_HEAD].z - 0.05719) < 1e-6);
     for (k = 0; k < 4; ++k) {
         double sum = 0.0;
         for (i = 0; i < BK_NUM_LINKS; ++i) {
