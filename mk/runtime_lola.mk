@@ -65,12 +65,13 @@ check-lola-conformance: $(BUILD)/asan/lola-tests/test_lola_conformance $(BUILD)/
 CHECK_TARGETS += check-lola-conformance
 .PHONY: check-lola-conformance
 
-# SIL through the bridge: a lockstep kick and pendulum, and the silence policy in real time
-# (bezkickd killed mid-kick). tests/lola/lola_sil_check.py.
+# SIL through the bridge: a lockstep kick and pendulum; the sit-down in real time (bezkickd
+# killed on one leg and standing, the bus lost); a busy --lola-socket. tests/lola/lola_sil_check.py.
 LOLA_SIL_BINS := $(BIN)/bezkickd $(BIN)/bezkick-lola $(BIN)/nao_sim
 check-lola-sil: $(LOLA_SIL_BINS) | $(DEPS_STAMP)
 	$(PYTHON) tests/lola/lola_sil_check.py kick
 	$(PYTHON) tests/lola/lola_sil_check.py silence
+	$(PYTHON) tests/lola/lola_sil_check.py busy
 CHECK_TARGETS += check-lola-sil
 
 # Bridge vs direct over seeds, and the engine at 83 Hz (not in make check: about 2 minutes).

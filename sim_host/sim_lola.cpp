@@ -25,7 +25,10 @@ namespace {
 // docs/robot.md "nao_sim as LoLA"). The ids have the length of real ones (20 characters), so
 // the packet has the robot's 896 bytes.
 const char *const kRobotConfig[4] = {"P0000SIM0A00S00I0001", "6.0.0", "P0000SIM0B00S00F0001", "6.0.0"};
-constexpr float kBattery[4] = {0.9f, 0.0f, -1.5f, 30.0f};  // charge, status, current A, degC
+// Battery: charge, status (a bit field on the robot; nao_sim has no battery model: 0),
+// current A, and Battery[3], which Aldebaran's list calls the temperature but which reads about
+// 3.0 on real robots whether charging or not (NaoTH BatteryData.h): unit unknown, sent as 3.0.
+constexpr float kBattery[4] = {0.9f, 0.0f, -1.5f, 3.0f};
 constexpr float kJointTemperature_C = 30.0f;
 constexpr float kSonar_m = 2.55f;
 
@@ -121,6 +124,16 @@ std::unique_ptr<LolaLink> LolaLink::open(const LolaLinkConfig &c, std::string *e
             *err = c.socket_path + " exists and is not a socket; not removing it";
             return nullptr;
         }
+        // A socket someone still serves (another nao_sim, or LoLA itself) is busy: taking it
+        // over would cut that server's clients off. Only a stale one (nobody accepts) goes.
+        const int probe = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+        const bool served = probe >= 0 && connect(probe, reinterpret_cast<sockaddr *>(&a), sizeof a) == 0;
+        if (probe >= 0)
+            close(probe);
+        if (served) {
+            *err = "--lola-socket " + c.socket_path + " is busy: another process serves it (a second nao_sim, or LoLA)";
+            return nullptr;
+        }
         unlink(c.socket_path.c_str());  // a stale socket of an earlier run
     }
     l->listen_fd_ = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
@@ -186,7 +199,11 @@ bool LolaLink::send_sensors(const SensorFrame &s, std::string *err)
     floats(&pk, "Battery", kBattery, 4);
     floats(&pk, "Current", s.joint_current.data(), kNumJoints);
     floats(&pk, "FSR", s.fsr.data(), 8);
-    floats(&pk, "Gyroscope", s.gyro.data(), 3);
+    // LoLA refreshes the gyroscope every second packet (its IMU runs at half LoLA's rate:
+    // docs/robot.md "nao_sim as LoLA"); between refreshes it repeats the last value.
+    if (packets_++ % 2 == 0)
+        gyro_sent_ = s.gyro;
+    floats(&pk, "Gyroscope", gyro_sent_.data(), 3);
     floats(&pk, "Position", s.joint_position.data(), kNumJoints);
     constant(&pk, "Sonar", kSonar_m, 2);
     floats(&pk, "Stiffness", s.joint_stiffness.data(), kNumJoints);
@@ -261,24 +278,33 @@ bool LolaLink::read_commands(int timeout_ms)
         }
         inbuf_.erase(0, off);
         ++commands_;
-        JointCommand c;
-        bool have_pos = false, have_stiff = false;
+        // LoLA takes partial maps: a key that is there sets its actuators, a missing one leaves
+        // them as they were (so Position alone keeps the stiffness, LEDs alone move nothing).
+        JointCommand c = newest_;
+        bool bad = false, joints = false;
         const msgpack_object &o = u.data;
         if (o.type == MSGPACK_OBJECT_MAP) {
             for (uint32_t i = 0; i < o.via.map.size; ++i) {
                 const msgpack_object_kv &kv = o.via.map.ptr[i];
-                if (str_is(kv.key, "Position"))
-                    have_pos = joint_array(kv.val, &c.position);
-                else if (str_is(kv.key, "Stiffness"))
-                    have_stiff = joint_array(kv.val, &c.stiffness);
+                if (str_is(kv.key, "Position")) {
+                    bad |= !joint_array(kv.val, &c.position);
+                    joints = true;
+                } else if (str_is(kv.key, "Stiffness")) {
+                    bad |= !joint_array(kv.val, &c.stiffness);
+                    joints = true;
+                }
             }
+        } else {
+            bad = true;
         }
         msgpack_unpacked_destroy(&u);
-        if (!have_pos || !have_stiff) {
+        if (bad) {
             ++bad_commands_;
-            std::fprintf(stderr, "nao_sim: LoLA: command map without 25 Position and 25 Stiffness values; ignored\n");
+            std::fprintf(stderr, "nao_sim: LoLA: command not a map, or Position / Stiffness not 25 numbers; ignored\n");
             continue;
         }
+        if (!joints)
+            continue;  // LEDs, sonar only: nothing for the joints
         c.sequence = 0;  // set by exchange
         newest_ = c;
         ++used_commands_;

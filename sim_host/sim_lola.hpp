@@ -7,6 +7,7 @@
 //   Real time: a map every 12 ms on the steady clock; the newest command map acts.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <memory>
 #include <string>
@@ -56,6 +57,8 @@ private:
     JointCommand newest_;
     int64_t commands_ = 0, used_commands_ = 0, bad_commands_ = 0, missed_ = 0, cycles_ = 0;
     int64_t bridge_seq_ = -1;
+    int64_t packets_ = 0;               // sensor packets sent
+    std::array<double, 3> gyro_sent_{}; // LoLA's gyro: refreshed every second packet
     bool status_alive_ = true;
     std::chrono::steady_clock::time_point t0_;
 };

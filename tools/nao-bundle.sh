@@ -30,9 +30,7 @@ for p in "${progs[@]}"; do
 done
 cp "$root"/motions/*.json "$out/motions/"
 cp "$root"/firmware/lola/deploy/*.service "$out/systemd/"
-if ls "$root"/firmware/lola/deploy/robots/*.conf >/dev/null 2>&1; then
-    cp "$root"/firmware/lola/deploy/robots/*.conf "$out/robots/"
-fi
+cp "$root"/firmware/lola/deploy/robots/* "$out/robots/"
 # Every library the programs load, the loader and libc included.
 interp=""
 for p in "${progs[@]}"; do

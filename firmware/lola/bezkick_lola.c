@@ -90,6 +90,11 @@ typedef struct {
     int64_t publish_errors; /* sensor frames the bus would not take */
     bk_lola_calib calib;    /* this robot's (bk_lola_calib.h); default until RobotConfig is read */
     char calib_body[32];    /* the body id it was looked up for, "" not yet */
+    /* Reconnecting: a LoLA that accepts and closes before sending a frame is busy (another
+     * client holds it); wait backoff_s (doubling to 5 s) before the next try. */
+    int64_t frames_this_conn;
+    double backoff_s, next_connect_s;
+    int busy_closes;
     int64_t frames_skipped; /* valid frames not answered: newer ones had arrived with them */
     int64_t rejected_maps;  /* complete maps that were no LoLA packet (garbage, truncation) */
     struct timespec last_packet;
@@ -229,8 +234,22 @@ static int lola_connect(bridge *b)
 static void lola_close(bridge *b, const char *why)
 {
     if (b->fd >= 0) {
-        bk_log(BK_LOG_WARN, "LoLA connection closed: %s; reconnecting", why);
-        set_error(b, why);
+        if (b->frames_this_conn == 0) {
+            /* Closed before one frame: LoLA serves one client and drops the rest. */
+            b->backoff_s = b->backoff_s <= 0 ? 0.1 : fmin(5.0, 2.0 * b->backoff_s);
+            ++b->busy_closes;
+            if (b->busy_closes <= 3 || b->backoff_s >= 5.0 - 1e-9)
+                bk_log(BK_LOG_WARN, "LoLA closed the connection before sending a frame (%d times in a row): another LoLA "
+                       "client probably holds it (stop the team's own one: docs/robot.md \"Other LoLA clients\"); "
+                       "next try in %.1f s", b->busy_closes, b->backoff_s);
+            set_error(b, "LoLA busy: closed before the first frame");
+        } else {
+            bk_log(BK_LOG_WARN, "LoLA connection closed: %s; reconnecting", why);
+            set_error(b, why);
+            b->backoff_s = 0;
+            b->busy_closes = 0;
+        }
+        b->next_connect_s = now_s() + b->backoff_s;
         close(b->fd);
     }
     b->fd = -1;
@@ -526,6 +545,11 @@ static int lola_read(bridge *b)
             b->st.unknown_keys += s.unknown_keys;
             if (ok) {
                 bk_lola_stream_accept(&b->in);
+                ++b->frames_this_conn;
+                if (b->busy_closes > 0)
+                    bk_log(BK_LOG_INFO, "LoLA sends frames again after %d refused connections", b->busy_closes);
+                b->busy_closes = 0;
+                b->backoff_s = 0;
                 if (nvalid > 0)
                     ++b->frames_skipped;
                 newest = s;
@@ -828,19 +852,32 @@ int main(int argc, char **argv)
     h.on_command = on_command;
     h.on_status = on_status;
     char err[256] = "";
-    b.bus = bk_bus_open(&b.opt.bus, &h, err, sizeof err);
-    if (!b.bus) {
-        bk_log(BK_LOG_ERROR, "cannot open the firmware bus: %s", err);
-        return 1;
-    }
-    if (b.opt.bus.transport == BK_BUS_LCM) {
-        b.lcm = lcm_create(b.opt.bus.lcm_url);
-        if (!b.lcm) {
-            bk_log(BK_LOG_ERROR, "cannot open LCM for %s", STATUS_CHANNEL);
-            bk_bus_close(b.bus);
-            return 1;
+    /* The bus may not be there yet (LCM needs a multicast route; on the robot a system unit
+     * adds it: docs/robot.md "The bus on the robot"): say so and retry, do not exit into a
+     * restart loop. --max-seconds still ends the wait. */
+    const double t_open = now_s();
+    for (int tries = 1; !g_stop; ++tries) {
+        b.bus = bk_bus_open(&b.opt.bus, &h, err, sizeof err);
+        if (b.bus && b.opt.bus.transport == BK_BUS_LCM) {
+            b.lcm = lcm_create(b.opt.bus.lcm_url);
+            if (!b.lcm) {
+                snprintf(err, sizeof err, "LCM for %s", STATUS_CHANNEL);
+                bk_bus_close(b.bus);
+                b.bus = NULL;
+            }
         }
+        if (b.bus)
+            break;
+        if (tries == 1 || tries % 30 == 0)
+            bk_log(BK_LOG_ERROR, "cannot open the firmware bus (%s): is the multicast route there (ip route show "
+                   "239.255.76.67; docs/robot.md \"The bus on the robot\")? retrying every 2 s", err);
+        if (b.opt.max_seconds > 0 && now_s() - t_open > b.opt.max_seconds)
+            return 1;
+        struct timespec ts = {2, 0};
+        nanosleep(&ts, NULL);
     }
+    if (!b.bus)
+        return 0; /* stopped by a signal while waiting */
     if (b.opt.trace) {
         b.trace = fopen(b.opt.trace, "w");
         if (!b.trace) {
@@ -873,6 +910,12 @@ int main(int argc, char **argv)
             break;
         if (b.opt.max_cycles > 0 && b.cycles >= b.opt.max_cycles)
             break;
+        if (b.fd < 0 && now_s() < b.next_connect_s) {
+            drain_bus(&b);
+            struct timespec ts = {0, 20 * 1000 * 1000};
+            nanosleep(&ts, NULL);
+            continue;
+        }
         if (b.fd < 0) {
             b.fd = lola_connect(&b);
             if (b.fd < 0) {
@@ -887,6 +930,7 @@ int main(int argc, char **argv)
             }
             b.st.connects++;
             b.stalled = 0;
+            b.frames_this_conn = 0;
             clock_gettime(CLOCK_MONOTONIC, &b.last_packet);
             bk_log(BK_LOG_INFO, "connected to LoLA at %s (connection %d)", b.opt.socket_path, b.st.connects);
         }

@@ -8,11 +8,14 @@ bezkickd, the real programs in a private network namespace.
                                            rejected, nothing silent
     tests/lola/lola_sil_check.py silence   real time, three cases: bezkickd killed while the
                                            robot is on one leg (1 s into the kick), killed while
-                                           it stands, and the bus lost (multicast route removed)
+                                           it stands (2 s after the start), and the bus lost (multicast route removed)
                                            1 s into the kick; the bridge holds the pose for the
                                            documented time, sits down at 0.5 rad/s, only then
                                            lowers the stiffness; the robot ends in a crouch, torso
                                            tilt under 30 deg, not fallen
+    tests/lola/lola_sil_check.py busy      a second nao_sim on a --lola-socket path another one
+                                           serves: a clear error, non-zero exit, the first
+                                           undisturbed
 
 Exit 0 when every assertion holds, 1 with one line per failure, 2 when it could not run.
 Files: build/lola/check/.
@@ -21,6 +24,7 @@ Files: build/lola/check/.
 import csv
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -122,8 +126,8 @@ SILENCE_CASES = {
     # bezkickd killed 1 s into the kick: the robot is on its left leg (kick phases 0.6 s shift,
     # 0.4 s lift, 0.4 s strike out ...).
     "one_leg": {"scenario": "kick", "after": "-> running", "delay": 1.0, "how": "kill"},
-    # bezkickd killed while the robot stands on both feet (no kick).
-    "standing": {"scenario": "stand", "after": "firmware answering", "delay": 1.5, "how": "kill"},
+    # bezkickd killed while the robot stands on both feet (no kick), 2 s after the start.
+    "standing": {"scenario": "stand", "after": "connected to LoLA", "delay": 2.0, "how": "kill"},
     # The bus breaks 1 s into the kick: the multicast route is removed inside the namespace,
     # bezkickd keeps running but hears nothing.
     "bus_lost": {"scenario": "kick", "after": "-> running", "delay": 1.0, "how": "route"},
@@ -311,6 +315,49 @@ def check_silence():
     return fails
 
 
+def busy_inner():
+    """Inside the namespace: a second nao_sim on a served --lola-socket path must refuse it."""
+    d = tempfile.mkdtemp(prefix="bk-lola-")
+    sock = os.path.join(d, "robocup")
+    first = subprocess.Popen([os.path.join(BIN, "nao_sim"), "--scenario", "stand", "--realtime", "--transport",
+                              "lola", "--lola-socket", sock, "--duration", "4", "--json", os.devnull],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        for _ in range(200):
+            if os.path.exists(sock):
+                break
+            time.sleep(0.01)
+        p = subprocess.run([os.path.join(BIN, "nao_sim"), "--scenario", "stand", "--realtime", "--transport", "lola",
+                            "--lola-socket", sock, "--duration", "1", "--json", os.devnull],
+                           capture_output=True, text=True, timeout=30)
+        alive = first.poll() is None
+        return {"rc": p.returncode, "stderr": p.stderr.strip(), "first_alive": alive,
+                "socket_kept": os.path.exists(sock)}
+    finally:
+        first.kill()
+        first.wait()
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def check_busy():
+    p = subprocess.run([os.path.join(ROOT, "tools", "netns-run.sh"), "/usr/bin/python3",
+                        os.path.abspath(__file__), "--busy-inner"], capture_output=True, text=True, timeout=60)
+    try:
+        r = json.loads(p.stdout.strip().splitlines()[-1])
+    except (ValueError, IndexError):
+        return ["busy: no result: " + p.stdout + p.stderr]
+    fails = []
+    if r["rc"] == 0:
+        fails.append("busy: a second nao_sim on a served socket exited 0")
+    if "busy" not in r["stderr"]:
+        fails.append("busy: no clear message (%r)" % r["stderr"])
+    if not r["first_alive"] or not r["socket_kept"]:
+        fails.append("busy: the second nao_sim disturbed the first (alive %s, socket %s)" % (r["first_alive"],
+                                                                                        r["socket_kept"]))
+    print("lola-sil: busy --lola-socket: second nao_sim exit %d: %s" % (r["rc"], r["stderr"]))
+    return fails
+
+
 def robot_step_ratio(trace, lim):
     """Largest per-frame change of the commands nao_sim acted on / the bridge's step limit."""
     with open(trace) as f:
@@ -321,10 +368,13 @@ def robot_step_ratio(trace, lim):
 
 
 def main(argv):
+    if len(argv) == 2 and argv[1] == "--busy-inner":
+        print(json.dumps(busy_inner()))
+        return 0
     if len(argv) >= 4 and argv[1] == "--silence-inner":
         print(json.dumps(silence_inner(argv[2], argv[3])))
         return 0
-    if len(argv) != 2 or argv[1] not in ("kick", "silence"):
+    if len(argv) != 2 or argv[1] not in ("kick", "silence", "busy"):
         print(__doc__)
         return 2
     sil_run.install_signal_handlers()
@@ -333,6 +383,8 @@ def main(argv):
     try:
         if argv[1] == "kick":
             fails = check_kick()
+        elif argv[1] == "busy":
+            fails = check_busy()
         else:
             fails = check_silence()
     except sil_run.SilError as e:

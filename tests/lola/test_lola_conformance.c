@@ -1477,6 +1477,37 @@ static void test_calibration(void **state)
     rmdir(dir);
 }
 
+/* A busy LoLA (it accepts a second client and closes it at once): the bridge backs off
+ * (0.1, 0.2, 0.4 ... 5 s) and says why, instead of reconnecting in a tight loop (the old bridge:
+ * 1,520 connects in 5 s). */
+static void test_busy_lola(void **state)
+{
+    (void)state;
+    peer p;
+    peer_start(&p, NULL); /* accepts the first connection */
+    close(p.fd);
+    p.fd = -1;
+    int accepts = 1;
+    const double t0 = mono_s();
+    while (mono_s() - t0 < 4.0) {
+        pump(&p, 0);
+        struct pollfd q = {p.lfd, POLLIN, 0};
+        if (poll(&q, 1, 10) > 0) {
+            const int fd = accept(p.lfd, NULL, NULL);
+            if (fd >= 0) {
+                ++accepts;
+                close(fd);
+            }
+        }
+    }
+    fprintf(stderr, "busy LoLA: %d connections in 4 s\n", accepts);
+    /* 0 + 0.1 + 0.2 + 0.4 + 0.8 + 1.6 = 3.1 s: 6 tries, plus scheduling slack. */
+    assert_true(accepts >= 4 && accepts <= 8);
+    cJSON *j = peer_stop(&p);
+    assert_true(log_has(&p, "another LoLA client probably holds it"));
+    cleanup(&p, j);
+}
+
 /* Command-line errors: exit 2 with a message. */
 static void test_usage(void **state)
 {
@@ -1530,6 +1561,7 @@ int main(void)
         cmocka_unit_test_teardown(test_malformed_first_packet, teardown),
         cmocka_unit_test_teardown(test_truncated_packet, teardown),
         cmocka_unit_test_teardown(test_calibration, teardown),
+        cmocka_unit_test_teardown(test_busy_lola, teardown),
         cmocka_unit_test_teardown(test_usage, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
