@@ -18,6 +18,22 @@ LOLA_INC := -I$(LOLA_DIR) -I$(LOLA_GEN_DIR) $(BUS_INC) -I$(RT_DIR) -I$(ENGINE_DI
 LOLA_MSGPACK_host := -lmsgpackc
 LOLA_MSGPACK_asan := -lmsgpackc
 LOLA_MSGPACK_nao-v6 := -l:libmsgpackc.a
+# The bus each variant's bridge links: both transports on the host and in tests; LCM only on
+# the V6 (firmware/lola/nodds: no libddsc, libstdc++ or iceoryx in the bridge's process).
+LOLA_BUS_LIB_host = $(BUILD)/host/libbezkick_bus.a
+LOLA_BUS_LIB_asan = $(BUILD)/asan/libbezkick_bus.a
+LOLA_BUS_LIB_nao-v6 = $(BUILD)/nao-v6/libbezkick_bus_lcm.a
+LOLA_BUS_LIBS_host = $(BUS_LIBS)
+LOLA_BUS_LIBS_asan = $(BUS_LIBS)
+LOLA_BUS_LIBS_nao-v6 = -llcm -lpthread
+$(BUILD)/nao-v6/bus/bk_bus_no_dds.o: $(LOLA_DIR)/nodds/bk_bus_no_dds.c $(BUS_HDR) | $(BUS_GEN)
+	@mkdir -p $(@D)
+	$(CC) $(BUS_WARN) $(CFLAGS_nao-v6) $(BUS_INC) -c $< -o $@
+$(BUILD)/nao-v6/libbezkick_bus_lcm.a: $(patsubst $(BUS_DIR)/%.c,$(BUILD)/nao-v6/bus/%.o,$(filter-out $(BUS_DIR)/bk_bus_dds.c,$(BUS_SRC))) \
+	  $(patsubst $(GEN)/%.c,$(BUILD)/nao-v6/bus/gen/%.o,$(LCM_GEN_C) $(BUS_GEN_DIR)/bk_bus_fields.c) \
+	  $(BUILD)/nao-v6/bus/bk_bus_no_dds.o
+	@rm -f $@
+	$(AR) rcs $@ $^
 
 $(LOLA_GEN_STAMP): $(LOLA_DIR)/lola_status_t.lcm | $(DEPS_STAMP)
 	@mkdir -p $(@D)
@@ -36,9 +52,9 @@ $(BUILD)/$(1)/libbezkick_lola.a: $(patsubst $(LOLA_DIR)/%.c,$(BUILD)/$(1)/lola/%
 	@rm -f $$@
 	$$(AR) rcs $$@ $$^
 $(BUILD)/$(1)/bin/bezkick-lola: $(BUILD)/$(1)/lola/bezkick_lola.o $(BUILD)/$(1)/libbezkick_lola.a \
-	  $(BUILD)/$(1)/libbezkick_runtime.a $(BUILD)/$(1)/libbezkick.a $(BUILD)/$(1)/libbezkick_bus.a
+	  $(BUILD)/$(1)/libbezkick_runtime.a $(BUILD)/$(1)/libbezkick.a $$(LOLA_BUS_LIB_$(1))
 	@mkdir -p $$(@D)
-	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(LOLA_MSGPACK_$(1)) $$(BUS_LIBS) -lm -o $$@
+	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(LOLA_MSGPACK_$(1)) $$(LOLA_BUS_LIBS_$(1)) -lm -o $$@
 endef
 $(foreach v,host asan nao-v6,$(eval $(call lola_rules,$(v))))
 

@@ -868,6 +868,10 @@ int main(int argc, char **argv)
         }
         if (b.bus)
             break;
+        if (b.opt.bus.transport != BK_BUS_LCM) { /* DDS needs no route: its failure is final */
+            bk_log(BK_LOG_ERROR, "cannot open the firmware bus: %s", err);
+            return 1;
+        }
         if (tries == 1 || tries % 30 == 0)
             bk_log(BK_LOG_ERROR, "cannot open the firmware bus (%s): is the multicast route there (ip route show "
                    "239.255.76.67; docs/robot.md \"The bus on the robot\")? retrying every 2 s", err);

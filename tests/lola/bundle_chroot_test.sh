@@ -40,6 +40,12 @@ for p in bezkickd bezkick-lola bezkick-kick; do
     [ $rc -eq 0 ] && [[ "$h" == *usage* ]] || fail "$p --help in the chroot: exit $rc: ${h:0:200}"
     echo "bundle-chroot: $p runs in the chroot: $v"
 done
+# The V6 bridge is LCM only: what its loader maps in the chroot holds no DDS and no C++.
+loaded=$(chroot "$R" "$P/lib/ld-linux-x86-64.so.2" --list "$P/bin/bezkick-lola" 2>&1)
+case "$loaded" in *libddsc*|*libstdc++*|*iceoryx*) fail "bezkick-lola loads DDS / libstdc++: $loaded" ;; esac
+echo "bundle-chroot: bezkick-lola loads $(echo "$loaded" | awk '{print $1}' | xargs -n1 basename | tr '\n' ' ')"
+dds=$(timeout 10 chroot "$R" "$P/bin/bezkick-lola" --transport dds --cycles 1 2>&1); rc=$?
+[ $rc -ne 0 ] && [[ "$dds" == *"no DDS"* ]] || fail "bezkick-lola --transport dds in the bundle: exit $rc: $dds"
 # LoLA SIL through the chrooted programs.
 chroot "$R" "$P/bin/bezkickd" --motions "$P/motions" >"$work/bezkickd.log" 2>&1 &
 pids+=($!)
