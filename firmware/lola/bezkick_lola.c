@@ -336,8 +336,9 @@ static void update_health(bridge *b, const bk_lola_sensors *s)
 {
     bezkick_lola_status_t *st = &b->st;
     if (s->present & (1u << BK_LOLA_S_BATTERY)) {
-        /* LoLA's order is charge, status, current, temperature (NaoTH LolaData.h: the order in
-         * Aldebaran's documentation is wrong). */
+        /* LoLA's order is charge, status, current, "temperature" (NaoTH LolaData.h: the order in
+         * Aldebaran's documentation is wrong); that last one reads about 3.0 whatever the battery
+         * does (NaoTH BatteryData.h), so it is passed on raw, not as degC. */
         st->battery_charge = s->battery[0];
         st->battery_status = (int32_t)s->battery[1];
         st->battery_current = s->battery[2];

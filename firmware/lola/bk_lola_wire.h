@@ -21,7 +21,7 @@ enum bk_lola_sensor_key {
     BK_LOLA_S_ROBOT_CONFIG = 0, /* 4 strings: body id, body version, head id, head version */
     BK_LOLA_S_ACCELEROMETER,    /* 3, m/s^2, LoLA's sign (see bk_lola_to_frame) */
     BK_LOLA_S_ANGLES,           /* 2, rad: torso roll, pitch */
-    BK_LOLA_S_BATTERY,          /* 4: charge 0..1, status bits, current A, temperature degC */
+    BK_LOLA_S_BATTERY,          /* 4: charge 0..1, status bits, current A, Battery[3] (raw: ~3.0) */
     BK_LOLA_S_CURRENT,          /* 25, A */
     BK_LOLA_S_FSR,              /* 8, kg: L FL FR RL RR, R FL FR RL RR */
     BK_LOLA_S_GYROSCOPE,        /* 3, rad/s about torso x, y, z */
