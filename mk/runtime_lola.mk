@@ -35,7 +35,7 @@ $(BUILD)/nao-v6/libbezkick_bus_lcm.a: $(patsubst $(BUS_DIR)/%.c,$(BUILD)/nao-v6/
 	@rm -f $@
 	$(AR) rcs $@ $^
 
-$(LOLA_GEN_STAMP): $(LOLA_DIR)/lola_status_t.lcm | $(DEPS_STAMP)
+$(LOLA_GEN_STAMP): lcmtypes/lola_status_t.lcm | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	lcm-gen -c --c-cpath $(@D) --c-hpath $(@D) $<
 	@touch $@

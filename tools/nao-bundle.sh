@@ -12,7 +12,9 @@
 set -euo pipefail
 case "${1:-}" in
 "") echo "usage: $0 OUT_DIR [PREFIX]" >&2; exit 2 ;;
---help|-h) echo "usage: $0 OUT_DIR [PREFIX]"; sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+--help|-h) echo "usage: $0 OUT_DIR [PREFIX]"; sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+    echo "  --help, --version: this text, the version. exit codes: 0 bundle written, 1 a V6 build or patchelf missing (make nao; tools/install-deps.sh), or the glibc check failed, 2 usage"
+    exit 0 ;;
 --version) echo "nao-bundle.sh 2.0"; exit 0 ;;
 -*) echo "nao-bundle.sh: unknown option '$1' (--help)" >&2; exit 2 ;;
 esac
