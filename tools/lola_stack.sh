@@ -26,7 +26,9 @@ fi
 # shellcheck disable=SC2086
 "$fw" --motions "$root/motions" ${BEZKICKD_ARGS:-} &
 fw_pid=$!
-"$br" --lola-socket "$sock" --answer-wait-ms 1000 --wait-firmware 10 "${extra[@]}" "$@" &
+# Lockstep runs faster than real time: the bridge's limits count per LoLA frame there
+# (--wall-clock-limits off); options after SOCKET override.
+"$br" --lola-socket "$sock" --answer-wait-ms 1000 --wait-firmware 10 --wall-clock-limits off "${extra[@]}" "$@" &
 br_pid=$!
 stop() { kill -TERM "$br_pid" "$fw_pid" 2>/dev/null; wait "$br_pid" "$fw_pid" 2>/dev/null; exit 0; }
 trap stop TERM INT HUP

@@ -62,6 +62,7 @@ typedef struct {
     double max_seconds;
     const char *stats_json, *trace;
     const char *robot_dir; /* per-robot calibration files, BODY_ID.conf */
+    int wall_clock_limits; /* limits per wall-clock time as well as per frame (default on) */
     bk_lola_output_cfg out;
 } options;
 
@@ -88,6 +89,8 @@ typedef struct {
     int stalled, health, imu_stuck, hot_logged, exiting, bus_down;
     int64_t last_fault_cycle;
     int64_t publish_errors; /* sensor frames the bus would not take */
+    double last_answer_s;   /* wall clock of the last answer to LoLA (0: none yet) */
+    int64_t wall_limited;   /* answers whose limits the wall-clock guard shrank */
     bk_lola_calib calib;    /* this robot's (bk_lola_calib.h); default until RobotConfig is read */
     char calib_body[32];    /* the body id it was looked up for, "" not yet */
     /* Reconnecting: a LoLA that accepts and closes before sending a frame is busy (another
@@ -465,7 +468,18 @@ static int handle_frame(bridge *b, const bk_lola_sensors *sp, int ncycles)
 
     float pos[BK_LOLA_NUM_JOINTS], stiff[BK_LOLA_NUM_JOINTS];
     const int prev_state = b->out.state;
-    if (bk_lola_output_step(&b->out, s.position, s.stiffness, ncycles, pos, stiff) != 0) {
+    /* Wall-clock guard: an answer may move at most (wall time since the last answer) / 12 ms
+     * of a cycle's limits, so frames that come faster than LoLA's cycle (a late burst) cannot
+     * make the joints or the stiffness faster than their limits per second. Off for lockstep
+     * SIL, where frames come faster than real time on purpose (--wall-clock-limits off). */
+    double scale = 1.0;
+    const double t_answer = now_s();
+    if (b->opt.wall_clock_limits && b->last_answer_s > 0)
+        scale = fmin(1.0, (t_answer - b->last_answer_s) / (1e-6 * BK_LOLA_CYCLE_US));
+    b->last_answer_s = t_answer;
+    if (scale < 1.0)
+        ++b->wall_limited;
+    if (bk_lola_output_step(&b->out, s.position, s.stiffness, ncycles, scale, pos, stiff) != 0) {
         ++b->cycles; /* cannot happen: a valid frame always carries the pose */
         return 0;
     }
@@ -621,6 +635,9 @@ static void usage(FILE *f)
             "  --stiffness-floor S     lowering ends here (default 0)\n"
             "  --max-stiffness S       never send more stiffness than S, 0..1 (default 1; first trials\n"
             "                          on a robot held in the air: e.g. 0.3)\n"
+            "  --wall-clock-limits on|off  also hold every step limit per wall-clock time: an answer\n"
+            "                          moves at most (time since the last answer / 12 ms) of a cycle's\n"
+            "                          limits (default on; lockstep SIL, faster than real time: off)\n"
             "  --robot-dir DIR         per-robot calibration files DIR/BODY_ID.conf, picked by the body\n"
             "                          id in LoLA's RobotConfig (default /home/nao/bezkick/robots)\n"
             "  --hot-temp C            warn when a joint reaches C degC (default 70)\n"
@@ -648,6 +665,7 @@ static int parse_args(int argc, char **argv, options *o)
     memset(o, 0, sizeof *o);
     o->socket_path = "/tmp/robocup";
     o->robot_dir = "/home/nao/bezkick/robots";
+    o->wall_clock_limits = 1;
     o->bus.transport = BK_BUS_LCM;
     o->firmware_hz = 50;
     o->answer_wait_ms = 4;
@@ -765,6 +783,15 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (strcmp(a, "--max-stiffness") == 0) {
             NUM(0, 1);
             o->out.stiffness_max = d;
+        } else if (strcmp(a, "--wall-clock-limits") == 0) {
+            if (strcmp(v, "on") == 0)
+                o->wall_clock_limits = 1;
+            else if (strcmp(v, "off") == 0)
+                o->wall_clock_limits = 0;
+            else {
+                fprintf(stderr, "bezkick-lola: --wall-clock-limits wants on or off, got '%s'\n", v);
+                return -1;
+            }
         } else if (strcmp(a, "--robot-dir") == 0) {
             o->robot_dir = v;
         } else if (strcmp(a, "--hot-temp") == 0) {
@@ -812,14 +839,14 @@ static int write_stats(const bridge *b)
             "  \"max_position_step_rad\": %.6f,\n  \"max_step_ratio\": %.6f,\n"
             "  \"max_stiffness_step\": %.6f,\n  \"between\": \"%s\",\n  \"firmware_rate_hz\": %.3f,\n"
             "  \"dropped_bytes\": %llu,\n  \"rejected_maps\": %lld,\n  \"frames_skipped\": %lld,\n"
-            "  \"publish_errors\": %lld\n}\n",
+            "  \"publish_errors\": %lld,\n  \"wall_limited\": %lld\n}\n",
             (long long)b->cycles, bk_lola_output_state_name(b->out.state), st->frames_published,
             st->commands_received, st->malformed_packets, st->parse_errors, st->unknown_keys, st->connects,
             st->stalls, (long long)b->out.silences, st->imu_stuck, st->hot_warnings, (long long)b->out.limited_steps,
             b->out.max_step, b->out.max_step_ratio, b->out.max_stiff_step,
             b->opt.out.between == BK_LOLA_INTERPOLATE ? "interpolate" : "hold", b->opt.firmware_hz,
             (unsigned long long)b->in.dropped_bytes, (long long)b->rejected_maps, (long long)b->frames_skipped,
-            (long long)b->publish_errors);
+            (long long)b->publish_errors, (long long)b->wall_limited);
     return fclose(f) == 0 ? 0 : -1;
 }
 

@@ -130,11 +130,13 @@ static void crouch_begin(bk_lola_output *o, int phase)
 }
 
 int bk_lola_output_step(bk_lola_output *o, const float *measured_pos, const float *measured_stiff,
-                        int cycles, float pos[BK_LOLA_OUT_JOINTS], float stiff[BK_LOLA_OUT_JOINTS])
+                        int cycles, double scale, float pos[BK_LOLA_OUT_JOINTS], float stiff[BK_LOLA_OUT_JOINTS])
 {
     const bk_lola_output_cfg *c = &o->cfg;
     if (cycles < 1)
         cycles = 1;
+    if (!(scale > 0.0) || scale > 1.0)
+        scale = 1.0; /* NaN or out of range: one full cycle */
     if (!o->started) {
         if (!measured_pos || !measured_stiff)
             return -1; /* the robot's pose is unknown: send nothing */
@@ -216,9 +218,9 @@ int bk_lola_output_step(bk_lola_output *o, const float *measured_pos, const floa
     }
     /* HOLD and WAITING keep the last output. */
 
-    const float dstiff = (float)(c->stiffness_rate * c->cycle_s);
+    const float dstiff = (float)(c->stiffness_rate * c->cycle_s * scale);
     for (int j = 0; j < BK_LOLA_OUT_JOINTS; ++j) {
-        const float lim = (float)(c->joint_max_speed[j] * c->cycle_s * c->speed_scale);
+        const float lim = (float)(c->joint_max_speed[j] * c->cycle_s * c->speed_scale * scale);
         float t = clampf(isfinite(tgt_pos[j]) ? tgt_pos[j] : o->out_pos[j], c->joint_min[j], c->joint_max[j]);
         float d = t - o->out_pos[j];
         /* Counted when the cut is real, not float rounding at the limit. */

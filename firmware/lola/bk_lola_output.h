@@ -95,11 +95,13 @@ void bk_lola_output_restart(bk_lola_output *o);
 void bk_lola_output_command(bk_lola_output *o, const float pos[BK_LOLA_OUT_JOINTS],
                             const float stiff[BK_LOLA_OUT_JOINTS]);
 /* One answer to LoLA covering `cycles` LoLA cycles (>= 1: the valid frames since the last
- * answer). measured_* are the newest frame's joints (NULL: none). Writes the positions and
+ * answer). scale in (0, 1] shrinks this answer's step limits (position and stiffness): the
+ * bridge's wall-clock guard gives the wall time since the last answer / 12 ms, so frames that
+ * arrive faster than LoLA's cycle cannot speed anything up; 1 is one full cycle. measured_* are the newest frame's joints (NULL: none). Writes the positions and
  * stiffness to send and returns 0; returns -1 and writes nothing while no measured pose was
  * ever given (nothing may be sent before the robot's pose is known). */
 int bk_lola_output_step(bk_lola_output *o, const float *measured_pos, const float *measured_stiff,
-                        int cycles, float pos[BK_LOLA_OUT_JOINTS], float stiff[BK_LOLA_OUT_JOINTS]);
+                        int cycles, double scale, float pos[BK_LOLA_OUT_JOINTS], float stiff[BK_LOLA_OUT_JOINTS]);
 /* Stop following the firmware and lower the stiffness to 0 from the next cycle on, positions
  * frozen (the bridge's exit). */
 void bk_lola_output_lower_now(bk_lola_output *o);

@@ -271,7 +271,7 @@ def check_silence_case(case):
         fails.append("stiffness changed by %.4f before the crouch was reached" % stiff_change_before_lower)
     if crouch_speed > 0.5 + 1e-3:
         fails.append("the crouch moved a joint at %.3f rad/s (documented 0.5)" % crouch_speed)
-    if max(st_steps) > STIFFNESS_STEP + 1e-6:
+    if max(st_steps) > STIFFNESS_STEP + 2e-5:  # the trace prints stiffness with 5 digits
         fails.append("a stiffness step of %.4f per cycle (limit %.4f)" % (max(st_steps), STIFFNESS_STEP))
     if st_rise_after > 1e-6:
         fails.append("stiffness rose by %.4f after the loss" % st_rise_after)

@@ -356,6 +356,10 @@ static void peer_start(peer *p, ...)
     argv[n++] = p->trace;
     argv[n++] = "--answer-wait-ms";
     argv[n++] = "1000";
+    /* The peer answers at once, faster than LoLA's 12 ms: lockstep, so the limits count per
+     * frame; the real-time tests turn the wall-clock guard back on. */
+    argv[n++] = "--wall-clock-limits";
+    argv[n++] = "off";
     va_list ap;
     va_start(ap, p);
     const char *x;
@@ -1240,7 +1244,7 @@ static void test_garbled_realtime(void **state)
     static answer a[MAX_ANSWERS];
     int n = 0;
     peer p;
-    peer_start(&p, "--answer-wait-ms", "4", NULL);
+    peer_start(&p, "--answer-wait-ms", "4", "--wall-clock-limits", "on", NULL);
     sensors s;
     command c;
     int valid = 0, k = 0;
