@@ -60,8 +60,10 @@ const char kUsage[] =
     "  --pendulum-wait S        one-leg stand time before the release (default 3)\n"
     "  --fault SPEC             inject a fault, repeatable: SENSOR:MODE[:VALUE][:p=PROB]@T0[-T1]\n"
     "                           SENSOR gyro|accel|angle|fsr|joint:NAME|sensors|commands; MODE\n"
-    "                           off|stuck|garbage[:R]|offset:V|jump:V|delay:S (sensors),\n"
-    "                           loss|delay:N|dup (packets); T in s, m prefix: after the request\n"
+    "                           off|zero|stuck|garbage[:R]|offset:V|jump:V|delay:S (sensors),\n"
+    "                           loss|delay:N|dup (packets), reorder (sensors packet); a lost\n"
+    "                           frame still takes its 20 ms in --realtime; T in s, m prefix:\n"
+    "                           after the request\n"
     "                           (docs/sim.md \"Fault injection\")\n"
     "  --pendulum-mass KG       bob mass (default 0.5, the paper's; (0, 5])\n"
     "  --pendulum-rope M        rope length, pivot to bob centre (default 0.45, the paper's;\n"
@@ -84,8 +86,12 @@ const char kUsage[] =
     "  --model FILE             scene (default sim_host/models/scene.xml)\n"
     "  --version                print the version\n"
     "  --help                   this text\n"
-    "exit codes: 0 every trial ran (fell or not: see --json), 1 a trial could not run\n"
-    "            (firmware silent, bus or model error), 2 usage\n";
+    "exit codes: 0 every trial ran and its request was taken, 1 a trial stopped with an error,\n"
+    "  2 bad command line / model, 3 a request refused or never answered (the outcome's\n"
+    "  request_error says why; the other trials still run), 4 no firmware heard at all\n";
+
+// Exit codes beyond 0 / 1 / 2 (docs/sim.md "Exit status").
+constexpr int kExitRefused = 3, kExitNoFirmware = 4;
 
 bool parse_double(const char *s, double *v)
 {
@@ -412,6 +418,11 @@ int main(int argc, char **argv)
         Outcome o;
         fault_link.reset();
         const bool ok = run_scenario(*world, *active, sc, trace, &o);
+        // Exit codes (--help): 1 error, 3 request refused / unanswered, 4 no firmware heard.
+        if (!ok)
+            o.exit_code = o.firmware_instances == 0 ? kExitNoFirmware : 1;
+        else if (o.request_state == "refused" || o.request_state == "unanswered")
+            o.exit_code = kExitRefused;
         if (trace)
             std::fclose(trace);
         if (t > 0)
@@ -419,15 +430,20 @@ int main(int argc, char **argv)
         json += outcome_json(o);
         std::fprintf(stderr, "nao_sim: trial %lld: %s fell=%s max_tilt=%.2f deg", t, o.scenario.c_str(),
                      o.fell ? "yes" : "no", o.max_torso_tilt_deg);
-        if (o.has_ball)
+        if (o.has_ball && (o.request_state == "done" || o.request_state == "running" ||
+                           o.request_state == "aborted"))
             std::fprintf(stderr, " ball %.3f m at %.2f deg", o.ball_distance_m, o.ball_direction_deg);
+        else if (!o.request_state.empty())
+            std::fprintf(stderr, " request %s", o.request_state.c_str());
         std::fprintf(stderr, " frames=%lld rtf=%.1f%s%s\n", static_cast<long long>(o.frames),
                      o.wall_seconds > 0 ? o.sim_seconds / o.wall_seconds : 0.0,
                      ok ? "" : " error: ", ok ? "" : o.error.c_str());
         if (!ok) {
-            rc = 1;
+            rc = o.exit_code;
             break;
         }
+        if (o.exit_code != 0 && rc == 0)
+            rc = o.exit_code;  // the other trials still run: each is an outcome
     }
     if (trials > 1)
         json += "]\n";

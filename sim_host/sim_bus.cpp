@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <thread>
 
 #include "bk_bus.h"
@@ -48,6 +49,8 @@ void cb_status(void *ctx, const bezkick_engine_status_t *m)
     }
     s.motion = fixed_string(m->motion, sizeof m->motion);
     s.last_error = fixed_string(m->last_error, sizeof m->last_error);
+    s.reason = fixed_string(m->reason, sizeof m->reason);
+    s.reason_code = m->reason_code;
     s.instance_id = m->instance_id;
     s.accepted_id = m->request_id;
     s.request_state = m->request_state;
@@ -136,8 +139,18 @@ bool BusLink::publish(const SensorFrame &s, std::string *err)
 {
     bezkick_sensor_frame_t m;
     std::memset(&m, 0, sizeof m);
+    if (s.sequence == 0 && last_pub_seq_ != 0) {
+        std::random_device rd;
+        const uint64_t v = (static_cast<uint64_t>(rd()) << 32) ^ rd() ^
+            static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+        session_ = static_cast<int64_t>(v & 0x7fffffffffffffffull);
+        if (session_ == 0)
+            session_ = 1;
+    }
+    last_pub_seq_ = s.sequence;
     m.timestamp_us = s.timestamp_us;
     m.sequence = s.sequence;
+    m.robot_session = session_;
     for (int j = 0; j < kNumJoints; ++j) {
         m.joint_position[j] = static_cast<float>(s.joint_position[j]);
         m.joint_current[j] = static_cast<float>(s.joint_current[j]);
@@ -199,19 +212,8 @@ bool BusLink::exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, std
         *fresh = true;
         return true;
     }
-    // Real time: the tick after this frame's is the deadline for its answer.
-    const auto deadline = t0_ + std::chrono::microseconds(static_cast<int64_t>(frames_) * 20000);
-    for (;;) {
-        const auto now = clock::now();
-        if (now >= deadline)
-            break;
-        const int ms = static_cast<int>(std::ceil(std::chrono::duration<double, std::milli>(deadline - now).count()));
-        const int rc = bk_bus_wait(bus_, std::max(1, ms));
-        if (rc < 0 && errno != EINTR) {
-            *err = "bus wait failed";
-            return false;
-        }
-    }
+    if (!wait_tick(err))
+        return false;
     // A real-time run fails like lockstep does when the firmware never answers (the first
     // command is awaited as long as lockstep's first frame) or stops answering.
     const auto now = clock::now();
@@ -233,6 +235,45 @@ bool BusLink::exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, std
         *cmd = newest_;
     else
         cmd->sequence = -1;  // nothing yet: the sim keeps its rest pose
+    return true;
+}
+
+bool BusLink::wait_tick(std::string *err)
+{
+    using clock = std::chrono::steady_clock;
+    // Real time: the tick after this frame's is the deadline for its answer.
+    const auto deadline = t0_ + std::chrono::microseconds(static_cast<int64_t>(frames_) * 20000);
+    for (;;) {
+        const auto now = clock::now();
+        if (now >= deadline)
+            break;
+        const int ms = static_cast<int>(std::ceil(std::chrono::duration<double, std::milli>(deadline - now).count()));
+        const int rc = bk_bus_wait(bus_, std::max(1, ms));
+        if (rc < 0 && errno != EINTR) {
+            *err = "bus wait failed";
+            return false;
+        }
+    }
+    return true;
+}
+
+bool BusLink::skip_frame(const SensorFrame &s, JointCommand *cmd, bool *fresh, std::string *err)
+{
+    if (!c_.realtime)
+        return FirmwareLink::skip_frame(s, cmd, fresh, err);
+    // The frame's tick passes with nothing sent (issue 22: a lost frame used to cost no time,
+    // so a 200 ms blackout tripped the firmware's watchdog 0 times where the wire's trips it
+    // once); no answer can be this frame's: a missed deadline.
+    if (frames_++ == 0)
+        t0_ = std::chrono::steady_clock::now();
+    if (!wait_tick(err))
+        return false;
+    *fresh = false;
+    ++missed_;
+    if (have_cmd_)
+        *cmd = newest_;
+    else
+        cmd->sequence = -1;
     return true;
 }
 
