@@ -18,6 +18,22 @@ LOLA_INC := -I$(LOLA_DIR) -I$(LOLA_GEN_DIR) $(BUS_INC) -I$(RT_DIR) -I$(ENGINE_DI
 LOLA_MSGPACK_host := -lmsgpackc
 LOLA_MSGPACK_asan := -lmsgpackc
 LOLA_MSGPACK_nao-v6 := -l:libmsgpackc.a
+# The bus each variant's bridge links: both transports on the host and in tests; LCM only on
+# the V6 (firmware/lola/nodds: no libddsc, libstdc++ or iceoryx in the bridge's process).
+LOLA_BUS_LIB_host = $(BUILD)/host/libbezkick_bus.a
+LOLA_BUS_LIB_asan = $(BUILD)/asan/libbezkick_bus.a
+LOLA_BUS_LIB_nao-v6 = $(BUILD)/nao-v6/libbezkick_bus_lcm.a
+LOLA_BUS_LIBS_host = $(BUS_LIBS)
+LOLA_BUS_LIBS_asan = $(BUS_LIBS)
+LOLA_BUS_LIBS_nao-v6 = -llcm -lpthread
+$(BUILD)/nao-v6/bus/bk_bus_no_dds.o: $(LOLA_DIR)/nodds/bk_bus_no_dds.c $(BUS_HDR) | $(BUS_GEN)
+	@mkdir -p $(@D)
+	$(CC) $(BUS_WARN) $(CFLAGS_nao-v6) $(BUS_INC) -c $< -o $@
+$(BUILD)/nao-v6/libbezkick_bus_lcm.a: $(patsubst $(BUS_DIR)/%.c,$(BUILD)/nao-v6/bus/%.o,$(filter-out $(BUS_DIR)/bk_bus_dds.c,$(BUS_SRC))) \
+	  $(patsubst $(GEN)/%.c,$(BUILD)/nao-v6/bus/gen/%.o,$(LCM_GEN_C) $(BUS_GEN_DIR)/bk_bus_fields.c) \
+	  $(BUILD)/nao-v6/bus/bk_bus_no_dds.o
+	@rm -f $@
+	$(AR) rcs $@ $^
 
 $(LOLA_GEN_STAMP): lcmtypes/lola_status_t.lcm | $(DEPS_STAMP)
 	@mkdir -p $(@D)
@@ -36,9 +52,9 @@ $(BUILD)/$(1)/libbezkick_lola.a: $(patsubst $(LOLA_DIR)/%.c,$(BUILD)/$(1)/lola/%
 	@rm -f $$@
 	$$(AR) rcs $$@ $$^
 $(BUILD)/$(1)/bin/bezkick-lola: $(BUILD)/$(1)/lola/bezkick_lola.o $(BUILD)/$(1)/libbezkick_lola.a \
-	  $(BUILD)/$(1)/libbezkick_runtime.a $(BUILD)/$(1)/libbezkick.a $(BUILD)/$(1)/libbezkick_bus.a
+	  $(BUILD)/$(1)/libbezkick_runtime.a $(BUILD)/$(1)/libbezkick.a $$(LOLA_BUS_LIB_$(1))
 	@mkdir -p $$(@D)
-	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(LOLA_MSGPACK_$(1)) $$(BUS_LIBS) -lm -o $$@
+	$$(CC) $$^ $$(LDFLAGS_$(1)) $$(LOLA_MSGPACK_$(1)) $$(LOLA_BUS_LIBS_$(1)) -lm -o $$@
 endef
 $(foreach v,host asan nao-v6,$(eval $(call lola_rules,$(v))))
 
@@ -65,12 +81,13 @@ check-lola-conformance: $(BUILD)/asan/lola-tests/test_lola_conformance $(BUILD)/
 CHECK_TARGETS += check-lola-conformance
 .PHONY: check-lola-conformance
 
-# SIL through the bridge: a lockstep kick and pendulum, and the silence policy in real time
-# (bezkickd killed mid-kick). tests/lola/lola_sil_check.py.
+# SIL through the bridge: a lockstep kick and pendulum; the sit-down in real time (bezkickd
+# killed on one leg and standing, the bus lost); a busy --lola-socket. tests/lola/lola_sil_check.py.
 LOLA_SIL_BINS := $(BIN)/bezkickd $(BIN)/bezkick-lola $(BIN)/nao_sim
 check-lola-sil: $(LOLA_SIL_BINS) | $(DEPS_STAMP)
 	$(PYTHON) tests/lola/lola_sil_check.py kick
 	$(PYTHON) tests/lola/lola_sil_check.py silence
+	$(PYTHON) tests/lola/lola_sil_check.py busy
 CHECK_TARGETS += check-lola-sil
 
 # Bridge vs direct over seeds, and the engine at 83 Hz (not in make check: about 2 minutes).
@@ -80,7 +97,15 @@ lola-compare: $(LOLA_SIL_BINS) | $(DEPS_STAMP)
 # bezkick-lola takes part in the command-line consistency test (tests/runtime/cli_test.sh).
 check-cli: $(BIN)/bezkick-lola
 
-# Everything a V6 needs in one directory (docs/robot.md "What to copy").
-nao-bundle: $(BUILD)/nao-v6/bin/bezkickd $(BUILD)/nao-v6/bin/bezkick-lola $(BUILD)/nao-v6/bin/bezkick-kick
+# Everything a V6 needs in one directory (docs/robot.md "What to copy"): the programs, every
+# library they load with the C library and its loader (the programs name it as their ELF
+# interpreter), motions, units, robot configs.
+NAO_BUNDLE_BINS := $(BUILD)/nao-v6/bin/bezkickd $(BUILD)/nao-v6/bin/bezkick-lola $(BUILD)/nao-v6/bin/bezkick-kick
+nao-bundle: $(NAO_BUNDLE_BINS)
 	BUILD=$(BUILD) tools/nao-bundle.sh $(BUILD)/nao-v6/bundle
-.PHONY: nao-bundle
+# The bundle in a root file system that holds only it: each program runs (--version, --help),
+# then a LoLA SIL kick through the chrooted bezkickd and bezkick-lola (tests/lola/bundle_chroot_test.sh).
+check-nao-bundle: nao-bundle $(BIN)/nao_sim
+	tools/netns-run.sh tests/lola/bundle_chroot_test.sh $(BUILD)/nao-v6/bundle $(BIN)/nao_sim
+CHECK_TARGETS += check-nao-bundle
+.PHONY: nao-bundle check-nao-bundle

@@ -27,9 +27,12 @@
 #include "bezkick_lola_status_t.h"
 #include "bk_bus.h"
 #include "bk_lola_bridge.h"
+#include "bk_lola_calib.h"
 #include "bk_lola_output.h"
+#include "bk_lola_stream.h"
 #include "bk_lola_wire.h"
 #include "bk_joints.h"
+#include "bk_robot_model.h"
 #include "bk_rt_log.h"
 #include "bk_version.h"
 
@@ -38,7 +41,6 @@
 #define STATUS_CHANNEL "BEZKICK_LOLA_STATUS"
 #define STATUS_EVERY_CYCLES 10
 #define STALL_MS 100
-#define MAX_PACKET_BYTES 65536 /* LoLA's packets are 896 bytes; more unparsed is garbage */
 
 static volatile sig_atomic_t g_stop = 0;
 static void on_signal(int sig)
@@ -59,6 +61,8 @@ typedef struct {
     long long max_cycles;
     double max_seconds;
     const char *stats_json, *trace;
+    const char *robot_dir; /* per-robot calibration files, BODY_ID.conf */
+    int wall_clock_limits; /* limits per wall-clock time as well as per frame (default on) */
     bk_lola_output_cfg out;
 } options;
 
@@ -67,7 +71,7 @@ typedef struct {
     bk_bus *bus;
     lcm_t *lcm; /* lola_status_t (LCM transport only) */
     int fd;
-    msgpack_unpacker unp;
+    bk_lola_stream in; /* received bytes: LoLA's packets found in them (bk_lola_stream.h) */
     msgpack_sbuffer sb;
     bk_lola_output out;
     bk_lola_imu_check imu;
@@ -82,8 +86,20 @@ typedef struct {
     int64_t cycles;
     bk_lola_sensors last;
     int have_last;
-    int stalled, health, imu_stuck, hot_logged, exiting;
+    int stalled, health, imu_stuck, hot_logged, exiting, bus_down;
     int64_t last_fault_cycle;
+    int64_t publish_errors; /* sensor frames the bus would not take */
+    double last_answer_s;   /* wall clock of the last answer to LoLA (0: none yet) */
+    int64_t wall_limited;   /* answers whose limits the wall-clock guard shrank */
+    bk_lola_calib calib;    /* this robot's (bk_lola_calib.h); default until RobotConfig is read */
+    char calib_body[32];    /* the body id it was looked up for, "" not yet */
+    /* Reconnecting: a LoLA that accepts and closes before sending a frame is busy (another
+     * client holds it); wait backoff_s (doubling to 5 s) before the next try. */
+    int64_t frames_this_conn;
+    double backoff_s, next_connect_s;
+    int busy_closes;
+    int64_t frames_skipped; /* valid frames not answered: newer ones had arrived with them */
+    int64_t rejected_maps;  /* complete maps that were no LoLA packet (garbage, truncation) */
     struct timespec last_packet;
     bezkick_lola_status_t st;
 } bridge;
@@ -156,9 +172,19 @@ static void publish_frame(bridge *b, const bk_lola_sensors *s, int64_t t_us)
     if (b->imu_stuck)
         memset(f.gyro, 0, sizeof f.gyro); /* no gyro feedback on a frozen IMU */
     if (bk_bus_publish_sensors(b->bus, &f) != 0) {
-        bk_log(BK_LOG_WARN, "publishing sensor frame %lld failed", (long long)b->next_seq);
+        /* The bus is gone (e.g. the multicast route was removed): the firmware gets nothing, so
+         * its commands stop and the silence policy takes over; said once per outage. */
+        if (!b->bus_down)
+            bk_log(BK_LOG_ERROR, "publishing sensor frame %lld failed (%s): the firmware bus is down; "
+                   "is the multicast route there? (docs/robot.md \"The bus on the robot\")",
+                   (long long)b->next_seq, strerror(errno));
+        b->bus_down = 1;
+        ++b->publish_errors;
         return;
     }
+    if (b->bus_down)
+        bk_log(BK_LOG_INFO, "the firmware bus works again (frame %lld)", (long long)b->next_seq);
+    b->bus_down = 0;
     b->last_published_seq = b->next_seq++;
     b->st.frames_published++;
     if (!b->firmware_answering || b->opt.answer_wait_ms <= 0)
@@ -211,13 +237,26 @@ static int lola_connect(bridge *b)
 static void lola_close(bridge *b, const char *why)
 {
     if (b->fd >= 0) {
-        bk_log(BK_LOG_WARN, "LoLA connection closed: %s; reconnecting", why);
-        set_error(b, why);
+        if (b->frames_this_conn == 0) {
+            /* Closed before one frame: LoLA serves one client and drops the rest. */
+            b->backoff_s = b->backoff_s <= 0 ? 0.1 : fmin(5.0, 2.0 * b->backoff_s);
+            ++b->busy_closes;
+            if (b->busy_closes <= 3 || b->backoff_s >= 5.0 - 1e-9)
+                bk_log(BK_LOG_WARN, "LoLA closed the connection before sending a frame (%d times in a row): another LoLA "
+                       "client probably holds it (stop the team's own one: docs/robot.md \"Other LoLA clients\"); "
+                       "next try in %.1f s", b->busy_closes, b->backoff_s);
+            set_error(b, "LoLA busy: closed before the first frame");
+        } else {
+            bk_log(BK_LOG_WARN, "LoLA connection closed: %s; reconnecting", why);
+            set_error(b, why);
+            b->backoff_s = 0;
+            b->busy_closes = 0;
+        }
+        b->next_connect_s = now_s() + b->backoff_s;
         close(b->fd);
     }
     b->fd = -1;
-    msgpack_unpacker_destroy(&b->unp);
-    msgpack_unpacker_init(&b->unp, 4096);
+    bk_lola_stream_reset(&b->in);
     bk_lola_output_restart(&b->out);
     b->have_last = 0;
     memset(&b->imu, 0, sizeof b->imu);
@@ -275,7 +314,7 @@ static void publish_status(bridge *b)
     st->max_position_step = b->out.max_step;
     st->max_step_ratio = b->out.max_step_ratio;
     int32_t flags = 0;
-    if (b->out.state == BK_LOLA_OUT_HOLD || b->out.state == BK_LOLA_OUT_LOWER)
+    if (b->out.state == BK_LOLA_OUT_HOLD || b->out.state == BK_LOLA_OUT_LOWER || b->out.state == BK_LOLA_OUT_CROUCH)
         flags |= BEZKICK_LOLA_STATUS_T_FLAG_FIRMWARE_SILENT;
     if (b->stalled)
         flags |= BEZKICK_LOLA_STATUS_T_FLAG_LOLA_STALLED;
@@ -300,8 +339,9 @@ static void update_health(bridge *b, const bk_lola_sensors *s)
 {
     bezkick_lola_status_t *st = &b->st;
     if (s->present & (1u << BK_LOLA_S_BATTERY)) {
-        /* LoLA's order is charge, status, current, temperature (NaoTH LolaData.h: the order in
-         * Aldebaran's documentation is wrong). */
+        /* LoLA's order is charge, status, current, "temperature" (NaoTH LolaData.h: the order in
+         * Aldebaran's documentation is wrong); that last one reads about 3.0 whatever the battery
+         * does (NaoTH BatteryData.h), so it is passed on raw, not as degC. */
         st->battery_charge = s->battery[0];
         st->battery_status = (int32_t)s->battery[1];
         st->battery_current = s->battery[2];
@@ -332,17 +372,73 @@ static void update_health(bridge *b, const bk_lola_sensors *s)
     b->health = h;
 }
 
-/* One LoLA packet: decode, maybe publish, answer. */
-static int handle_packet(bridge *b, const msgpack_object *o)
+/* Look up the calibration of the robot whose body id LoLA reports (RobotConfig[0]): a file
+ * DIR/BODY_ID.conf. Missing or broken: said, offsets 0 (the bridge runs uncalibrated). */
+static void load_calibration(bridge *b, const char *body)
 {
-    bk_lola_sensors s;
-    char err[160];
-    const int ok = bk_lola_decode_sensors(o, &s, err, sizeof err) == 0;
-    b->st.unknown_keys += s.unknown_keys;
+    snprintf(b->calib_body, sizeof b->calib_body, "%s", body);
+    bk_lola_calib_default(&b->calib);
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.conf", b->opt.robot_dir, body);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        bk_log(BK_LOG_WARN, "no calibration for body %s (%s: %s): joint offsets 0, limits of %s", body, path,
+               strerror(errno), "nao_v6");
+        return;
+    }
+    static char text[16384];
+    const size_t n = fread(text, 1, sizeof text - 1, f);
+    const int too_long = !feof(f);
+    fclose(f);
+    text[n] = 0;
+    char err[200];
+    bk_lola_calib c;
+    if (too_long || bk_lola_calib_parse(text, &c, err, sizeof err) != 0) {
+        bk_log(BK_LOG_ERROR, "calibration %s not used: %s; joint offsets 0", path, too_long ? "longer than 16 KB" : err);
+        return;
+    }
+    if (c.robot[0]) {
+        const bk_robot_model *rm = bk_robot_model_by_name(c.robot);
+        if (!rm) {
+            bk_log(BK_LOG_ERROR, "calibration %s not used: unknown robot model '%s'; joint offsets 0", path, c.robot);
+            return;
+        }
+        for (int j = 0; j < BK_LOLA_NUM_JOINTS; ++j) {
+            b->out.cfg.joint_min[j] = (float)rm->joint_min[j];
+            b->out.cfg.joint_max[j] = (float)rm->joint_max[j];
+            b->out.cfg.joint_max_speed[j] = (float)rm->joint_max_speed[j];
+        }
+    }
+    b->calib = c;
+    int big = 0;
+    for (int j = 1; j < BK_LOLA_NUM_JOINTS; ++j)
+        if (fabsf(c.offset[j]) > fabsf(c.offset[big]))
+            big = j;
+    bk_log(BK_LOG_INFO, "calibration for body %s from %s: robot %s, %d joint offsets (largest %+.4f rad %s), %d stiffness caps",
+           body, path, c.robot[0] ? c.robot : "(not named)", c.n_offsets, c.offset[big], bk_joint_name(big), c.n_caps);
+}
+
+/* The newest valid LoLA frame, standing for `ncycles` LoLA cycles (the valid frames read since
+ * the last answer: more than 1 only when the bridge fell behind): maybe publish it, answer it
+ * once. 0, or -1 when the answer could not be written. */
+static int handle_frame(bridge *b, const bk_lola_sensors *sp, int ncycles)
+{
+    bk_lola_sensors s = *sp;
+    if (s.present & (1u << BK_LOLA_S_ROBOT_CONFIG)) {
+        if (strcmp(s.robot_config[0], b->calib_body) != 0)
+            load_calibration(b, s.robot_config[0]);
+    } else if (!b->calib_body[0]) {
+        bk_log(BK_LOG_WARN, "LoLA sends no RobotConfig: no calibration, joint offsets 0");
+        snprintf(b->calib_body, sizeof b->calib_body, "?");
+    }
+    /* Calibrated angles: what the firmware sees and the output stage works in. */
+    for (int j = 0; j < BK_LOLA_NUM_JOINTS; ++j)
+        s.position[j] -= b->calib.offset[j];
+    b->cycles += ncycles - 1; /* the robot's clock: one cycle per frame LoLA sent */
     const int64_t t_us = b->cycles * BK_LOLA_CYCLE_US;
     drain_bus(b);
     b->got_cmd_this_cycle = 0;
-    if (ok) {
+    {
         const int stuck = bk_lola_imu_check_feed(&b->imu, s.accelerometer, s.gyroscope);
         if (stuck && !b->imu_stuck) {
             b->st.imu_stuck++;
@@ -368,28 +464,41 @@ static int handle_packet(bridge *b, const msgpack_object *o)
                 b->next_frame_us = t_us + period;
             publish_frame(b, &s, stamp);
         }
-    } else {
-        b->st.malformed_packets++;
-        b->last_fault_cycle = b->cycles;
-        if (b->st.malformed_packets <= 10 || b->st.malformed_packets % 100 == 0)
-            bk_log(BK_LOG_WARN, "LoLA packet %lld %s (%d so far); holding", (long long)b->cycles, err,
-                   b->st.malformed_packets);
-        set_error(b, err);
     }
 
     float pos[BK_LOLA_NUM_JOINTS], stiff[BK_LOLA_NUM_JOINTS];
     const int prev_state = b->out.state;
-    bk_lola_output_step(&b->out, ok ? s.position : NULL, ok ? s.stiffness : NULL, pos, stiff);
+    /* Wall-clock guard: an answer may move at most (wall time since the last answer) / 12 ms
+     * of a cycle's limits, so frames that come faster than LoLA's cycle (a late burst) cannot
+     * make the joints or the stiffness faster than their limits per second. Off for lockstep
+     * SIL, where frames come faster than real time on purpose (--wall-clock-limits off). */
+    double scale = 1.0;
+    const double t_answer = now_s();
+    if (b->opt.wall_clock_limits && b->last_answer_s > 0)
+        scale = fmin(1.0, (t_answer - b->last_answer_s) / (1e-6 * BK_LOLA_CYCLE_US));
+    b->last_answer_s = t_answer;
+    if (scale < 1.0)
+        ++b->wall_limited;
+    if (bk_lola_output_step(&b->out, s.position, s.stiffness, ncycles, scale, pos, stiff) != 0) {
+        ++b->cycles; /* cannot happen: a valid frame always carries the pose */
+        return 0;
+    }
     if (b->out.state != prev_state) {
         const int lvl = b->out.state == BK_LOLA_OUT_ACTIVE ? BK_LOG_INFO : BK_LOG_WARN;
         bk_log(lvl, "output %s -> %s at cycle %lld", bk_lola_output_state_name(prev_state),
                bk_lola_output_state_name(b->out.state), (long long)b->cycles);
         if (b->out.state == BK_LOLA_OUT_HOLD)
             set_error(b, "firmware silent: holding the last pose");
+        if (b->out.state == BK_LOLA_OUT_CROUCH)
+            set_error(b, "firmware silent: sitting down");
     }
     bk_lola_command c;
     memset(&c, 0, sizeof c);
-    memcpy(c.position, pos, sizeof pos);
+    for (int j = 0; j < BK_LOLA_NUM_JOINTS; ++j) {
+        if (stiff[j] > b->calib.max_stiffness[j])
+            stiff[j] = b->calib.max_stiffness[j]; /* the robot's gain override */
+        c.position[j] = pos[j] + b->calib.offset[j]; /* back to the robot's raw angles */
+    }
     memcpy(c.stiffness, stiff, sizeof stiff);
     bk_lola_led_input li = {b->out.state, b->firmware_state == BEZKICK_ENGINE_STATUS_T_STATE_RUNNING,
                             b->last_fault_cycle > 0 && b->cycles - b->last_fault_cycle < 83, b->health,
@@ -404,64 +513,94 @@ static int handle_packet(bridge *b, const msgpack_object *o)
     return lola_send(b);
 }
 
-/* Read what is there; handle every complete map. -1: connection lost. */
+/* A complete map that is no LoLA sensor packet: counted, logged (rate-limited), never
+ * answered and never a cycle. */
+static void reject_map(bridge *b, const char *err)
+{
+    b->st.malformed_packets++;
+    b->last_fault_cycle = b->cycles > 0 ? b->cycles : 1;
+    if (b->st.malformed_packets <= 10 || b->st.malformed_packets % 100 == 0)
+        bk_log(BK_LOG_WARN, "LoLA map after cycle %lld %s (%d so far); not a frame: not answered, the clock does not move",
+               (long long)b->cycles, err, b->st.malformed_packets);
+    set_error(b, err);
+}
+
+/* Read what is there (a bounded number of reads, so a flood cannot starve the answer), find the
+ * LoLA frames in it, answer the newest once. Garbage, truncated and malformed packets are
+ * dropped without advancing the clock. -1: connection lost. */
 static int lola_read(bridge *b)
 {
-    for (;;) {
-        if (!msgpack_unpacker_reserve_buffer(&b->unp, 4096))
-            return -1;
-        ssize_t n = recv(b->fd, msgpack_unpacker_buffer(&b->unp), msgpack_unpacker_buffer_capacity(&b->unp), 0);
+    bk_lola_sensors newest, s;
+    memset(&newest, 0, sizeof newest);
+    int nvalid = 0;
+    const uint64_t dropped0 = b->in.dropped_bytes;
+    int rc = 0;
+    for (int reads = 0; reads < 64; ++reads) {
+        size_t cap;
+        char *dst = bk_lola_stream_space(&b->in, &cap);
+        ssize_t n = recv(b->fd, dst, cap, 0);
         if (n == 0) {
-            lola_close(b, "LoLA closed the socket");
-            return -1;
+            rc = -1;
+            break;
         }
         if (n < 0) {
             if (errno == EINTR)
                 continue;
-            if (errno == EAGAIN || errno == EWOULDBLOCK)
-                return 0;
-            lola_close(b, strerror(errno));
-            return -1;
+            if (errno != EAGAIN && errno != EWOULDBLOCK)
+                rc = -2;
+            break;
         }
-        msgpack_unpacker_buffer_consumed(&b->unp, (size_t)n);
+        bk_lola_stream_added(&b->in, (size_t)n);
         clock_gettime(CLOCK_MONOTONIC, &b->last_packet);
         msgpack_unpacked res;
         msgpack_unpacked_init(&res);
-        for (;;) {
-            const msgpack_unpack_return r = msgpack_unpacker_next(&b->unp, &res);
-            if (r == MSGPACK_UNPACK_SUCCESS) {
-                if (handle_packet(b, &res.data) != 0) {
-                    msgpack_unpacked_destroy(&res);
-                    lola_close(b, "cannot write to LoLA");
-                    return -1;
-                }
-                continue;
+        while (bk_lola_stream_next(&b->in, &res)) {
+            char err[160];
+            const int ok = bk_lola_decode_sensors(&res.data, &s, err, sizeof err) == 0;
+            b->st.unknown_keys += s.unknown_keys;
+            if (ok) {
+                bk_lola_stream_accept(&b->in);
+                ++b->frames_this_conn;
+                if (b->busy_closes > 0)
+                    bk_log(BK_LOG_INFO, "LoLA sends frames again after %d refused connections", b->busy_closes);
+                b->busy_closes = 0;
+                b->backoff_s = 0;
+                if (nvalid > 0)
+                    ++b->frames_skipped;
+                newest = s;
+                ++nvalid;
+            } else {
+                bk_lola_stream_reject(&b->in);
+                ++b->rejected_maps;
+                reject_map(b, err);
             }
-            if (r == MSGPACK_UNPACK_CONTINUE) {
-                if (msgpack_unpacker_message_size(&b->unp) > MAX_PACKET_BYTES) {
-                    b->st.parse_errors++;
-                    bk_log(BK_LOG_WARN, "LoLA sent %zu bytes without a complete map; discarded",
-                           msgpack_unpacker_message_size(&b->unp));
-                    msgpack_unpacker_reset(&b->unp);
-                    msgpack_unpacker_destroy(&b->unp);
-                    msgpack_unpacker_init(&b->unp, 4096);
-                }
-                break;
-            }
-            /* Not MessagePack (or out of memory): drop what is buffered and resynchronise on
-             * the next read, which starts a new packet when LoLA writes whole packets. */
-            b->st.parse_errors++;
-            b->last_fault_cycle = b->cycles > 0 ? b->cycles : 1;
-            if (b->st.parse_errors <= 10 || b->st.parse_errors % 100 == 0)
-                bk_log(BK_LOG_WARN, "LoLA stream is not MessagePack (%d so far); discarding buffered bytes",
-                       b->st.parse_errors);
-            set_error(b, "LoLA stream is not MessagePack");
-            msgpack_unpacker_destroy(&b->unp);
-            msgpack_unpacker_init(&b->unp, 4096);
-            break;
         }
         msgpack_unpacked_destroy(&res);
     }
+    const uint64_t dropped = b->in.dropped_bytes - dropped0;
+    if (dropped > 0) {
+        b->st.parse_errors++;
+        b->last_fault_cycle = b->cycles > 0 ? b->cycles : 1;
+        if (b->st.parse_errors <= 10 || b->st.parse_errors % 100 == 0)
+            bk_log(BK_LOG_WARN, "LoLA stream: %llu bytes that are not LoLA packets dropped (%d times so far); resynchronised",
+                   (unsigned long long)dropped, b->st.parse_errors);
+        set_error(b, "LoLA stream: bytes that are not LoLA packets dropped");
+    }
+    if (nvalid > 1)
+        bk_log(BK_LOG_DEBUG, "%d LoLA frames arrived together: answering the newest once", nvalid);
+    if (nvalid > 0 && handle_frame(b, &newest, nvalid) != 0) {
+        lola_close(b, "cannot write to LoLA");
+        return -1;
+    }
+    if (rc == -1) {
+        lola_close(b, "LoLA closed the socket");
+        return -1;
+    }
+    if (rc == -2) {
+        lola_close(b, strerror(errno));
+        return -1;
+    }
+    return 0;
 }
 
 /* ------------------------------------------------------------------ command line */
@@ -487,10 +626,20 @@ static void usage(FILE *f)
             "                          status (SIL: a deterministic start; default 0)\n"
             "  --silence-ms MS         no command for longer: hold the pose (default 96)\n"
             "  --hold-ms MS            then hold this long before lowering stiffness (default 504)\n"
+            "  --after-hold crouch|freeze  after the hold: sit down into a crouch at a safe speed, then\n"
+            "                          lower the stiffness (default), or lower it where the robot stands\n"
+            "  --crouch-speed RAD_S    sit-down speed of the joint that moves most (default 0.5)\n"
+            "  --crouch-stiffness S    in the crouch, lower the stiffness to S (default 0.1: at 0 the\n"
+            "                          crouch folds forward in SIL)\n"
             "  --stiffness-rate R      stiffness change per second at most, both ways (default 0.5)\n"
             "  --stiffness-floor S     lowering ends here (default 0)\n"
             "  --max-stiffness S       never send more stiffness than S, 0..1 (default 1; first trials\n"
             "                          on a robot held in the air: e.g. 0.3)\n"
+            "  --wall-clock-limits on|off  also hold every step limit per wall-clock time: an answer\n"
+            "                          moves at most (time since the last answer / 12 ms) of a cycle's\n"
+            "                          limits (default on; lockstep SIL, faster than real time: off)\n"
+            "  --robot-dir DIR         per-robot calibration files DIR/BODY_ID.conf, picked by the body\n"
+            "                          id in LoLA's RobotConfig (default /home/nao/bezkick/robots)\n"
             "  --hot-temp C            warn when a joint reaches C degC (default 70)\n"
             "  --log-level LEVEL       error | warn | info (default) | debug\n"
             "  --cycles N              exit after N LoLA cycles\n"
@@ -515,6 +664,8 @@ static int parse_args(int argc, char **argv, options *o)
 {
     memset(o, 0, sizeof *o);
     o->socket_path = "/tmp/robocup";
+    o->robot_dir = "/home/nao/bezkick/robots";
+    o->wall_clock_limits = 1;
     o->bus.transport = BK_BUS_LCM;
     o->firmware_hz = 50;
     o->answer_wait_ms = 4;
@@ -608,6 +759,21 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (strcmp(a, "--hold-ms") == 0) {
             NUM(0, 60000);
             o->out.hold_cycles = (int)lround(d / 12.0);
+        } else if (strcmp(a, "--after-hold") == 0) {
+            if (strcmp(v, "crouch") == 0)
+                o->out.sit_down = 1;
+            else if (strcmp(v, "freeze") == 0)
+                o->out.sit_down = 0;
+            else {
+                fprintf(stderr, "bezkick-lola: --after-hold wants crouch or freeze, got '%s'\n", v);
+                return -1;
+            }
+        } else if (strcmp(a, "--crouch-speed") == 0) {
+            NUM(0.05, 2);
+            o->out.crouch_speed = d;
+        } else if (strcmp(a, "--crouch-stiffness") == 0) {
+            NUM(0, 1);
+            o->out.crouch_stiffness = d;
         } else if (strcmp(a, "--stiffness-rate") == 0) {
             NUM(0.01, 10);
             o->out.stiffness_rate = d;
@@ -617,6 +783,17 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (strcmp(a, "--max-stiffness") == 0) {
             NUM(0, 1);
             o->out.stiffness_max = d;
+        } else if (strcmp(a, "--wall-clock-limits") == 0) {
+            if (strcmp(v, "on") == 0)
+                o->wall_clock_limits = 1;
+            else if (strcmp(v, "off") == 0)
+                o->wall_clock_limits = 0;
+            else {
+                fprintf(stderr, "bezkick-lola: --wall-clock-limits wants on or off, got '%s'\n", v);
+                return -1;
+            }
+        } else if (strcmp(a, "--robot-dir") == 0) {
+            o->robot_dir = v;
         } else if (strcmp(a, "--hot-temp") == 0) {
             NUM(20, 150);
             o->hot_temp_c = d;
@@ -660,12 +837,16 @@ static int write_stats(const bridge *b)
             "  \"unknown_keys\": %d,\n  \"connects\": %d,\n  \"stalls\": %d,\n  \"silences\": %lld,\n"
             "  \"imu_stuck\": %d,\n  \"hot_warnings\": %d,\n  \"limited_steps\": %lld,\n"
             "  \"max_position_step_rad\": %.6f,\n  \"max_step_ratio\": %.6f,\n"
-            "  \"max_stiffness_step\": %.6f,\n  \"between\": \"%s\",\n  \"firmware_rate_hz\": %.3f\n}\n",
+            "  \"max_stiffness_step\": %.6f,\n  \"between\": \"%s\",\n  \"firmware_rate_hz\": %.3f,\n"
+            "  \"dropped_bytes\": %llu,\n  \"rejected_maps\": %lld,\n  \"frames_skipped\": %lld,\n"
+            "  \"publish_errors\": %lld,\n  \"wall_limited\": %lld\n}\n",
             (long long)b->cycles, bk_lola_output_state_name(b->out.state), st->frames_published,
             st->commands_received, st->malformed_packets, st->parse_errors, st->unknown_keys, st->connects,
             st->stalls, (long long)b->out.silences, st->imu_stuck, st->hot_warnings, (long long)b->out.limited_steps,
             b->out.max_step, b->out.max_step_ratio, b->out.max_stiff_step,
-            b->opt.out.between == BK_LOLA_INTERPOLATE ? "interpolate" : "hold", b->opt.firmware_hz);
+            b->opt.out.between == BK_LOLA_INTERPOLATE ? "interpolate" : "hold", b->opt.firmware_hz,
+            (unsigned long long)b->in.dropped_bytes, (long long)b->rejected_maps, (long long)b->frames_skipped,
+            (long long)b->publish_errors, (long long)b->wall_limited);
     return fclose(f) == 0 ? 0 : -1;
 }
 
@@ -682,7 +863,8 @@ int main(int argc, char **argv)
     b.st.hottest_joint = -1;
     b.st.firmware_state = -1;
     bk_lola_output_init(&b.out, &b.opt.out);
-    msgpack_unpacker_init(&b.unp, 4096);
+    bk_lola_calib_default(&b.calib);
+    bk_lola_stream_init(&b.in);
     msgpack_sbuffer_init(&b.sb);
 
     struct sigaction sa;
@@ -698,19 +880,36 @@ int main(int argc, char **argv)
     h.on_command = on_command;
     h.on_status = on_status;
     char err[256] = "";
-    b.bus = bk_bus_open(&b.opt.bus, &h, err, sizeof err);
-    if (!b.bus) {
-        bk_log(BK_LOG_ERROR, "cannot open the firmware bus: %s", err);
-        return 1;
-    }
-    if (b.opt.bus.transport == BK_BUS_LCM) {
-        b.lcm = lcm_create(b.opt.bus.lcm_url);
-        if (!b.lcm) {
-            bk_log(BK_LOG_ERROR, "cannot open LCM for %s", STATUS_CHANNEL);
-            bk_bus_close(b.bus);
+    /* The bus may not be there yet (LCM needs a multicast route; on the robot a system unit
+     * adds it: docs/robot.md "The bus on the robot"): say so and retry, do not exit into a
+     * restart loop. --max-seconds still ends the wait. */
+    const double t_open = now_s();
+    for (int tries = 1; !g_stop; ++tries) {
+        b.bus = bk_bus_open(&b.opt.bus, &h, err, sizeof err);
+        if (b.bus && b.opt.bus.transport == BK_BUS_LCM) {
+            b.lcm = lcm_create(b.opt.bus.lcm_url);
+            if (!b.lcm) {
+                snprintf(err, sizeof err, "LCM for %s", STATUS_CHANNEL);
+                bk_bus_close(b.bus);
+                b.bus = NULL;
+            }
+        }
+        if (b.bus)
+            break;
+        if (b.opt.bus.transport != BK_BUS_LCM) { /* DDS needs no route: its failure is final */
+            bk_log(BK_LOG_ERROR, "cannot open the firmware bus: %s", err);
             return 1;
         }
+        if (tries == 1 || tries % 30 == 0)
+            bk_log(BK_LOG_ERROR, "cannot open the firmware bus (%s): is the multicast route there (ip route show "
+                   "239.255.76.67; docs/robot.md \"The bus on the robot\")? retrying every 2 s", err);
+        if (b.opt.max_seconds > 0 && now_s() - t_open > b.opt.max_seconds)
+            return 1;
+        struct timespec ts = {2, 0};
+        nanosleep(&ts, NULL);
     }
+    if (!b.bus)
+        return 0; /* stopped by a signal while waiting */
     if (b.opt.trace) {
         b.trace = fopen(b.opt.trace, "w");
         if (!b.trace) {
@@ -743,6 +942,12 @@ int main(int argc, char **argv)
             break;
         if (b.opt.max_cycles > 0 && b.cycles >= b.opt.max_cycles)
             break;
+        if (b.fd < 0 && now_s() < b.next_connect_s) {
+            drain_bus(&b);
+            struct timespec ts = {0, 20 * 1000 * 1000};
+            nanosleep(&ts, NULL);
+            continue;
+        }
         if (b.fd < 0) {
             b.fd = lola_connect(&b);
             if (b.fd < 0) {
@@ -757,6 +962,7 @@ int main(int argc, char **argv)
             }
             b.st.connects++;
             b.stalled = 0;
+            b.frames_this_conn = 0;
             clock_gettime(CLOCK_MONOTONIC, &b.last_packet);
             bk_log(BK_LOG_INFO, "connected to LoLA at %s (connection %d)", b.opt.socket_path, b.st.connects);
         }
@@ -819,7 +1025,6 @@ int main(int argc, char **argv)
         close(b.fd);
     if (b.trace)
         fclose(b.trace);
-    msgpack_unpacker_destroy(&b.unp);
     msgpack_sbuffer_destroy(&b.sb);
     if (b.lcm)
         lcm_destroy(b.lcm);
