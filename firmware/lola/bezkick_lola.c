@@ -78,6 +78,7 @@ typedef struct {
     FILE *trace;
     /* firmware side */
     int64_t next_seq, last_published_seq, last_cmd_seq;
+    int64_t robot_session; /* random per bridge start: a restarted bridge is told apart */
     int64_t next_frame_us; /* robot time of the next frame to publish */
     int firmware_answering;
     int firmware_state; /* engine_status_t.state, -1 none */
@@ -169,6 +170,7 @@ static void publish_frame(bridge *b, const bk_lola_sensors *s, int64_t t_us)
 {
     bezkick_sensor_frame_t f;
     bk_lola_to_frame(s, t_us, b->next_seq, &f);
+    f.robot_session = b->robot_session;
     if (b->imu_stuck)
         memset(f.gyro, 0, sizeof f.gyro); /* no gyro feedback on a frozen IMU */
     if (bk_bus_publish_sensors(b->bus, &f) != 0) {
@@ -850,6 +852,24 @@ static int write_stats(const bridge *b)
     return fclose(f) == 0 ? 0 : -1;
 }
 
+/* A random, positive, non-zero session id for this start of the bridge (sensor_frame_t
+ * robot_session): bezkickd recognises a restarted robot side by it (docs/runtime.md). */
+static int64_t new_robot_session(void)
+{
+    uint64_t v = 0;
+    int fd = open("/dev/urandom", O_RDONLY | O_CLOEXEC);
+    if (fd >= 0) {
+        if (read(fd, &v, sizeof v) != (ssize_t)sizeof v)
+            v = 0;
+        close(fd);
+    }
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    v ^= ((uint64_t)ts.tv_sec << 32) ^ (uint64_t)ts.tv_nsec ^ ((uint64_t)getpid() << 16);
+    v &= 0x7fffffffffffffffull;
+    return v ? (int64_t)v : 1;
+}
+
 int main(int argc, char **argv)
 {
     static bridge b; /* large; one per process */
@@ -859,6 +879,7 @@ int main(int argc, char **argv)
     b.firmware_state = -1;
     b.last_published_seq = -1;
     b.last_cmd_seq = -1;
+    b.robot_session = new_robot_session();
     b.firmware_answering = 1;
     b.st.hottest_joint = -1;
     b.st.firmware_state = -1;
