@@ -3,6 +3,10 @@
 
 #include <stddef.h>
 
+/* The band of bk_sense_imu as (|a| / 50 m/s^2)^2 (the header's bounds). */
+#define BK_SENSE_ACCEL_LOW_SQ ((BK_SENSE_ACCEL_LOW_M_S2 / 50.0) * (BK_SENSE_ACCEL_LOW_M_S2 / 50.0))
+#define BK_SENSE_ACCEL_HIGH_SQ ((BK_SENSE_ACCEL_HIGH_M_S2 / 50.0) * (BK_SENSE_ACCEL_HIGH_M_S2 / 50.0))
+
 void bk_sensor_health_init(bk_sensor_health *h, const bk_real q0[BK_NUM_JOINTS])
 {
     int j;
@@ -21,6 +25,8 @@ void bk_sensor_health_init(bk_sensor_health *h, const bk_real q0[BK_NUM_JOINTS])
     h->gyro_bad_frames_left = 0;
     h->gyro_ok = 0;
     h->have_frame = 0;
+    h->accel_over_frames = h->accel_odd_frames = 0;
+    h->impact_frames = 0;
     h->joint_fault_frames = h->joint_deviation_frames = h->gyro_fault_frames = 0;
     h->imu_fault_frames = h->fsr_fault_frames = h->no_frame_frames = 0;
 }
@@ -131,6 +137,40 @@ static uint32_t bk_sense_gyro(bk_sensor_health *h, bk_vec3 g)
     return 0;
 }
 
+/* The IMU rule (header): impact vs fault. Returns IMU_FAULT, IMPACT or 0. */
+static uint32_t bk_sense_imu(bk_sensor_health *h, const bk_sensor_frame *s)
+{
+    const bk_vec3 a = s->accel;
+    bk_real n2;
+    int over;
+    if (!bk_abs_le(a.x, BK_SENSE_ACCEL_ABSURD_M_S2) || !bk_abs_le(a.y, BK_SENSE_ACCEL_ABSURD_M_S2) ||
+        !bk_abs_le(a.z, BK_SENSE_ACCEL_ABSURD_M_S2) ||
+        !bk_abs_le(s->torso_roll, BK_SENSE_TILT_MAX_RAD) ||
+        !bk_abs_le(s->torso_pitch, BK_SENSE_TILT_MAX_RAD)) {
+        /* Not finite or absurd: the counters start afresh when the values come back. */
+        h->accel_over_frames = h->accel_odd_frames = 0;
+        return BK_SENSE_IMU_FAULT;
+    }
+    over = !bk_abs_le(a.x, BK_SENSE_ACCEL_MAX_M_S2) || !bk_abs_le(a.y, BK_SENSE_ACCEL_MAX_M_S2) ||
+           !bk_abs_le(a.z, BK_SENSE_ACCEL_MAX_M_S2);
+    h->accel_over_frames = over ? (h->accel_over_frames < 1000 ? h->accel_over_frames + 1 : 1000) : 0;
+    /* The squared magnitude of a / 50 against the squared band: no sqrt, and no overflow in
+     * the fixed-point build (3 * (2000 / 50)^2 = 4800 < 32768). */
+    {
+        const bk_real k = BK_R(0.02);
+        bk_real ax = bk_mul(a.x, k), ay = bk_mul(a.y, k), az = bk_mul(a.z, k);
+        n2 = bk_mul(ax, ax) + bk_mul(ay, ay) + bk_mul(az, az);
+    }
+    if (n2 < BK_R(BK_SENSE_ACCEL_LOW_SQ) || n2 > BK_R(BK_SENSE_ACCEL_HIGH_SQ))
+        h->accel_odd_frames = h->accel_odd_frames < 1000 ? h->accel_odd_frames + 1 : 1000;
+    else
+        h->accel_odd_frames = 0;
+    if (h->accel_over_frames > BK_SENSE_IMPACT_FRAMES ||
+        h->accel_odd_frames >= BK_SENSE_ACCEL_ODD_FRAMES)
+        return BK_SENSE_IMU_FAULT;
+    return over ? BK_SENSE_IMPACT : 0;
+}
+
 uint32_t bk_sensor_health_update(bk_sensor_health *h, const bk_robot_model *rm,
                                  const bk_sensor_frame *s,
                                  const bk_real cmd_hist[][BK_NUM_JOINTS], int n, bk_real dt_s)
@@ -152,12 +192,7 @@ uint32_t bk_sensor_health_update(bk_sensor_health *h, const bk_robot_model *rm,
     faults = bk_sense_joints(h, rm, s, cmd_hist, n, dt_s);
     faults |= bk_sense_gyro(h, s->gyro);
     h->have_frame = 1;
-    if (!bk_abs_le(s->accel.x, BK_SENSE_ACCEL_MAX_M_S2) ||
-        !bk_abs_le(s->accel.y, BK_SENSE_ACCEL_MAX_M_S2) ||
-        !bk_abs_le(s->accel.z, BK_SENSE_ACCEL_MAX_M_S2) ||
-        !bk_abs_le(s->torso_roll, BK_SENSE_TILT_MAX_RAD) ||
-        !bk_abs_le(s->torso_pitch, BK_SENSE_TILT_MAX_RAD))
-        faults |= BK_SENSE_IMU_FAULT;
+    faults |= bk_sense_imu(h, s);
     for (j = 0; j < 8; ++j)
         if (!(s->fsr[j] >= BK_SENSE_FSR_MIN_KG && s->fsr[j] <= BK_SENSE_FSR_MAX_KG))
             faults |= BK_SENSE_FSR_FAULT;
@@ -171,6 +206,8 @@ uint32_t bk_sensor_health_update(bk_sensor_health *h, const bk_robot_model *rm,
         h->imu_fault_frames++;
     if (faults & BK_SENSE_FSR_FAULT)
         h->fsr_fault_frames++;
+    if (faults & BK_SENSE_IMPACT)
+        h->impact_frames++;
     return faults;
 }
 

@@ -22,8 +22,21 @@
  * what noise-free sources - tests, a sim without noise - send, and is not taken as stuck). While faulty and for
  * BK_SENSE_GYRO_RECOVER_FRAMES plausible frames after, the gyro is not used (the gyro PID is
  * disabled and its output fades out); the last good value is kept.
- * IMU (accelerometer, torso angles) and FSRs: IMU_FAULT / FSR_FAULT when not finite or out of
- * range; the engine uses neither, so the flag is all that happens.
+ * IMU (accelerometer, torso angles): an impact is not a fault. A hit on the torso (the paper's
+ * pendulum) makes the accelerometer read far beyond gravity for one frame (nao_sim: 170 m/s^2
+ * from the 0.5 kg bob, 800 m/s^2 from a 5 kg one; a real Nao's +/-2 g sensor clips there), and
+ * then gravity again. So IMU_FAULT is raised for what no working sensor on a robot reads:
+ * - a value that is not finite, beyond BK_SENSE_ACCEL_ABSURD_M_S2 (200 g), or a torso angle
+ *   beyond BK_SENSE_TILT_MAX_RAD;
+ * - an axis beyond BK_SENSE_ACCEL_MAX_M_S2 for more than BK_SENSE_IMPACT_FRAMES frames in a row
+ *   (an impact's spike lasts one contact; shorter ones set BK_SENSE_IMPACT, no fault);
+ * - a magnitude outside [BK_SENSE_ACCEL_LOW_M_S2, BK_SENSE_ACCEL_HIGH_M_S2] (0.25 g .. 2.5 g)
+ *   for BK_SENSE_ACCEL_ODD_FRAMES frames in a row: a robot touching the floor always feels
+ *   gravity (0.2 s of free fall is a 20 cm drop), and cannot accelerate at 1.5 g for 0.2 s
+ *   (3 m/s gained); an accelerometer reading zeros (issue 22's accel:zero) is caught by this,
+ *   0.2 s after it starts. The flag stays while the magnitude stays out of the band.
+ * FSRs: FSR_FAULT when not finite or out of range. The engine uses neither IMU nor FSR values
+ * except the capture step, which makes no step while IMU_FAULT is set.
  * A NULL frame or a non-finite time: nothing is used (BK_STATUS_BAD_SENSORS).
  * The filtered pose: an exponential filter of the accepted joint readings (time constant
  * BK_SENSE_FILTER_TAU_S), the start pose of a kick where the robot does not follow the command
@@ -45,7 +58,13 @@
 #define BK_SENSE_GYRO_JUMP_RAD_S BK_R(4.0)   /* a 200 rad/s^2 change in one frame: garbage */
 #define BK_SENSE_GYRO_STUCK_FRAMES 25        /* 0.5 s of identical readings */
 #define BK_SENSE_GYRO_RECOVER_FRAMES 10
-#define BK_SENSE_ACCEL_MAX_M_S2 BK_R(100.0)  /* 2 g sensor; an impact reads more */
+#define BK_SENSE_ACCEL_MAX_M_S2 BK_R(100.0)  /* 2 g sensor; beyond: an impact, if brief */
+#define BK_SENSE_ACCEL_ABSURD_M_S2 BK_R(2000.0) /* 200 g: no collision of a Nao reads this */
+#define BK_SENSE_IMPACT_FRAMES 3             /* frames in a row beyond ACCEL_MAX: an impact */
+#define BK_SENSE_ACCEL_LOW_M_S2 2.45        /* 0.25 g: below for a while, no gravity felt */
+#define BK_SENSE_ACCEL_HIGH_M_S2 24.5        /* 2.5 g: above for a while, not a robot's motion
+                                               (both plain numbers: the .c squares them) */
+#define BK_SENSE_ACCEL_ODD_FRAMES 10         /* 0.2 s out of the band: implausible */
 #define BK_SENSE_FSR_MIN_KG BK_R(-0.5)
 #define BK_SENSE_FSR_MAX_KG BK_R(10.0)
 #define BK_SENSE_TILT_MAX_RAD BK_PI
@@ -60,7 +79,8 @@ enum bk_sensor_fault {
     BK_SENSE_GYRO_FAULT = 1 << 3,
     BK_SENSE_IMU_FAULT = 1 << 4,
     BK_SENSE_FSR_FAULT = 1 << 5,
-    BK_SENSE_GYRO_RECOVERING = 1 << 6 /* plausible again, not yet trusted (not a bad value) */
+    BK_SENSE_GYRO_RECOVERING = 1 << 6, /* plausible again, not yet trusted (not a bad value) */
+    BK_SENSE_IMPACT = 1 << 7 /* the accelerometer saw a brief impact (not a fault) */
 };
 
 /* What a frame carries (bk_engine.h's bk_sensors has the same fields). */
@@ -85,9 +105,11 @@ typedef struct {
     int gyro_have_prev, gyro_same_frames, gyro_bad_frames_left;
     int gyro_ok;                       /* 1: the gyro may be used this frame */
     int have_frame;                    /* a frame with joints arrived */
+    int accel_over_frames;             /* frames in a row with an axis beyond ACCEL_MAX */
+    int accel_odd_frames;              /* frames in a row with |accel| out of the band */
     /* Counters of frames with each fault kind. */
     uint32_t joint_fault_frames, joint_deviation_frames, gyro_fault_frames, imu_fault_frames,
-        fsr_fault_frames, no_frame_frames;
+        fsr_fault_frames, no_frame_frames, impact_frames;
 } bk_sensor_health;
 
 /* Start with the estimate q0 (the stand pose until a frame arrives); gyro unknown (not ok). */

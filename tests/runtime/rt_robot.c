@@ -378,7 +378,7 @@ int main(int argc, char **argv)
         ts += 20000;
         build_frame(&f, seq, ts, n_sent > 0 ? &got[n_sent - 1] : NULL);
         if (garbage && i % 19 == 0) { /* finite but out of range: answered, engine rejects */
-            f.accel[0] = 500.0f;
+            f.accel[0] = 5000.0f; /* beyond 200 g: a broken sensor, not an impact */
             g.rejected_frames++;
         }
         r->expect_seq = seq;
