@@ -64,6 +64,10 @@ void bk_balance_params_default(bk_balance_params *p)
      * of the standing sole (SIL, kick_forward at +-75/90 deg: most trials ended early by a
      * step, without falls when it is off; motions/README.md). */
     p->capture_step = 1;
+    /* The paper's PIDs alone unless the motion selects the capture-point stage (old motion
+     * files keep their behaviour; stand_left selects it: docs/balance.md). */
+    p->one_leg = 0;
+    bk_one_leg_params_default(&p->one_leg_gains);
 }
 
 static int bk_gain_in_range(bk_real v)
@@ -86,5 +90,40 @@ int bk_balance_params_valid(const bk_balance_params *p)
            bk_balance_gains_valid(&p->gyro_roll) && bk_balance_gains_valid(&p->gyro_pitch) &&
            p->gyro_alpha > BK_R(0.0) && p->gyro_alpha <= BK_R(1.0) &&
            p->com_preview_frames >= 1 && p->com_preview_frames <= BK_MAX_PREVIEW &&
-           (p->capture_step == 0 || p->capture_step == 1);
+           (p->capture_step == 0 || p->capture_step == 1) && (p->one_leg == 0 || p->one_leg == 1) &&
+           bk_one_leg_params_valid(&p->one_leg_gains);
 }
+
+void bk_one_leg_params_default(bk_one_leg_params *p)
+{
+    if (p == NULL)
+        return;
+    /* 5 mm: the capture point of a standing robot wanders by the gyro noise times h * Tc
+     * (0.01 rad/s -> 0.4 mm) and the kick's own swing turns the body a little. */
+    p->deadband_m = BK_R(0.005);
+    p->ankle_gain = BK_R(0.0);
+    p->ankle_max_rad = BK_R(0.10);
+    p->hip_roll_gain = BK_R(2.0);
+    p->hip_pitch_gain = BK_R(0.0);
+    p->hip_max_rad = BK_R(0.25);
+    p->rate_rad_s = BK_R(3.0);
+    p->release_tau_s = BK_R(0.5);
+}
+
+static int bk_ol_in(bk_real v, bk_real lo, bk_real hi)
+{
+    return v >= lo && v <= hi; /* NaN fails */
+}
+
+int bk_one_leg_params_valid(const bk_one_leg_params *p)
+{
+    return p != NULL && bk_ol_in(p->deadband_m, BK_R(0.0), BK_R(0.1)) &&
+           bk_ol_in(p->ankle_gain, BK_R(-10.0), BK_R(10.0)) &&
+           bk_ol_in(p->ankle_max_rad, BK_R(0.0), BK_R(0.5)) &&
+           bk_ol_in(p->hip_roll_gain, BK_R(-10.0), BK_R(10.0)) &&
+           bk_ol_in(p->hip_pitch_gain, BK_R(-10.0), BK_R(10.0)) &&
+           bk_ol_in(p->hip_max_rad, BK_R(0.0), BK_R(0.8)) &&
+           bk_ol_in(p->rate_rad_s, BK_R(0.1), BK_R(10.0)) &&
+           bk_ol_in(p->release_tau_s, BK_R(0.02), BK_R(5.0));
+}
+

@@ -4,6 +4,18 @@
 
 #include "bk_pid.h"
 
+/* The capture-point one-leg stage's gains (bk_one_leg_balancer.h has what they do). */
+typedef struct {
+    bk_real deadband_m;     /* |e| below this: no action, m */
+    bk_real ankle_gain;     /* leg lean per unit e / h (rad per rad) */
+    bk_real ankle_max_rad;  /* bound of the lean */
+    bk_real hip_roll_gain;  /* hip turn into the fall per unit e / h, sideways */
+    bk_real hip_pitch_gain; /* ...fore / aft */
+    bk_real hip_max_rad;    /* bound of the hip turn */
+    bk_real rate_rad_s;     /* fastest change of any offset */
+    bk_real release_tau_s;  /* back to 0 once e is inside the deadband, s */
+} bk_one_leg_params;
+
 typedef struct {
     /* Centre-of-mass balancing, equation 8: COM error (m) -> balance (m); equation 9 turns it
      * into a tilt angle with the COM height. */
@@ -17,6 +29,10 @@ typedef struct {
     /* 1: the capture step (bk_capture_step.h) may act in this motion's one-leg phases; 0: it
      * never does (a motion whose own swing reads as a push, e.g. a side kick). */
     int capture_step;
+    /* What balances the one-leg phases (enum bk_one_leg_mode of bk_one_leg_balancer.h): 0 the
+     * paper's PIDs alone (the baseline), 1 the capture-point stage beside them. */
+    int one_leg;
+    bk_one_leg_params one_leg_gains;
 } bk_balance_params;
 
 #define BK_MAX_PREVIEW 50
@@ -30,6 +46,9 @@ void bk_balance_params_default(bk_balance_params *p);
 /* 1 when every gain and limit is finite and in [0, BK_BALANCE_MAX_GAIN], gyro_alpha is in
  * (0, 1] and com_preview_frames in 1..BK_MAX_PREVIEW; 0 otherwise (also for NULL). */
 int bk_balance_params_valid(const bk_balance_params *p);
+/* 1 when the one-leg gains are finite and in their ranges (bk_balance_params.c). */
+int bk_one_leg_params_valid(const bk_one_leg_params *p);
+void bk_one_leg_params_default(bk_one_leg_params *p);
 /* 1 when one PID gain set is in the range above. */
 int bk_balance_gains_valid(const bk_pid_gains *g);
 

@@ -160,13 +160,19 @@ bk_vec3 bk_capture_target(const bk_capture_params *p, const bk_robot_model *rm, 
 /* The standing sole's tilt on the floor: IMU torso angles minus the angles the command implies
  * for a flat sole (the sole's rpy target, and the hip offsets of the gyro balancer, which turn
  * the torso by -offset). Clamped to +/- max. */
+int bk_capture_sole_tilt(bk_vec3 sole_rpy, const bk_real gyro_offset[2], bk_real imu_roll,
+                         bk_real imu_pitch, bk_real max_tilt_rad, bk_real tilt[2])
+{
+    tilt[0] = imu_roll + sole_rpy.x + gyro_offset[0];
+    tilt[1] = imu_pitch + sole_rpy.y + gyro_offset[1];
+    return bk_fabs(tilt[0]) <= max_tilt_rad && bk_fabs(tilt[1]) <= max_tilt_rad;
+}
+
 static int bk_capture_tilt(const bk_capture_params *p, bk_vec3 sole_rpy,
                            const bk_real gyro_offset[2], bk_real imu_roll, bk_real imu_pitch,
                            bk_real tilt[2])
 {
-    tilt[0] = imu_roll + sole_rpy.x + gyro_offset[0];
-    tilt[1] = imu_pitch + sole_rpy.y + gyro_offset[1];
-    return bk_fabs(tilt[0]) <= p->max_tilt_rad && bk_fabs(tilt[1]) <= p->max_tilt_rad;
+    return bk_capture_sole_tilt(sole_rpy, gyro_offset, imu_roll, imu_pitch, p->max_tilt_rad, tilt);
 }
 
 int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,

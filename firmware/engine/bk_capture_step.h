@@ -97,6 +97,11 @@ void bk_capture_step_reset(bk_capture_step *c);
 /* The capture point (standing sole frame, z = 0) from the joint COM com_sole (z = height),
  * the sole tilt (roll, pitch, rad) and the gyro (x, y, rad/s). */
 bk_vec3 bk_capture_point(bk_vec3 com_sole, const bk_real tilt[2], bk_vec3 gyro);
+/* The standing sole's tilt on the floor (roll, pitch, rad): IMU torso angles plus the sole's
+ * commanded rpy target relative to the torso plus last frame's gyro offsets (eq. 13). Returns
+ * 0 when either is beyond max_tilt_rad (not believed). */
+int bk_capture_sole_tilt(bk_vec3 sole_rpy, const bk_real gyro_offset[2], bk_real imu_roll,
+                         bk_real imu_pitch, bk_real max_tilt_rad, bk_real tilt[2]);
 /* How far p (sole frame of foot stand_foot) lies outside that sole's outline, m (<= 0:
  * inside; the largest of the four edge distances), and the nearest outline point in *edge. */
 bk_real bk_capture_excess(const bk_robot_model *rm, int stand_foot, bk_vec3 p, bk_vec3 *edge);

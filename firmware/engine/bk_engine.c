@@ -135,6 +135,7 @@ void bk_engine_init(bk_engine *e, const bk_robot_model *rm)
     bk_gyro_balancer_reset(&e->gyro);
     bk_capture_params_default(&e->capture_params);
     bk_capture_step_init(&e->capture);
+    bk_one_leg_balancer_reset(&e->one_leg);
     bk_output_safety_init(&e->safety);
     /* Until a sensor frame arrives, the robot is assumed to be in the stand pose (it is not
      * driven there: a joint never measured gets stiffness 0, bk_output_safety.h). */
@@ -280,6 +281,7 @@ int bk_engine_start(bk_engine *e, const bk_kick_request *req)
     e->preview_reuse = 0;
     bk_gyro_balancer_reset(&e->gyro);
     bk_capture_step_reset(&e->capture);
+    bk_one_leg_balancer_reset(&e->one_leg);
     e->com_tilt[0] = e->com_tilt[1] = BK_R(0.0);
     e->gyro_offset[0] = e->gyro_offset[1] = BK_R(0.0);
     e->state = BK_ENGINE_RUNNING;
@@ -545,6 +547,18 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                               e->com_on && !capturing, e->preview_reuse && !phase_changed,
                               e->sense.com_joints, dt_s, soles, e->com_tilt);
         e->preview_reuse = 1;
+        /* Beyond section 4: the one-leg balance stage (ankle lean here, hips after IK). */
+        bk_one_leg_balancer_stage(&e->one_leg, &e->motion.balance.one_leg_gains, e->rm,
+                                  e->com_on && e->gyro_on && !capturing &&
+                                      e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT,
+                                  s != NULL && e->sense.gyro_ok &&
+                                      !(flags & (BK_STATUS_IMU_FAULT | BK_STATUS_BAD_SENSORS)),
+                                  stand_case, e->sense.com_joints,
+                                  limbs[ref == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT
+                                                            : BK_LIMB_RIGHT_FOOT_ROT],
+                                  e->gyro_offset, s != NULL ? s->torso_roll : BK_R(0.0),
+                                  s != NULL ? s->torso_pitch : BK_R(0.0), e->sense.gyro, dt_s,
+                                  soles);
         /* Swing foot: never below the floor plane. */
         if (bk_output_safety_swing_floor(stand_case, soles, &clearance)) {
             flags |= BK_STATUS_SWING_FLOOR;
@@ -571,6 +585,8 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                                e->sense.gyro, dt_s, q, e->gyro_offset);
     else
         e->gyro_offset[0] = e->gyro_offset[1] = BK_R(0.0);
+    if (running)
+        bk_one_leg_balancer_apply_joints(&e->one_leg, q);
 
     /* Safety. */
     bk_stand_stiffness(running, cmd->stiffness);

@@ -10,6 +10,7 @@
 #include "bk_capture_step.h"
 #include "bk_com_balancer.h"
 #include "bk_gyro_balancer.h"
+#include "bk_one_leg_balancer.h"
 #include "bk_output_safety.h"
 #include "bk_sensor_health.h"
 #include "bk_stand.h"
@@ -51,6 +52,9 @@ typedef struct bk_engine {
     /* Beyond section 4: the capture step (bk_capture_step.h), part of balancing. */
     bk_capture_params capture_params;
     bk_capture_step capture;
+    /* Beyond section 4: the one-leg balance stage (bk_one_leg_balancer.h; its gains are the
+     * motion's balance.one_leg_gains). */
+    bk_one_leg_balancer one_leg;
 
     /* Stand behaviour. */
     bk_stand stand;

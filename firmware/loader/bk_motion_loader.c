@@ -322,10 +322,47 @@ static int bk_parse_pid(bk_load_ctx *c, const cJSON *v, const char *jpath, bk_pi
     return 0;
 }
 
+/* balance.one_leg_gains: every member optional (bk_one_leg_params_default for the rest);
+ * the ranges are bk_one_leg_params_valid's. */
+static int bk_parse_one_leg(bk_load_ctx *c, const cJSON *v, bk_one_leg_params *g)
+{
+    static const char *const keys[] = {"deadband", "ankle_gain", "ankle_max", "hip_roll_gain",
+                                       "hip_pitch_gain", "hip_max", "rate", "release_tau", NULL};
+    static const double lo[] = {0.0, -10.0, 0.0, -10.0, -10.0, 0.0, 0.1, 0.02};
+    static const double hi[] = {0.1, 10.0, 0.5, 10.0, 10.0, 0.8, 10.0, 5.0};
+    static const char *const units[] = {"m", "", "rad", "", "", "rad", "rad/s", "s"};
+    bk_real *dst[8];
+    char path[64];
+    int i;
+    dst[0] = &g->deadband_m;
+    dst[1] = &g->ankle_gain;
+    dst[2] = &g->ankle_max_rad;
+    dst[3] = &g->hip_roll_gain;
+    dst[4] = &g->hip_pitch_gain;
+    dst[5] = &g->hip_max_rad;
+    dst[6] = &g->rate_rad_s;
+    dst[7] = &g->release_tau_s;
+    if (bk_need_object(c, v, "balance.one_leg_gains") != 0 ||
+        bk_check_keys(c, v, "balance.one_leg_gains", keys) != 0)
+        return -1;
+    for (i = 0; keys[i] != NULL; ++i) {
+        const cJSON *m = cJSON_GetObjectItemCaseSensitive(v, keys[i]);
+        double d;
+        if (m == NULL)
+            continue;
+        snprintf(path, sizeof path, "balance.one_leg_gains.%s", keys[i]);
+        if (bk_get_number(c, m, path, lo[i], hi[i], units[i], &d) != 0)
+            return -1;
+        *dst[i] = bk_real_from_double(d);
+    }
+    return 0;
+}
+
 static int bk_parse_balance(bk_load_ctx *c, const cJSON *v, bk_balance_params *b)
 {
     static const char *const keys[] = {"com_x", "com_y", "com_preview_frames", "gyro_alpha",
-                                       "gyro_roll", "gyro_pitch", "capture_step", NULL};
+                                       "gyro_roll", "gyro_pitch", "capture_step", "one_leg",
+                                       "one_leg_gains", NULL};
     const char *jp = "balance";
     const cJSON *m;
     double d;
@@ -356,6 +393,18 @@ static int bk_parse_balance(bk_load_ctx *c, const cJSON *v, bk_balance_params *b
             return bk_fail(c, "balance.capture_step", "must be true or false");
         b->capture_step = cJSON_IsTrue(m) ? 1 : 0;
     }
+    if ((m = cJSON_GetObjectItemCaseSensitive(v, "one_leg")) != NULL) {
+        /* bk_one_leg_balancer.h: the paper's PIDs alone, or the capture-point stage beside. */
+        if (cJSON_IsString(m) && strcmp(m->valuestring, "pid") == 0)
+            b->one_leg = 0;
+        else if (cJSON_IsString(m) && strcmp(m->valuestring, "capture_point") == 0)
+            b->one_leg = 1;
+        else
+            return bk_fail(c, "balance.one_leg", "must be \"pid\" or \"capture_point\"");
+    }
+    if ((m = cJSON_GetObjectItemCaseSensitive(v, "one_leg_gains")) != NULL &&
+        bk_parse_one_leg(c, m, &b->one_leg_gains) != 0)
+        return -1;
     if ((m = cJSON_GetObjectItemCaseSensitive(v, "gyro_alpha")) != NULL) {
         if (bk_get_number(c, m, "balance.gyro_alpha", 0.0, 1.0, "", &d) != 0)
             return -1;

@@ -1,0 +1,142 @@
+/* bk_one_leg_balancer.c - capture-point one-leg balance (what and why: the header). */
+#include "bk_one_leg_balancer.h"
+
+#include <stddef.h>
+
+#include "bk_capture_step.h"
+#include "bk_com_balancer.h"
+#include "bk_trajectory.h"
+
+/* A sole tilt estimate beyond this is an IMU fault or a fall past catching (as the capture
+ * step's max_tilt_rad). */
+#define BK_ONE_LEG_MAX_TILT_RAD BK_R(0.5)
+#define BK_ONE_LEG_BIAS_TAU_S BK_R(0.5)
+
+void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
+{
+    if (b == NULL)
+        return;
+    b->cp = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    b->err[0] = b->err[1] = BK_R(0.0);
+    b->bias[0] = b->bias[1] = BK_R(0.0);
+    b->has_bias = 0;
+    b->ankle[0] = b->ankle[1] = BK_R(0.0);
+    b->hip[0] = b->hip[1] = BK_R(0.0);
+    b->fade = BK_R(0.0);
+    b->stand_foot = BK_FOOT_LEFT;
+    b->active = 0;
+    b->frames_active = 0;
+}
+
+/* v moved towards target by at most step. */
+static bk_real bk_towards(bk_real v, bk_real target, bk_real step)
+{
+    return bk_clamp(target, v - step, v + step);
+}
+
+/* An offset towards its target: away from 0 as fast as the servos go (step per frame), back
+ * towards 0 only exponentially (decay per frame, release_tau_s): the hip's turn into the fall
+ * took momentum out of the legs, and turning it back fast would put it in again. */
+static bk_real bk_one_leg_move(bk_real cur, bk_real target, bk_real step, bk_real decay)
+{
+    int outwards = (cur >= BK_R(0.0) && target >= cur) || (cur <= BK_R(0.0) && target <= cur) ||
+                   (cur > BK_R(0.0) && target < BK_R(0.0)) || (cur < BK_R(0.0) && target > BK_R(0.0));
+    if (outwards)
+        return bk_towards(cur, target, step);
+    return bk_towards(cur, target, bk_min(step, bk_mul(decay, bk_fabs(cur)) + BK_R(0.0002)));
+}
+
+/* e = cp - c minus the motion's own undisturbed offset: a one-leg pose on real servos leans a
+ * little (the stance's compliance and gear play: 3 deg of roll in nao_sim), which puts the
+ * capture point of the unpushed robot up to 15 mm off c. That offset is learned with
+ * BK_ONE_LEG_BIAS_TAU_S while the robot is not pushed (e within the deadband of it), and held
+ * while it is, so only a push is e. */
+static void bk_one_leg_error(bk_one_leg_balancer *b, bk_real ex, bk_real ey, bk_real band,
+                             bk_real dt_s)
+{
+    if (!b->has_bias) {
+        b->bias[0] = ex;
+        b->bias[1] = ey;
+        b->has_bias = 1;
+    } else if (bk_fabs(ex - b->bias[0]) <= band && bk_fabs(ey - b->bias[1]) <= band) {
+        bk_real a = bk_div(dt_s, dt_s + BK_ONE_LEG_BIAS_TAU_S);
+        b->bias[0] += bk_mul(a, ex - b->bias[0]);
+        b->bias[1] += bk_mul(a, ey - b->bias[1]);
+    }
+    b->err[0] = ex - b->bias[0];
+    b->err[1] = ey - b->bias[1];
+}
+
+/* The part of e beyond the deadband, same sign. */
+static bk_real bk_beyond(bk_real e, bk_real band)
+{
+    return e > band ? e - band : (e < -band ? e + band : BK_R(0.0));
+}
+
+void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *p,
+                               const bk_robot_model *rm, int on, int sensors_ok, int stand,
+                               const bk_real q_com[BK_NUM_JOINTS], bk_vec3 sole_rpy,
+                               const bk_real gyro_offset[2], bk_real imu_roll, bk_real imu_pitch,
+                               bk_vec3 gyro, bk_real dt_s, bk_pose soles[2])
+{
+    bk_real want_ankle[2] = {BK_R(0.0), BK_R(0.0)}, want_hip[2] = {BK_R(0.0), BK_R(0.0)};
+    bk_real step, decay, tilt[2];
+    int one_leg = stand == BK_STAND_LEFT || stand == BK_STAND_RIGHT, i, engaged = 0;
+    if (b == NULL || p == NULL || rm == NULL || soles == NULL || !(dt_s > BK_R(0.0)))
+        return;
+    step = bk_mul(p->rate_rad_s, dt_s);
+    decay = bk_div(dt_s, dt_s + p->release_tau_s);
+    b->active = 0;
+    if (one_leg)
+        b->stand_foot = stand == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
+    if (on && one_leg && sensors_ok && q_com != NULL && gyro_offset != NULL &&
+        bk_v3_is_sane(gyro) && bk_is_sane(imu_roll) && bk_is_sane(imu_pitch) &&
+        bk_capture_sole_tilt(sole_rpy, gyro_offset, imu_roll, imu_pitch, BK_ONE_LEG_MAX_TILT_RAD,
+                             tilt)) {
+        bk_vec3 c = bk_com_eq7_in_sole(rm, q_com, b->stand_foot);
+        if (bk_v3_is_sane(c)) {
+            bk_real h = bk_max(c.z, BK_COM_MIN_HEIGHT_M), ex, ey;
+            engaged = 1;
+            b->cp = bk_capture_point(c, tilt, gyro);
+            bk_one_leg_error(b, b->cp.x - c.x, b->cp.y - c.y, p->deadband_m, dt_s);
+            ex = bk_div(bk_beyond(b->err[0], p->deadband_m), h); /* rad of the body's lean */
+            ey = bk_div(bk_beyond(b->err[1], p->deadband_m), h);
+            b->active = ex != BK_R(0.0) || ey != BK_R(0.0);
+            if (b->active)
+                b->frames_active++;
+            /* Ankle: lean the body back against the capture point (theta_x > 0 moves the COM
+             * forward: bk_com_balancer.h). */
+            want_ankle[0] = bk_clamp(-bk_mul(p->ankle_gain, ex), -p->ankle_max_rad, p->ankle_max_rad);
+            want_ankle[1] = bk_clamp(-bk_mul(p->ankle_gain, ey), -p->ankle_max_rad, p->ankle_max_rad);
+            /* Hip: turn the torso into the fall. A hip change d turns the torso by -d
+             * (bk_gyro_balancer.h); a fall forward (ex > 0) wants the nose down (+ pitch), so
+             * d = -gain ex; a fall to the right (ey < 0) wants the right side down (+ roll), so
+             * d = +gain ey. */
+            want_hip[0] = bk_clamp(bk_mul(p->hip_roll_gain, ey), -p->hip_max_rad, p->hip_max_rad);
+            want_hip[1] = bk_clamp(-bk_mul(p->hip_pitch_gain, ex), -p->hip_max_rad, p->hip_max_rad);
+        }
+    }
+    b->fade = bk_towards(b->fade, engaged ? BK_R(1.0) : BK_R(0.0), bk_div(dt_s, BK_ONE_LEG_FADE_S));
+    for (i = 0; i < 2; ++i) {
+        b->ankle[i] = bk_one_leg_move(b->ankle[i], bk_mul(want_ankle[i], b->fade), step, decay);
+        b->hip[i] = bk_one_leg_move(b->hip[i], bk_mul(want_hip[i], b->fade), step, decay);
+    }
+    if (b->ankle[0] != BK_R(0.0) || b->ankle[1] != BK_R(0.0)) {
+        bk_real share[2] = {BK_R(0.0), BK_R(0.0)};
+        share[b->stand_foot] = BK_R(1.0);
+        bk_com_balancer_apply_tilt_shares(b->ankle, share, rm->hip_offset_y, soles);
+    }
+}
+
+void bk_one_leg_balancer_apply_joints(const bk_one_leg_balancer *b, bk_real q[BK_NUM_JOINTS])
+{
+    if (b == NULL || q == NULL)
+        return;
+    if (b->stand_foot == BK_FOOT_LEFT) {
+        q[BK_J_L_HIP_ROLL] += b->hip[0];
+        q[BK_J_L_HIP_PITCH] += b->hip[1];
+    } else {
+        q[BK_J_R_HIP_ROLL] += b->hip[0];
+        q[BK_J_R_HIP_PITCH] += b->hip[1];
+    }
+}

@@ -1,0 +1,79 @@
+/* bk_one_leg_balancer.h - the one-leg balance stage: capture-point feedback with an ankle
+ * strategy and a hip strategy (beyond the paper's section 4; the paper's PIDs of eq. 7-13
+ * stay as they are and remain selectable alone as the baseline: bk_balance_params.one_leg).
+ *
+ * Why: the paper's COM PID measures the centre of mass from the joints only, so it does not
+ * see the whole robot turning about a sole edge after a hit; its gyro PID turns the torso
+ * against the fall, which moves little mass by little. A hit from the pendulum gives the
+ * one-leg robot an angular momentum that only the centre of pressure (the ankle strategy, the
+ * ZMP inside the sole) and a change of the body's own angular momentum (the hip strategy) can
+ * take out before the capture point leaves the sole (Pratt et al., "Capture Point: A Step
+ * toward Humanoid Push Recovery", Humanoids 2006: the linear inverted pendulum with a
+ * flywheel; Stephens, "Humanoid push recovery", Humanoids 2007: ankle and hip strategies).
+ *
+ * Estimate (standing sole frame S, every frame of a one-leg stand case):
+ *   c    = the COM from the joints (eq. 7), h = c.z: where the motion puts it over the sole;
+ *   tilt = the sole's own tilt on the floor (IMU minus the commanded torso angles,
+ *          bk_capture_sole_tilt), v = h * (gyro_y, -gyro_x);
+ *   cp   = bk_capture_point(c, tilt, gyro); the undisturbed capture point is c itself (a sole
+ *          flat on the floor, no whole-body rotation), so
+ *   e    = cp - c - bias is the push: 0 in an unpushed motion whatever its COM does (bias:
+ *          the unpushed pose's own lean, learned while e is within the deadband, .c).
+ * Control, on the part of e beyond deadband_m (sensor noise and the motion's own swing):
+ * - ankle strategy: the standing leg leans about its ankle (the foot target turns about the
+ *   hip, as the COM balancer's tilt does) by -ankle_gain * e / h, up to ankle_max_rad: the
+ *   servo's torque pushes the centre of pressure towards the edge the capture point runs to
+ *   and decelerates the body;
+ * - hip strategy: the standing hip's roll / pitch turns the upper body INTO the fall by
+ *   hip_gain * e / h (rad), up to hip_max_rad: accelerating the torso's rotation that way
+ *   turns the legs and the rest of the body back (angular momentum about the sole edge stays,
+ *   the centroidal moment pivot moves beyond the centre of pressure);
+ * both move at most rate_rad_s (the leg servos' speed under load, bk_robot_model) and fall
+ * back to 0 with release_tau_s once the error is gone, so the robot stands as the motion says.
+ * The offsets act only in one-leg stand cases with the gyro and the IMU good (a faulty sensor
+ * never makes a move), fade in / out over BK_ONE_LEG_FADE_S at stance changes, and are 0 while
+ * the capture step runs. */
+#ifndef BK_ONE_LEG_BALANCER_H
+#define BK_ONE_LEG_BALANCER_H
+
+#include "bk_balance_params.h"
+#include "bk_kinematics.h"
+#include "bk_robot_model.h"
+
+#define BK_ONE_LEG_FADE_S BK_R(0.3)
+
+/* What balances a one-leg phase (bk_balance_params.one_leg; the motion file's
+ * balance.one_leg: "pid" or "capture_point"). */
+enum bk_one_leg_mode { BK_ONE_LEG_PID = 0, BK_ONE_LEG_CAPTURE_POINT = 1 };
+
+/* bk_one_leg_params is in bk_balance_params.h (a motion file's balance.one_leg_gains). */
+
+typedef struct {
+    bk_vec3 cp;          /* last capture point, standing sole frame, m */
+    bk_real err[2];      /* last e = cp - c - bias (x, y), m */
+    bk_real bias[2];     /* the unpushed robot's cp - c (learned while not pushed), m */
+    int has_bias;
+    bk_real ankle[2];    /* applied lean (theta_x: COM forward +, theta_y: COM left +), rad */
+    bk_real hip[2];      /* applied hip offset (roll, pitch) on the standing hip, rad */
+    bk_real fade;        /* 0..1 */
+    int stand_foot;      /* the foot the offsets belong to */
+    int active;          /* 1 while |e| is beyond the deadband (this frame) */
+    unsigned long frames_active;
+} bk_one_leg_balancer;
+
+void bk_one_leg_balancer_reset(bk_one_leg_balancer *b);
+
+/* Stage part 1 (before IK): estimate e and move the offsets. on: the motion selects the
+ * capture-point controller and balancing is on; sensors_ok: gyro and IMU good; stand: this
+ * frame's stand case; q_com: the joints for eq. 7; sole_rpy: the standing sole's commanded rpy
+ * target (for the tilt); gyro_offset: last frame's eq. 13 offsets. Turns the standing foot's
+ * target in soles (the ankle lean). */
+void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *p,
+                               const bk_robot_model *rm, int on, int sensors_ok, int stand,
+                               const bk_real q_com[BK_NUM_JOINTS], bk_vec3 sole_rpy,
+                               const bk_real gyro_offset[2], bk_real imu_roll, bk_real imu_pitch,
+                               bk_vec3 gyro, bk_real dt_s, bk_pose soles[2]);
+/* Stage part 2 (after IK): the hip offsets into q (the standing leg's HipRoll, HipPitch). */
+void bk_one_leg_balancer_apply_joints(const bk_one_leg_balancer *b, bk_real q[BK_NUM_JOINTS]);
+
+#endif /* BK_ONE_LEG_BALANCER_H */
