@@ -62,6 +62,10 @@ void bk_capture_params_default(bk_capture_params *p)
      * deg with the right foot lifted, 45 deg with the left: the landed foot threw the robot
      * back over the standing foot). */
     p->step_forward = 0;
+    /* Behind the one-leg stage: 25 mm beyond the edge, the hip strategy's reach sideways and fore
+     * / aft (tools/balance_ceiling.py: 23-26 mm); a push of 10 mm (twice the stage's deadband). */
+    p->margin_one_leg_m = BK_R(0.025);
+    p->push_min_m = BK_R(0.010);
 }
 
 static int bk_in(bk_real v, bk_real lo, bk_real hi)
@@ -83,7 +87,8 @@ int bk_capture_params_valid(const bk_capture_params *p)
            bk_in(p->min_width_m, BK_R(0.05), BK_R(0.3)) &&
            bk_in(p->max_width_m, p->min_width_m, BK_R(0.3)) &&
            bk_in(p->max_tilt_rad, BK_R(0.0), BK_R(1.5)) &&
-           (p->step_forward == 0 || p->step_forward == 1);
+           (p->step_forward == 0 || p->step_forward == 1) &&
+           bk_in(p->margin_one_leg_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->push_min_m, BK_R(0.0), BK_R(0.1));
 }
 
 void bk_capture_step_init(bk_capture_step *c)
@@ -92,6 +97,14 @@ void bk_capture_step_init(bk_capture_step *c)
         return;
     memset(c, 0, sizeof *c);
     c->phase = BK_CAPTURE_IDLE;
+}
+
+void bk_capture_step_gate(bk_capture_step *c, int gated, bk_real push_m)
+{
+    if (c == NULL)
+        return;
+    c->gated = gated != 0;
+    c->push_m = bk_is_sane(push_m) ? push_m : BK_R(0.0);
 }
 
 void bk_capture_step_reset(bk_capture_step *c)
@@ -203,7 +216,8 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
     }
     c->cp = bk_capture_point(com_sole, tilt, gyro);
     c->excess_m = bk_capture_excess(rm, sf, c->cp, NULL);
-    if (!(c->excess_m > p->margin_m) ||
+    if (!(c->excess_m > (c->gated ? p->margin_one_leg_m : p->margin_m)) ||
+        (c->gated && !(c->push_m > p->push_min_m)) ||
         (!p->step_forward && c->cp.x - rm->sole_front >= c->excess_m)) {
         c->over_frames = 0;
         return 0;

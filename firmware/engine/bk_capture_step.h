@@ -64,6 +64,13 @@ typedef struct {
     bk_real max_tilt_rad;   /* a sole tilt estimate beyond this is not believed: no step */
     int step_forward;       /* 0: a capture point beyond the toe (the largest excess) makes
                                no step: the PIDs hold those pushes (see the .c) */
+    /* The last resort behind the one-leg stage (bk_one_leg_balancer.h; bk_capture_step_gate):
+     * while it runs, a step needs the capture point beyond the sole by margin_one_leg_m (what
+     * the hip strategy can still bring back, tools/balance_ceiling.py) AND a push: the stage's
+     * e (the capture point's offset from the motion's own undisturbed one) beyond
+     * push_min_m. A kick's own swing moves the capture point but is no push: no step. */
+    bk_real margin_one_leg_m;
+    bk_real push_min_m;
 } bk_capture_params;
 
 enum bk_capture_phase { BK_CAPTURE_IDLE = 0, BK_CAPTURE_STEPPING = 1, BK_CAPTURE_HOLDING = 2,
@@ -83,6 +90,8 @@ typedef struct {
     bk_pose stand_sole;     /* the standing sole's target of the trigger frame, robot frame */
     bk_real tilt[2];        /* the sole tilt estimate (roll, pitch) of the trigger, rad */
     uint32_t steps;         /* capture steps begun since init */
+    int gated;              /* this frame: the one-leg stage runs (bk_capture_step_gate) */
+    bk_real push_m;         /* ...and its push |e|, m */
 } bk_capture_step;
 
 /* Defaults (values and reasons in bk_capture_step.c). */
@@ -110,6 +119,9 @@ bk_real bk_capture_excess(const bk_robot_model *rm, int stand_foot, bk_vec3 p, b
 bk_vec3 bk_capture_target(const bk_capture_params *p, const bk_robot_model *rm, int stand_foot,
                           bk_vec3 cp, const bk_real tilt[2]);
 
+/* Before bk_capture_step_check each frame: whether the one-leg stage runs and its push |e| (m);
+ * gated 0 keeps the plain rule (margin_m, no push needed). */
+void bk_capture_step_gate(bk_capture_step *c, int gated, bk_real push_m);
 /* One frame of a motion that is not stepping yet: the estimate and the trigger. stand: this
  * frame's stand case (enum bk_stand_case); on: balancing is on; sensors_ok: gyro and IMU good;
  * imu_roll / imu_pitch: the IMU torso angles, rad; gyro rad/s; com_sole: measured COM in the

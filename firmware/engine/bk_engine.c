@@ -467,6 +467,12 @@ static int bk_engine_capture(bk_engine *e, const bk_sensors *s, uint32_t flags, 
         int sf = stand_case == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
         int ok = s != NULL && e->sense.gyro_ok &&
                  !(flags & (BK_STATUS_IMU_FAULT | BK_STATUS_BAD_SENSORS));
+        /* Behind the one-leg stage the step is the last resort (bk_capture_step_gate); last
+         * frame's push estimate. */
+        bk_capture_step_gate(&e->capture, e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT &&
+                                              e->one_leg.fade > BK_R(0.0),
+                             bk_sqrt(bk_mul(e->one_leg.err[0], e->one_leg.err[0]) +
+                                     bk_mul(e->one_leg.err[1], e->one_leg.err[1])));
         /* The motion may switch the step off (bk_balance_params.capture_step). */
         if (!bk_capture_step_check(&e->capture, &e->capture_params, e->rm, stand_case,
                                    e->com_on && e->motion.balance.capture_step,
@@ -554,9 +560,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                                   s != NULL && e->sense.gyro_ok &&
                                       !(flags & (BK_STATUS_IMU_FAULT | BK_STATUS_BAD_SENSORS)),
                                   stand_case, e->sense.com_joints,
-                                  limbs[ref == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT
-                                                            : BK_LIMB_RIGHT_FOOT_ROT],
-                                  e->gyro_offset, s != NULL ? s->torso_roll : BK_R(0.0),
+                                  s != NULL ? s->torso_roll : BK_R(0.0),
                                   s != NULL ? s->torso_pitch : BK_R(0.0), e->sense.gyro, dt_s,
                                   soles);
         /* Swing foot: never below the floor plane. */

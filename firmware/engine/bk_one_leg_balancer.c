@@ -4,6 +4,7 @@
 #include <stddef.h>
 
 #include "bk_capture_step.h"
+#include "bk_kinematics.h"
 #include "bk_com_balancer.h"
 #include "bk_trajectory.h"
 
@@ -22,6 +23,9 @@ void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
     b->has_bias = 0;
     b->ankle[0] = b->ankle[1] = BK_R(0.0);
     b->hip[0] = b->hip[1] = BK_R(0.0);
+    b->sole_prev[0] = b->sole_prev[1] = BK_R(0.0);
+    b->sole_rate[0] = b->sole_rate[1] = BK_R(0.0);
+    b->has_sole = 0;
     b->fade = BK_R(0.0);
     b->stand_foot = BK_FOOT_LEFT;
     b->active = 0;
@@ -32,6 +36,33 @@ void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
 static bk_real bk_towards(bk_real v, bk_real target, bk_real step)
 {
     return bk_clamp(target, v - step, v + step);
+}
+
+/* The sole's tilt and rotation rate from the MEASURED joints: tilt = IMU torso angles + the
+ * measured sole orientation relative to the torso (forward kinematics; small angles as in
+ * bk_capture_sole_tilt), rate = gyro + that orientation's rate (torso rate = sole rate - d
+ * sole_in_torso / dt). The commanded angles would not do: this stage's own hip turn moves the
+ * torso, not the sole, with the servo's lag, and read as more fall on its way out and as the
+ * fall ending on its way back. The orientation's rate is the mean over two frames (12-bit
+ * encoders: 1.5 mrad steps are 0.08 rad/s in one frame). */
+static int bk_one_leg_sole_motion(bk_one_leg_balancer *b, const bk_pose *sole_in_torso,
+                                  bk_real imu_roll, bk_real imu_pitch, bk_real dt_s,
+                                  bk_real tilt[2], bk_vec3 *gyro)
+{
+    bk_vec3 rpy = bk_m3_to_rpy(&sole_in_torso->rot);
+    tilt[0] = imu_roll + rpy.x;
+    tilt[1] = imu_pitch + rpy.y;
+    if (b->has_sole) {
+        bk_real rx = bk_div(rpy.x - b->sole_prev[0], dt_s), ry = bk_div(rpy.y - b->sole_prev[1], dt_s);
+        gyro->x += bk_mul(BK_R(0.5), rx + b->sole_rate[0]);
+        gyro->y += bk_mul(BK_R(0.5), ry + b->sole_rate[1]);
+        b->sole_rate[0] = rx;
+        b->sole_rate[1] = ry;
+    }
+    b->sole_prev[0] = rpy.x;
+    b->sole_prev[1] = rpy.y;
+    b->has_sole = 1;
+    return bk_fabs(tilt[0]) <= BK_ONE_LEG_MAX_TILT_RAD && bk_fabs(tilt[1]) <= BK_ONE_LEG_MAX_TILT_RAD;
 }
 
 /* An offset towards its target: away from 0 as fast as the servos go (step per frame), back
@@ -75,10 +106,10 @@ static bk_real bk_beyond(bk_real e, bk_real band)
 
 void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *p,
                                const bk_robot_model *rm, int on, int sensors_ok, int stand,
-                               const bk_real q_com[BK_NUM_JOINTS], bk_vec3 sole_rpy,
-                               const bk_real gyro_offset[2], bk_real imu_roll, bk_real imu_pitch,
-                               bk_vec3 gyro, bk_real dt_s, bk_pose soles[2])
+                               const bk_real q_meas[BK_NUM_JOINTS], bk_real imu_roll,
+                               bk_real imu_pitch, bk_vec3 gyro, bk_real dt_s, bk_pose soles[2])
 {
+    bk_fk_result fk;
     bk_real want_ankle[2] = {BK_R(0.0), BK_R(0.0)}, want_hip[2] = {BK_R(0.0), BK_R(0.0)};
     bk_real step, decay, tilt[2];
     int one_leg = stand == BK_STAND_LEFT || stand == BK_STAND_RIGHT, i, engaged = 0;
@@ -89,11 +120,11 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
     b->active = 0;
     if (one_leg)
         b->stand_foot = stand == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
-    if (on && one_leg && sensors_ok && q_com != NULL && gyro_offset != NULL &&
-        bk_v3_is_sane(gyro) && bk_is_sane(imu_roll) && bk_is_sane(imu_pitch) &&
-        bk_capture_sole_tilt(sole_rpy, gyro_offset, imu_roll, imu_pitch, BK_ONE_LEG_MAX_TILT_RAD,
-                             tilt)) {
-        bk_vec3 c = bk_com_eq7_in_sole(rm, q_com, b->stand_foot);
+    if (on && one_leg && sensors_ok && q_meas != NULL && bk_v3_is_sane(gyro) &&
+        bk_is_sane(imu_roll) && bk_is_sane(imu_pitch) && bk_fk(rm, q_meas, &fk) == 0 &&
+        bk_one_leg_sole_motion(b, &fk.sole[b->stand_foot], imu_roll, imu_pitch, dt_s, tilt,
+                               &gyro)) {
+        bk_vec3 c = bk_point_in_sole(&fk.sole[b->stand_foot], fk.com);
         if (bk_v3_is_sane(c)) {
             bk_real h = bk_max(c.z, BK_COM_MIN_HEIGHT_M), ex, ey;
             engaged = 1;

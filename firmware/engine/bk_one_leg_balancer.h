@@ -13,8 +13,9 @@
  *
  * Estimate (standing sole frame S, every frame of a one-leg stand case):
  *   c    = the COM from the joints (eq. 7), h = c.z: where the motion puts it over the sole;
- *   tilt = the sole's own tilt on the floor (IMU minus the commanded torso angles,
- *          bk_capture_sole_tilt), v = h * (gyro_y, -gyro_x);
+ *   tilt = the sole's own tilt on the floor: IMU torso angles plus the MEASURED sole
+ *          orientation relative to the torso; its rate w = gyro + that orientation's rate
+ *          (the .c says why not the commanded angles), v = h * (w_y, -w_x);
  *   cp   = bk_capture_point(c, tilt, gyro); the undisturbed capture point is c itself (a sole
  *          flat on the floor, no whole-body rotation), so
  *   e    = cp - c - bias is the push: 0 in an unpushed motion whatever its COM does (bias:
@@ -55,6 +56,9 @@ typedef struct {
     int has_bias;
     bk_real ankle[2];    /* applied lean (theta_x: COM forward +, theta_y: COM left +), rad */
     bk_real hip[2];      /* applied hip offset (roll, pitch) on the standing hip, rad */
+    bk_real sole_prev[2];/* last measured sole orientation relative to the torso (roll, pitch) */
+    bk_real sole_rate[2];/* its last rate, rad/s */
+    int has_sole;
     bk_real fade;        /* 0..1 */
     int stand_foot;      /* the foot the offsets belong to */
     int active;          /* 1 while |e| is beyond the deadband (this frame) */
@@ -65,14 +69,13 @@ void bk_one_leg_balancer_reset(bk_one_leg_balancer *b);
 
 /* Stage part 1 (before IK): estimate e and move the offsets. on: the motion selects the
  * capture-point controller and balancing is on; sensors_ok: gyro and IMU good; stand: this
- * frame's stand case; q_com: the joints for eq. 7; sole_rpy: the standing sole's commanded rpy
- * target (for the tilt); gyro_offset: last frame's eq. 13 offsets. Turns the standing foot's
- * target in soles (the ankle lean). */
+ * frame's stand case; q_meas: the measured joints (the command standing in for implausible
+ * ones: bk_sensor_health com_joints) for eq. 7 and the sole's orientation; IMU angles and gyro.
+ * Turns the standing foot's target in soles (the ankle lean). */
 void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *p,
                                const bk_robot_model *rm, int on, int sensors_ok, int stand,
-                               const bk_real q_com[BK_NUM_JOINTS], bk_vec3 sole_rpy,
-                               const bk_real gyro_offset[2], bk_real imu_roll, bk_real imu_pitch,
-                               bk_vec3 gyro, bk_real dt_s, bk_pose soles[2]);
+                               const bk_real q_meas[BK_NUM_JOINTS], bk_real imu_roll,
+                               bk_real imu_pitch, bk_vec3 gyro, bk_real dt_s, bk_pose soles[2]);
 /* Stage part 2 (after IK): the hip offsets into q (the standing leg's HipRoll, HipPitch). */
 void bk_one_leg_balancer_apply_joints(const bk_one_leg_balancer *b, bk_real q[BK_NUM_JOINTS]);
 
