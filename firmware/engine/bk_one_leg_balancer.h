@@ -59,6 +59,7 @@ typedef struct {
     bk_real sole_prev[2];/* last measured sole orientation relative to the torso (roll, pitch) */
     bk_real sole_rate[2];/* its last rate, rad/s */
     int has_sole;
+    int pulse[2];        /* per axis: 1 once the hip's pulse passed its peak (.c) */
     bk_real fade;        /* 0..1 */
     int stand_foot;      /* the foot the offsets belong to */
     int active;          /* 1 while |e| is beyond the deadband (this frame) */

@@ -1,0 +1,231 @@
+/* test_one_leg_balancer.c - the one-leg balance stage (bk_one_leg_balancer.h): no action on an
+ * unpushed robot (also one that leans: the bias is learned), the hip turns INTO a sideways or a
+ * fore / aft fall with the documented signs and bounds and comes back as a pulse, nothing in
+ * double support or with bad sensors; through the engine: the motion file selects it
+ * (balance.one_leg), the paper's PIDs alone leave it at 0, and the capture step behind it
+ * needs a push (an unpushed stand_left never steps). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "bk_engine.h"
+#include "bk_motion_loader.h"
+#include "bk_one_leg_balancer.h"
+#include "bk_test_engine.h"
+
+#define STAND_LEFT_PATH "motions/stand_left.json"
+
+static bk_real g_q[BK_NUM_JOINTS];
+
+static void stand_joints(void)
+{
+    bk_engine e;
+    bk_engine_init(&e, NULL);
+    memcpy(g_q, e.meas_joints, sizeof g_q);
+}
+
+/* n frames of the stage standing on the left foot with these IMU values. */
+static void run(bk_one_leg_balancer *b, const bk_one_leg_params *p, int n, int on, int ok,
+                int stand, bk_real roll, bk_real pitch, bk_vec3 gyro)
+{
+    int k;
+    for (k = 0; k < n; ++k) {
+        bk_pose soles[2];
+        soles[0].pos = bk_v3(0.0f, 0.05f, -0.2f);
+        soles[1].pos = bk_v3(0.0f, -0.05f, -0.18f);
+        soles[0].rot = soles[1].rot = bk_m3_from_rpy(bk_v3(0.0f, 0.0f, 0.0f));
+        bk_one_leg_balancer_stage(b, p, &bk_robot_nao_v5, on, ok, stand, g_q, roll, pitch, gyro,
+                                  0.02f, soles);
+    }
+}
+
+static void test_params(void **st)
+{
+    bk_one_leg_params p;
+    (void)st;
+    bk_one_leg_params_default(&p);
+    assert_true(bk_one_leg_params_valid(&p));
+    p.hip_max_rad = NAN;
+    assert_false(bk_one_leg_params_valid(&p));
+    bk_one_leg_params_default(&p);
+    p.rate_rad_s = 0.0f;
+    assert_false(bk_one_leg_params_valid(&p));
+    assert_false(bk_one_leg_params_valid(NULL));
+}
+
+/* An unpushed robot - upright, or leaning 3 deg as stand_left does in nao_sim - gets nothing. */
+static void test_no_push_no_action(void **st)
+{
+    bk_one_leg_balancer b;
+    bk_one_leg_params p;
+    (void)st;
+    stand_joints();
+    bk_one_leg_params_default(&p);
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 100, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    assert_float_equal(b.hip[0], 0.0f, 1e-6f);
+    assert_float_equal(b.hip[1], 0.0f, 1e-6f);
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 100, 1, 1, BK_STAND_LEFT, 0.053f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    assert_float_equal(b.hip[0], 0.0f, 1e-6f);
+    assert_float_equal(b.err[1], 0.0f, 1e-4f); /* the lean is the bias */
+    assert_int_equal(b.frames_active, 0);
+}
+
+/* Rolling to the left (gyro x < 0: left side down; the COM runs to +y, out of the left sole):
+ * the standing hip roll turns the torso further left, i.e. a positive hip offset (a hip change
+ * d turns the torso by -d), at most hip_max_rad, at most rate_rad_s per second; then back. */
+static void test_hip_turns_into_a_sideways_fall(void **st)
+{
+    bk_one_leg_balancer b;
+    bk_one_leg_params p;
+    bk_real peak = 0.0f, prev = 0.0f;
+    int k;
+    (void)st;
+    stand_joints();
+    bk_one_leg_params_default(&p);
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    for (k = 0; k < 10; ++k) {
+        run(&b, &p, 1, 1, 1, BK_STAND_LEFT, -0.02f * (bk_real)(k + 1), 0.0f,
+            bk_v3(-1.0f, 0.0f, 0.0f));
+        assert_true(b.err[1] > 0.0f);
+        assert_true(b.hip[0] >= 0.0f);
+        assert_true(fabsf(b.hip[0] - prev) <= p.rate_rad_s * 0.02f + 1e-5f);
+        prev = b.hip[0];
+        peak = fmaxf(peak, b.hip[0]);
+    }
+    assert_true(peak > 0.1f);
+    assert_true(peak <= p.hip_max_rad + 1e-6f);
+    assert_float_equal(b.hip[1], 0.0f, 1e-6f); /* no pitch gain by default */
+    /* The fall goes on (the gyro still reads it): the pulse has passed its peak and returns. */
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, -0.2f, 0.0f, bk_v3(-1.0f, 0.0f, 0.0f));
+    assert_true(b.hip[0] < 0.5f * peak);
+    /* The mirrored fall (to the right, towards the lifted foot) turns the other way. */
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    run(&b, &p, 5, 1, 1, BK_STAND_LEFT, 0.05f, 0.0f, bk_v3(1.0f, 0.0f, 0.0f));
+    assert_true(b.err[1] < 0.0f);
+    assert_true(b.hip[0] < -0.05f);
+}
+
+/* Falling forward (gyro y > 0): with a pitch gain the hip pitch turns the nose down, a
+ * negative hip offset. */
+static void test_hip_turns_into_a_forward_fall(void **st)
+{
+    bk_one_leg_balancer b;
+    bk_one_leg_params p;
+    (void)st;
+    stand_joints();
+    bk_one_leg_params_default(&p);
+    p.hip_pitch_gain = 2.0f;
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    run(&b, &p, 5, 1, 1, BK_STAND_LEFT, 0.0f, 0.05f, bk_v3(0.0f, 1.0f, 0.0f));
+    assert_true(b.err[0] > 0.0f);
+    assert_true(b.hip[1] < -0.05f);
+}
+
+/* Off, double support, a bad sensor, or NaN: no new action (what was applied fades out). */
+static void test_off_cases(void **st)
+{
+    bk_one_leg_balancer b;
+    bk_one_leg_params p;
+    bk_real q[BK_NUM_JOINTS];
+    int j;
+    (void)st;
+    stand_joints();
+    bk_one_leg_params_default(&p);
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 20, 0, 1, BK_STAND_LEFT, 0.1f, 0.0f, bk_v3(-2.0f, 0.0f, 0.0f));
+    assert_float_equal(b.hip[0], 0.0f, 1e-6f);
+    run(&b, &p, 20, 1, 0, BK_STAND_LEFT, 0.1f, 0.0f, bk_v3(-2.0f, 0.0f, 0.0f));
+    assert_float_equal(b.hip[0], 0.0f, 1e-6f);
+    run(&b, &p, 20, 1, 1, BK_STAND_BOTH, 0.1f, 0.0f, bk_v3(-2.0f, 0.0f, 0.0f));
+    assert_float_equal(b.hip[0], 0.0f, 1e-6f);
+    run(&b, &p, 20, 1, 1, BK_STAND_LEFT, NAN, 0.0f, bk_v3(-2.0f, 0.0f, 0.0f));
+    assert_float_equal(b.hip[0], 0.0f, 1e-6f);
+    run(&b, &p, 20, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(NAN, 0.0f, 0.0f));
+    assert_float_equal(b.hip[0], 0.0f, 1e-6f);
+    for (j = 0; j < BK_NUM_JOINTS; ++j)
+        q[j] = 0.1f;
+    bk_one_leg_balancer_apply_joints(&b, q);
+    for (j = 0; j < BK_NUM_JOINTS; ++j)
+        assert_float_equal(q[j], 0.1f, 1e-7f);
+    bk_one_leg_balancer_stage(NULL, &p, &bk_robot_nao_v5, 1, 1, BK_STAND_LEFT, g_q, 0.0f, 0.0f,
+                              bk_v3(0.0f, 0.0f, 0.0f), 0.02f, NULL); /* no crash */
+    bk_one_leg_balancer_apply_joints(NULL, q);
+}
+
+/* Through the engine: stand_left selects the stage; a sideways push on the left foot turns the
+ * left hip roll; with balance.one_leg "pid" the stage stays at 0. An unpushed stand_left
+ * never steps (the capture step is the last resort behind the stage). */
+static void run_stand(int mode, int push, bk_real *max_hip, int *steps)
+{
+    static bk_motion m;
+    char err[256];
+    bk_engine e;
+    bk_kick_request r;
+    bk_joint_command cmd;
+    bk_engine_status st;
+    bk_sensors s;
+    bk_real t = 0.0f, roll = 0.0f;
+    int k;
+    if (bk_motion_load_file(STAND_LEFT_PATH, &m, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(m.balance.one_leg, BK_ONE_LEG_CAPTURE_POINT);
+    m.balance.one_leg = mode;
+    bk_engine_init(&e, NULL);
+    bk_test_run_ideal(&e, 60, &t, &cmd, &st);
+    bk_test_request(&r, &m, BK_FOOT_RIGHT);
+    r.com_balance = r.gyro_balance = 1;
+    assert_int_equal(bk_engine_start(&e, &r), BK_START_OK);
+    *max_hip = 0.0f;
+    *steps = 0;
+    for (k = 0; k < 300; ++k) {
+        bk_test_sensors(&s, cmd.position, t);
+        if (push && k >= 100 && k < 104) {
+            s.gyro = bk_v3(-0.8f, 0.0f, 0.0f);
+            roll -= 0.8f * 0.02f;
+        }
+        s.torso_roll = roll;
+        bk_engine_step(&e, &s, 0.02f, &cmd, &st);
+        bk_test_assert_command_safe(&cmd);
+        t += 0.02f;
+        *max_hip = fmaxf(*max_hip, fabsf(e.one_leg.hip[0]));
+        if (st.flags & BK_STATUS_CAPTURE_STEP)
+            (*steps)++;
+    }
+}
+
+static void test_engine_selects_the_stage(void **st)
+{
+    bk_real hip;
+    int steps;
+    (void)st;
+    run_stand(BK_ONE_LEG_CAPTURE_POINT, 1, &hip, &steps);
+    assert_true(hip > 0.02f);
+    run_stand(BK_ONE_LEG_PID, 1, &hip, &steps);
+    assert_float_equal(hip, 0.0f, 1e-7f);
+    run_stand(BK_ONE_LEG_CAPTURE_POINT, 0, &hip, &steps);
+    assert_float_equal(hip, 0.0f, 1e-7f);
+    assert_int_equal(steps, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_params),
+        cmocka_unit_test(test_no_push_no_action),
+        cmocka_unit_test(test_hip_turns_into_a_sideways_fall),
+        cmocka_unit_test(test_hip_turns_into_a_forward_fall),
+        cmocka_unit_test(test_off_cases),
+        cmocka_unit_test(test_engine_selects_the_stage),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
