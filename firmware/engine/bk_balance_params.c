@@ -106,6 +106,8 @@ void bk_one_leg_params_default(bk_one_leg_params *p)
     p->hip_roll_gain = BK_R(2.0);
     p->hip_pitch_gain = BK_R(0.0);
     p->hip_max_rad = BK_R(0.25);
+    p->swing_gain = BK_R(0.0);
+    p->swing_max_m = BK_R(0.05);
     p->rate_rad_s = BK_R(3.0);
     p->release_tau_s = BK_R(0.5);
 }
@@ -123,6 +125,8 @@ int bk_one_leg_params_valid(const bk_one_leg_params *p)
            bk_ol_in(p->hip_roll_gain, BK_R(-10.0), BK_R(10.0)) &&
            bk_ol_in(p->hip_pitch_gain, BK_R(-10.0), BK_R(10.0)) &&
            bk_ol_in(p->hip_max_rad, BK_R(0.0), BK_R(0.8)) &&
+           bk_ol_in(p->swing_gain, BK_R(0.0), BK_R(10.0)) &&
+           bk_ol_in(p->swing_max_m, BK_R(0.0), BK_R(0.1)) &&
            bk_ol_in(p->rate_rad_s, BK_R(0.1), BK_R(10.0)) &&
            bk_ol_in(p->release_tau_s, BK_R(0.02), BK_R(5.0));
 }

@@ -12,6 +12,8 @@ typedef struct {
     bk_real hip_roll_gain;  /* hip turn into the fall per unit e / h, sideways */
     bk_real hip_pitch_gain; /* ...fore / aft */
     bk_real hip_max_rad;    /* bound of the hip turn */
+    bk_real swing_gain;     /* lifted foot moved against the push, m per m of e */
+    bk_real swing_max_m;    /* bound of that move */
     bk_real rate_rad_s;     /* fastest change of any offset */
     bk_real release_tau_s;  /* back to 0 once e is inside the deadband, s */
 } bk_one_leg_params;

@@ -23,6 +23,7 @@ void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
     b->has_bias = 0;
     b->ankle[0] = b->ankle[1] = BK_R(0.0);
     b->hip[0] = b->hip[1] = BK_R(0.0);
+    b->swing[0] = b->swing[1] = BK_R(0.0);
     b->sole_prev[0] = b->sole_prev[1] = BK_R(0.0);
     b->sole_rate[0] = b->sole_rate[1] = BK_R(0.0);
     b->has_sole = 0;
@@ -134,6 +135,7 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
 {
     bk_fk_result fk;
     bk_real want_ankle[2] = {BK_R(0.0), BK_R(0.0)}, want_hip[2] = {BK_R(0.0), BK_R(0.0)};
+    bk_real want_swing[2] = {BK_R(0.0), BK_R(0.0)};
     bk_real step, decay, tilt[2];
     int one_leg = stand == BK_STAND_LEFT || stand == BK_STAND_RIGHT, i, engaged = 0;
     if (b == NULL || p == NULL || rm == NULL || soles == NULL || !(dt_s > BK_R(0.0)))
@@ -168,12 +170,27 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
              * d = +gain ey. */
             want_hip[0] = bk_clamp(bk_mul(p->hip_roll_gain, ey), -p->hip_max_rad, p->hip_max_rad);
             want_hip[1] = bk_clamp(-bk_mul(p->hip_pitch_gain, ex), -p->hip_max_rad, p->hip_max_rad);
+            /* Swing leg: against the push (e in m again); sideways only away from the standing
+             * leg (the left foot stands: the right foot moves only to -y). */
+            want_swing[0] = bk_clamp(-bk_mul(p->swing_gain, bk_mul(ex, h)), -p->swing_max_m, p->swing_max_m);
+            want_swing[1] = bk_clamp(-bk_mul(p->swing_gain, bk_mul(ey, h)), -p->swing_max_m, p->swing_max_m);
+            if (b->stand_foot == BK_FOOT_LEFT)
+                want_swing[1] = bk_min(want_swing[1], BK_R(0.0));
+            else
+                want_swing[1] = bk_max(want_swing[1], BK_R(0.0));
         }
     }
     b->fade = bk_towards(b->fade, engaged ? BK_R(1.0) : BK_R(0.0), bk_div(dt_s, BK_ONE_LEG_FADE_S));
     for (i = 0; i < 2; ++i) {
         b->ankle[i] = bk_one_leg_move(b->ankle[i], bk_mul(want_ankle[i], b->fade), step, decay);
+        b->swing[i] = bk_one_leg_move(b->swing[i], bk_mul(want_swing[i], b->fade),
+                                      bk_mul(step, BK_R(0.2)), decay);
         b->hip[i] = bk_one_leg_pulse(b, i, bk_mul(want_hip[i], b->fade), step, decay);
+    }
+    {
+        int sw = b->stand_foot == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
+        soles[sw].pos.x += b->swing[0];
+        soles[sw].pos.y += b->swing[1];
     }
     if (b->ankle[0] != BK_R(0.0) || b->ankle[1] != BK_R(0.0)) {
         bk_real share[2] = {BK_R(0.0), BK_R(0.0)};

@@ -29,7 +29,11 @@
  *   hip_gain * e / h (rad), up to hip_max_rad: accelerating the torso's rotation that way
  *   turns the legs and the rest of the body back (angular momentum about the sole edge stays,
  *   the centroidal moment pivot moves beyond the centre of pressure);
- * both move at most rate_rad_s (the leg servos' speed under load, bk_robot_model) and fall
+ * - swing leg: the lifted foot moves against the push by swing_gain * e, up to swing_max_m
+ *   (sideways only away from the standing leg): its mass moves the COM back over the sole, and
+ *   the leg's turn about the hip is the same sense as the fall, so its reaction also turns the
+ *   body back;
+ * all move at most rate_rad_s (the foot: 0.2 m of leg times that) (the leg servos' speed under load, bk_robot_model) and fall
  * back to 0 with release_tau_s once the error is gone, so the robot stands as the motion says.
  * The offsets act only in one-leg stand cases with the gyro and the IMU good (a faulty sensor
  * never makes a move), fade in / out over BK_ONE_LEG_FADE_S at stance changes, and are 0 while
@@ -60,6 +64,7 @@ typedef struct {
     bk_real sole_rate[2];/* its last rate, rad/s */
     int has_sole;
     int pulse[2];        /* per axis: 1 once the hip's pulse passed its peak (.c) */
+    bk_real swing[2];    /* applied move of the lifted foot (x, y, robot frame), m */
     bk_real fade;        /* 0..1 */
     int stand_foot;      /* the foot the offsets belong to */
     int active;          /* 1 while |e| is beyond the deadband (this frame) */

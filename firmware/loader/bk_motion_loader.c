@@ -327,11 +327,12 @@ static int bk_parse_pid(bk_load_ctx *c, const cJSON *v, const char *jpath, bk_pi
 static int bk_parse_one_leg(bk_load_ctx *c, const cJSON *v, bk_one_leg_params *g)
 {
     static const char *const keys[] = {"deadband", "ankle_gain", "ankle_max", "hip_roll_gain",
-                                       "hip_pitch_gain", "hip_max", "rate", "release_tau", NULL};
-    static const double lo[] = {0.0, -10.0, 0.0, -10.0, -10.0, 0.0, 0.1, 0.02};
-    static const double hi[] = {0.1, 10.0, 0.5, 10.0, 10.0, 0.8, 10.0, 5.0};
-    static const char *const units[] = {"m", "", "rad", "", "", "rad", "rad/s", "s"};
-    bk_real *dst[8];
+                                       "hip_pitch_gain", "hip_max", "rate", "release_tau",
+                                       "swing_gain", "swing_max", NULL};
+    static const double lo[] = {0.0, -10.0, 0.0, -10.0, -10.0, 0.0, 0.1, 0.02, 0.0, 0.0};
+    static const double hi[] = {0.1, 10.0, 0.5, 10.0, 10.0, 0.8, 10.0, 5.0, 10.0, 0.1};
+    static const char *const units[] = {"m", "", "rad", "", "", "rad", "rad/s", "s", "", "m"};
+    bk_real *dst[10];
     char path[64];
     int i;
     dst[0] = &g->deadband_m;
@@ -342,6 +343,8 @@ static int bk_parse_one_leg(bk_load_ctx *c, const cJSON *v, bk_one_leg_params *g
     dst[5] = &g->hip_max_rad;
     dst[6] = &g->rate_rad_s;
     dst[7] = &g->release_tau_s;
+    dst[8] = &g->swing_gain;
+    dst[9] = &g->swing_max_m;
     if (bk_need_object(c, v, "balance.one_leg_gains") != 0 ||
         bk_check_keys(c, v, "balance.one_leg_gains", keys) != 0)
         return -1;

@@ -209,6 +209,16 @@ case("balance_negative_gain.json", mutate(setp(("balance", "gyro_roll", "kp"), -
      "balance.gyro_roll.kp: must be within [0, 100]")
 case("balance_gain_unknown.json", mutate(setp(("balance", "com_x", "kq"), 1)), "balance.com_x.kq: unknown key")
 case("balance_not_object.json", mutate(setp(("balance",), [])), "balance: must be an object, not an array")
+case("balance_one_leg_unknown.json", mutate(setp(("balance", "one_leg"), "zmp")),
+     'balance.one_leg: must be "pid" or "capture_point"')
+case("balance_one_leg_number.json", mutate(setp(("balance", "one_leg"), 1)),
+     'balance.one_leg: must be "pid" or "capture_point"')
+case("balance_one_leg_gain_big.json", mutate(setp(("balance", "one_leg_gains"), {"hip_max": 0.9})),
+     "balance.one_leg_gains.hip_max: must be within [0, 0.8] rad")
+case("balance_one_leg_gain_unknown.json", mutate(setp(("balance", "one_leg_gains"), {"hip_gain": 1})),
+     "balance.one_leg_gains.hip_gain: unknown key")
+case("balance_one_leg_gains_array.json", mutate(setp(("balance", "one_leg_gains"), [1])),
+     "balance.one_leg_gains: must be an object, not an array")
 
 # --- derived points and total duration (issue 13)
 LIMBS = ["left_foot_pos", "right_foot_pos", "left_foot_rot", "right_foot_rot", "left_hand_pos",

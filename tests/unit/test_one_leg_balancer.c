@@ -131,6 +131,29 @@ static void test_hip_turns_into_a_forward_fall(void **st)
     assert_true(b.hip[1] < -0.05f);
 }
 
+/* With a swing gain the lifted (right) foot moves against the push: a fall forward moves it
+ * back (-x); a fall to the left moves it right (-y); a fall to the right would move it towards
+ * the standing leg, which it never does. */
+static void test_swing_leg_counterweight(void **st)
+{
+    bk_one_leg_balancer b;
+    bk_one_leg_params p;
+    (void)st;
+    stand_joints();
+    bk_one_leg_params_default(&p);
+    p.swing_gain = 1.0f;
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    run(&b, &p, 5, 1, 1, BK_STAND_LEFT, -0.05f, 0.05f, bk_v3(-1.0f, 1.0f, 0.0f));
+    assert_true(b.swing[0] < -0.005f);
+    assert_true(b.swing[1] < -0.005f);
+    assert_true(fabsf(b.swing[0]) <= p.swing_max_m + 1e-6f);
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    run(&b, &p, 5, 1, 1, BK_STAND_LEFT, 0.05f, 0.0f, bk_v3(1.0f, 0.0f, 0.0f));
+    assert_float_equal(b.swing[1], 0.0f, 1e-7f);
+}
+
 /* Off, double support, a bad sensor, or NaN: no new action (what was applied fades out). */
 static void test_off_cases(void **st)
 {
@@ -224,6 +247,7 @@ int main(void)
         cmocka_unit_test(test_no_push_no_action),
         cmocka_unit_test(test_hip_turns_into_a_sideways_fall),
         cmocka_unit_test(test_hip_turns_into_a_forward_fall),
+        cmocka_unit_test(test_swing_leg_counterweight),
         cmocka_unit_test(test_off_cases),
         cmocka_unit_test(test_engine_selects_the_stage),
     };
