@@ -1,10 +1,15 @@
 #!/usr/bin/python3
-"""Balancing experiments (issue 12), real firmware against nao_sim in SIL:
+"""Balancing experiments (issues 12, 20), real firmware against nao_sim in SIL:
 
   sides   the paper's pendulum (section 5.2 rig) from 8 directions (every 45 deg, 0 = from
-          behind), either foot lifted, balancing on and off: falls, max tilt, settling time
-  mass    per direction (right foot lifted), the smallest bob mass that topples the robot,
-          balancing on and off (bisection over --pendulum-mass)
+          behind), either foot lifted, balancing on and off: falls, motions given up (a
+          capture step ends the motion), capture steps, false FLAG_IMU_FAULT, max tilt,
+          settling time
+  mass    per direction (right foot lifted), the smallest bob mass that topples the robot
+          (bisection over --pendulum-mass) with the foot staying up (capture step off): the
+          one-leg stage with the PIDs (stand_left as shipped), the paper's PIDs alone, no
+          balancing, and the ceiling (tools/balance_ceiling.py's ratio times the unbalanced
+          toppling mass)
   faults  the forward kick with one faulty sensor during its one-leg phases (nao_sim --fault),
           balancing on: falls, the fault's status flag seen, ball distance
   steps   the largest balancer-made step: per frame, |d com_tilt| + |d gyro_offset| on each
@@ -28,6 +33,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sil_run  # noqa: E402
 import sil_stats  # noqa: E402
 import sil_trace  # noqa: E402
+import balance_ceiling  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DIRECTIONS = [0, 45, 90, 135, 180, 225, 270, 315]  # deg, swing direction in the robot frame
@@ -52,6 +58,44 @@ FAULTS = [  # (name, --fault spec, the status flag that must show it, today's re
 FLAG_BITS = {"FLAG_GYRO_FAULT": 2097152, "FLAG_JOINT_FAULT": 4194304,
              "FLAG_JOINT_DEVIATION": 8388608, "FLAG_IMU_FAULT": 16777216,
              "FLAG_FSR_FAULT": 33554432, "FLAG_CAPTURE_STEP": 67108864}
+
+
+# Arms of the comparison: stand_left's balance section overridden (None: as shipped).
+ARM_CP_NO_STEP = {"capture_step": False}                  # the one-leg stage, foot stays up
+ARM_PID_NO_STEP = {"one_leg": "pid", "capture_step": False}  # the paper's PIDs alone
+
+
+def motions_variant(work, name, balance):
+    """A copy of motions/ with stand_left's balance section updated by `balance` (the firmware
+    loads a directory); returns its path."""
+    import shutil
+    d = os.path.join(work, "motions_" + name)
+    if os.path.isdir(d):
+        shutil.rmtree(d)
+    shutil.copytree(os.path.join(ROOT, "motions"), d)
+    p = os.path.join(d, "stand_left.json")
+    with open(p) as f:
+        m = json.load(f)
+    m["balance"].update(balance)
+    with open(p, "w") as f:
+        json.dump(m, f, indent=1)
+    return d
+
+
+def _kw_for(kw, work, arm):
+    """Runner kwargs for an arm (None: the shipped motions)."""
+    if arm is None:
+        return kw
+    k = dict(kw)
+    name = "cp" if arm is ARM_CP_NO_STEP else "pid"
+    cmd = list(kw.get("firmware_cmd") or sil_run.firmware_argv(kw.get("transport", "lcm")))
+    mdir = motions_variant(work, name, arm)
+    if "--motions" in cmd and cmd.index("--motions") + 1 < len(cmd):
+        cmd[cmd.index("--motions") + 1] = mdir
+    else:
+        cmd += ["--motions", mdir]
+    k["firmware_cmd"] = cmd
+    return k
 
 
 def _nice():
@@ -128,7 +172,7 @@ def run_sides(n, work, kw):
         s = r["spec"]
         key = "%d/%s/%s" % (int(float(s["sim_args"][1])), s["foot"], "on" if s["balance"] else "off")
         c = cells.setdefault(key, {"trials": 0, "falls": 0, "errors": 0, "tilt": [], "settle": [],
-                                   "steps": 0})
+                                   "steps": 0, "given_up": 0, "imu": 0})
         o = r["outcome"] or {}
         if r["error"] is not None:
             c["errors"] += 1
@@ -136,6 +180,9 @@ def run_sides(n, work, kw):
         c["trials"] += 1
         c["falls"] += 1 if o.get("fell") else 0
         c["steps"] += 1 if _log_has_flag(r, FLAG_BITS["FLAG_CAPTURE_STEP"]) else 0
+        c["imu"] += 1 if _log_has_flag(r, FLAG_BITS["FLAG_IMU_FAULT"]) else 0
+        # Given up: the engine ended stand_left before its end (a capture step's hold, or a fall).
+        c["given_up"] += 1 if o.get("request_state") == "aborted" else 0
         c["tilt"].append(o.get("max_torso_tilt_deg"))
         tr = _read(r)
         if tr is not None and not o.get("fell"):
@@ -153,7 +200,8 @@ def run_sides(n, work, kw):
                     "settle_s": float(np.mean(settled)) if settled else None,
                     "settle_max_s": float(np.max(settled)) if settled else None,
                     "unsettled": len(c["settle"]) - len(settled),
-                    "capture_steps": c["steps"]}
+                    "capture_steps": c["steps"], "given_up": c["given_up"],
+                    "imu_fault_trials": c["imu"]}
     return {"cells": out, "largest_balancer_step_rad": worst_step, "trials_per_cell": n}
 
 
@@ -164,34 +212,46 @@ def _falls(direction, foot, balance, mass, seeds, work, kw, tag):
     return sum(1 for r in rs if (r["outcome"] or {}).get("fell")), sum(1 for r in rs if r["error"])
 
 
+def _bisect(d, foot, bal, seeds, work, kw, tag):
+    """Smallest toppling mass in [MASS_LO_KG, MASS_HI_KG] (geometric bisection, MASS_STEPS)."""
+    lo, hi = MASS_LO_KG, MASS_HI_KG
+    f_hi, _ = _falls(d, foot, bal, hi, seeds, work, kw, tag + "hi")
+    if f_hi == 0:
+        return {"topple_kg": None, "above_kg": hi}
+    f_lo, _ = _falls(d, foot, bal, lo, seeds, work, kw, tag + "lo")
+    if f_lo > 0:
+        return {"topple_kg": lo, "above_kg": None}
+    for _ in range(MASS_STEPS):
+        mid = math.sqrt(lo * hi)
+        f, _ = _falls(d, foot, bal, mid, seeds, work, kw, tag + "mid")
+        if f > 0:
+            hi = mid
+        else:
+            lo = mid
+    return {"topple_kg": hi, "holds_kg": lo}
+
+
 def run_mass(seeds, work, kw, foot="right"):
-    """Bisection per direction: the smallest mass with a fall in any of `seeds` trials."""
+    """Bisection per direction: the smallest mass with a fall in any of `seeds` trials, for the
+    one-leg stage (capture step off: the foot stays up), the paper's PIDs alone (capture step
+    off) and no balancing; the ceiling from tools/balance_ceiling.py."""
+    ceil = balance_ceiling.ceiling(DIRECTIONS)
+    kw_cp = _kw_for(kw, work, ARM_CP_NO_STEP)
+    kw_pid = _kw_for(kw, work, ARM_PID_NO_STEP)
     out = {}
     for d in DIRECTIONS:
-        row = {}
-        for bal in (True, False):
-            lo, hi = MASS_LO_KG, MASS_HI_KG
-            f_hi, _ = _falls(d, foot, bal, hi, seeds, work, kw, "hi")
-            if f_hi == 0:
-                row["on" if bal else "off"] = {"topple_kg": None, "above_kg": hi}
-                continue
-            f_lo, _ = _falls(d, foot, bal, lo, seeds, work, kw, "lo")
-            if f_lo > 0:
-                row["on" if bal else "off"] = {"topple_kg": lo, "above_kg": None}
-                continue
-            for _ in range(MASS_STEPS):
-                mid = math.sqrt(lo * hi)
-                f, _ = _falls(d, foot, bal, mid, seeds, work, kw, "mid")
-                if f > 0:
-                    hi = mid
-                else:
-                    lo = mid
-            row["on" if bal else "off"] = {"topple_kg": hi, "holds_kg": lo}
-        on, off = row["on"].get("topple_kg"), row["off"].get("topple_kg")
+        row = {"on": _bisect(d, foot, True, seeds, work, kw_cp, "cp"),
+               "pid": _bisect(d, foot, True, seeds, work, kw_pid, "pid"),
+               "off": _bisect(d, foot, False, seeds, work, kw, "off")}
+        on, off, pid = row["on"].get("topple_kg"), row["off"].get("topple_kg"), row["pid"].get("topple_kg")
         row["ratio"] = (on / off) if on and off else None
+        row["ratio_pid"] = (pid / off) if pid and off else None
+        r = ceil["directions"][str(d)]["ratio"]
+        row["ceiling_ratio"] = r
+        row["ceiling_kg"] = off * r if off else None
         out[str(d)] = row
     return {"foot_lifted": foot, "seeds": seeds, "range_kg": [MASS_LO_KG, MASS_HI_KG],
-            "directions": out}
+            "directions": out, "ceiling_model": ceil["model"]}
 
 
 def run_faults(n, work, kw):
@@ -248,45 +308,73 @@ def _log_has_flag(r, bit):
 
 
 def write(res, out_dir):
-    lines = ["# Balancing (issue 12): pendulum from every side, toppling masses, sensor faults", "",
+    lines = ["# Balancing (issues 12, 20): pendulum from every side, toppling masses, the ceiling, "
+             "the stance, sensor faults", "",
              "Real firmware (bezkickd) against nao_sim in lockstep over LCM; written by "
              "tools/exp_balance.py (`make experiments`). Settling: from the hit until |true "
-             "gyro x, y| < %.2f rad/s for %d frames." % (SETTLE_BAND_RAD_S, SETTLE_HOLD_FRAMES), ""]
+             "gyro x, y| < %.2f rad/s for %d frames." % (SETTLE_BAND_RAD_S, SETTLE_HOLD_FRAMES), "",
+             "What balances a one-leg phase is the motion's choice (balance.one_leg): the paper's "
+             "PIDs alone (\"pid\", equations 7-13, the baseline and every kick's default) or the "
+             "capture-point stage beside them (\"capture_point\", stand_left: "
+             "firmware/engine/bk_one_leg_balancer.h - the push e = capture point minus the "
+             "motion's own undisturbed one, a hip turn into the fall as a pulse within the "
+             "servo's speed, an optional ankle lean and swing-leg counterweight). The capture "
+             "step stays behind it as the last resort: it needs the capture point 25 mm beyond "
+             "the sole (the hip's reach) and a push of 10 mm, so an unpushed motion never steps "
+             "(docs/engine.md).", ""]
     sd = res.get("sides")
     if sd:
         lines += ["## Pendulum from 8 directions (%d trials per cell)" % sd["trials_per_cell"], "",
-                  "\"steps\": trials with balancing in which the capture step acted "
-                  "(FLAG_CAPTURE_STEP; docs/engine.md).", "",
-                  "| from (deg) | foot lifted | falls on | falls off | max tilt on / off (deg) | settle on / off (s) | steps |",
-                  "|---|---|---|---|---|---|---|"]
+                  "Balancing on: stand_left as shipped (the one-leg stage beside the paper's PIDs, "
+                  "the capture step behind it as the last resort). \"given up\": trials with "
+                  "balancing in which the firmware ended the motion early (a capture step's hold "
+                  "or a fall); \"steps\": trials with balancing in which the capture step acted "
+                  "(FLAG_CAPTURE_STEP); \"false IMU fault\": trials (on and off) with "
+                  "FLAG_IMU_FAULT, none of which has a faulty IMU.", "",
+                  "| from (deg) | foot lifted | falls on | falls off | given up | steps | false IMU fault | max tilt on / off (deg) | settle on / off (s) |",
+                  "|---|---|---|---|---|---|---|---|---|"]
         for d in DIRECTIONS:
             for foot in ("right", "left"):
                 on, off = sd["cells"].get("%d/%s/on" % (d, foot)), sd["cells"].get("%d/%s/off" % (d, foot))
                 if not on or not off:
                     continue
                 f = lambda v: "-" if v is None else "%.2f" % v  # noqa: E731
-                lines.append("| %d | %s | %d/%d | %d/%d | %s / %s | %s / %s | %s |" % (
+                lines.append("| %d | %s | %d/%d | %d/%d | %d/%d | %d/%d | %d/%d | %s / %s | %s / %s |" % (
                     d, foot, on["falls"], on["trials"], off["falls"], off["trials"],
-                    f(on["max_tilt_deg"]), f(off["max_tilt_deg"]), f(on["settle_s"]), f(off["settle_s"]),
-                    "%d/%d" % (on.get("capture_steps", 0), on["trials"])))
+                    on.get("given_up", 0), on["trials"], on.get("capture_steps", 0), on["trials"],
+                    on.get("imu_fault_trials", 0) + off.get("imu_fault_trials", 0),
+                    on["trials"] + off["trials"],
+                    f(on["max_tilt_deg"]), f(off["max_tilt_deg"]), f(on["settle_s"]), f(off["settle_s"])))
         lines += ["", "Largest balancer-made step over the pendulum trials: %.4f rad/frame." %
                   sd["largest_balancer_step_rad"], ""]
     ms = res.get("mass")
     if ms:
         lines += ["## Smallest toppling bob mass (%s foot lifted, %d seeds per mass; fall in any)" %
                   (ms["foot_lifted"], ms["seeds"]), "",
-                  "| from (deg) | with balancing (kg) | without (kg) | ratio (goal >= 1.3) |", "|---|---|---|---|"]
+                  "The foot stays up (capture step off). \"one-leg stage\": stand_left's "
+                  "capture-point stage beside the PIDs; \"PIDs only\": the paper's balancing "
+                  "(balance.one_leg \"pid\"), the paper comparison; \"ceiling\": the "
+                  "unbalanced toppling mass times tools/balance_ceiling.py's ratio (rigid body, "
+                  "ankle and hip strategies within the servo model's torque, speed and range).", "",
+                  "| from (deg) | one-leg stage (kg) | PIDs only (kg) | without (kg) | ceiling (kg) | ratio stage / without (goal >= 1.3 or within 10 % of the ceiling) | ratio PIDs / without |",
+                  "|---|---|---|---|---|---|---|"]
         for d in DIRECTIONS:
             row = ms["directions"].get(str(d))
             if not row:
                 continue
             def g(x):
+                if x is None:
+                    return "-"
                 if x.get("topple_kg") is None:
                     return "> %.2f" % x["above_kg"]
                 return "%.2f" % x["topple_kg"]
-            lines.append("| %d | %s | %s | %s |" % (d, g(row["on"]), g(row["off"]),
-                                                     "-" if row["ratio"] is None else "%.2f" % row["ratio"]))
+            def h(v):
+                return "-" if v is None else "%.2f" % v
+            lines.append("| %d | %s | %s | %s | %s | %s | %s |" % (
+                d, g(row.get("on")), g(row.get("pid")), g(row.get("off")), h(row.get("ceiling_kg")),
+                h(row.get("ratio")), h(row.get("ratio_pid"))))
         lines += ["", "![toppling masses](balance_mass.png)", ""]
+    lines += ceiling_section()
     fa = res.get("faults")
     if fa:
         lines += ["## Forward kick with one faulty sensor in the one-leg phases (%d trials each)" % fa["trials"], "",
@@ -313,18 +401,79 @@ def write(res, out_dir):
     return "\n".join(lines)
 
 
+def ceiling_section():
+    """The ceiling and the stance margins (tools/balance_ceiling.py; no SIL)."""
+    c = balance_ceiling.ceiling(DIRECTIONS)
+    m = c["model"]
+    sole = balance_ceiling.SOLE
+    cx, cy = balance_ceiling.COM_IN_SOLE
+    lines = ["## The ceiling: the largest push survivable without a step", "",
+             "tools/balance_ceiling.py (its docstring has the model and every assumption): a rigid "
+             "robot of %.2f kg, COM %.3f m high, the centre of pressure anywhere in the sole (the "
+             "ankle strategy: a stiff ankle already holds the edge, the unbalanced robot too), and "
+             "the hip strategy: everything above the standing hip (%.2f kg, J = %.3f kg m^2 about "
+             "the roll axis, %.3f about the pitch axis) turned into the fall along the servo "
+             "model's torque-speed line (7.78 Nm / 4.1 rad/s roll, 5.06 Nm / 6.4 rad/s pitch, "
+             "docs/sim.md) and braked within the joint's range from the stance (at most %.1f rad). "
+             "The hip moves the capture point's limit beyond the sole edge by: %s. The ratio is "
+             "the distance from the COM to that grown outline along the push over the distance to "
+             "the sole edge; the capture point's initial excess grows linearly with the bob's "
+             "impulse, so the ceiling mass is the ratio times the unbalanced toppling mass." % (
+                 m["mass_kg"], m["com_height_m"], m["mass_above_hip_kg"],
+                 m["hip_roll_inertia_kg_m2"], m["hip_pitch_inertia_kg_m2"],
+                 balance_ceiling.HIP_TURN_CAP_RAD,
+                 ", ".join("%s %.0f mm" % (k, v * 1000) for k, v in sorted(m["hip_delta_m"].items()))),
+             "", "| from (deg) | sole margin along the push (mm) | with the hip strategy (mm) | ceiling ratio |",
+             "|---|---|---|---|"]
+    for d in DIRECTIONS:
+        v = c["directions"][str(d)]
+        lines.append("| %d | %.0f | %.0f | %.2f |" % (d, v["margin_m"] * 1000, v["with_hip_m"] * 1000,
+                                                     v["ratio"]))
+    lines += ["", "Towards the lifted foot (225-315 deg with the right foot lifted) the hip "
+              "strategy has no room: stand_left's standing HipRoll sits at its joint limit "
+              "(-0.379 rad) to carry the body over the left foot, and turning the torso into a "
+              "fall to the right needs it lower still. There the lifted foot, 35 mm above the "
+              "floor, is the robot's reserve (the capture step).", "",
+              "## Stance: COM-to-edge margins of the one-leg phases", "",
+              "With balancing on, the COM balancer holds the COM's ground point at the foot centre "
+              "(bk_com_balancer.h: the FSR centroid, %.0f mm ahead of the sole point and %.0f mm "
+              "outwards) in every one-leg phase of every motion - stand_left and the kicks' "
+              "lift / wind-up / strike / return phases alike - so their margins are the sole "
+              "outline's distances from it (bk_robot_model: toe %.0f, heel %.0f, inner %.0f, outer "
+              "%.0f mm from the sole point):" % (cx * 1000, cy * 1000, sole["front"] * 1000,
+                                                  sole["back"] * 1000, sole["inner"] * 1000,
+                                                  sole["outer"] * 1000), "",
+              "| edge | margin (mm) | pushes that use it |", "|---|---|---|",
+              "| toe | %.0f | from behind (0 deg) |" % ((sole["front"] - cx) * 1000),
+              "| heel | %.0f | from the front (180 deg) |" % ((sole["back"] + cx) * 1000),
+              "| outer side | %.0f | from the lifted foot's side (90 deg, right foot lifted) |" %
+              ((sole["outer"] - cy) * 1000),
+              "| inner side | %.0f | towards the lifted foot (270 deg) |" % ((sole["inner"] + cy) * 1000),
+              "", "The unpushed robot in nao_sim leans a little on top of that (stand_left: 3 deg "
+              "of roll towards the lifted foot's side, ~13 mm of capture point; the one-leg stage "
+              "learns it as its bias). The heel margin is the smallest fore / aft one and the "
+              "pushes from the front (135-225 deg) are where the robot falls first; the foot "
+              "centre is kept where the robot measures its support (its FSRs) rather than moved "
+              "to the sole's middle (81 mm each way), which would lean a standing Nao forward by "
+              "~6 deg for every motion.", ""]
+    return lines
+
+
 def plot_mass(ms, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 3.5))
     x = np.arange(len(DIRECTIONS))
-    for k, (arm, lab) in enumerate((("on", "with balancing"), ("off", "without"))):
+    arms = (("on", "one-leg stage"), ("pid", "PIDs only"), ("off", "without"))
+    for k, (arm, lab) in enumerate(arms):
         v = []
         for d in DIRECTIONS:
-            row = ms["directions"].get(str(d), {}).get(arm, {})
+            row = ms["directions"].get(str(d), {}).get(arm) or {}
             v.append(row.get("topple_kg") if row.get("topple_kg") is not None else (row.get("above_kg") or 0))
-        ax.bar(x + (k - 0.5) * 0.38, v, 0.38, label=lab)
+        ax.bar(x + (k - 1) * 0.27, v, 0.27, label=lab)
+    cv = [ms["directions"].get(str(d), {}).get("ceiling_kg") or 0 for d in DIRECTIONS]
+    ax.plot(x, cv, "k_", markersize=18, label="ceiling")
     ax.set_xticks(x)
     ax.set_xticklabels(["%d" % d for d in DIRECTIONS])
     ax.set_xlabel("pendulum from (deg, 0 = behind)")
