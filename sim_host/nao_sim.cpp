@@ -64,6 +64,8 @@ const char kUsage[] =
     "  --pendulum-rope M        rope length, pivot to bob centre (default 0.45, the paper's;\n"
     "                           [0.10, 0.70]; the pivot is 0.80 m high, the hit at 0.80 - M)\n"
     "  --pendulum-angle DEG     release angle from hanging (default 90, rope horizontal; (0, 90])\n"
+    "  --pendulum-in-kick       kick: release the bob --pendulum-wait S after the request too\n"
+    "                           (it hits ~0.4 s later; a push during the kick)\n"
     "  --command-delay N        frames before a command acts (default 1, as the DCM)\n"
     "  --gear-efficiency E      every servo's gear efficiency (default 0.65; sourced range\n"
     "                           0.59-0.81, docs/sim.md)\n"
@@ -155,6 +157,8 @@ int main(int argc, char **argv)
             sc.realtime = true;
         } else if (a == "--no-noise") {
             no_noise = true;
+        } else if (a == "--pendulum-in-kick") {
+            sc.pendulum_in_kick = true;
         } else if (!val(&v)) {
             return fail(a.rfind("--", 0) == 0 ? "option " + a + " needs a value (or is unknown); see --help"
                                                : "unexpected argument '" + a + "'; see --help");

@@ -104,6 +104,7 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
     o.target_direction_deg = c.target_deg;
     o.target_distance_m = c.target_distance_m;
     const bool kick = c.scenario == "kick", pendulum = c.scenario == "pendulum";
+    const bool bob = pendulum || (kick && c.pendulum_in_kick);  // the rig is used (a push in a kick too)
     if (!kick && !pendulum && c.scenario != "stand") {
         o.error = "unknown scenario '" + c.scenario + "' (stand, kick, pendulum)";
         return false;
@@ -113,11 +114,11 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
     o.motion = !c.motion.empty() ? c.motion : kick ? "kick_forward" : pendulum ? "stand_left" : "";
     const double duration = c.duration_s > 0 ? c.duration_s : kick ? 20.0 : pendulum ? 12.0 : 10.0;
 
-    if (pendulum && !w.set_pendulum(c.pendulum_mass_kg, c.pendulum_rope_m)) {
+    if (bob && !w.set_pendulum(c.pendulum_mass_kg, c.pendulum_rope_m)) {
         o.error = "pendulum rig: bob mass must be in (0, 5] kg and the rope in [0.10, 0.70] m";
         return false;
     }
-    if (pendulum && !(c.pendulum_angle_deg > 0 && c.pendulum_angle_deg <= 90)) {
+    if (bob && !(c.pendulum_angle_deg > 0 && c.pendulum_angle_deg <= 90)) {
         o.error = "pendulum rig: release angle must be in (0, 90] deg";
         return false;
     }
@@ -130,7 +131,7 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
         w.place_ball(hip.x() + bx, hip.y() + by);
         o.has_ball = true;
     }
-    o.has_pendulum = pendulum;
+    o.has_pendulum = bob;
     o.pendulum_dir_deg = c.pendulum_dir_deg;
     o.pendulum_mass_kg = c.pendulum_mass_kg;
     o.pendulum_rope_m = c.pendulum_rope_m;
@@ -186,7 +187,7 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
             o.fell = true;
             fall_time = t;
         }
-        const bool contact = pendulum && released && bob_touches_robot(w);
+        const bool contact = bob && released && bob_touches_robot(w);
         if (contact && !hit) {
             hit = true;
             o.impact_frame = w.frame();
@@ -302,7 +303,7 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
             else if (saw_running)
                 motion_done = true;
         }
-        if (pendulum && requested && !released && t >= request_time + c.pendulum_wait_s) {
+        if (bob && requested && !released && t >= request_time + c.pendulum_wait_s) {
             // Stand the rig so the hanging bob just touches the torso shell on the side it
             // comes from, at 0.35 m height; hold the rope horizontal for one frame, release.
             const Eigen::Matrix3d R = w.torso_rot();

@@ -72,6 +72,7 @@ struct ScenarioConfig {
     double pendulum_mass_kg = 0.5;   // the paper's rig (section 5.2): 500 g bob,
     double pendulum_rope_m = 0.45;   // 45 cm rope (pivot to bob centre) from the 80 cm rack,
     double pendulum_angle_deg = 90;  // released with the rope horizontal
+    bool pendulum_in_kick = false;   // kick: release the bob pendulum_wait_s after the request too
     bool realtime = false;
     std::string transport = "lcm";
     int64_t request_id = 1;          // distinct per trial, so the status echo is unambiguous

@@ -15,7 +15,11 @@
   steps   the largest balancer-made step: per frame, |d com_tilt| + |d gyro_offset| on each
           axis (the joints the balancers move, upper bound) over the kick and the pendulum
 
-    tools/exp_balance.py [--only sides|mass|faults|steps] [--trials N] [--mass-foot right|left]
+  kickpush the bob (0.5 kg) hits kick_long in its one-leg phase (wind-up, just after the
+          strike) from behind, the front and both sides: falls with balancing as shipped, with
+          the one-leg stage, and without (nao_sim --pendulum-in-kick)
+
+    tools/exp_balance.py [--only sides|mass|faults|kickpush] [--trials N] [--mass-foot right|left]
                          [--out DIR] [--work DIR]
 
 Run by `make experiments` (tools/experiments.py calls run()); writes DIR/balance.md,
@@ -65,15 +69,15 @@ ARM_CP_NO_STEP = {"capture_step": False}                  # the one-leg stage, f
 ARM_PID_NO_STEP = {"one_leg": "pid", "capture_step": False}  # the paper's PIDs alone
 
 
-def motions_variant(work, name, balance):
-    """A copy of motions/ with stand_left's balance section updated by `balance` (the firmware
+def motions_variant(work, name, balance, motion="stand_left"):
+    """A copy of motions/ with one motion's balance section updated by `balance` (the firmware
     loads a directory); returns its path."""
     import shutil
     d = os.path.join(work, "motions_" + name)
     if os.path.isdir(d):
         shutil.rmtree(d)
     shutil.copytree(os.path.join(ROOT, "motions"), d)
-    p = os.path.join(d, "stand_left.json")
+    p = os.path.join(d, motion + ".json")
     with open(p) as f:
         m = json.load(f)
     m["balance"].update(balance)
@@ -82,14 +86,14 @@ def motions_variant(work, name, balance):
     return d
 
 
-def _kw_for(kw, work, arm):
+def _kw_for(kw, work, arm, motion="stand_left", name=None):
     """Runner kwargs for an arm (None: the shipped motions)."""
     if arm is None:
         return kw
     k = dict(kw)
-    name = "cp" if arm is ARM_CP_NO_STEP else "pid"
+    name = name or ("cp" if arm is ARM_CP_NO_STEP else "pid")
     cmd = list(kw.get("firmware_cmd") or sil_run.firmware_argv(kw.get("transport", "lcm")))
-    mdir = motions_variant(work, name, arm)
+    mdir = motions_variant(work, name, arm, motion)
     if "--motions" in cmd and cmd.index("--motions") + 1 < len(cmd):
         cmd[cmd.index("--motions") + 1] = mdir
     else:
@@ -254,6 +258,42 @@ def run_mass(seeds, work, kw, foot="right"):
             "directions": out, "ceiling_model": ceil["model"]}
 
 
+KICK_PUSH_MOTION = "kick_long"
+# (name, release after the request (s), what the bob hits): it hits ~0.4 s after the release;
+# kick_long's one-leg phases run 0.6-2.35 s (lift 0.6, strike_out 1.0-1.4, kick 1.4-1.55,
+# take_foot_back 1.55-1.95), the request's motion starts with it.
+KICK_PUSH_TIMES = [("wind-up", 0.8, "strike_out, 1.22 s into the motion"),
+                   ("after the strike", 1.25, "take_foot_back, 1.66 s into the motion")]
+KICK_PUSH_DIRS = [(0, "behind"), (180, "front"), (90, "right"), (270, "left")]
+ARM_KICK_CP = {"one_leg": "capture_point", "capture_step": True}
+
+
+def run_kickpush(n, work, kw, mass=0.5):
+    """The bob hits kick_long (right foot kicking) in its one-leg phase: falls with balancing
+    as shipped (the PIDs), with the one-leg stage and the gated capture step, and without."""
+    arms = [("on", True, kw), ("stage", True, _kw_for(kw, work, ARM_KICK_CP, KICK_PUSH_MOTION, "kick_cp")),
+            ("off", False, kw)]
+    out = {"mass_kg": mass, "motion": KICK_PUSH_MOTION, "trials": n, "cells": []}
+    for tname, wait, what in KICK_PUSH_TIMES:
+        for d, dname in KICK_PUSH_DIRS:
+            cell = {"time": tname, "what": what, "from_deg": d, "from": dname}
+            for arm, bal, k in arms:
+                specs = [{"name": "kickpush_%s_%d_%s_%d" % (tname.replace(" ", "_"), d, arm, j),
+                          "scenario": "kick", "motion": KICK_PUSH_MOTION, "foot": "right",
+                          "balance": bal, "seed": 7300 + j, "timeout": 120.0, "duration": 8.0,
+                          "sim_args": ["--pendulum-in-kick", "--pendulum-wait", "%g" % wait,
+                                       "--pendulum-direction", "%g" % d,
+                                       "--pendulum-mass", "%.3f" % mass]} for j in range(n)]
+                rs = sil_run.run_batch(specs, os.path.join(work, "kickpush"), **k)
+                ok = [r for r in rs if r["error"] is None]
+                cell[arm] = {"trials": len(ok),
+                             "falls": sum(1 for r in ok if (r["outcome"] or {}).get("fell")),
+                             "steps": sum(1 for r in ok if _log_has_flag(r, FLAG_BITS["FLAG_CAPTURE_STEP"])),
+                             "kicked": sum(1 for r in ok if (r["outcome"] or {}).get("ball_distance_m"))}
+            out["cells"].append(cell)
+    return out
+
+
 def run_faults(n, work, kw):
     specs = []
     for i, (name, spec, _) in enumerate(FAULTS):
@@ -374,6 +414,23 @@ def write(res, out_dir):
                 d, g(row.get("on")), g(row.get("pid")), g(row.get("off")), h(row.get("ceiling_kg")),
                 h(row.get("ratio")), h(row.get("ratio_pid"))))
         lines += ["", "![toppling masses](balance_mass.png)", ""]
+    kp = res.get("kickpush")
+    if kp:
+        lines += ["## Pushes during a kick (%s, right foot kicking, %.1f kg bob, %d trial(s) per cell)" %
+                  (kp["motion"], kp["mass_kg"], kp["trials"]), "",
+                  "nao_sim --pendulum-in-kick: the rig of the paper hits the robot in the kick's "
+                  "one-leg phase. \"as shipped\": kick_long's balancing (the paper's PIDs, no "
+                  "capture step); \"one-leg stage\": kick_long with balance.one_leg "
+                  "\"capture_point\" and the capture step behind it; \"kicked\": trials in "
+                  "which the ball moved.", "",
+                  "| push | from | falls as shipped | falls with the one-leg stage (steps) | falls without balancing | kicked (shipped / stage / off) |",
+                  "|---|---|---|---|---|---|"]
+        for c in kp["cells"]:
+            on, st, off = c["on"], c["stage"], c["off"]
+            lines.append("| %s (%s) | %s | %d/%d | %d/%d (%d) | %d/%d | %d / %d / %d |" % (
+                c["time"], c["what"], c["from"], on["falls"], on["trials"], st["falls"], st["trials"],
+                st["steps"], off["falls"], off["trials"], on["kicked"], st["kicked"], off["kicked"]))
+        lines += [""]
     lines += ceiling_section()
     fa = res.get("faults")
     if fa:
@@ -494,13 +551,15 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mas
     if only and os.path.exists(path):
         with open(path) as f:
             res = json.load(f)
-    sel = [only] if only else ["sides", "mass", "faults"]
+    sel = [only] if only else ["sides", "mass", "faults", "kickpush"]
     if "sides" in sel:
         res["sides"] = run_sides(trials or 3, work, kw)
     if "mass" in sel:
         res["mass"] = run_mass(trials or 1, work, kw, foot=mass_foot)
     if "faults" in sel:
         res["faults"] = run_faults(trials or 5, work, kw)
+    if "kickpush" in sel:
+        res["kickpush"] = run_kickpush(trials or 1, work, kw)
     return write(res, out_dir)
 
 
@@ -509,7 +568,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--version", action="version",
                     version="%(prog)s (bezkick) " + bk_version.version())
-    ap.add_argument("--only", choices=["sides", "mass", "faults"])
+    ap.add_argument("--only", choices=["sides", "mass", "faults", "kickpush"])
     ap.add_argument("--trials", type=int)
     ap.add_argument("--mass-foot", choices=["right", "left"], default="right",
                     help="the lifted foot of the toppling-mass bisection (default right)")
