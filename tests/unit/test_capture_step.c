@@ -193,6 +193,52 @@ static void test_trigger_rules(void **st)
     assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, push_fwd), 1);
 }
 
+/* Behind the one-leg stage (bk_capture_step_gate): a capture point 13 mm beyond the sole
+ * steps under the plain rule (10 mm) but not behind the stage (25 mm, the hip's reach); 47 mm
+ * beyond steps behind the stage only with a push (the stage's |e| beyond 10 mm): a motion's own
+ * swing that moves the capture point as far is no push and never steps. */
+static void test_gate_behind_the_one_leg_stage(void **st)
+{
+    bk_capture_params p;
+    bk_capture_step c;
+    bk_vec3 mid = bk_v3(1.2f, 0.0f, 0.0f), hard = bk_v3(2.0f, 0.0f, 0.0f);
+    int k;
+    (void)st;
+    bk_capture_params_default(&p);
+    assert_true(bk_capture_params_valid(&p));
+    /* Plain rule: the mid push steps. */
+    bk_capture_step_init(&c);
+    bk_capture_step_gate(&c, 0, 0.0f);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, mid), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, mid), 1);
+    /* Behind the stage, with a push: the mid one does not (the stage holds it)... */
+    bk_capture_step_init(&c);
+    for (k = 0; k < 10; ++k) {
+        bk_capture_step_gate(&c, 1, 0.03f);
+        assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, mid), 0);
+    }
+    /* ...the hard one without a push (the motion's own swing) does not... */
+    for (k = 0; k < 10; ++k) {
+        bk_capture_step_gate(&c, 1, 0.005f);
+        assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, hard), 0);
+    }
+    assert_int_equal(c.steps, 0);
+    /* ...the hard one with a push does. */
+    bk_capture_step_gate(&c, 1, 0.03f);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, hard), 0);
+    bk_capture_step_gate(&c, 1, 0.03f);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, hard), 1);
+    assert_true(c.excess_m > p.margin_one_leg_m);
+    /* A NaN push is no push; bad parameters are refused. */
+    bk_capture_step_init(&c);
+    bk_capture_step_gate(&c, 1, NAN);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, hard), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, hard), 0);
+    bk_capture_step_gate(NULL, 1, 0.0f); /* no crash */
+    p.push_min_m = NAN;
+    assert_false(bk_capture_params_valid(&p));
+}
+
 static void test_swing_path_and_hold(void **st)
 {
     bk_capture_params p;
@@ -346,6 +392,7 @@ int main(void)
         cmocka_unit_test(test_excess_outline),
         cmocka_unit_test(test_target_box_and_floor),
         cmocka_unit_test(test_trigger_rules),
+        cmocka_unit_test(test_gate_behind_the_one_leg_stage),
         cmocka_unit_test(test_swing_path_and_hold),
         cmocka_unit_test(test_engine_steps_on_push),
         cmocka_unit_test(test_engine_no_step_without_balancing),
