@@ -431,6 +431,15 @@ def write(res, out_dir):
                 c["time"], c["what"], c["from"], on["falls"], on["trials"], st["falls"], st["trials"],
                 st["steps"], off["falls"], off["trials"], on["kicked"], st["kicked"], off["kicked"]))
         lines += [""]
+    lines += ["## Before the one-leg stage (docs/balance.md at main 0c945ff, the same runs)", "",
+              "PIDs plus the capture step on every one-leg hit: the 0.5 kg rig from 8 sides with the "
+              "right foot lifted fell at 90, 135 and 225 deg and the capture step acted in 48 of 48 "
+              "balanced trials (every direction, also from behind, where the unbalanced robot stays "
+              "up), so every trial that stayed up was a motion given up; FLAG_IMU_FAULT was raised "
+              "by the hit itself (12 of 12 hits from behind and the front in one run). Smallest "
+              "toppling masses with / without balancing (capture step on, right foot lifted): "
+              "0.81 / 0.84 (0 deg), 0.73 / 0.73 (45), 0.44 / 0.48 (90), 0.36 / 0.30 (135), "
+              "0.53 / 0.40 (180), 0.42 / 0.30 (225), 0.88 / 0.46 (270), 0.73 / 0.81 (315) kg.", ""]
     lines += ceiling_section()
     fa = res.get("faults")
     if fa:
@@ -489,8 +498,12 @@ def ceiling_section():
     lines += ["", "Towards the lifted foot (225-315 deg with the right foot lifted) the hip "
               "strategy has no room: stand_left's standing HipRoll sits at its joint limit "
               "(-0.379 rad) to carry the body over the left foot, and turning the torso into a "
-              "fall to the right needs it lower still. There the lifted foot, 35 mm above the "
-              "floor, is the robot's reserve (the capture step).", "",
+              "fall to the right needs it lower still. There the model's ratio is 1 and it is no "
+              "bound: the measured toppling masses towards the lifted foot exceed the unbalanced "
+              "ones (table above), by what the model leaves out - the gyro PID's and the stage's "
+              "static torso lean against the fall (room the other way: +1.17 rad), and the lifted "
+              "foot, 35 mm above the floor, which catches a roll of about 19 deg that way (not "
+              "checked per trial: a fall is the torso's tilt, docs/sim.md).", "",
               "## Stance: COM-to-edge margins of the one-leg phases", "",
               "With balancing on, the COM balancer holds the COM's ground point at the foot centre "
               "(bk_com_balancer.h: the FSR centroid, %.0f mm ahead of the sole point and %.0f mm "
@@ -569,6 +582,8 @@ def main(argv=None):
     ap.add_argument("--version", action="version",
                     version="%(prog)s (bezkick) " + bk_version.version())
     ap.add_argument("--only", choices=["sides", "mass", "faults", "kickpush"])
+    ap.add_argument("--rewrite", action="store_true",
+                    help="only write balance.md and the plot again from --out's balance.json (no SIL)")
     ap.add_argument("--trials", type=int)
     ap.add_argument("--mass-foot", choices=["right", "left"], default="right",
                     help="the lifted foot of the toppling-mass bisection (default right)")
@@ -576,6 +591,10 @@ def main(argv=None):
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "experiments", "balance"))
     a = ap.parse_args(argv)
     sil_run.install_signal_handlers()
+    if a.rewrite:
+        with open(os.path.join(a.out, "balance.json")) as f:
+            print(write(json.load(f), a.out))
+        return 0
     try:
         print(run(a.only, a.trials, a.out, a.work, mass_foot=a.mass_foot))
     except sil_run.SilError as e:
