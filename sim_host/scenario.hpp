@@ -23,6 +23,8 @@ struct FirmwareStatus {
     double gyro_offset[2] = {0, 0};// rad: hip roll, hip pitch
     int64_t flags = 0;             // FLAG_* of engine_status_t
     std::string motion, last_error;
+    std::string reason;            // the whole reason text (engine_status_t.reason, issue 22)
+    int reason_code = 0;           // REASON_*
     // issue 13: who answers, and what became of the accepted request
     int64_t instance_id = 0;       // the firmware instance that sent this status
     int64_t accepted_id = -1;      // request_id: the last accepted request
@@ -49,6 +51,26 @@ public:
     // with a message on a fatal error (timeout, transport failure).
     virtual bool exchange(const SensorFrame &s, JointCommand *cmd, bool *fresh, std::string *err) = 0;
     virtual bool send_kick_request(const KickRequest &r, std::string *err) = 0;
+    // A frame lost on the wire (sim_fault.hpp): it never reaches the firmware, but its 20 ms
+    // still pass in real time (the firmware's watchdog sees the silence, the deadline is
+    // missed) and whatever command arrives meanwhile is applied. Lockstep: nothing to wait
+    // for, no command (cmd->sequence -1).
+    virtual bool skip_frame(const SensorFrame &s, JointCommand *cmd, bool *fresh, std::string *err)
+    {
+        (void)s;
+        (void)err;
+        cmd->sequence = -1;
+        *fresh = false;
+        return true;
+    }
+    // Put an old frame on the wire now, with no wait for an answer (a reordered packet that
+    // arrives late). Links without a wire of their own (LoLA) ignore it.
+    virtual bool send_late(const SensorFrame &s, std::string *err)
+    {
+        (void)s;
+        (void)err;
+        return true;
+    }
     virtual const FirmwareStatus &status() const = 0;
     virtual int64_t missed_deadlines() const { return 0; }
     // Frames whose sensor data were answered by commands of two or more firmware instances,
@@ -103,6 +125,7 @@ struct Outcome {
     double substepped_share = 0;       // share of the physics steps run in sub-steps
     double frame_dt_s = kFrameDt;      // s per frame (sim_params.hpp)
     std::string transport;
+    int exit_code = 0;                 // nao_sim's exit code for this trial (nao_sim --help)
 };
 
 // Run one scenario from a reset. Writes one trace row per frame when trace != nullptr.

@@ -458,8 +458,17 @@ def write(res, out_dir):
                   "packet faults: a lost sensor packet makes the next engine step 40 ms long)." %
                   (fa["largest_balancer_step_rad"], fa.get("largest_balancer_step_no_packet_rad", 0.0)), ""]
     os.makedirs(out_dir, exist_ok=True)
-    with open(os.path.join(out_dir, "balance.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
+    path = os.path.join(out_dir, "balance.md")
+    # The section between the fault-paths markers is measured by make check-fault-* (issue 22,
+    # tests/runtime/fault_compare.sh), not here: kept as it is.
+    kept = ""
+    if os.path.exists(path):
+        old = open(path).read()
+        a, b = old.find("<!-- fault-paths -->"), old.find("<!-- /fault-paths -->")
+        if 0 <= a < b:
+            kept = "\n" + old[a:b + len("<!-- /fault-paths -->")] + "\n"
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n" + kept)
     with open(os.path.join(out_dir, "balance.json"), "w") as f:
         json.dump(res, f, indent=1, sort_keys=True)
     if ms:
@@ -578,9 +587,8 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mas
 
 def main(argv=None):
     import bk_version
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--version", action="version",
-                    version="%(prog)s (bezkick) " + bk_version.version())
+    ap = bk_version.parser(description=__doc__.split("\n\n")[0],
+                           exit_codes='0 done, 2 usage or a trial could not run')
     ap.add_argument("--only", choices=["sides", "mass", "faults", "kickpush"])
     ap.add_argument("--rewrite", action="store_true",
                     help="only write balance.md and the plot again from --out's balance.json (no SIL)")

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "bk_bus.h"
 #include "bk_rt_daemon.h"
@@ -35,17 +36,21 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: %s [options]\n"
             "  --transport lcm|dds   message transport (default lcm)\n"
-            "  --lcm-url URL         LCM provider URL (default: $LCM_DEFAULT_URL or LCM's own)\n"
+            "  --lcm-url URL         LCM provider URL (default: $LCM_DEFAULT_URL, else LCM's own\n"
+            "                        udpm://239.255.76.67:7667?ttl=0: multicast that stays on\n"
+            "                        this host; LCM has no authentication, docs/runtime.md)\n"
             "  --dds-domain N        DDS domain id 0..232 (default 0)\n"
             "  --motions DIR         motion directory (default motions/); SIGHUP reloads it\n"
             "  --robot NAME          nao_v5 (default), nao_v4, nao_v33\n"
             "  --log-level LEVEL     error, warn, info (default), debug\n"
             "  --frames N            exit after answering N sensor frames\n"
-            "  --max-seconds S       exit after S seconds\n"
+            "  --max-seconds S       exit after S seconds (fractions allowed, e.g. 2.5)\n"
             "  --stats-json FILE     write the latency figures and counters at exit\n"
             "  --version             print the version\n"
             "  --help                this text\n"
-            "exit codes: 0 ok, 1 transport error, 2 usage, 3 motions failed to load, 4 stats file\n"
+            "exit codes: 0 ok, 1 transport error (at start: the bus cannot be opened, e.g. no\n"
+            "  LCM tcpq server at the URL), 2 usage, 3 motions failed to load, 4 the --stats-json\n"
+            "  file cannot be written (checked at start, and at exit)\n"
             "engine arithmetic: %s\n",
             BK_REAL_IS_FIXED ? "bezkickd-fixed" : "bezkickd", BK_ARITHMETIC);
 }
@@ -57,6 +62,19 @@ static int parse_long(const char *s, long lo, long hi, long *out)
     errno = 0;
     v = strtol(s, &end, 10);
     if (errno || end == s || *end || v < lo || v > hi)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+/* Seconds as a decimal (0.5, 2.5): every duration on bezkick's command lines takes fractions. */
+static int parse_seconds(const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (errno || end == s || *end || !(v >= lo && v <= hi))
         return -1;
     *out = v;
     return 0;
@@ -75,7 +93,8 @@ static int write_stats(const char *path, const bk_rt *rt, double seconds)
             " \"out_of_order\": %u, \"rejected_requests\": %u, \"watchdog_trips\": %u,\n"
             " \"publish_errors\": %u, \"instance_id\": \"%016llx\", \"passive\": %d,\n"
             " \"foreign_instance\": \"%016llx\", \"foreign_packets\": %u, \"queue_drops\": %u,\n"
-            " \"resyncs\": %u}\n",
+            " \"resyncs\": %u, \"robot_restarts\": %u, \"session_drops\": %u,\n"
+            " \"delayed_frames\": %u, \"sensor_age_max_us\": %lld}\n",
             rt->sensor_frames, (unsigned long long)rt->commands, seconds,
             bk_latency_quantile_us(&rt->latency, 0.5), bk_latency_quantile_us(&rt->latency, 0.99),
             rt->latency.max_us, (unsigned long long)rt->latency.count, rt->dropped_packets,
@@ -83,16 +102,40 @@ static int write_stats(const char *path, const bk_rt *rt, double seconds)
             rt->stream.out_of_order, rt->rejected_requests, rt->watchdog_trips, rt->publish_errors,
             (unsigned long long)rt->instance_id, rt->passive,
             (unsigned long long)rt->foreign_instance, rt->foreign_packets, rt->queue_drops,
-            rt->stream.resyncs);
+            rt->stream.resyncs, rt->robot_restarts, rt->session_drops, rt->delayed_frames,
+            (long long)rt->age_max_us);
     ok = ferror(f) == 0;
     return (fclose(f) == 0 && ok) ? 0 : -1;
+}
+
+/* Can path be written at exit? Checked at start so a wrong path fails at once, not after a
+ * whole session (issue 22). An existing file is left as it is; a new one is removed again. */
+static int check_writable(const char *path)
+{
+    struct stat st;
+    const int existed = stat(path, &st) == 0;
+    FILE *f;
+    if (existed && !S_ISREG(st.st_mode)) {
+        errno = EISDIR;
+        if (!S_ISDIR(st.st_mode))
+            errno = EINVAL;
+        return -1;
+    }
+    f = fopen(path, "a");
+    if (!f)
+        return -1;
+    fclose(f);
+    if (!existed)
+        (void)remove(path);
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
     bk_bus_config cfg;
     const char *motions = "motions", *robot = "nao_v5", *stats = NULL;
-    long frames = 0, dom = 0, max_s = 0;
+    long frames = 0, dom = 0;
+    double max_s = 0;
     int level = BK_LOG_INFO, i, code = EXIT_OK;
     const bk_robot_model *rm;
     bk_rt *rt;
@@ -113,12 +156,11 @@ int main(int argc, char **argv)
             return EXIT_OK;
         }
         if (strcmp(a, "--version") == 0) {
-            printf("bezkickd %s\n", BEZKICK_VERSION);
+            printf("%s %s\n", BK_REAL_IS_FIXED ? "bezkickd-fixed" : "bezkickd", BEZKICK_VERSION);
             return EXIT_OK;
         }
         if (!v) {
-            fprintf(stderr, "bezkickd: %s: unknown option or missing value\n", a);
-            usage(stderr);
+            fprintf(stderr, "bezkickd: %s: unknown option or missing value (see --help)\n", a);
             return EXIT_USAGE;
         }
         ++i;
@@ -154,15 +196,14 @@ int main(int argc, char **argv)
                 return EXIT_USAGE;
             }
         } else if (strcmp(a, "--max-seconds") == 0) {
-            if (parse_long(v, 1, 100000000L, &max_s) != 0) {
-                fprintf(stderr, "bezkickd: --max-seconds %s: whole seconds, 1..100000000\n", v);
+            if (parse_seconds(v, 0.001, 1e8, &max_s) != 0) {
+                fprintf(stderr, "bezkickd: --max-seconds %s: seconds, 0.001..1e8\n", v);
                 return EXIT_USAGE;
             }
         } else if (strcmp(a, "--stats-json") == 0) {
             stats = v;
         } else {
-            fprintf(stderr, "bezkickd: %s: unknown option\n", a);
-            usage(stderr);
+            fprintf(stderr, "bezkickd: %s: unknown option (see --help)\n", a);
             return EXIT_USAGE;
         }
     }
@@ -172,6 +213,11 @@ int main(int argc, char **argv)
     if (!rm) {
         fprintf(stderr, "bezkickd: --robot %s: nao_v5, nao_v4 or nao_v33\n", robot);
         return EXIT_USAGE;
+    }
+
+    if (stats && check_writable(stats) != 0) {
+        bk_log(BK_LOG_ERROR, "--stats-json %s: cannot write: %s", stats, strerror(errno));
+        return EXIT_STATS;
     }
 
     rt = malloc(sizeof *rt); /* large (two motion sets): not on the stack */
@@ -192,6 +238,7 @@ int main(int argc, char **argv)
         return EXIT_RUNTIME;
     }
     bk_rt_attach(rt, bus);
+    bk_bus_skip_own(bus, rt->instance_id); /* its own command / status echoes: not decoded */
 
     memset(&sa, 0, sizeof sa);
     sigemptyset(&sa.sa_mask);
@@ -225,7 +272,7 @@ int main(int argc, char **argv)
         bk_rt_tick(rt, now);
         if (frames > 0 && rt->sensor_frames >= (uint32_t)frames)
             break;
-        if (max_s > 0 && now - t_start >= (int64_t)max_s * 1000000)
+        if (max_s > 0 && (double)(now - t_start) >= max_s * 1e6)
             break;
     }
     if (g_stop)

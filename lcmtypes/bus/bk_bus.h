@@ -54,6 +54,10 @@ typedef struct {
     void (*on_kick_request)(void *ctx, const bezkick_kick_request_t *m);
     void (*on_status)(void *ctx, const bezkick_engine_status_t *m);
     void (*on_drop)(void *ctx, int channel, int reason);
+    /* Optional: a kick request that decoded but has a NaN / inf field. When set it is called
+     * (with only the fields a refusal needs) instead of on_drop, so the firmware can refuse
+     * that request under its own id (issue 22); when NULL the request is dropped as before. */
+    void (*on_bad_kick_request)(void *ctx, int64_t request_id, int64_t firmware_instance);
 } bk_bus_handlers;
 
 typedef struct bk_bus bk_bus;
@@ -71,6 +75,16 @@ int bk_bus_publish_status(bk_bus *b, const bezkick_engine_status_t *m);
  * number of messages handled (drops included), 0 on timeout, < 0 on a transport error or
  * when interrupted by a signal (errno EINTR). */
 int bk_bus_wait(bk_bus *b, int timeout_ms);
+
+/* Skip this firmware's own echoes: BEZKICK_COMMAND and BEZKICK_STATUS packets whose
+ * instance_id is instance_id (not 0) are counted and not handed to a handler. A firmware
+ * listens on its own output channels only to notice another instance there (issue 25:
+ * decoding its own command and status echoes cost 1.75k instructions a frame). LCM compares
+ * the id's bytes in the packet and never decodes it; DDS (Cyclone has already deserialised the
+ * sample) skips the checks and the handler. 0 switches the skipping off. */
+void bk_bus_skip_own(bk_bus *b, int64_t instance_id);
+/* Own echoes skipped since the bus was opened. */
+uint64_t bk_bus_own_echoes(const bk_bus *b);
 
 /* Messages lost before they could be decoded, since the bus was opened: LCM, what the kernel
  * dropped on this process's UDP sockets (receive buffer full); DDS, samples lost or rejected

@@ -14,6 +14,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <fcntl.h>
+#include <netdb.h>
+#include <sys/socket.h>
+#include <sys/types.h>
+
 #include <lcm/lcm.h>
 
 /* Largest encoded message of the contract is the sensor frame (< 1 KiB); room to spare. */
@@ -42,7 +47,55 @@ struct bk_bus_lcm {
     lcm_subscription_t *sub[BK_BUS_NUM_CHANNELS];
     chan_ctx ctx[BK_BUS_NUM_CHANNELS];
     int size[BK_BUS_NUM_CHANNELS]; /* the one valid encoded size per channel, bytes */
+    /* COMMAND / STATUS: the byte offset of instance_id in the encoding (-1: not found) and the
+     * type's fingerprint (the first 8 bytes), for bk_bus_skip_own's check before decoding. */
+    int id_offset[BK_BUS_NUM_CHANNELS];
+    uint8_t fingerprint[BK_BUS_NUM_CHANNELS][8];
 };
+
+/* Where instance_id lies in the channel's encoding: encode a message whose id is a marker and
+ * find the marker's bytes (the encoding is fixed-size, so the offset is the same for every
+ * packet; found at open, so a field added before it moves it with no code change). */
+static void find_id_offset(struct bk_bus_lcm *l, int channel)
+{
+    static const uint8_t marker[8] = {0x5a, 0x17, 0xc3, 0x9e, 0x42, 0xb8, 0x6d, 0x01};
+    uint8_t buf[BK_BUS_LCM_BUF];
+    bk_bus_msg m;
+    int n, i, found = -1;
+    memset(&m, 0, sizeof m);
+    l->id_offset[channel] = -1;
+    if (channel == BK_BUS_COMMAND)
+        m.command.instance_id = (int64_t)0x5a17c39e42b86d01LL;
+    else if (channel == BK_BUS_STATUS)
+        m.status.instance_id = (int64_t)0x5a17c39e42b86d01LL;
+    else
+        return;
+    n = channel == BK_BUS_COMMAND ? bezkick_joint_command_t_encode(buf, 0, sizeof buf, &m.command)
+                                  : bezkick_engine_status_t_encode(buf, 0, sizeof buf, &m.status);
+    if (n != l->size[channel] || n < 8)
+        return;
+    memcpy(l->fingerprint[channel], buf, 8);
+    for (i = 8; i + 8 <= n; ++i)
+        if (memcmp(buf + i, marker, 8) == 0) {
+            if (found >= 0)
+                return; /* not unique: never skip */
+            found = i;
+        }
+    l->id_offset[channel] = found;
+}
+
+/* An own echo, told from its bytes (LCM encodes big-endian). */
+static int raw_is_own(const bk_bus *b, const struct bk_bus_lcm *l, int channel, const uint8_t *data)
+{
+    uint64_t id = 0;
+    int i, off = l->id_offset[channel];
+    if (b->own_instance == 0 || off < 0 || (channel != BK_BUS_COMMAND && channel != BK_BUS_STATUS) ||
+        memcmp(data, l->fingerprint[channel], 8) != 0)
+        return 0;
+    for (i = 0; i < 8; ++i)
+        id = id << 8 | data[off + i];
+    return id == (uint64_t)b->own_instance;
+}
 
 static int encoded_size(int channel, const void *m)
 {
@@ -93,6 +146,11 @@ void bk_bus_lcm_accept(bk_bus *b, int channel, const void *data, uint32_t len)
         bk_bus_drop(b, channel, BK_BUS_DROP_UNDECODABLE);
         return;
     }
+    if (raw_is_own(b, l, channel, data)) {
+        b->own_echoes++; /* our own echo: not decoded (bk_bus_skip_own) */
+        b->handled++;
+        return;
+    }
     memset(&m, 0, sizeof m);
     n = decode(channel, data, (int)len, &m);
     if (n != l->size[channel]) { /* wrong fingerprint or short read */
@@ -107,6 +165,80 @@ static void on_raw(const lcm_recv_buf_t *rbuf, const char *channel_name, void *u
     const chan_ctx *c = user;
     (void)channel_name;
     bk_bus_lcm_accept(c->b, c->channel, rbuf->data, rbuf->data_size);
+}
+
+/* LCM's tcpq provider returns a handle even when its server cannot be reached and then
+ * retries (and prints) on every call, so a wrong URL would look like a running program with
+ * no traffic (issue 22: ~100 "connecting" lines and exit 0). Connect once ourselves, at most
+ * 2 s, and refuse to open when that fails. 0: reachable (or not a tcpq URL). */
+static int tcpq_probe(const char *url, char *err, size_t errlen)
+{
+    char host[256], port[16] = "7700";
+    const char *p, *end;
+    size_t n;
+    struct addrinfo hints, *res = NULL, *ai;
+    int rc, ok = 0, last = 0;
+    if (url == NULL || strncmp(url, "tcpq://", 7) != 0)
+        return 0;
+    p = url + 7;
+    end = p + strcspn(p, ":/?");
+    n = (size_t)(end - p);
+    if (n == 0 || n >= sizeof host) {
+        snprintf(err, errlen, "lcm: '%s': no host in the tcpq URL", url);
+        return -1;
+    }
+    memcpy(host, p, n);
+    host[n] = '\0';
+    if (*end == ':') {
+        size_t k = strspn(end + 1, "0123456789");
+        if (k == 0 || k >= sizeof port) {
+            snprintf(err, errlen, "lcm: '%s': bad port in the tcpq URL", url);
+            return -1;
+        }
+        memcpy(port, end + 1, k);
+        port[k] = '\0';
+    }
+    memset(&hints, 0, sizeof hints);
+    hints.ai_family = AF_UNSPEC;
+    hints.ai_socktype = SOCK_STREAM;
+    rc = getaddrinfo(host, port, &hints, &res);
+    if (rc != 0) {
+        snprintf(err, errlen, "lcm: '%s': cannot resolve %s: %s", url, host, gai_strerror(rc));
+        return -1;
+    }
+    for (ai = res; ai && !ok; ai = ai->ai_next) {
+        int fd = socket(ai->ai_family, ai->ai_socktype, ai->ai_protocol);
+        if (fd < 0) {
+            last = errno;
+            continue;
+        }
+        (void)fcntl(fd, F_SETFL, O_NONBLOCK);
+        if (connect(fd, ai->ai_addr, ai->ai_addrlen) == 0) {
+            ok = 1;
+        } else if (errno == EINPROGRESS) {
+            struct pollfd pf;
+            int soerr = 0;
+            socklen_t sl = sizeof soerr;
+            pf.fd = fd;
+            pf.events = POLLOUT;
+            pf.revents = 0;
+            if (poll(&pf, 1, 2000) == 1 && getsockopt(fd, SOL_SOCKET, SO_ERROR, &soerr, &sl) == 0 &&
+                soerr == 0)
+                ok = 1;
+            else
+                last = soerr != 0 ? soerr : ETIMEDOUT;
+        } else {
+            last = errno;
+        }
+        close(fd);
+    }
+    freeaddrinfo(res);
+    if (!ok) {
+        snprintf(err, errlen, "lcm: '%s': no LCM tcpq server at %s:%s (%s)", url, host, port,
+                 strerror(last ? last : ECONNREFUSED));
+        return -1;
+    }
+    return 0;
 }
 
 int bk_bus_lcm_open(bk_bus *b, const bk_bus_config *cfg, char *err, size_t errlen)
@@ -127,6 +259,11 @@ int bk_bus_lcm_open(bk_bus *b, const bk_bus_config *cfg, char *err, size_t errle
             free(l);
             return -1;
         }
+        find_id_offset(l, ch);
+    }
+    if (tcpq_probe(cfg->lcm_url ? cfg->lcm_url : getenv("LCM_DEFAULT_URL"), err, errlen) != 0) {
+        free(l);
+        return -1;
     }
     /* NULL lets LCM use $LCM_DEFAULT_URL or its built-in default. */
     l->lcm = lcm_create(cfg->lcm_url);

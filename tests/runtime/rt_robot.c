@@ -20,8 +20,18 @@
  *   --flood N           N junk packets on BEZKICK_SENSORS before every frame: every frame
  *                       must still be answered and every junk packet counted, none lost
  *   --spoof             forged frames between the real ones: sequence + 10^12 with a far
- *                       timestamp, INT64_MAX / INT64_MIN sequence and timestamp: all dropped
+ *                       timestamp, INT64_MAX / INT64_MIN sequence and timestamp, the next
+ *                       sequence from another robot_session: all dropped
  *                       and counted, no real frame lost, no watchdog trip, no resync
+ *   --spam RATE         while the kick runs, RATE kick requests per second (use with
+ *                       --period-ms 20) from other senders: other ids, half of them addressed
+ *                       to bezkickd's instance, a nearby ball, every 10th with a NaN ball. Each
+ *                       must be answered by a status naming its own id (REQUEST_BUSY /
+ *                       REASON_BUSY, NaN: REQUEST_INVALID / REASON_NON_FINITE) and none may
+ *                       change the kick (the commands equal the offline engine, which never
+ *                       sees them; the kick's request ends DONE)
+ *   --rtt FILE          write "frames median p99 max" of the robot-side round trip (us, from
+ *                       the sensor frame's publish to its command's arrival here) to FILE
  *   --transport lcm|dds, --motions DIR, --robot NAME
  * Exit 0 when every check passed, 1 otherwise (the reason on stderr). */
 #define _POSIX_C_SOURCE 200809L
@@ -35,6 +45,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <lcm/lcm.h>
 
@@ -44,6 +55,9 @@
 #include "bk_rt_stream.h"
 
 #define MAX_FRAMES 12000
+#define SPAM_BASE 700000
+#define SPAM_MAX 20000
+enum { SPAM_BUSY = 1, SPAM_NAN = 2 };
 
 typedef struct {
     /* received */
@@ -55,7 +69,13 @@ typedef struct {
     int drops[BK_BUS_NUM_CHANNELS][BK_BUS_NUM_DROP_REASONS];
     int extra_commands; /* commands that answer nothing we sent, or a second answer */
     int64_t expect_seq;
+    /* --spam: answers seen, by id (SPAM_BASE + k) */
+    unsigned char spam_answer[SPAM_MAX];
+    int spam_bad_answers;
+    int64_t cmd_at_us; /* CLOCK_MONOTONIC when the awaited command arrived */
 } robot;
+
+static int64_t now_us(void);
 
 static void on_command(void *c, const bezkick_joint_command_t *m)
 {
@@ -67,6 +87,7 @@ static void on_command(void *c, const bezkick_joint_command_t *m)
         return;
     }
     r->last_cmd = *m;
+    r->cmd_at_us = now_us();
     r->new_cmd = 1;
     r->n_cmd++;
 }
@@ -74,6 +95,23 @@ static void on_command(void *c, const bezkick_joint_command_t *m)
 static void on_status(void *c, const bezkick_engine_status_t *m)
 {
     robot *r = c;
+    if (m->last_request_id >= SPAM_BASE && m->last_request_id < SPAM_BASE + SPAM_MAX) {
+        const int k = (int)(m->last_request_id - SPAM_BASE);
+        char want[40];
+        snprintf(want, sizeof want, "request %lld: ", (long long)m->last_request_id);
+        if (m->last_request_result == BEZKICK_ENGINE_STATUS_T_REQUEST_BUSY &&
+            m->reason_code == BEZKICK_ENGINE_STATUS_T_REASON_BUSY &&
+            strncmp((const char *)m->reason, want, strlen(want)) == 0)
+            r->spam_answer[k] |= SPAM_BUSY;
+        else if (m->last_request_result == BEZKICK_ENGINE_STATUS_T_REQUEST_INVALID &&
+                 m->reason_code == BEZKICK_ENGINE_STATUS_T_REASON_NON_FINITE &&
+                 strncmp((const char *)m->reason, want, strlen(want)) == 0)
+            r->spam_answer[k] |= SPAM_NAN;
+        else if (r->spam_bad_answers++ < 3)
+            fprintf(stderr, "rt_robot: spam request %lld answered with result %d reason %d '%.80s'\n",
+                    (long long)m->last_request_id, m->last_request_result, m->reason_code,
+                    (const char *)m->reason);
+    }
     r->st = *m;
     r->new_status = 1;
     r->any_status = 1;
@@ -83,6 +121,12 @@ static void on_drop(void *c, int ch, int reason)
 {
     robot *r = c;
     r->drops[ch][reason]++;
+}
+
+static int cmp_i64(const void *a, const void *b)
+{
+    const int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+    return (x > y) - (x < y);
 }
 
 static int64_t now_us(void)
@@ -114,6 +158,10 @@ static int fail(const char *fmt, ...)
             bk_bus_wait((bus), 5);                                                             \
     } while (0)
 
+/* This robot side's robot_session (sensor_frame_t): one per process, as a real robot side
+ * draws one per start, so bezkickd recognises each run as a new robot side. */
+static int64_t g_session = 1;
+
 /* Frame k from the last command (or the start pose), robot timestamp ts. */
 static void build_frame(bezkick_sensor_frame_t *f, int64_t seq, int64_t ts,
                         const bezkick_joint_command_t *cmd)
@@ -122,6 +170,7 @@ static void build_frame(bezkick_sensor_frame_t *f, int64_t seq, int64_t ts,
     memset(f, 0, sizeof *f);
     f->timestamp_us = ts;
     f->sequence = seq;
+    f->robot_session = g_session;
     for (i = 0; i < 25; ++i) {
         f->joint_position[i] = cmd ? cmd->joint_position[i] : 0.0f;
         f->joint_stiffness[i] = cmd ? cmd->joint_stiffness[i] : 0.0f;
@@ -150,6 +199,7 @@ typedef struct {
     int out_of_order;
     int gaps;
     int sent;
+    int misnamed;       /* refusals that did not name their request */
 } garbage_count;
 
 /* Bad packets of several kinds on every channel; returns how many bytes-level packets went. */
@@ -203,6 +253,21 @@ static void send_bad_requests(bk_bus *bus, robot *r, garbage_count *g, int frame
     g->rejected_requests++;
     r->new_status = 0;
     PUMP_UNTIL(bus, r->new_status && r->st.rejected_requests > before, 2000);
+    /* issue 22: the refusal names this request (also the NaN one), with its whole reason */
+    {
+        char want[40];
+        snprintf(want, sizeof want, "request %lld: ", (long long)q.request_id);
+        if (r->st.last_request_id != q.request_id || r->st.last_request_result >= 0 ||
+            r->st.reason_code == BEZKICK_ENGINE_STATUS_T_REASON_NONE ||
+            strncmp((const char *)r->st.reason, want, strlen(want)) != 0 ||
+            (kind == 2 && r->st.reason_code != BEZKICK_ENGINE_STATUS_T_REASON_NON_FINITE)) {
+            fprintf(stderr, "rt_robot: FAIL: bad request %lld (kind %d) answered as request %lld, "
+                    "result %d, reason %d '%.100s'\n", (long long)q.request_id, kind,
+                    (long long)r->st.last_request_id, r->st.last_request_result,
+                    r->st.reason_code, (const char *)r->st.reason);
+            g->misnamed++;
+        }
+    }
 }
 
 /* ---------------------------------------------------------------- main */
@@ -213,14 +278,16 @@ int main(int argc, char **argv)
     robot *r = calloc(1, sizeof *r);
     int period_ms = 0, no_offline = 0, hup_at = 0, hup_pid = 0, hup_seen = 0;
     int frames = 200, kick_at = 0, stall_at = 0, stall_ms = 0, garbage = 0, wait_only = 0;
-    int flood = 0, spoof = 0, flood_sent = 0, spoof_sent = 0;
-    const char *record = NULL, *motions = "motions", *robot_name = "nao_v5", *motion = "kick_forward";
+    int flood = 0, spoof = 0, flood_sent = 0, spoof_sent = 0, spam = 0, spam_sent = 0;
+    const char *record = NULL, *rtt_path = NULL, *motions = "motions", *robot_name = "nao_v5", *motion = "kick_forward";
     float ball[3] = {0.16f, -0.05f, -0.1925f}, dir = 0.0f;
     int foot = 1, i, errors = 0, k;
     static bezkick_sensor_frame_t sent[MAX_FRAMES];
     static bezkick_joint_command_t got[MAX_FRAMES];
     static int kick_before[MAX_FRAMES];
     static int restart_before[MAX_FRAMES]; /* a stall past the watchdog came before it */
+    static int64_t rtt_us[MAX_FRAMES];     /* publish to command arrival, per answered frame */
+    int64_t sent_at_us = 0;
     int n_sent = 0;
     char err[512];
     bk_bus *bus;
@@ -232,6 +299,14 @@ int main(int argc, char **argv)
 
     memset(&cfg, 0, sizeof cfg);
     memset(&g, 0, sizeof g);
+    {
+        struct timespec t;
+        clock_gettime(CLOCK_REALTIME, &t);
+        g_session = (((int64_t)t.tv_sec * 1000000007LL) ^ t.tv_nsec ^ ((int64_t)getpid() << 20)) &
+                    INT64_MAX;
+        if (g_session == 0)
+            g_session = 1;
+    }
     for (i = 1; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : "";
         if (strcmp(a, "--garbage") == 0) { garbage = 1; continue; }
@@ -242,12 +317,14 @@ int main(int argc, char **argv)
         if (strcmp(a, "--frames") == 0) frames = atoi(v);
         else if (strcmp(a, "--kick-at") == 0) kick_at = atoi(v);
         else if (strcmp(a, "--flood") == 0) flood = atoi(v);
+        else if (strcmp(a, "--spam") == 0) spam = atoi(v);
         else if (strcmp(a, "--period-ms") == 0) period_ms = atoi(v);
         else if (strcmp(a, "--hup-at") == 0) hup_at = atoi(v);
         else if (strcmp(a, "--hup-pid") == 0) hup_pid = atoi(v);
         else if (strcmp(a, "--stall-at") == 0) stall_at = atoi(v);
         else if (strcmp(a, "--stall-ms") == 0) stall_ms = atoi(v);
         else if (strcmp(a, "--record") == 0) record = v;
+        else if (strcmp(a, "--rtt") == 0) rtt_path = v;
         else if (strcmp(a, "--motions") == 0) motions = v;
         else if (strcmp(a, "--robot") == 0) robot_name = v;
         else if (strcmp(a, "--motion") == 0) motion = v;
@@ -349,6 +426,21 @@ int main(int argc, char **argv)
                 g.gaps += 3;
             }
         }
+        if (spam > 0 && kick_at && i > kick_at && !saw_done) {
+            /* the requests of one frame period (period-ms), other senders' */
+            const int per_frame = spam * (period_ms > 0 ? period_ms : 20) / 1000;
+            for (k = 0; k < per_frame && spam_sent < SPAM_MAX; ++k) {
+                bezkick_kick_request_t o = q;
+                o.request_id = SPAM_BASE + spam_sent;
+                o.firmware_instance = (spam_sent & 1) ? r->st.instance_id : 0;
+                o.ball_position[1] = q.ball_position[1] - 0.01f;
+                o.target_direction = q.target_direction + 0.1f;
+                if (spam_sent % 10 == 9)
+                    o.ball_position[0] = NAN;
+                bk_bus_publish_kick_request(bus, &o);
+                spam_sent++;
+            }
+        }
         if (flood && i > 2) {
             uint8_t junk[1100];
             int n, len;
@@ -367,9 +459,16 @@ int main(int argc, char **argv)
                                              {INT64_MAX, INT64_MIN},
                                              {INT64_MIN, INT64_MAX},
                                              {BK_RT_MAX_SEQ_JUMP + 2, 60000}};
-            const int w = (i / 5) % 4;
-            build_frame(&f, w == 0 || w == 3 ? seq + fs[w][0] : fs[w][0],
-                        w == 0 || w == 3 ? ts + fs[w][1] : fs[w][1], n_sent > 0 ? &got[n_sent - 1] : NULL);
+            const int w = (i / 5) % 5;
+            if (w < 4) {
+                build_frame(&f, w == 0 || w == 3 ? seq + fs[w][0] : fs[w][0],
+                            w == 0 || w == 3 ? ts + fs[w][1] : fs[w][1], n_sent > 0 ? &got[n_sent - 1] : NULL);
+            } else {
+                /* the very next sequence and time, from another robot_session: a live stream
+                 * is not handed over (issue 22) */
+                build_frame(&f, seq + 1, ts + 20000, n_sent > 0 ? &got[n_sent - 1] : NULL);
+                f.robot_session = g_session ^ 0x5a5a5a5a5a5aLL;
+            }
             r->expect_seq = seq; /* an answer to it would be counted as unexpected */
             bk_bus_publish_sensors(bus, &f);
             spoof_sent++;
@@ -384,6 +483,7 @@ int main(int argc, char **argv)
         r->expect_seq = seq;
         r->new_cmd = 0;
         r->new_status = 0;
+        sent_at_us = now_us();
         bk_bus_publish_sensors(bus, &f);
         PUMP_UNTIL(bus, r->new_cmd && r->new_status && r->st.sequence == seq, 2000);
         answered = r->new_cmd;
@@ -393,6 +493,7 @@ int main(int argc, char **argv)
         }
         sent[n_sent] = f;
         got[n_sent] = r->last_cmd;
+        rtt_us[n_sent] = r->cmd_at_us - sent_at_us;
         n_sent++;
         if (period_ms > 0)
             PUMP_UNTIL(bus, 0, period_ms);
@@ -444,6 +545,31 @@ int main(int argc, char **argv)
     }
     if (r->extra_commands)
         errors += fail("%lld unexpected or duplicate commands", (long long)(r->extra_commands));
+    if (spam > 0) {
+        int busy = 0, nan = 0, missing = 0;
+        /* the spam stops at the kick's DONE: the frames after it gave the answers time */
+        for (k = 0; k < spam_sent; ++k) {
+            const int want = k % 10 == 9 ? SPAM_NAN : SPAM_BUSY;
+            if (r->spam_answer[k] == want)
+                want == SPAM_NAN ? nan++ : busy++;
+            else
+                missing++;
+        }
+        printf("rt_robot: spam: %d requests from other senders during the kick (%d/s): %d answered "
+               "busy under their own id, %d NaN ones invalid under their own id, %d unanswered or "
+               "misanswered, %d answers naming another request; kick request %lld: state %d\n",
+               spam_sent, spam, busy, nan, missing, r->spam_bad_answers, (long long)q.request_id,
+               r->st.request_state);
+        if (spam_sent < 1000)
+            errors += fail("only %d spam requests sent", spam_sent);
+        /* UDP on loopback may lose a datagram under load; every answer that came must be right */
+        if (missing > spam_sent / 100 || r->spam_bad_answers)
+            errors += fail("%d spam requests without their own answer, %d wrong answers", missing,
+                           r->spam_bad_answers);
+        if (r->st.request_id != q.request_id || r->st.request_state != BEZKICK_ENGINE_STATUS_T_REQ_DONE)
+            errors += fail("the kick's request is not DONE after the spam: request %lld state %d",
+                           (long long)r->st.request_id, r->st.request_state);
+    }
     if (kick_at && !saw_done)
         errors += fail("the kick did not report DONE within %lld frames", (long long)(frames));
     if (r->st.state == 3 || (r->st.flags & BEZKICK_ENGINE_STATUS_T_FLAG_STALE_SENSORS))
@@ -465,6 +591,8 @@ int main(int argc, char **argv)
             errors += fail("dropped_packets %lld, flooded %lld", (long long)r->st.dropped_packets, (long long)flood_sent);
         if (r->st.out_of_order != spoof_sent)
             errors += fail("out_of_order %lld, forged %lld", (long long)r->st.out_of_order, (long long)spoof_sent);
+        if (r->st.robot_restarts != 0)
+            errors += fail("robot_restarts %d: a forged frame restarted the robot side", r->st.robot_restarts);
         if (r->st.resyncs != 0 || r->st.watchdog_trips != 0 || r->st.queue_drops != 0)
             errors += fail("resyncs %lld, watchdog trips %lld, queue drops %lld: expected 0",
                            (long long)r->st.resyncs, (long long)r->st.watchdog_trips, (long long)r->st.queue_drops);
@@ -487,6 +615,8 @@ int main(int argc, char **argv)
             errors += fail("out_of_order %lld, sent %lld", (long long)(r->st.out_of_order), (long long)(g.out_of_order));
         if (r->st.sequence_gaps != g.gaps)
             errors += fail("sequence_gaps %lld, made %lld", (long long)(r->st.sequence_gaps), (long long)(g.gaps));
+        if (g.misnamed)
+            errors += fail("%d refusals did not name their own request", g.misnamed);
         if (r->st.rejected_requests != g.rejected_requests)
             errors += fail("rejected_requests %lld, sent %lld", (long long)(r->st.rejected_requests), (long long)(g.rejected_requests));
         if (r->st.sensor_frames != n_sent)
@@ -576,6 +706,15 @@ int main(int argc, char **argv)
                 fprintf(fp, " %a", (double)got[i].joint_stiffness[j]);
             fprintf(fp, "\n");
         }
+        fclose(fp);
+    }
+    if (rtt_path && n_sent > 0) {
+        FILE *fp = fopen(rtt_path, "w");
+        if (!fp)
+            return fail("cannot write %s", rtt_path);
+        qsort(rtt_us, (size_t)n_sent, sizeof rtt_us[0], cmp_i64);
+        fprintf(fp, "%d %lld %lld %lld\n", n_sent, (long long)rtt_us[n_sent / 2],
+                (long long)rtt_us[(size_t)n_sent * 99 / 100], (long long)rtt_us[n_sent - 1]);
         fclose(fp);
     }
     bk_bus_close(bus);
