@@ -54,6 +54,7 @@ FAULTS = [  # (name, --fault spec, the status flag that must show it, today's re
     ("LKneePitch encoder jump +1.0 rad", "joint:LKneePitch:jump:1.0@%s-%s", "FLAG_JOINT_DEVIATION"),
     ("LAnklePitch encoder stuck", "joint:LAnklePitch:stuck@%s-%s", None),
     ("accelerometer off", "accel:off@%s-%s", "FLAG_IMU_FAULT"),
+    ("accelerometer reads zeros", "accel:zero@%s-%s", "FLAG_IMU_FAULT"),
     ("FSRs garbage", "fsr:garbage@%s-%s", "FLAG_FSR_FAULT"),
     ("sensor packets lost 20 %", "sensors:loss:p=0.2@%s-%s", None),
     ("sensor packets 2 frames late", "sensors:delay:2@%s-%s", None),
