@@ -32,7 +32,6 @@ hip angles of stand_left in nao_sim (LHipRoll at its limit -0.379 rad, LHipPitch
 the zero pose's mass distribution for J (arms and the lifted leg as in the MJCF's zero pose),
 the hip's turn capped at HIP_TURN_CAP_RAD (below)."""
 
-import argparse
 import json
 import math
 import os
@@ -187,7 +186,9 @@ def ceiling(directions=(0, 45, 90, 135, 180, 225, 270, 315)):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bk_version
+    ap = bk_version.parser(description=__doc__.split("\n\n")[0], exit_codes="0 done, 2 usage")
     ap.add_argument("--json", action="store_true", help="print the result as JSON")
     a = ap.parse_args(argv)
     r = ceiling()
