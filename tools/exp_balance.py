@@ -19,8 +19,12 @@
           strike) from behind, the front and both sides: falls with balancing as shipped, with
           the one-leg stage, and without (nao_sim --pendulum-in-kick)
 
-    tools/exp_balance.py [--only sides|mass|faults|kickpush] [--trials N] [--mass-foot right|left]
-                         [--out DIR] [--work DIR]
+  sensitivity  the toppling masses from 90 and 180 deg (stage and without) with one unsourced
+          sim parameter (gear efficiency, gyro delay, gyro lag) at either end of its range
+
+    tools/exp_balance.py [--only sides|mass|faults|kickpush|sensitivity] [--trials N]
+                         [--mass-foot right|left]
+                         [--out DIR] [--work DIR] [--rewrite]
 
 Run by `make experiments` (tools/experiments.py calls run()); writes DIR/balance.md,
 DIR/balance.json and DIR/balance_mass.png. Trials run niced (they are many)."""
@@ -210,25 +214,27 @@ def run_sides(n, work, kw):
     return {"cells": out, "largest_balancer_step_rad": worst_step, "trials_per_cell": n}
 
 
-def _falls(direction, foot, balance, mass, seeds, work, kw, tag):
+def _falls(direction, foot, balance, mass, seeds, work, kw, tag, extra=()):
     specs = [pend_spec("mass_%s_%03d_%s_%.3f_%d" % (tag, direction, "on" if balance else "off", mass, k),
                        direction, foot, balance, 7100 + k, mass) for k in range(seeds)]
+    for s in specs:
+        s["sim_args"] += list(extra)
     rs = sil_run.run_batch(specs, os.path.join(work, "mass"), **kw)
     return sum(1 for r in rs if (r["outcome"] or {}).get("fell")), sum(1 for r in rs if r["error"])
 
 
-def _bisect(d, foot, bal, seeds, work, kw, tag):
+def _bisect(d, foot, bal, seeds, work, kw, tag, extra=()):
     """Smallest toppling mass in [MASS_LO_KG, MASS_HI_KG] (geometric bisection, MASS_STEPS)."""
     lo, hi = MASS_LO_KG, MASS_HI_KG
-    f_hi, _ = _falls(d, foot, bal, hi, seeds, work, kw, tag + "hi")
+    f_hi, _ = _falls(d, foot, bal, hi, seeds, work, kw, tag + "hi", extra)
     if f_hi == 0:
         return {"topple_kg": None, "above_kg": hi}
-    f_lo, _ = _falls(d, foot, bal, lo, seeds, work, kw, tag + "lo")
+    f_lo, _ = _falls(d, foot, bal, lo, seeds, work, kw, tag + "lo", extra)
     if f_lo > 0:
         return {"topple_kg": lo, "above_kg": None}
     for _ in range(MASS_STEPS):
         mid = math.sqrt(lo * hi)
-        f, _ = _falls(d, foot, bal, mid, seeds, work, kw, tag + "mid")
+        f, _ = _falls(d, foot, bal, mid, seeds, work, kw, tag + "mid", extra)
         if f > 0:
             hi = mid
         else:
@@ -257,6 +263,31 @@ def run_mass(seeds, work, kw, foot="right"):
         out[str(d)] = row
     return {"foot_lifted": foot, "seeds": seeds, "range_kg": [MASS_LO_KG, MASS_HI_KG],
             "directions": out, "ceiling_model": ceil["model"]}
+
+
+# Unsourced sim parameters with a nao_sim option, over their plausible ranges (docs/sim.md):
+# gear efficiency 0.59-0.81 (the sourced range around the default 0.65), gyro transport delay
+# 0-40 ms (default 20) and lag 0-30 ms (default 10).
+SENSITIVITY = [("gear efficiency", "--gear-efficiency", ["0.59", "0.81"]),
+               ("gyro delay (s)", "--gyro-delay", ["0", "0.04"]),
+               ("gyro lag (s)", "--gyro-lag", ["0", "0.03"])]
+SENSITIVITY_DIRS = [90, 180]
+
+
+def run_sensitivity(work, kw, foot="right"):
+    """Toppling masses (one seed) from the weakest sides, one-leg stage and without, with one
+    unsourced parameter at either end of its range."""
+    kw_cp = _kw_for(kw, work, ARM_CP_NO_STEP)
+    rows = []
+    for name, flag, values in SENSITIVITY:
+        for v in values:
+            row = {"parameter": name, "flag": flag, "value": v, "directions": {}}
+            for d in SENSITIVITY_DIRS:
+                on = _bisect(d, foot, True, 1, work, kw_cp, "sens", (flag, v))
+                off = _bisect(d, foot, False, 1, work, kw, "sens", (flag, v))
+                row["directions"][str(d)] = {"on": on.get("topple_kg"), "off": off.get("topple_kg")}
+            rows.append(row)
+    return {"rows": rows, "directions": SENSITIVITY_DIRS}
 
 
 KICK_PUSH_MOTION = "kick_long"
@@ -432,6 +463,27 @@ def write(res, out_dir):
                 c["time"], c["what"], c["from"], on["falls"], on["trials"], st["falls"], st["trials"],
                 st["steps"], off["falls"], off["trials"], on["kicked"], st["kicked"], off["kicked"]))
         lines += [""]
+    se = res.get("sensitivity")
+    if se:
+        ms0 = (res.get("mass") or {}).get("directions", {})
+        hdr = " | ".join("from %d: stage / without (kg)" % d for d in se["directions"])
+        lines += ["## Sensitivity to the unsourced sim parameters (one seed, right foot lifted)", "",
+                  "The smallest toppling bob mass from the weakest sides with one parameter at "
+                  "either end of its plausible range (docs/sim.md), the rest at the defaults; "
+                  "the first row is the default (the toppling table above). Servo kp / kd, sole "
+                  "friction and bob restitution have no nao_sim option yet: not measured.", "",
+                  "| parameter | value | " + hdr + " |", "|---|---|" + "---|" * len(se["directions"])]
+        def kg(v):
+            return "-" if v is None else "%.2f" % v
+        lines.append("| (defaults) | | " + " | ".join(
+            "%s / %s" % (kg((ms0.get(str(d), {}).get("on") or {}).get("topple_kg")),
+                         kg((ms0.get(str(d), {}).get("off") or {}).get("topple_kg")))
+            for d in se["directions"]) + " |")
+        for r in se["rows"]:
+            lines.append("| %s | %s | %s |" % (r["parameter"], r["value"], " | ".join(
+                "%s / %s" % (kg(r["directions"][str(d)]["on"]), kg(r["directions"][str(d)]["off"]))
+                for d in se["directions"])))
+        lines += [""]
     lines += ["## Before the one-leg stage (docs/balance.md at main 0c945ff, the same runs)", "",
               "PIDs plus the capture step on every one-leg hit: the 0.5 kg rig from 8 sides with the "
               "right foot lifted fell at 90, 135 and 225 deg and the capture step acted in 48 of 48 "
@@ -574,7 +626,7 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mas
     if only and os.path.exists(path):
         with open(path) as f:
             res = json.load(f)
-    sel = [only] if only else ["sides", "mass", "faults", "kickpush"]
+    sel = [only] if only else ["sides", "mass", "faults", "kickpush", "sensitivity"]
     if "sides" in sel:
         res["sides"] = run_sides(trials or 3, work, kw)
     if "mass" in sel:
@@ -583,6 +635,8 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mas
         res["faults"] = run_faults(trials or 5, work, kw)
     if "kickpush" in sel:
         res["kickpush"] = run_kickpush(trials or 1, work, kw)
+    if "sensitivity" in sel:
+        res["sensitivity"] = run_sensitivity(work, kw)
     return write(res, out_dir)
 
 
@@ -590,7 +644,7 @@ def main(argv=None):
     import bk_version
     ap = bk_version.parser(description=__doc__.split("\n\n")[0],
                            exit_codes='0 done, 2 usage or a trial could not run')
-    ap.add_argument("--only", choices=["sides", "mass", "faults", "kickpush"])
+    ap.add_argument("--only", choices=["sides", "mass", "faults", "kickpush", "sensitivity"])
     ap.add_argument("--rewrite", action="store_true",
                     help="only write balance.md and the plot again from --out's balance.json (no SIL)")
     ap.add_argument("--trials", type=int)
