@@ -144,6 +144,7 @@ void bk_engine_init(bk_engine *e, const bk_robot_model *rm)
     bk_gyro_balancer_reset(&e->gyro);
     bk_capture_params_default(&e->capture_params);
     bk_capture_step_init(&e->capture);
+    bk_one_leg_balancer_reset(&e->one_leg);
     bk_output_safety_init(&e->safety);
     /* Until a sensor frame arrives, the robot is assumed to be in the stand pose (it is not
      * driven there: a joint never measured gets stiffness 0, bk_output_safety.h). */
@@ -289,6 +290,7 @@ int bk_engine_start(bk_engine *e, const bk_kick_request *req)
     e->preview_reuse = 0;
     bk_gyro_balancer_reset(&e->gyro);
     bk_capture_step_reset(&e->capture);
+    bk_one_leg_balancer_reset(&e->one_leg);
     e->com_tilt[0] = e->com_tilt[1] = BK_R(0.0);
     e->gyro_offset[0] = e->gyro_offset[1] = BK_R(0.0);
     e->state = BK_ENGINE_RUNNING;
@@ -473,6 +475,12 @@ static int bk_engine_capture(bk_engine *e, const bk_sensors *s, uint32_t flags, 
         int sf = stand_case == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
         int ok = s != NULL && e->sense.gyro_ok &&
                  !(flags & (BK_STATUS_IMU_FAULT | BK_STATUS_BAD_SENSORS));
+        /* Behind the one-leg stage the step is the last resort (bk_capture_step_gate); last
+         * frame's push estimate. */
+        bk_capture_step_gate(&e->capture, e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT &&
+                                              e->one_leg.fade > BK_R(0.0),
+                             bk_sqrt(bk_mul(e->one_leg.err[0], e->one_leg.err[0]) +
+                                     bk_mul(e->one_leg.err[1], e->one_leg.err[1])));
         /* The motion may switch the step off (bk_balance_params.capture_step). */
         if (!bk_capture_step_check(&e->capture, &e->capture_params, e->rm, stand_case,
                                    e->com_on && e->motion.balance.capture_step,
@@ -553,6 +561,16 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                               e->com_on && !capturing, e->preview_reuse && !phase_changed,
                               e->sense.com_joints, dt_s, soles, e->com_tilt);
         e->preview_reuse = 1;
+        /* Beyond section 4: the one-leg balance stage (ankle lean here, hips after IK). */
+        bk_one_leg_balancer_stage(&e->one_leg, &e->motion.balance.one_leg_gains, e->rm,
+                                  e->com_on && e->gyro_on && !capturing &&
+                                      e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT,
+                                  s != NULL && e->sense.gyro_ok &&
+                                      !(flags & (BK_STATUS_IMU_FAULT | BK_STATUS_BAD_SENSORS)),
+                                  stand_case, e->sense.com_joints,
+                                  s != NULL ? s->torso_roll : BK_R(0.0),
+                                  s != NULL ? s->torso_pitch : BK_R(0.0), e->sense.gyro, dt_s,
+                                  soles);
         /* Swing foot: never below the floor plane. */
         if (bk_output_safety_swing_floor(stand_case, soles, &clearance)) {
             flags |= BK_STATUS_SWING_FLOOR;
@@ -588,6 +606,8 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                                e->sense.gyro, dt_s, q, e->gyro_offset);
     else
         e->gyro_offset[0] = e->gyro_offset[1] = BK_R(0.0);
+    if (running)
+        bk_one_leg_balancer_apply_joints(&e->one_leg, q);
 
     /* Safety. */
     bk_stand_stiffness(running, cmd->stiffness);
