@@ -477,10 +477,15 @@ static int bk_engine_capture(bk_engine *e, const bk_sensors *s, uint32_t flags, 
                  !(flags & (BK_STATUS_IMU_FAULT | BK_STATUS_BAD_SENSORS));
         /* Behind the one-leg stage the step is the last resort (bk_capture_step_gate); last
          * frame's push estimate. */
-        bk_capture_step_gate(&e->capture, e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT &&
-                                              e->one_leg.fade > BK_R(0.0),
-                             bk_sqrt(bk_mul(e->one_leg.err[0], e->one_leg.err[0]) +
-                                     bk_mul(e->one_leg.err[1], e->one_leg.err[1])));
+        {
+            int gated = e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT &&
+                        e->one_leg.fade > BK_R(0.0);
+            /* push_m is read only when gated (bk_capture_step.c): no root otherwise. */
+            bk_capture_step_gate(&e->capture, gated,
+                                 gated ? bk_sqrt(bk_mul(e->one_leg.err[0], e->one_leg.err[0]) +
+                                                 bk_mul(e->one_leg.err[1], e->one_leg.err[1]))
+                                       : BK_R(0.0));
+        }
         /* The motion may switch the step off (bk_balance_params.capture_step). */
         if (!bk_capture_step_check(&e->capture, &e->capture_params, e->rm, stand_case,
                                    e->com_on && e->motion.balance.capture_step,
@@ -561,16 +566,20 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                               e->com_on && !capturing, e->preview_reuse && !phase_changed,
                               e->sense.com_joints, dt_s, soles, e->com_tilt);
         e->preview_reuse = 1;
-        /* Beyond section 4: the one-leg balance stage (ankle lean here, hips after IK). */
-        bk_one_leg_balancer_stage(&e->one_leg, &e->motion.balance.one_leg_gains, e->rm,
-                                  e->com_on && e->gyro_on && !capturing &&
-                                      e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT,
-                                  s != NULL && e->sense.gyro_ok &&
-                                      !(flags & (BK_STATUS_IMU_FAULT | BK_STATUS_BAD_SENSORS)),
-                                  stand_case, e->sense.com_joints,
-                                  s != NULL ? s->torso_roll : BK_R(0.0),
-                                  s != NULL ? s->torso_pitch : BK_R(0.0), e->sense.gyro, dt_s,
-                                  soles);
+        /* Beyond section 4: the one-leg balance stage (ankle lean here, hips after IK); a
+         * motion on the paper's PIDs whose stage is idle skips it (no output either way). */
+        if (e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT ||
+            !bk_one_leg_balancer_idle(&e->one_leg)) {
+            bk_one_leg_balancer_stage(&e->one_leg, &e->motion.balance.one_leg_gains, e->rm,
+                                      e->com_on && e->gyro_on && !capturing &&
+                                          e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT,
+                                      s != NULL && e->sense.gyro_ok &&
+                                          !(flags & (BK_STATUS_IMU_FAULT | BK_STATUS_BAD_SENSORS)),
+                                      stand_case, e->sense.com_joints,
+                                      s != NULL ? s->torso_roll : BK_R(0.0),
+                                      s != NULL ? s->torso_pitch : BK_R(0.0), e->sense.gyro, dt_s,
+                                      soles);
+        }
         /* Swing foot: never below the floor plane. */
         if (bk_output_safety_swing_floor(stand_case, soles, &clearance)) {
             flags |= BK_STATUS_SWING_FLOOR;
@@ -606,7 +615,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                                e->sense.gyro, dt_s, q, e->gyro_offset);
     else
         e->gyro_offset[0] = e->gyro_offset[1] = BK_R(0.0);
-    if (running)
+    if (running && !bk_one_leg_balancer_idle(&e->one_leg))
         bk_one_leg_balancer_apply_joints(&e->one_leg, q);
 
     /* Safety. */

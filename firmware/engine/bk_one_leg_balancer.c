@@ -140,6 +140,16 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
     int one_leg = stand == BK_STAND_LEFT || stand == BK_STAND_RIGHT, i, engaged = 0;
     if (b == NULL || p == NULL || rm == NULL || soles == NULL || !(dt_s > BK_R(0.0)))
         return;
+    /* Off and idle (every motion that keeps the paper's PIDs, the kicks): nothing to fade out
+     * and no output, so the frame does what the full stage would (the re-armed pulse, no
+     * lean) without its FK; ~220 instructions a kick frame. */
+    if (!on && bk_one_leg_balancer_idle(b)) {
+        b->active = 0;
+        b->pulse[0] = b->pulse[1] = 0;
+        if (one_leg)
+            b->stand_foot = stand == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
+        return;
+    }
     step = bk_mul(p->rate_rad_s, dt_s);
     decay = bk_div(dt_s, dt_s + p->release_tau_s);
     b->active = 0;

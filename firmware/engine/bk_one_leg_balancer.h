@@ -85,4 +85,13 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
 /* Stage part 2 (after IK): the hip offsets into q (the standing leg's HipRoll, HipPitch). */
 void bk_one_leg_balancer_apply_joints(const bk_one_leg_balancer *b, bk_real q[BK_NUM_JOINTS]);
 
+/* 1 when the stage has nothing to fade out and no output (fade, ankle, hip and swing all 0):
+ * while it stays off, stepping it changes nothing that is used. */
+static inline int bk_one_leg_balancer_idle(const bk_one_leg_balancer *b)
+{
+    return b->fade == BK_R(0.0) && b->ankle[0] == BK_R(0.0) && b->ankle[1] == BK_R(0.0) &&
+           b->hip[0] == BK_R(0.0) && b->hip[1] == BK_R(0.0) && b->swing[0] == BK_R(0.0) &&
+           b->swing[1] == BK_R(0.0);
+}
+
 #endif /* BK_ONE_LEG_BALANCER_H */
