@@ -62,6 +62,10 @@ void bk_capture_params_default(bk_capture_params *p)
      * deg with the right foot lifted, 45 deg with the left: the landed foot threw the robot
      * back over the standing foot). */
     p->step_forward = 0;
+    /* Behind the one-leg stage: 25 mm beyond the edge, the hip strategy's reach sideways and fore
+     * / aft (tools/balance_ceiling.py: 23-26 mm); a push of 10 mm (twice the stage's deadband). */
+    p->margin_one_leg_m = BK_R(0.025);
+    p->push_min_m = BK_R(0.010);
 }
 
 static int bk_in(bk_real v, bk_real lo, bk_real hi)
@@ -83,7 +87,8 @@ int bk_capture_params_valid(const bk_capture_params *p)
            bk_in(p->min_width_m, BK_R(0.05), BK_R(0.3)) &&
            bk_in(p->max_width_m, p->min_width_m, BK_R(0.3)) &&
            bk_in(p->max_tilt_rad, BK_R(0.0), BK_R(1.5)) &&
-           (p->step_forward == 0 || p->step_forward == 1);
+           (p->step_forward == 0 || p->step_forward == 1) &&
+           bk_in(p->margin_one_leg_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->push_min_m, BK_R(0.0), BK_R(0.1));
 }
 
 void bk_capture_step_init(bk_capture_step *c)
@@ -92,6 +97,14 @@ void bk_capture_step_init(bk_capture_step *c)
         return;
     memset(c, 0, sizeof *c);
     c->phase = BK_CAPTURE_IDLE;
+}
+
+void bk_capture_step_gate(bk_capture_step *c, int gated, bk_real push_m)
+{
+    if (c == NULL)
+        return;
+    c->gated = gated != 0;
+    c->push_m = bk_is_sane(push_m) ? push_m : BK_R(0.0);
 }
 
 void bk_capture_step_reset(bk_capture_step *c)
@@ -160,13 +173,19 @@ bk_vec3 bk_capture_target(const bk_capture_params *p, const bk_robot_model *rm, 
 /* The standing sole's tilt on the floor: IMU torso angles minus the angles the command implies
  * for a flat sole (the sole's rpy target, and the hip offsets of the gyro balancer, which turn
  * the torso by -offset). Clamped to +/- max. */
+int bk_capture_sole_tilt(bk_vec3 sole_rpy, const bk_real gyro_offset[2], bk_real imu_roll,
+                         bk_real imu_pitch, bk_real max_tilt_rad, bk_real tilt[2])
+{
+    tilt[0] = imu_roll + sole_rpy.x + gyro_offset[0];
+    tilt[1] = imu_pitch + sole_rpy.y + gyro_offset[1];
+    return bk_fabs(tilt[0]) <= max_tilt_rad && bk_fabs(tilt[1]) <= max_tilt_rad;
+}
+
 static int bk_capture_tilt(const bk_capture_params *p, bk_vec3 sole_rpy,
                            const bk_real gyro_offset[2], bk_real imu_roll, bk_real imu_pitch,
                            bk_real tilt[2])
 {
-    tilt[0] = imu_roll + sole_rpy.x + gyro_offset[0];
-    tilt[1] = imu_pitch + sole_rpy.y + gyro_offset[1];
-    return bk_fabs(tilt[0]) <= p->max_tilt_rad && bk_fabs(tilt[1]) <= p->max_tilt_rad;
+    return bk_capture_sole_tilt(sole_rpy, gyro_offset, imu_roll, imu_pitch, p->max_tilt_rad, tilt);
 }
 
 int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
@@ -197,7 +216,8 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
     }
     c->cp = bk_capture_point(com_sole, tilt, gyro);
     c->excess_m = bk_capture_excess(rm, sf, c->cp, NULL);
-    if (!(c->excess_m > p->margin_m) ||
+    if (!(c->excess_m > (c->gated ? p->margin_one_leg_m : p->margin_m)) ||
+        (c->gated && !(c->push_m > p->push_min_m)) ||
         (!p->step_forward && c->cp.x - rm->sole_front >= c->excess_m)) {
         c->over_frames = 0;
         return 0;

@@ -64,6 +64,13 @@ typedef struct {
     bk_real max_tilt_rad;   /* a sole tilt estimate beyond this is not believed: no step */
     int step_forward;       /* 0: a capture point beyond the toe (the largest excess) makes
                                no step: the PIDs hold those pushes (see the .c) */
+    /* The last resort behind the one-leg stage (bk_one_leg_balancer.h; bk_capture_step_gate):
+     * while it runs, a step needs the capture point beyond the sole by margin_one_leg_m (what
+     * the hip strategy can still bring back, tools/balance_ceiling.py) AND a push: the stage's
+     * e (the capture point's offset from the motion's own undisturbed one) beyond
+     * push_min_m. A kick's own swing moves the capture point but is no push: no step. */
+    bk_real margin_one_leg_m;
+    bk_real push_min_m;
 } bk_capture_params;
 
 enum bk_capture_phase { BK_CAPTURE_IDLE = 0, BK_CAPTURE_STEPPING = 1, BK_CAPTURE_HOLDING = 2,
@@ -83,6 +90,8 @@ typedef struct {
     bk_pose stand_sole;     /* the standing sole's target of the trigger frame, robot frame */
     bk_real tilt[2];        /* the sole tilt estimate (roll, pitch) of the trigger, rad */
     uint32_t steps;         /* capture steps begun since init */
+    int gated;              /* this frame: the one-leg stage runs (bk_capture_step_gate) */
+    bk_real push_m;         /* ...and its push |e|, m */
 } bk_capture_step;
 
 /* Defaults (values and reasons in bk_capture_step.c). */
@@ -97,6 +106,11 @@ void bk_capture_step_reset(bk_capture_step *c);
 /* The capture point (standing sole frame, z = 0) from the joint COM com_sole (z = height),
  * the sole tilt (roll, pitch, rad) and the gyro (x, y, rad/s). */
 bk_vec3 bk_capture_point(bk_vec3 com_sole, const bk_real tilt[2], bk_vec3 gyro);
+/* The standing sole's tilt on the floor (roll, pitch, rad): IMU torso angles plus the sole's
+ * commanded rpy target relative to the torso plus last frame's gyro offsets (eq. 13). Returns
+ * 0 when either is beyond max_tilt_rad (not believed). */
+int bk_capture_sole_tilt(bk_vec3 sole_rpy, const bk_real gyro_offset[2], bk_real imu_roll,
+                         bk_real imu_pitch, bk_real max_tilt_rad, bk_real tilt[2]);
 /* How far p (sole frame of foot stand_foot) lies outside that sole's outline, m (<= 0:
  * inside; the largest of the four edge distances), and the nearest outline point in *edge. */
 bk_real bk_capture_excess(const bk_robot_model *rm, int stand_foot, bk_vec3 p, bk_vec3 *edge);
@@ -105,6 +119,9 @@ bk_real bk_capture_excess(const bk_robot_model *rm, int stand_foot, bk_vec3 p, b
 bk_vec3 bk_capture_target(const bk_capture_params *p, const bk_robot_model *rm, int stand_foot,
                           bk_vec3 cp, const bk_real tilt[2]);
 
+/* Before bk_capture_step_check each frame: whether the one-leg stage runs and its push |e| (m);
+ * gated 0 keeps the plain rule (margin_m, no push needed). */
+void bk_capture_step_gate(bk_capture_step *c, int gated, bk_real push_m);
 /* One frame of a motion that is not stepping yet: the estimate and the trigger. stand: this
  * frame's stand case (enum bk_stand_case); on: balancing is on; sensors_ok: gyro and IMU good;
  * imu_roll / imu_pitch: the IMU torso angles, rad; gyro rad/s; com_sole: measured COM in the

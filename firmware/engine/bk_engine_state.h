@@ -12,6 +12,7 @@
 #include "bk_fall_detect.h"
 #include "bk_gyro_balancer.h"
 #include "bk_ik_cache.h"
+#include "bk_one_leg_balancer.h"
 #include "bk_output_safety.h"
 #include "bk_sensor_health.h"
 #include "bk_stand.h"
@@ -59,6 +60,9 @@ typedef struct bk_engine {
     /* Falls (bk_fall_detect.h): a fall aborts the motion and lowers the stiffness. */
     bk_fall_detect fall;
     int abort_reason;          /* enum bk_abort_reason of the last motion */
+    /* Beyond section 4: the one-leg balance stage (bk_one_leg_balancer.h; its gains are the
+     * motion's balance.one_leg_gains). */
+    bk_one_leg_balancer one_leg;
 
     /* Stand behaviour. */
     bk_stand stand;
