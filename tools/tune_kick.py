@@ -179,20 +179,49 @@ def candidate_ok(path):
 
 # --------------------------------------------------------------------------- trials
 
-def draw_trials(rng, n_balls, n_draws, directions, nominal, box, options, seed0):
-    """Trial option dicts (without motions_dir): balls x draws x directions."""
+def planner_region(motion_path, direction_deg):
+    """The planner's region for the motion file and direction (`bezkick-motion region`):
+    dict kick_position (x, y), back, forward, left, right (m, along / across the kick line)."""
+    r = subprocess.run([MOTION_TOOL, "region", motion_path, "--direction", "%g" % direction_deg],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise sil_run.SilError("bezkick-motion region: %s" % (r.stdout + r.stderr).strip())
+    f = r.stdout.split()
+    kv = {f[i]: f[i + 1] for i in range(0, len(f) - 1)}
+    out = {k: float(kv[k]) for k in ("back", "forward", "left", "right")}
+    out["kick_position"] = (float(f[f.index("kick_position") + 1]),
+                            float(f[f.index("kick_position") + 2]))
+    return out
+
+
+def draw_trials(rng, n_balls, n_draws, directions, nominal, box, options, seed0, regions=None,
+                noise_m=None):
+    """Trial option dicts (without motions_dir): balls x draws x directions. Balls uniform in the
+    planner's region of each direction (regions: direction -> planner_region), or in the box
+    +/-box around the nominal ball; perception noise noise_m (nao_sim --ball-noise) if given."""
     direction_key = "direction" if "direction" in options else "target_angle"
     ranges = [(k, lo, hi) for k, lo, hi in SIM_RANGES if k.replace("_", "-") in options]
     out = []
     k = 0
     for _ in range(n_balls):
-        bx = nominal[0] + rng.uniform(-box[0], box[0])
-        by = nominal[1] + rng.uniform(-box[1], box[1])
+        u, v = rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0)
         for _ in range(n_draws):
             sim = {name: round(rng.uniform(lo, hi), 4) for name, lo, hi in ranges}
             for d in directions:
+                if regions is not None:
+                    g = regions[d]
+                    a = -g["back"] + u * (g["back"] + g["forward"])    # along the kick line
+                    c = -g["right"] + v * (g["right"] + g["left"])     # to its left
+                    th = math.radians(d)
+                    bx = g["kick_position"][0] + a * math.cos(th) - c * math.sin(th)
+                    by = g["kick_position"][1] + a * math.sin(th) + c * math.cos(th)
+                else:
+                    bx = nominal[0] + (2 * u - 1) * box[0]
+                    by = nominal[1] + (2 * v - 1) * box[1]
                 t = {"scenario": "kick", "foot": "right", "ball": [round(bx, 4), round(by, 4)],
                      direction_key: d, "seed": seed0 + k}
+                if noise_m is not None and "ball-noise" in options:
+                    t["ball_noise"] = noise_m
                 t.update(sim)
                 out.append(t)
                 k += 1
@@ -288,8 +317,7 @@ def write_report(path, info):
               info["holdout"], info["wall_s"], info["runner"], info["jobs"]),
              "", "Simulator parameters drawn: " +
              (", ".join("%s %g-%g" % r for r in info["sim_ranges"]) or "none") +
-             "; balls uniform in +/-%g x +/-%g m around the nominal ball %s." %
-             (info["box"][0], info["box"][1], info["nominal"]), "",
+             "; " + info["balls_where"] + ".", "",
              "## Objective per candidate", "",
              "| # | objective (m) | best so far | falls | refused | within 10 deg | mean distance m | note |",
              "|---|---|---|---|---|---|---|---|"]
@@ -337,8 +365,11 @@ def main(argv=None):
     ap.add_argument("--balls", type=int, default=4, help="balls per candidate")
     ap.add_argument("--draws", type=int, default=2, help="simulator parameter draws per ball")
     ap.add_argument("--directions", default="0", help="target directions, deg, comma-separated")
-    ap.add_argument("--ball-box", default="0.01,0.01", help="DX,DY half-widths around the "
-                    "nominal ball, m (default 0.01,0.01)")
+    ap.add_argument("--ball-box", default="region", help="'region' (default): balls uniform in "
+                    "the planner's region of the original motion (bezkick-motion region), or "
+                    "DX,DY half-widths around the nominal ball, m")
+    ap.add_argument("--ball-noise", type=float, default=0.01, help="perception noise sd, m "
+                    "(nao_sim --ball-noise; default 0.01)")
     ap.add_argument("--holdout", type=int, default=24, help="held-back trials per motion")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--runner", choices=("local", "ray"), default="local")
@@ -353,11 +384,14 @@ def main(argv=None):
         return 2 if e.code else 0
     try:
         dirs = [float(x) for x in a.directions.split(",")]
-        box = [float(x) for x in a.ball_box.split(",")]
-        if len(box) != 2 or min(box) < 0:
+        box = None if a.ball_box == "region" else [float(x) for x in a.ball_box.split(",")]
+        if box is not None and (len(box) != 2 or min(box) < 0):
+            raise ValueError
+        if not (0.0 <= a.ball_noise <= 0.1):
             raise ValueError
     except ValueError:
-        sys.stderr.write("tune_kick.py: --directions D[,D...] and --ball-box DX,DY (m)\n")
+        sys.stderr.write("tune_kick.py: --directions D[,D...], --ball-box region|DX,DY (m), "
+                         "--ball-noise 0..0.1 m\n")
         return 2
     if min(a.trials, a.balls, a.draws, a.holdout, a.jobs) < 1:
         sys.stderr.write("tune_kick.py: --trials, --balls, --draws, --holdout, --jobs >= 1\n")
@@ -386,12 +420,18 @@ def main(argv=None):
     except sil_run.SilError as e:
         sys.stderr.write("tune_kick.py: %s\n" % e)
         return 3
+    try:
+        regions = {d: planner_region(src, d) for d in dirs} if box is None else None
+    except sil_run.SilError as e:
+        sys.stderr.write("tune_kick.py: %s\n" % e)
+        return 3
     rng = np.random.default_rng(a.seed)
-    train = draw_trials(rng, a.balls, a.draws, dirs, nominal, box, options, 10000 * a.seed)
+    train = draw_trials(rng, a.balls, a.draws, dirs, nominal, box, options, 10000 * a.seed,
+                        regions, a.ball_noise)
     hold_rng = np.random.default_rng(a.seed + 7919)
     n_hold_balls = max(1, a.holdout // (a.draws * len(dirs)))
     hold = draw_trials(hold_rng, n_hold_balls, a.draws, dirs, nominal, box, options,
-                       10000 * a.seed + 5000)
+                       10000 * a.seed + 5000, regions, a.ball_noise)
     sil_run.install_signal_handlers()
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     t0 = time.monotonic()
@@ -453,6 +493,17 @@ def main(argv=None):
     info = {"motion": a.motion, "command": "tools/tune_kick.py " + " ".join(argv or sys.argv[1:]),
             "version": _bk_version(), "n_trials": a.trials, "seed": a.seed, "balls": a.balls,
             "draws": a.draws, "directions": dirs, "box": box, "nominal": nominal,
+            "regions": regions, "ball_noise_m": a.ball_noise,
+            "balls_where": (("balls uniform in the planner's region of the original motion (%s), "
+                             "perceived with %g m noise" % (
+                                 "; ".join("%g deg: centre %.3f, %.3f, back %.3f forward %.3f "
+                                           "left %.3f right %.3f m" % (
+                                               d, g["kick_position"][0], g["kick_position"][1],
+                                               g["back"], g["forward"], g["left"], g["right"])
+                                           for d, g in regions.items()), a.ball_noise))
+                            if regions else
+                            "balls uniform in +/-%g x +/-%g m around the nominal ball %s, "
+                            "perceived with %g m noise" % (box[0], box[1], nominal, a.ball_noise)),
             "per_candidate": len(train), "holdout": len(hold),
             "sim_ranges": [r for r in SIM_RANGES if r[0].replace("_", "-") in options],
             "history": history, "original_params": original, "best_params": best_params,
