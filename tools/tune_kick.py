@@ -378,6 +378,9 @@ def main(argv=None):
     ap.add_argument("--timeout", type=float, default=180.0, help="longest trial, s")
     ap.add_argument("--out-dir", help="default build/tune/MOTION")
     ap.add_argument("--report", help="markdown report (default OUT_DIR/report.md)")
+    ap.add_argument("--candidate", help="no search: a JSON file with parameter values (an object "
+                    "name -> value, or an earlier report's .json, whose best_params are taken) "
+                    "run against the original on the held-back trials")
     try:
         a = ap.parse_args(argv)
     except SystemExit as e:
@@ -396,6 +399,22 @@ def main(argv=None):
     if min(a.trials, a.balls, a.draws, a.holdout, a.jobs) < 1:
         sys.stderr.write("tune_kick.py: --trials, --balls, --draws, --holdout, --jobs >= 1\n")
         return 2
+    fixed = {}
+    if a.candidate:
+        try:
+            with open(a.candidate) as f:
+                c = json.load(f)
+            fixed = c.get("best_params", c) if isinstance(c, dict) else None
+            names = {n for n, *_ in PARAMS}
+            if not isinstance(fixed, dict) or not fixed or set(fixed) - names or \
+                    not all(isinstance(v, (int, float)) for v in fixed.values()):
+                raise ValueError("parameters must be an object of %s -> number" % sorted(names))
+            for n, _p, lo, hi in PARAMS:
+                if n in fixed and not lo <= fixed[n] <= hi:
+                    raise ValueError("%s %g is outside %g..%g" % (n, fixed[n], lo, hi))
+        except (OSError, ValueError) as e:
+            sys.stderr.write("tune_kick.py: --candidate %s: %s\n" % (a.candidate, e))
+            return 2
     src = os.path.join(ROOT, "motions", a.motion + ".json")
     try:
         with open(src) as f:
@@ -444,31 +463,39 @@ def main(argv=None):
     history = []
     original = motion_defaults(base)
     try:
-        study = optuna.create_study(direction="maximize",
-                                    sampler=optuna.samplers.TPESampler(seed=a.seed))
-        study.enqueue_trial(original)  # candidate 0 is the shipped motion
+        if a.candidate:
+            # No search: the given parameters against the original on the held-back trials.
+            best_params = dict(original)
+            best_params.update(fixed)
+            tuned = apply_params(base, best_params)
+            hold_results = {"original": ev.run(base, hold, "holdout-original"),
+                            "best": ev.run(tuned, hold, "holdout-best")}
+        else:
+            study = optuna.create_study(direction="maximize",
+                                        sampler=optuna.samplers.TPESampler(seed=a.seed))
+            study.enqueue_trial(original)  # candidate 0 is the shipped motion
 
-        def objective(trial):
-            vals = {n: trial.suggest_float(n, lo, hi) for n, _p, lo, hi in PARAMS}
-            obj, s = ev.run(apply_params(base, vals), train, "cand")
-            if obj is None:
-                history.append({"objective": None, "summary": None, "note": s["pruned"][:80],
-                                "params": vals})
-                raise optuna.TrialPruned(s["pruned"])
-            history.append({"objective": obj, "summary": s, "params": vals,
-                            "note": "the original" if trial.number == 0 else ""})
-            sys.stderr.write("tune_kick: candidate %d/%d objective %.3f (best %.3f)\n" %
-                             (trial.number + 1, a.trials, obj,
-                              max(h["objective"] for h in history if h["objective"] is not None)))
-            return obj
+            def objective(trial):
+                vals = {n: trial.suggest_float(n, lo, hi) for n, _p, lo, hi in PARAMS}
+                obj, s = ev.run(apply_params(base, vals), train, "cand")
+                if obj is None:
+                    history.append({"objective": None, "summary": None, "note": s["pruned"][:80],
+                                    "params": vals})
+                    raise optuna.TrialPruned(s["pruned"])
+                history.append({"objective": obj, "summary": s, "params": vals,
+                                "note": "the original" if trial.number == 0 else ""})
+                sys.stderr.write("tune_kick: candidate %d/%d objective %.3f (best %.3f)\n" %
+                                 (trial.number + 1, a.trials, obj,
+                                  max(h["objective"] for h in history if h["objective"] is not None)))
+                return obj
 
-        study.optimize(objective, n_trials=a.trials)
-        done = [t for t in study.trials if t.value is not None]
-        best = max(done, key=lambda t: t.value) if done else None
-        best_params = dict(best.params) if best else dict(original)
-        tuned = apply_params(base, best_params)
-        hold_results = {"original": ev.run(base, hold, "holdout-original"),
-                        "best": ev.run(tuned, hold, "holdout-best")}
+            study.optimize(objective, n_trials=a.trials)
+            done = [t for t in study.trials if t.value is not None]
+            best = max(done, key=lambda t: t.value) if done else None
+            best_params = dict(best.params) if best else dict(original)
+            tuned = apply_params(base, best_params)
+            hold_results = {"original": ev.run(base, hold, "holdout-original"),
+                            "best": ev.run(tuned, hold, "holdout-best")}
     except (KeyboardInterrupt, sil_run.Terminated):
         sys.stderr.write("tune_kick.py: stopped; nothing written\n")
         return 130
