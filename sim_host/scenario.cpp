@@ -360,6 +360,9 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
                 w.params().perception.ball_noise_m +
                 w.params().perception.ball_noise_per_m * p.head<2>().norm();
             KickRequest u = req;
+            // An update is the same request addressed to the instance that accepted it: the
+            // firmware lets only that pair re-plan a running kick (docs/runtime.md).
+            u.firmware_instance = req_instance;
             u.ball[0] = p.x() + w.rng().gauss(sigma);
             u.ball[1] = p.y() + w.rng().gauss(sigma);
             u.ball[2] = p.z();

@@ -40,6 +40,7 @@ struct KickRequest {
     double target_direction = 0;   // rad
     double target_distance = 0;    // m, 0 = full power
     bool use_ball = false, com_balance = true, gyro_balance = true;
+    int64_t firmware_instance = 0; // 0: any firmware; an update names the one that accepted
 };
 
 class FirmwareLink {

@@ -288,6 +288,7 @@ bool BusLink::send_kick_request(const KickRequest &r, std::string *err)
     bezkick_kick_request_t m;
     std::memset(&m, 0, sizeof m);
     m.request_id = r.request_id;
+    m.firmware_instance = r.firmware_instance;
     if (r.motion.size() > 31) {
         *err = "motion name longer than 31 bytes: " + r.motion;
         return false;
