@@ -178,13 +178,16 @@ def _inner_main(plan_path):
     fw_log = open(plan["firmware_log"], "ab")
     restarts = 0
 
-    def start_fw():
+    def start_fw(settle=True):
         p = subprocess.Popen(plan["firmware"], stdout=fw_log, stderr=subprocess.STDOUT,
                              stdin=subprocess.DEVNULL, preexec_fn=_child_preexec)
         # No fixed sleep is needed: in lockstep nao_sim repeats its first frame until the
         # firmware's first command and status arrive. settle_s only catches a firmware that
-        # dies at once (bad motions directory, ...).
-        time.sleep(float(plan.get("settle_s", 0.0)))
+        # dies at once (bad motions directory, ...): at the first start; the same command
+        # restarted between trials already started once (a later death still shows, as the
+        # trial's "no firmware" exit and the firmware log), so it costs no 50 ms a trial.
+        if settle:
+            time.sleep(float(plan.get("settle_s", 0.0)))
         if p.poll() is not None:
             raise SilError("bezkickd exited at start with code %d (log: %s)"
                            % (p.returncode, plan["firmware_log"]))
@@ -196,7 +199,7 @@ def _inner_main(plan_path):
         for i, t in enumerate(plan["trials"]):
             if fw is not None and i > 0 and plan.get("fresh_firmware", True):
                 _kill_one(fw)  # each trial starts from a fresh firmware: independent trials
-                fw = start_fw()
+                fw = start_fw(settle=False)
             elif fw is not None and fw.poll() is not None:
                 restarts += 1
                 fw = start_fw()
