@@ -41,7 +41,7 @@ $(DESIGNER_DEPS_STAMP): tools/install-deps.sh
 	@touch $@
 designer-deps: $(DESIGNER_DEPS_STAMP)
 
-$(CJSON_SRC_DIR)/cJSON.c: tools/fetch-cjson-source.sh | $(DESIGNER_DEPS_STAMP)
+$(CJSON_SRC_DIR)/cJSON.c: tools/fetch-cjson-source.sh tools/lib/debian-src-apt.sh | $(DESIGNER_DEPS_STAMP)
 	tools/fetch-cjson-source.sh $(CJSON_SRC_DIR)
 	@touch $@
 

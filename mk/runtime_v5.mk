@@ -23,7 +23,7 @@ LCM32_LIB := $(LCM32)/lib/liblcm.a
 GLIB32_CFLAGS = $(shell PKG_CONFIG_LIBDIR=/usr/lib/i386-linux-gnu/pkgconfig pkg-config --cflags glib-2.0)
 DDSC32 := /usr/lib/i386-linux-gnu/libddsc.so.0
 
-$(LCM32_TARBALL): tools/fetch-lcm-source.sh | $(DEPS_STAMP)
+$(LCM32_TARBALL): tools/fetch-lcm-source.sh tools/lib/debian-src-apt.sh | $(DEPS_STAMP)
 	tools/fetch-lcm-source.sh $@
 $(LCM32_STAMP): $(LCM32_TARBALL)
 	rm -rf $(LCM32_SRC)

@@ -41,7 +41,6 @@ import signal
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 
 TOOLS = os.path.dirname(os.path.abspath(__file__))
@@ -213,8 +212,6 @@ class LocalRunner:
 
     def __init__(self, jobs):
         self.jobs = max(1, int(jobs))
-        self.procs = {}
-        self.lock = threading.Lock()
 
     def map(self, trials, work_dir, timeout_s, on_done):
         pending = list(range(len(trials)))
@@ -467,21 +464,21 @@ def run_campaign(objs, trials, runner, work_dir, timeout_s, retries, out_path):
         recs[i] = rec
         prog(failed(rec))
 
-    todo = list(range(len(trials)))
+    to_run = list(range(len(trials)))
     for attempt in range(1 + max(0, retries)):
-        if not todo:
+        if not to_run:
             break
         if attempt:
-            sys.stderr.write("campaign: retrying %d failed trial(s)\n" % len(todo))
-        sub = [trials[i] for i in todo]
-        prog.total += 0 if attempt == 0 else len(todo)
+            sys.stderr.write("campaign: retrying %d failed trial(s)\n" % len(to_run))
+        sub = [trials[i] for i in to_run]
+        prog.total += 0 if attempt == 0 else len(to_run)
 
-        def cb(k, rec, todo=todo):
-            on_done(todo[k], rec)
+        def cb(k, rec, to_run=to_run):
+            on_done(to_run[k], rec)
         runner.map(sub, os.path.join(work_dir, "attempt%d" % (attempt + 1)), timeout_s, cb)
-        for i in todo:
+        for i in to_run:
             attempts[i] += 1
-        todo = [i for i in todo if failed(recs[i])]
+        to_run = [i for i in to_run if failed(recs[i])]
     tmp = out_path + ".tmp"
     n_failed = 0
     with open(tmp, "w") as f:

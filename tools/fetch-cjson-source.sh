@@ -32,19 +32,11 @@ fi
 command -v dpkg-source >/dev/null || { echo "fetch-cjson-source: dpkg-source missing (apt-get install dpkg-dev)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-mkdir -p "$tmp/lists/partial" "$tmp/cache/archives/partial" "$tmp/sources" "$tmp/dl"
-cat > "$tmp/sources/debian-src.sources" <<SRC
-Types: deb-src
-URIs: http://deb.debian.org/debian
-Suites: bookworm
-Components: main
-Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
-SRC
-APT=(-o "Dir::Etc::SourceList=/dev/null" -o "Dir::Etc::SourceParts=$tmp/sources"
-     -o "Dir::State::Lists=$tmp/lists" -o "Dir::Cache=$tmp/cache" -o "Debug::NoLocking=1"
-     -o "APT::Sandbox::User=root")
+mkdir -p "$tmp/dl"
 echo "fetch-cjson-source: looking up Debian's source package cjson $VERSION" >&2
-apt-get "${APT[@]}" -q update >/dev/null
+# shellcheck source=lib/debian-src-apt.sh
+. "$(dirname "$0")/lib/debian-src-apt.sh"
+debian_src_apt_init "$tmp"
 uris=$(apt-get "${APT[@]}" source --print-uris "cjson=$VERSION" 2>/dev/null | tr -d "'" | awk '$1 ~ /^http/ {print $1, $2}')
 for name in "${!SHA256[@]}"; do
     uri=$(awk -v n="$name" '$2 == n {print $1}' <<<"$uris")

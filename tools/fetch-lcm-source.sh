@@ -21,19 +21,10 @@ NAME=lcm_1.3.1+repack1.orig.tar.gz
 if [ -f "$dest" ] && echo "$SHA256  $dest" | sha256sum -c --quiet 2>/dev/null; then exit 0; fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-mkdir -p "$tmp/lists/partial" "$tmp/cache/archives/partial" "$tmp/sources"
-cat > "$tmp/sources/debian-src.sources" <<SRC
-Types: deb-src
-URIs: http://deb.debian.org/debian
-Suites: bookworm
-Components: main
-Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
-SRC
-APT=(-o "Dir::Etc::SourceList=/dev/null" -o "Dir::Etc::SourceParts=$tmp/sources"
-     -o "Dir::State::Lists=$tmp/lists" -o "Dir::Cache=$tmp/cache" -o "Debug::NoLocking=1"
-     -o "APT::Sandbox::User=root")
 echo "fetch-lcm-source: looking up Debian's source package lcm" >&2
-apt-get "${APT[@]}" -q update >/dev/null
+# shellcheck source=lib/debian-src-apt.sh
+. "$(dirname "$0")/lib/debian-src-apt.sh"
+debian_src_apt_init "$tmp"
 uri=$(apt-get "${APT[@]}" source --print-uris lcm=1.3.1+repack1-3 2>/dev/null | tr -d "'" | awk -v n="$NAME" '$2 == n {print $1}')
 [ -n "$uri" ] || { echo "fetch-lcm-source: Debian's index does not list $NAME" >&2; exit 1; }
 /usr/lib/apt/apt-helper download-file "$uri" "$tmp/$NAME" "SHA256:$SHA256" >&2

@@ -264,8 +264,8 @@ def score(recs, directions_of):
 
 
 class Evaluator:
-    def __init__(self, runner, motion_name, base, work, timeout_s):
-        self.runner, self.motion, self.base, self.work = runner, motion_name, base, work
+    def __init__(self, runner, motion_name, work, timeout_s):
+        self.runner, self.motion, self.work = runner, motion_name, work
         self.timeout_s = timeout_s
         self.count = 0
 
@@ -459,7 +459,7 @@ def main(argv=None):
     except sil_run.SilError as e:
         sys.stderr.write("tune_kick.py: %s\n" % e)
         return 3
-    ev = Evaluator(runner, a.motion, base, os.path.join(out_dir, "work"), a.timeout)
+    ev = Evaluator(runner, a.motion, os.path.join(out_dir, "work"), a.timeout)
     history = []
     original = motion_defaults(base)
     try:

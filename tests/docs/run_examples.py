@@ -143,16 +143,16 @@ def main(argv=None):
     files = a.files or [os.path.join(ROOT, "README.md")] + sorted(glob.glob(os.path.join(ROOT, "docs", "*.md")))
     os.makedirs(a.work, exist_ok=True)
     try:
-        todo = [(f, ln, o, c) for f in files for ln, o, c in examples(f)]
+        found = [(f, ln, o, c) for f in files for ln, o, c in examples(f)]
     except SystemExit as e:
         print("run_examples: %s" % e, file=sys.stderr)
         return 1
-    if not todo:
+    if not found:
         print("run_examples: no example in %s" % ", ".join(files), file=sys.stderr)
         return 1
-    ok = sum(run_one(f, ln, o, c, a.work) for f, ln, o, c in todo)
-    print("run_examples: %d of %d examples as printed in the docs passed" % (ok, len(todo)))
-    return 0 if ok == len(todo) else 1
+    ok = sum(run_one(f, ln, o, c, a.work) for f, ln, o, c in found)
+    print("run_examples: %d of %d examples as printed in the docs passed" % (ok, len(found)))
+    return 0 if ok == len(found) else 1
 
 
 if __name__ == "__main__":
