@@ -178,12 +178,37 @@ def _pump(lc, stop, seconds, idle=None):
         idle()
 
 
+QUEUE_MESSAGES = 100000
+
+
+def _subscribe_all(lc, handler):
+    """Every BEZKICK_ channel. LCM keeps at most 30 undelivered messages per subscription and
+    drops the rest (its default queue capacity): a recorder busy writing for 0.1 s while a
+    5-channel burst arrives lost 5 consecutive sensor frames with it. A recorder queues all."""
+    lc.subscribe("BEZKICK_.*", handler).set_queue_capacity(QUEUE_MESSAGES)
+
+
 def _lcm(url):
     try:
         import lcm
     except ImportError:
         raise SystemExit("bk_logs: needs the lcm module (make logs-venv; run with build/venv/logs/bin/python)")
-    return lcm.LCM(url) if url else lcm.LCM()
+    return lcm.LCM(_with_recv_buffer(url or os.environ.get("LCM_DEFAULT_URL") or LCM_URL))
+
+
+LCM_URL = "udpm://239.255.76.67:7667?ttl=0"  # LCM's own default
+RECV_BUF_BYTES = 4 << 20
+
+
+def _with_recv_buffer(url):
+    """A recorder must not lose a frame when the machine is busy for a moment: ask the kernel
+    for a 4 MiB socket buffer (~2000 of bezkick's packets, seconds of traffic; Linux caps it at
+    net.core.rmem_max) unless the URL names its own. LCM's default is the system's 208 KiB,
+    about 100 packets: a Python recorder starved of the CPU for 0.6 s on a loaded 2-core
+    machine lost 3 of 250 sensor frames with it."""
+    if not url.startswith("udpm://") or "recv_buf_size=" in url:
+        return url
+    return url + ("&" if "?" in url else "?") + "recv_buf_size=%d" % RECV_BUF_BYTES
 
 
 def cmd_record(a, types):
@@ -200,7 +225,7 @@ def cmd_record(a, types):
             ch, data, t = pending.pop(0)
             if out.write(ch, data, t):
                 n[0] += 1
-    lc.subscribe("BEZKICK_.*", on)
+    _subscribe_all(lc, on)
     _pump(lc, stop, a.seconds, drain)
     out.close()
     print("bk_logs: %d messages on %d topics -> %s" % (n[0], len(out.chan), a.out))
@@ -253,7 +278,7 @@ def cmd_serve(a, types):
         t = time.time_ns()
         chans[ch].log(json.dumps(types.to_dict(name, data, t), separators=(",", ":")).encode(), log_time=t)
         n[0] += 1
-    lc.subscribe("BEZKICK_.*", on)
+    _subscribe_all(lc, on)
     print("bk_logs: serving the LCM channels to Foxglove at ws://%s:%d" % (a.host, server.port), flush=True)
     _pump(lc, stop, a.seconds)
     server.stop()

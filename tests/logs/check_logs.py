@@ -63,7 +63,9 @@ def check_mcap(path, sim_csv):
     # every sensor frame nao_sim sent during the kick was recorded, in order
     seqs = [m["sequence"] for m in msgs["/bezkick/sensors"]]
     if len(seqs) < len(sim) or seqs != sorted(seqs) or seqs[-1] - seqs[0] + 1 != len(seqs):
-        return fail("%s: %d sensor frames (%s..%s), nao_sim sent %d" % (path, len(seqs), seqs[:1], seqs[-1:], len(sim)))
+        gaps = sorted(set(range(seqs[0], seqs[-1] + 1)) - set(seqs))[:10] if seqs else []
+        return fail("%s: %d sensor frames (%s..%s; missing %s), nao_sim sent %d"
+                    % (path, len(seqs), seqs[:1], seqs[-1:], gaps, len(sim)))
     g = [m["gyro"] for m in msgs["/bezkick/sensors"]][-len(sim):]
     dev = max(abs(a[0] - float(s["gyro_meas_x"])) for a, s in zip(g, sim))
     if dev > 1e-5:

@@ -16,7 +16,9 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
             for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT
-lcm-logger -q "$out/session.lcm" & pids+=($!)
+# A 4 MiB socket buffer: with the system's 208 KiB, lcm-logger lost up to 13 of 250 sensor
+# frames on a CPU-starved 2-core machine (the kernel drops what its receive thread is late for).
+lcm-logger -q -l "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304" "$out/session.lcm" & pids+=($!)
 "$PY" tools/bk_logs.py record --out "$out/live.mcap" --seconds 60 > "$out/record.log" 2>&1 & rec=$!
 "$B/bin/bezkickd" --motions motions --log-level warn & pids+=($!)
 "$PY" tools/bk_logs.py serve --port 18765 --seconds 60 > "$out/serve.log" 2>&1 & srv=$!
