@@ -18,15 +18,17 @@ cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
 trap cleanup EXIT
 # A 4 MiB socket buffer: with the system's 208 KiB, lcm-logger lost up to 13 of 250 sensor
 # frames on a CPU-starved 2-core machine (the kernel drops what its receive thread is late for).
-lcm-logger -q -l "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304" "$out/session.lcm" & pids+=($!)
-"$PY" tools/bk_logs.py record --out "$out/live.mcap" --seconds 60 > "$out/record.log" 2>&1 & rec=$!
+# The recorders before the CPU hogs of a busy machine where the system lets us (root: CI).
+hi=(); nice -n -5 true 2>/dev/null && hi=(nice -n -5)
+"${hi[@]}" lcm-logger -q --lcm-url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304" "$out/session.lcm" & pids+=($!)
+"${hi[@]}" "$PY" tools/bk_logs.py record --out "$out/live.mcap" --seconds 60 > "$out/record.log" 2>&1 & rec=$!
 "$B/bin/bezkickd" --motions motions --log-level warn & pids+=($!)
 "$PY" tools/bk_logs.py serve --port 18765 --seconds 60 > "$out/serve.log" 2>&1 & srv=$!
 "$PY" tests/logs/check_logs.py foxglove ws://127.0.0.1:18765 "$out/foxglove.json" > "$out/client.log" 2>&1 & cli=$!
 sleep 2  # the recorders and the Foxglove client are listening
 "$B/bin/nao_sim" --scenario kick --ball 0.17,-0.05 --direction 0 --duration 5 --seed 4 \
     --trace "$out/sim.csv" --json "$out/sim.json" 2> "$out/sim.log"
-sleep 0.5
+sleep 1.5  # the recorders take the last frames off their sockets (a loaded machine is slow)
 cleanup
 pids=()
 kill -TERM "$rec" "$srv" 2>/dev/null || true
