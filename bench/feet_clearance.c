@@ -26,6 +26,7 @@
 
 #include "bk_engine.h"
 #include "bk_motion_loader.h"
+#include "bk_swing_clearance.h"
 #include "bk_test_engine.h"
 
 #define PI 3.14159265358979323846
@@ -103,6 +104,7 @@ static double overlap_depth(double a[4][3], double b[4][3])
 typedef struct {
     double overlap, overlap_height, floor_depth;
     int overlap_phase, floor_phase;
+    bk_swing_clearance pred; /* the planner-side check (bk_swing_clearance) of the same run */
 } feet_result;
 
 static void run(int foot, double th, double da, double db, int balance, feet_result *res)
@@ -144,6 +146,22 @@ static void run(int foot, double th, double da, double db, int balance, feet_res
         fail_msg("%s foot %+.1f deg ball (%.1f, %.1f) mm from the centre (box b%.1f f%.1f l%.1f r%.1f): refused: %s",
                  foot == BK_FOOT_LEFT ? "left" : "right", th * 180.0 / PI, 1000 * da, 1000 * db, 1000.0 * reg.back_m, 1000.0 * reg.forward_m, 1000.0 * reg.left_m, 1000.0 * reg.right_m,
                  bk_kick_plan_refusal_text(bk_engine_plan_info(&e)->refusal));
+    {
+        /* The whole-motion check of the same kick from the same start pose: what the
+         * planner's rule sees (no balancers, no servo lag). */
+        bk_vec3 start[BK_NUM_LIMBS];
+        bk_fk_result f0;
+        bk_trajectory tr;
+        assert_int_equal(bk_fk(&bk_robot_nao_v5, cmd.position, &f0), 0);
+        bk_stand_pose(start);
+        start[BK_LIMB_LEFT_FOOT_POS] = f0.sole[BK_FOOT_LEFT].pos;
+        start[BK_LIMB_RIGHT_FOOT_POS] = f0.sole[BK_FOOT_RIGHT].pos;
+        start[BK_LIMB_LEFT_FOOT_ROT] = bk_m3_to_rpy(&f0.sole[BK_FOOT_LEFT].rot);
+        start[BK_LIMB_RIGHT_FOOT_ROT] = bk_m3_to_rpy(&f0.sole[BK_FOOT_RIGHT].rot);
+        assert_int_equal(bk_trajectory_init(&tr, &e.motion, start), 0);
+        assert_int_equal(bk_swing_clearance_check(&bk_robot_nao_v5, &tr, e.points, e.num_points, foot,
+                                                  BK_FRAME_DT_S, 0.0f, &res->pred), 0);
+    }
     for (i = 0; i < 2000; ++i) {
         bk_fk_result fk;
         double cs[4][3], cw[4][3], low = 1e9, d;
@@ -184,6 +202,7 @@ static void report_swing_foot_clearance(void **state)
     static const double dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
     static const double at[5][2] = {{0, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
     double worst_overlap = -1, worst_floor = -1;
+    double worst_check = -1;
     int foot, d, c, bal, bad = 0;
     (void)state;
     for (foot = 0; foot < 2; ++foot)
@@ -196,18 +215,22 @@ static void report_swing_foot_clearance(void **state)
                     if (res.overlap > 0.0 || res.floor_depth > BK_TEST_FLOOR_TOL_M) {
                         if (bad++ < 400)
                             printf("  %s foot %+.0f deg, ball (%+.0f, %+.0f), balance %s: overlap %.1f mm "
-                                   "%.1f mm up (phase %d), floor depth %.1f mm (phase %d)\n",
+                                   "%.1f mm up (phase %d), floor depth %.1f mm (phase %d); check: overlap %.1f mm (phase %d), floor depth %.1f mm (phase %d)\n",
                                    foot == BK_FOOT_LEFT ? "left" : "right", th * 180.0 / PI, at[c][0],
                                    at[c][1], bal ? "on" : "off", 1000 * res.overlap,
                                    1000 * res.overlap_height, res.overlap_phase, 1000 * res.floor_depth,
-                                   res.floor_phase);
+                                   res.floor_phase, -1000 * (double)res.pred.gap_m, res.pred.gap_phase,
+                                   -1000 * (double)res.pred.floor_m, res.pred.floor_phase);
                     }
                     worst_overlap = fmax(worst_overlap, res.overlap);
                     worst_floor = fmax(worst_floor, res.floor_depth);
+                    worst_check = fmax(worst_check, -(double)res.pred.gap_m);
                 }
     printf("  worst: overlap %.1f mm (negative: the closest gap), swing sole %.1f mm below the "
-           "standing sole's plane; %d of %d runs beyond the bounds\n", 1000 * worst_overlap,
-           1000 * worst_floor, bad, 2 * 16 * 5 * 2);
+           "standing sole's plane; %d of %d runs beyond the bounds\n",
+           1000 * worst_overlap, 1000 * worst_floor, bad, 2 * 16 * 5 * 2);
+    printf("  the planner's whole-motion check (bk_swing_clearance) of the same kicks: worst overlap "
+           "%.1f mm\n", 1000 * worst_check);
     (void)bad;
 }
 

@@ -61,6 +61,7 @@
 #include <stddef.h>
 
 #include "bk_kinematics.h"
+#include "bk_swing_clearance.h"
 
 /* Ball radius (the paper-era SPL ball, 65 mm) and the gap a wind-up keeps from it, m. */
 #define BK_PLAN_BALL_RADIUS_M BK_R(0.0325)
@@ -95,6 +96,9 @@
 #define BK_PLAN_PASS_OVER_M BK_R(0.04)
 /* Gap kept between the kicking and the standing sole outlines, m. */
 #define BK_PLAN_FOOT_CLEARANCE_M BK_R(0.015)
+/* Gap the whole motion keeps between the sole outlines below the pass-over height, through the
+ * IK'd joints (step 9, bk_swing_clearance_fix), m: room for the balancers' corrections. */
+#define BK_PLAN_PATH_GAP_M BK_R(0.0)
 #define BK_PLAN_SHIFT_STEP_M BK_R(0.005)
 #define BK_PLAN_SHIFT_MAX_M BK_R(0.08)
 /* Secant solve of step 2: iterations and the residual accepted as "exact", rad. */
@@ -808,6 +812,7 @@ static int shrink_box(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real 
     return -1;
 }
 
+
 /* The whole region for theta: refusal (DIRECTION / STANDING_FOOT) or OK with the centre, the
  * stand yaw, shift and the box. One function for the planner's acceptance and for
  * bk_kick_region (bezkick-motion region), so the printed box is the accepted one. */
@@ -881,6 +886,8 @@ static void info_init(bk_kick_plan_info *inf)
     inf->refusal = BK_PLAN_OK;
     inf->stand_yaw_rad = inf->foot_yaw_rad = inf->along_m = inf->side_m = BK_R(0.0);
     inf->contact_reach_m = inf->swing_clamp_m = BK_R(0.0);
+    inf->path_shift_m = BK_R(0.0);
+    inf->feet_gap_m = BK_R(1.0);
     inf->kick_position = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
     inf->back_m = inf->forward_m = inf->left_m = inf->right_m = BK_R(0.0);
     inf->swing_fraction = BK_R(1.0);
@@ -969,6 +976,21 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
          * (the box's shrink samples every BK_PLAN_REGION_SAMPLE_M; test_planner_region.c
          * probes finer and finds none): said as what it is. */
         inf.refusal = BK_PLAN_REFUSE_DIRECTION;
+    if (inf.refusal == BK_PLAN_OK) {
+        /* Step 9: the whole motion through the IK'd joints (bk_swing_clearance.h). */
+        bk_swing_clearance sc;
+        const int rc = bk_swing_clearance_fix(rm, m, out, n, BK_PLAN_PATH_GAP_M, BK_R(0.0),
+                                              &inf.path_shift_m, &sc);
+        if (rc < 0)
+            return BK_PLAN_BAD_INPUT; /* the points did not apply: cannot happen for ours */
+        inf.feet_gap_m = sc.gap_m;
+        if (rc != 0)
+            flags |= BK_PLAN_FEET_TOUCH;
+        if (inf.path_shift_m > BK_PLAN_CLAMP_REPORT_M)
+            flags |= BK_PLAN_PATH_MOVED;
+        else
+            inf.path_shift_m = BK_R(0.0);
+    }
     if (inf.refusal != BK_PLAN_OK) {
         if (info != NULL)
             *info = inf;

@@ -1,0 +1,281 @@
+/* bk_swing_clearance.c - whole-motion swing-foot check through the IK'd joints
+ * (bk_swing_clearance.h). */
+#include "bk_swing_clearance.h"
+
+#include <stddef.h>
+
+/* Corners of foot f's sole outline (robot model) at pose p, in the frame of pose ref. */
+static void sole_corners(const bk_robot_model *rm, int f, const bk_pose *p, const bk_pose *ref,
+                         bk_vec3 out[4])
+{
+    const bk_real left = f == BK_FOOT_LEFT ? rm->sole_outer : rm->sole_inner;
+    const bk_real right = f == BK_FOOT_LEFT ? rm->sole_inner : rm->sole_outer;
+    const bk_vec3 local[4] = {{rm->sole_front, left, BK_R(0.0)}, {rm->sole_front, -right, BK_R(0.0)},
+                              {-rm->sole_back, -right, BK_R(0.0)}, {-rm->sole_back, left, BK_R(0.0)}};
+    int k;
+    for (k = 0; k < 4; ++k) {
+        const bk_vec3 w = bk_v3_add(p->pos, bk_m3_mul_v3(&p->rot, local[k]));
+        out[k] = bk_m3_tmul_v3(&ref->rot, bk_v3_sub(w, ref->pos));
+    }
+}
+
+/* Signed gap of two rectangles projected on the x-y plane (corners in order): the largest
+ * separation along an edge normal of either (< 0: the smallest overlap depth over those
+ * normals, which for two convex polygons is the penetration depth). Opposite edges are
+ * parallel: two normals per rectangle. */
+static bk_real outline_gap(const bk_vec3 a[4], const bk_vec3 b[4])
+{
+    bk_real best = BK_R(-1000.0);
+    int e, i;
+    for (e = 0; e < 4; ++e) {
+        const bk_vec3 *q = e < 2 ? a : b;
+        const int k = e & 1;
+        const bk_real ex = q[k + 1].x - q[k].x, ey = q[k + 1].y - q[k].y;
+        const bk_real len = bk_sqrt(bk_mul(ex, ex) + bk_mul(ey, ey));
+        bk_real nx, ny, amin = BK_R(1000.0), amax = BK_R(-1000.0), bmin = BK_R(1000.0),
+                        bmax = BK_R(-1000.0);
+        if (!(len > BK_R(1e-4)))
+            continue; /* a sole seen edge-on: its other normal decides */
+        nx = bk_div(-ey, len);
+        ny = bk_div(ex, len);
+        for (i = 0; i < 4; ++i) {
+            const bk_real pa = bk_mul(a[i].x, nx) + bk_mul(a[i].y, ny);
+            const bk_real pb = bk_mul(b[i].x, nx) + bk_mul(b[i].y, ny);
+            amin = bk_min(amin, pa);
+            amax = bk_max(amax, pa);
+            bmin = bk_min(bmin, pb);
+            bmax = bk_max(bmax, pb);
+        }
+        best = bk_max(best, bk_max(bmin - amax, amin - bmax));
+    }
+    return best;
+}
+
+void bk_swing_clearance_pose(const bk_robot_model *rm, int swing_foot, const bk_pose *sw,
+                             const bk_pose *st, bk_real tilt_rad, bk_real *gap_m, bk_real *low_m)
+{
+    const int sf = swing_foot == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
+    const bk_vec3 hip_r = bk_v3(BK_R(0.0), sf == BK_FOOT_LEFT ? rm->hip_offset_y : -rm->hip_offset_y, BK_R(0.0));
+    const bk_vec3 hip = bk_m3_tmul_v3(&st->rot, bk_v3_sub(hip_r, st->pos));
+    bk_vec3 cs[4], cw[4];
+    bk_real low = BK_R(1000.0), drop = BK_R(0.0);
+    int k;
+    sole_corners(rm, sf, st, st, cs);
+    sole_corners(rm, swing_foot, sw, st, cw);
+    for (k = 0; k < 4; ++k) {
+        bk_real r = BK_R(0.0);
+        if (tilt_rad > BK_R(0.0)) {
+            /* A rotation by tilt about the standing hip moves the corner by at most tilt
+             * times its distance from the hip: sideways by the height part, down by the
+             * horizontal part. */
+            const bk_real dx = cw[k].x - hip.x, dy = cw[k].y - hip.y;
+            r = bk_sqrt(bk_mul(dx, dx) + bk_mul(dy, dy));
+        }
+        low = bk_min(low, cw[k].z - bk_mul(tilt_rad, r));
+        drop = bk_max(drop, hip.z - cw[k].z);
+    }
+    *low_m = low;
+    /* Above the pass-over height the gap means nothing (and costs the most). */
+    *gap_m = low < BK_SWING_CLEARANCE_PASS_OVER_M ? outline_gap(cs, cw) - bk_mul(tilt_rad, drop)
+                                                  : BK_R(1.0);
+}
+
+static void result_reset(bk_swing_clearance *out)
+{
+    int k;
+    out->gap_m = out->floor_m = BK_R(1.0);
+    out->gap_height_m = BK_R(0.0);
+    out->gap_phase = out->floor_phase = -1;
+    out->frames = 0;
+    for (k = 0; k < BK_MAX_PHASES; ++k)
+        out->phase_gap_m[k] = out->phase_floor_m[k] = BK_R(1.0);
+    for (k = 0; k < BK_MAX_PHASES; ++k)
+        out->phase_gap_at[k] = BK_R(1.0);
+}
+
+int bk_swing_clearance_check(const bk_robot_model *rm, const bk_trajectory *tr,
+                             const bk_dynamic_point *pts, int n, int kicking_foot, bk_real dt_s,
+                             bk_real tilt_rad, bk_swing_clearance *out)
+{
+    bk_trajectory run;
+    const int sf = kicking_foot == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
+    bk_real q[BK_NUM_JOINTS];
+    int k, i, j;
+    if (out == NULL)
+        return -1;
+    result_reset(out);
+    if (rm == NULL || tr == NULL || (pts == NULL && n > 0) || n < 0 ||
+        (kicking_foot != BK_FOOT_LEFT && kicking_foot != BK_FOOT_RIGHT) || !(dt_s > BK_R(1e-3)) ||
+        !(tilt_rad >= BK_R(0.0) && tilt_rad < BK_R(1.0)) || tr->num_phases < 1 ||
+        tr->num_phases > BK_MAX_PHASES)
+        return -1;
+    run = *tr;
+    for (j = 0; j < BK_NUM_JOINTS; ++j)
+        q[j] = BK_R(0.0);
+    for (k = 0; k < run.num_phases; ++k) {
+        const bk_real d = run.duration_s[k];
+        const int one_leg = run.stand[k] != BK_STAND_BOTH;
+        int steps;
+        for (i = 0; i < n; ++i)
+            if (pts[i].phase == k && bk_trajectory_apply_dynamic_point(&run, &pts[i]) != 0) {
+                result_reset(out);
+                return -1;
+            }
+        /* Whole frames; the phase's end sample is also the next phase's first (the curves
+         * are continuous there, the next phase's points apply from its start). */
+        steps = 0;
+        while (bk_mul(bk_from_int(steps), dt_s) < d - BK_PHASE_TIE_S && steps < 10000)
+            ++steps;
+        /* Double support: both soles stand, their relative pose moves little; every
+         * BK_SWING_CLEARANCE_BOTH_EVERY-th frame and the phase's end. */
+        for (i = 0; i <= steps; i = (i == steps || i + (one_leg ? 1 : BK_SWING_CLEARANCE_BOTH_EVERY) <= steps)
+                                        ? i + (one_leg ? 1 : BK_SWING_CLEARANCE_BOTH_EVERY) : steps) {
+            bk_vec3 limbs[BK_NUM_LIMBS];
+            bk_pose soles[2];
+            bk_fk_result fk;
+            bk_ik_report rep;
+            bk_real gap, low;
+            const bk_real t = bk_min(bk_mul(bk_from_int(i), dt_s), d);
+            (void)bk_trajectory_sample_phase(&run, k, t, limbs, NULL);
+            soles[BK_FOOT_LEFT].pos = limbs[BK_LIMB_LEFT_FOOT_POS];
+            soles[BK_FOOT_LEFT].rot = bk_m3_from_rpy(limbs[BK_LIMB_LEFT_FOOT_ROT]);
+            soles[BK_FOOT_RIGHT].pos = limbs[BK_LIMB_RIGHT_FOOT_POS];
+            soles[BK_FOOT_RIGHT].rot = bk_m3_from_rpy(limbs[BK_LIMB_RIGHT_FOOT_ROT]);
+            (void)bk_leg_ik(rm, &soles[BK_FOOT_LEFT], &soles[BK_FOOT_RIGHT], sf, q, &rep);
+            if (((rep.flags[BK_IK_LIMB_LEFT_LEG] | rep.flags[BK_IK_LIMB_RIGHT_LEG]) &
+                 ~BK_IK_YAW_RESIDUAL) == 0) {
+                /* Met but for the shared HipYawPitch's yaw: the kicking sole turned by the
+                 * residual about the vertical, as bk_leg_ik turns it (no FK needed). */
+                soles[kicking_foot].rot = bk_m3_rot_z_mul(rep.yaw_residual_rad, &soles[kicking_foot].rot);
+            } else {
+                /* A target the IK did not meet (reach, a joint limit): the soles where the
+                 * clamped joints put them. */
+                (void)bk_robot_clamp_joints(rm, q);
+                (void)bk_fk(rm, q, &fk);
+                soles[BK_FOOT_LEFT] = fk.sole[BK_FOOT_LEFT];
+                soles[BK_FOOT_RIGHT] = fk.sole[BK_FOOT_RIGHT];
+            }
+            bk_swing_clearance_pose(rm, kicking_foot, &soles[kicking_foot], &soles[sf],
+                                    one_leg ? tilt_rad : BK_R(0.0), &gap, &low);
+            out->frames++;
+            if (one_leg && low < out->phase_floor_m[k])
+                out->phase_floor_m[k] = low;
+            if (one_leg && low < out->floor_m) {
+                out->floor_m = low;
+                out->floor_phase = k;
+            }
+            if (low < BK_SWING_CLEARANCE_PASS_OVER_M) {
+                if (gap < out->phase_gap_m[k]) {
+                    out->phase_gap_m[k] = gap;
+                    out->phase_gap_at[k] = d > BK_R(0.0) ? bk_div(t, d) : BK_R(1.0);
+                }
+                if (gap < out->gap_m) {
+                    out->gap_m = gap;
+                    out->gap_height_m = low;
+                    out->gap_phase = k;
+                }
+            }
+        }
+    }
+    return 0;
+}
+
+/* The kicking foot's position point of phase k, -1 none. */
+static int point_of(const bk_dynamic_point *pts, int n, int limb, int k)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (pts[i].phase == k && pts[i].limb == limb)
+            return i;
+    return -1;
+}
+
+int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dynamic_point *pts,
+                           int n, bk_real min_gap_m, bk_real tilt_rad, bk_real *moved_m,
+                           bk_swing_clearance *out)
+{
+    bk_trajectory tr;
+    bk_vec3 start[BK_NUM_LIMBS];
+    bk_real shift[BK_MAX_PHASES], moved[BK_MAX_PHASES];
+    int kf, kpos, spos, contact = -1, k, iter, last_p = -1;
+    if (moved_m != NULL)
+        *moved_m = BK_R(0.0);
+    if (out == NULL)
+        return -1;
+    result_reset(out);
+    if (rm == NULL || m == NULL || pts == NULL || n < 0 || !bk_motion_valid(m) ||
+        !(min_gap_m > BK_R(-0.1) && min_gap_m < BK_R(0.1)))
+        return -1;
+    kf = m->kicking_foot;
+    kpos = kf == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
+    spos = kf == BK_FOOT_LEFT ? BK_LIMB_RIGHT_FOOT_POS : BK_LIMB_LEFT_FOOT_POS;
+    for (k = 0; k < m->num_phases; ++k) {
+        shift[k] = moved[k] = BK_R(0.0);
+        if ((m->phases[k].dynamic_limbs >> kpos) & 1)
+            contact = k;
+    }
+    for (k = 0; k < BK_NUM_LIMBS; ++k)
+        start[k] = m->phases[m->num_phases - 1].p3[k];
+    if (bk_trajectory_init(&tr, m, start) != 0)
+        return -1;
+    for (iter = 0; iter < BK_SWING_CLEARANCE_ROUNDS; ++iter) {
+        bk_real worst = min_gap_m;
+        int p = -1;
+        if (bk_swing_clearance_check(rm, &tr, pts, n, kf, BK_SWING_CLEARANCE_DT_S, tilt_rad, out) != 0)
+            return -1;
+        last_p = -1;
+        /* The phase with the smallest gap below min_gap_m that a point can still widen: the
+         * point nearer in time to where the gap is smallest (the one that ends the phase for
+         * the second half, the one it starts from for the first), else the other. */
+        for (k = 0; k < m->num_phases; ++k) {
+            int j, o, cand = -1;
+            const int late = out->phase_gap_at[k] >= BK_R(0.5);
+            if (!(out->phase_gap_m[k] < worst))
+                continue;
+            for (o = 0; o < 2 && cand < 0; ++o) {
+                const int i = point_of(pts, n, kpos, j = (late == (o == 0)) ? k : k - 1);
+                if (j >= 0 && i >= 0 && j != contact && shift[j] < BK_SWING_CLEARANCE_MAX_SHIFT_M - BK_R(1e-4))
+                    cand = i;
+            }
+            if (cand >= 0) {
+                worst = out->phase_gap_m[k];
+                p = cand;
+            }
+        }
+        if (p < 0)
+            break;
+        {
+            /* As far as the gap is short (the end of a curve follows its end point one to one,
+             * its middle less: the next round adds what is still missing), at least the small
+             * step, at most the large one and the point's bound. */
+            const bk_real step = bk_min(bk_clamp(min_gap_m - worst + BK_SWING_CLEARANCE_STEP_M,
+                                                 BK_SWING_CLEARANCE_STEP_M, BK_SWING_CLEARANCE_STEP_MAX_M),
+                                        BK_SWING_CLEARANCE_MAX_SHIFT_M - shift[pts[p].phase]);
+            /* Away from the standing foot: along the ground line from its sole point in that
+             * phase (as authored) to the swing point. */
+            const bk_vec3 sp = m->phases[pts[p].phase].p3[spos];
+            const bk_real dx = pts[p].target.x - sp.x, dy = pts[p].target.y - sp.y;
+            const bk_real len = bk_sqrt(bk_mul(dx, dx) + bk_mul(dy, dy));
+            if (pts[p].phase > contact) {
+                /* After the contact: up, towards the pass-over height. (Sideways too made the
+                 * set-down wider, and the COM balancer's tilt then added 0.0102-0.015 rad per
+                 * frame to the standing hip pitch at -90 deg: test_engine_continuity.c.) */
+                pts[p].target.z += step;
+            } else if (len > BK_R(1e-3)) {
+                pts[p].target.x += bk_mul(step, bk_div(dx, len));
+                pts[p].target.y += bk_mul(step, bk_div(dy, len));
+            }
+            shift[pts[p].phase] += step;
+            moved[pts[p].phase] += step;
+            last_p = p;
+        }
+    }
+    if (moved_m != NULL)
+        for (k = 0; k < m->num_phases; ++k)
+            *moved_m = bk_max(*moved_m, moved[k]);
+    if (last_p >= 0 && bk_swing_clearance_check(rm, &tr, pts, n, kf, BK_SWING_CLEARANCE_DT_S,
+                                                tilt_rad, out) != 0)
+        return -1; /* the rounds ran out after a move: *out for the final points */
+    /* min_gap_m is the room aimed at; touching (an overlap) or digging in is refused. */
+    return out->gap_m < BK_R(0.0) || out->floor_m < -BK_SWING_CLEARANCE_FLOOR_TOL_M ? 1 : 0;
+}

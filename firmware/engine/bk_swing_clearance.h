@@ -1,0 +1,94 @@
+/* bk_swing_clearance.h - the swing foot against the standing foot and the floor over a whole
+ * motion, through the joints the engine would command (issue 27 item 2).
+ *
+ * Why not the targets: the planner's own rules look at the dynamic points (the curves' end
+ * poses) up to the contact; in between, a Bezier curve bulges, the retraction and the landing
+ * are never looked at, and the IK meets a target beyond the leg's reach or a joint limit only
+ * approximately (the foot ends up elsewhere, usually tilted). make report-feet found the
+ * commanded soles overlapping by up to 14 mm with the balancers off (lift and retraction of
+ * the turned and inside kicks), and the swing sole 11 mm below the standing sole's plane.
+ *
+ * What it does: the trajectory as the engine runs it (the motion's curves from its start pose,
+ * the dynamic points applied at their phase's start, bk_trajectory.h) sampled every frame of
+ * every phase (dt_s, both phase ends included); per sample the leg IK (the standing foot is
+ * the HipYawPitch master, as in bk_engine.c), the joints clamped into the model's limits, and
+ * forward kinematics give the sole poses the robot would reach. In the standing sole's frame:
+ *  - the lowest corner of the swing sole's outline (robot model) above the standing sole's
+ *    plane ("floor"), over the one-leg frames;
+ *  - while that corner is less than BK_SWING_CLEARANCE_PASS_OVER_M up (the standing foot's body
+ *    is in the way), the gap between the two outlines projected on that plane (separating
+ *    axes; < 0: they overlap by that depth), over every frame.
+ * Balancers: they change the joints after this check. tilt_rad is the rotation of the swing leg
+ * about the standing hip that the check allows for: the gap shrinks by tilt_rad times the
+ * standing hip's height above the swing corner, the floor by tilt_rad times the corner's
+ * horizontal distance from that hip (small-angle bounds of a rigid rotation). Pure, no heap. */
+#ifndef BK_SWING_CLEARANCE_H
+#define BK_SWING_CLEARANCE_H
+
+#include "bk_kinematics.h"
+#include "bk_trajectory.h"
+
+/* A swing sole this far above the standing sole's plane passes over the standing foot (the
+ * foot's body rises about 3 cm above its sole at the toe; 1 cm margin), m; the planner's
+ * BK_PLAN_PASS_OVER_M. */
+#define BK_SWING_CLEARANCE_PASS_OVER_M BK_R(0.04)
+/* The engine's frame (BK_FRAME_DT_S of bk_engine.h): the fix below samples every frame. */
+#define BK_SWING_CLEARANCE_DT_S BK_R(0.02)
+/* Double-support phases: every this many frames (and their end). */
+#define BK_SWING_CLEARANCE_BOTH_EVERY 5
+
+typedef struct {
+    bk_real gap_m;            /* smallest outline gap while low (< 0: overlap depth), m; 1 when
+                                 the swing sole was never low */
+    bk_real gap_height_m;     /* the swing sole's lowest corner at that frame, m */
+    int gap_phase;            /* its phase, -1 none */
+    bk_real floor_m;          /* lowest swing corner above the standing sole's plane over the
+                                 one-leg frames (< 0: below it), m; 1 when there are none */
+    int floor_phase;          /* its phase, -1 none */
+    int frames;               /* samples checked */
+    bk_real phase_gap_m[BK_MAX_PHASES];   /* per phase: smallest gap while low (1: never low) */
+    bk_real phase_floor_m[BK_MAX_PHASES]; /* per one-leg phase: lowest corner (1: none) */
+    bk_real phase_gap_at[BK_MAX_PHASES];  /* where in the phase (0 start .. 1 end) its smallest
+                                             gap lies */
+} bk_swing_clearance;
+
+/* rm: robot model; tr: the trajectory as initialised for the run (bk_trajectory_init, no
+ * points applied); pts/n: the dynamic points (any phase, applied at that phase's start as
+ * bk_engine does); kicking_foot: enum bk_foot (the swing foot of the one-leg phases; in
+ * double-support phases the outlines are compared too); dt_s: sample spacing (> 0, the frame
+ * length); tilt_rad >= 0 (header). Fills *out; returns 0, or -1 (out set to "nothing checked")
+ * for a NULL or invalid argument or a point that does not apply. */
+int bk_swing_clearance_check(const bk_robot_model *rm, const bk_trajectory *tr,
+                             const bk_dynamic_point *pts, int n, int kicking_foot, bk_real dt_s,
+                             bk_real tilt_rad, bk_swing_clearance *out);
+
+/* The outline gap of two sole poses and the lowest swing corner, in the standing sole's frame
+ * (one sample of the check above; gap only meaningful while *low_m < the pass-over height).
+ * swing_foot: enum bk_foot of sw. */
+void bk_swing_clearance_pose(const bk_robot_model *rm, int swing_foot, const bk_pose *sw,
+                             const bk_pose *st, bk_real tilt_rad, bk_real *gap_m, bk_real *low_m);
+
+#endif /* BK_SWING_CLEARANCE_H */
+
+/* The planner's rule (bk_kick_planner.c calls it with its points): the motion m (as it will
+ * run, mirrored for its kicking foot) from its reference pose (its last phase's end, the stand
+ * the engine starts from) with the points pts[0..n) is checked; while the outlines come closer
+ * than min_gap_m in a phase, the kicking foot's position point that ends that phase (or, when
+ * it has none or may not move, the one it starts from) moves outward, away from the standing
+ * foot along the torso's y, by BK_SWING_CLEARANCE_STEP_M, up to BK_SWING_CLEARANCE_MAX_SHIFT_M
+ * per point; the phase with the smallest such gap first. The contact point (the last phase
+ * whose kicking-foot position is dynamic) never moves: the foot still meets the ball where
+ * planned. *moved_m: the largest move of a point (m); *out the check of the final points.
+ * Returns 0 when the final points keep the outlines apart (gap >= 0; min_gap_m is the room
+ * aimed at) and the swing sole above -BK_SWING_CLEARANCE_FLOOR_TOL_M, 1 when they do not (the
+ * points as far as they were moved), -1 for a bad argument. */
+#define BK_SWING_CLEARANCE_STEP_M BK_R(0.002)
+#define BK_SWING_CLEARANCE_STEP_MAX_M BK_R(0.008)
+#define BK_SWING_CLEARANCE_ROUNDS 16
+/* A move that widens its phase's gap by less than this is taken back (that point is done). */
+#define BK_SWING_CLEARANCE_PROGRESS_M BK_R(0.0005)
+#define BK_SWING_CLEARANCE_MAX_SHIFT_M BK_R(0.032)
+#define BK_SWING_CLEARANCE_FLOOR_TOL_M BK_R(0.001)
+int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dynamic_point *pts,
+                           int n, bk_real min_gap_m, bk_real tilt_rad, bk_real *moved_m,
+                           bk_swing_clearance *out);
