@@ -1,19 +1,20 @@
 /* feet_clearance.c (make report-feet) - the swing foot against the standing foot and the
- * floor, every frame of the whole motion (issue 27, item 2; a report, not yet a test: the
- * kicks do not meet the bounds, see below): the kick runs in the engine with servos that lag
+ * floor, every frame of the whole motion (issue 27, item 2; a report: the kicks do not meet all
+ * bounds yet, docs/engine.md "Safety" 3): the kick runs in the engine with servos that lag
  * (bk_test_servo), balancers on and off, for directions over -90..+90 deg (the motion the
  * planner picks) and the ball at the region's centre and its four corners (bk_kick_region);
  * each frame the sole outlines come from the robot model through the COMMANDED joints (bk_fk,
- * balancer corrections and every rule after them included). Asserted:
+ * balancer corrections and every rule after them included). Printed for each run beyond a
+ * bound, with the planner-side whole-motion check of the same kick (bk_swing_clearance_check
+ * from the same start pose: no balancers, no servo lag, no safety stage) beside it:
  *  - while the swing sole's lowest corner is less than BK_TEST_PASS_OVER_M above the
  *    standing sole's plane, the two outlines do not overlap (separating-axis depth <= 0);
  *  - the swing sole's lowest corner never lies more than BK_TEST_FLOOR_TOL_M below that plane
  *    in one-leg phases.
- * Each run beyond a bound is printed, then the worst overlap and floor depth. On this tree (and
- * on 0c945ff alike) the turned and inside kicks overlap the standing foot's outline by up to
- * 9.6-14 mm with the balancers off and 25 mm with them on while the swing sole is 20-35 mm up
- * (lift and retraction phases), and with the balancers on the swing sole reaches 5 mm below
- * the standing sole's plane (docs/engine.md "Swing foot"). Exit status 0 either way. */
+ * Then the worst overlap and floor depth. Main before the planner's step 9: 94 of the 160
+ * kicks overlap with the balancers off (up to 14.4 mm), 100 with them on (25.1 mm); with it
+ * 36 (12.9 mm) and 100 (19.2 mm); the floor depth is 11.4 mm on both (safety stage after the
+ * floor rule). Exit status 0 either way. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

@@ -55,7 +55,14 @@
  *    BK_PLAN_FOOT_CLEARANCE_M of the standing sole moves back outward, by at most that
  *    offset, until it clears (SWING_CLAMPED; clear_standing_foot).
  * 8. Foot yaw. The kicking sole's yaw target of each yaw phase is rot + s plus the IK's
- *    residual for that phase's pose, so the IK meets it exactly (no yaw-residual flags). */
+ *    residual for that phase's pose, so the IK meets it exactly (no yaw-residual flags).
+ * 9. Whole motion (bk_swing_clearance.h). Steps 4 and 7b look at end poses only; the curves
+ *    between them bulge, the retraction and the set-down are not looked at, and the IK meets
+ *    some targets only approximately. So the points are run as the engine will run them,
+ *    every frame through the leg IK, and while the swing sole's outline overlaps the standing
+ *    sole's below BK_PLAN_PASS_OVER_M a swing point moves away from the standing foot (the
+ *    retraction's rises instead), never the contact (PATH_MOVED, info.path_shift_m). What
+ *    it cannot clear is flagged (FEET_TOUCH, info.feet_gap_m), not refused. */
 #include "bk_kick_planner.h"
 
 #include <stddef.h>
@@ -96,8 +103,10 @@
 #define BK_PLAN_PASS_OVER_M BK_R(0.04)
 /* Gap kept between the kicking and the standing sole outlines, m. */
 #define BK_PLAN_FOOT_CLEARANCE_M BK_R(0.015)
-/* Gap the whole motion keeps between the sole outlines below the pass-over height, through the
- * IK'd joints (step 9, bk_swing_clearance_fix), m: room for the balancers' corrections. */
+/* Gap step 9 aims at between the sole outlines below the pass-over height, through the IK'd
+ * joints, m. 0, not more: a 5 mm aim moved the turned kicks' paths further, and with them the
+ * balancers' share of the joint steps went to 0.016 rad per frame (test_engine_continuity.c
+ * bounds it at 0.01). */
 #define BK_PLAN_PATH_GAP_M BK_R(0.0)
 #define BK_PLAN_SHIFT_STEP_M BK_R(0.005)
 #define BK_PLAN_SHIFT_MAX_M BK_R(0.08)
