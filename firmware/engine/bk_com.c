@@ -57,96 +57,134 @@ static bk_vec3 com_moment(const bk_robot_model *rm, int link)
     return bk_v3_scale(rm->link_com[link], rm->link_mass[link]);
 }
 
+/* The model's constant terms of the sums below (the header): the same expressions, in the same
+ * order, as they stood inline in the sum, so the COM is bit for bit what it was. */
+void bk_com_consts_init(bk_com_consts *k, const bk_robot_model *rm)
+{
+    bk_real m;
+    int side, i;
+    if (k == NULL)
+        return;
+    k->rm = rm;
+    if (rm == NULL)
+        return;
+    k->m_total = BK_R(0.0);
+    for (i = 0; i < BK_NUM_LINKS; ++i)
+        k->m_total += rm->link_mass[i];
+    k->torso = bk_v3_scale(bk_v3_add(bk_v3(BK_R(0.0), BK_R(0.0), rm->hip_offset_z), rm->link_com[BK_LINK_TORSO]),
+                           rm->link_mass[BK_LINK_TORSO]);
+    k->neck = com_moment(rm, BK_LINK_NECK);
+    k->head = com_moment(rm, BK_LINK_HEAD);
+    m = rm->link_mass[BK_LINK_NECK] + rm->link_mass[BK_LINK_HEAD];
+    k->head_base = bk_v3_scale(bk_v3(BK_R(0.0), BK_R(0.0), rm->hip_offset_z + rm->neck_offset_z), m);
+    for (side = 0; side < 2; ++side) {
+        const int left = side == BK_FOOT_LEFT;
+        const bk_real sy = left ? BK_R(1.0) : BK_R(-1.0);
+        const int a = left ? BK_LINK_L_SHOULDER : BK_LINK_R_SHOULDER;
+        const int g = left ? BK_LINK_L_PELVIS : BK_LINK_R_PELVIS;
+        bk_vec3 *arm = k->arm[side], *leg = k->leg[side];
+        /* Arm, tip inwards (bk_com_eq7_in_sole_k): wrist, elbow, bicep, shoulder. */
+        arm[4] = com_moment(rm, a + 4);
+        m = rm->link_mass[a + 4];
+        arm[3] = bk_v3_add(com_moment(rm, a + 3), bk_v3(bk_mul(m, rm->lower_arm_length), BK_R(0.0), BK_R(0.0)));
+        m += rm->link_mass[a + 3];
+        arm[2] = com_moment(rm, a + 2);
+        m += rm->link_mass[a + 2];
+        arm[1] = bk_v3_add(com_moment(rm, a + 1),
+                           bk_v3(bk_mul(m, rm->upper_arm_length), bk_mul(m, bk_mul(sy, rm->elbow_offset_y)), BK_R(0.0)));
+        m += rm->link_mass[a + 1];
+        arm[0] = com_moment(rm, a);
+        m += rm->link_mass[a];
+        k->arm_base[side] = bk_v3_scale(bk_v3(BK_R(0.0), bk_mul(sy, rm->shoulder_offset_y),
+                                              rm->hip_offset_z + rm->shoulder_offset_z), m);
+        /* Leg, tip inwards: foot, ankle pitch, tibia, thigh, hip, pelvis. */
+        leg[5] = com_moment(rm, g + 5);
+        m = rm->link_mass[g + 5];
+        leg[4] = com_moment(rm, g + 4);
+        m += rm->link_mass[g + 4];
+        leg[3] = bk_v3_add(com_moment(rm, g + 3), bk_v3(BK_R(0.0), BK_R(0.0), -bk_mul(m, rm->tibia_length)));
+        m += rm->link_mass[g + 3];
+        leg[2] = bk_v3_add(com_moment(rm, g + 2), bk_v3(BK_R(0.0), BK_R(0.0), -bk_mul(m, rm->thigh_length)));
+        m += rm->link_mass[g + 2];
+        leg[1] = com_moment(rm, g + 1);
+        m += rm->link_mass[g + 1];
+        leg[0] = com_moment(rm, g);
+        m += rm->link_mass[g];
+        k->hip[side] = bk_v3(BK_R(0.0), bk_mul(sy, rm->hip_offset_y), BK_R(0.0));
+        k->leg_base[side] = bk_v3_scale(k->hip[side], m);
+    }
+}
+
 bk_vec3 bk_com_eq7_in_sole(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], int foot)
 {
+    bk_com_consts k;
+    if (rm == NULL || q == NULL)
+        return bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    bk_com_consts_init(&k, rm);
+    return bk_com_eq7_in_sole_k(&k, q, foot);
+}
+
+bk_vec3 bk_com_eq7_in_sole_k(const bk_com_consts *k, const bk_real q[BK_NUM_JOINTS], int foot)
+{
+    const bk_robot_model *rm = k != NULL ? k->rm : NULL;
     bk_vec3 sum, sig, com = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
     bk_pose sole;
-    bk_real m_total = BK_R(0.0), m;
     com_cs cs[5], cs_hyp;
-    int side, k;
+    int side, i;
     if (rm == NULL || q == NULL)
         return com;
     foot = foot == BK_FOOT_RIGHT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
     sole.pos = com;
     sole.rot = bk_m3_identity();
-    for (k = 0; k < BK_NUM_LINKS; ++k)
-        m_total += rm->link_mass[k];
 
     /* Torso (frame: HipOffsetZ above the hips, torso axes). */
-    sum = bk_v3_scale(bk_v3_add(bk_v3(BK_R(0.0), BK_R(0.0), rm->hip_offset_z), rm->link_com[BK_LINK_TORSO]),
-                      rm->link_mass[BK_LINK_TORSO]);
+    sum = k->torso;
 
     cs_hyp = com_cs_of(q, BK_J_HIP_YAW_PITCH); /* both pelvises turn by it */
 
     /* Head: neck (HeadYaw about z), head (HeadPitch about y, no offset). */
     cs[0] = com_cs_of(q, BK_J_HEAD_YAW);
     cs[1] = com_cs_of(q, BK_J_HEAD_PITCH);
-    sig = bk_v3_add(com_moment(rm, BK_LINK_NECK), bk_rot_y_cs_v3(cs[1].c, cs[1].s, com_moment(rm, BK_LINK_HEAD)));
-    m = rm->link_mass[BK_LINK_NECK] + rm->link_mass[BK_LINK_HEAD];
-    sum = bk_v3_add(sum, bk_v3_add(bk_v3_scale(bk_v3(BK_R(0.0), BK_R(0.0), rm->hip_offset_z + rm->neck_offset_z), m),
-                                   bk_rot_z_cs_v3(cs[0].c, cs[0].s, sig)));
+    sig = bk_v3_add(k->neck, bk_rot_y_cs_v3(cs[1].c, cs[1].s, k->head));
+    sum = bk_v3_add(sum, bk_v3_add(k->head_base, bk_rot_z_cs_v3(cs[0].c, cs[0].s, sig)));
 
     for (side = 0; side < 2; ++side) {
         const int left = side == BK_FOOT_LEFT;
-        const bk_real sy = left ? BK_R(1.0) : BK_R(-1.0);
         const int j_sp = left ? BK_J_L_SHOULDER_PITCH : BK_J_R_SHOULDER_PITCH;
         const int j_hr = left ? BK_J_L_HIP_ROLL : BK_J_R_HIP_ROLL;
-        const int a = left ? BK_LINK_L_SHOULDER : BK_LINK_R_SHOULDER;
-        const int g = left ? BK_LINK_L_PELVIS : BK_LINK_R_PELVIS;
+        const bk_vec3 *arm = k->arm[side], *leg = k->leg[side];
         bk_mat3 hyp;
-        bk_vec3 hip;
 
         /* Arm, tip inwards: wrist (WristYaw x, LowerArmLength along x from the elbow), elbow
          * (ElbowRoll z), bicep (ElbowYaw x, at (UpperArmLength, ElbowOffsetY, 0)), shoulder
          * (ShoulderRoll z), ShoulderPitch y at the shoulder. */
-        for (k = 0; k < 5; ++k)
-            cs[k] = com_cs_of(q, j_sp + k);
-        sig = com_moment(rm, a + 4);
-        m = rm->link_mass[a + 4];
-        sig = bk_v3_add(bk_v3_add(com_moment(rm, a + 3), bk_v3(bk_mul(m, rm->lower_arm_length), BK_R(0.0), BK_R(0.0))),
-                        bk_rot_x_cs_v3(cs[4].c, cs[4].s, sig));
-        m += rm->link_mass[a + 3];
-        sig = bk_v3_add(com_moment(rm, a + 2), bk_rot_z_cs_v3(cs[3].c, cs[3].s, sig));
-        m += rm->link_mass[a + 2];
-        sig = bk_v3_add(bk_v3_add(com_moment(rm, a + 1),
-                                  bk_v3(bk_mul(m, rm->upper_arm_length), bk_mul(m, bk_mul(sy, rm->elbow_offset_y)), BK_R(0.0))),
-                        bk_rot_x_cs_v3(cs[2].c, cs[2].s, sig));
-        m += rm->link_mass[a + 1];
-        sig = bk_v3_add(com_moment(rm, a), bk_rot_z_cs_v3(cs[1].c, cs[1].s, sig));
-        m += rm->link_mass[a];
-        sum = bk_v3_add(sum, bk_v3_add(bk_v3_scale(bk_v3(BK_R(0.0), bk_mul(sy, rm->shoulder_offset_y),
-                                                         rm->hip_offset_z + rm->shoulder_offset_z), m),
-                                       bk_rot_y_cs_v3(cs[0].c, cs[0].s, sig)));
+        for (i = 0; i < 5; ++i)
+            cs[i] = com_cs_of(q, j_sp + i);
+        sig = bk_v3_add(arm[3], bk_rot_x_cs_v3(cs[4].c, cs[4].s, arm[4]));
+        sig = bk_v3_add(arm[2], bk_rot_z_cs_v3(cs[3].c, cs[3].s, sig));
+        sig = bk_v3_add(arm[1], bk_rot_x_cs_v3(cs[2].c, cs[2].s, sig));
+        sig = bk_v3_add(arm[0], bk_rot_z_cs_v3(cs[1].c, cs[1].s, sig));
+        sum = bk_v3_add(sum, bk_v3_add(k->arm_base[side], bk_rot_y_cs_v3(cs[0].c, cs[0].s, sig)));
 
         /* Leg, tip inwards: foot (AnkleRoll x), ankle pitch (AnklePitch y, TibiaLength below
          * the knee), tibia (KneePitch y, ThighLength below the hip), thigh (HipPitch y), hip
          * (HipRoll x), pelvis (HipYawPitch) at the hip. */
-        for (k = 0; k < 5; ++k)
-            cs[k] = com_cs_of(q, j_hr + k);
-        sig = com_moment(rm, g + 5);
-        m = rm->link_mass[g + 5];
-        sig = bk_v3_add(com_moment(rm, g + 4), bk_rot_x_cs_v3(cs[4].c, cs[4].s, sig));
-        m += rm->link_mass[g + 4];
-        sig = bk_v3_add(bk_v3_add(com_moment(rm, g + 3), bk_v3(BK_R(0.0), BK_R(0.0), -bk_mul(m, rm->tibia_length))),
-                        bk_rot_y_cs_v3(cs[3].c, cs[3].s, sig));
-        m += rm->link_mass[g + 3];
-        sig = bk_v3_add(bk_v3_add(com_moment(rm, g + 2), bk_v3(BK_R(0.0), BK_R(0.0), -bk_mul(m, rm->thigh_length))),
-                        bk_rot_y_cs_v3(cs[2].c, cs[2].s, sig));
-        m += rm->link_mass[g + 2];
-        sig = bk_v3_add(com_moment(rm, g + 1), bk_rot_y_cs_v3(cs[1].c, cs[1].s, sig));
-        m += rm->link_mass[g + 1];
-        sig = bk_v3_add(com_moment(rm, g), bk_rot_x_cs_v3(cs[0].c, cs[0].s, sig));
-        m += rm->link_mass[g];
+        for (i = 0; i < 5; ++i)
+            cs[i] = com_cs_of(q, j_hr + i);
+        sig = bk_v3_add(leg[4], bk_rot_x_cs_v3(cs[4].c, cs[4].s, leg[5]));
+        sig = bk_v3_add(leg[3], bk_rot_y_cs_v3(cs[3].c, cs[3].s, sig));
+        sig = bk_v3_add(leg[2], bk_rot_y_cs_v3(cs[2].c, cs[2].s, sig));
+        sig = bk_v3_add(leg[1], bk_rot_y_cs_v3(cs[1].c, cs[1].s, sig));
+        sig = bk_v3_add(leg[0], bk_rot_x_cs_v3(cs[0].c, cs[0].s, sig));
         hyp = bk_hip_yaw_pitch_rot_cs(side, cs_hyp.c, cs_hyp.s);
-        hip = bk_v3(BK_R(0.0), bk_mul(sy, rm->hip_offset_y), BK_R(0.0));
-        sum = bk_v3_add(sum, bk_v3_add(bk_v3_scale(hip, m), bk_m3_mul_v3(&hyp, sig)));
+        sum = bk_v3_add(sum, bk_v3_add(k->leg_base[side], bk_m3_mul_v3(&hyp, sig)));
 
         if (side == foot) {
             /* The sole frame outwards, as bk_fk chains it. */
             bk_mat3 r = bk_m3_mul_rot_x_cs(&hyp, cs[0].c, cs[0].s);
             bk_vec3 p;
             r = bk_m3_mul_rot_y_cs(&r, cs[1].c, cs[1].s);
-            p = bk_v3_add(hip, bk_m3_mul_v3_z(&r, -rm->thigh_length));
+            p = bk_v3_add(k->hip[side], bk_m3_mul_v3_z(&r, -rm->thigh_length));
             r = bk_m3_mul_rot_y_cs(&r, cs[2].c, cs[2].s);
             p = bk_v3_add(p, bk_m3_mul_v3_z(&r, -rm->tibia_length));
             r = bk_m3_mul_rot_y_cs(&r, cs[3].c, cs[3].s);
@@ -156,8 +194,8 @@ bk_vec3 bk_com_eq7_in_sole(const bk_robot_model *rm, const bk_real q[BK_NUM_JOIN
         }
     }
     /* As bk_com_eq7_links: a massless model has no COM (the origin). */
-    if (m_total > BK_EPS)
-        com = bk_v3_scale(sum, bk_div(BK_R(1.0), m_total));
+    if (k->m_total > BK_EPS)
+        com = bk_v3_scale(sum, bk_div(BK_R(1.0), k->m_total));
     return bk_point_in_sole(&sole, com);
 }
 

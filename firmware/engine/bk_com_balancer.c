@@ -18,6 +18,7 @@ void bk_com_balancer_reset(bk_com_balancer *b)
     b->has_error_f = 0;
     b->applied[0] = b->applied[1] = BK_R(0.0);
     b->fade = BK_R(0.0);
+    b->com_k.rm = NULL;
     b->leg_share[0] = b->leg_share[1] = BK_R(1.0);
     b->preview.valid = 0;
     b->preview.head = b->preview.n = b->preview.ref = 0;
@@ -286,7 +287,9 @@ void bk_com_balancer_stage(bk_com_balancer *b, const bk_balance_params *p,
         desired = bk_com_balancer_desired_cached(b, tr, t_s, p->com_preview_frames, dt_s, ref,
                                                  reuse);
         /* bk_com_balancer_measured's value without bk_fk's body frames (bk_com.c). */
-        measured = bk_com_eq7_in_sole(rm, q_com, ref);
+        if (b->com_k.rm != rm)
+            bk_com_consts_init(&b->com_k, rm);
+        measured = bk_com_eq7_in_sole_k(&b->com_k, q_com, ref);
         (void)bk_com_balancer_update(b, p, desired, measured, dt_s, want);
         b->measured = measured;
         b->measured_ref = ref;

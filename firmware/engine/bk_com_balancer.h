@@ -96,6 +96,9 @@ typedef struct {
      * the capture step's estimate reads it (bk_capture_step.h); has_measured 0 when off. */
     bk_vec3 measured;
     int measured_ref, has_measured;
+    /* The model's constants of equation 7 (bk_com_consts_init), for the model of the last
+     * stage call (recomputed when it changes; reset clears them). */
+    bk_com_consts com_k;
 } bk_com_balancer;
 
 void bk_com_balancer_reset(bk_com_balancer *b);

@@ -55,6 +55,26 @@ bk_vec3 bk_com_eq7_links(const bk_robot_model *rm, const bk_vec3 link_com[BK_NUM
  * tests/unit/test_kinematics_fk.c). Non-finite angles count as 0, as in bk_fk; a NULL
  * argument gives the origin. */
 bk_vec3 bk_com_eq7_in_sole(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], int foot);
+/* The model's constant terms of bk_com_eq7_in_sole (bodies' mass moments m_i c_i, the chains'
+ * mass sums times their offsets, the total mass), computed once per model by
+ * bk_com_consts_init (issue 25: ~300 of the ~2,300 instructions of a call went to them), and
+ * the COM from them: bk_com_eq7_in_sole_k(k, q, foot) is bk_com_eq7_in_sole(k->rm, q, foot)
+ * bit for bit (the same expressions in the same order). Caller-owned; rm NULL: not set. */
+typedef struct {
+    const bk_robot_model *rm;  /* the model they belong to */
+    bk_real m_total;           /* kg, summed over the links (as bk_com_eq7_links) */
+    bk_vec3 torso;             /* torso's moment about the hip midpoint, kg m */
+    bk_vec3 neck, head;        /* moments in their own frames */
+    bk_vec3 head_base;         /* (neck + head mass) * the neck's offset */
+    bk_vec3 arm[2][5];         /* per side, shoulder .. wrist: moment (+ the outer mass times
+                                  the next body's offset) */
+    bk_vec3 arm_base[2];       /* the arm's mass times the shoulder offset */
+    bk_vec3 leg[2][6];         /* per side, pelvis .. foot, as arm */
+    bk_vec3 leg_base[2];       /* the leg's mass times the hip offset */
+    bk_vec3 hip[2];            /* the hip joint origins, m */
+} bk_com_consts;
+void bk_com_consts_init(bk_com_consts *k, const bk_robot_model *rm);
+bk_vec3 bk_com_eq7_in_sole_k(const bk_com_consts *k, const bk_real q[BK_NUM_JOINTS], int foot);
 /* A robot-frame point expressed in a sole frame (for the COM relative to the standing foot). */
 bk_vec3 bk_point_in_sole(const bk_pose *sole, bk_vec3 p_robot);
 
