@@ -18,19 +18,74 @@ static bk_real limit_excess(const bk_robot_model *rm, int j, bk_real v)
     return v < rm->joint_min[j] ? rm->joint_min[j] - v : (v > rm->joint_max[j] ? v - rm->joint_max[j] : BK_R(0.0));
 }
 
+/* The arm's model constants (bk_kinematics.h): the same expressions as they stood inline in
+ * bk_arm_ik_k, so its joints are bit for bit those of before. */
+void bk_arm_consts_init(bk_arm_consts *k, const bk_robot_model *rm, int side)
+{
+    bk_real mag_lo, mag_hi;
+    int j0;
+    if (k == NULL)
+        return;
+    k->rm = NULL;
+    if (rm == NULL || (side != BK_FOOT_LEFT && side != BK_FOOT_RIGHT))
+        return;
+    k->side = side;
+    k->j0 = j0 = side == BK_FOOT_LEFT ? BK_J_L_SHOULDER_PITCH : BK_J_R_SHOULDER_PITCH;
+    k->sy = side == BK_FOOT_LEFT ? BK_R(1.0) : BK_R(-1.0);
+    k->ey = bk_div(bk_mul(-k->sy, BK_PI), BK_R(2.0));
+    k->c_ey = bk_cos(k->ey);
+    k->s_ey = bk_sin(k->ey);
+    k->shoulder = bk_v3(BK_R(0.0), bk_mul(k->sy, rm->shoulder_offset_y), rm->hip_offset_z + rm->shoulder_offset_z);
+    k->lu = rm->upper_arm_length;
+    k->e = rm->elbow_offset_y;
+    k->lf = rm->lower_arm_length + rm->hand_offset_x; /* elbow to hand point, along the forearm */
+
+    /* ElbowRoll magnitude range from its limits (they do not straddle 0); distance shrinks as
+     * |ElbowRoll| grows: d^2 = lu^2 + e^2 + lf^2 + 2 lu lf cos(er) (ElbowYaw +-90 deg puts the
+     * forearm's bend orthogonal to the elbow offset). */
+    mag_lo = bk_min(bk_fabs(rm->joint_min[j0 + 3]), bk_fabs(rm->joint_max[j0 + 3]));
+    mag_hi = bk_max(bk_fabs(rm->joint_min[j0 + 3]), bk_fabs(rm->joint_max[j0 + 3]));
+    /* The law of cosines in ARM_LEN_SCALE units: in Q16.16 the squares of 0.1 m would keep
+     * three digits and cost ~1 mrad of ElbowRoll (fixed point, bk_real.h). */
+    k->lus = bk_mul(k->lu, ARM_LEN_SCALE);
+    k->es = bk_mul(k->e, ARM_LEN_SCALE);
+    k->lfs = bk_mul(k->lf, ARM_LEN_SCALE);
+    k->lus2 = bk_mul(k->lus, k->lus);
+    k->es2 = bk_mul(k->es, k->es);
+    k->lfs2 = bk_mul(k->lfs, k->lfs);
+    k->two_lu_lf = bk_mul(bk_mul(BK_R(2.0), k->lus), k->lfs);
+    {
+        const bk_real sq = k->lus2 + k->es2 + k->lfs2;
+        k->dmax = bk_div(bk_sqrt(sq + bk_mul(k->two_lu_lf, bk_cos(mag_lo))), ARM_LEN_SCALE);
+        k->dmin = bk_div(bk_sqrt(sq + bk_mul(k->two_lu_lf, bk_cos(mag_hi))), ARM_LEN_SCALE);
+    }
+    k->rm = rm;
+}
+
 int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM_JOINTS],
               bk_ik_report *rep)
 {
-    bk_real sy, ey, lu, e, lf, lus, es, lfs, ns, sq, two_lu_lf, mag_lo, mag_hi, dmin, dmax, n, er, rho, psi, s_arg, asn;
-    bk_real best_sr = BK_R(0.0), best_sp = BK_R(0.0), best_excess = BK_R(0.0);
-    bk_vec3 shoulder, t, ts, v;
-    int j0, flags = 0, k;
-
+    bk_arm_consts k;
     if (rm == NULL || q == NULL || (side != BK_FOOT_LEFT && side != BK_FOOT_RIGHT))
         return -1;
-    j0 = side == BK_FOOT_LEFT ? BK_J_L_SHOULDER_PITCH : BK_J_R_SHOULDER_PITCH;
-    sy = side == BK_FOOT_LEFT ? BK_R(1.0) : BK_R(-1.0);
-    ey = bk_div(bk_mul(-sy, BK_PI), BK_R(2.0));
+    bk_arm_consts_init(&k, rm, side);
+    return bk_arm_ik_k(&k, hand, q, rep);
+}
+
+int bk_arm_ik_k(const bk_arm_consts *k, bk_vec3 hand, bk_real q[BK_NUM_JOINTS], bk_ik_report *rep)
+{
+    const bk_robot_model *rm = k != NULL ? k->rm : NULL;
+    bk_real sy, ey, lu, e, lf, two_lu_lf, dmin, dmax, n, ns, er, rho, psi, s_arg, asn;
+    bk_real best_sr = BK_R(0.0), best_sp = BK_R(0.0), best_excess = BK_R(0.0);
+    bk_vec3 t, ts, v;
+    int j0, side, flags = 0, i;
+
+    if (rm == NULL || q == NULL)
+        return -1;
+    side = k->side;
+    j0 = k->j0;
+    sy = k->sy;
+    ey = k->ey;
 
     if (!bk_v3_is_sane(hand)) {
         /* Safe pose: arm hanging down, elbow as straight as the limits allow. */
@@ -43,26 +98,13 @@ int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM
         return 0;
     }
 
-    shoulder = bk_v3(BK_R(0.0), bk_mul(sy, rm->shoulder_offset_y), rm->hip_offset_z + rm->shoulder_offset_z);
-    t = bk_v3_sub(hand, shoulder);
-    lu = rm->upper_arm_length;
-    e = rm->elbow_offset_y;
-    lf = rm->lower_arm_length + rm->hand_offset_x; /* elbow to hand point, along the forearm */
-
-    /* ElbowRoll magnitude range from its limits (they do not straddle 0); distance shrinks as
-     * |ElbowRoll| grows: d^2 = lu^2 + e^2 + lf^2 + 2 lu lf cos(er) (ElbowYaw +-90 deg puts the
-     * forearm's bend orthogonal to the elbow offset). */
-    mag_lo = bk_min(bk_fabs(rm->joint_min[j0 + 3]), bk_fabs(rm->joint_max[j0 + 3]));
-    mag_hi = bk_max(bk_fabs(rm->joint_min[j0 + 3]), bk_fabs(rm->joint_max[j0 + 3]));
-    /* The law of cosines in ARM_LEN_SCALE units: in Q16.16 the squares of 0.1 m would keep
-     * three digits and cost ~1 mrad of ElbowRoll (fixed point, bk_real.h). */
-    lus = bk_mul(lu, ARM_LEN_SCALE);
-    es = bk_mul(e, ARM_LEN_SCALE);
-    lfs = bk_mul(lf, ARM_LEN_SCALE);
-    sq = bk_mul(lus, lus) + bk_mul(es, es) + bk_mul(lfs, lfs);
-    two_lu_lf = bk_mul(bk_mul(BK_R(2.0), lus), lfs);
-    dmax = bk_div(bk_sqrt(sq + bk_mul(two_lu_lf, bk_cos(mag_lo))), ARM_LEN_SCALE);
-    dmin = bk_div(bk_sqrt(sq + bk_mul(two_lu_lf, bk_cos(mag_hi))), ARM_LEN_SCALE);
+    t = bk_v3_sub(hand, k->shoulder);
+    lu = k->lu;
+    e = k->e;
+    lf = k->lf;
+    two_lu_lf = k->two_lu_lf;
+    dmax = k->dmax;
+    dmin = k->dmin;
     n = bk_v3_norm(t);
     if (n > dmax + ARM_REACH_TOL_M || n < dmin - ARM_REACH_TOL_M)
         flags |= BK_IK_OUT_OF_REACH;
@@ -74,12 +116,11 @@ int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM
 
     /* Left ElbowRoll is negative, right positive (URDF limits). */
     ns = bk_mul(n, ARM_LEN_SCALE);
-    er = bk_mul(-sy, bk_acos(bk_div(bk_mul(ns, ns) - bk_mul(lus, lus) - bk_mul(es, es) - bk_mul(lfs, lfs),
-                                    two_lu_lf)));
+    er = bk_mul(-sy, bk_acos(bk_div(bk_mul(ns, ns) - k->lus2 - k->es2 - k->lfs2, two_lu_lf)));
 
     /* Hand in the bicep frame (after ShoulderPitch and ShoulderRoll), as FK builds it. */
-    v = bk_v3(lu + bk_mul(lf, bk_cos(er)), bk_mul(sy, e) + bk_mul(bk_mul(lf, bk_sin(er)), bk_cos(ey)),
-              bk_mul(bk_mul(lf, bk_sin(er)), bk_sin(ey)));
+    v = bk_v3(lu + bk_mul(lf, bk_cos(er)), bk_mul(sy, e) + bk_mul(bk_mul(lf, bk_sin(er)), k->c_ey),
+              bk_mul(bk_mul(lf, bk_sin(er)), k->s_ey));
     rho = bk_sqrt(bk_mul(v.x, v.x) + bk_mul(v.y, v.y)); /* >= lu - e > 0: never singular */
     psi = bk_atan2(v.y, v.x);
     if (bk_fabs(t.y) > rho + ARM_REACH_TOL_M)
@@ -93,13 +134,13 @@ int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM
      * ARM_LEN_SCALE units (Q16.16 keeps the products' digits). Of w only x and z are needed
      * (w.z = v.z: Rz keeps z). */
     ts = bk_v3_scale(t, ARM_LEN_SCALE);
-    for (k = 0; k < 2; ++k) {
-        bk_real sr = bk_wrap_angle(k == 0 ? asn - psi : BK_PI - asn - psi);
+    for (i = 0; i < 2; ++i) {
+        bk_real sr = bk_wrap_angle(i == 0 ? asn - psi : BK_PI - asn - psi);
         bk_real wx = bk_mul(bk_dot2(bk_cos(sr), v.x, -bk_sin(sr), v.y), ARM_LEN_SCALE);
         bk_real wz = bk_mul(v.z, ARM_LEN_SCALE);
         bk_real sp = bk_atan2(bk_dot2(ts.x, wz, -ts.z, wx), bk_dot2(ts.x, wx, ts.z, wz));
         bk_real excess = limit_excess(rm, j0, sp) + limit_excess(rm, j0 + 1, sr);
-        if (k == 0 || excess < best_excess) {
+        if (i == 0 || excess < best_excess) {
             best_excess = excess;
             best_sr = sr;
             best_sp = sp;

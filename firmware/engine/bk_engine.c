@@ -74,8 +74,8 @@ static void bk_limbs_from_joints(const bk_robot_model *rm, const bk_real q[BK_NU
 }
 
 /* IK of six limb targets into q (legs and arms); returns bk_status_flags of the IK. */
-static uint32_t bk_engine_ik(const bk_robot_model *rm, const bk_pose soles[2], int yaw_master,
-                             const bk_vec3 limbs[BK_NUM_LIMBS], bk_real q[BK_NUM_JOINTS],
+static uint32_t bk_engine_ik(const bk_robot_model *rm, bk_arm_consts arm_k[2], const bk_pose soles[2],
+                             int yaw_master, const bk_vec3 limbs[BK_NUM_LIMBS], bk_real q[BK_NUM_JOINTS],
                              bk_real *yaw_residual)
 {
     bk_ik_report rep;
@@ -83,8 +83,16 @@ static uint32_t bk_engine_ik(const bk_robot_model *rm, const bk_pose soles[2], i
     int i;
     memset(&rep, 0, sizeof rep);
     (void)bk_leg_ik(rm, &soles[BK_FOOT_LEFT], &soles[BK_FOOT_RIGHT], yaw_master, q, &rep);
-    (void)bk_arm_ik(rm, BK_FOOT_LEFT, limbs[BK_LIMB_LEFT_HAND_POS], q, &rep);
-    (void)bk_arm_ik(rm, BK_FOOT_RIGHT, limbs[BK_LIMB_RIGHT_HAND_POS], q, &rep);
+    for (i = 0; i < 2; ++i) {
+        const bk_vec3 hand = limbs[i == BK_FOOT_LEFT ? BK_LIMB_LEFT_HAND_POS : BK_LIMB_RIGHT_HAND_POS];
+        if (arm_k == NULL) {
+            (void)bk_arm_ik(rm, i, hand, q, &rep);
+            continue;
+        }
+        if (arm_k[i].rm != rm) /* the model's constants, once (bk_arm_consts) */
+            bk_arm_consts_init(&arm_k[i], rm, i);
+        (void)bk_arm_ik_k(&arm_k[i], hand, q, &rep);
+    }
     for (i = 0; i < 4; ++i) {
         if (rep.flags[i] & (BK_IK_OUT_OF_REACH | BK_IK_BAD_INPUT))
             flags |= BK_STATUS_UNREACHABLE;
@@ -108,7 +116,7 @@ static void bk_stand_joints(const bk_robot_model *rm, bk_real q[BK_NUM_JOINTS])
         q[j] = BK_R(0.0);
     bk_stand_pose(limbs);
     bk_poses_from_limbs(limbs, soles);
-    (void)bk_engine_ik(rm, soles, BK_FOOT_LEFT, limbs, q, NULL);
+    (void)bk_engine_ik(rm, NULL, soles, BK_FOOT_LEFT, limbs, q, NULL);
     (void)bk_robot_clamp_joints(rm, q);
 }
 
@@ -639,10 +647,10 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
     if (held) {
         /* q is the last command */
     } else if (running) {
-        flags |= bk_engine_ik(e->rm, soles, e->support_foot, limbs, q, &e->yaw_residual_rad);
+        flags |= bk_engine_ik(e->rm, e->arm_k, soles, e->support_foot, limbs, q, &e->yaw_residual_rad);
     } else if (!bk_ik_cache_lookup(&e->ik_cache, e->rm, limbs, q, &ik_flags, &e->yaw_residual_rad)) {
         bk_poses_from_limbs(limbs, soles);
-        ik_flags = bk_engine_ik(e->rm, soles, BK_FOOT_LEFT, limbs, q, &e->yaw_residual_rad);
+        ik_flags = bk_engine_ik(e->rm, e->arm_k, soles, BK_FOOT_LEFT, limbs, q, &e->yaw_residual_rad);
         bk_ik_cache_store(&e->ik_cache, e->rm, limbs, q, ik_flags, e->yaw_residual_rad);
         flags |= ik_flags;
     } else {

@@ -80,6 +80,7 @@ typedef struct bk_engine {
     /* Output. */
     bk_ik_cache ik_cache;      /* the last standing IK's inputs and result (bk_ik_cache.h) */
     bk_rpy_memo sole_rot_memo[2]; /* the sampled soles' last rotations (bk_ik_cache.h) */
+    bk_arm_consts arm_k[2];    /* the arm IK's model constants, per side (bk_kinematics.h) */
     bk_output_safety safety;
     bk_joint_command last_cmd;
     int have_cmd;

@@ -139,4 +139,22 @@ int bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose 
 int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM_JOINTS],
               bk_ik_report *rep);
 
+/* One arm's model constants (issue 25: its reach limits, two cos and two sqrt, and the fixed
+ * ElbowYaw's cos and sin were a fifth of each call), computed once by bk_arm_consts_init
+ * (rm NULL or a bad side: k->rm stays NULL); bk_arm_ik_k(k, hand, q, rep) is then
+ * bk_arm_ik(k->rm, k->side, hand, q, rep) bit for bit (-1 for k->rm NULL). Caller-owned. */
+typedef struct {
+    const bk_robot_model *rm;      /* the model they belong to */
+    int side, j0;                  /* enum bk_foot; its ShoulderPitch joint */
+    bk_real sy;                    /* +1 left, -1 right */
+    bk_real ey, c_ey, s_ey;        /* the fixed ElbowYaw (rad), its cos and sin */
+    bk_vec3 shoulder;              /* shoulder joint, robot frame, m */
+    bk_real lu, e, lf;             /* upper arm, elbow offset, elbow to hand point, m */
+    bk_real lus, es, lfs;          /* the same in ARM_LEN_SCALE units (bk_arm_ik.c) */
+    bk_real lus2, es2, lfs2, two_lu_lf; /* their squares and 2 lu lf */
+    bk_real dmin, dmax;            /* shoulder-hand distance range from the ElbowRoll limits, m */
+} bk_arm_consts;
+void bk_arm_consts_init(bk_arm_consts *k, const bk_robot_model *rm, int side);
+int bk_arm_ik_k(const bk_arm_consts *k, bk_vec3 hand, bk_real q[BK_NUM_JOINTS], bk_ik_report *rep);
+
 #endif /* BK_KINEMATICS_H */
