@@ -77,13 +77,17 @@ static uint32_t bk_sense_joints(bk_sensor_health *h, const bk_robot_model *rm,
     h->joint_bad = 0;
     for (j = 0; j < BK_NUM_JOINTS; ++j) {
         bk_real v = s->joints[j];
-        bk_real jump_lim = bk_max(BK_SENSE_JUMP_MIN_RAD,
-                                  bk_mul(bk_mul(BK_SENSE_JUMP_SPEED_FACTOR, rm->joint_max_speed[j]),
-                                         bk_mul(dt_s, bk_from_int(h->raw_age[j])) + lost_s));
         uint32_t bit = (uint32_t)1 << j;
         int plausible = v >= rm->joint_min[j] - BK_SENSE_JOINT_MARGIN_RAD &&
                         v <= rm->joint_max[j] + BK_SENSE_JOINT_MARGIN_RAD;
-        if (plausible && (h->joint_known & bit) && !bk_abs_le(v - h->last_raw[j], jump_lim)) {
+        /* The jump bound is at least BK_SENSE_JUMP_MIN_RAD: a step within it is no jump, and
+         * the bound itself (4 products) is only formed for a larger one (issue 25; the same
+         * verdict for every finite dt). */
+        if (plausible && (h->joint_known & bit) && !bk_abs_le(v - h->last_raw[j], BK_SENSE_JUMP_MIN_RAD) &&
+            !bk_abs_le(v - h->last_raw[j],
+                       bk_max(BK_SENSE_JUMP_MIN_RAD,
+                              bk_mul(bk_mul(BK_SENSE_JUMP_SPEED_FACTOR, rm->joint_max_speed[j]),
+                                     bk_mul(dt_s, bk_from_int(h->raw_age[j])) + lost_s)))) {
             /* A jump: the new value is remembered (the next frame's jump test starts from it),
              * but not used; if it stays, the deviation rule takes over. */
             h->last_raw[j] = v;
