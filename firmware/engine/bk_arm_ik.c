@@ -75,7 +75,7 @@ int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM
 int bk_arm_ik_k(const bk_arm_consts *k, bk_vec3 hand, bk_real q[BK_NUM_JOINTS], bk_ik_report *rep)
 {
     const bk_robot_model *rm = k != NULL ? k->rm : NULL;
-    bk_real sy, ey, lu, e, lf, two_lu_lf, dmin, dmax, n, ns, er, rho, psi, s_arg, asn;
+    bk_real sy, ey, lu, e, lf, two_lu_lf, dmin, dmax, n, ns, c_er, s_er, er, rho, psi, s_arg, asn, wx0;
     bk_real best_sr = BK_R(0.0), best_sp = BK_R(0.0), best_excess = BK_R(0.0);
     bk_vec3 t, ts, v;
     int j0, side, flags = 0, i;
@@ -116,17 +116,22 @@ int bk_arm_ik_k(const bk_arm_consts *k, bk_vec3 hand, bk_real q[BK_NUM_JOINTS], 
 
     /* Left ElbowRoll is negative, right positive (URDF limits). */
     ns = bk_mul(n, ARM_LEN_SCALE);
-    er = bk_mul(-sy, bk_acos(bk_div(bk_mul(ns, ns) - k->lus2 - k->es2 - k->lfs2, two_lu_lf)));
+    c_er = bk_clamp(bk_div(bk_mul(ns, ns) - k->lus2 - k->es2 - k->lfs2, two_lu_lf), BK_R(-1.0), BK_R(1.0));
+    er = bk_mul(-sy, bk_acos(c_er));
+    s_er = bk_mul(-sy, bk_cos_of_asin(c_er)); /* cos er = c_er, sin er = -sy sin(acos c_er) */
 
     /* Hand in the bicep frame (after ShoulderPitch and ShoulderRoll), as FK builds it. */
-    v = bk_v3(lu + bk_mul(lf, bk_cos(er)), bk_mul(sy, e) + bk_mul(bk_mul(lf, bk_sin(er)), k->c_ey),
-              bk_mul(bk_mul(lf, bk_sin(er)), k->s_ey));
+    v = bk_v3(lu + bk_mul(lf, c_er), bk_mul(sy, e) + bk_mul(bk_mul(lf, s_er), k->c_ey),
+              bk_mul(bk_mul(lf, s_er), k->s_ey));
     rho = bk_sqrt(bk_mul(v.x, v.x) + bk_mul(v.y, v.y)); /* >= lu - e > 0: never singular */
     psi = bk_atan2(v.y, v.x);
     if (bk_fabs(t.y) > rho + ARM_REACH_TOL_M)
         flags |= BK_IK_OUT_OF_REACH; /* too far sideways for this elbow plane */
     s_arg = bk_clamp(bk_div(t.y, rho), BK_R(-1.0), BK_R(1.0));
     asn = bk_asin(s_arg);
+    /* (Rz(sr) v).x = rho cos(sr + psi): rho cos(asn) for the first root, -rho cos(asn) for
+     * the second, so neither needs sr's sin and cos (issue 25: two sincos per root). */
+    wx0 = bk_mul(bk_mul(rho, bk_cos_of_asin(s_arg)), ARM_LEN_SCALE);
 
     /* (Rz(sr) v).y = rho sin(sr + psi) = t.y: two roots; keep the one needing less clamping.
      * ShoulderPitch turns w = Rz(sr) v onto t in the x-z plane (Ry(a) adds a to the angle
@@ -136,7 +141,7 @@ int bk_arm_ik_k(const bk_arm_consts *k, bk_vec3 hand, bk_real q[BK_NUM_JOINTS], 
     ts = bk_v3_scale(t, ARM_LEN_SCALE);
     for (i = 0; i < 2; ++i) {
         bk_real sr = bk_wrap_angle(i == 0 ? asn - psi : BK_PI - asn - psi);
-        bk_real wx = bk_mul(bk_dot2(bk_cos(sr), v.x, -bk_sin(sr), v.y), ARM_LEN_SCALE);
+        bk_real wx = i == 0 ? wx0 : -wx0;
         bk_real wz = bk_mul(v.z, ARM_LEN_SCALE);
         bk_real sp = bk_atan2(bk_dot2(ts.x, wz, -ts.z, wx), bk_dot2(ts.x, wx, ts.z, wz));
         bk_real excess = limit_excess(rm, j0, sp) + limit_excess(rm, j0 + 1, sr);

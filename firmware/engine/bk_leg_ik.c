@@ -207,7 +207,7 @@ static int leg_solve(const bk_robot_model *rm, int side, const bk_mat3 *hyp, bk_
     bk_vec3 h = bk_v3_scale(bk_m3_tmul_v3(&sole->rot, p), BK_R(-1.0)); /* hip in the foot frame */
     bk_real n = bk_v3_norm(h);
     bk_real dmax = t + b;
-    bk_real ns, kp, ar, ar2, c_ar, s_ar, hx, hz, ap, beta, hr, hp;
+    bk_real ns, c_kp, kp, ar, ar2, c_ar, s_ar, hx, hz, ap, beta, hr, hp;
     bk_real t00, t01, t02, t11, t12, t21, t22;
     bk_vec3 w, bv;
     int flags = 0, i;
@@ -223,27 +223,42 @@ static int leg_solve(const bk_robot_model *rm, int side, const bk_mat3 *hyp, bk_
 
     /* Knee from the hip-ankle distance (law of cosines); bent forward, KneePitch >= 0. */
     ns = bk_mul(n, LEG_LEN_SCALE);
-    kp = bk_acos(bk_div(bk_mul(ns, ns) - bk_mul(ts, ts) - bk_mul(bs, bs), bk_mul(bk_mul(BK_R(2.0), ts), bs)));
+    c_kp = bk_clamp(bk_div(bk_mul(ns, ns) - bk_mul(ts, ts) - bk_mul(bs, bs), bk_mul(bk_mul(BK_R(2.0), ts), bs)),
+                    BK_R(-1.0), BK_R(1.0));
+    kp = bk_acos(c_kp);
 
     /* AnkleRoll turns the pitch axis normal to both h and the HipRoll axis b (foot frame):
      * from h's y-z part, or from b's where the hip lies nearly on the foot's x axis and h
      * cannot tell (there b is far from x). Of the two roots (ar, ar + pi) take the one
      * inside, or nearer to, the limits. */
     bv = bk_m3_tmul_v3(&sole->rot, col(hyp, 0));
-    if (bk_sqrt(bk_mul(h.y, h.y) + bk_mul(h.z, h.z)) >= bk_mul(n, bk_sqrt(bk_mul(bv.y, bv.y) + bk_mul(bv.z, bv.z))))
-        ar = bk_atan2(h.y, h.z);
-    else
-        ar = bk_atan2(bv.y, bv.z);
+    {
+        /* ar's cos and sin are the chosen vector's z and y over its length (issue 25: no
+         * sincos; only a vector too short for that takes them from ar). */
+        const bk_real rh = bk_sqrt(bk_mul(h.y, h.y) + bk_mul(h.z, h.z));
+        const bk_real rb = bk_sqrt(bk_mul(bv.y, bv.y) + bk_mul(bv.z, bv.z));
+        const int use_h = rh >= bk_mul(n, rb);
+        const bk_real ry = use_h ? h.y : bv.y, rz = use_h ? h.z : bv.z, r = use_h ? rh : rb;
+        ar = bk_atan2(ry, rz);
+        if (r > BK_EPS) {
+            s_ar = bk_div(ry, r);
+            c_ar = bk_div(rz, r);
+        } else {
+            s_ar = bk_sin(ar);
+            c_ar = bk_cos(ar);
+        }
+    }
     ar2 = bk_wrap_angle(ar + BK_PI);
-    if (limit_excess(rm, j0 + 4, ar2) < limit_excess(rm, j0 + 4, ar))
-        ar = ar2;
-    s_ar = bk_sin(ar);
-    c_ar = bk_cos(ar);
+    if (limit_excess(rm, j0 + 4, ar2) < limit_excess(rm, j0 + 4, ar)) {
+        ar = ar2; /* half a turn: both change sign */
+        s_ar = -s_ar;
+        c_ar = -c_ar;
+    }
     hz = bk_mul(s_ar, h.y) + bk_mul(c_ar, h.z);
 
     /* AnklePitch: angle from the shank-thigh vector w (ankle-pitch frame before the rotation)
      * to (h.x, hz); Ry(a) turns the angle atan2(-z, x) of a vector by +a. */
-    w = bk_v3(bk_mul(-t, bk_sin(kp)), BK_R(0.0), b + bk_mul(t, bk_cos(kp)));
+    w = bk_v3(bk_mul(-t, bk_cos_of_asin(c_kp)), BK_R(0.0), b + bk_mul(t, c_kp)); /* sin, cos of kp */
     /* The difference of the two angles as one atan2 of the vectors' cross and dot products
      * (in LEG_LEN_SCALE units, where Q16.16 keeps the products' digits). */
     w = bk_v3_scale(w, LEG_LEN_SCALE);

@@ -271,6 +271,7 @@ bk_real bk_max(bk_real a, bk_real b);
 bk_real bk_clamp(bk_real v, bk_real lo, bk_real hi);
 bk_real bk_acos(bk_real a);
 bk_real bk_asin(bk_real a);
+bk_real bk_cos_of_asin(bk_real a);
 int bk_is_sane(bk_real v);
 bk_real bk_wrap_angle(bk_real a);
 #else
@@ -293,9 +294,20 @@ static inline bk_real bk_asin(bk_real a)
     a = bk_clamp(a, BK_R(-1.0), BK_R(1.0));
     return bk_atan2(a, bk_fix16_cos_of_asin(a));
 }
+/* sqrt(1 - a^2) for a clamped into [-1, 1]: sin(acos a) = cos(asin a), which the IKs take
+ * instead of the sin/cos of an angle they got from acos/asin (issue 25). */
+static inline bk_real bk_cos_of_asin(bk_real a) { return bk_fix16_cos_of_asin(bk_clamp(a, BK_R(-1.0), BK_R(1.0))); }
 #else
 static inline bk_real bk_acos(bk_real a) { return acosf(bk_clamp(a, BK_R(-1.0), BK_R(1.0))); }
 static inline bk_real bk_asin(bk_real a) { return asinf(bk_clamp(a, BK_R(-1.0), BK_R(1.0))); }
+/* sqrt(1 - a^2) for a clamped into [-1, 1], as sqrt((1 - a)(1 + a)) (1 - a is exact for
+ * a >= 0.5: no cancellation near a = 1): sin(acos a) = cos(asin a), which the IKs take instead
+ * of the sin/cos of an angle they got from acos/asin (issue 25). */
+static inline bk_real bk_cos_of_asin(bk_real a)
+{
+    a = bk_clamp(a, BK_R(-1.0), BK_R(1.0));
+    return bk_sqrt(bk_mul(BK_R(1.0) - a, BK_R(1.0) + a));
+}
 #endif
 
 /* True for a finite number of sane magnitude; written without isfinite() (a double macro on
