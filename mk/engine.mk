@@ -35,17 +35,22 @@ $(BUILD)/bench/bench_engine_%: bench/bench_engine.c $(ENGINE_HDR) $(BUILD)/%/lib
 # move from init, then holding the pose). "fixed": the Q16.16 build (host, as it would run
 # without an FPU). Goals (issue 25): V6 <= 15000 per kick frame, <= 5000 per standing frame,
 # fixed <= 60000; host and V5 reported.
+# The Nao builds run with glibc's CPU dispatch limited to what their Atoms have (no AVX, AVX2,
+# FMA, BMI: Silvermont and Bonnell): libm's sincosf/acosf and memcpy/memset then take the SSE2
+# code the robot runs (this machine's FMA sincosf is ~14 instructions a call shorter: the V6
+# figure understated the robot's by ~450 before; issue 25).
+NAO_GLIBC_TUNABLES := glibc.cpu.hwcaps=-AVX,-AVX2,-FMA,-FMA4,-AVX512F,-BMI1,-BMI2,-LZCNT,-AVX_Fast_Unaligned_Load
 BENCH_ENGINE_FIXED_BIN := $(BUILD)/fixed/bench/bench_engine
 bench-engine: $(BENCH_ENGINE) $(BUILD)/bench/bench_engine_nao-v6 $(BUILD)/bench/bench_engine_nao-v5 $(BENCH_ENGINE_FIXED_BIN)
 	@$(BENCH_ENGINE) --time
 	@set -e; d=$(BUILD)/bench; \
 	  for v in host nao-v6 nao-v5 nao-v6:stand fixed; do \
-	    b=$(BUILD)/bench/bench_engine_$${v%%:*}; m=""; name=$$v; goal=""; \
-	    case $$v in host) b=$(BENCH_ENGINE);; fixed) b=$(BENCH_ENGINE_FIXED_BIN); goal=" (goal <= 60000)";; \
+	    b=$(BUILD)/bench/bench_engine_$${v%%:*}; m=""; name=$$v; goal=""; tun="$(NAO_GLIBC_TUNABLES)"; \
+	    case $$v in host) b=$(BENCH_ENGINE); tun="";; fixed) b=$(BENCH_ENGINE_FIXED_BIN); tun=""; goal=" (goal <= 60000)";; \
 	      nao-v6:stand) m=--stand; name="nao-v6 stand"; goal=" (goal <= 5000)";; nao-v6) goal=" (goal <= 15000)";; esac; \
 	    t=$$(echo $$v | tr : .); \
-	    valgrind --tool=callgrind --callgrind-out-file=$$d/cg.engine.$$t.out $$b $$m --count 1 >/dev/null 2>$$d/cg.engine.$$t.log; \
-	    valgrind --tool=callgrind --callgrind-out-file=$$d/cg.base.$$t.out $$b $$m --count 0 >/dev/null 2>$$d/cg.base.$$t.log; \
+	    env GLIBC_TUNABLES="$$tun" valgrind --tool=callgrind --callgrind-out-file=$$d/cg.engine.$$t.out $$b $$m --count 1 >/dev/null 2>$$d/cg.engine.$$t.log; \
+	    env GLIBC_TUNABLES="$$tun" valgrind --tool=callgrind --callgrind-out-file=$$d/cg.base.$$t.out $$b $$m --count 0 >/dev/null 2>$$d/cg.base.$$t.log; \
 	    frames=$$($$b $$m --frames); \
 	    ie=$$(grep -m1 '^summary:' $$d/cg.engine.$$t.out | awk '{print $$2}'); \
 	    ib=$$(grep -m1 '^summary:' $$d/cg.base.$$t.out | awk '{print $$2}'); \
