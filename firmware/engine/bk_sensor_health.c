@@ -66,6 +66,22 @@ static bk_real bk_sense_lost_time_s(const bk_sensor_health *h, const bk_sensor_f
     return gap < BK_SENSE_JUMP_MAX_GAP_S ? gap : BK_SENSE_JUMP_MAX_GAP_S;
 }
 
+/* 1 when every joint passes every rule of bk_sense_joints at once: known, plausible, its step
+ * within the jump floor (BK_SENSE_JUMP_MIN_RAD: below every jump bound) and within the
+ * deviation of the newest command (n > 0). The same comparisons as the per-joint rules, joined
+ * without branches so the compiler can test several joints per instruction. */
+static int bk_sense_joints_all_pass(const bk_sensor_health *h, const bk_robot_model *rm,
+                                    const bk_sensor_frame *s, const bk_real cmd0[BK_NUM_JOINTS])
+{
+    int j, ok = h->joint_known == (((uint32_t)1 << BK_NUM_JOINTS) - 1u);
+    for (j = 0; j < BK_NUM_JOINTS; ++j) {
+        const bk_real v = s->joints[j];
+        ok &= (v >= rm->joint_min[j] - BK_SENSE_JOINT_MARGIN_RAD) & (v <= rm->joint_max[j] + BK_SENSE_JOINT_MARGIN_RAD) &
+              bk_abs_le(v - h->last_raw[j], BK_SENSE_JUMP_MIN_RAD) & bk_abs_le(v - cmd0[j], BK_SENSE_DEVIATION_RAD);
+    }
+    return ok;
+}
+
 static uint32_t bk_sense_joints(bk_sensor_health *h, const bk_robot_model *rm,
                                 const bk_sensor_frame *s, const bk_real cmd_hist[][BK_NUM_JOINTS],
                                 int n, bk_real dt_s)
@@ -75,6 +91,21 @@ static uint32_t bk_sense_joints(bk_sensor_health *h, const bk_robot_model *rm,
     bk_real a = bk_div(dt_s, dt_s + BK_SENSE_FILTER_TAU_S);
     int j;
     h->joint_bad = 0;
+    if (n > 0 && bk_sense_joints_all_pass(h, rm, s, cmd_hist[0])) {
+        /* The common frame (issue 25: ~40 instructions a joint in the loop below): what that
+         * loop does for a joint that passes, for all of them (the same values, bit for bit:
+         * each joint's filter step is the same expression; known and bad stay as they are;
+         * tests/unit/test_sensor_joints.c). */
+        for (j = 0; j < BK_NUM_JOINTS; ++j) {
+            const bk_real v = s->joints[j];
+            h->last_raw[j] = v;
+            h->raw_age[j] = 1;
+            h->joints[j] = v;
+            h->filtered[j] += bk_mul(a, v - h->filtered[j]);
+            h->com_joints[j] = v;
+        }
+        return 0;
+    }
     for (j = 0; j < BK_NUM_JOINTS; ++j) {
         bk_real v = s->joints[j];
         uint32_t bit = (uint32_t)1 << j;
