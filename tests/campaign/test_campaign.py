@@ -137,7 +137,10 @@ class CampaignTest(unittest.TestCase):
         p = subprocess.Popen([sys.executable, TOOL, "run", spec, "--runner", runner,
                               "--jobs", "2", "--out", out, "--work", tag],
                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                             cwd=ROOT)
+                             cwd=ROOT,
+                             # SIGINT as at a terminal (a shell without job control starts
+                             # background jobs with it ignored: no KeyboardInterrupt then)
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
         t0 = time.monotonic()
         while time.monotonic() - t0 < 60 and not any("nao_sim" in x for x in leftovers(key)):
             time.sleep(0.2)

@@ -216,7 +216,10 @@ class SilRunTest(unittest.TestCase):
             except KeyboardInterrupt:
                 sys.exit(130)
             """) % (os.path.join(ROOT, "tools"), os.path.join(self.dir, "out"), self.sim, self.fw)
-        p = subprocess.Popen([sys.executable, "-c", script])
+        # SIGINT as at a terminal: a shell without job control starts background jobs with it
+        # ignored, and Python then never raises KeyboardInterrupt
+        p = subprocess.Popen([sys.executable, "-c", script],
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
         deadline = time.monotonic() + 20
         while time.monotonic() < deadline and len(_procs_with(self.dir)) < 2:
             time.sleep(0.05)
