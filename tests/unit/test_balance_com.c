@@ -74,6 +74,46 @@ static void test_desired_and_preview(void **st)
     assert_true(isfinite(d.x) && isfinite(d.y));
 }
 
+/* The stage keeps equation 7's model constants (bk_com_consts) for the model it was last
+ * called with: its measured COM is bk_com_eq7_in_sole's of the model of each call, bit for bit,
+ * also when the model changes between calls (V5 -> V6 -> V5: the masses differ). */
+static void test_stage_measured_com_follows_the_model(void **st)
+{
+    const bk_robot_model *models[4] = {&bk_robot_nao_v5, &bk_robot_nao_v6, &bk_robot_nao_v5, &bk_robot_nao_v33};
+    bk_com_balancer b;
+    bk_trajectory tr;
+    bk_balance_params p;
+    bk_real q[BK_NUM_JOINTS];
+    int i, j;
+    (void)st;
+    bk_balance_params_default(&p);
+    bk_com_balancer_reset(&b);
+    hold_trajectory(&tr, BK_STAND_LEFT, bk_v3(0.0f, 0.0f, -0.215f), bk_v3(0.0f, -0.1f, -0.18f));
+    for (j = 0; j < BK_NUM_JOINTS; ++j)
+        q[j] = 0.05f * (bk_real)(j % 7) - 0.1f;
+    for (i = 0; i < 4; ++i) {
+        bk_pose soles[2];
+        bk_real tilt[2];
+        bk_vec3 want = bk_com_eq7_in_sole(models[i], q, BK_FOOT_LEFT);
+        soles[0].pos = bk_v3(0.0f, 0.05f, -0.215f);
+        soles[1].pos = bk_v3(0.0f, -0.05f, -0.215f);
+        soles[0].rot = soles[1].rot = bk_m3_identity();
+        bk_com_balancer_stage(&b, &p, models[i], &tr, 0.02f * (bk_real)i, BK_STAND_LEFT, BK_FOOT_LEFT, 1, 0,
+                              q, 0.02f, soles, tilt);
+        assert_ptr_equal(b.com_k.rm, models[i]);
+        assert_memory_equal(&b.measured, &want, sizeof want);
+    }
+    /* the two models' COMs differ (the test would not see stale constants otherwise) */
+    {
+        bk_vec3 c5 = bk_com_eq7_in_sole(&bk_robot_nao_v5, q, BK_FOOT_LEFT);
+        bk_vec3 c6 = bk_com_eq7_in_sole(&bk_robot_nao_v6, q, BK_FOOT_LEFT);
+        bk_vec3 c33 = bk_com_eq7_in_sole(&bk_robot_nao_v33, q, BK_FOOT_LEFT);
+        assert_true(memcmp(&c5, &c6, sizeof c5) != 0 || memcmp(&c5, &c33, sizeof c5) != 0);
+    }
+    bk_com_balancer_reset(&b);
+    assert_null(b.com_k.rm);
+}
+
 static void test_eq9_and_tilt_geometry(void **st)
 {
     bk_real bal[2] = {0.01f, -0.02f}, tilt[2];
@@ -213,6 +253,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_desired_and_preview),
+        cmocka_unit_test(test_stage_measured_com_follows_the_model),
         cmocka_unit_test(test_eq9_and_tilt_geometry),
         cmocka_unit_test(test_update_bad_input),
         cmocka_unit_test(test_closed_loop_drives_error_to_zero),

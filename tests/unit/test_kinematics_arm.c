@@ -152,6 +152,49 @@ static void test_arm_unreachable_and_bad(void **st)
     assert_int_equal(bk_arm_ik(RM, 0, bk_v3(0.05f, 0.14f, 0.0f), q, NULL), 0);
 }
 
+/* The arm's model constants (bk_arm_consts): set for each model and side (its reach range
+ * that of the ElbowRoll limits: the farthest hand point with the elbow as straight as they
+ * allow, dmax, reached by the IK's own solution); constants of a NULL model or a bad side are
+ * not set, and bk_arm_ik_k then refuses (-1) and writes nothing. */
+static void test_arm_consts(void **st)
+{
+    const bk_robot_model *models[3] = {&bk_robot_nao_v5, &bk_robot_nao_v6, &bk_robot_nao_v33};
+    bk_real q[BK_NUM_JOINTS], before[BK_NUM_JOINTS];
+    bk_arm_consts k;
+    bk_ik_report rep;
+    int m, side, i;
+    (void)st;
+    for (m = 0; m < 3; ++m)
+        for (side = 0; side < 2; ++side) {
+            bk_fk_result fk;
+            bk_vec3 d;
+            bk_arm_consts_init(&k, models[m], side);
+            assert_ptr_equal(k.rm, models[m]);
+            assert_true(k.dmin > 0.05f && k.dmin < k.dmax && k.dmax < 0.25f);
+            /* a hand point straight ahead at the far end of the range: in reach, met */
+            memset(q, 0, sizeof q);
+            memset(&rep, 0, sizeof rep);
+            assert_int_equal(bk_arm_ik_k(&k, bk_v3_add(k.shoulder, bk_v3(k.dmax - 1e-4f, 0.0f, 0.0f)), q, &rep), 0);
+            assert_false(rep.flags[BK_IK_LIMB_LEFT_ARM + side] & BK_IK_OUT_OF_REACH);
+            assert_int_equal(bk_fk(models[m], q, &fk), 0);
+            d = bk_v3_sub(fk.hand[side], bk_v3_add(k.shoulder, bk_v3(k.dmax - 1e-4f, 0.0f, 0.0f)));
+            assert_true(bk_v3_norm(d) < 1e-4f);
+            /* beyond it: out of reach */
+            assert_int_equal(bk_arm_ik_k(&k, bk_v3_add(k.shoulder, bk_v3(k.dmax + 0.01f, 0.0f, 0.0f)), q, &rep), 0);
+            assert_true(rep.flags[BK_IK_LIMB_LEFT_ARM + side] & BK_IK_OUT_OF_REACH);
+        }
+    for (i = 0; i < BK_NUM_JOINTS; ++i)
+        before[i] = q[i] = 0.25f;
+    bk_arm_consts_init(&k, NULL, BK_FOOT_LEFT);
+    assert_null(k.rm);
+    assert_int_equal(bk_arm_ik_k(&k, bk_v3(0.05f, 0.14f, 0.0f), q, NULL), -1);
+    bk_arm_consts_init(&k, RM, 2);
+    assert_null(k.rm);
+    assert_int_equal(bk_arm_ik_k(&k, bk_v3(0.05f, 0.14f, 0.0f), q, NULL), -1);
+    assert_int_equal(bk_arm_ik_k(NULL, bk_v3(0.05f, 0.14f, 0.0f), q, NULL), -1);
+    assert_memory_equal(q, before, sizeof q);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -159,6 +202,7 @@ int main(void)
         cmocka_unit_test(test_arm_typical_targets),
         cmocka_unit_test(test_arm_limit_behind),
         cmocka_unit_test(test_arm_unreachable_and_bad),
+        cmocka_unit_test(test_arm_consts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
