@@ -988,7 +988,7 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
     if (inf.refusal == BK_PLAN_OK) {
         /* Step 9: the whole motion through the IK'd joints (bk_swing_clearance.h). */
         bk_swing_clearance sc;
-        const int rc = bk_swing_clearance_fix(rm, m, out, n, BK_PLAN_PATH_GAP_M, BK_R(0.0),
+        const int rc = bk_swing_clearance_fix(rm, m, out, n, BK_PLAN_PATH_GAP_M, BK_R(0.0), &ball,
                                               &inf.path_shift_m, &sc);
         if (rc < 0)
             return BK_PLAN_BAD_INPUT; /* the points did not apply: cannot happen for ours */

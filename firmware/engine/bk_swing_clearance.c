@@ -87,15 +87,32 @@ static void result_reset(bk_swing_clearance *out)
     out->gap_height_m = BK_R(0.0);
     out->gap_phase = out->floor_phase = -1;
     out->frames = 0;
+    out->ball_gap_m = BK_R(1.0);
     for (k = 0; k < BK_MAX_PHASES; ++k)
         out->phase_gap_m[k] = out->phase_floor_m[k] = BK_R(1.0);
     for (k = 0; k < BK_MAX_PHASES; ++k)
         out->phase_gap_at[k] = BK_R(1.0);
 }
 
-int bk_swing_clearance_check(const bk_robot_model *rm, const bk_trajectory *tr,
-                             const bk_dynamic_point *pts, int n, int kicking_foot, bk_real dt_s,
-                             bk_real tilt_rad, bk_swing_clearance *out)
+/* Distance from the point b (robot frame) to foot f's sole outline at pose w, in the sole's
+ * plane, m (0 inside). */
+static bk_real outline_distance(const bk_robot_model *rm, int f, const bk_pose *w, bk_vec3 b)
+{
+    const bk_real left = f == BK_FOOT_LEFT ? rm->sole_outer : rm->sole_inner;
+    const bk_real right = f == BK_FOOT_LEFT ? rm->sole_inner : rm->sole_outer;
+    const bk_vec3 l = bk_m3_tmul_v3(&w->rot, bk_v3_sub(b, w->pos));
+    const bk_real ex = l.x > rm->sole_front ? l.x - rm->sole_front
+                     : l.x < -rm->sole_back ? -rm->sole_back - l.x : BK_R(0.0);
+    const bk_real ey = l.y > left ? l.y - left : l.y < -right ? -right - l.y : BK_R(0.0);
+    return bk_sqrt(bk_mul(ex, ex) + bk_mul(ey, ey));
+}
+
+/* The check; ball_s (may be NULL): the ball centre in the standing sole's frame (it stands on
+ * the ground, so it is fixed there), its gap to the swing sole's outline measured in the
+ * one-leg frames of the phases before ball_until. */
+static int check_run(const bk_robot_model *rm, const bk_trajectory *tr, const bk_dynamic_point *pts,
+                     int n, int kicking_foot, bk_real dt_s, bk_real tilt_rad, const bk_vec3 *ball_s,
+                     int ball_until, bk_swing_clearance *out)
 {
     bk_trajectory run;
     const int sf = kicking_foot == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
@@ -158,6 +175,11 @@ int bk_swing_clearance_check(const bk_robot_model *rm, const bk_trajectory *tr,
             bk_swing_clearance_pose(rm, kicking_foot, &soles[kicking_foot], &soles[sf],
                                     one_leg ? tilt_rad : BK_R(0.0), &gap, &low);
             out->frames++;
+            if (ball_s != NULL && one_leg && k < ball_until) {
+                const bk_vec3 b = bk_v3_add(soles[sf].pos, bk_m3_mul_v3(&soles[sf].rot, *ball_s));
+                const bk_real bg = outline_distance(rm, kicking_foot, &soles[kicking_foot], b);
+                out->ball_gap_m = bk_min(out->ball_gap_m, bg);
+            }
             if (one_leg && low < out->phase_floor_m[k])
                 out->phase_floor_m[k] = low;
             if (one_leg && low < out->floor_m) {
@@ -180,6 +202,13 @@ int bk_swing_clearance_check(const bk_robot_model *rm, const bk_trajectory *tr,
     return 0;
 }
 
+int bk_swing_clearance_check(const bk_robot_model *rm, const bk_trajectory *tr,
+                             const bk_dynamic_point *pts, int n, int kicking_foot, bk_real dt_s,
+                             bk_real tilt_rad, bk_swing_clearance *out)
+{
+    return check_run(rm, tr, pts, n, kicking_foot, dt_s, tilt_rad, NULL, 0, out);
+}
+
 /* The kicking foot's position point of phase k, -1 none. */
 static int point_of(const bk_dynamic_point *pts, int n, int limb, int k)
 {
@@ -191,12 +220,15 @@ static int point_of(const bk_dynamic_point *pts, int n, int limb, int k)
 }
 
 int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dynamic_point *pts,
-                           int n, bk_real min_gap_m, bk_real tilt_rad, bk_real *moved_m,
-                           bk_swing_clearance *out)
+                           int n, bk_real min_gap_m, bk_real tilt_rad, const bk_vec3 *ball,
+                           bk_real *moved_m, bk_swing_clearance *out)
 {
+    bk_vec3 ball_s, last_d = {BK_R(0.0), BK_R(0.0), BK_R(0.0)};
+    bk_real ball_keep = BK_R(1.0);
     bk_trajectory tr;
     bk_vec3 start[BK_NUM_LIMBS];
     bk_real shift[BK_MAX_PHASES], moved[BK_MAX_PHASES];
+    int up[BK_MAX_PHASES];
     int kf, kpos, spos, contact = -1, k, iter, last_p = -1;
     if (moved_m != NULL)
         *moved_m = BK_R(0.0);
@@ -211,6 +243,7 @@ int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dyna
     spos = kf == BK_FOOT_LEFT ? BK_LIMB_RIGHT_FOOT_POS : BK_LIMB_LEFT_FOOT_POS;
     for (k = 0; k < m->num_phases; ++k) {
         shift[k] = moved[k] = BK_R(0.0);
+        up[k] = 0;
         if ((m->phases[k].dynamic_limbs >> kpos) & 1)
             contact = k;
     }
@@ -218,11 +251,39 @@ int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dyna
         start[k] = m->phases[m->num_phases - 1].p3[k];
     if (bk_trajectory_init(&tr, m, start) != 0)
         return -1;
+    if (ball != NULL) {
+        /* The ball in the standing sole's frame of the reference pose (it lies on the ground,
+         * and so does that sole while the swing foot is up). */
+        const bk_vec3 *ref = m->phases[m->num_phases - 1].p3;
+        const bk_mat3 r = bk_m3_from_rpy(ref[spos == BK_LIMB_LEFT_FOOT_POS ? BK_LIMB_LEFT_FOOT_ROT
+                                                                         : BK_LIMB_RIGHT_FOOT_ROT]);
+        ball_s = bk_m3_tmul_v3(&r, bk_v3_sub(*ball, ref[spos]));
+    }
     for (iter = 0; iter < BK_SWING_CLEARANCE_ROUNDS; ++iter) {
         bk_real worst = min_gap_m;
         int p = -1;
-        if (bk_swing_clearance_check(rm, &tr, pts, n, kf, BK_SWING_CLEARANCE_DT_S, tilt_rad, out) != 0)
+        if (check_run(rm, &tr, pts, n, kf, BK_SWING_CLEARANCE_DT_S, tilt_rad,
+                      ball != NULL ? &ball_s : NULL, contact, out) != 0)
             return -1;
+        if (iter == 0)
+            /* The wind-ups keep off the ball (the planner's step 7): no move may bring the
+             * path before the contact nearer to it than that, or than the ball radius plus
+             * 1 cm, whichever is less. */
+            ball_keep = bk_min(out->ball_gap_m, BK_SWING_CLEARANCE_BALL_KEEP_M);
+        if (last_p >= 0 && out->ball_gap_m < ball_keep - BK_SWING_CLEARANCE_BALL_TOL_M) {
+            /* That move swept the ball: taken back; that point rises instead from now on (and
+             * when rising sweeps it too, it moves no more). (SIL, right foot -45 deg, a ball 13
+             * mm inward of the region's centre: the outward-moved lift swept it 10 cm back and
+             * the robot fell.) */
+            const int ph = pts[last_p].phase;
+            pts[last_p].target = bk_v3_sub(pts[last_p].target, last_d);
+            moved[ph] = bk_max(BK_R(0.0), moved[ph] - bk_v3_norm(last_d));
+            if (up[ph])
+                shift[ph] = BK_SWING_CLEARANCE_MAX_SHIFT_M;
+            up[ph] = 1; /* it rises from now on, over the standing foot, not towards the ball */
+            last_p = -1;
+            continue;
+        }
         last_p = -1;
         /* The phase with the smallest gap below min_gap_m that a point can still widen: the
          * point nearer in time to where the gap is smallest (the one that ends the phase for
@@ -256,15 +317,17 @@ int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dyna
             const bk_vec3 sp = m->phases[pts[p].phase].p3[spos];
             const bk_real dx = pts[p].target.x - sp.x, dy = pts[p].target.y - sp.y;
             const bk_real len = bk_sqrt(bk_mul(dx, dx) + bk_mul(dy, dy));
-            if (pts[p].phase > contact) {
+            last_d = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+            if (pts[p].phase > contact || up[pts[p].phase]) {
                 /* After the contact: up, towards the pass-over height. (Sideways too made the
                  * set-down wider, and the COM balancer's tilt then added 0.0102-0.015 rad per
                  * frame to the standing hip pitch at -90 deg: test_engine_continuity.c.) */
-                pts[p].target.z += step;
+                last_d.z = step;
             } else if (len > BK_R(1e-3)) {
-                pts[p].target.x += bk_mul(step, bk_div(dx, len));
-                pts[p].target.y += bk_mul(step, bk_div(dy, len));
+                last_d.x = bk_mul(step, bk_div(dx, len));
+                last_d.y = bk_mul(step, bk_div(dy, len));
             }
+            pts[p].target = bk_v3_add(pts[p].target, last_d);
             shift[pts[p].phase] += step;
             moved[pts[p].phase] += step;
             last_p = p;
@@ -273,9 +336,20 @@ int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dyna
     if (moved_m != NULL)
         for (k = 0; k < m->num_phases; ++k)
             *moved_m = bk_max(*moved_m, moved[k]);
-    if (last_p >= 0 && bk_swing_clearance_check(rm, &tr, pts, n, kf, BK_SWING_CLEARANCE_DT_S,
-                                                tilt_rad, out) != 0)
-        return -1; /* the rounds ran out after a move: *out for the final points */
+    if (last_p >= 0) {
+        /* The rounds ran out after a move: *out for the final points, the move kept only if
+         * it kept off the ball. */
+        if (check_run(rm, &tr, pts, n, kf, BK_SWING_CLEARANCE_DT_S, tilt_rad,
+                      ball != NULL ? &ball_s : NULL, contact, out) != 0)
+            return -1;
+        if (out->ball_gap_m < ball_keep - BK_SWING_CLEARANCE_BALL_TOL_M) {
+            pts[last_p].target = bk_v3_sub(pts[last_p].target, last_d);
+            moved[pts[last_p].phase] = bk_max(BK_R(0.0), moved[pts[last_p].phase] - bk_v3_norm(last_d));
+            if (check_run(rm, &tr, pts, n, kf, BK_SWING_CLEARANCE_DT_S, tilt_rad,
+                          ball != NULL ? &ball_s : NULL, contact, out) != 0)
+                return -1;
+        }
+    }
     /* min_gap_m is the room aimed at; touching (an overlap) or digging in is refused. */
     return out->gap_m < BK_R(0.0) || out->floor_m < -BK_SWING_CLEARANCE_FLOOR_TOL_M ? 1 : 0;
 }

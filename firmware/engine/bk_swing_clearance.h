@@ -46,6 +46,8 @@ typedef struct {
                                  one-leg frames (< 0: below it), m; 1 when there are none */
     int floor_phase;          /* its phase, -1 none */
     int frames;               /* samples checked */
+    bk_real ball_gap_m;       /* bk_swing_clearance_fix only: the swing sole's outline to the
+                                 ball's centre before the contact phase, m (1: not measured) */
     bk_real phase_gap_m[BK_MAX_PHASES];   /* per phase: smallest gap while low (1: never low) */
     bk_real phase_floor_m[BK_MAX_PHASES]; /* per one-leg phase: lowest corner (1: none) */
     bk_real phase_gap_at[BK_MAX_PHASES];  /* where in the phase (0 start .. 1 end) its smallest
@@ -89,6 +91,14 @@ void bk_swing_clearance_pose(const bk_robot_model *rm, int swing_foot, const bk_
 #define BK_SWING_CLEARANCE_PROGRESS_M BK_R(0.0005)
 #define BK_SWING_CLEARANCE_MAX_SHIFT_M BK_R(0.032)
 #define BK_SWING_CLEARANCE_FLOOR_TOL_M BK_R(0.001)
+/* ball (may be NULL): the ball centre in the reference frame: a move that brings the swing
+ * sole's outline before the contact phase nearer to it than it was, and nearer than
+ * BK_SWING_CLEARANCE_BALL_KEEP_M (by BK_SWING_CLEARANCE_BALL_TOL_M), is taken back and that
+ * point rises instead (a rising point that does so too moves no more). */
+#define BK_SWING_CLEARANCE_BALL_KEEP_M BK_R(0.0425) /* ball radius 32.5 mm + 1 cm */
+/* ...by more than this (a side kick's wind-up passes the ball closer than KEEP by design; a
+ * moved lift changes its path by a fraction of a millimetre), m. */
+#define BK_SWING_CLEARANCE_BALL_TOL_M BK_R(0.001)
 int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dynamic_point *pts,
-                           int n, bk_real min_gap_m, bk_real tilt_rad, bk_real *moved_m,
-                           bk_swing_clearance *out);
+                           int n, bk_real min_gap_m, bk_real tilt_rad, const bk_vec3 *ball,
+                           bk_real *moved_m, bk_swing_clearance *out);

@@ -141,9 +141,9 @@ static void test_bad_input(void **state)
     assert_int_equal(bk_swing_clearance_check(&bk_robot_nao_v5, &tr, p, 0, BK_FOOT_RIGHT, NAN, 0.0f, &sc), -1);
     assert_int_equal(bk_swing_clearance_check(&bk_robot_nao_v5, &tr, p, 0, BK_FOOT_RIGHT, 0.02f, -1.0f, &sc), -1);
     assert_int_equal(bk_swing_clearance_check(&bk_robot_nao_v5, &tr, p, 0, BK_FOOT_RIGHT, 0.02f, 0.0f, NULL), -1);
-    assert_int_equal(bk_swing_clearance_fix(&bk_robot_nao_v5, NULL, p, 0, 0.0f, 0.0f, &moved, &sc), -1);
+    assert_int_equal(bk_swing_clearance_fix(&bk_robot_nao_v5, NULL, p, 0, 0.0f, 0.0f, NULL, &moved, &sc), -1);
     assert_true(moved == 0.0f);
-    assert_int_equal(bk_swing_clearance_fix(&bk_robot_nao_v5, &g_m[0][1], p, 0, NAN, 0.0f, &moved, &sc), -1);
+    assert_int_equal(bk_swing_clearance_fix(&bk_robot_nao_v5, &g_m[0][1], p, 0, NAN, 0.0f, NULL, &moved, &sc), -1);
 }
 
 int main(void)
