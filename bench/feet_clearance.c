@@ -13,7 +13,7 @@
  *    in one-leg phases.
  * Then the worst overlap and floor depth. Main before the planner's step 9: 94 of the 160
  * kicks overlap with the balancers off (up to 14.4 mm), 100 with them on (25.1 mm); with it
- * 36 (12.9 mm) and 100 (19.2 mm); the floor depth is 11.4 mm on both (safety stage after the
+ * 42 (12.9 mm) and 100 (19.2 mm); the floor depth is 11.4 mm on both (safety stage after the
  * floor rule). Exit status 0 either way. */
 #include <math.h>
 #include <setjmp.h>

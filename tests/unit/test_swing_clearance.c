@@ -3,9 +3,9 @@
  * region's centre and its four corners (bk_kick_region), with the planner's points:
  * each kick keeps the swing sole's outline off the standing sole's below the pass-over height
  * over every frame (checked again here from the points the planner hands out) or is flagged
- * BK_PLAN_FEET_TOUCH, and never goes below the floor. Against main's planner (no step 9) the
- * test fails: 92 of the 160 kicks overlap, unflagged, by up to 14.4 mm (make report-feet shows
- * the same overlaps in the engine's commanded joints). */
+ * BK_PLAN_FEET_TOUCH, and never goes below the floor. Against the planner before step 9
+ * (21afb1a) the test fails: 92 of the 160 kicks overlap, unflagged, by up to 14.4 mm (make
+ * report-feet shows the same overlaps in the engine's commanded joints). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -70,7 +70,7 @@ static void check_points(const bk_motion *m, const bk_dynamic_point *p, int n, b
 /* The planner's kicks (bk_kick_plan, step 9 included) over directions -90..+90 deg, both feet,
  * the region's centre and corners, checked again here from their points. Each kick either keeps
  * the outlines apart (gap >= 0) or says it does not (BK_PLAN_FEET_TOUCH with info.feet_gap_m);
- * the swing sole never goes below the floor. On main (no step 9) 92 of these 160 kicks overlap
+ * the swing sole never goes below the floor. Before step 9 (21afb1a) 92 of these 160 kicks overlap
  * by up to 14.4 mm, unflagged; with it the overlaps left are flagged, and at most
  * MAX_TOUCHING of them. */
 #define MAX_TOUCHING 40
