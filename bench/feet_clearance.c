@@ -11,10 +11,10 @@
  *    standing sole's plane, the two outlines do not overlap (separating-axis depth <= 0);
  *  - the swing sole's lowest corner never lies more than BK_TEST_FLOOR_TOL_M below that plane
  *    in one-leg phases.
- * Then the worst overlap and floor depth. Main before the planner's step 9: 94 of the 160
- * kicks overlap with the balancers off (up to 14.4 mm), 100 with them on (25.1 mm); with it
- * 42 (12.9 mm) and 100 (19.2 mm); the floor depth is 11.4 mm on both (safety stage after the
- * floor rule). Exit status 0 either way. */
+ * Then the worst overlap and floor depth: 94 of the 160 kicks overlap with the balancers off
+ * (up to 14.4 mm), 100 with them on (25.1 mm), the swing sole reaches 11.4 mm below the plane
+ * (safety stage after the floor rule); the planner flags the overlapping kicks (step 9) but
+ * does not change them (docs/engine.md "Safety" 3). Exit status 0 either way. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

@@ -59,10 +59,10 @@
  * 9. Whole motion (bk_swing_clearance.h). Steps 4 and 7b look at end poses only; the curves
  *    between them bulge, the retraction and the set-down are not looked at, and the IK meets
  *    some targets only approximately. So the points are run as the engine will run them,
- *    every frame through the leg IK, and while the swing sole's outline overlaps the standing
- *    sole's below BK_PLAN_PASS_OVER_M a swing point moves away from the standing foot (the
- *    retraction's rises instead), never the contact (PATH_MOVED, info.path_shift_m). What
- *    it cannot clear is flagged (FEET_TOUCH, info.feet_gap_m), not refused. */
+ *    every frame through the leg IK; a kick whose swing sole overlaps the standing sole's
+ *    outline below BK_PLAN_PASS_OVER_M is flagged (FEET_TOUCH, info.feet_gap_m). It is not
+ *    refused (the region would lose most of the turned kicks' corners) and not moved: every
+ *    path move tried (bk_swing_clearance_fix) made the -45 deg kick fall in SIL. */
 #include "bk_kick_planner.h"
 
 #include <stddef.h>
@@ -103,11 +103,6 @@
 #define BK_PLAN_PASS_OVER_M BK_R(0.04)
 /* Gap kept between the kicking and the standing sole outlines, m. */
 #define BK_PLAN_FOOT_CLEARANCE_M BK_R(0.015)
-/* Gap step 9 aims at between the sole outlines below the pass-over height, through the IK'd
- * joints, m. 0, not more: a 5 mm aim moved the turned kicks' paths further, and with them the
- * balancers' share of the joint steps went to 0.016 rad per frame (test_engine_continuity.c
- * bounds it at 0.01). */
-#define BK_PLAN_PATH_GAP_M BK_R(0.0)
 #define BK_PLAN_SHIFT_STEP_M BK_R(0.005)
 #define BK_PLAN_SHIFT_MAX_M BK_R(0.08)
 /* Secant solve of step 2: iterations and the residual accepted as "exact", rad. */
@@ -895,7 +890,6 @@ static void info_init(bk_kick_plan_info *inf)
     inf->refusal = BK_PLAN_OK;
     inf->stand_yaw_rad = inf->foot_yaw_rad = inf->along_m = inf->side_m = BK_R(0.0);
     inf->contact_reach_m = inf->swing_clamp_m = BK_R(0.0);
-    inf->path_shift_m = BK_R(0.0);
     inf->feet_gap_m = BK_R(1.0);
     inf->kick_position = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
     inf->back_m = inf->forward_m = inf->left_m = inf->right_m = BK_R(0.0);
@@ -988,17 +982,11 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
     if (inf.refusal == BK_PLAN_OK) {
         /* Step 9: the whole motion through the IK'd joints (bk_swing_clearance.h). */
         bk_swing_clearance sc;
-        const int rc = bk_swing_clearance_fix(rm, m, out, n, BK_PLAN_PATH_GAP_M, BK_R(0.0), &ball,
-                                              &inf.path_shift_m, &sc);
-        if (rc < 0)
+        if (bk_swing_clearance_check_motion(rm, m, out, n, &sc) != 0)
             return BK_PLAN_BAD_INPUT; /* the points did not apply: cannot happen for ours */
         inf.feet_gap_m = sc.gap_m;
-        if (rc != 0)
+        if (sc.gap_m < BK_R(0.0))
             flags |= BK_PLAN_FEET_TOUCH;
-        if (inf.path_shift_m > BK_PLAN_CLAMP_REPORT_M)
-            flags |= BK_PLAN_PATH_MOVED;
-        else
-            inf.path_shift_m = BK_R(0.0);
     }
     if (inf.refusal != BK_PLAN_OK) {
         if (info != NULL)

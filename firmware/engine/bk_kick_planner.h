@@ -67,16 +67,13 @@ enum bk_plan_flags {
                                       ball (info.swing_clamp_m); the ball is still met */
     BK_PLAN_REFUSED = 1 << 3,      /* the ball or direction is outside the region: no points,
                                       *count = 0, info.refusal says why */
-    BK_PLAN_PATH_MOVED = 1 << 4,   /* the whole-motion clearance rule (step 9,
-                                      bk_swing_clearance_fix) moved swing points (never the
-                                      contact) away from the standing foot by more than
-                                      BK_PLAN_CLAMP_REPORT_M (info.path_shift_m) */
-    BK_PLAN_FEET_TOUCH = 1 << 5    /* ...and still could not keep the swing sole off the
-                                      standing sole's outline below the pass-over height
-                                      (info.feet_gap_m < 0: the overlap left, m). The kick is
-                                      planned all the same (the points as far as they were
-                                      moved); measured: the inside kick's follow-through for
-                                      balls at the forward-inner corner at 60-65 deg inward */
+    /* 1 << 4: free */
+    BK_PLAN_FEET_TOUCH = 1 << 5    /* the whole-motion check (step 9, bk_swing_clearance.h):
+                                      somewhere in the motion, through the IK'd joints, the
+                                      swing sole overlaps the standing sole's outline below
+                                      the pass-over height (info.feet_gap_m < 0: by how much,
+                                      m). The kick is planned all the same (docs/engine.md
+                                      "Safety" 3: 92 of 160 direction x corner kicks) */
 };
 
 enum bk_plan_refusal {
@@ -122,10 +119,9 @@ typedef struct {
     bk_real swing_fraction;  /* wind-up length used, of the authored one (kick power), 0..1 */
     bk_real contact_reach_m; /* how far the reach limit moved the contact target (0 = not) */
     bk_real swing_clamp_m;   /* largest move of a wind-up target (0 = not) */
-    bk_real path_shift_m;    /* largest outward move of a swing point by the whole-motion
-                                clearance rule (bk_swing_clearance_fix; 0 = not) */
-    bk_real feet_gap_m;      /* that check's smallest outline gap of the swing and standing
-                                soles below the pass-over height (< 0: overlap), m */
+    bk_real feet_gap_m;      /* step 9: the smallest outline gap of the swing and standing
+                                soles below the pass-over height over the whole motion, IK'd
+                                joints (< 0: overlap), m; 1 when never that low */
 } bk_kick_plan_info;
 
 /* rm: robot model (legs, sole outline, joint limits); m: the motion as it will run (already

@@ -353,3 +353,22 @@ int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dyna
     /* min_gap_m is the room aimed at; touching (an overlap) or digging in is refused. */
     return out->gap_m < BK_R(0.0) || out->floor_m < -BK_SWING_CLEARANCE_FLOOR_TOL_M ? 1 : 0;
 }
+
+int bk_swing_clearance_check_motion(const bk_robot_model *rm, const bk_motion *m,
+                                    const bk_dynamic_point *pts, int n, bk_swing_clearance *out)
+{
+    bk_trajectory tr;
+    bk_vec3 start[BK_NUM_LIMBS];
+    int k;
+    if (out == NULL)
+        return -1;
+    result_reset(out);
+    if (rm == NULL || m == NULL || !bk_motion_valid(m))
+        return -1;
+    for (k = 0; k < BK_NUM_LIMBS; ++k)
+        start[k] = m->phases[m->num_phases - 1].p3[k];
+    if (bk_trajectory_init(&tr, m, start) != 0)
+        return -1;
+    return bk_swing_clearance_check(rm, &tr, pts, n, m->kicking_foot, BK_SWING_CLEARANCE_DT_S,
+                                    BK_R(0.0), out);
+}

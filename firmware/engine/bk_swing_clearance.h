@@ -72,23 +72,30 @@ void bk_swing_clearance_pose(const bk_robot_model *rm, int swing_foot, const bk_
 
 #endif /* BK_SWING_CLEARANCE_H */
 
-/* The planner's rule (bk_kick_planner.c calls it with its points): the motion m (as it will
- * run, mirrored for its kicking foot) from its reference pose (its last phase's end, the stand
- * the engine starts from) with the points pts[0..n) is checked; while the outlines come closer
- * than min_gap_m in a phase, the kicking foot's position point that ends that phase (or, when
- * it has none or may not move, the one it starts from) moves outward, away from the standing
- * foot along the torso's y, by BK_SWING_CLEARANCE_STEP_M, up to BK_SWING_CLEARANCE_MAX_SHIFT_M
- * per point; the phase with the smallest such gap first. The contact point (the last phase
- * whose kicking-foot position is dynamic) never moves: the foot still meets the ball where
- * planned. *moved_m: the largest move of a point (m); *out the check of the final points.
- * Returns 0 when the final points keep the outlines apart (gap >= 0; min_gap_m is the room
- * aimed at) and the swing sole above -BK_SWING_CLEARANCE_FLOOR_TOL_M, 1 when they do not (the
- * points as far as they were moved), -1 for a bad argument. */
+/* The same for the motion m as it will run (mirrored for its kicking foot) from its reference
+ * pose (its last phase's end: the stand the engine starts from), no balancer allowance: what
+ * the planner's step 9 reports (bk_kick_planner.c). Returns 0 or -1 as above. */
+int bk_swing_clearance_check_motion(const bk_robot_model *rm, const bk_motion *m,
+                                    const bk_dynamic_point *pts, int n, bk_swing_clearance *out);
+
+/* A rule that moves the path (NOT called by the planner: in SIL its moved paths made the
+ * turned kick fall, docs/engine.md "Safety" 3). The motion m (as it will run, mirrored for its
+ * kicking foot) from its reference pose with the points pts[0..n) is checked; while the
+ * outlines come closer than min_gap_m in a phase, a kicking-foot position point moves: the one
+ * nearer in time to that phase's worst frame (its end point for the second half, its start
+ * point for the first), else the other; the phase with the smallest such gap first; by the
+ * gap missing (at least BK_SWING_CLEARANCE_STEP_M, at most BK_SWING_CLEARANCE_STEP_MAX_M a
+ * round, BK_SWING_CLEARANCE_MAX_SHIFT_M a point, BK_SWING_CLEARANCE_ROUNDS rounds). Before the
+ * contact it moves away from the standing foot along the ground line from that foot's sole
+ * point; after the contact (and where that would sweep the ball, below) it rises. The contact
+ * point (the last phase whose kicking-foot position is dynamic) never moves. *moved_m: the
+ * largest move of a point (m); *out the check of the final points. Returns 0 when the final
+ * points keep the outlines apart (gap >= 0) and the swing sole above
+ * -BK_SWING_CLEARANCE_FLOOR_TOL_M, 1 when they do not (the points as far as they were moved),
+ * -1 for a bad argument. */
 #define BK_SWING_CLEARANCE_STEP_M BK_R(0.002)
 #define BK_SWING_CLEARANCE_STEP_MAX_M BK_R(0.008)
 #define BK_SWING_CLEARANCE_ROUNDS 16
-/* A move that widens its phase's gap by less than this is taken back (that point is done). */
-#define BK_SWING_CLEARANCE_PROGRESS_M BK_R(0.0005)
 #define BK_SWING_CLEARANCE_MAX_SHIFT_M BK_R(0.032)
 #define BK_SWING_CLEARANCE_FLOOR_TOL_M BK_R(0.001)
 /* ball (may be NULL): the ball centre in the reference frame: a move that brings the swing

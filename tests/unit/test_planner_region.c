@@ -128,7 +128,7 @@ static void check_direction(int foot, int deg, int grid)
         assert_true(ea[1] - ea[0] >= 0.01 && eb[1] - eb[0] >= 0.01);
         /* A ball at the centre is never moved: only the foot-target flags may be set. */
         f = plan_at(m, at(&r, th, 0, 0, m->nominal_ball.z), th, &info);
-        assert_int_equal(f & ~(BK_PLAN_CONTACT_REACH | BK_PLAN_SWING_CLAMPED | BK_PLAN_PATH_MOVED | BK_PLAN_FEET_TOUCH), 0);
+        assert_int_equal(f & ~(BK_PLAN_CONTACT_REACH | BK_PLAN_SWING_CLAMPED | BK_PLAN_FEET_TOUCH), 0);
         assert_true(fabs((double)(info.kick_position.x - r.kick_position.x)) < 1e-6 &&
                     fabs((double)(info.kick_position.y - r.kick_position.y)) < 1e-6);
         /* Corners and edge midpoints in, 1 mm beyond out. */

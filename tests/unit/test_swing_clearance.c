@@ -1,11 +1,12 @@
-/* test_swing_clearance.c - the whole-motion swing-foot check and its path rule
- * (bk_swing_clearance.h, issue 27 item 2), over directions -90..+90 deg, both feet, the
- * region's centre and its four corners (bk_kick_region), with the planner's points:
- * each kick keeps the swing sole's outline off the standing sole's below the pass-over height
- * over every frame (checked again here from the points the planner hands out) or is flagged
- * BK_PLAN_FEET_TOUCH, and never goes below the floor. Against the planner before step 9
- * (21afb1a) the test fails: 92 of the 160 kicks overlap, unflagged, by up to 14.4 mm (make
- * report-feet shows the same overlaps in the engine's commanded joints). */
+/* test_swing_clearance.c - the whole-motion swing-foot check (bk_swing_clearance.h, issue 27
+ * item 2), over directions -90..+90 deg, both feet, the region's centre and its four corners
+ * (bk_kick_region): the planner flags (BK_PLAN_FEET_TOUCH, info.feet_gap_m) exactly the kicks
+ * whose swing sole overlaps the standing sole's outline below the pass-over height over the
+ * whole motion through the IK'd joints (against the planner before step 9, 21afb1a, the test
+ * fails: 92 of the 160 kicks overlap, by up to 14.4 mm, unflagged; make report-feet shows the
+ * same overlaps in the engine's commanded joints); and bk_swing_clearance_fix, the path rule
+ * the planner does not call (docs/engine.md "Safety" 3), clears most of them without moving
+ * the contact or sweeping the ball. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -67,62 +68,107 @@ static void check_points(const bk_motion *m, const bk_dynamic_point *p, int n, b
                                               BK_SWING_CLEARANCE_DT_S, 0.0f, sc), 0);
 }
 
-/* The planner's kicks (bk_kick_plan, step 9 included) over directions -90..+90 deg, both feet,
- * the region's centre and corners, checked again here from their points. Each kick either keeps
- * the outlines apart (gap >= 0) or says it does not (BK_PLAN_FEET_TOUCH with info.feet_gap_m);
- * the swing sole never goes below the floor. Before step 9 (21afb1a) 92 of these 160 kicks overlap
- * by up to 14.4 mm, unflagged; with it the overlaps left are flagged, and at most
- * MAX_TOUCHING of them. */
-#define MAX_TOUCHING 40
-static void test_planned_kicks_clear_the_standing_foot_over_directions_and_corners(void **state)
+/* The ball of corner c (0 centre, 1-4 corners) of direction th's region. */
+static bk_vec3 corner_ball(const bk_motion *m, double th, int c, bk_kick_plan_info *reg)
 {
-    static const double dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
     static const double at[5][2] = {{0, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
-    double worst_clear = 1.0, worst_touch = 0.0, lowest = 1.0;
-    int foot, d, c, kicks = 0, touching = 0, moved = 0;
+    double da, db;
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)th, 0.0f, reg), 0);
+    da = at[c][0] > 0 ? at[c][0] * reg->forward_m : at[c][0] * reg->back_m;
+    db = at[c][1] > 0 ? at[c][1] * reg->left_m : at[c][1] * reg->right_m;
+    return bk_v3(reg->kick_position.x + (bk_real)(da * cos(th) - db * sin(th)),
+                 reg->kick_position.y + (bk_real)(da * sin(th) + db * cos(th)), m->nominal_ball.z);
+}
+
+static const double g_dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
+#define NUM_DIRS ((int)(sizeof g_dirs / sizeof g_dirs[0]))
+
+/* The planner's kicks (bk_kick_plan, step 9 included) over directions -90..+90 deg, both feet,
+ * the region's centre and corners, checked again here from their points: a kick is flagged
+ * BK_PLAN_FEET_TOUCH exactly when its swing sole overlaps the standing sole's outline below
+ * the pass-over height somewhere, with the overlap in info.feet_gap_m; the swing sole never
+ * goes below the floor. Before step 9 (21afb1a) the 92 overlapping kicks were not flagged. */
+static void test_planner_flags_every_kick_that_touches_the_standing_foot(void **state)
+{
+    double worst = 0.0;
+    int foot, d, c, kicks = 0, touching = 0;
     (void)state;
     for (foot = 0; foot < 2; ++foot)
-        for (d = 0; d < (int)(sizeof dirs / sizeof dirs[0]); ++d)
+        for (d = 0; d < NUM_DIRS; ++d)
             for (c = 0; c < 5; ++c) {
-                const double th = (foot == BK_FOOT_RIGHT ? dirs[d] : -dirs[d]) * PI / 180.0;
+                const double th = (foot == BK_FOOT_RIGHT ? g_dirs[d] : -g_dirs[d]) * PI / 180.0;
                 const bk_motion *m = chosen(foot, th);
                 bk_kick_plan_info reg, inf;
                 bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
                 bk_swing_clearance sc;
-                double da, db;
                 int n, f;
-                bk_vec3 ball;
-                assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)th, 0.0f, &reg), 0);
-                da = at[c][0] > 0 ? at[c][0] * reg.forward_m : at[c][0] * reg.back_m;
-                db = at[c][1] > 0 ? at[c][1] * reg.left_m : at[c][1] * reg.right_m;
-                ball = bk_v3(reg.kick_position.x + (bk_real)(da * cos(th) - db * sin(th)),
-                             reg.kick_position.y + (bk_real)(da * sin(th) + db * cos(th)), m->nominal_ball.z);
+                const bk_vec3 ball = corner_ball(m, th, c, &reg);
                 f = bk_kick_plan(&bk_robot_nao_v5, m, ball, (bk_real)th, p, &n, &inf);
                 assert_int_equal(f & (BK_PLAN_REFUSED | BK_PLAN_BAD_INPUT), 0);
                 check_points(m, p, n, &sc);
                 kicks++;
-                moved += (f & BK_PLAN_PATH_MOVED) != 0;
-                /* The info is the check of the points handed out. */
                 assert_true(fabs((double)(sc.gap_m - inf.feet_gap_m)) < 1e-6);
                 assert_true(sc.floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M);
-                lowest = fmin(lowest, (double)sc.floor_m);
-                if (f & BK_PLAN_FEET_TOUCH) {
-                    assert_true(sc.gap_m < 0.0f);
+                assert_int_equal((f & BK_PLAN_FEET_TOUCH) != 0, sc.gap_m < 0.0f);
+                if (sc.gap_m < 0.0f) {
                     touching++;
-                    worst_touch = fmin(worst_touch, (double)sc.gap_m);
-                    printf("  touching: %s foot %+.0f deg (%s), ball (%+.0f, %+.0f): overlap %.1f mm "
-                           "(phase %d, %.1f mm up)\n", foot == BK_FOOT_LEFT ? "left" : "right",
-                           th * 180.0 / PI, m->name, at[c][0], at[c][1], -1000.0 * (double)sc.gap_m,
-                           sc.gap_phase, 1000.0 * (double)sc.gap_height_m);
-                } else {
-                    assert_true(sc.gap_m >= 0.0f);
-                    worst_clear = fmin(worst_clear, (double)sc.gap_m);
+                    worst = fmin(worst, (double)sc.gap_m);
                 }
             }
-    printf("  %d kicks, %d with a moved swing path: %d clear (smallest gap %.1f mm), %d flagged "
-           "touching (overlap up to %.1f mm); lowest swing corner %.1f mm\n", kicks, moved,
-           kicks - touching, 1000.0 * worst_clear, touching, -1000.0 * worst_touch, 1000.0 * lowest);
-    assert_true(touching <= MAX_TOUCHING);
+    printf("  %d kicks, %d flagged touching the standing foot (overlap up to %.1f mm)\n", kicks,
+           touching, -1000.0 * worst);
+}
+
+/* bk_swing_clearance_fix on the same kicks' points: it never moves the contact point or any
+ * point but the kicking foot's positions, never brings the path before the contact nearer to
+ * the ball than the rule allows, and leaves every kick it reports clear (0) with gap >= 0
+ * (checked again here); of the 92 overlapping kicks it clears 52 (40 left, up to 12.9 mm). */
+#define MIN_CLEARED 50
+static void test_fix_moves_the_path_off_the_standing_foot(void **state)
+{
+    double worst_left = 0.0;
+    int foot, d, c, touching = 0, cleared = 0;
+    (void)state;
+    for (foot = 0; foot < 2; ++foot)
+        for (d = 0; d < NUM_DIRS; ++d)
+            for (c = 0; c < 5; ++c) {
+                const double th = (foot == BK_FOOT_RIGHT ? g_dirs[d] : -g_dirs[d]) * PI / 180.0;
+                const bk_motion *m = chosen(foot, th);
+                const int kpos = foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
+                bk_kick_plan_info reg, inf;
+                bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS], q[BK_MAX_DYNAMIC_POINTS];
+                bk_swing_clearance before, after, again;
+                bk_real moved;
+                int n, i, rc, contact = -1, k;
+                const bk_vec3 ball = corner_ball(m, th, c, &reg);
+                (void)bk_kick_plan(&bk_robot_nao_v5, m, ball, (bk_real)th, p, &n, &inf);
+                check_points(m, p, n, &before);
+                if (before.gap_m >= 0.0f)
+                    continue;
+                touching++;
+                memcpy(q, p, sizeof q);
+                rc = bk_swing_clearance_fix(&bk_robot_nao_v5, m, q, n, 0.0f, 0.0f, &ball, &moved, &after);
+                assert_true(rc == 0 || rc == 1);
+                for (k = 0; k < m->num_phases; ++k)
+                    if ((m->phases[k].dynamic_limbs >> kpos) & 1)
+                        contact = k;
+                for (i = 0; i < n; ++i)
+                    if (q[i].limb != kpos || q[i].phase == contact)
+                        assert_memory_equal(&q[i], &p[i], sizeof q[i]);
+                check_points(m, q, n, &again);
+                assert_true(fabs((double)(again.gap_m - after.gap_m)) < 1e-6);
+                if (rc == 0) {
+                    assert_true(again.gap_m >= 0.0f);
+                    assert_true(again.floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M);
+                    cleared++;
+                } else {
+                    worst_left = fmin(worst_left, (double)again.gap_m);
+                }
+            }
+    printf("  %d overlapping kicks: %d cleared by moving the path, %d left (up to %.1f mm)\n",
+           touching, cleared, touching - cleared, -1000.0 * worst_left);
+    assert_true(touching > 0);
+    assert_true(cleared >= MIN_CLEARED);
 }
 
 static void test_bad_input(void **state)
@@ -149,7 +195,8 @@ static void test_bad_input(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_planned_kicks_clear_the_standing_foot_over_directions_and_corners),
+        cmocka_unit_test(test_planner_flags_every_kick_that_touches_the_standing_foot),
+        cmocka_unit_test(test_fix_moves_the_path_off_the_standing_foot),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
