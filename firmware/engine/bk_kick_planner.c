@@ -57,6 +57,7 @@
  * 8. Foot yaw. The kicking sole's yaw target of each yaw phase is rot + s plus the IK's
  *    residual for that phase's pose, so the IK meets it exactly (no yaw-residual flags). */
 #include "bk_kick_planner.h"
+#include "bk_kick_follow.h"
 
 #include <stddef.h>
 
@@ -96,6 +97,10 @@
 /* Gap kept between the kicking and the standing sole outlines, m. */
 #define BK_PLAN_FOOT_CLEARANCE_M BK_R(0.015)
 #define BK_PLAN_SHIFT_STEP_M BK_R(0.005)
+/* A toe kick's contact pose keeps this gap to the standing sole when the ball lies inward of
+ * the region's centre (clear_standing_foot_contact), moving in steps of 1 mm, m. */
+#define BK_PLAN_CONTACT_CLEARANCE_M BK_R(0.003)
+#define BK_PLAN_CONTACT_STEP_M BK_R(0.001)
 #define BK_PLAN_SHIFT_MAX_M BK_R(0.08)
 /* Secant solve of step 2: iterations and the residual accepted as "exact", rad. */
 #define BK_PLAN_YAW_ITERATIONS 12
@@ -376,6 +381,28 @@ static bk_real clear_standing_foot(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_r
     return moved;
 }
 
+/* The contact target of a toe kick for a ball inward of the centre (o, reference frame) stops
+ * BK_PLAN_CONTACT_CLEARANCE_M beside the standing sole: moved back outward, at most by the
+ * ball's inward offset, so the toe's inner half meets the ball instead of the kick being
+ * refused (SIL, kick_long straight: balls 20-40 mm inward, the foot stopped 23 mm inward, see
+ * docs/tuning.md "Region boxes from SIL"; the motion's measured box says how far that works).
+ * Side kicks keep their own rule (their face is the foot's side). Returns the move, m. */
+static bk_real clear_standing_foot_contact(const bk_plan_ctx *c, bk_vec3 *t, bk_real yaw, bk_real s,
+                                           bk_vec3 o)
+{
+    const bk_real inward = bk_max(BK_R(0.0), -bk_mul(c->out_sign, rotz(s, o).y));
+    bk_real moved = BK_R(0.0);
+    if (side_face(c))
+        return moved;
+    while (moved < inward &&
+           touches_standing_foot(c, c->contact, *t, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M)) {
+        const bk_real step = bk_min(BK_PLAN_CONTACT_STEP_M, inward - moved);
+        t->y += bk_mul(c->out_sign, step);
+        moved += step;
+    }
+    return moved;
+}
+
 /* Step 4: outward shift so that no low yaw-phase pose of the turned kicking sole touches the
  * standing sole. */
 static bk_real foot_shift(const bk_plan_ctx *c, bk_real theta, bk_real s)
@@ -632,12 +659,15 @@ static int plan_centre(const bk_plan_ctx *c, bk_real theta, bk_real rot, const b
  * centre) and the real ball (for the wind-ups' ball clearance). Writes out, *n, the clamp
  * amounts in *inf, and the contact target in *contact_t. Returns 0, or -1 when the contact
  * pose's outline touches the standing sole (check_contact only). */
-static int plan_points(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift, bk_real swing,
-                       bk_vec3 o, bk_vec3 ball, int check_contact,
+static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real s, bk_real shift,
+                       bk_real swing, bk_vec3 o, bk_vec3 ball, int check_contact,
                        bk_dynamic_point out[BK_MAX_DYNAMIC_POINTS], int *n_out,
                        bk_kick_plan_info *inf, bk_vec3 *contact_t)
 {
     const bk_motion *m = c->m;
+    /* Toe kicks: the wind-up follows the ball across the kick line, along it by the gains of
+     * bk_kick_follow.h (side kicks sweep across their face: the whole swing moves). */
+    const bk_vec3 ow = side_face(c) ? o : bk_kick_follow_windup(o, theta);
     int k, n = 0;
     inf->contact_reach_m = inf->swing_clamp_m = BK_R(0.0);
     for (k = c->first; k <= c->last; ++k) {
@@ -650,7 +680,7 @@ static int plan_points(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shi
             continue;
         t = turned_target(c, k, rot, s, shift);
         if (dyn)
-            t = bk_v3_add(t, rotz(s, o));
+            t = bk_v3_add(t, rotz(s, k < c->contact ? ow : o));
         if (dyn && k < c->contact && swing < BK_R(1.0)) {
             /* Kick power: the wind-up comes nearer the contact by the swing fraction. */
             const bk_vec3 tc = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, o));
@@ -659,6 +689,8 @@ static int plan_points(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shi
             t.z = z;
         }
         moved = clamp_reach(c, &t, rot + s);
+        if (k == c->contact)
+            moved += clear_standing_foot_contact(c, &t, yaw, s, o);
         if (check_contact && k == c->contact && touches_standing_foot(c, k, t, yaw, s, BK_R(0.0)))
             return -1;
         if (k < c->contact) {
@@ -715,6 +747,7 @@ static int ball_fits(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift
     if (stand_gap(c, p) < BK_R(0.0))
         return 0;
     (void)clamp_reach(c, &t, rot + s);
+    (void)clear_standing_foot_contact(c, &t, yaw, s, o);
     return !touches_standing_foot(c, c->contact, t, yaw, s, BK_R(0.0));
 }
 
@@ -842,7 +875,7 @@ static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swin
     inf->kick_position = r->centre;
     if (refusal != BK_PLAN_OK)
         return refusal;
-    (void)plan_points(c, r->rot, r->s, r->shift, swing, bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0)),
+    (void)plan_points(c, r->theta, r->rot, r->s, r->shift, swing, bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0)),
                       r->centre, 0, scratch, &n, inf, &contact_t);
     refusal = plan_centre(c, r->theta, r->rot, &contact_t, &r->s, &r->shift, &r->centre, &back);
     inf->stand_yaw_rad = r->s;
@@ -964,7 +997,7 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
         inf.refusal = BK_PLAN_REFUSE_TOO_FAR;
     else if (ov > r.ext[2] + BK_PLAN_REGION_EPS_M || ov < -r.ext[3] - BK_PLAN_REGION_EPS_M)
         inf.refusal = BK_PLAN_REFUSE_SIDEWAYS;
-    else if (plan_points(&c, r.rot, r.s, r.shift, r.swing, o, ball, 1, out, &n, &inf, &contact_t) != 0)
+    else if (plan_points(&c, r.theta, r.rot, r.s, r.shift, r.swing, o, ball, 1, out, &n, &inf, &contact_t) != 0)
         /* Inside the box but between its samples the contact pose touches the standing foot
          * (the box's shrink samples every BK_PLAN_REGION_SAMPLE_M; test_planner_region.c
          * probes finer and finds none): said as what it is. */
