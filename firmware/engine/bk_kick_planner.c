@@ -850,6 +850,32 @@ typedef struct {
     bk_real ext[4]; /* back, forward, left, right, m */
 } bk_plan_region_state;
 
+/* The motion's per-direction boxes (bk_motion.h region_box_*) at the turn rot: the extents
+ * interpolated between the two measured boxes around it, into ext (back, forward, left,
+ * right: +v, left of the kick line, is inward for the right foot). Returns 1, or 0 (ext
+ * untouched) for a turn outside the measured ones. */
+static int region_boxes(const bk_plan_ctx *c, bk_real rot, bk_real ext[4])
+{
+    const bk_motion *m = c->m;
+    const bk_real ti = c->kf == BK_FOOT_RIGHT ? rot : -rot; /* + toward the standing foot */
+    const int n = m->region_num_boxes;
+    bk_real e[4], f;
+    int k, i;
+    if (n < 2 || ti < m->region_box_turn_rad[0] - BK_R(1e-4) || ti > m->region_box_turn_rad[n - 1] + BK_R(1e-4))
+        return 0;
+    for (k = 0; k + 2 < n && ti > m->region_box_turn_rad[k + 1]; ++k)
+        ;
+    f = bk_div(ti - m->region_box_turn_rad[k], m->region_box_turn_rad[k + 1] - m->region_box_turn_rad[k]);
+    f = bk_clamp(f, BK_R(0.0), BK_R(1.0));
+    for (i = 0; i < 4; ++i)
+        e[i] = m->region_box_m[k][i] + bk_mul(f, m->region_box_m[k + 1][i] - m->region_box_m[k][i]);
+    ext[0] = e[0];
+    ext[1] = e[1];
+    ext[2] = c->kf == BK_FOOT_RIGHT ? e[2] : e[3];
+    ext[3] = c->kf == BK_FOOT_RIGHT ? e[3] : e[2];
+    return 1;
+}
+
 static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swing,
                        bk_plan_region_state *r, bk_kick_plan_info *inf)
 {
@@ -894,6 +920,8 @@ static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swin
         r->ext[2] = c->kf == BK_FOOT_RIGHT ? c->m->region_inward_m : c->m->region_outward_m;
         r->ext[3] = c->kf == BK_FOOT_RIGHT ? c->m->region_outward_m : c->m->region_inward_m;
     }
+    if (c->m->region_num_boxes > 0)
+        (void)region_boxes(c, r->rot, r->ext);
     if (shrink_box(c, r->theta, r->rot, r->s, r->shift, r->centre, r->ext) != 0)
         return BK_PLAN_REFUSE_DIRECTION; /* no ball can be kicked to theta */
     inf->back_m = r->ext[0];

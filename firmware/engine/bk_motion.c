@@ -118,6 +118,21 @@ int bk_motion_valid(const bk_motion *m)
         if (!bk_is_sane(m->region_max_turn_rad) || m->region_max_turn_rad < BK_R(0.0) ||
             m->region_max_turn_rad > BK_R(1.5708))
             return 0;
+        /* per-direction boxes: none, or 2..5 at ascending turns within +-pi/2, extents as above */
+        if (m->region_num_boxes != 0 &&
+            (m->region_num_boxes < 2 || m->region_num_boxes > BK_MAX_REGION_BOXES))
+            return 0;
+        for (k = 0; k < m->region_num_boxes; ++k) {
+            int e;
+            const bk_real t = m->region_box_turn_rad[k];
+            if (!bk_is_sane(t) || t < BK_R(-1.5708) || t > BK_R(1.5708) ||
+                (k > 0 && !(t > m->region_box_turn_rad[k - 1])))
+                return 0;
+            for (e = 0; e < 4; ++e)
+                if (!bk_is_sane(m->region_box_m[k][e]) || m->region_box_m[k][e] < BK_R(0.0) ||
+                    m->region_box_m[k][e] > BK_MOTION_MAX_REGION_M)
+                    return 0;
+        }
     }
     for (i = 0; i < m->num_phases; ++i) {
         const bk_phase *ph = &m->phases[i];

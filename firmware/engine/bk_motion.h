@@ -24,6 +24,8 @@
 #define BK_MOTION_MAX_POS_M BK_R(1.0)
 #define BK_MOTION_MAX_ANGLE_RAD BK_PI
 
+#define BK_MAX_REGION_BOXES 5
+
 typedef struct {
     char name[BK_NAME_LEN];
     bk_real duration_s;                 /* (0, 10] s */
@@ -45,6 +47,14 @@ typedef struct {
      * back / forward along the kick line and inward / outward across it (m, foot-relative, so
      * mirroring keeps them); 0 everywhere = the planner's default box. */
     bk_real region_max_turn_rad, region_back_m, region_forward_m, region_inward_m, region_outward_m;
+    /* Or boxes measured per direction ("region": {"boxes": [...]}): region_num_boxes (0 = none,
+     * else 2..BK_MAX_REGION_BOXES) boxes at strictly ascending inward turns of the striking face
+     * (rad, + toward the standing foot: mirroring keeps them), each back, forward, inward,
+     * outward (m); between two the planner interpolates the extents linearly, beyond the first
+     * and the last it uses its default box. */
+    int region_num_boxes;
+    bk_real region_box_turn_rad[BK_MAX_REGION_BOXES];
+    bk_real region_box_m[BK_MAX_REGION_BOXES][4];
 } bk_motion;
 /* Upper bound of the region block's extents, m. */
 #define BK_MOTION_MAX_REGION_M BK_R(0.1)

@@ -562,7 +562,53 @@ static int bk_check_derived(bk_load_ctx *c, const bk_motion *m)
     return 0;
 }
 
-/* "region": the kick region measured for this motion (bk_motion.h), every key needed. */
+/* "region": {"boxes": [...]}: boxes measured per direction (bk_motion.h), 2..5, each with
+ * every key, at strictly ascending inward turns. */
+static int bk_parse_region_boxes(bk_load_ctx *c, const cJSON *v, bk_motion *m)
+{
+    static const char *const keys[] = {"inward_turn_deg", "back_m", "forward_m", "inward_m",
+                                       "outward_m", NULL};
+    static const char *const top[] = {"boxes", NULL};
+    const cJSON *arr = cJSON_GetObjectItemCaseSensitive(v, "boxes");
+    int i, k, n;
+    if (bk_check_keys(c, v, "region", top) != 0)
+        return -1;
+    if (!cJSON_IsArray(arr))
+        return bk_fail(c, "region.boxes", "must be an array, not %s", bk_type_name(arr));
+    n = cJSON_GetArraySize(arr);
+    if (n < 2 || n > BK_MAX_REGION_BOXES)
+        return bk_fail(c, "region.boxes", "needs 2 to %d boxes, not %d", BK_MAX_REGION_BOXES, n);
+    for (i = 0; i < n; ++i) {
+        const cJSON *b = cJSON_GetArrayItem(arr, i);
+        char bp[BK_JPATH_LEN];
+        snprintf(bp, sizeof bp, "region.boxes[%d]", i);
+        if (bk_need_object(c, b, bp) != 0 || bk_check_keys(c, b, bp, keys) != 0)
+            return -1;
+        for (k = 0; k < 5; ++k) {
+            char p[BK_JPATH_LEN + 24];
+            const cJSON *e = cJSON_GetObjectItemCaseSensitive(b, keys[k]);
+            double d;
+            snprintf(p, sizeof p, "%s.%s", bp, keys[k]);
+            if (e == NULL)
+                return bk_fail(c, p, "missing (a box needs all of inward_turn_deg, back_m, "
+                               "forward_m, inward_m, outward_m)");
+            if (bk_get_number(c, e, p, k == 0 ? -90.0 : 0.0, k == 0 ? 90.0 : 0.1, k == 0 ? "deg" : "m", &d) != 0)
+                return -1;
+            if (k == 0) {
+                m->region_box_turn_rad[i] = bk_real_from_double(d * 3.14159265358979323846 / 180.0);
+                if (i > 0 && !(m->region_box_turn_rad[i] > m->region_box_turn_rad[i - 1]))
+                    return bk_fail(c, p, "%g deg: the boxes' turns must ascend strictly", d);
+            } else {
+                m->region_box_m[i][k - 1] = bk_real_from_double(d);
+            }
+        }
+    }
+    m->region_num_boxes = n;
+    return 0;
+}
+
+/* "region": the kick region measured for this motion (bk_motion.h), every key needed (or
+ * the per-direction "boxes"). */
 static int bk_parse_region(bk_load_ctx *c, const cJSON *v, bk_motion *m)
 {
     static const char *const keys[] = {"max_turn_deg", "back_m", "forward_m", "inward_m",
@@ -576,7 +622,11 @@ static int bk_parse_region(bk_load_ctx *c, const cJSON *v, bk_motion *m)
     dst[2] = &m->region_forward_m;
     dst[3] = &m->region_inward_m;
     dst[4] = &m->region_outward_m;
-    if (bk_need_object(c, v, jp) != 0 || bk_check_keys(c, v, jp, keys) != 0)
+    if (bk_need_object(c, v, jp) != 0)
+        return -1;
+    if (cJSON_GetObjectItemCaseSensitive(v, "boxes") != NULL)
+        return bk_parse_region_boxes(c, v, m);
+    if (bk_check_keys(c, v, jp, keys) != 0)
         return -1;
     for (i = 0; i < 5; ++i) {
         char p[BK_JPATH_LEN];
@@ -634,6 +684,9 @@ static int bk_parse_root(bk_load_ctx *c, const cJSON *root, bk_motion_file *mf)
         return -1;
     m->region_max_turn_rad = m->region_back_m = m->region_forward_m = BK_R(0.0);
     m->region_inward_m = m->region_outward_m = BK_R(0.0);
+    m->region_num_boxes = 0;
+    memset(m->region_box_turn_rad, 0, sizeof m->region_box_turn_rad);
+    memset(m->region_box_m, 0, sizeof m->region_box_m);
     if (reg != NULL && bk_parse_region(c, reg, m) != 0)
         return -1;
     if (!cJSON_IsArray(phases))

@@ -220,6 +220,32 @@ case("balance_one_leg_gain_unknown.json", mutate(setp(("balance", "one_leg_gains
 case("balance_one_leg_gains_array.json", mutate(setp(("balance", "one_leg_gains"), [1])),
      "balance.one_leg_gains: must be an object, not an array")
 
+# --- region boxes per direction (issue 19)
+BOX = {"inward_turn_deg": 0, "back_m": 0.01, "forward_m": 0.04, "inward_m": 0.05, "outward_m": 0.05}
+BOX15 = dict(BOX, inward_turn_deg=15)
+case("region_boxes_one.json", mutate(setp(("region",), {"boxes": [BOX]})),
+     "region.boxes: needs 2 to 5 boxes, not 1")
+case("region_boxes_six.json", mutate(setp(("region",), {"boxes": [dict(BOX, inward_turn_deg=t) for t in range(6)]})),
+     "region.boxes: needs 2 to 5 boxes, not 6")
+case("region_boxes_number.json", mutate(setp(("region",), {"boxes": 3})),
+     "region.boxes: must be an array, not a number")
+case("region_boxes_and_scalars.json", mutate(setp(("region",), {"boxes": [BOX, BOX15], "back_m": 0.01})),
+     "region.back_m: unknown key")
+case("region_box_missing.json",
+     mutate(setp(("region",), {"boxes": [BOX, {k: v for k, v in BOX15.items() if k != "forward_m"}]})),
+     "region.boxes[1].forward_m: missing (a box needs all of inward_turn_deg, back_m, forward_m, "
+     "inward_m, outward_m)")
+case("region_box_unsorted.json", mutate(setp(("region",), {"boxes": [BOX15, BOX]})),
+     "region.boxes[1].inward_turn_deg: 0 deg: the boxes' turns must ascend strictly")
+case("region_box_big.json", mutate(setp(("region",), {"boxes": [dict(BOX, inward_m=0.2), BOX15]})),
+     "region.boxes[0].inward_m: must be within [0, 0.1] m")
+case("region_box_turn_big.json", mutate(setp(("region",), {"boxes": [BOX, dict(BOX, inward_turn_deg=95)]})),
+     "region.boxes[1].inward_turn_deg: must be within [-90, 90] deg")
+case("region_box_not_object.json", mutate(setp(("region",), {"boxes": [BOX, 1]})),
+     "region.boxes[1]: must be an object, not a number")
+case("region_box_unknown_key.json", mutate(setp(("region",), {"boxes": [BOX, dict(BOX15, side_m=0.01)]})),
+     "region.boxes[1].side_m: unknown key")
+
 # --- derived points and total duration (issue 13)
 LIMBS = ["left_foot_pos", "right_foot_pos", "left_foot_rot", "right_foot_rot", "left_hand_pos",
          "right_hand_pos"]

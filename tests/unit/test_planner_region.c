@@ -128,7 +128,10 @@ static void check_direction(int foot, int deg, int grid)
         assert_true(ea[1] - ea[0] >= 0.01 && eb[1] - eb[0] >= 0.01);
         /* A ball at the centre is never moved: only the foot-target flags may be set. */
         f = plan_at(m, at(&r, th, 0, 0, m->nominal_ball.z), th, &info);
-        assert_int_equal(f & ~(BK_PLAN_CONTACT_REACH | BK_PLAN_SWING_CLAMPED), 0);
+        if (f & ~(BK_PLAN_CONTACT_REACH | BK_PLAN_SWING_CLAMPED))
+            fail_msg("%s foot %+d deg (%s): the region's centre planned with flags 0x%x (%s)",
+                     foot == BK_FOOT_LEFT ? "left" : "right", deg, m->name, (unsigned)f,
+                     bk_kick_plan_refusal_text(info.refusal));
         assert_true(fabs((double)(info.kick_position.x - r.kick_position.x)) < 1e-6 &&
                     fabs((double)(info.kick_position.y - r.kick_position.y)) < 1e-6);
         /* Corners and edge midpoints in, 1 mm beyond out. */
@@ -180,33 +183,58 @@ static void test_region_bad_input(void **state)
     assert_int_equal(info.refusal, BK_PLAN_REFUSE_DIRECTION);
 }
 
-/* kick_long's file carries the box measured in SIL ("region"): within its 15 deg the planner
- * uses it (10 mm back, 40 forward, 20 inward, 30 outward; the left foot mirrored), beyond the
- * default box; a motion without the block keeps the default box. */
+/* kick_long's file carries boxes measured in SIL per direction ("region": {"boxes"}: at
+ * inward turns -30, -15, 0, +15 deg; docs/tuning.md "Region boxes from SIL"): at a measured
+ * turn the planner uses that box (shrunk only where a ball would lie on a foot), between two it
+ * interpolates the extents, beyond the last the default box; the left foot gets the mirror
+ * image (its inward is to the right); a motion without the block keeps the default box. */
+static void expect_box(const bk_motion *m, double deg, double back, double fwd, double left, double right)
+{
+    bk_kick_plan_info r;
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)(deg * DEG), 0.0f, &r), 0);
+    if (!(fabs((double)r.back_m - back) < 2e-4 && fabs((double)r.forward_m - fwd) < 1e-6 &&
+          fabs((double)r.left_m - left) < 1e-6 && fabs((double)r.right_m - right) < 1e-6))
+        fail_msg("%s foot %+g deg: box back %.4f forward %.4f left %.4f right %.4f, want %.4f %.4f %.4f %.4f",
+                 m->kicking_foot == BK_FOOT_LEFT ? "left" : "right", deg, (double)r.back_m,
+                 (double)r.forward_m, (double)r.left_m, (double)r.right_m, back, fwd, left, right);
+}
+
 static void test_motion_file_region(void **state)
 {
     const bk_motion *lr = &g_m[BK_FOOT_RIGHT][1], *ll = &g_m[BK_FOOT_LEFT][1];
     const bk_motion *fr = &g_m[BK_FOOT_RIGHT][0];
     bk_kick_plan_info r;
     (void)state;
-    assert_true(fabs((double)lr->region_forward_m - 0.040) < 1e-6);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, 0.0f, 0.0f, &r), 0);
-    assert_true(fabs((double)r.back_m - 0.010) < 1e-6 && fabs((double)r.forward_m - 0.040) < 1e-6);
-    assert_true(fabs((double)r.left_m - 0.020) < 1e-6 && fabs((double)r.right_m - 0.030) < 1e-6);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, ll, 0.0f, 0.0f, &r), 0);
-    assert_true(fabs((double)r.left_m - 0.030) < 1e-6 && fabs((double)r.right_m - 0.020) < 1e-6);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, (bk_real)(-20 * DEG), 0.0f, &r), 0);
+    assert_int_equal(lr->region_num_boxes, 4);
+    assert_int_equal(ll->region_num_boxes, 4); /* mirroring keeps the foot-relative boxes */
+    /* Straight: 10 mm back, 40 forward, 50 either side (left = inward for the right foot). */
+    expect_box(lr, 0, 0.010, 0.040, 0.050, 0.050);
+    expect_box(ll, 0, 0.010, 0.040, 0.050, 0.050);
+    /* +15 deg right foot (inward): 30 mm outward; the left foot's mirror image is -15. */
+    expect_box(lr, 15, 0.010, 0.040, 0.050, 0.030);
+    expect_box(ll, -15, 0.010, 0.040, 0.030, 0.050);
+    /* -15 deg right foot (outward): 15 mm inward, 40 outward; its back edge 9 mm (the shrink:
+     * 1 mm nearer, the box's corner would touch the stand pose's toe). */
+    expect_box(lr, -15, 0.009, 0.040, 0.015, 0.040);
+    expect_box(ll, 15, 0.009, 0.040, 0.040, 0.015);
+    /* Halfway between 0 and -15: the extents interpolated (inward 32.5, outward 45 mm). */
+    expect_box(lr, -7.5, 0.009, 0.040, 0.0325, 0.045);
+    /* Beyond the last measured box (+15 .. +16.5 deg inward): the default box. */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, (bk_real)(16 * DEG), 0.0f, &r), 0);
     assert_true(fabs((double)r.forward_m - (double)BK_PLAN_REGION_FORWARD_M) < 1e-6);
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, fr, 0.0f, 0.0f, &r), 0);
     assert_true(fabs((double)r.forward_m - (double)BK_PLAN_REGION_FORWARD_M) < 1e-6);
     assert_true(fabs((double)r.back_m - (double)BK_PLAN_REGION_BACK_M) < 1e-6);
-    /* A 35 mm-forward ball is kick_long's, not kick_forward's. */
+    /* A 35 mm-forward ball is kick_long's, not kick_forward's; 45 mm inward too. */
     {
         bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
         bk_kick_plan_info info;
         int n;
         assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, 0.0f, 0.0f, &r), 0);
         assert_false(bk_kick_plan(&bk_robot_nao_v5, lr, bk_v3(r.kick_position.x + 0.035f, r.kick_position.y,
+                                                             lr->nominal_ball.z), 0.0f, p, &n, &info) &
+                     BK_PLAN_REFUSED);
+        assert_false(bk_kick_plan(&bk_robot_nao_v5, lr, bk_v3(r.kick_position.x, r.kick_position.y + 0.045f,
                                                              lr->nominal_ball.z), 0.0f, p, &n, &info) &
                      BK_PLAN_REFUSED);
         assert_int_equal(bk_kick_plan(&bk_robot_nao_v5, fr, bk_v3(r.kick_position.x + 0.035f, r.kick_position.y,
@@ -222,6 +250,25 @@ static void test_motion_file_region(void **state)
         bad = *lr;
         bad.region_max_turn_rad = NAN;
         assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_num_boxes = 1;
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_num_boxes = BK_MAX_REGION_BOXES + 1;
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_box_turn_rad[2] = bad.region_box_turn_rad[1]; /* not ascending */
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_box_m[1][3] = 0.11f;
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_box_m[0][0] = -0.001f;
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_box_turn_rad[0] = NAN;
+        assert_false(bk_motion_valid(&bad));
+        assert_true(bk_motion_valid(lr));
     }
 }
 
