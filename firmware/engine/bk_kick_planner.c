@@ -58,6 +58,7 @@
  *    residual for that phase's pose, so the IK meets it exactly (no yaw-residual flags). */
 #include "bk_kick_planner.h"
 #include "bk_kick_follow.h"
+#include "bk_bezier.h"
 
 #include <stddef.h>
 
@@ -101,6 +102,9 @@
  * the region's centre (clear_standing_foot_contact), moving in steps of 1 mm, m. */
 #define BK_PLAN_CONTACT_CLEARANCE_M BK_R(0.003)
 #define BK_PLAN_CONTACT_STEP_M BK_R(0.001)
+/* ... and its path from the wind-up (BK_PLAN_CONTACT_PATH_STEPS - 1 samples between) this gap. */
+#define BK_PLAN_CONTACT_PATH_CLEARANCE_M BK_R(0.005)
+#define BK_PLAN_CONTACT_PATH_STEPS 8
 #define BK_PLAN_SHIFT_MAX_M BK_R(0.08)
 /* Secant solve of step 2: iterations and the residual accepted as "exact", rad. */
 #define BK_PLAN_YAW_ITERATIONS 12
@@ -387,15 +391,50 @@ static bk_real clear_standing_foot(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_r
  * refused (SIL, kick_long straight: balls 20-40 mm inward, the foot stopped 23 mm inward, see
  * docs/tuning.md "Region boxes from SIL"; the motion's measured box says how far that works).
  * Side kicks keep their own rule (their face is the foot's side). Returns the move, m. */
+/* The kick phase's curve as the trajectory will run it (bk_trajectory: a dynamic point moves
+ * P3 to the target, translates P2 with it and turns it by the point's direction; P1 follows
+ * from the wind-up phase's P2 by equation 6), sampled BK_PLAN_CONTACT_PATH_STEPS - 1 times
+ * between its ends; the yaw between the end yaws linearly. 1 when a sample comes within
+ * BK_PLAN_CONTACT_PATH_CLEARANCE_M of the standing sole. */
+static int contact_path_touches(const bk_plan_ctx *c, const bk_vec3 *tw, bk_real yw, bk_vec3 t,
+                                bk_real yaw, bk_real dir, bk_real s)
+{
+    const bk_phase *pw = &c->m->phases[c->contact - 1], *pc = &c->m->phases[c->contact];
+    bk_vec3 p[4];
+    int i;
+    if (tw == NULL || c->contact < 1)
+        return 0;
+    p[0] = *tw;
+    p[1] = bk_bezier_eq6_p1(bk_v3_add(*tw, rotz(dir, bk_v3_sub(pw->p2[c->kpos], pw->p3[c->kpos]))), *tw,
+                            pw->duration_s, pc->duration_s);
+    p[2] = bk_v3_add(t, rotz(dir, bk_v3_sub(pc->p2[c->kpos], pc->p3[c->kpos])));
+    p[3] = t;
+    for (i = 1; i < BK_PLAN_CONTACT_PATH_STEPS; ++i) {
+        const bk_real f = bk_div(bk_from_int(i), bk_from_int(BK_PLAN_CONTACT_PATH_STEPS));
+        if (touches_standing_foot(c, c->contact, bk_bezier_eq1_value(p, f), yw + bk_mul(f, yaw - yw), s,
+                                  BK_PLAN_CONTACT_PATH_CLEARANCE_M))
+            return 1;
+    }
+    return 0;
+}
+
+/* tw / yw: the wind-up the kick phase starts from (its target and yaw, the same frame), or
+ * NULL: then the contact pose alone (the box's samples, ball_fits: the path rule only ever
+ * moves the contact further from the standing foot). The kick phase's path, sampled on the
+ * straight line from the wind-up to the contact, keeps BK_PLAN_CONTACT_PATH_CLEARANCE_M: in
+ * SIL (kick_long at -15 deg, balls 30-50 mm inward) the turned foot's heel passed within 1.4-1.6
+ * mm of the standing sole half-way through the kick, the swing leg lagged its commands (blocked)
+ * and the robot fell without touching the ball; at 6.1 mm it kicked (4.5 m, 0.6 deg off). */
 static bk_real clear_standing_foot_contact(const bk_plan_ctx *c, bk_vec3 *t, bk_real yaw, bk_real s,
-                                           bk_vec3 o)
+                                           bk_vec3 o, const bk_vec3 *tw, bk_real yw, bk_real dir)
 {
     const bk_real inward = bk_max(BK_R(0.0), -bk_mul(c->out_sign, rotz(s, o).y));
     bk_real moved = BK_R(0.0);
     if (side_face(c))
         return moved;
     while (moved < inward &&
-           touches_standing_foot(c, c->contact, *t, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M)) {
+           (touches_standing_foot(c, c->contact, *t, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M) ||
+            contact_path_touches(c, tw, yw, *t, yaw, dir, s))) {
         const bk_real step = bk_min(BK_PLAN_CONTACT_STEP_M, inward - moved);
         t->y += bk_mul(c->out_sign, step);
         moved += step;
@@ -668,7 +707,9 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
     /* Toe kicks: the wind-up follows the ball across the kick line, along it by the gains of
      * bk_kick_follow.h (side kicks sweep across their face: the whole swing moves). */
     const bk_vec3 ow = side_face(c) ? o : bk_kick_follow_windup(o, theta);
-    int k, n = 0;
+    int k, n = 0, have_w = 0;
+    bk_vec3 tw = {BK_R(0.0), BK_R(0.0), BK_R(0.0)}; /* the planned wind-up before the contact */
+    bk_real yw = BK_R(0.0);
     inf->contact_reach_m = inf->swing_clamp_m = BK_R(0.0);
     for (k = c->first; k <= c->last; ++k) {
         const bk_phase *ph = &m->phases[k];
@@ -690,7 +731,7 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
         }
         moved = clamp_reach(c, &t, rot + s);
         if (k == c->contact)
-            moved += clear_standing_foot_contact(c, &t, yaw, s, o);
+            moved += clear_standing_foot_contact(c, &t, yaw, s, o, have_w ? &tw : NULL, yw, rot + s);
         if (check_contact && k == c->contact && touches_standing_foot(c, k, t, yaw, s, BK_R(0.0)))
             return -1;
         if (k < c->contact) {
@@ -706,6 +747,11 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
         } else if (k == c->contact) {
             inf->contact_reach_m = moved;
             *contact_t = t;
+        }
+        if (k == c->contact - 1) {
+            tw = t; /* the kick phase starts here */
+            yw = yaw;
+            have_w = 1;
         }
         out[n].phase = k;
         out[n].limb = c->kpos;
@@ -747,7 +793,7 @@ static int ball_fits(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift
     if (stand_gap(c, p) < BK_R(0.0))
         return 0;
     (void)clamp_reach(c, &t, rot + s);
-    (void)clear_standing_foot_contact(c, &t, yaw, s, o);
+    (void)clear_standing_foot_contact(c, &t, yaw, s, o, NULL, BK_R(0.0), BK_R(0.0));
     return !touches_standing_foot(c, c->contact, t, yaw, s, BK_R(0.0));
 }
 
@@ -812,7 +858,7 @@ static int shrink_box(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real 
 {
     int iter;
     for (iter = 0; iter < BK_PLAN_REGION_MAX_SHRINKS; ++iter) {
-        int e, best = -1, most = 0;
+        int e, best = -1, most = 0, best_in = -1, most_in = 0;
         /* side edges first on a tie: the obstacles (the standing foot) lie beside the kick */
         static const int order[4] = {2, 3, 0, 1};
         for (e = 0; e < 4; ++e) {
@@ -821,7 +867,16 @@ static int shrink_box(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real 
                 most = f;
                 best = order[e];
             }
+            /* an edge that can move in without passing the centre (the centre stays in its
+             * box: a turned kick's back corner against the stand pose's toe pulls in that
+             * side, not the back beyond the centre) */
+            if (f > most_in && ext[order[e]] >= BK_PLAN_REGION_SHRINK_M) {
+                most_in = f;
+                best_in = order[e];
+            }
         }
+        if (best_in >= 0)
+            best = best_in;
         if (best < 0) {
             bk_real a, b;
             if (!inside_failure(c, theta, rot, s, shift, centre, ext, &a, &b))

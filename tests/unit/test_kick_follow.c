@@ -6,7 +6,9 @@
  * gain (a shorter swing from the same run-up when the gain is below 1), a ball across moves the
  * whole swing sideways, and a ball inward beyond the standing foot's clearance is still
  * accepted with the contact pose stopped BK_PLAN_CONTACT_CLEARANCE_M (3 mm) beside the
- * standing sole (the toe's inner half meets it). */
+ * standing sole (the toe's inner half meets it); turned 15 deg outward with the ball 40 mm
+ * inward, the whole kick phase as the trajectory runs it keeps 5 mm from the standing sole
+ * (SIL: at 1.4 mm the swing leg was blocked and the robot fell). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -20,6 +22,7 @@
 #include "bk_kick_planner.h"
 #include "bk_limb.h"
 #include "bk_motion_loader.h"
+#include "bk_trajectory.h"
 
 #define PI 3.14159265358979323846
 #define TOL 1e-5
@@ -155,6 +158,101 @@ static void test_planner_inward_contact_clear(void **state)
     assert_true(c.y - c0.y > 0.0);           /* but moved toward it */
 }
 
+/* Corners of a sole outline (front, back, left, right extents from its sole point), yawed. */
+static void sole_corners(double x, double y, double yaw, double fr, double bk, double l, double r,
+                         double cx[4], double cy[4])
+{
+    const double a[4] = {fr, fr, -bk, -bk}, b[4] = {l, -r, -r, l};
+    int i;
+    for (i = 0; i < 4; ++i) {
+        cx[i] = x + a[i] * cos(yaw) - b[i] * sin(yaw);
+        cy[i] = y + a[i] * sin(yaw) + b[i] * cos(yaw);
+    }
+}
+
+static double seg_dist(double px, double py, double ax, double ay, double bx, double by)
+{
+    const double dx = bx - ax, dy = by - ay;
+    double t = ((px - ax) * dx + (py - ay) * dy) / (dx * dx + dy * dy);
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    return hypot(px - ax - t * dx, py - ay - t * dy);
+}
+
+static int inside(double px, double py, const double cx[4], const double cy[4])
+{
+    int i, pos = 0, neg = 0;
+    for (i = 0; i < 4; ++i) {
+        const int j = (i + 1) % 4;
+        const double cr = (cx[j] - cx[i]) * (py - cy[i]) - (cy[j] - cy[i]) * (px - cx[i]);
+        pos += cr > 0;
+        neg += cr < 0;
+    }
+    return pos == 0 || neg == 0;
+}
+
+/* Gap between two convex outlines (0 when they overlap), m. */
+static double outline_gap(const double ax[4], const double ay[4], const double bx[4], const double by[4])
+{
+    double d = 1.0;
+    int i, j;
+    for (i = 0; i < 4; ++i) {
+        if (inside(ax[i], ay[i], bx, by) || inside(bx[i], by[i], ax, ay))
+            return 0.0;
+        for (j = 0; j < 4; ++j) {
+            d = fmin(d, seg_dist(ax[i], ay[i], bx[j], by[j], bx[(j + 1) % 4], by[(j + 1) % 4]));
+            d = fmin(d, seg_dist(bx[i], by[i], ax[j], ay[j], ax[(j + 1) % 4], ay[(j + 1) % 4]));
+        }
+    }
+    return d;
+}
+
+static void test_planner_kick_path_clear(void **state)
+{
+    const bk_robot_model *rm = &bk_robot_nao_v5;
+    const double th = -15.0 * PI / 180.0;
+    bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
+    bk_kick_plan_info reg, info;
+    bk_trajectory tr;
+    bk_vec3 start[BK_NUM_LIMBS], pos[BK_NUM_LIMBS];
+    double gap = 1.0, worst_t = 0.0;
+    int n = 0, i, l, flags;
+    (void)state;
+    assert_int_equal(bk_kick_region(rm, &g_long, (bk_real)th, 0.0f, &reg), 0);
+    if (!(reg.left_m >= 0.04f))
+        fail_msg("kick_long's -15 deg box reaches %.3f m inward, the test needs 0.04", reg.left_m);
+    flags = bk_kick_plan(rm, &g_long,
+                         bk_v3(reg.kick_position.x - 0.04f * (bk_real)sin(th),
+                               reg.kick_position.y + 0.04f * (bk_real)cos(th), g_long.nominal_ball.z),
+                         (bk_real)th, p, &n, &info);
+    assert_false(flags & (BK_PLAN_REFUSED | BK_PLAN_BAD_INPUT));
+    for (l = 0; l < BK_NUM_LIMBS; ++l)
+        start[l] = g_long.phases[g_long.num_phases - 1].p3[l];
+    assert_int_equal(bk_trajectory_init(&tr, &g_long, start), 0);
+    for (i = 0; i < n; ++i)
+        assert_int_equal(bk_trajectory_apply_dynamic_point(&tr, &p[i]), 0);
+    for (i = 0; i <= 150; ++i) {
+        const double t = g_long.phases[3].duration_s * i / 150.0;
+        double kx[4], ky[4], sx[4], sy[4], g;
+        assert_int_equal(bk_trajectory_sample_phase(&tr, 3, (bk_real)t, pos, NULL), 0);
+        if (pos[BK_LIMB_RIGHT_FOOT_POS].z - pos[BK_LIMB_LEFT_FOOT_POS].z >= 0.04f)
+            continue; /* high enough to pass over the standing foot */
+        sole_corners(pos[BK_LIMB_RIGHT_FOOT_POS].x, pos[BK_LIMB_RIGHT_FOOT_POS].y,
+                     pos[BK_LIMB_RIGHT_FOOT_ROT].z, rm->sole_front, rm->sole_back, rm->sole_inner,
+                     rm->sole_outer, kx, ky);
+        sole_corners(pos[BK_LIMB_LEFT_FOOT_POS].x, pos[BK_LIMB_LEFT_FOOT_POS].y,
+                     pos[BK_LIMB_LEFT_FOOT_ROT].z, rm->sole_front, rm->sole_back, rm->sole_outer,
+                     rm->sole_inner, sx, sy);
+        g = outline_gap(kx, ky, sx, sy);
+        if (g < gap) {
+            gap = g;
+            worst_t = t;
+        }
+    }
+    /* 5 mm, less 1 mm for the planner's 8 samples of the phase against these 150 */
+    if (!(gap >= 0.004))
+        fail_msg("the kick phase passes %.4f m from the standing sole at %.3f s, want >= 0.004", gap, worst_t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -163,6 +261,7 @@ int main(void)
         cmocka_unit_test(test_planner_follows_along),
         cmocka_unit_test(test_planner_follows_across),
         cmocka_unit_test(test_planner_inward_contact_clear),
+        cmocka_unit_test(test_planner_kick_path_clear),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

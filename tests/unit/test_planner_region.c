@@ -184,7 +184,7 @@ static void test_region_bad_input(void **state)
 }
 
 /* kick_long's file carries boxes measured in SIL per direction ("region": {"boxes"}: at
- * inward turns -30, -15, 0, +15 deg; docs/tuning.md "Region boxes from SIL"): at a measured
+ * inward turns -30, -22, -15, 0, +15 deg; docs/tuning.md "Region boxes from SIL"): at a measured
  * turn the planner uses that box (shrunk only where a ball would lie on a foot), between two it
  * interpolates the extents, beyond the last the default box; the left foot gets the mirror
  * image (its inward is to the right); a motion without the block keeps the default box. */
@@ -205,21 +205,20 @@ static void test_motion_file_region(void **state)
     const bk_motion *fr = &g_m[BK_FOOT_RIGHT][0];
     bk_kick_plan_info r;
     (void)state;
-    assert_int_equal(lr->region_num_boxes, 4);
-    assert_int_equal(ll->region_num_boxes, 4); /* mirroring keeps the foot-relative boxes */
+    assert_int_equal(lr->region_num_boxes, 5);
+    assert_int_equal(ll->region_num_boxes, 5); /* mirroring keeps the foot-relative boxes */
     /* Straight: 10 mm back, 50 forward, 50 either side (left = inward for the right foot). */
     expect_box(lr, 0, 0.010, 0.050, 0.050, 0.050);
     expect_box(ll, 0, 0.010, 0.050, 0.050, 0.050);
     /* +15 deg right foot (inward): 30 mm outward; the left foot's mirror image is -15. */
     expect_box(lr, 15, 0.010, 0.050, 0.050, 0.030);
     expect_box(ll, -15, 0.010, 0.050, 0.030, 0.050);
-    /* -15 deg right foot (outward): 15 mm inward, 40 outward; its back edge 9 mm (the shrink:
+    /* -15 deg right foot (outward): 50 mm inward, 40 outward; its back edge 9 mm (the shrink:
      * 1 mm nearer, the box's corner would touch the stand pose's toe). */
-    expect_box(lr, -15, 0.009, 0.040, 0.015, 0.040);
-    expect_box(ll, 15, 0.009, 0.040, 0.040, 0.015);
-    /* Halfway between 0 and -15: the extents interpolated (forward 45, inward 32.5, outward
-     * 45 mm). */
-    expect_box(lr, -7.5, 0.009, 0.045, 0.0325, 0.045);
+    expect_box(lr, -15, 0.009, 0.040, 0.050, 0.040);
+    expect_box(ll, 15, 0.009, 0.040, 0.040, 0.050);
+    /* Halfway between 0 and -15: the extents interpolated (forward 45, outward 45 mm). */
+    expect_box(lr, -7.5, 0.009, 0.045, 0.050, 0.045);
     /* Beyond the last measured box (+15 .. +16.5 deg inward): the default box. */
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, (bk_real)(16 * DEG), 0.0f, &r), 0);
     assert_true(fabs((double)r.forward_m - (double)BK_PLAN_REGION_FORWARD_M) < 1e-6);
