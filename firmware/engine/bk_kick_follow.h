@@ -8,7 +8,9 @@
  * clamped at the leg's reach, and a wind-up shifted forward with the ball made the swing short
  * and the ball slow: SIL, kick_long straight, balls 50-60 mm beyond the centre rolled 2.2-4.1 m
  * with the old whole-swing shift), a nearer ball a shorter one that starts from the same
- * run-up (docs/tuning.md "Region boxes from SIL"). The gains (0 = the wind-up keeps its
+ * run-up (docs/tuning.md "The straight band with point-following"). Used for toe kicks of
+ * motions with boxes measured per direction, within their turns (kick_long: bk_kick_planner.c
+ * follows_ball); elsewhere the whole swing moves with the ball. The gains (0 = the wind-up keeps its
  * place along the line, 1 = it moves with the ball, the old rule) are fit in SIL; overridable
  * at build time for the probe (tools/exp_region.py --probe). */
 #ifndef BK_KICK_FOLLOW_H

@@ -315,6 +315,27 @@ static int side_face(const bk_plan_ctx *c)
     return a > BK_R(0.7854) && a < BK_R(2.3562); /* between 45 and 135 deg */
 }
 
+/* The inward turn (+ toward the standing foot) of the striking face for the turn rot. */
+static bk_real inward_turn(const bk_plan_ctx *c, bk_real rot)
+{
+    return c->kf == BK_FOOT_RIGHT ? rot : -rot;
+}
+
+/* 1 when the motion carries boxes measured per direction and rot lies within their turns:
+ * the toe kick's points then follow the ball along the line by bk_kick_follow.h's gains and
+ * its contact keeps clear of the standing foot for a ball further inward
+ * (clear_standing_foot_contact) - both measured with those boxes (kick_long); elsewhere the
+ * whole swing moves with the ball as before (kick_forward turned beyond 30 deg: with the
+ * contact rule one of 8 balls perceived 2 cm off fell at -90 deg). */
+static int follows_ball(const bk_plan_ctx *c, bk_real rot)
+{
+    const bk_motion *m = c->m;
+    const bk_real ti = inward_turn(c, rot);
+    const int n = m->region_num_boxes;
+    return !side_face(c) && n >= 2 && ti >= m->region_box_turn_rad[0] - BK_R(1e-4) &&
+           ti <= m->region_box_turn_rad[n - 1] + BK_R(1e-4);
+}
+
 /* Step 2: s with d(s) = 0 at the contact pose for the turn theta (= rot): the contact target
  * of the nominal ball, or *fixed when given (the second pass, with the target as planned).
  * Returns 0 or -1. */
@@ -706,7 +727,8 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
     const bk_motion *m = c->m;
     /* Toe kicks: the wind-up follows the ball across the kick line, along it by the gains of
      * bk_kick_follow.h (side kicks sweep across their face: the whole swing moves). */
-    const bk_vec3 ow = side_face(c) ? o : bk_kick_follow_windup(o, theta);
+    const int follow = follows_ball(c, rot);
+    const bk_vec3 ow = follow ? bk_kick_follow_windup(o, theta) : o;
     int k, n = 0, have_w = 0;
     bk_vec3 tw = {BK_R(0.0), BK_R(0.0), BK_R(0.0)}; /* the planned wind-up before the contact */
     bk_real yw = BK_R(0.0);
@@ -730,7 +752,7 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
             t.z = z;
         }
         moved = clamp_reach(c, &t, rot + s);
-        if (k == c->contact)
+        if (k == c->contact && follow)
             moved += clear_standing_foot_contact(c, &t, yaw, s, o, have_w ? &tw : NULL, yw, rot + s);
         if (check_contact && k == c->contact && touches_standing_foot(c, k, t, yaw, s, BK_R(0.0)))
             return -1;
@@ -793,7 +815,8 @@ static int ball_fits(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift
     if (stand_gap(c, p) < BK_R(0.0))
         return 0;
     (void)clamp_reach(c, &t, rot + s);
-    (void)clear_standing_foot_contact(c, &t, yaw, s, o, NULL, BK_R(0.0), BK_R(0.0));
+    if (follows_ball(c, rot))
+        (void)clear_standing_foot_contact(c, &t, yaw, s, o, NULL, BK_R(0.0), BK_R(0.0));
     return !touches_standing_foot(c, c->contact, t, yaw, s, BK_R(0.0));
 }
 
@@ -912,7 +935,7 @@ typedef struct {
 static int region_boxes(const bk_plan_ctx *c, bk_real rot, bk_real ext[4])
 {
     const bk_motion *m = c->m;
-    const bk_real ti = c->kf == BK_FOOT_RIGHT ? rot : -rot; /* + toward the standing foot */
+    const bk_real ti = inward_turn(c, rot);
     const int n = m->region_num_boxes;
     bk_real e[4], f;
     int k, i;

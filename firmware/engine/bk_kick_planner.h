@@ -48,8 +48,9 @@
 #define BK_PLAN_REGION_SIDE_M BK_R(0.02)
 #endif
 /* A motion file may carry its own box, measured in SIL ("region": bk_motion.h, used within
- * its max_turn_deg of the unturned kick): kick_long's (docs/tuning.md "Region boxes from
- * SIL"). */
+ * its max_turn_deg of the unturned kick), or boxes measured per direction (interpolated
+ * between the measured turns): kick_long's (docs/tuning.md "The straight band with
+ * point-following"). */
 /* A clamp smaller than this (round-off, a grazing reach limit) changes nothing worth a flag. */
 #define BK_PLAN_CLAMP_REPORT_M BK_R(0.001)
 
