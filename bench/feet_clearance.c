@@ -1,19 +1,20 @@
 /* feet_clearance.c (make report-feet) - the swing foot against the standing foot and the
- * floor, every frame of the whole motion (issue 27, item 2; a report, not yet a test: the
- * kicks do not meet the bounds, see below): the kick runs in the engine with servos that lag
+ * floor, every frame of the whole motion (issue 27, item 2; a report: the kicks do not meet all
+ * bounds yet, docs/engine.md "Safety" 3): the kick runs in the engine with servos that lag
  * (bk_test_servo), balancers on and off, for directions over -90..+90 deg (the motion the
  * planner picks) and the ball at the region's centre and its four corners (bk_kick_region);
  * each frame the sole outlines come from the robot model through the COMMANDED joints (bk_fk,
- * balancer corrections and every rule after them included). Asserted:
+ * balancer corrections and every rule after them included). Printed for each run beyond a
+ * bound, with the planner-side whole-motion check of the same kick (bk_swing_clearance_check
+ * from the same start pose: no balancers, no servo lag, no safety stage) beside it:
  *  - while the swing sole's lowest corner is less than BK_TEST_PASS_OVER_M above the
  *    standing sole's plane, the two outlines do not overlap (separating-axis depth <= 0);
  *  - the swing sole's lowest corner never lies more than BK_TEST_FLOOR_TOL_M below that plane
  *    in one-leg phases.
- * Each run beyond a bound is printed, then the worst overlap and floor depth. On this tree (and
- * on 0c945ff alike) the turned and inside kicks overlap the standing foot's outline by up to
- * 9.6-14 mm with the balancers off and 25 mm with them on while the swing sole is 20-35 mm up
- * (lift and retraction phases), and with the balancers on the swing sole reaches 5 mm below
- * the standing sole's plane (docs/engine.md "Swing foot"). Exit status 0 either way. */
+ * Then the worst overlap and floor depth. Main before the planner's step 9: 94 of the 160
+ * kicks overlap with the balancers off (up to 14.4 mm), 100 with them on (25.1 mm); with it
+ * 36 (12.9 mm) and 100 (19.2 mm); the floor depth is 11.4 mm on both (safety stage after the
+ * floor rule). Exit status 0 either way. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -26,6 +27,7 @@
 
 #include "bk_engine.h"
 #include "bk_motion_loader.h"
+#include "bk_swing_clearance.h"
 #include "bk_test_engine.h"
 
 #define PI 3.14159265358979323846
@@ -103,6 +105,7 @@ static double overlap_depth(double a[4][3], double b[4][3])
 typedef struct {
     double overlap, overlap_height, floor_depth;
     int overlap_phase, floor_phase;
+    bk_swing_clearance pred; /* the planner-side check (bk_swing_clearance) of the same run */
 } feet_result;
 
 static void run(int foot, double th, double da, double db, int balance, feet_result *res)
@@ -144,6 +147,22 @@ static void run(int foot, double th, double da, double db, int balance, feet_res
         fail_msg("%s foot %+.1f deg ball (%.1f, %.1f) mm from the centre (box b%.1f f%.1f l%.1f r%.1f): refused: %s",
                  foot == BK_FOOT_LEFT ? "left" : "right", th * 180.0 / PI, 1000 * da, 1000 * db, 1000.0 * reg.back_m, 1000.0 * reg.forward_m, 1000.0 * reg.left_m, 1000.0 * reg.right_m,
                  bk_kick_plan_refusal_text(bk_engine_plan_info(&e)->refusal));
+    {
+        /* The whole-motion check of the same kick from the same start pose: what the
+         * planner's rule sees (no balancers, no servo lag). */
+        bk_vec3 start[BK_NUM_LIMBS];
+        bk_fk_result f0;
+        bk_trajectory tr;
+        assert_int_equal(bk_fk(&bk_robot_nao_v5, cmd.position, &f0), 0);
+        bk_stand_pose(start);
+        start[BK_LIMB_LEFT_FOOT_POS] = f0.sole[BK_FOOT_LEFT].pos;
+        start[BK_LIMB_RIGHT_FOOT_POS] = f0.sole[BK_FOOT_RIGHT].pos;
+        start[BK_LIMB_LEFT_FOOT_ROT] = bk_m3_to_rpy(&f0.sole[BK_FOOT_LEFT].rot);
+        start[BK_LIMB_RIGHT_FOOT_ROT] = bk_m3_to_rpy(&f0.sole[BK_FOOT_RIGHT].rot);
+        assert_int_equal(bk_trajectory_init(&tr, &e.motion, start), 0);
+        assert_int_equal(bk_swing_clearance_check(&bk_robot_nao_v5, &tr, e.points, e.num_points, foot,
+                                                  BK_FRAME_DT_S, 0.0f, &res->pred), 0);
+    }
     for (i = 0; i < 2000; ++i) {
         bk_fk_result fk;
         double cs[4][3], cw[4][3], low = 1e9, d;
@@ -184,6 +203,7 @@ static void report_swing_foot_clearance(void **state)
     static const double dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
     static const double at[5][2] = {{0, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
     double worst_overlap = -1, worst_floor = -1;
+    double worst_check = -1;
     int foot, d, c, bal, bad = 0;
     (void)state;
     for (foot = 0; foot < 2; ++foot)
@@ -196,18 +216,22 @@ static void report_swing_foot_clearance(void **state)
                     if (res.overlap > 0.0 || res.floor_depth > BK_TEST_FLOOR_TOL_M) {
                         if (bad++ < 400)
                             printf("  %s foot %+.0f deg, ball (%+.0f, %+.0f), balance %s: overlap %.1f mm "
-                                   "%.1f mm up (phase %d), floor depth %.1f mm (phase %d)\n",
+                                   "%.1f mm up (phase %d), floor depth %.1f mm (phase %d); check: overlap %.1f mm (phase %d), floor depth %.1f mm (phase %d)\n",
                                    foot == BK_FOOT_LEFT ? "left" : "right", th * 180.0 / PI, at[c][0],
                                    at[c][1], bal ? "on" : "off", 1000 * res.overlap,
                                    1000 * res.overlap_height, res.overlap_phase, 1000 * res.floor_depth,
-                                   res.floor_phase);
+                                   res.floor_phase, -1000 * (double)res.pred.gap_m, res.pred.gap_phase,
+                                   -1000 * (double)res.pred.floor_m, res.pred.floor_phase);
                     }
                     worst_overlap = fmax(worst_overlap, res.overlap);
                     worst_floor = fmax(worst_floor, res.floor_depth);
+                    worst_check = fmax(worst_check, -(double)res.pred.gap_m);
                 }
     printf("  worst: overlap %.1f mm (negative: the closest gap), swing sole %.1f mm below the "
-           "standing sole's plane; %d of %d runs beyond the bounds\n", 1000 * worst_overlap,
-           1000 * worst_floor, bad, 2 * 16 * 5 * 2);
+           "standing sole's plane; %d of %d runs beyond the bounds\n",
+           1000 * worst_overlap, 1000 * worst_floor, bad, 2 * 16 * 5 * 2);
+    printf("  the planner's whole-motion check (bk_swing_clearance) of the same kicks: worst overlap "
+           "%.1f mm\n", 1000 * worst_check);
     (void)bad;
 }
 
