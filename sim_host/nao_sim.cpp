@@ -85,6 +85,14 @@ const char kUsage[] =
     "  --swing-substeps N       sub-steps while a leg joint moves fast (default 2; 1 = none)\n"
     "  --fast-joint W           leg joint speed (rad/s) above which sub-steps are used\n"
     "                           (default 1; 0 = only for contacts)\n"
+    "  --backlash K             joint play: K x B-Human's figures (hip and knee pitch 1.4 deg,\n"
+    "                           ankle pitch 1.0 deg; 'bhuman' = 1, 'off' = 0, the default)\n"
+    "  --mass-model v5|v33      link masses, COMs, inertias: the V5 URDF's (default) or the\n"
+    "                           V3.3 robot's (the paper's); geometry and motors stay V5\n"
+    "  --servo-kp-scale K       every servo's kp times K (default 1; range studied 0.5-2)\n"
+    "  --servo-kd-scale K       every servo's kd times K (default 1; range studied 0.5-2)\n"
+    "  --sole-friction MU       sole-floor sliding friction (default 1.0; (0, 3])\n"
+    "  --bob-restitution E      pendulum bob restitution (default 0.5; [0.05, 0.99])\n"
     "  --gyro-delay S           gyro transport delay (default 0.02)\n"
     "  --gyro-lag S             gyro first-order lag (default 0.01)\n"
     "  --no-noise               all sensor and perception noise and gyro bias off\n"
@@ -333,6 +341,33 @@ int main(int argc, char **argv)
                 return fail(std::string("--gear-efficiency wants (0, 1], got '") + v + "'");
             for (ServoParams &sp : params.servo)
                 sp.gear_efficiency = d;
+        } else if (a == "--backlash") {
+            if (std::strcmp(v, "off") == 0)
+                d = 0;
+            else if (std::strcmp(v, "bhuman") == 0)
+                d = 1;
+            else if (!parse_double(v, &d) || d < 0 || d > 10)
+                return fail(std::string("--backlash wants off, bhuman or a scale of B-Human's joint play in [0, 10], got '") + v + "'");
+            for (int j = 0; j < kNumJoints; ++j)
+                params.servo[j].backlash_rad = bhuman_joint_play_rad(j, d);
+        } else if (a == "--mass-model") {
+            if (std::strcmp(v, "v5") != 0 && std::strcmp(v, "v33") != 0)
+                return fail(std::string("--mass-model wants v5 or v33, got '") + v + "'");
+            params.mass_model = v;
+        } else if (a == "--servo-kp-scale" || a == "--servo-kd-scale") {
+            if (!parse_double(v, &d) || d < (a == "--servo-kp-scale" ? 0.05 : 0.0) || d > 10)
+                return fail(a + (a == "--servo-kp-scale" ? " wants a factor in [0.05, 10], got '"
+                                                          : " wants a factor in [0, 10], got '") + v + "'");
+            for (ServoParams &sp : params.servo)
+                (a == "--servo-kp-scale" ? sp.kp_nm_rad : sp.kd_nm_s_rad) *= d;
+        } else if (a == "--sole-friction") {
+            if (!parse_double(v, &d) || d <= 0 || d > 3)
+                return fail(std::string("--sole-friction wants a coefficient in (0, 3], got '") + v + "'");
+            params.sole_friction = d;
+        } else if (a == "--bob-restitution") {
+            if (!parse_double(v, &d) || d < 0.05 || d > 0.99)
+                return fail(std::string("--bob-restitution wants [0.05, 0.99], got '") + v + "'");
+            params.bob_restitution = d;
         } else if (a == "--timestep") {
             if (!parse_double(v, &d) || d < 1e-5 || d > 0.02)
                 return fail(std::string("--timestep wants seconds in [1e-5, 0.02] dividing 0.02, got '") + v + "'");

@@ -2,6 +2,7 @@
 #include "servo.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace naosim {
 
@@ -30,7 +31,16 @@ double servo_torque(const ServoParams &p, const ServoState &s, double q, double 
     // Stiffness scales the current limit on the Nao; here it scales gains and limit alike, so
     // 0 is limp and 1 is the full servo.
     const double k = std::clamp(stiffness, 0.0, 1.0);
-    const double tau = k * (p.kp_nm_rad * (s.ref - q) + p.kd_nm_s_rad * (s.ref_vel - qd));
+    double err = s.ref - q;
+    if (p.backlash_rad > 0) {
+        // Joint play: within half the play either side of the gear's position the teeth do not
+        // touch and the motor moves nothing; beyond it the servo acts on the error past the band.
+        const double half = 0.5 * p.backlash_rad;
+        if (std::fabs(err) <= half)
+            return 0.0;
+        err -= std::copysign(half, err);
+    }
+    const double tau = k * (p.kp_nm_rad * err + p.kd_nm_s_rad * (s.ref_vel - qd));
     double lo, hi;
     servo_torque_limits(p, qd, k, &lo, &hi);
     return std::clamp(tau, lo, hi);

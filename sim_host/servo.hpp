@@ -18,7 +18,9 @@ void servo_reference_step(const ServoParams &p, double u, double dt, ServoState 
 // e tau_stall (-1 - qd / w0) <= tau <= e tau_stall (1 - qd / w0).
 void servo_torque_limits(const ServoParams &p, double qd, double stiffness, double *lo, double *hi);
 // Torque for the measured angle q and velocity qd at stiffness 0..1 (clamped), Nm: the PD,
-// limited by servo_torque_limits.
+// limited by servo_torque_limits. With backlash_rad > 0 the PD acts on the error beyond half
+// the play either side and gives 0 inside it (a dead band in the position loop: the joint is
+// free there, docs/sim.md "Backlash").
 double servo_torque(const ServoParams &p, const ServoState &s, double q, double qd,
                     double stiffness);
 

@@ -1,6 +1,8 @@
 // sim_params.cpp - default servo parameters per motor class (docs/sim.md "Servo model").
 #include "sim_params.hpp"
 
+#include <cmath>
+
 namespace naosim {
 
 const std::array<const char *, kNumJoints> kJointNames = {
@@ -34,6 +36,18 @@ ServoParams default_servo(int j)
     default:  // HeadYaw, ShoulderPitch, ElbowYaw
         return {0.019, 0.64, 8.0, 45.0, 0.6, 2.27, e, 8.26797};     // RE-max 17, 150.27:1
     }
+}
+
+double bhuman_joint_play_rad(int j, double scale)
+{
+    double deg = 0;
+    switch (j) {
+    case kLHipPitch: case kRHipPitch: deg = kJointPlayHipPitchDeg; break;
+    case kLKneePitch: case kRKneePitch: deg = kJointPlayKneePitchDeg; break;
+    case kLAnklePitch: case kRAnklePitch: deg = kJointPlayAnklePitchDeg; break;
+    default: break;
+    }
+    return scale * deg * M_PI / 180.0;
 }
 
 SimParams::SimParams()

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 namespace naosim {
 
@@ -36,6 +37,9 @@ struct ServoParams {
     double tau_max_nm;        // stall torque at the joint: motor stall x gear (no efficiency)
     double gear_efficiency;   // 0..1, multiplies every torque the motor gives at the joint
     double no_load_rad_s;     // joint speed of the unloaded motor: motor no-load / gear
+    // Joint play (backlash), total width of the free band, rad: inside it the gear is not
+    // engaged and the servo gives no torque (docs/sim.md "Backlash"). 0 = none (default).
+    double backlash_rad = 0;
 };
 
 // Gear efficiency of the Nao's multi-stage gear trains (docs/sim.md "Parameters").
@@ -43,6 +47,12 @@ constexpr double kGearEfficiency = 0.65;
 
 // Default servo of a joint (by motor class; docs/sim.md table).
 ServoParams default_servo(int joint);
+
+// B-Human's joint play figures (code release, Config/Robots/Default/jointPlayProvider.cfg):
+// hip and knee pitch 1.4 deg, ankle pitch 1.0 deg; every other joint 0. `scale` multiplies
+// them (nao_sim --backlash). docs/sim.md "Backlash".
+constexpr double kJointPlayHipPitchDeg = 1.4, kJointPlayKneePitchDeg = 1.4, kJointPlayAnklePitchDeg = 1.0;
+double bhuman_joint_play_rad(int joint, double scale);
 
 struct SensorParams {
     double encoder_bits = 12;            // magnetic encoders: 4096 steps per turn
@@ -81,6 +91,11 @@ struct SimParams {
     // Fall criteria for the outcome (docs/sim.md).
     double fall_tilt_deg = 45.0;
     double fall_height_m = 0.20;    // torso origin below this: down (standing ~0.32 m)
+    // Model options applied at load (docs/sim.md "Model options"); a negative value keeps the
+    // scene's own (the default simulation, bit-identical).
+    std::string mass_model = "v5";  // "v5" (the URDF of the scene) | "v33" (the paper's robot)
+    double sole_friction = -1;      // sliding friction of both sole-floor pairs (scene: 1.0)
+    double bob_restitution = -1;    // bob-robot contacts' restitution (scene: 0.5, 5 ms contact)
     SimParams();
 };
 

@@ -5,6 +5,9 @@
 #include <chrono>
 #include <cmath>
 
+#include "contact_options.hpp"
+#include "mass_model.hpp"
+
 namespace naosim {
 
 namespace {
@@ -60,6 +63,18 @@ std::unique_ptr<SimWorld> SimWorld::load(const std::string &scene_xml, const Sim
     if (!d) {
         mj_deleteModel(m);
         *err = "mj_makeData failed";
+        return nullptr;
+    }
+    // Model options (docs/sim.md "Model options"): only what was asked for is touched, so the
+    // default simulation is the scene's exactly.
+    bool ok = apply_mass_model(m, d, p.mass_model, err);
+    if (ok && p.sole_friction >= 0)
+        ok = set_sole_friction(m, p.sole_friction, err);
+    if (ok && p.bob_restitution >= 0)
+        ok = set_bob_restitution(m, p.bob_restitution, err);
+    if (!ok) {
+        mj_deleteData(d);
+        mj_deleteModel(m);
         return nullptr;
     }
     std::unique_ptr<SimWorld> w(new SimWorld(m, d, p));
