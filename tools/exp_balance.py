@@ -20,9 +20,15 @@
           the one-leg stage, and without (nao_sim --pendulum-in-kick)
 
   sensitivity  the toppling masses from 90 and 180 deg (stage and without) with one unsourced
-          sim parameter (gear efficiency, gyro delay, gyro lag) at either end of its range
+          sim parameter (gear efficiency, gyro delay and lag, servo kp and kd, sole friction, bob
+          restitution) at either end of its range, and with the sourced alternatives that are
+          not the default (B-Human's backlash, the V3.3 masses)
 
-    tools/exp_balance.py [--only sides|mass|faults|kickpush|sensitivity] [--trials N]
+  paper   the paper's experiment (section 5.2): the pendulum from behind, the paper's PIDs only
+          (capture step off) against no balancing, on the V3.3 robot (and the V5 for
+          reference), both bob restitutions: falls, frames to the fall, settling time
+
+    tools/exp_balance.py [--only sides|mass|faults|kickpush|sensitivity|paper] [--trials N]
                          [--mass-foot right|left]
                          [--out DIR] [--work DIR] [--rewrite]
 
@@ -265,12 +271,22 @@ def run_mass(seeds, work, kw, foot="right"):
             "directions": out, "ceiling_model": ceil["model"]}
 
 
-# Unsourced sim parameters with a nao_sim option, over their plausible ranges (docs/sim.md):
-# gear efficiency 0.59-0.81 (the sourced range around the default 0.65), gyro transport delay
-# 0-40 ms (default 20) and lag 0-30 ms (default 10).
+# Unsourced sim parameters with a nao_sim option, over their plausible ranges (docs/sim.md
+# "Model options" gives each range's reason): gear efficiency 0.59-0.81 (the sourced range
+# around the default 0.65), gyro transport delay 0-40 ms (default 20) and lag 0-30 ms (default
+# 10), servo kp and kd 0.5-2 x (default 1: stall at 0.05 rad of error, about critical
+# damping), sole friction 0.5-1.2 (default 1.0), bob restitution 0.2-0.95 (default 0.5); and
+# two sourced alternatives that are not the default: B-Human's joint play (1 x; 2 x if their
+# figure is the play either side rather than its width) and the V3.3 robot's masses.
 SENSITIVITY = [("gear efficiency", "--gear-efficiency", ["0.59", "0.81"]),
                ("gyro delay (s)", "--gyro-delay", ["0", "0.04"]),
-               ("gyro lag (s)", "--gyro-lag", ["0", "0.03"])]
+               ("gyro lag (s)", "--gyro-lag", ["0", "0.03"]),
+               ("servo kp (x default)", "--servo-kp-scale", ["0.5", "2"]),
+               ("servo kd (x default)", "--servo-kd-scale", ["0.5", "2"]),
+               ("sole friction", "--sole-friction", ["0.5", "1.2"]),
+               ("bob restitution", "--bob-restitution", ["0.2", "0.95"]),
+               ("backlash (x B-Human's)", "--backlash", ["1", "2"]),
+               ("mass model", "--mass-model", ["v33"])]
 SENSITIVITY_DIRS = [90, 180]
 
 
@@ -288,6 +304,55 @@ def run_sensitivity(work, kw, foot="right"):
                 row["directions"][str(d)] = {"on": on.get("topple_kg"), "off": off.get("topple_kg")}
             rows.append(row)
     return {"rows": rows, "directions": SENSITIVITY_DIRS}
+
+
+# The paper's experiment (section 5.2): the 0.5 kg pendulum from behind, the robot on one leg,
+# ten trials with balancing and ten without; the paper's robot (V3.3) fell in 10 of 10 without
+# (after about 75 frames) and stood in 10 of 10 with it, compensated after 125 frames (2.5 s).
+# Here: the paper's balancing alone (balance.one_leg "pid", capture step off), the V3.3 masses,
+# the bob's restitution at the default and at the elastic end of its range; the V5 robot beside
+# it for reference.
+PAPER_RESTITUTIONS = ["0.5", "0.95"]
+PAPER_ROBOTS = [("v33", "V3.3 (the paper's)"), ("v5", "V5 (nao_sim's default)")]
+
+
+def run_paper(n, work, kw, foot="right"):
+    """The paper's pendulum from behind, PIDs only vs no balancing, per mass model and bob
+    restitution: falls, frames from the hit to the fall, settling time, max tilt."""
+    kw_pid = _kw_for(kw, work, ARM_PID_NO_STEP)
+    cells = []
+    for model, _label in PAPER_ROBOTS:
+        for e in PAPER_RESTITUTIONS:
+            cell = {"mass_model": model, "bob_restitution": float(e)}
+            for arm, bal, k in (("pid", True, kw_pid), ("off", False, kw)):
+                specs = []
+                for j in range(n):
+                    sp = pend_spec("paper_%s_e%s_%s_%02d" % (model, e, arm, j), 0, foot, bal, 7400 + j)
+                    sp["sim_args"] += ["--mass-model", model, "--bob-restitution", e]
+                    specs.append(sp)
+                rs = sil_run.run_batch(specs, os.path.join(work, "paper"), **k)
+                ok = [r for r in rs if r["error"] is None]
+                fall_frames, settle, tilt = [], [], []
+                for r in ok:
+                    o = r["outcome"] or {}
+                    tilt.append(o.get("max_torso_tilt_deg"))
+                    if o.get("fell") and o.get("fall_time_s") is not None and o.get("impact_time_s") is not None:
+                        fall_frames.append((o["fall_time_s"] - o["impact_time_s"]) / 0.02)
+                    elif not o.get("fell"):
+                        tr = _read(r)
+                        if tr is not None:
+                            settle.append(settle_time_s(tr, o))
+                got = [v for v in settle if v is not None]
+                cell[arm] = {"trials": len(ok), "errors": len(rs) - len(ok),
+                             "falls": sum(1 for r in ok if (r["outcome"] or {}).get("fell")),
+                             "given_up": sum(1 for r in ok if (r["outcome"] or {}).get("request_state") == "aborted"),
+                             "fall_frames": float(np.mean(fall_frames)) if fall_frames else None,
+                             "settle_s": float(np.mean(got)) if got else None,
+                             "settle_max_s": float(np.max(got)) if got else None,
+                             "unsettled": len(settle) - len(got),
+                             "max_tilt_deg": float(np.mean([v for v in tilt if v is not None])) if tilt else None}
+            cells.append(cell)
+    return {"trials": n, "foot_lifted": foot, "mass_kg": 0.5, "from_deg": 0, "cells": cells}
 
 
 KICK_PUSH_MOTION = "kick_long"
@@ -469,12 +534,14 @@ def write(res, out_dir):
         hdr = " | ".join("from %d: stage / without (kg)" % d for d in se["directions"])
         lines += ["## Sensitivity to the unsourced sim parameters (one seed, right foot lifted)", "",
                   "The smallest toppling bob mass from the weakest sides with one parameter at "
-                  "either end of its plausible range (docs/sim.md), the rest at the defaults; "
-                  "the first row is the default (the toppling table above). Servo kp / kd, sole "
-                  "friction and bob restitution have no nao_sim option yet: not measured.", "",
+                  "either end of its plausible range (docs/sim.md \"Model options\" gives each "
+                  "range and its reason), the rest at the defaults; the first row is the default "
+                  "(the toppling table above). Backlash and the V3.3 masses are sourced "
+                  "alternatives, not the default (docs/sim.md). \"> 5\": no fall up to the "
+                  "bisection's 5 kg.", "",
                   "| parameter | value | " + hdr + " |", "|---|---|" + "---|" * len(se["directions"])]
         def kg(v):
-            return "-" if v is None else "%.2f" % v
+            return "> 5" if v is None else "%.2f" % v
         lines.append("| (defaults) | | " + " | ".join(
             "%s / %s" % (kg((ms0.get(str(d), {}).get("on") or {}).get("topple_kg")),
                          kg((ms0.get(str(d), {}).get("off") or {}).get("topple_kg")))
@@ -484,6 +551,9 @@ def write(res, out_dir):
                 "%s / %s" % (kg(r["directions"][str(d)]["on"]), kg(r["directions"][str(d)]["off"]))
                 for d in se["directions"])))
         lines += [""]
+    pc = res.get("paper")
+    if pc:
+        lines += paper_section(pc)
     lines += ["## Before the one-leg stage (docs/balance.md at main 0c945ff, the same runs)", "",
               "PIDs plus the capture step on every one-leg hit: the 0.5 kg rig from 8 sides with the "
               "right foot lifted fell at 90, 135 and 225 deg and the capture step acted in 48 of 48 "
@@ -527,6 +597,40 @@ def write(res, out_dir):
     if ms:
         plot_mass(ms, os.path.join(out_dir, "balance_mass.png"))
     return "\n".join(lines)
+
+
+def paper_section(pc):
+    """The paper comparison table (run_paper)."""
+    labels = dict(PAPER_ROBOTS)
+    lines = ["## The paper comparison: the pendulum from behind, the paper's balancing (%d trials per cell)" %
+             pc["trials"], "",
+             "The paper's experiment (section 5.2): %.1f kg bob on a 45 cm rope from an 80 cm rack, "
+             "released at 90 deg, hitting the robot from behind at 35 cm while it stands on the "
+             "left leg (the %s foot lifted, stand_left). Balancing as in the paper: the PIDs alone "
+             "(balance.one_leg \"pid\", capture step off); the robot's masses the V3.3's "
+             "(nao_sim --mass-model v33; the firmware's robot model stays the V5's: it does not "
+             "know which robot it is on); the bob's restitution at the default and at the elastic "
+             "end of its range (nao_sim --bob-restitution). \"frames to fall\": from the hit, "
+             "20 ms frames; settling as above, over the trials that stayed up. The paper's robot: "
+             "without balancing 10/10 falls after about 75 frames, with balancing 10/10 standing, "
+             "compensated after 125 frames (2.5 s)." % (pc["mass_kg"], pc["foot_lifted"]), "",
+             "| robot | bob restitution | falls PIDs / without | frames to fall PIDs / without | "
+             "settle PIDs / without (s: mean, max; never settled) | max tilt PIDs / without (deg) | given up (PIDs) |",
+             "|---|---|---|---|---|---|---|"]
+
+    def f(v, fmt="%.2f"):
+        return "-" if v is None else fmt % v
+    for c in pc["cells"]:
+        a, b = c["pid"], c["off"]
+        lines.append("| %s | %.2f | %d/%d / %d/%d | %s / %s | %s, %s; %d / %s, %s; %d | %s / %s | %d/%d |" % (
+            labels.get(c["mass_model"], c["mass_model"]), c["bob_restitution"],
+            a["falls"], a["trials"], b["falls"], b["trials"],
+            f(a["fall_frames"], "%.0f"), f(b["fall_frames"], "%.0f"),
+            f(a["settle_s"]), f(a["settle_max_s"]), a["unsettled"],
+            f(b["settle_s"]), f(b["settle_max_s"]), b["unsettled"],
+            f(a["max_tilt_deg"], "%.1f"), f(b["max_tilt_deg"], "%.1f"), a["given_up"], a["trials"]))
+    lines += [""]
+    return lines
 
 
 def ceiling_section():
@@ -626,7 +730,7 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mas
     if only and os.path.exists(path):
         with open(path) as f:
             res = json.load(f)
-    sel = [only] if only else ["sides", "mass", "faults", "kickpush", "sensitivity"]
+    sel = [only] if only else ["sides", "mass", "faults", "kickpush", "sensitivity", "paper"]
     if "sides" in sel:
         res["sides"] = run_sides(trials or 3, work, kw)
     if "mass" in sel:
@@ -637,6 +741,8 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mas
         res["kickpush"] = run_kickpush(trials or 1, work, kw)
     if "sensitivity" in sel:
         res["sensitivity"] = run_sensitivity(work, kw)
+    if "paper" in sel:
+        res["paper"] = run_paper(trials or 10, work, kw)
     return write(res, out_dir)
 
 
@@ -644,7 +750,7 @@ def main(argv=None):
     import bk_version
     ap = bk_version.parser(description=__doc__.split("\n\n")[0],
                            exit_codes='0 done, 2 usage or a trial could not run')
-    ap.add_argument("--only", choices=["sides", "mass", "faults", "kickpush", "sensitivity"])
+    ap.add_argument("--only", choices=["sides", "mass", "faults", "kickpush", "sensitivity", "paper"])
     ap.add_argument("--rewrite", action="store_true",
                     help="only write balance.md and the plot again from --out's balance.json (no SIL)")
     ap.add_argument("--trials", type=int)
