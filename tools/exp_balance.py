@@ -290,19 +290,62 @@ SENSITIVITY = [("gear efficiency", "--gear-efficiency", ["0.59", "0.81"]),
 SENSITIVITY_DIRS = [90, 180]
 
 
+def _bisect_many(tasks, work, kw, seed=7100):
+    """_bisect (one seed) for many (direction, foot, balance, extra args) tasks at once: every
+    step's probes of all tasks go into one batch, so JOBS trials run side by side. The same
+    probes, seeds and outcomes as _bisect task by task (lockstep trials are deterministic)."""
+    st = [{"lo": MASS_LO_KG, "hi": MASS_HI_KG, "phase": "hi", "left": MASS_STEPS, "res": None}
+          for _ in tasks]
+    while True:
+        probes = []
+        for i, (t, s) in enumerate(zip(tasks, st)):
+            if s["res"] is not None:
+                continue
+            m = {"hi": s["hi"], "lo": s["lo"]}.get(s["phase"], math.sqrt(s["lo"] * s["hi"]))
+            sp = pend_spec("sens_%03d_%s_%03d_%s_%.3f" % (i, s["phase"], t[0], "on" if t[2] else "off", m),
+                           t[0], t[1], t[2], seed, m)
+            sp["sim_args"] += list(t[3])
+            probes.append((i, m, sp))
+        if not probes:
+            return [s["res"] for s in st]
+        rs = sil_run.run_batch([p[2] for p in probes], os.path.join(work, "sensitivity"), **kw)
+        for (i, m, _sp), r in zip(probes, rs):
+            s = st[i]
+            fell = bool((r["outcome"] or {}).get("fell"))
+            if s["phase"] == "hi":
+                if not fell:
+                    s["res"] = {"topple_kg": None, "above_kg": s["hi"]}
+                else:
+                    s["phase"] = "lo"
+            elif s["phase"] == "lo":
+                if fell:
+                    s["res"] = {"topple_kg": s["lo"], "above_kg": None}
+                else:
+                    s["phase"] = "mid"
+            else:
+                if fell:
+                    s["hi"] = m
+                else:
+                    s["lo"] = m
+                s["left"] -= 1
+                if s["left"] == 0:
+                    s["res"] = {"topple_kg": s["hi"], "holds_kg": s["lo"]}
+
+
 def run_sensitivity(work, kw, foot="right"):
     """Toppling masses (one seed) from the weakest sides, one-leg stage and without, with one
-    unsourced parameter at either end of its range."""
+    unsourced parameter at either end of its range (all bisections of an arm side by side)."""
     kw_cp = _kw_for(kw, work, ARM_CP_NO_STEP)
+    cases = [(name, flag, v) for name, flag, values in SENSITIVITY for v in values]
+    res = {}
+    for arm, bal, k in (("on", True, kw_cp), ("off", False, kw)):
+        tasks = [(d, foot, bal, (flag, v)) for _n, flag, v in cases for d in SENSITIVITY_DIRS]
+        for (d, _f, _b, (flag, v)), r in zip(tasks, _bisect_many(tasks, work, k)):
+            res[(flag, v, d, arm)] = r.get("topple_kg")
     rows = []
-    for name, flag, values in SENSITIVITY:
-        for v in values:
-            row = {"parameter": name, "flag": flag, "value": v, "directions": {}}
-            for d in SENSITIVITY_DIRS:
-                on = _bisect(d, foot, True, 1, work, kw_cp, "sens", (flag, v))
-                off = _bisect(d, foot, False, 1, work, kw, "sens", (flag, v))
-                row["directions"][str(d)] = {"on": on.get("topple_kg"), "off": off.get("topple_kg")}
-            rows.append(row)
+    for name, flag, v in cases:
+        rows.append({"parameter": name, "flag": flag, "value": v, "directions": {
+            str(d): {"on": res[(flag, v, d, "on")], "off": res[(flag, v, d, "off")]} for d in SENSITIVITY_DIRS}})
     return {"rows": rows, "directions": SENSITIVITY_DIRS}
 
 
@@ -310,25 +353,27 @@ def run_sensitivity(work, kw, foot="right"):
 # ten trials with balancing and ten without; the paper's robot (V3.3) fell in 10 of 10 without
 # (after about 75 frames) and stood in 10 of 10 with it, compensated after 125 frames (2.5 s).
 # Here: the paper's balancing alone (balance.one_leg "pid", capture step off), the V3.3 masses,
-# the bob's restitution at the default and at the elastic end of its range; the V5 robot beside
-# it for reference.
+# the bob's restitution at the default and at the elastic end of its range; the V3.3 robot with
+# B-Human's joint play too (every sourced physics option on), and the V5 robot for reference.
 PAPER_RESTITUTIONS = ["0.5", "0.95"]
-PAPER_ROBOTS = [("v33", "V3.3 (the paper's)"), ("v5", "V5 (nao_sim's default)")]
+PAPER_ROBOTS = [("v33", "V3.3 (the paper's)", ["--mass-model", "v33"]),
+                ("v33_play", "V3.3 with B-Human's joint play", ["--mass-model", "v33", "--backlash", "1"]),
+                ("v5", "V5 (nao_sim's default)", ["--mass-model", "v5"])]
 
 
 def run_paper(n, work, kw, foot="right"):
-    """The paper's pendulum from behind, PIDs only vs no balancing, per mass model and bob
-    restitution: falls, frames from the hit to the fall, settling time, max tilt."""
+    """The paper's pendulum from behind, PIDs only vs no balancing, per robot (mass model, joint
+    play) and bob restitution: falls, frames from the hit to the fall, settling time, max tilt."""
     kw_pid = _kw_for(kw, work, ARM_PID_NO_STEP)
     cells = []
-    for model, _label in PAPER_ROBOTS:
+    for model, _label, robot_args in PAPER_ROBOTS:
         for e in PAPER_RESTITUTIONS:
             cell = {"mass_model": model, "bob_restitution": float(e)}
             for arm, bal, k in (("pid", True, kw_pid), ("off", False, kw)):
                 specs = []
                 for j in range(n):
                     sp = pend_spec("paper_%s_e%s_%s_%02d" % (model, e, arm, j), 0, foot, bal, 7400 + j)
-                    sp["sim_args"] += ["--mass-model", model, "--bob-restitution", e]
+                    sp["sim_args"] += list(robot_args) + ["--bob-restitution", e]
                     specs.append(sp)
                 rs = sil_run.run_batch(specs, os.path.join(work, "paper"), **k)
                 ok = [r for r in rs if r["error"] is None]
@@ -601,7 +646,7 @@ def write(res, out_dir):
 
 def paper_section(pc):
     """The paper comparison table (run_paper)."""
-    labels = dict(PAPER_ROBOTS)
+    labels = {k: lab for k, lab, _a in PAPER_ROBOTS}
     lines = ["## The paper comparison: the pendulum from behind, the paper's balancing (%d trials per cell)" %
              pc["trials"], "",
              "The paper's experiment (section 5.2): %.1f kg bob on a 45 cm rope from an 80 cm rack, "
@@ -609,7 +654,8 @@ def paper_section(pc):
              "left leg (the %s foot lifted, stand_left). Balancing as in the paper: the PIDs alone "
              "(balance.one_leg \"pid\", capture step off); the robot's masses the V3.3's "
              "(nao_sim --mass-model v33; the firmware's robot model stays the V5's: it does not "
-             "know which robot it is on); the bob's restitution at the default and at the elastic "
+             "know which robot it is on), also with B-Human's joint play (--backlash 1), and the "
+             "V5 robot for reference; the bob's restitution at the default and at the elastic "
              "end of its range (nao_sim --bob-restitution). \"frames to fall\": from the hit, "
              "20 ms frames; settling as above, over the trials that stayed up. The paper's robot: "
              "without balancing 10/10 falls after about 75 frames, with balancing 10/10 standing, "
