@@ -583,7 +583,10 @@ def write(res, out_dir):
                   "range and its reason), the rest at the defaults; the first row is the default "
                   "(the toppling table above). Backlash and the V3.3 masses are sourced "
                   "alternatives, not the default (docs/sim.md). \"> 5\": no fall up to the "
-                  "bisection's 5 kg.", "",
+                  "bisection's 5 kg. The bisection (%d steps from %.2f-%.1f kg) resolves %.0f %%: "
+                  "masses that close are the same." % (
+                      MASS_STEPS, MASS_LO_KG, MASS_HI_KG,
+                      100 * ((MASS_HI_KG / MASS_LO_KG) ** (0.5 ** MASS_STEPS) - 1)), "",
                   "| parameter | value | " + hdr + " |", "|---|---|" + "---|" * len(se["directions"])]
         def kg(v):
             return "> 5" if v is None else "%.2f" % v
