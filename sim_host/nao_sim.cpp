@@ -350,6 +350,7 @@ int main(int argc, char **argv)
                 return fail(std::string("--backlash wants off, bhuman or a scale of B-Human's joint play in [0, 10], got '") + v + "'");
             for (int j = 0; j < kNumJoints; ++j)
                 params.servo[j].backlash_rad = bhuman_joint_play_rad(j, d);
+            params.backlash_scale = d;
         } else if (a == "--mass-model") {
             if (std::strcmp(v, "v5") != 0 && std::strcmp(v, "v33") != 0)
                 return fail(std::string("--mass-model wants v5 or v33, got '") + v + "'");
@@ -360,6 +361,7 @@ int main(int argc, char **argv)
                                                           : " wants a factor in [0, 10], got '") + v + "'");
             for (ServoParams &sp : params.servo)
                 (a == "--servo-kp-scale" ? sp.kp_nm_rad : sp.kd_nm_s_rad) *= d;
+            (a == "--servo-kp-scale" ? params.servo_kp_scale : params.servo_kd_scale) *= d;
         } else if (a == "--sole-friction") {
             if (!parse_double(v, &d) || d <= 0 || d > 3)
                 return fail(std::string("--sole-friction wants a coefficient in (0, 3], got '") + v + "'");

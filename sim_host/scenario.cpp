@@ -160,6 +160,20 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
     o.seed = w.params().seed;
     o.realtime = c.realtime;
     o.transport = c.transport;
+    {
+        // The physics options of this run (nao_sim "Model options"): null = the scene's own.
+        const SimParams &sp = w.params();
+        char b[320];
+        std::snprintf(b, sizeof b,
+                      "{\"mass_model\": \"%s\", \"backlash_scale\": %.4g, \"servo_kp_scale\": %.4g, "
+                      "\"servo_kd_scale\": %.4g, \"gear_efficiency\": %.4g, \"sole_friction\": %s, "
+                      "\"bob_restitution\": %s}",
+                      sp.mass_model.c_str(), sp.backlash_scale, sp.servo_kp_scale, sp.servo_kd_scale,
+                      sp.servo[kLKneePitch].gear_efficiency,
+                      sp.sole_friction >= 0 ? std::to_string(sp.sole_friction).c_str() : "null",
+                      sp.bob_restitution >= 0 ? std::to_string(sp.bob_restitution).c_str() : "null");
+        o.physics = b;
+    }
     o.target_direction_deg = c.target_deg;
     o.target_distance_m = c.target_distance_m;
     const bool kick = c.scenario == "kick", pendulum = c.scenario == "pendulum";
@@ -508,6 +522,7 @@ std::string outcome_json(const Outcome &o)
     key("motion", o.motion.empty() ? "null" : str(o.motion));
     key("transport", str(o.transport));
     key("mode", str(o.realtime ? "realtime" : "lockstep"));
+    key("physics", o.physics.empty() ? "null" : o.physics);
     key("error", o.error.empty() ? "null" : str(o.error));
     key("fell", o.fell ? "true" : "false");
     key("fall_time_s", o.fall_time_s >= 0 ? num(o.fall_time_s, 3) : "null");

@@ -136,6 +136,7 @@ struct Outcome {
     double substepped_share = 0;       // share of the physics steps run in sub-steps
     double frame_dt_s = kFrameDt;      // s per frame (sim_params.hpp)
     std::string transport;
+    std::string physics;               // the model options in force, a JSON object (docs/sim.md)
     int exit_code = 0;                 // nao_sim's exit code for this trial (nao_sim --help)
 };
 

@@ -96,6 +96,9 @@ struct SimParams {
     std::string mass_model = "v5";  // "v5" (the URDF of the scene) | "v33" (the paper's robot)
     double sole_friction = -1;      // sliding friction of both sole-floor pairs (scene: 1.0)
     double bob_restitution = -1;    // bob-robot contacts' restitution (scene: 0.5, 5 ms contact)
+    // What nao_sim's options did to the servos (for the outcome's "physics" record; the
+    // servo table above holds the values in force).
+    double backlash_scale = 0, servo_kp_scale = 1, servo_kd_scale = 1;
     SimParams();
 };
 
