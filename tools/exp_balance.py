@@ -397,6 +397,13 @@ def run_paper(n, work, kw, foot="right"):
                              "unsettled": len(settle) - len(got),
                              "max_tilt_deg": float(np.mean([v for v in tilt if v is not None])) if tilt else None}
             cells.append(cell)
+    # How far the paper's 0.5 kg is from toppling each robot from behind: the smallest toppling
+    # mass (one seed, the bisection of the toppling table), PIDs only and without.
+    for arm, bal, k in (("pid", True, kw_pid), ("off", False, kw)):
+        tasks = [(0, foot, bal, list(robot_args) + ["--bob-restitution", e])
+                 for _m, _l, robot_args in PAPER_ROBOTS for e in PAPER_RESTITUTIONS]
+        for c, r in zip(cells, _bisect_many(tasks, work, k)):
+            c[arm]["topple_kg"] = r.get("topple_kg")
     return {"trials": n, "foot_lifted": foot, "mass_kg": 0.5, "from_deg": 0, "cells": cells}
 
 
@@ -491,7 +498,7 @@ def _log_has_flag(r, bit):
 
 def write(res, out_dir):
     lines = ["# Balancing (issues 12, 20): pendulum from every side, toppling masses, the ceiling, "
-             "the stance, sensor faults", "",
+             "the stance, sensor faults, the sim's sensitivity, the paper comparison", "",
              "Real firmware (bezkickd) against nao_sim in lockstep over LCM; written by "
              "tools/exp_balance.py (`make experiments`). Settling: from the hit until |true "
              "gyro x, y| < %.2f rad/s for %d frames." % (SETTLE_BAND_RAD_S, SETTLE_HOLD_FRAMES), "",
@@ -660,24 +667,32 @@ def paper_section(pc):
              "know which robot it is on), also with B-Human's joint play (--backlash 1), and the "
              "V5 robot for reference; the bob's restitution at the default and at the elastic "
              "end of its range (nao_sim --bob-restitution). \"frames to fall\": from the hit, "
-             "20 ms frames; settling as above, over the trials that stayed up. The paper's robot: "
+             "20 ms frames; settling as above, over the trials that stayed up; the toppling mass "
+             "from behind by the bisection of the toppling table (one seed, 4.8 %%). The paper's robot: "
              "without balancing 10/10 falls after about 75 frames, with balancing 10/10 standing, "
              "compensated after 125 frames (2.5 s)." % (pc["mass_kg"], pc["foot_lifted"]), "",
              "| robot | bob restitution | falls PIDs / without | frames to fall PIDs / without | "
-             "settle PIDs / without (s: mean, max; never settled) | max tilt PIDs / without (deg) | given up (PIDs) |",
-             "|---|---|---|---|---|---|---|"]
+             "settle PIDs / without (s: mean, max; never settled) | max tilt PIDs / without (deg) | given up (PIDs) | "
+             "toppling mass from behind PIDs / without (kg) |",
+             "|---|---|---|---|---|---|---|---|"]
 
     def f(v, fmt="%.2f"):
         return "-" if v is None else fmt % v
+
+    def t(arm):
+        if "topple_kg" not in arm:
+            return "-"
+        return "> %.0f" % MASS_HI_KG if arm["topple_kg"] is None else "%.2f" % arm["topple_kg"]
     for c in pc["cells"]:
         a, b = c["pid"], c["off"]
-        lines.append("| %s | %.2f | %d/%d / %d/%d | %s / %s | %s, %s; %d / %s, %s; %d | %s / %s | %d/%d |" % (
+        lines.append("| %s | %.2f | %d/%d / %d/%d | %s / %s | %s, %s; %d / %s, %s; %d | %s / %s | %d/%d | %s / %s |" % (
             labels.get(c["mass_model"], c["mass_model"]), c["bob_restitution"],
             a["falls"], a["trials"], b["falls"], b["trials"],
             f(a["fall_frames"], "%.0f"), f(b["fall_frames"], "%.0f"),
             f(a["settle_s"]), f(a["settle_max_s"]), a["unsettled"],
             f(b["settle_s"]), f(b["settle_max_s"]), b["unsettled"],
-            f(a["max_tilt_deg"], "%.1f"), f(b["max_tilt_deg"], "%.1f"), a["given_up"], a["trials"]))
+            f(a["max_tilt_deg"], "%.1f"), f(b["max_tilt_deg"], "%.1f"), a["given_up"], a["trials"],
+            t(a), t(b)))
     lines += [""]
     return lines
 
