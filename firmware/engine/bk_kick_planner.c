@@ -64,6 +64,8 @@
  *    refused (the region would lose most of the turned kicks' corners) and not moved: every
  *    path move tried (bk_swing_clearance_fix) made the -45 deg kick fall in SIL. */
 #include "bk_kick_planner.h"
+#include "bk_kick_follow.h"
+#include "bk_bezier.h"
 
 #include <stddef.h>
 
@@ -104,6 +106,13 @@
 /* Gap kept between the kicking and the standing sole outlines, m. */
 #define BK_PLAN_FOOT_CLEARANCE_M BK_R(0.015)
 #define BK_PLAN_SHIFT_STEP_M BK_R(0.005)
+/* A toe kick's contact pose keeps this gap to the standing sole when the ball lies inward of
+ * the region's centre (clear_standing_foot_contact), moving in steps of 1 mm, m. */
+#define BK_PLAN_CONTACT_CLEARANCE_M BK_R(0.003)
+#define BK_PLAN_CONTACT_STEP_M BK_R(0.001)
+/* ... and its path from the wind-up (BK_PLAN_CONTACT_PATH_STEPS - 1 samples between) this gap. */
+#define BK_PLAN_CONTACT_PATH_CLEARANCE_M BK_R(0.005)
+#define BK_PLAN_CONTACT_PATH_STEPS 8
 #define BK_PLAN_SHIFT_MAX_M BK_R(0.08)
 /* Secant solve of step 2: iterations and the residual accepted as "exact", rad. */
 #define BK_PLAN_YAW_ITERATIONS 12
@@ -314,6 +323,27 @@ static int side_face(const bk_plan_ctx *c)
     return a > BK_R(0.7854) && a < BK_R(2.3562); /* between 45 and 135 deg */
 }
 
+/* The inward turn (+ toward the standing foot) of the striking face for the turn rot. */
+static bk_real inward_turn(const bk_plan_ctx *c, bk_real rot)
+{
+    return c->kf == BK_FOOT_RIGHT ? rot : -rot;
+}
+
+/* 1 when the motion carries boxes measured per direction and rot lies within their turns:
+ * the toe kick's points then follow the ball along the line by bk_kick_follow.h's gains and
+ * its contact keeps clear of the standing foot for a ball further inward
+ * (clear_standing_foot_contact) - both measured with those boxes (kick_long); elsewhere the
+ * whole swing moves with the ball as before (kick_forward turned beyond 30 deg: with the
+ * contact rule one of 8 balls perceived 2 cm off fell at -90 deg). */
+static int follows_ball(const bk_plan_ctx *c, bk_real rot)
+{
+    const bk_motion *m = c->m;
+    const bk_real ti = inward_turn(c, rot);
+    const int n = m->region_num_boxes;
+    return !side_face(c) && n >= 2 && ti >= m->region_box_turn_rad[0] - BK_R(1e-4) &&
+           ti <= m->region_box_turn_rad[n - 1] + BK_R(1e-4);
+}
+
 /* Step 2: s with d(s) = 0 at the contact pose for the turn theta (= rot): the contact target
  * of the nominal ball, or *fixed when given (the second pass, with the target as planned).
  * Returns 0 or -1. */
@@ -378,6 +408,63 @@ static bk_real clear_standing_foot(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_r
     bk_real moved = BK_R(0.0);
     while (moved < inward_m && touches_standing_foot(c, k, *t, yaw, s, BK_PLAN_FOOT_CLEARANCE_M)) {
         const bk_real step = bk_min(BK_PLAN_SHIFT_STEP_M, inward_m - moved);
+        t->y += bk_mul(c->out_sign, step);
+        moved += step;
+    }
+    return moved;
+}
+
+/* The contact target of a toe kick for a ball inward of the centre (o, reference frame) stops
+ * BK_PLAN_CONTACT_CLEARANCE_M beside the standing sole: moved back outward, at most by the
+ * ball's inward offset, so the toe's inner half meets the ball instead of the kick being
+ * refused (SIL, kick_long straight: balls 20-40 mm inward, the foot stopped 23 mm inward, see
+ * docs/tuning.md "Region boxes from SIL"; the motion's measured box says how far that works).
+ * Side kicks keep their own rule (their face is the foot's side). Returns the move, m. */
+/* The kick phase's curve as the trajectory will run it (bk_trajectory: a dynamic point moves
+ * P3 to the target, translates P2 with it and turns it by the point's direction; P1 follows
+ * from the wind-up phase's P2 by equation 6), sampled BK_PLAN_CONTACT_PATH_STEPS - 1 times
+ * between its ends; the yaw between the end yaws linearly. 1 when a sample comes within
+ * BK_PLAN_CONTACT_PATH_CLEARANCE_M of the standing sole. */
+static int contact_path_touches(const bk_plan_ctx *c, const bk_vec3 *tw, bk_real yw, bk_vec3 t,
+                                bk_real yaw, bk_real dir, bk_real s)
+{
+    const bk_phase *pw = &c->m->phases[c->contact - 1], *pc = &c->m->phases[c->contact];
+    bk_vec3 p[4];
+    int i;
+    if (tw == NULL || c->contact < 1)
+        return 0;
+    p[0] = *tw;
+    p[1] = bk_bezier_eq6_p1(bk_v3_add(*tw, rotz(dir, bk_v3_sub(pw->p2[c->kpos], pw->p3[c->kpos]))), *tw,
+                            pw->duration_s, pc->duration_s);
+    p[2] = bk_v3_add(t, rotz(dir, bk_v3_sub(pc->p2[c->kpos], pc->p3[c->kpos])));
+    p[3] = t;
+    for (i = 1; i < BK_PLAN_CONTACT_PATH_STEPS; ++i) {
+        const bk_real f = bk_div(bk_from_int(i), bk_from_int(BK_PLAN_CONTACT_PATH_STEPS));
+        if (touches_standing_foot(c, c->contact, bk_bezier_eq1_value(p, f), yw + bk_mul(f, yaw - yw), s,
+                                  BK_PLAN_CONTACT_PATH_CLEARANCE_M))
+            return 1;
+    }
+    return 0;
+}
+
+/* tw / yw: the wind-up the kick phase starts from (its target and yaw, the same frame), or
+ * NULL: then the contact pose alone (the box's samples, ball_fits: the path rule only ever
+ * moves the contact further from the standing foot). The kick phase's path, sampled on the
+ * straight line from the wind-up to the contact, keeps BK_PLAN_CONTACT_PATH_CLEARANCE_M: in
+ * SIL (kick_long at -15 deg, balls 30-50 mm inward) the turned foot's heel passed within 1.4-1.6
+ * mm of the standing sole half-way through the kick, the swing leg lagged its commands (blocked)
+ * and the robot fell without touching the ball; at 6.1 mm it kicked (4.5 m, 0.6 deg off). */
+static bk_real clear_standing_foot_contact(const bk_plan_ctx *c, bk_vec3 *t, bk_real yaw, bk_real s,
+                                           bk_vec3 o, const bk_vec3 *tw, bk_real yw, bk_real dir)
+{
+    const bk_real inward = bk_max(BK_R(0.0), -bk_mul(c->out_sign, rotz(s, o).y));
+    bk_real moved = BK_R(0.0);
+    if (side_face(c))
+        return moved;
+    while (moved < inward &&
+           (touches_standing_foot(c, c->contact, *t, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M) ||
+            contact_path_touches(c, tw, yw, *t, yaw, dir, s))) {
+        const bk_real step = bk_min(BK_PLAN_CONTACT_STEP_M, inward - moved);
         t->y += bk_mul(c->out_sign, step);
         moved += step;
     }
@@ -640,13 +727,19 @@ static int plan_centre(const bk_plan_ctx *c, bk_real theta, bk_real rot, const b
  * centre) and the real ball (for the wind-ups' ball clearance). Writes out, *n, the clamp
  * amounts in *inf, and the contact target in *contact_t. Returns 0, or -1 when the contact
  * pose's outline touches the standing sole (check_contact only). */
-static int plan_points(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift, bk_real swing,
-                       bk_vec3 o, bk_vec3 ball, int check_contact,
+static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real s, bk_real shift,
+                       bk_real swing, bk_vec3 o, bk_vec3 ball, int check_contact,
                        bk_dynamic_point out[BK_MAX_DYNAMIC_POINTS], int *n_out,
                        bk_kick_plan_info *inf, bk_vec3 *contact_t)
 {
     const bk_motion *m = c->m;
-    int k, n = 0;
+    /* Toe kicks: the wind-up follows the ball across the kick line, along it by the gains of
+     * bk_kick_follow.h (side kicks sweep across their face: the whole swing moves). */
+    const int follow = follows_ball(c, rot);
+    const bk_vec3 ow = follow ? bk_kick_follow_windup(o, theta) : o;
+    int k, n = 0, have_w = 0;
+    bk_vec3 tw = {BK_R(0.0), BK_R(0.0), BK_R(0.0)}; /* the planned wind-up before the contact */
+    bk_real yw = BK_R(0.0);
     inf->contact_reach_m = inf->swing_clamp_m = BK_R(0.0);
     for (k = c->first; k <= c->last; ++k) {
         const bk_phase *ph = &m->phases[k];
@@ -658,7 +751,7 @@ static int plan_points(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shi
             continue;
         t = turned_target(c, k, rot, s, shift);
         if (dyn)
-            t = bk_v3_add(t, rotz(s, o));
+            t = bk_v3_add(t, rotz(s, k < c->contact ? ow : o));
         if (dyn && k < c->contact && swing < BK_R(1.0)) {
             /* Kick power: the wind-up comes nearer the contact by the swing fraction. */
             const bk_vec3 tc = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, o));
@@ -667,6 +760,8 @@ static int plan_points(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shi
             t.z = z;
         }
         moved = clamp_reach(c, &t, rot + s);
+        if (k == c->contact && follow)
+            moved += clear_standing_foot_contact(c, &t, yaw, s, o, have_w ? &tw : NULL, yw, rot + s);
         if (check_contact && k == c->contact && touches_standing_foot(c, k, t, yaw, s, BK_R(0.0)))
             return -1;
         if (k < c->contact) {
@@ -682,6 +777,11 @@ static int plan_points(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shi
         } else if (k == c->contact) {
             inf->contact_reach_m = moved;
             *contact_t = t;
+        }
+        if (k == c->contact - 1) {
+            tw = t; /* the kick phase starts here */
+            yw = yaw;
+            have_w = 1;
         }
         out[n].phase = k;
         out[n].limb = c->kpos;
@@ -723,6 +823,8 @@ static int ball_fits(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift
     if (stand_gap(c, p) < BK_R(0.0))
         return 0;
     (void)clamp_reach(c, &t, rot + s);
+    if (follows_ball(c, rot))
+        (void)clear_standing_foot_contact(c, &t, yaw, s, o, NULL, BK_R(0.0), BK_R(0.0));
     return !touches_standing_foot(c, c->contact, t, yaw, s, BK_R(0.0));
 }
 
@@ -787,7 +889,7 @@ static int shrink_box(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real 
 {
     int iter;
     for (iter = 0; iter < BK_PLAN_REGION_MAX_SHRINKS; ++iter) {
-        int e, best = -1, most = 0;
+        int e, best = -1, most = 0, best_in = -1, most_in = 0;
         /* side edges first on a tie: the obstacles (the standing foot) lie beside the kick */
         static const int order[4] = {2, 3, 0, 1};
         for (e = 0; e < 4; ++e) {
@@ -796,7 +898,16 @@ static int shrink_box(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real 
                 most = f;
                 best = order[e];
             }
+            /* an edge that can move in without passing the centre (the centre stays in its
+             * box: a turned kick's back corner against the stand pose's toe pulls in that
+             * side, not the back beyond the centre) */
+            if (f > most_in && ext[order[e]] >= BK_PLAN_REGION_SHRINK_M) {
+                most_in = f;
+                best_in = order[e];
+            }
         }
+        if (best_in >= 0)
+            best = best_in;
         if (best < 0) {
             bk_real a, b;
             if (!inside_failure(c, theta, rot, s, shift, centre, ext, &a, &b))
@@ -826,6 +937,32 @@ typedef struct {
     bk_real ext[4]; /* back, forward, left, right, m */
 } bk_plan_region_state;
 
+/* The motion's per-direction boxes (bk_motion.h region_box_*) at the turn rot: the extents
+ * interpolated between the two measured boxes around it, into ext (back, forward, left,
+ * right: +v, left of the kick line, is inward for the right foot). Returns 1, or 0 (ext
+ * untouched) for a turn outside the measured ones. */
+static int region_boxes(const bk_plan_ctx *c, bk_real rot, bk_real ext[4])
+{
+    const bk_motion *m = c->m;
+    const bk_real ti = inward_turn(c, rot);
+    const int n = m->region_num_boxes;
+    bk_real e[4], f;
+    int k, i;
+    if (n < 2 || ti < m->region_box_turn_rad[0] - BK_R(1e-4) || ti > m->region_box_turn_rad[n - 1] + BK_R(1e-4))
+        return 0;
+    for (k = 0; k + 2 < n && ti > m->region_box_turn_rad[k + 1]; ++k)
+        ;
+    f = bk_div(ti - m->region_box_turn_rad[k], m->region_box_turn_rad[k + 1] - m->region_box_turn_rad[k]);
+    f = bk_clamp(f, BK_R(0.0), BK_R(1.0));
+    for (i = 0; i < 4; ++i)
+        e[i] = m->region_box_m[k][i] + bk_mul(f, m->region_box_m[k + 1][i] - m->region_box_m[k][i]);
+    ext[0] = e[0];
+    ext[1] = e[1];
+    ext[2] = c->kf == BK_FOOT_RIGHT ? e[2] : e[3];
+    ext[3] = c->kf == BK_FOOT_RIGHT ? e[3] : e[2];
+    return 1;
+}
+
 static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swing,
                        bk_plan_region_state *r, bk_kick_plan_info *inf)
 {
@@ -851,7 +988,7 @@ static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swin
     inf->kick_position = r->centre;
     if (refusal != BK_PLAN_OK)
         return refusal;
-    (void)plan_points(c, r->rot, r->s, r->shift, swing, bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0)),
+    (void)plan_points(c, r->theta, r->rot, r->s, r->shift, swing, bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0)),
                       r->centre, 0, scratch, &n, inf, &contact_t);
     refusal = plan_centre(c, r->theta, r->rot, &contact_t, &r->s, &r->shift, &r->centre, &back);
     inf->stand_yaw_rad = r->s;
@@ -870,6 +1007,8 @@ static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swin
         r->ext[2] = c->kf == BK_FOOT_RIGHT ? c->m->region_inward_m : c->m->region_outward_m;
         r->ext[3] = c->kf == BK_FOOT_RIGHT ? c->m->region_outward_m : c->m->region_inward_m;
     }
+    if (c->m->region_num_boxes > 0)
+        (void)region_boxes(c, r->rot, r->ext);
     if (shrink_box(c, r->theta, r->rot, r->s, r->shift, r->centre, r->ext) != 0)
         return BK_PLAN_REFUSE_DIRECTION; /* no ball can be kicked to theta */
     inf->back_m = r->ext[0];
@@ -974,7 +1113,7 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
         inf.refusal = BK_PLAN_REFUSE_TOO_FAR;
     else if (ov > r.ext[2] + BK_PLAN_REGION_EPS_M || ov < -r.ext[3] - BK_PLAN_REGION_EPS_M)
         inf.refusal = BK_PLAN_REFUSE_SIDEWAYS;
-    else if (plan_points(&c, r.rot, r.s, r.shift, r.swing, o, ball, 1, out, &n, &inf, &contact_t) != 0)
+    else if (plan_points(&c, r.theta, r.rot, r.s, r.shift, r.swing, o, ball, 1, out, &n, &inf, &contact_t) != 0)
         /* Inside the box but between its samples the contact pose touches the standing foot
          * (the box's shrink samples every BK_PLAN_REGION_SAMPLE_M; test_planner_region.c
          * probes finer and finds none): said as what it is. */
