@@ -159,13 +159,14 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * the standing toe toward it), the foot's inner side turned toward the target does not.
  * Inward beyond BK_KICK_CROSS_MIN_DIRECTION_RAD (near sideways) the cross-body pass
  * (kick_cross.json): kick_inside's low sweep would have to pass the standing toe there (the
- * planner refuses it from 70 deg), kick_cross sweeps 4.5 cm up, over the standing foot.
+ * planner refuses it from 52 deg), kick_cross sweeps 4.1 cm up, over the standing foot.
  * Outward and near-straight directions as bk_kick_choose_motion. */
 #define BK_KICK_INSIDE_MIN_DIRECTION_RAD BK_R(0.2880) /* 16.5 deg */
-/* 65 deg, not 67.5: kick_inside's region ends at 65.2 deg (the standing foot blocks its sweep
- * beyond), and kick_cross kicked within 7 deg at 60 deg in SIL (bk_kick_planner.c, side-kick
- * back edge); at 67.5 the directions 65.3-67.5 had no motion (test_planner_region.c). */
-#define BK_KICK_CROSS_MIN_DIRECTION_RAD BK_R(1.1345)  /* 65 deg */
+/* 50 deg: kick_inside's faster sweep (issue 19: 0.15 s, ending 6.8 cm further inward than
+ * it starts) is refused beyond 52 deg (its end pose meets the standing foot), and kick_cross
+ * rolled the ball 1.0-2.4 m at 55-60 deg in SIL (docs/region.md), kick_inside 2.1-2.6 m at
+ * 30-50 deg. */
+#define BK_KICK_CROSS_MIN_DIRECTION_RAD BK_R(0.8727)  /* 50 deg */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
 /* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross"). */
 const char *bk_kick_choice_name(int choice);

@@ -419,8 +419,10 @@ static void test_motion_choice_by_foot(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(17 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-20 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(65 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
-    /* Near sideways inward: the cross-body pass over the standing foot. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(49 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
+    /* Inward beyond 50 deg: the cross-body pass over the standing foot. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(51 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-51 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_CROSS);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(70 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_CROSS);
@@ -445,7 +447,7 @@ static void test_motion_choice_by_foot(void **state)
 
 static void test_inside_kick_strikes_with_the_inner_side(void **state)
 {
-    static const double dirs[] = {18, 20, 30, 40, 45, 50, 60, 65};
+    static const double dirs[] = {18, 20, 30, 40, 45, 50};
     size_t i;
     (void)state;
     for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
@@ -461,8 +463,9 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         /* The inner side (+y of the right sole) looks along theta: the foot turns toes out by
          * 90 deg - theta over the ground. */
         assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
-        /* A side kick's region reaches 8 mm back of its centre, whatever the turn. */
-        assert_true(fabs((double)info.back_m - 0.008) < 1e-5);
+        /* The region's back edge is the one measured in SIL for this motion (its file's
+         * "region": a ball nearer the sweep's start meets the foot before it is fast). */
+        assert_true(fabs((double)info.back_m - (double)g_inside.region_back_m) < 1e-5);
         /* The kick position keeps the ball's radius from the stand pose's kicking foot: in
          * front of its toe (114 mm) or beyond its outer side (48 mm from y = -0.05), so a ball
          * can be put there. */
