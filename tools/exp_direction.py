@@ -30,7 +30,7 @@ ROOT = sil_run.ROOT
 MOTION_TOOL = os.path.join(ROOT, "build", "bin", "bezkick-motion")
 CONFIG = {
     # "kick": the firmware's motion choice (bezkickd: kick_long within 30 deg of straight
-    # ahead unless inward, kick_inside inward 16.5-65 deg, kick_cross inward beyond,
+    # ahead unless inward, kick_inside inward 16.5-50 deg, kick_cross inward beyond,
     # kick_forward outward beyond 30 deg); the region comes from the chosen motion's file.
     "motion": "kick",
     "targets_deg": list(range(-90, 91, 15)),
@@ -58,13 +58,13 @@ OUTSIDE = [("behind", (-0.10, -0.05)), ("beside the foot", (0.05, -0.14)), ("too
 
 LONG_MAX_DEG = 30.0  # bk_kick_planner.h BK_KICK_LONG_MAX_DIRECTION_RAD
 INSIDE_MIN_DEG = 16.5  # bk_kick_planner.h BK_KICK_INSIDE_MIN_DIRECTION_RAD
-CROSS_MIN_DEG = 65.0  # bk_kick_planner.h BK_KICK_CROSS_MIN_DIRECTION_RAD
+CROSS_MIN_DEG = 50.0  # bk_kick_planner.h BK_KICK_CROSS_MIN_DIRECTION_RAD
 
 
 def motion_for(motion, target_deg, foot=None):
     """The motion file a request runs: "kick" lets the firmware choose (as
     bk_kick_choose_motion_foot: inward, i.e. to the left for the right foot and to the right
-    for the left foot, kick_inside beyond 16.5 deg and kick_cross beyond 65 deg; otherwise
+    for the left foot, kick_inside beyond 16.5 deg and kick_cross beyond 50 deg; otherwise
     kick_long within 30 deg of straight ahead and kick_forward beyond)."""
     if motion != "kick":
         return motion
