@@ -489,9 +489,13 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.03f * (float)cos(th), b.y + 0.03f * (float)sin(th), b.z),
                               th, p, &n, &info), BK_PLAN_REFUSED);
         assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_FAR);
-        assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.03f * (float)sin(th), b.y - 0.03f * (float)cos(th), b.z),
+        assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.04f * (float)sin(th), b.y - 0.04f * (float)cos(th), b.z),
                               th, p, &n, &info), BK_PLAN_REFUSED);
         assert_int_equal(info.refusal, BK_PLAN_REFUSE_SIDEWAYS);
+        /* ... while 3 cm outward lies in the measured region (35 mm outward: SIL kicked balls
+         * there 2.3-2.7 m, docs/region.md) and is planned. */
+        assert_false(plan(&g_inside, bk_v3(b.x + 0.03f * (float)sin(th), b.y - 0.03f * (float)cos(th), b.z),
+                          th, p, &n, &info) & BK_PLAN_REFUSED);
     }
 }
 
