@@ -177,9 +177,9 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * Outward and near-straight directions as bk_kick_choose_motion. */
 #define BK_KICK_INSIDE_MIN_DIRECTION_RAD BK_R(0.2880) /* 16.5 deg */
 /* 50 deg: kick_inside's faster sweep (issue 19: 0.15 s, ending 6.8 cm further inward than
- * it starts) is refused beyond 52 deg (its end pose meets the standing foot), and kick_cross
- * rolled the ball 1.0-2.4 m at 55-60 deg in SIL (docs/region.md), kick_inside 2.1-2.6 m at
- * 30-50 deg. */
+ * it starts) is refused beyond 52 deg (its end pose meets the standing foot); kick_cross rolls
+ * the ball 1.4-1.8 m at 55-60 deg over its whole region in SIL, kick_inside 2.0-2.7 m at 30-50
+ * deg (docs/tuning.md "Inward kicks after issue 19"). */
 #define BK_KICK_CROSS_MIN_DIRECTION_RAD BK_R(0.8727)  /* 50 deg */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
 /* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross"). */

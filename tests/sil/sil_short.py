@@ -5,8 +5,8 @@ ball at the planner's kick position for that direction), one inward kick (right 
 across the body: the firmware chooses kick_inside; ball perceived without noise) and one pendulum trial with balancing.
 
 Asserts (tools/sil_stats.check_kick / check_pendulum, unit-tested to fail on each violation):
-- kick: the robot stays up, the ball moves at least 1 m (the inward pass: 0.3 m; it goes about
-  0.5 m), within 15 deg of the target;
+- kick: the robot stays up, the ball moves at least 1 m (the inward pass: 1.5 m; since issue 19
+  it goes about 2.5 m, before 0.5 m), within 15 deg of the target;
 - pendulum: the robot stays up.
 Exit 0 when all hold, 1 with one line per failure otherwise, 2 when the trials could not run.
 Files: build/sil/short/ (outcome JSON, trace CSV and logs of both trials).
@@ -27,7 +27,7 @@ import sil_stats  # noqa: E402
 SEED = 7
 TURNED_DEG = -45.0
 INWARD_DEG = 45.0
-INWARD_MIN_DISTANCE_M = 0.3
+INWARD_MIN_DISTANCE_M = 1.5
 TIME_BUDGET_S = 180.0
 
 
@@ -42,10 +42,10 @@ def main():
               "timeout": 120.0,
               "ball": tuple(exp_direction.region(experiments.CONFIG["motion"], "right",
                                                  TURNED_DEG)["kick_position"])},
-             # Without perception noise: the inward kicks' region is small (8 mm back, 15 mm
-             # forward), and with noise about 1 in 4 balls leaves it and is refused with its
-             # reason (measured in the sweep, docs/tuning.md "Inward kicks"); this trial checks
-             # the motion choice and the kick itself.
+             # Without perception noise: with noise about 1 in 4 balls leaves the inward
+             # kick's region (25 mm back, 15 mm forward) and is refused with its reason
+             # (docs/tuning.md "Inward kicks after issue 19"); this trial checks the motion
+             # choice and the kick itself.
              {"name": "kick_inward", "scenario": "kick", "motion": experiments.CONFIG["motion"],
               "foot": "right", "target_angle_deg": INWARD_DEG, "balance": True, "seed": SEED,
               "timeout": 120.0, "sim_args": ["--no-noise"],

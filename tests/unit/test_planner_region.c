@@ -227,10 +227,10 @@ static void test_motion_file_region(void **state)
 
 /* The inward band (issue 19): for every inward direction 17..90 deg of either foot the planner
  * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block,
- * kick_inside 25 mm back, 15 forward, 10 inward, 35 outward (18 cm^2), kick_cross 25 / 25 /
- * 10 / 35 (22.5 cm^2; docs/tuning.md "Inward kicks after issue 19"), shrunk only where a ball
+ * kick_inside 25 mm back, 15 forward, 10 inward, 35 outward (18 cm^2), kick_cross 25 / 15 /
+ * 10 / 35 (18 cm^2; docs/tuning.md "Inward kicks after issue 19"), shrunk only where a ball
  * would drive the contact pose into the standing foot (the cross kick's inward side at 51-54
- * deg, to 5 mm), never below 18 cm^2. The centre lies in the
+ * deg, to 5 mm), never below 16 cm^2. The centre lies in the
  * approach box's x range (0.10-0.25 m) and, up to 84 deg, in its y range (the right foot's
  * -0.17..+0.07 m); from 85 deg the cross kick's centre lies up to 15 mm beyond it (0.085 m at
  * 90 deg: nearer, the run-on meets the ball before it is fast; SIL 0.55-0.75 m). */
@@ -256,7 +256,7 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
             if (deg < 51 || deg > 54)
                 assert_true(fabs(in - (double)m->region_inward_m) < 1e-6 &&
                             fabs((double)r.back_m - (double)m->region_back_m) < 1e-6);
-            assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >= 18e-4 - 1e-9);
+            assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >= 16e-4 - 1e-9);
             assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
             y = s * (double)r.kick_position.y;
             assert_true(y >= -0.17);
