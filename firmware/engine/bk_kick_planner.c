@@ -60,6 +60,7 @@
 
 #include <stddef.h>
 
+#include "bk_kick_roll_lean.h"
 #include "bk_kinematics.h"
 
 /* Ball radius (the paper-era SPL ball, 65 mm) and the gap a wind-up keeps from it, m. */
@@ -193,8 +194,11 @@ static int soles_overlap(const bk_robot_model *rm, int fa, bk_vec3 pa, bk_real y
              separated_on(a, b, bk_v3(-bk_sin(yb), bk_cos(yb), BK_R(0.0))));
 }
 
-/* Step 6 for one kf target t with the leg yawed by yaw; returns how far t moved (m). */
-static bk_real clamp_reach(const bk_plan_ctx *c, bk_vec3 *t, bk_real yaw)
+/* Step 6 for one kf target t of phase k with the leg yawed by yaw; returns how far t moved (m).
+ * A sole authored rolled with its outer edge up (roll r toward the leg's outward lean:
+ * kick_side's follow-through) needs r less ankle roll, so the outward lean may be r larger
+ * (bk_kick_roll_lean.c); every other motion authors roll 0 and keeps the flat-foot limit. */
+static bk_real clamp_reach(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real yaw)
 {
     const bk_robot_model *rm = c->rm;
     const bk_real reach = rm->thigh_length + rm->tibia_length - BK_PLAN_KNEE_MARGIN_M;
@@ -205,8 +209,11 @@ static bk_real clamp_reach(const bk_plan_ctx *c, bk_vec3 *t, bk_real yaw)
     /* In the leg's yawed frame about the hip: a forward, b across. */
     bk_vec3 l = rotz(-yaw, flat(bk_v3_sub(*t, c->hip)));
     const bk_real b_max = bk_min(bk_mul(BK_PLAN_TAN_MAX_LEG_ROLL, bk_fabs(az)), rh);
+    const bk_real b_out = bk_min(bk_mul(bk_kick_roll_lean_tan(BK_PLAN_TAN_MAX_LEG_ROLL, c->out_sign,
+                                                              c->m->phases[k].p3[c->krot].x),
+                                        bk_fabs(az)), rh);
     bk_real a_max;
-    l.y = bk_clamp(l.y, -b_max, b_max);
+    l.y = c->out_sign > BK_R(0.0) ? bk_clamp(l.y, -b_max, b_out) : bk_clamp(l.y, -b_out, b_max);
     a_max = bk_sqrt(bk_max(BK_R(0.0), bk_mul(rh, rh) - bk_mul(l.y, l.y)));
     l.x = bk_clamp(l.x, -a_max, a_max);
     l = bk_v3_add(c->hip, rotz(yaw, l));
@@ -488,6 +495,8 @@ int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int ki
         return BK_KICK_CHOICE_CROSS;
     if (th > BK_KICK_INSIDE_MIN_DIRECTION_RAD)
         return BK_KICK_CHOICE_INSIDE;
+    if (th < -BK_KICK_SIDE_MIN_DIRECTION_RAD)
+        return BK_KICK_CHOICE_SIDE; /* outward band: the outside-of-foot kick */
     return choice;
 }
 
@@ -497,6 +506,7 @@ const char *bk_kick_choice_name(int choice)
     case BK_KICK_CHOICE_LONG: return "kick_long";
     case BK_KICK_CHOICE_INSIDE: return "kick_inside";
     case BK_KICK_CHOICE_CROSS: return "kick_cross";
+    case BK_KICK_CHOICE_SIDE: return "kick_side";
     default: return "kick_forward";
     }
 }
@@ -658,14 +668,14 @@ static int plan_points(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shi
             t = bk_v3_add(tc, bk_v3_scale(bk_v3_sub(t, tc), swing));
             t.z = z;
         }
-        moved = clamp_reach(c, &t, rot + s);
+        moved = clamp_reach(c, k, &t, rot + s);
         if (check_contact && k == c->contact && touches_standing_foot(c, k, t, yaw, s, BK_R(0.0)))
             return -1;
         if (k < c->contact) {
             const bk_vec3 b_k = to_phase(c, k, s, ball);
             const bk_real moved_back = clear_ball(c, &t, yaw, b_k);
             if (moved_back > BK_R(0.0))
-                moved += moved_back + clamp_reach(c, &t, rot + s);
+                moved += moved_back + clamp_reach(c, k, &t, rot + s);
             if (dyn)
                 moved += clear_standing_foot(c, k, &t, yaw, s,
                                              bk_max(BK_R(0.0), -bk_mul(c->out_sign, rotz(s, o).y)));
@@ -714,7 +724,7 @@ static int ball_fits(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift
     bk_vec3 t = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, o));
     if (stand_gap(c, p) < BK_R(0.0))
         return 0;
-    (void)clamp_reach(c, &t, rot + s);
+    (void)clamp_reach(c, c->contact, &t, rot + s);
     return !touches_standing_foot(c, c->contact, t, yaw, s, BK_R(0.0));
 }
 

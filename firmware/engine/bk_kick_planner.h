@@ -148,7 +148,8 @@ enum bk_kick_choice {
     BK_KICK_CHOICE_TURN = 0,
     BK_KICK_CHOICE_LONG = 1,
     BK_KICK_CHOICE_INSIDE = 2,
-    BK_KICK_CHOICE_CROSS = 3
+    BK_KICK_CHOICE_CROSS = 3,
+    BK_KICK_CHOICE_SIDE = 4
 };
 #define BK_KICK_LONG_MAX_DIRECTION_RAD BK_R(0.5236) /* 30 deg */
 int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
@@ -166,8 +167,18 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * beyond), and kick_cross kicked within 7 deg at 60 deg in SIL (bk_kick_planner.c, side-kick
  * back edge); at 67.5 the directions 65.3-67.5 had no motion (test_planner_region.c). */
 #define BK_KICK_CROSS_MIN_DIRECTION_RAD BK_R(1.1345)  /* 65 deg */
+/* Outward (away from the standing foot: - for the right foot, + for the left) beyond
+ * BK_KICK_SIDE_MIN_DIRECTION_RAD the outside-of-foot side kick (kick_side.json): the toe kick
+ * turned that far out meets the ball behind the hip (its region's centre at (-0.10, -0.21) m
+ * for 90 deg), the side kick in front of it (0.155, -0.146). Only near sideways: turned
+ * toes-in more than about 3.5 deg (outward 86.5 deg) the side kick's low wind-up beside the
+ * standing foot would overlap it (the planner refuses it: STANDING_FOOT), and in SIL the
+ * higher wind-up that passes over the standing toe landed the turned foot on it (falls at
+ * 75-88 deg, docs/tuning.md "Outward side kick"). */
+#define BK_KICK_SIDE_MIN_DIRECTION_RAD BK_R(1.5097) /* 86.5 deg */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
-/* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross"). */
+/* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross",
+ * "kick_side"). */
 const char *bk_kick_choice_name(int choice);
 
 /* Human-readable reason for a refusal ("ball behind the robot", ...); "ok" for BK_PLAN_OK. */

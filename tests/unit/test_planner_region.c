@@ -21,15 +21,17 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-static const char *const g_names[4] = {"kick_forward", "kick_long", "kick_inside", "kick_cross"};
-static bk_motion g_m[2][4]; /* [foot][motion] */
+#define NUM_MOTIONS 5
+static const char *const g_names[NUM_MOTIONS] = {"kick_forward", "kick_long", "kick_inside", "kick_cross",
+                                                 "kick_side"};
+static bk_motion g_m[2][NUM_MOTIONS]; /* [foot][motion] */
 
 static int setup(void **state)
 {
     char err[256], path[128];
     int i;
     (void)state;
-    for (i = 0; i < 4; ++i) {
+    for (i = 0; i < NUM_MOTIONS; ++i) {
         bk_motion m;
         snprintf(path, sizeof path, "motions/%s.json", g_names[i]);
         if (bk_motion_load_file(path, &m, err, sizeof err) != 0)
@@ -49,7 +51,7 @@ static const bk_motion *chosen(int foot, double th)
 {
     const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot));
     int i;
-    for (i = 0; i < 4; ++i)
+    for (i = 0; i < NUM_MOTIONS; ++i)
         if (strcmp(name, g_names[i]) == 0)
             return &g_m[foot][i];
     fail_msg("no motion %s", name);
@@ -225,11 +227,47 @@ static void test_motion_file_region(void **state)
     }
 }
 
+/* The outward side kick (kick_side.json, issue 19): the planner picks it for the right foot
+ * beyond BK_KICK_SIDE_MIN_DIRECTION_RAD outward (the left foot mirrored), its region lies in
+ * front of the hip (x >= 0.05 m) and inside the approach box a walk leaves the ball in (x
+ * 0.10-0.25 m, y -0.17..+0.07 m right foot), its box is the file's measured block, the corners
+ * are accepted and a ball just beyond each edge is refused with that edge's reason
+ * (check_direction); a turn the side kick cannot make is refused as a direction. */
+static void test_side_kick_region(void **state)
+{
+    const bk_motion *sr = &g_m[BK_FOOT_RIGHT][4], *sl = &g_m[BK_FOOT_LEFT][4];
+    bk_kick_plan_info r;
+    (void)state;
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_SIDE), "kick_side");
+    assert_true(sr->region_forward_m > 0.0f); /* the file carries its SIL box */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-90 * DEG), 0.0f, &r), 0);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.x <= 0.25f);
+    assert_true(r.kick_position.y >= -0.17f && r.kick_position.y <= 0.07f);
+    /* the measured box: back/forward along the kick line (-y), left/right across it */
+    assert_true(fabs((double)r.back_m - (double)sr->region_back_m) < 1e-6 ||
+                r.back_m < sr->region_back_m); /* only ever shrunk by the geometry rules */
+    assert_true((r.back_m + r.forward_m) * (r.left_m + r.right_m) >= 0.0060f); /* >= 60 cm^2 */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sl, (bk_real)(90 * DEG), 0.0f, &r), 0);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.y <= 0.17f && r.kick_position.y >= -0.07f);
+    failures = 0;
+    check_direction(BK_FOOT_RIGHT, -90, 1);
+    check_direction(BK_FOOT_LEFT, 90, 1);
+    assert_int_equal(failures, 0);
+    /* Turned toes-in far enough that its heel would come over the standing foot: refused. */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-60 * DEG), 0.0f, &r), BK_PLAN_REFUSED);
+    assert_int_equal(r.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_direction_box_is_the_accepted_region),
         cmocka_unit_test(test_motion_file_region),
+        cmocka_unit_test(test_side_kick_region),
         cmocka_unit_test(test_region_bad_input),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
