@@ -59,14 +59,14 @@ OUTSIDE = [("behind", (-0.10, -0.05)), ("beside the foot", (0.05, -0.14)), ("too
 LONG_MAX_DEG = 30.0  # bk_kick_planner.h BK_KICK_LONG_MAX_DIRECTION_RAD
 INSIDE_MIN_DEG = 16.5  # bk_kick_planner.h BK_KICK_INSIDE_MIN_DIRECTION_RAD
 CROSS_MIN_DEG = 65.0  # bk_kick_planner.h BK_KICK_CROSS_MIN_DIRECTION_RAD
-SIDE_MIN_DEG = 86.5  # bk_kick_planner.h BK_KICK_SIDE_MIN_DIRECTION_RAD
+SIDE_MIN_DEG = 79.0  # bk_kick_planner.h BK_KICK_SIDE_MIN_DIRECTION_RAD
 
 
 def motion_for(motion, target_deg, foot=None):
     """The motion file a request runs: "kick" lets the firmware choose (as
     bk_kick_choose_motion_foot: inward, i.e. to the left for the right foot and to the right
     for the left foot, kick_inside beyond 16.5 deg and kick_cross beyond 65 deg; outward
-    beyond 86.5 deg kick_side; otherwise kick_long within 30 deg of straight ahead and
+    beyond 79 deg kick_side; otherwise kick_long within 30 deg of straight ahead and
     kick_forward beyond)."""
     if motion != "kick":
         return motion

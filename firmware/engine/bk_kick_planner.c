@@ -313,6 +313,17 @@ static int side_face(const bk_plan_ctx *c)
     return a > BK_R(0.7854) && a < BK_R(2.3562); /* between 45 and 135 deg */
 }
 
+/* How far a side kick may move outward to clear the standing foot (step 4). The inside-of-foot
+ * kicks sweep from the leg's lean limit inward, so an outward move eats their run-up
+ * (BK_PLAN_SIDE_MAX_SHIFT_M); the outside-of-foot kick (face toward the kicking foot's own side:
+ * kick_side) moves its wind-up, its contact and the ball together and only needs the leg's
+ * reach, which its rolled sole widens (bk_kick_roll_lean.h): BK_PLAN_OUTSIDE_MAX_SHIFT_M. */
+static bk_real side_max_shift(const bk_plan_ctx *c)
+{
+    return bk_mul(bk_sin(c->face), c->out_sign) > BK_R(0.7071) ? BK_PLAN_OUTSIDE_MAX_SHIFT_M
+                                                              : BK_PLAN_SIDE_MAX_SHIFT_M;
+}
+
 /* Step 2: s with d(s) = 0 at the contact pose for the turn theta (= rot): the contact target
  * of the nominal ball, or *fixed when given (the second pass, with the target as planned).
  * Returns 0 or -1. */
@@ -597,7 +608,7 @@ static int plan_centre(const bk_plan_ctx *c, bk_real theta, bk_real rot, const b
     *s_out = s;
     shift = foot_shift(c, rot, s);
     *shift_out = shift;
-    if (side_face(c) && shift > BK_PLAN_SIDE_MAX_SHIFT_M)
+    if (side_face(c) && shift > side_max_shift(c))
         return BK_PLAN_REFUSE_STANDING_FOOT;
     /* Step 4/5: the region's centre. */
     nb_c = to_phase(c, c->contact, BK_R(0.0), m->nominal_ball);

@@ -98,7 +98,15 @@ enum bk_plan_refusal {
  * SIL, right foot, no perception noise, balls at and around the region's centre: 17 and
  * 17.5 deg kicked to 20.4-21.1 deg (4 of 4 each, 0.55-0.64 m). */
 #define BK_PLAN_SIDE_MAX_TURN_RAD BK_R(1.2829) /* 73.5 deg */
+#ifndef BK_PLAN_SIDE_MAX_SHIFT_M
 #define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.0151)
+#endif
+/* The outside-of-foot kick (kick_side.json) moves ball, wind-up and contact outward together:
+ * 30 mm lets it turn toes-in to 10 deg (outward 80 deg; SIL, right foot, no noise: balls
+ * -10..+20 mm along and -60..+30 mm across the centre kicked within 4 deg, 0.3-1.2 m, no
+ * fall); at 12-14 deg (76-78 deg) the far half of the box was missed and at 20 deg (70 deg)
+ * the robot fell (docs/tuning.md "Outward side kick"). */
+#define BK_PLAN_OUTSIDE_MAX_SHIFT_M BK_R(0.030)
 
 typedef struct {
     int refusal;             /* enum bk_plan_refusal */
@@ -170,12 +178,12 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
 /* Outward (away from the standing foot: - for the right foot, + for the left) beyond
  * BK_KICK_SIDE_MIN_DIRECTION_RAD the outside-of-foot side kick (kick_side.json): the toe kick
  * turned that far out meets the ball behind the hip (its region's centre at (-0.10, -0.21) m
- * for 90 deg), the side kick in front of it (0.155, -0.146). Only near sideways: turned
- * toes-in more than about 3.5 deg (outward 86.5 deg) the side kick's low wind-up beside the
- * standing foot would overlap it (the planner refuses it: STANDING_FOOT), and in SIL the
- * higher wind-up that passes over the standing toe landed the turned foot on it (falls at
- * 75-88 deg, docs/tuning.md "Outward side kick"). */
-#define BK_KICK_SIDE_MIN_DIRECTION_RAD BK_R(1.5097) /* 86.5 deg */
+ * for 90 deg), the side kick in front of it ((0.155, -0.146) at 90 deg, (0.184, -0.135) at
+ * 79). Only near sideways: turned toes-in more than 11 deg (outward 79 deg) its wind-up beside
+ * the standing toe would have to move outward by more than BK_PLAN_OUTSIDE_MAX_SHIFT_M
+ * (refused: STANDING_FOOT), and in SIL it missed the far half of the box at 76-78 deg and
+ * fell at 70 (docs/tuning.md "Outward side kick"). */
+#define BK_KICK_SIDE_MIN_DIRECTION_RAD BK_R(1.3788) /* 79 deg */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
 /* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross",
  * "kick_side"). */

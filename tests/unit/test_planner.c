@@ -424,13 +424,13 @@ static void test_motion_choice_by_foot(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(70 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_CROSS);
-    /* Outward beyond 86.5 deg (near sideways, away from the standing foot): the outside-of-foot
-     * side kick; 45-86.5 deg outward still the turned toe kick. */
+    /* Outward beyond 79 deg (near sideways, away from the standing foot): the outside-of-foot
+     * side kick; 30-79 deg outward still the turned toe kick. */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-87 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-86 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 1.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(86 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(78 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_TURN);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);

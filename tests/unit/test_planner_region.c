@@ -240,7 +240,8 @@ static void test_side_kick_region(void **state)
     (void)state;
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_SIDE), "kick_side");
     assert_true(sr->region_forward_m > 0.0f); /* the file carries its SIL box */
@@ -257,9 +258,15 @@ static void test_side_kick_region(void **state)
     check_direction(BK_FOOT_RIGHT, -90, 1);
     check_direction(BK_FOOT_LEFT, 90, 1);
     assert_int_equal(failures, 0);
-    /* Turned toes-in far enough that its heel would come over the standing foot: refused. */
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-60 * DEG), 0.0f, &r), BK_PLAN_REFUSED);
+    /* Toes-in 11 deg (outward 79 deg) it still clears the standing foot within its 30 mm
+     * outward move; 12 deg needs more: refused as the standing foot blocking the sweep. */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-79 * DEG), 0.0f, &r), 0);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.y >= -0.17f);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-78 * DEG), 0.0f, &r), BK_PLAN_REFUSED);
     assert_int_equal(r.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
+    /* The inside-of-foot kick keeps its 15 mm limit (kick_inside refused from about 65 deg). */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_m[BK_FOOT_RIGHT][2], (bk_real)(70 * DEG), 0.0f, &r),
+                     BK_PLAN_REFUSED);
 }
 
 int main(void)
