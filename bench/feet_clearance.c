@@ -32,15 +32,17 @@
 #define BK_TEST_PASS_OVER_M 0.04   /* the planner's pass-over height (BK_PLAN_PASS_OVER_M) */
 #define BK_TEST_FLOOR_TOL_M 0.001  /* 1 mm: rounding of a sole that stands on the floor */
 
-static const char *const g_names[4] = {"kick_forward", "kick_long", "kick_inside", "kick_cross"};
-static bk_motion g_m[4];
+#define NUM_MOTIONS 5
+static const char *const g_names[NUM_MOTIONS] = {"kick_forward", "kick_long", "kick_inside", "kick_cross",
+                                                 "kick_side"};
+static bk_motion g_m[NUM_MOTIONS];
 
 static int setup(void **state)
 {
     char err[256], path[128];
     int i;
     (void)state;
-    for (i = 0; i < 4; ++i) {
+    for (i = 0; i < NUM_MOTIONS; ++i) {
         snprintf(path, sizeof path, "motions/%s.json", g_names[i]);
         if (bk_motion_load_file(path, &g_m[i], err, sizeof err) != 0)
             fail_msg("%s", err);
@@ -52,7 +54,7 @@ static const bk_motion *chosen(int foot, double th)
 {
     const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot));
     int i;
-    for (i = 0; i < 4; ++i)
+    for (i = 0; i < NUM_MOTIONS; ++i)
         if (strcmp(name, g_names[i]) == 0)
             return &g_m[i];
     fail_msg("no motion %s", name);
