@@ -2,7 +2,8 @@
 #   build/bin/bezkick-motion   check / describe / sample motion files (firmware/cli)
 #   make check-motion          schema-validate motions/*.json (Debian python3-jsonschema), run
 #                              `bezkick-motion check motions/*.json`, and prove the sampled
-#                              motions (authored, planned for a ball in the -0.3 rad region,
+#                              motions (authored, planned for a ball in the -0.3 rad region
+#                              or, for the side kicks, in the middle of their band,
 #                              mirrored, mirrored and planned with a ball at the region's
 #                              outer side, the reach clamped) continuous in position and
 #                              velocity (tests/motion/check_continuity.py).
@@ -30,9 +31,9 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity > $$b.fine.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --foot $$other > $$b.mirror.csv; \
 	  pb=0.16,-0.105,-0.1925; pm=0.165,0.125,-0.1925; pd=-17.188733853924695; \
-	  case $$(basename $$f .json) in kick_inside) pd=45 ;; kick_cross) pd=80 ;; esac; \
+	  case $$(basename $$f .json) in kick_inside) pd=45 ;; kick_cross) pd=80 ;; kick_side) pd=-85 ;; esac; \
 	  if [ "$$pd" != -17.188733853924695 ]; then \
-	    : "side kicks cannot kick outward: plan them inward, in the middle of the range the planner chooses them for, 5 mm off the kick position"; \
+	    : "side kicks cannot kick every way: plan them in the middle of the range the planner chooses them for (inside kicks inward, kick_side outward), 5 mm off the kick position"; \
 	    set -- $$($(MOTION_TOOL) region $$f --direction $$pd); \
 	    pb=$$(awk -v x=$$2 -v y=$$3 'BEGIN { printf "%.4f,%.4f,-0.1925", x + 0.005, y + 0.005 }'); \
 	    pm=$$(awk -v x=$$2 -v y=$$3 'BEGIN { printf "%.4f,%.4f,-0.1925", x + 0.005, -y - 0.005 }'); \
