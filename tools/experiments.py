@@ -38,7 +38,7 @@ EXPERIMENTS = ("straight", "side", "mirrored", "pendulum", "validation", "direct
 EXTRA_EXPERIMENTS = ("balance", "region")  # region: tools/exp_region.py (issue 19), docs/region.md
 
 CONFIG = {
-    "motion": "kick",  # the firmware chooses (exp_direction.motion_for): kick_long, kick_forward, kick_inside, kick_cross
+    "motion": "kick",  # the firmware chooses (exp_direction.motion_for): kick_long, kick_forward, kick_side, kick_inside, kick_cross
     "kick_trials": 25,
     "pendulum_trials": 10,
     # Seeds: the ball box draws and each trial's nao_sim --seed (base + trial index).
@@ -58,8 +58,9 @@ CONFIG = {
 # Fallback when the motion file cannot be read: ball in front of the right foot, centre one
 # radius above the ground, the standing sole being 230 mm below the hip midpoint (NAO_FACTS.md).
 DEFAULT_NOMINAL_BALL = (0.15, -0.05, -0.23 + 0.0325)
-# The side arm kicks with the right foot to its outer side (the toe kick turned; inward side
-# kicks are the inner-side kicks kick_inside / kick_cross, docs/engine.md "Which motion").
+# The side arm kicks with the right foot to its outer side (kick_side, the outside of the foot,
+# issue 19; inward side kicks are the inner-side kicks kick_inside / kick_cross, docs/engine.md
+# "Which motion").
 SIDE_TARGET_DEG = -90.0
 
 
