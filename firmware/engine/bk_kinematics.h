@@ -55,6 +55,26 @@ bk_vec3 bk_com_eq7_links(const bk_robot_model *rm, const bk_vec3 link_com[BK_NUM
  * tests/unit/test_kinematics_fk.c). Non-finite angles count as 0, as in bk_fk; a NULL
  * argument gives the origin. */
 bk_vec3 bk_com_eq7_in_sole(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], int foot);
+/* The model's constant terms of bk_com_eq7_in_sole (bodies' mass moments m_i c_i, the chains'
+ * mass sums times their offsets, the total mass), computed once per model by
+ * bk_com_consts_init (issue 25: ~300 of the ~2,300 instructions of a call went to them), and
+ * the COM from them: bk_com_eq7_in_sole_k(k, q, foot) is bk_com_eq7_in_sole(k->rm, q, foot)
+ * bit for bit (the same expressions in the same order). Caller-owned; rm NULL: not set. */
+typedef struct {
+    const bk_robot_model *rm;  /* the model they belong to */
+    bk_real m_total;           /* kg, summed over the links (as bk_com_eq7_links) */
+    bk_vec3 torso;             /* torso's moment about the hip midpoint, kg m */
+    bk_vec3 neck, head;        /* moments in their own frames */
+    bk_vec3 head_base;         /* (neck + head mass) * the neck's offset */
+    bk_vec3 arm[2][5];         /* per side, shoulder .. wrist: moment (+ the outer mass times
+                                  the next body's offset) */
+    bk_vec3 arm_base[2];       /* the arm's mass times the shoulder offset */
+    bk_vec3 leg[2][6];         /* per side, pelvis .. foot, as arm */
+    bk_vec3 leg_base[2];       /* the leg's mass times the hip offset */
+    bk_vec3 hip[2];            /* the hip joint origins, m */
+} bk_com_consts;
+void bk_com_consts_init(bk_com_consts *k, const bk_robot_model *rm);
+bk_vec3 bk_com_eq7_in_sole_k(const bk_com_consts *k, const bk_real q[BK_NUM_JOINTS], int foot);
 /* A robot-frame point expressed in a sole frame (for the COM relative to the standing foot). */
 bk_vec3 bk_point_in_sole(const bk_pose *sole, bk_vec3 p_robot);
 
@@ -118,5 +138,23 @@ int bk_leg_ik(const bk_robot_model *rm, const bk_pose *left_sole, const bk_pose 
  * written for a NULL rm/q or a bad side. */
 int bk_arm_ik(const bk_robot_model *rm, int side, bk_vec3 hand, bk_real q[BK_NUM_JOINTS],
               bk_ik_report *rep);
+
+/* One arm's model constants (issue 25: its reach limits, two cos and two sqrt, and the fixed
+ * ElbowYaw's cos and sin were a fifth of each call), computed once by bk_arm_consts_init
+ * (rm NULL or a bad side: k->rm stays NULL); bk_arm_ik_k(k, hand, q, rep) is then
+ * bk_arm_ik(k->rm, k->side, hand, q, rep) bit for bit (-1 for k->rm NULL). Caller-owned. */
+typedef struct {
+    const bk_robot_model *rm;      /* the model they belong to */
+    int side, j0;                  /* enum bk_foot; its ShoulderPitch joint */
+    bk_real sy;                    /* +1 left, -1 right */
+    bk_real ey, c_ey, s_ey;        /* the fixed ElbowYaw (rad), its cos and sin */
+    bk_vec3 shoulder;              /* shoulder joint, robot frame, m */
+    bk_real lu, e, lf;             /* upper arm, elbow offset, elbow to hand point, m */
+    bk_real lus, es, lfs;          /* the same in ARM_LEN_SCALE units (bk_arm_ik.c) */
+    bk_real lus2, es2, lfs2, two_lu_lf; /* their squares and 2 lu lf */
+    bk_real dmin, dmax;            /* shoulder-hand distance range from the ElbowRoll limits, m */
+} bk_arm_consts;
+void bk_arm_consts_init(bk_arm_consts *k, const bk_robot_model *rm, int side);
+int bk_arm_ik_k(const bk_arm_consts *k, bk_vec3 hand, bk_real q[BK_NUM_JOINTS], bk_ik_report *rep);
 
 #endif /* BK_KINEMATICS_H */
