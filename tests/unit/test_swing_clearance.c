@@ -22,15 +22,17 @@
 
 #define PI 3.14159265358979323846
 
-static const char *const g_names[4] = {"kick_forward", "kick_long", "kick_inside", "kick_cross"};
-static bk_motion g_m[4][2]; /* [motion][foot] */
+#define NUM_MOTIONS 5
+static const char *const g_names[NUM_MOTIONS] = {"kick_forward", "kick_long", "kick_inside", "kick_cross",
+                                                 "kick_side"};
+static bk_motion g_m[NUM_MOTIONS][2]; /* [motion][foot] */
 
 static int setup(void **state)
 {
     char err[256], path[128];
     int i, f;
     (void)state;
-    for (i = 0; i < 4; ++i) {
+    for (i = 0; i < NUM_MOTIONS; ++i) {
         bk_motion m;
         snprintf(path, sizeof path, "motions/%s.json", g_names[i]);
         if (bk_motion_load_file(path, &m, err, sizeof err) != 0)
@@ -48,7 +50,7 @@ static const bk_motion *chosen(int foot, double th)
 {
     const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot));
     int i;
-    for (i = 0; i < 4; ++i)
+    for (i = 0; i < NUM_MOTIONS; ++i)
         if (strcmp(name, g_names[i]) == 0)
             return &g_m[i][foot];
     fail_msg("no motion %s", name);
