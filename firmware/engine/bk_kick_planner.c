@@ -69,6 +69,7 @@
 
 #include <stddef.h>
 
+#include "bk_kick_roll_lean.h"
 #include "bk_kinematics.h"
 #include "bk_swing_clearance.h"
 
@@ -210,8 +211,11 @@ static int soles_overlap(const bk_robot_model *rm, int fa, bk_vec3 pa, bk_real y
              separated_on(a, b, bk_v3(-bk_sin(yb), bk_cos(yb), BK_R(0.0))));
 }
 
-/* Step 6 for one kf target t with the leg yawed by yaw; returns how far t moved (m). */
-static bk_real clamp_reach(const bk_plan_ctx *c, bk_vec3 *t, bk_real yaw)
+/* Step 6 for one kf target t of phase k with the leg yawed by yaw; returns how far t moved (m).
+ * A sole authored rolled with its outer edge up (roll r toward the leg's outward lean:
+ * kick_side's follow-through) needs r less ankle roll, so the outward lean may be r larger
+ * (bk_kick_roll_lean.c); every other motion authors roll 0 and keeps the flat-foot limit. */
+static bk_real clamp_reach(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real yaw)
 {
     const bk_robot_model *rm = c->rm;
     const bk_real reach = rm->thigh_length + rm->tibia_length - BK_PLAN_KNEE_MARGIN_M;
@@ -222,8 +226,11 @@ static bk_real clamp_reach(const bk_plan_ctx *c, bk_vec3 *t, bk_real yaw)
     /* In the leg's yawed frame about the hip: a forward, b across. */
     bk_vec3 l = rotz(-yaw, flat(bk_v3_sub(*t, c->hip)));
     const bk_real b_max = bk_min(bk_mul(BK_PLAN_TAN_MAX_LEG_ROLL, bk_fabs(az)), rh);
+    const bk_real b_out = bk_min(bk_mul(bk_kick_roll_lean_tan(BK_PLAN_TAN_MAX_LEG_ROLL, c->out_sign,
+                                                              c->m->phases[k].p3[c->krot].x),
+                                        bk_fabs(az)), rh);
     bk_real a_max;
-    l.y = bk_clamp(l.y, -b_max, b_max);
+    l.y = c->out_sign > BK_R(0.0) ? bk_clamp(l.y, -b_max, b_out) : bk_clamp(l.y, -b_out, b_max);
     a_max = bk_sqrt(bk_max(BK_R(0.0), bk_mul(rh, rh) - bk_mul(l.y, l.y)));
     l.x = bk_clamp(l.x, -a_max, a_max);
     l = bk_v3_add(c->hip, rotz(yaw, l));
@@ -321,6 +328,17 @@ static int side_face(const bk_plan_ctx *c)
 {
     const bk_real a = bk_fabs(c->face);
     return a > BK_R(0.7854) && a < BK_R(2.3562); /* between 45 and 135 deg */
+}
+
+/* How far a side kick may move outward to clear the standing foot (step 4). The inside-of-foot
+ * kicks sweep from the leg's lean limit inward, so an outward move eats their run-up
+ * (BK_PLAN_SIDE_MAX_SHIFT_M); the outside-of-foot kick (face toward the kicking foot's own side:
+ * kick_side) moves its wind-up, its contact and the ball together and only needs the leg's
+ * reach, which its rolled sole widens (bk_kick_roll_lean.h): BK_PLAN_OUTSIDE_MAX_SHIFT_M. */
+static bk_real side_max_shift(const bk_plan_ctx *c)
+{
+    return bk_mul(bk_sin(c->face), c->out_sign) > BK_R(0.7071) ? BK_PLAN_OUTSIDE_MAX_SHIFT_M
+                                                              : BK_PLAN_SIDE_MAX_SHIFT_M;
 }
 
 /* The inward turn (+ toward the standing foot) of the striking face for the turn rot. */
@@ -583,6 +601,8 @@ int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int ki
         return BK_KICK_CHOICE_CROSS;
     if (th > BK_KICK_INSIDE_MIN_DIRECTION_RAD)
         return BK_KICK_CHOICE_INSIDE;
+    if (th < -BK_KICK_SIDE_MIN_DIRECTION_RAD)
+        return BK_KICK_CHOICE_SIDE; /* outward band: the outside-of-foot kick */
     return choice;
 }
 
@@ -592,6 +612,7 @@ const char *bk_kick_choice_name(int choice)
     case BK_KICK_CHOICE_LONG: return "kick_long";
     case BK_KICK_CHOICE_INSIDE: return "kick_inside";
     case BK_KICK_CHOICE_CROSS: return "kick_cross";
+    case BK_KICK_CHOICE_SIDE: return "kick_side";
     default: return "kick_forward";
     }
 }
@@ -682,7 +703,7 @@ static int plan_centre(const bk_plan_ctx *c, bk_real theta, bk_real rot, const b
     *s_out = s;
     shift = foot_shift(c, rot, s);
     *shift_out = shift;
-    if (side_face(c) && shift > BK_PLAN_SIDE_MAX_SHIFT_M)
+    if (side_face(c) && shift > side_max_shift(c))
         return BK_PLAN_REFUSE_STANDING_FOOT;
     /* Step 4/5: the region's centre. */
     nb_c = to_phase(c, c->contact, BK_R(0.0), m->nominal_ball);
@@ -759,7 +780,7 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
             t = bk_v3_add(tc, bk_v3_scale(bk_v3_sub(t, tc), swing));
             t.z = z;
         }
-        moved = clamp_reach(c, &t, rot + s);
+        moved = clamp_reach(c, k, &t, rot + s);
         if (k == c->contact && follow)
             moved += clear_standing_foot_contact(c, &t, yaw, s, o, have_w ? &tw : NULL, yw, rot + s);
         if (check_contact && k == c->contact && touches_standing_foot(c, k, t, yaw, s, BK_R(0.0)))
@@ -768,7 +789,7 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
             const bk_vec3 b_k = to_phase(c, k, s, ball);
             const bk_real moved_back = clear_ball(c, &t, yaw, b_k);
             if (moved_back > BK_R(0.0))
-                moved += moved_back + clamp_reach(c, &t, rot + s);
+                moved += moved_back + clamp_reach(c, k, &t, rot + s);
             if (dyn)
                 moved += clear_standing_foot(c, k, &t, yaw, s,
                                              bk_max(BK_R(0.0), -bk_mul(c->out_sign, rotz(s, o).y)));
@@ -822,7 +843,7 @@ static int ball_fits(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift
     bk_vec3 t = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, o));
     if (stand_gap(c, p) < BK_R(0.0))
         return 0;
-    (void)clamp_reach(c, &t, rot + s);
+    (void)clamp_reach(c, c->contact, &t, rot + s);
     if (follows_ball(c, rot))
         (void)clear_standing_foot_contact(c, &t, yaw, s, o, NULL, BK_R(0.0), BK_R(0.0));
     return !touches_standing_foot(c, c->contact, t, yaw, s, BK_R(0.0));
