@@ -36,6 +36,7 @@ SIM_BIN = os.path.join(ROOT, "build", "bin", "nao_sim")
 # and its outcome (request_result, request_error) is a result, as experiments count refused
 # balls; 4 (no firmware heard) and 1 stay errors (nao_sim --help, docs/sim.md).
 SIM_EXIT_REFUSED = 3
+SIM_EXIT_NO_FIRMWARE = 4
 FIRMWARE_BIN = os.path.join(ROOT, "build", "bin", "bezkickd")
 MOTIONS_DIR = os.path.join(ROOT, "motions")
 
@@ -216,6 +217,11 @@ def _inner_main(plan_path):
                     rc = sim.returncode
                 finally:
                     _kill_one(sim)
+            if rc == SIM_EXIT_NO_FIRMWARE and fw is not None and fw.poll() is not None:
+                # Not heard at all and gone: it died at start (settle_s is only a first look;
+                # on a loaded machine the death can come after it).
+                raise SilError("bezkickd exited at start with code %d (log: %s)"
+                               % (fw.returncode, plan["firmware_log"]))
             line = {"index": t.get("index", i), "rc": rc, "timed_out": timed_out,
                     "wall_s": time.monotonic() - t0, "firmware_restarts": restarts}
             sys.stdout.write(json.dumps(line) + "\n")
