@@ -28,7 +28,9 @@ Recovery", Humanoids 2006, the linear inverted pendulum with a flywheel):
 What is assumed (named): the COM's ground point at the COM balancer's target (the foot centre,
 20 mm ahead of and 4 mm outwards of the sole point, bk_com_balancer.h), the COM height 0.245 m
 (stand_left's sole 0.215 m below the torso origin plus the body's COM above it), the stance's
-hip angles of stand_left in nao_sim (LHipRoll at its limit -0.379 rad, LHipPitch -0.485 rad),
+hip angles of stand_left in nao_sim (LHipRoll -0.341 rad, 0.038 rad above its limit -0.379,
+measured with the one-leg stage just before the hit: docs/balance.md's stance table; LHipPitch
+-0.485 rad),
 the zero pose's mass distribution for J (arms and the lifted leg as in the MJCF's zero pose),
 the hip's turn capped at HIP_TURN_CAP_RAD (below)."""
 
@@ -49,7 +51,7 @@ HIP_AXIS_IN_TORSO = (0.0, 0.05, -0.085)  # the left hip (MJCF LPelvis), torso fr
 # the speed cap v_max (rad/s).
 SERVO = {"roll": (7.78, 4.162, 4.1), "pitch": (5.06, 6.402, 6.4)}
 # stand_left's standing-hip angles in nao_sim (rad) and the joint ranges (bk_robot_model).
-STANCE = {"roll": (-0.379, -0.379, 0.790), "pitch": (-0.485, -1.535, 0.484)}
+STANCE = {"roll": (-0.341, -0.379, 0.790), "pitch": (-0.485, -1.535, 0.484)}
 # The flywheel model keeps the turning body's COM in place; a torso turning about the hip moves
 # its COM into the fall by about (m_above / m) * 0.1 m * angle, which the model leaves out. The
 # turn counted is therefore capped at 0.4 rad (23 deg, the COM moving ~30 mm): a named

@@ -19,10 +19,14 @@
           strike) from behind, the front and both sides: falls with balancing as shipped, with
           the one-leg stage, and without (nao_sim --pendulum-in-kick)
 
+  stance  the stance choice measured: the toppling masses (one-leg stage and without) of
+          stand_left with its lifted foot at another height (the 35 mm of before), and each
+          stance's standing HipRoll and torso roll just before the hit (an unpushed trial)
+
   sensitivity  the toppling masses from 90 and 180 deg (stage and without) with one unsourced
           sim parameter (gear efficiency, gyro delay, gyro lag) at either end of its range
 
-    tools/exp_balance.py [--only sides|mass|faults|kickpush|sensitivity] [--trials N]
+    tools/exp_balance.py [--only sides|mass|faults|kickpush|stance|sensitivity] [--trials N]
                          [--mass-foot right|left]
                          [--out DIR] [--work DIR] [--rewrite]
 
@@ -265,6 +269,79 @@ def run_mass(seeds, work, kw, foot="right"):
             "directions": out, "ceiling_model": ceil["model"]}
 
 
+# Stances of stand_left's one-leg phases compared (issue 20, "the stance is a documented
+# quantity"): the lifted foot's sole height in lift_foot and hold (m below the hip midpoint; the
+# standing sole is at -0.215). The shipped one is what motions/stand_left.json says.
+STANCE_LIFT_Z = [("lifted 35 mm (before)", -0.180)]
+STANCE_PROBE_MASS_KG = 0.05  # a bob too light to move the robot: the stance before the hit
+
+
+def stance_variant(work, name, lift_z, balance=None):
+    """A copy of motions/ whose stand_left lifts the foot to lift_z (lift_foot's and hold's
+    end points; lower_foot starts from there) and whose balance section is updated."""
+    d = motions_variant(work, name, balance or {})
+    p = os.path.join(d, "stand_left.json")
+    with open(p) as f:
+        m = json.load(f)
+    for ph in m["phases"]:
+        if ph["name"] in ("lift_foot", "hold"):
+            for k in ("p2", "p3"):
+                ph["curves"]["right_foot_pos"][k][2] = lift_z
+    with open(p, "w") as f:
+        json.dump(m, f, indent=1)
+    return d
+
+
+def _with_motions(kw, mdir):
+    k = dict(kw)
+    cmd = list(kw.get("firmware_cmd") or sil_run.firmware_argv(kw.get("transport", "lcm")))
+    if "--motions" in cmd and cmd.index("--motions") + 1 < len(cmd):
+        cmd[cmd.index("--motions") + 1] = mdir
+    else:
+        cmd += ["--motions", mdir]
+    k["firmware_cmd"] = cmd
+    return k
+
+
+def _stance_probe(work, kw_on, kw_off, tag, foot="right"):
+    """The stance just before the hit (an unpushed trial's impact frame): the standing hip's
+    measured roll (rad; its limit is -0.379 for the left leg) and the torso roll (deg), with
+    balancing (the one-leg stage) and without."""
+    out = {}
+    for arm, bal, k in (("on", True, kw_on), ("off", False, kw_off)):
+        s = pend_spec("stance_%s_%s" % (tag, arm), 0, foot, bal, 7400, STANCE_PROBE_MASS_KG)
+        r = sil_run.run_batch([s], os.path.join(work, "stance"), **k)[0]
+        o, tr = r["outcome"] or {}, _read(r)
+        i = o.get("impact_frame")
+        hr = sil_trace.find(tr, "meas_LHipRoll" if foot == "right" else "meas_RHipRoll") if tr else None
+        ro = sil_trace.find(tr, "torso_roll") if tr else None
+        if i is None or hr is None or ro is None or i >= len(hr):
+            out[arm] = None
+            continue
+        out[arm] = {"hip_roll_rad": float(hr[i]), "torso_roll_deg": math.degrees(float(ro[i])),
+                    "fell": bool(o.get("fell"))}
+    return out
+
+
+def run_stance(work, kw, foot="right"):
+    """Per stance variant, the toppling masses per direction (one seed, capture step off) of
+    the one-leg stage and without, and the stance probe; the shipped stance's masses are the
+    mass table's."""
+    rows = [{"name": "shipped (motions/stand_left.json)", "lift_z": None,
+             "probe": _stance_probe(work, _kw_for(kw, work, ARM_CP_NO_STEP), kw, "shipped", foot)}]
+    for i, (name, z) in enumerate(STANCE_LIFT_Z):
+        kw_on = _with_motions(kw, stance_variant(work, "stance%d_cp" % i, z, ARM_CP_NO_STEP))
+        kw_off = _with_motions(kw, stance_variant(work, "stance%d" % i, z))
+        row = {"name": name, "lift_z": z, "directions": {},
+               "probe": _stance_probe(work, kw_on, kw_off, "v%d" % i, foot)}
+        for d in DIRECTIONS:
+            row["directions"][str(d)] = {
+                "on": _bisect(d, foot, True, 1, work, kw_on, "st%d" % i).get("topple_kg"),
+                "off": _bisect(d, foot, False, 1, work, kw_off, "st%d" % i).get("topple_kg")}
+        rows.append(row)
+    return {"rows": rows, "foot_lifted": foot}
+
+
 # Unsourced sim parameters with a nao_sim option, over their plausible ranges (docs/sim.md):
 # gear efficiency 0.59-0.81 (the sourced range around the default 0.65), gyro transport delay
 # 0-40 ms (default 20) and lag 0-30 ms (default 10).
@@ -494,6 +571,7 @@ def write(res, out_dir):
               "0.81 / 0.84 (0 deg), 0.73 / 0.73 (45), 0.44 / 0.48 (90), 0.36 / 0.30 (135), "
               "0.53 / 0.40 (180), 0.42 / 0.30 (225), 0.88 / 0.46 (270), 0.73 / 0.81 (315) kg.", ""]
     lines += ceiling_section()
+    lines += stance_section(res)
     fa = res.get("faults")
     if fa:
         lines += ["## Forward kick with one faulty sensor in the one-leg phases (%d trials each)" % fa["trials"], "",
@@ -558,14 +636,16 @@ def ceiling_section():
         lines.append("| %d | %.0f | %.0f | %.2f |" % (d, v["margin_m"] * 1000, v["with_hip_m"] * 1000,
                                                      v["ratio"]))
     lines += ["", "Towards the lifted foot (225-315 deg with the right foot lifted) the hip "
-              "strategy has no room: stand_left's standing HipRoll sits at its joint limit "
-              "(-0.379 rad) to carry the body over the left foot, and turning the torso into a "
-              "fall to the right needs it lower still. There the model's ratio is 1 and it is no "
-              "bound: the measured toppling masses towards the lifted foot exceed the unbalanced "
-              "ones (table above), by what the model leaves out - the gyro PID's and the stage's "
-              "static torso lean against the fall (room the other way: +1.17 rad), and the lifted "
-              "foot, 35 mm above the floor, which catches a roll of about 19 deg that way (not "
-              "checked per trial: a fall is the torso's tilt, docs/sim.md).", "",
+              "strategy has no room in the model: its stance puts the standing HipRoll at the "
+              "joint limit (%.3f rad; measured just before the hit: the stance table below) to "
+              "carry the body over the left foot, and turning the torso into a fall to the right "
+              "needs it lower still. There the model's ratio is 1 and it is no bound: the "
+              "measured toppling masses towards the lifted foot exceed the unbalanced ones "
+              "(table above), by what the model leaves out - the gyro PID's and the stage's "
+              "static torso lean against the fall (room the other way: +1.17 rad), and the "
+              "lifted foot, which catches a roll towards its side (stand_left lifts it 20 mm: "
+              "about 11 deg of roll at 0.1 m from the standing foot; not checked per trial: a "
+              "fall is the torso's tilt, docs/sim.md)." % balance_ceiling.STANCE["roll"][0], "",
               "## Stance: COM-to-edge margins of the one-leg phases", "",
               "With balancing on, the COM balancer holds the COM's ground point at the foot centre "
               "(bk_com_balancer.h: the FSR centroid, %.0f mm ahead of the sole point and %.0f mm "
@@ -588,6 +668,41 @@ def ceiling_section():
               "centre is kept where the robot measures its support (its FSRs) rather than moved "
               "to the sole's middle (81 mm each way), which would lean a standing Nao forward by "
               "~6 deg for every motion.", ""]
+    return lines
+
+
+def stance_section(res):
+    """The measured stance comparison (run_stance)."""
+    st = res.get("stance")
+    if not st:
+        return []
+    ms = (res.get("mass") or {}).get("directions", {})
+    f = lambda v: "-" if v is None else "%.2f" % v  # noqa: E731
+    lines = ["### The stance measured: lifted-foot height (%s foot lifted, 1 seed, capture step "
+             "off)" % st["foot_lifted"], "",
+             "The smallest toppling bob mass per direction (kg, one-leg stage / without) for "
+             "stand_left as shipped (the toppling table above) and with the lifted foot at "
+             "another height; \"before the hit\": the standing HipRoll (rad, measured; its "
+             "limit -0.379) and the torso roll (deg, + right side down) at the impact frame of a "
+             "%.2f kg bob, stage / without." % STANCE_PROBE_MASS_KG, "",
+             "| stance | " + " | ".join("from %d" % d for d in DIRECTIONS) +
+             " | HipRoll before the hit | torso roll before the hit |",
+             "|---" * (len(DIRECTIONS) + 3) + "|"]
+    for row in st["rows"]:
+        cells = []
+        for d in DIRECTIONS:
+            v = ms.get(str(d), {}) if row["lift_z"] is None else row["directions"].get(str(d), {})
+            on = v.get("on", {}).get("topple_kg") if row["lift_z"] is None else v.get("on")
+            off = v.get("off", {}).get("topple_kg") if row["lift_z"] is None else v.get("off")
+            cells.append("%s / %s" % (f(on), f(off)))
+        pr = row.get("probe") or {}
+        hr = " / ".join("-" if not pr.get(a) else "%.3f" % pr[a]["hip_roll_rad"] for a in ("on", "off"))
+        tr = " / ".join("-" if not pr.get(a) else "%.1f" % pr[a]["torso_roll_deg"] for a in ("on", "off"))
+        lines.append("| %s | %s | %s | %s |" % (row["name"], " | ".join(cells), hr, tr))
+    lines += ["", "The lifted foot is lowered to 20 mm for the robot's sake: towards its side "
+              "(225-315 deg, right foot lifted) a low foot catches the roll before the robot "
+              "is past its standing edge, with and without balancing; the other directions do "
+              "not use it.", ""]
     return lines
 
 
@@ -626,7 +741,7 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mas
     if only and os.path.exists(path):
         with open(path) as f:
             res = json.load(f)
-    sel = [only] if only else ["sides", "mass", "faults", "kickpush", "sensitivity"]
+    sel = [only] if only else ["sides", "mass", "faults", "kickpush", "stance", "sensitivity"]
     if "sides" in sel:
         res["sides"] = run_sides(trials or 3, work, kw)
     if "mass" in sel:
@@ -635,6 +750,8 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mas
         res["faults"] = run_faults(trials or 5, work, kw)
     if "kickpush" in sel:
         res["kickpush"] = run_kickpush(trials or 1, work, kw)
+    if "stance" in sel:
+        res["stance"] = run_stance(work, kw, foot=mass_foot)
     if "sensitivity" in sel:
         res["sensitivity"] = run_sensitivity(work, kw)
     return write(res, out_dir)
@@ -644,7 +761,8 @@ def main(argv=None):
     import bk_version
     ap = bk_version.parser(description=__doc__.split("\n\n")[0],
                            exit_codes='0 done, 2 usage or a trial could not run')
-    ap.add_argument("--only", choices=["sides", "mass", "faults", "kickpush", "sensitivity"])
+    ap.add_argument("--only", choices=["sides", "mass", "faults", "kickpush", "stance",
+                                       "sensitivity"])
     ap.add_argument("--rewrite", action="store_true",
                     help="only write balance.md and the plot again from --out's balance.json (no SIL)")
     ap.add_argument("--trials", type=int)

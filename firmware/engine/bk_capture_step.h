@@ -7,7 +7,7 @@
  * pressure inside one sole (86 x 162 mm). The pendulum hit of the paper's rig from the side or
  * the front gives the one-leg robot far more energy than that can absorb (SIL traces: the
  * joints hold their commands, the whole robot rolls over the sole edge at ~1 rad/s). Only a
- * larger support area helps, and the lifted foot is 35 mm above the floor.
+ * larger support area helps, and the lifted foot is 20-35 mm above the floor.
  *
  * Estimate (every frame of a one-leg stand case, standing sole frame S, origin the sole point):
  *   c   = the measured COM from the joints (bk_com_balancer: eq. 7), height h = c.z;
