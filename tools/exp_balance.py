@@ -469,8 +469,9 @@ def write(res, out_dir):
              "motion's own undisturbed one, a hip turn into the fall as a pulse within the "
              "servo's speed, an optional ankle lean and swing-leg counterweight). The capture "
              "step stays behind it as the last resort: it needs the capture point 25 mm beyond "
-             "the sole (the hip's reach) and a push of 10 mm, so an unpushed motion never steps "
-             "(docs/engine.md).", ""]
+             "the sole (the hip's reach) and a push of 10 mm, so an unpushed motion never steps, "
+             "and makes no step where a low lifted foot (at most 25 mm up) catches the roll by "
+             "itself (docs/engine.md).", ""]
     sd = res.get("sides")
     if sd:
         lines += ["## Pendulum from 8 directions (%d trials per cell)" % sd["trials_per_cell"], "",

@@ -66,6 +66,11 @@ void bk_capture_params_default(bk_capture_params *p)
      * / aft (tools/balance_ceiling.py: 23-26 mm); a push of 10 mm (twice the stage's deadband). */
     p->margin_one_leg_m = BK_R(0.025);
     p->push_min_m = BK_R(0.010);
+    /* 25 mm: stand_left's lifted foot (20 mm up) catches the rolls towards it (SIL, toppling
+     * masses from 270 deg with the capture step off: 1.0 kg, the 35 mm foot 0.61 kg), and a
+     * step there ended the motion for nothing; a kick's foot in its wind-up and strike
+     * (30-35 mm) is above it. */
+    p->catch_height_m = BK_R(0.025);
 }
 
 static int bk_in(bk_real v, bk_real lo, bk_real hi)
@@ -88,7 +93,8 @@ int bk_capture_params_valid(const bk_capture_params *p)
            bk_in(p->max_width_m, p->min_width_m, BK_R(0.3)) &&
            bk_in(p->max_tilt_rad, BK_R(0.0), BK_R(1.5)) &&
            (p->step_forward == 0 || p->step_forward == 1) &&
-           bk_in(p->margin_one_leg_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->push_min_m, BK_R(0.0), BK_R(0.1));
+           bk_in(p->margin_one_leg_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->push_min_m, BK_R(0.0), BK_R(0.1)) &&
+           bk_in(p->catch_height_m, BK_R(0.0), BK_R(0.1));
 }
 
 void bk_capture_step_init(bk_capture_step *c)
@@ -149,6 +155,33 @@ bk_real bk_capture_excess(const bk_robot_model *rm, int stand_foot, bk_vec3 p, b
     ex = bk_max(p.x - rm->sole_front, -rm->sole_back - p.x);
     ey = bk_max(p.y - yhi, ylo - p.y);
     return bk_max(ex, ey);
+}
+
+int bk_capture_lifted_catches(const bk_capture_params *p, const bk_robot_model *rm, int stand_foot,
+                              const bk_pose *stand_sole, const bk_pose *swing_sole, bk_vec3 cp)
+{
+    bk_vec3 rel;
+    bk_real lo, hi;
+    if (p == NULL || rm == NULL || stand_sole == NULL || swing_sole == NULL ||
+        !(p->catch_height_m > BK_R(0.0)) || !bk_v3_is_sane(cp))
+        return 0;
+    /* The lifted sole point in the standing sole's frame (z: height above its plane). */
+    rel = bk_m3_tmul_v3(&stand_sole->rot, bk_v3_sub(swing_sole->pos, stand_sole->pos));
+    if (!bk_v3_is_sane(rel) || rel.z > p->catch_height_m || rel.z < -p->catch_height_m)
+        return 0;
+    /* Fore / aft: inside both soles' range. */
+    if (cp.x > bk_min(rm->sole_front, rel.x + rm->sole_front) ||
+        cp.x < bk_max(-rm->sole_back, rel.x - rm->sole_back))
+        return 0;
+    /* Sideways: from the standing sole's far side to the lifted sole's far side. */
+    if (stand_foot == BK_FOOT_LEFT) { /* the lifted right foot is on the -y side */
+        lo = rel.y - rm->sole_outer;
+        hi = rm->sole_outer;
+    } else {
+        lo = -rm->sole_outer;
+        hi = rel.y + rm->sole_outer;
+    }
+    return cp.y >= lo && cp.y <= hi;
 }
 
 bk_vec3 bk_capture_target(const bk_capture_params *p, const bk_robot_model *rm, int stand_foot,
@@ -218,6 +251,7 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
     c->excess_m = bk_capture_excess(rm, sf, c->cp, NULL);
     if (!(c->excess_m > (c->gated ? p->margin_one_leg_m : p->margin_m)) ||
         (c->gated && !(c->push_m > p->push_min_m)) ||
+        (c->gated && bk_capture_lifted_catches(p, rm, sf, &soles[sf], &soles[wf], c->cp)) ||
         (!p->step_forward && c->cp.x - rm->sole_front >= c->excess_m)) {
         c->over_frames = 0;
         return 0;

@@ -71,7 +71,19 @@ typedef struct {
      * push_min_m. A kick's own swing moves the capture point but is no push: no step. */
     bk_real margin_one_leg_m;
     bk_real push_min_m;
+    /* Behind the stage too: a lifted foot at most catch_height_m above the standing sole's
+     * plane catches a roll towards it by itself (the robot tips onto it). A capture point
+     * between the standing sole and the lifted one's far edge, within both soles' fore / aft
+     * range, then makes no step (bk_capture_lifted_catches); 0: always step. */
+    bk_real catch_height_m;
 } bk_capture_params;
+
+/* 1 when the lifted foot (swing_sole, robot frame, parallel to the standing one) is within
+ * p->catch_height_m of the standing sole's plane and cp (standing sole frame, m) lies inside
+ * the two soles' common outline: from the standing sole towards the lifted one up to the
+ * lifted sole's far edge, fore / aft within both. */
+int bk_capture_lifted_catches(const bk_capture_params *p, const bk_robot_model *rm, int stand_foot,
+                              const bk_pose *stand_sole, const bk_pose *swing_sole, bk_vec3 cp);
 
 enum bk_capture_phase { BK_CAPTURE_IDLE = 0, BK_CAPTURE_STEPPING = 1, BK_CAPTURE_HOLDING = 2,
                         BK_CAPTURE_OVER = 3 };

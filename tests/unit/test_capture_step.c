@@ -239,6 +239,83 @@ static void test_gate_behind_the_one_leg_stage(void **st)
     assert_false(bk_capture_params_valid(&p));
 }
 
+/* A low lifted foot catches a roll towards it (bk_capture_lifted_catches): behind the stage a
+ * capture point beyond the standing sole's inner edge but inside the lifted sole (20 mm up)
+ * makes no step; beyond the lifted sole's far edge, or with the foot 35 mm up, or with
+ * catch_height_m 0, it does; the plain rule (not gated) always steps. */
+static void test_low_lifted_foot_catches(void **st)
+{
+    const bk_robot_model *rm = &bk_robot_nao_v5;
+    bk_capture_params p;
+    bk_capture_step c;
+    bk_vec3 limbs[BK_NUM_LIMBS];
+    bk_pose soles[2];
+    bk_real off[2] = {0.0f, 0.0f};
+    bk_vec3 mid = bk_v3(2.0f, 0.0f, 0.0f), huge = bk_v3(6.0f, 0.0f, 0.0f);
+    int k, stepped;
+    (void)st;
+    bk_capture_params_default(&p);
+    one_leg_limbs(limbs, soles);
+    soles[BK_FOOT_RIGHT].pos.z = -0.195f; /* stand_left: 20 mm up */
+    /* The outline: between the soles and inside the lifted one, not beyond it or the toe. */
+    assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_LEFT, &soles[0], &soles[1],
+                                               bk_v3(0.02f, -0.06f, 0.0f)), 1);
+    assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_LEFT, &soles[0], &soles[1],
+                                               bk_v3(0.02f, -0.14f, 0.0f)), 1);
+    assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_LEFT, &soles[0], &soles[1],
+                                               bk_v3(0.02f, -0.16f, 0.0f)), 0);
+    assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_LEFT, &soles[0], &soles[1],
+                                               bk_v3(0.13f, -0.06f, 0.0f)), 0);
+    assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_LEFT, &soles[0], &soles[1],
+                                               bk_v3(-0.06f, -0.06f, 0.0f)), 0);
+    assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_LEFT, &soles[0], &soles[1],
+                                               bk_v3(0.02f, NAN, 0.0f)), 0);
+    assert_int_equal(bk_capture_lifted_catches(NULL, rm, BK_FOOT_LEFT, &soles[0], &soles[1],
+                                               bk_v3(0.02f, -0.06f, 0.0f)), 0);
+    /* Mirrored: standing on the right foot, the left one lifted on the +y side. */
+    {
+        bk_pose m[2] = {soles[1], soles[0]};
+        m[0].pos = bk_v3(0.0f, 0.1f, -0.195f);
+        m[1].pos = bk_v3(0.0f, 0.0f, -0.215f);
+        assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_RIGHT, &m[1], &m[0],
+                                                   bk_v3(0.02f, 0.06f, 0.0f)), 1);
+        assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_RIGHT, &m[1], &m[0],
+                                                   bk_v3(0.02f, 0.16f, 0.0f)), 0);
+    }
+    /* 35 mm up: above catch_height_m, no catch. */
+    soles[BK_FOOT_RIGHT].pos.z = -0.18f;
+    assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_LEFT, &soles[0], &soles[1],
+                                               bk_v3(0.02f, -0.06f, 0.0f)), 0);
+    soles[BK_FOOT_RIGHT].pos.z = -0.195f;
+    /* Through the check, gated with a push: the mid roll (cp inside the lifted sole) makes no
+     * step; the huge one (cp beyond it) does. */
+    bk_capture_step_init(&c);
+    for (k = 0, stepped = 0; k < 10; ++k) {
+        bk_capture_step_gate(&c, 1, 0.05f);
+        stepped |= bk_capture_step_check(&c, &p, rm, BK_STAND_LEFT, 1, 1, 0.0f, 0.0f, mid, 1,
+                                         bk_v3(0.02f, 0.0f, 0.26f), limbs, soles, off);
+    }
+    assert_int_equal(stepped, 0);
+    assert_true(c.excess_m > p.margin_one_leg_m); /* a step but for the catch */
+    for (k = 0, stepped = 0; k < 3 && !stepped; ++k) {
+        bk_capture_step_gate(&c, 1, 0.05f);
+        stepped = bk_capture_step_check(&c, &p, rm, BK_STAND_LEFT, 1, 1, 0.0f, 0.0f, huge, 1,
+                                        bk_v3(0.02f, 0.0f, 0.26f), limbs, soles, off);
+    }
+    assert_int_equal(stepped, 1);
+    /* catch_height_m 0: the mid roll steps. */
+    p.catch_height_m = 0.0f;
+    bk_capture_step_init(&c);
+    for (k = 0, stepped = 0; k < 3 && !stepped; ++k) {
+        bk_capture_step_gate(&c, 1, 0.05f);
+        stepped = bk_capture_step_check(&c, &p, rm, BK_STAND_LEFT, 1, 1, 0.0f, 0.0f, mid, 1,
+                                        bk_v3(0.02f, 0.0f, 0.26f), limbs, soles, off);
+    }
+    assert_int_equal(stepped, 1);
+    p.catch_height_m = NAN;
+    assert_false(bk_capture_params_valid(&p));
+}
+
 static void test_swing_path_and_hold(void **st)
 {
     bk_capture_params p;
@@ -393,6 +470,7 @@ int main(void)
         cmocka_unit_test(test_target_box_and_floor),
         cmocka_unit_test(test_trigger_rules),
         cmocka_unit_test(test_gate_behind_the_one_leg_stage),
+        cmocka_unit_test(test_low_lifted_foot_catches),
         cmocka_unit_test(test_swing_path_and_hold),
         cmocka_unit_test(test_engine_steps_on_push),
         cmocka_unit_test(test_engine_no_step_without_balancing),
