@@ -1,5 +1,5 @@
 """tools/balance_ceiling.py: the flywheel integral against Pratt et al.'s closed form, the
-ray-to-sole distance, and the ceiling's shape (no hip reach where the stance leaves no room,
+ray-to-sole distance, and the ceiling's shape (little hip reach where the stance leaves little room,
 ratios >= 1 everywhere)."""
 
 import math
@@ -42,12 +42,14 @@ class TestCeiling(unittest.TestCase):
 
     def test_ceiling_shape(self):
         r = C.ceiling()
-        self.assertAlmostEqual(r["model"]["hip_delta_m"]["-y"], 0.0)  # HipRoll at its limit
+        # The standing HipRoll 0.038 rad above its limit: little room towards the lifted foot.
+        self.assertGreater(r["model"]["hip_delta_m"]["-y"], 0.0)
+        self.assertLess(r["model"]["hip_delta_m"]["-y"], 0.5 * r["model"]["hip_delta_m"]["+y"])
         self.assertGreater(r["model"]["hip_delta_m"]["+y"], 0.01)
         for a, v in r["directions"].items():
             self.assertGreaterEqual(v["ratio"], 1.0, a)
             self.assertGreater(v["margin_m"], 0.03, a)
-        self.assertAlmostEqual(r["directions"]["270"]["ratio"], 1.0)
+        self.assertLess(r["directions"]["270"]["ratio"], 1.15)
         self.assertGreater(r["directions"]["90"]["ratio"], 1.2)
         self.assertAlmostEqual(r["model"]["mass_kg"], 5.3, delta=0.2)  # the V5's mass
 
