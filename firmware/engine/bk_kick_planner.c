@@ -55,12 +55,20 @@
  *    BK_PLAN_FOOT_CLEARANCE_M of the standing sole moves back outward, by at most that
  *    offset, until it clears (SWING_CLAMPED; clear_standing_foot).
  * 8. Foot yaw. The kicking sole's yaw target of each yaw phase is rot + s plus the IK's
- *    residual for that phase's pose, so the IK meets it exactly (no yaw-residual flags). */
+ *    residual for that phase's pose, so the IK meets it exactly (no yaw-residual flags).
+ * 9. Whole motion (bk_swing_clearance.h). Steps 4 and 7b look at end poses only; the curves
+ *    between them bulge, the retraction and the set-down are not looked at, and the IK meets
+ *    some targets only approximately. So the points are run as the engine will run them,
+ *    every frame through the leg IK, and while the swing sole's outline overlaps the standing
+ *    sole's below BK_PLAN_PASS_OVER_M a swing point moves away from the standing foot (the
+ *    retraction's rises instead), never the contact (PATH_MOVED, info.path_shift_m). What
+ *    it cannot clear is flagged (FEET_TOUCH, info.feet_gap_m), not refused. */
 #include "bk_kick_planner.h"
 
 #include <stddef.h>
 
 #include "bk_kinematics.h"
+#include "bk_swing_clearance.h"
 
 /* Ball radius (the paper-era SPL ball, 65 mm) and the gap a wind-up keeps from it, m. */
 #define BK_PLAN_BALL_RADIUS_M BK_R(0.0325)
@@ -95,6 +103,11 @@
 #define BK_PLAN_PASS_OVER_M BK_R(0.04)
 /* Gap kept between the kicking and the standing sole outlines, m. */
 #define BK_PLAN_FOOT_CLEARANCE_M BK_R(0.015)
+/* Gap step 9 aims at between the sole outlines below the pass-over height, through the IK'd
+ * joints, m. 0, not more: a 5 mm aim moved the turned kicks' paths further, and with them the
+ * balancers' share of the joint steps went to 0.016 rad per frame (test_engine_continuity.c
+ * bounds it at 0.01). */
+#define BK_PLAN_PATH_GAP_M BK_R(0.0)
 #define BK_PLAN_SHIFT_STEP_M BK_R(0.005)
 #define BK_PLAN_SHIFT_MAX_M BK_R(0.08)
 /* Secant solve of step 2: iterations and the residual accepted as "exact", rad. */
@@ -808,6 +821,7 @@ static int shrink_box(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real 
     return -1;
 }
 
+
 /* The whole region for theta: refusal (DIRECTION / STANDING_FOOT) or OK with the centre, the
  * stand yaw, shift and the box. One function for the planner's acceptance and for
  * bk_kick_region (bezkick-motion region), so the printed box is the accepted one. */
@@ -881,6 +895,8 @@ static void info_init(bk_kick_plan_info *inf)
     inf->refusal = BK_PLAN_OK;
     inf->stand_yaw_rad = inf->foot_yaw_rad = inf->along_m = inf->side_m = BK_R(0.0);
     inf->contact_reach_m = inf->swing_clamp_m = BK_R(0.0);
+    inf->path_shift_m = BK_R(0.0);
+    inf->feet_gap_m = BK_R(1.0);
     inf->kick_position = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
     inf->back_m = inf->forward_m = inf->left_m = inf->right_m = BK_R(0.0);
     inf->swing_fraction = BK_R(1.0);
@@ -969,6 +985,21 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
          * (the box's shrink samples every BK_PLAN_REGION_SAMPLE_M; test_planner_region.c
          * probes finer and finds none): said as what it is. */
         inf.refusal = BK_PLAN_REFUSE_DIRECTION;
+    if (inf.refusal == BK_PLAN_OK) {
+        /* Step 9: the whole motion through the IK'd joints (bk_swing_clearance.h). */
+        bk_swing_clearance sc;
+        const int rc = bk_swing_clearance_fix(rm, m, out, n, BK_PLAN_PATH_GAP_M, BK_R(0.0),
+                                              &inf.path_shift_m, &sc);
+        if (rc < 0)
+            return BK_PLAN_BAD_INPUT; /* the points did not apply: cannot happen for ours */
+        inf.feet_gap_m = sc.gap_m;
+        if (rc != 0)
+            flags |= BK_PLAN_FEET_TOUCH;
+        if (inf.path_shift_m > BK_PLAN_CLAMP_REPORT_M)
+            flags |= BK_PLAN_PATH_MOVED;
+        else
+            inf.path_shift_m = BK_R(0.0);
+    }
     if (inf.refusal != BK_PLAN_OK) {
         if (info != NULL)
             *info = inf;
