@@ -8,6 +8,8 @@
 #include "bk_com_balancer.h"
 
 #define BK_CAPTURE_G_M_S2 BK_R(9.81)
+/* The lifted foot catches only within this of beside the standing one (fore / aft), m. */
+#define BK_CAPTURE_CATCH_MAX_X_M BK_R(0.02)
 
 void bk_capture_params_default(bk_capture_params *p)
 {
@@ -168,6 +170,11 @@ int bk_capture_lifted_catches(const bk_capture_params *p, const bk_robot_model *
     /* The lifted sole point in the standing sole's frame (z: height above its plane). */
     rel = bk_m3_tmul_v3(&stand_sole->rot, bk_v3_sub(swing_sole->pos, stand_sole->pos));
     if (!bk_v3_is_sane(rel) || rel.z > p->catch_height_m || rel.z < -p->catch_height_m)
+        return 0;
+    /* Beside the standing foot only: a kick's foot swinging fore / aft low over the floor does
+     * not catch (SIL, kick_long pushed from the left after the strike, foot ~7 cm ahead: the
+     * robot fell where the step held it). */
+    if (rel.x > BK_CAPTURE_CATCH_MAX_X_M || rel.x < -BK_CAPTURE_CATCH_MAX_X_M)
         return 0;
     /* Fore / aft: inside both soles' range. */
     if (cp.x > bk_min(rm->sole_front, rel.x + rm->sole_front) ||

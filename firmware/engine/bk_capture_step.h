@@ -72,7 +72,8 @@ typedef struct {
     bk_real margin_one_leg_m;
     bk_real push_min_m;
     /* Behind the stage too: a lifted foot at most catch_height_m above the standing sole's
-     * plane catches a roll towards it by itself (the robot tips onto it). A capture point
+     * plane and beside the standing foot (within 20 mm fore / aft) catches a roll towards it by
+ * itself (the robot tips onto it). A capture point
      * between the standing sole and the lifted one's far edge, within both soles' fore / aft
      * range, then makes no step (bk_capture_lifted_catches); 0: always step. */
     bk_real catch_height_m;

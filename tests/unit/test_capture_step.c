@@ -241,7 +241,7 @@ static void test_gate_behind_the_one_leg_stage(void **st)
 
 /* A low lifted foot catches a roll towards it (bk_capture_lifted_catches): behind the stage a
  * capture point beyond the standing sole's inner edge but inside the lifted sole (20 mm up)
- * makes no step; beyond the lifted sole's far edge, or with the foot 35 mm up, or with
+ * makes no step; beyond the lifted sole's far edge, 50 mm ahead, or with the foot 35 mm up, or with
  * catch_height_m 0, it does; the plain rule (not gated) always steps. */
 static void test_low_lifted_foot_catches(void **st)
 {
@@ -282,6 +282,11 @@ static void test_low_lifted_foot_catches(void **st)
         assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_RIGHT, &m[1], &m[0],
                                                    bk_v3(0.02f, 0.16f, 0.0f)), 0);
     }
+    /* 50 mm ahead (a kick's foot swinging back): not beside the standing foot, no catch. */
+    soles[BK_FOOT_RIGHT].pos.x = 0.05f;
+    assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_LEFT, &soles[0], &soles[1],
+                                               bk_v3(0.06f, -0.06f, 0.0f)), 0);
+    soles[BK_FOOT_RIGHT].pos.x = 0.0f;
     /* 35 mm up: above catch_height_m, no catch. */
     soles[BK_FOOT_RIGHT].pos.z = -0.18f;
     assert_int_equal(bk_capture_lifted_catches(&p, rm, BK_FOOT_LEFT, &soles[0], &soles[1],
