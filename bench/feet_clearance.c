@@ -11,10 +11,10 @@
  *    standing sole's plane, the two outlines do not overlap (separating-axis depth <= 0);
  *  - the swing sole's lowest corner never lies more than BK_TEST_FLOOR_TOL_M below that plane
  *    in one-leg phases.
- * Then the worst overlap and floor depth. Main before the planner's step 9: 94 of the 160
- * kicks overlap with the balancers off (up to 14.4 mm), 100 with them on (25.1 mm); with it
- * 36 (12.9 mm) and 100 (19.2 mm); the floor depth is 11.4 mm on both (safety stage after the
- * floor rule). Exit status 0 either way. */
+ * Then the worst overlap and floor depth: 94 of the 160 kicks overlap with the balancers off
+ * (up to 14.4 mm), 100 with them on (25.1 mm), the swing sole reaches 11.4 mm below the plane
+ * (safety stage after the floor rule); the planner flags the overlapping kicks (step 9) but
+ * does not change them (docs/engine.md "Safety" 3). Exit status 0 either way. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -34,15 +34,17 @@
 #define BK_TEST_PASS_OVER_M 0.04   /* the planner's pass-over height (BK_PLAN_PASS_OVER_M) */
 #define BK_TEST_FLOOR_TOL_M 0.001  /* 1 mm: rounding of a sole that stands on the floor */
 
-static const char *const g_names[4] = {"kick_forward", "kick_long", "kick_inside", "kick_cross"};
-static bk_motion g_m[4];
+#define NUM_MOTIONS 5
+static const char *const g_names[NUM_MOTIONS] = {"kick_forward", "kick_long", "kick_inside", "kick_cross",
+                                                 "kick_side"};
+static bk_motion g_m[NUM_MOTIONS];
 
 static int setup(void **state)
 {
     char err[256], path[128];
     int i;
     (void)state;
-    for (i = 0; i < 4; ++i) {
+    for (i = 0; i < NUM_MOTIONS; ++i) {
         snprintf(path, sizeof path, "motions/%s.json", g_names[i]);
         if (bk_motion_load_file(path, &g_m[i], err, sizeof err) != 0)
             fail_msg("%s", err);
@@ -54,7 +56,7 @@ static const bk_motion *chosen(int foot, double th)
 {
     const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot));
     int i;
-    for (i = 0; i < 4; ++i)
+    for (i = 0; i < NUM_MOTIONS; ++i)
         if (strcmp(name, g_names[i]) == 0)
             return &g_m[i];
     fail_msg("no motion %s", name);

@@ -48,8 +48,9 @@
 #define BK_PLAN_REGION_SIDE_M BK_R(0.02)
 #endif
 /* A motion file may carry its own box, measured in SIL ("region": bk_motion.h, used within
- * its max_turn_deg of the unturned kick): kick_long's (docs/tuning.md "Region boxes from
- * SIL"). */
+ * its max_turn_deg of the unturned kick), or boxes measured per direction (interpolated
+ * between the measured turns): kick_long's (docs/tuning.md "The straight band with
+ * point-following"). */
 /* A clamp smaller than this (round-off, a grazing reach limit) changes nothing worth a flag. */
 #define BK_PLAN_CLAMP_REPORT_M BK_R(0.001)
 
@@ -67,16 +68,13 @@ enum bk_plan_flags {
                                       ball (info.swing_clamp_m); the ball is still met */
     BK_PLAN_REFUSED = 1 << 3,      /* the ball or direction is outside the region: no points,
                                       *count = 0, info.refusal says why */
-    BK_PLAN_PATH_MOVED = 1 << 4,   /* the whole-motion clearance rule (step 9,
-                                      bk_swing_clearance_fix) moved swing points (never the
-                                      contact) away from the standing foot by more than
-                                      BK_PLAN_CLAMP_REPORT_M (info.path_shift_m) */
-    BK_PLAN_FEET_TOUCH = 1 << 5    /* ...and still could not keep the swing sole off the
-                                      standing sole's outline below the pass-over height
-                                      (info.feet_gap_m < 0: the overlap left, m). The kick is
-                                      planned all the same (the points as far as they were
-                                      moved); measured: the inside kick's follow-through for
-                                      balls at the forward-inner corner at 60-65 deg inward */
+    /* 1 << 4: free */
+    BK_PLAN_FEET_TOUCH = 1 << 5    /* the whole-motion check (step 9, bk_swing_clearance.h):
+                                      somewhere in the motion, through the IK'd joints, the
+                                      swing sole overlaps the standing sole's outline below
+                                      the pass-over height (info.feet_gap_m < 0: by how much,
+                                      m). The kick is planned all the same (docs/engine.md
+                                      "Safety" 3: 92 of 160 direction x corner kicks) */
 };
 
 enum bk_plan_refusal {
@@ -108,7 +106,15 @@ enum bk_plan_refusal {
  * SIL, right foot, no perception noise, balls at and around the region's centre: 17 and
  * 17.5 deg kicked to 20.4-21.1 deg (4 of 4 each, 0.55-0.64 m). */
 #define BK_PLAN_SIDE_MAX_TURN_RAD BK_R(1.2829) /* 73.5 deg */
+#ifndef BK_PLAN_SIDE_MAX_SHIFT_M
 #define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.0151)
+#endif
+/* The outside-of-foot kick (kick_side.json) moves ball, wind-up and contact outward together:
+ * 30 mm lets it turn toes-in to 10 deg (outward 80 deg; SIL, right foot, no noise: balls
+ * -10..+20 mm along and -60..+30 mm across the centre kicked within 4 deg, 0.3-1.2 m, no
+ * fall); at 12-14 deg (76-78 deg) the far half of the box was missed and at 20 deg (70 deg)
+ * the robot fell (docs/tuning.md "Outward side kick"). */
+#define BK_PLAN_OUTSIDE_MAX_SHIFT_M BK_R(0.030)
 
 typedef struct {
     int refusal;             /* enum bk_plan_refusal */
@@ -122,10 +128,9 @@ typedef struct {
     bk_real swing_fraction;  /* wind-up length used, of the authored one (kick power), 0..1 */
     bk_real contact_reach_m; /* how far the reach limit moved the contact target (0 = not) */
     bk_real swing_clamp_m;   /* largest move of a wind-up target (0 = not) */
-    bk_real path_shift_m;    /* largest outward move of a swing point by the whole-motion
-                                clearance rule (bk_swing_clearance_fix; 0 = not) */
-    bk_real feet_gap_m;      /* that check's smallest outline gap of the swing and standing
-                                soles below the pass-over height (< 0: overlap), m */
+    bk_real feet_gap_m;      /* step 9: the smallest outline gap of the swing and standing
+                                soles below the pass-over height over the whole motion, IK'd
+                                joints (< 0: overlap), m; 1 when never that low */
 } bk_kick_plan_info;
 
 /* rm: robot model (legs, sole outline, joint limits); m: the motion as it will run (already
@@ -162,7 +167,8 @@ enum bk_kick_choice {
     BK_KICK_CHOICE_TURN = 0,
     BK_KICK_CHOICE_LONG = 1,
     BK_KICK_CHOICE_INSIDE = 2,
-    BK_KICK_CHOICE_CROSS = 3
+    BK_KICK_CHOICE_CROSS = 3,
+    BK_KICK_CHOICE_SIDE = 4
 };
 #define BK_KICK_LONG_MAX_DIRECTION_RAD BK_R(0.5236) /* 30 deg */
 int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
@@ -173,15 +179,26 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * the standing toe toward it), the foot's inner side turned toward the target does not.
  * Inward beyond BK_KICK_CROSS_MIN_DIRECTION_RAD (near sideways) the cross-body pass
  * (kick_cross.json): kick_inside's low sweep would have to pass the standing toe there (the
- * planner refuses it from 70 deg), kick_cross sweeps 4.5 cm up, over the standing foot.
+ * planner refuses it from 52 deg), kick_cross sweeps 4.1 cm up, over the standing foot.
  * Outward and near-straight directions as bk_kick_choose_motion. */
 #define BK_KICK_INSIDE_MIN_DIRECTION_RAD BK_R(0.2880) /* 16.5 deg */
-/* 65 deg, not 67.5: kick_inside's region ends at 65.2 deg (the standing foot blocks its sweep
- * beyond), and kick_cross kicked within 7 deg at 60 deg in SIL (bk_kick_planner.c, side-kick
- * back edge); at 67.5 the directions 65.3-67.5 had no motion (test_planner_region.c). */
-#define BK_KICK_CROSS_MIN_DIRECTION_RAD BK_R(1.1345)  /* 65 deg */
+/* 50 deg: kick_inside's faster sweep (issue 19: 0.15 s, ending 6.8 cm further inward than
+ * it starts) is refused beyond 52 deg (its end pose meets the standing foot); kick_cross rolls
+ * the ball 1.4-1.8 m at 55-60 deg over its whole region in SIL, kick_inside 2.0-2.7 m at 30-50
+ * deg (docs/tuning.md "Inward kicks after issue 19"). */
+#define BK_KICK_CROSS_MIN_DIRECTION_RAD BK_R(0.8727)  /* 50 deg */
+/* Outward (away from the standing foot: - for the right foot, + for the left) beyond
+ * BK_KICK_SIDE_MIN_DIRECTION_RAD the outside-of-foot side kick (kick_side.json): the toe kick
+ * turned that far out meets the ball behind the hip (its region's centre at (-0.10, -0.21) m
+ * for 90 deg), the side kick in front of it ((0.155, -0.146) at 90 deg, (0.184, -0.135) at
+ * 79). Only near sideways: turned toes-in more than 11 deg (outward 79 deg) its wind-up beside
+ * the standing toe would have to move outward by more than BK_PLAN_OUTSIDE_MAX_SHIFT_M
+ * (refused: STANDING_FOOT), and in SIL it missed the far half of the box at 76-78 deg and
+ * fell at 70 (docs/tuning.md "Outward side kick"). */
+#define BK_KICK_SIDE_MIN_DIRECTION_RAD BK_R(1.3788) /* 79 deg */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
-/* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross"). */
+/* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross",
+ * "kick_side"). */
 const char *bk_kick_choice_name(int choice);
 
 /* Human-readable reason for a refusal ("ball behind the robot", ...); "ok" for BK_PLAN_OK. */

@@ -21,15 +21,17 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-static const char *const g_names[4] = {"kick_forward", "kick_long", "kick_inside", "kick_cross"};
-static bk_motion g_m[2][4]; /* [foot][motion] */
+#define NUM_MOTIONS 5
+static const char *const g_names[NUM_MOTIONS] = {"kick_forward", "kick_long", "kick_inside", "kick_cross",
+                                                 "kick_side"};
+static bk_motion g_m[2][NUM_MOTIONS]; /* [foot][motion] */
 
 static int setup(void **state)
 {
     char err[256], path[128];
     int i;
     (void)state;
-    for (i = 0; i < 4; ++i) {
+    for (i = 0; i < NUM_MOTIONS; ++i) {
         bk_motion m;
         snprintf(path, sizeof path, "motions/%s.json", g_names[i]);
         if (bk_motion_load_file(path, &m, err, sizeof err) != 0)
@@ -49,7 +51,7 @@ static const bk_motion *chosen(int foot, double th)
 {
     const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot));
     int i;
-    for (i = 0; i < 4; ++i)
+    for (i = 0; i < NUM_MOTIONS; ++i)
         if (strcmp(name, g_names[i]) == 0)
             return &g_m[foot][i];
     fail_msg("no motion %s", name);
@@ -128,7 +130,10 @@ static void check_direction(int foot, int deg, int grid)
         assert_true(ea[1] - ea[0] >= 0.01 && eb[1] - eb[0] >= 0.01);
         /* A ball at the centre is never moved: only the foot-target flags may be set. */
         f = plan_at(m, at(&r, th, 0, 0, m->nominal_ball.z), th, &info);
-        assert_int_equal(f & ~(BK_PLAN_CONTACT_REACH | BK_PLAN_SWING_CLAMPED | BK_PLAN_PATH_MOVED | BK_PLAN_FEET_TOUCH), 0);
+        if (f & ~(BK_PLAN_CONTACT_REACH | BK_PLAN_SWING_CLAMPED | BK_PLAN_FEET_TOUCH))
+            fail_msg("%s foot %+d deg (%s): the region's centre planned with flags 0x%x (%s)",
+                     foot == BK_FOOT_LEFT ? "left" : "right", deg, m->name, (unsigned)f,
+                     bk_kick_plan_refusal_text(info.refusal));
         assert_true(fabs((double)(info.kick_position.x - r.kick_position.x)) < 1e-6 &&
                     fabs((double)(info.kick_position.y - r.kick_position.y)) < 1e-6);
         /* Corners and edge midpoints in, 1 mm beyond out. */
@@ -180,33 +185,58 @@ static void test_region_bad_input(void **state)
     assert_int_equal(info.refusal, BK_PLAN_REFUSE_DIRECTION);
 }
 
-/* kick_long's file carries the box measured in SIL ("region"): within its 15 deg the planner
- * uses it (10 mm back, 40 forward, 20 inward, 30 outward; the left foot mirrored), beyond the
- * default box; a motion without the block keeps the default box. */
+/* kick_long's file carries boxes measured in SIL per direction ("region": {"boxes"}: at
+ * inward turns -30, -22, -15, 0, +15 deg; docs/tuning.md "Region boxes from SIL"): at a measured
+ * turn the planner uses that box (shrunk only where a ball would lie on a foot), between two it
+ * interpolates the extents, beyond the last the default box; the left foot gets the mirror
+ * image (its inward is to the right); a motion without the block keeps the default box. */
+static void expect_box(const bk_motion *m, double deg, double back, double fwd, double left, double right)
+{
+    bk_kick_plan_info r;
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)(deg * DEG), 0.0f, &r), 0);
+    if (!(fabs((double)r.back_m - back) < 2e-4 && fabs((double)r.forward_m - fwd) < 1e-6 &&
+          fabs((double)r.left_m - left) < 1e-6 && fabs((double)r.right_m - right) < 1e-6))
+        fail_msg("%s foot %+g deg: box back %.4f forward %.4f left %.4f right %.4f, want %.4f %.4f %.4f %.4f",
+                 m->kicking_foot == BK_FOOT_LEFT ? "left" : "right", deg, (double)r.back_m,
+                 (double)r.forward_m, (double)r.left_m, (double)r.right_m, back, fwd, left, right);
+}
+
 static void test_motion_file_region(void **state)
 {
     const bk_motion *lr = &g_m[BK_FOOT_RIGHT][1], *ll = &g_m[BK_FOOT_LEFT][1];
     const bk_motion *fr = &g_m[BK_FOOT_RIGHT][0];
     bk_kick_plan_info r;
     (void)state;
-    assert_true(fabs((double)lr->region_forward_m - 0.040) < 1e-6);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, 0.0f, 0.0f, &r), 0);
-    assert_true(fabs((double)r.back_m - 0.010) < 1e-6 && fabs((double)r.forward_m - 0.040) < 1e-6);
-    assert_true(fabs((double)r.left_m - 0.020) < 1e-6 && fabs((double)r.right_m - 0.030) < 1e-6);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, ll, 0.0f, 0.0f, &r), 0);
-    assert_true(fabs((double)r.left_m - 0.030) < 1e-6 && fabs((double)r.right_m - 0.020) < 1e-6);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, (bk_real)(-20 * DEG), 0.0f, &r), 0);
+    assert_int_equal(lr->region_num_boxes, 5);
+    assert_int_equal(ll->region_num_boxes, 5); /* mirroring keeps the foot-relative boxes */
+    /* Straight: 10 mm back, 50 forward, 50 either side (left = inward for the right foot). */
+    expect_box(lr, 0, 0.010, 0.050, 0.050, 0.050);
+    expect_box(ll, 0, 0.010, 0.050, 0.050, 0.050);
+    /* +15 deg right foot (inward): 30 mm outward; the left foot's mirror image is -15. */
+    expect_box(lr, 15, 0.010, 0.050, 0.050, 0.030);
+    expect_box(ll, -15, 0.010, 0.050, 0.030, 0.050);
+    /* -15 deg right foot (outward): 50 mm inward, 40 outward; its back edge 9 mm (the shrink:
+     * 1 mm nearer, the box's corner would touch the stand pose's toe). */
+    expect_box(lr, -15, 0.009, 0.040, 0.050, 0.040);
+    expect_box(ll, 15, 0.009, 0.040, 0.040, 0.050);
+    /* Halfway between 0 and -15: the extents interpolated (forward 45, outward 45 mm). */
+    expect_box(lr, -7.5, 0.009, 0.045, 0.050, 0.045);
+    /* Beyond the last measured box (+15 .. +16.5 deg inward): the default box. */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, (bk_real)(16 * DEG), 0.0f, &r), 0);
     assert_true(fabs((double)r.forward_m - (double)BK_PLAN_REGION_FORWARD_M) < 1e-6);
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, fr, 0.0f, 0.0f, &r), 0);
     assert_true(fabs((double)r.forward_m - (double)BK_PLAN_REGION_FORWARD_M) < 1e-6);
     assert_true(fabs((double)r.back_m - (double)BK_PLAN_REGION_BACK_M) < 1e-6);
-    /* A 35 mm-forward ball is kick_long's, not kick_forward's. */
+    /* A 35 mm-forward ball is kick_long's, not kick_forward's; 45 mm inward too. */
     {
         bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
         bk_kick_plan_info info;
         int n;
         assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, 0.0f, 0.0f, &r), 0);
         assert_false(bk_kick_plan(&bk_robot_nao_v5, lr, bk_v3(r.kick_position.x + 0.035f, r.kick_position.y,
+                                                             lr->nominal_ball.z), 0.0f, p, &n, &info) &
+                     BK_PLAN_REFUSED);
+        assert_false(bk_kick_plan(&bk_robot_nao_v5, lr, bk_v3(r.kick_position.x, r.kick_position.y + 0.045f,
                                                              lr->nominal_ball.z), 0.0f, p, &n, &info) &
                      BK_PLAN_REFUSED);
         assert_int_equal(bk_kick_plan(&bk_robot_nao_v5, fr, bk_v3(r.kick_position.x + 0.035f, r.kick_position.y,
@@ -222,7 +252,107 @@ static void test_motion_file_region(void **state)
         bad = *lr;
         bad.region_max_turn_rad = NAN;
         assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_num_boxes = 1;
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_num_boxes = BK_MAX_REGION_BOXES + 1;
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_box_turn_rad[2] = bad.region_box_turn_rad[1]; /* not ascending */
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_box_m[1][3] = 0.11f;
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_box_m[0][0] = -0.001f;
+        assert_false(bk_motion_valid(&bad));
+        bad = *lr;
+        bad.region_box_turn_rad[0] = NAN;
+        assert_false(bk_motion_valid(&bad));
+        assert_true(bk_motion_valid(lr));
     }
+}
+
+/* The inward band (issue 19): for every inward direction 17..90 deg of either foot the planner
+ * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block,
+ * kick_inside 25 mm back, 15 forward, 10 inward, 35 outward (18 cm^2), kick_cross 25 / 15 /
+ * 10 / 35 (18 cm^2; docs/tuning.md "Inward kicks after issue 19"), shrunk only where a ball
+ * would drive the contact pose into the standing foot (the cross kick's inward side at 51-54
+ * deg, to 5 mm), never below 16 cm^2. The centre lies in the
+ * approach box's x range (0.10-0.25 m) and, up to 84 deg, in its y range (the right foot's
+ * -0.17..+0.07 m); from 85 deg the cross kick's centre lies up to 15 mm beyond it (0.085 m at
+ * 90 deg: nearer, the run-on meets the ball before it is fast; SIL 0.55-0.75 m). */
+static void test_inward_regions_are_the_measured_blocks(void **state)
+{
+    int foot, deg;
+    (void)state;
+    for (foot = 0; foot < 2; ++foot)
+        for (deg = 17; deg <= 90; ++deg) {
+            const double th = (foot == BK_FOOT_RIGHT ? deg : -deg) * DEG;
+            const bk_motion *m = chosen(foot, th);
+            const double s = foot == BK_FOOT_RIGHT ? 1.0 : -1.0; /* +y inward */
+            double in, out, y;
+            bk_kick_plan_info r;
+            assert_string_equal(m->name, deg <= 50 ? "kick_inside" : "kick_cross");
+            assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)th, 0.0f, &r), 0);
+            in = foot == BK_FOOT_RIGHT ? (double)r.left_m : (double)r.right_m;
+            out = foot == BK_FOOT_RIGHT ? (double)r.right_m : (double)r.left_m;
+            assert_true((double)r.back_m <= (double)m->region_back_m + 1e-6);
+            assert_true((double)r.forward_m <= (double)m->region_forward_m + 1e-6);
+            assert_true(in <= (double)m->region_inward_m + 1e-6);
+            assert_true(fabs(out - (double)m->region_outward_m) < 1e-6);
+            if (deg < 51 || deg > 54)
+                assert_true(fabs(in - (double)m->region_inward_m) < 1e-6 &&
+                            fabs((double)r.back_m - (double)m->region_back_m) < 1e-6);
+            assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >= 16e-4 - 1e-9);
+            assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
+            y = s * (double)r.kick_position.y;
+            assert_true(y >= -0.17);
+            assert_true(deg <= 84 ? y <= 0.07 : y <= 0.0851);
+        }
+}
+
+/* The outward side kick (kick_side.json, issue 19): the planner picks it for the right foot
+ * beyond BK_KICK_SIDE_MIN_DIRECTION_RAD outward (the left foot mirrored), its region lies in
+ * front of the hip (x >= 0.05 m) and inside the approach box a walk leaves the ball in (x
+ * 0.10-0.25 m, y -0.17..+0.07 m right foot), its box is the file's measured block, the corners
+ * are accepted and a ball just beyond each edge is refused with that edge's reason
+ * (check_direction); a turn the side kick cannot make is refused as a direction. */
+static void test_side_kick_region(void **state)
+{
+    const bk_motion *sr = &g_m[BK_FOOT_RIGHT][4], *sl = &g_m[BK_FOOT_LEFT][4];
+    bk_kick_plan_info r;
+    (void)state;
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_SIDE), "kick_side");
+    assert_true(sr->region_forward_m > 0.0f); /* the file carries its SIL box */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-90 * DEG), 0.0f, &r), 0);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.x <= 0.25f);
+    assert_true(r.kick_position.y >= -0.17f && r.kick_position.y <= 0.07f);
+    /* the measured box: back/forward along the kick line (-y), left/right across it */
+    assert_true(fabs((double)r.back_m - (double)sr->region_back_m) < 1e-6 ||
+                r.back_m < sr->region_back_m); /* only ever shrunk by the geometry rules */
+    assert_true((r.back_m + r.forward_m) * (r.left_m + r.right_m) >= 0.0060f); /* >= 60 cm^2 */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sl, (bk_real)(90 * DEG), 0.0f, &r), 0);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.y <= 0.17f && r.kick_position.y >= -0.07f);
+    failures = 0;
+    check_direction(BK_FOOT_RIGHT, -90, 1);
+    check_direction(BK_FOOT_LEFT, 90, 1);
+    assert_int_equal(failures, 0);
+    /* Toes-in 11 deg (outward 79 deg) it still clears the standing foot within its 30 mm
+     * outward move; 12 deg needs more: refused as the standing foot blocking the sweep. */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-79 * DEG), 0.0f, &r), 0);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.y >= -0.17f);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-78 * DEG), 0.0f, &r), BK_PLAN_REFUSED);
+    assert_int_equal(r.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
+    /* The inside-of-foot kick keeps its 15 mm limit (kick_inside refused from about 65 deg). */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_m[BK_FOOT_RIGHT][2], (bk_real)(70 * DEG), 0.0f, &r),
+                     BK_PLAN_REFUSED);
 }
 
 int main(void)
@@ -230,7 +360,9 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_direction_box_is_the_accepted_region),
         cmocka_unit_test(test_motion_file_region),
+        cmocka_unit_test(test_side_kick_region),
         cmocka_unit_test(test_region_bad_input),
+        cmocka_unit_test(test_inward_regions_are_the_measured_blocks),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
