@@ -339,6 +339,10 @@ def main(argv=None):
                     "make BUILD=build/probe CFLAGS_host='-O2 -g -ffp-contract=off "
                     "-DBK_PLAN_REGION_BACK_M=0.04f -DBK_PLAN_REGION_FORWARD_M=0.04f "
                     "-DBK_PLAN_REGION_SIDE_M=0.04f' build/probe/bin/bezkickd build/probe/bin/bezkick-motion")
+    ap.add_argument("--along", default="-20,40,10", metavar="LO,HI,STEP",
+                    help="the probe's grid along the kick line, mm (default -20,40,10)")
+    ap.add_argument("--across", default="-40,20,10", metavar="LO,HI,STEP",
+                    help="the probe's grid across it, mm, + left of the kick line (default -40,20,10)")
     ap.add_argument("--planner-only", action="store_true",
                     help="the table's planner columns only (no SIL): print and exit")
     a = ap.parse_args(argv)
@@ -371,9 +375,12 @@ def _run_main(a, kw, feet, targets):
         kw["motion_tool"] = os.path.join(a.probe, "bin", "bezkick-motion")
         tool = kw["motion_tool"]
         out = []
+        def grid(v):
+            lo, hi, step = (int(x) for x in v.split(","))
+            return range(lo, hi + 1, step)
         for t in (targets if targets is not None else [0, 15, -15]):
             kw["motion_tool"] = tool
-            out.append(run_probe([t], a.work, kw))
+            out.append(run_probe([t], a.work, kw, along=grid(a.along), across=grid(a.across)))
         print("\n".join(out))
         return 0
     print(run(a.only, a.trials, a.out, a.work, kw, feet, targets))
