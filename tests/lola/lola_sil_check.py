@@ -238,9 +238,13 @@ def check_silence_case(case):
     st_steps = [max(abs(rows[i][S + j] - rows[i - 1][S + j]) for j in range(25)) for i in range(1, len(rows))]
     st_rise_after = max(rows[i][S + j] - rows[i - 1][S + j] for i in range(last_cmd + 1, len(rows))
                         for j in range(25))
-    # The crouch's joint speed: largest per-cycle step / 12 ms.
+    # The crouch's joint speed: largest step over the time it covers (12 ms a LoLA cycle; a
+    # late answer covers several - the trace's cycle column, LoLA's clock, jumps - and the
+    # crouch, timed by that clock, moves that many cycles' worth: on a loaded machine a
+    # per-row speed read 1.0 rad/s for the documented 0.5).
     crouch_speed = max(max(abs(rows[i][P + j] - rows[i - 1][P + j]) for j in range(25))
-                       for i in range(crouch + 1, lower + 1)) / 0.012
+                       / (max(1.0, rows[i][0] - rows[i - 1][0]) * 0.012)
+                       for i in range(crouch + 1, lower + 1))
     with open(os.path.join(out, "nao_sim.json")) as f:
         sim = json.load(f)
     with open(os.path.join(out, "nao_sim.csv")) as f:
