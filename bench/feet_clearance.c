@@ -29,38 +29,29 @@
 #include "bk_motion_loader.h"
 #include "bk_swing_clearance.h"
 #include "bk_test_engine.h"
+#include "bk_test_kicks.h"
 
 #define PI 3.14159265358979323846
 #define BK_TEST_PASS_OVER_M 0.04   /* the planner's pass-over height (BK_PLAN_PASS_OVER_M) */
 #define BK_TEST_FLOOR_TOL_M 0.001  /* 1 mm: rounding of a sole that stands on the floor */
 
-#define NUM_MOTIONS 5
-static const char *const g_names[NUM_MOTIONS] = {"kick_forward", "kick_long", "kick_inside", "kick_cross",
-                                                 "kick_side"};
-static bk_motion g_m[NUM_MOTIONS];
+static bk_test_kicks g_k; /* the engine mirrors the authored file itself */
 
 static int setup(void **state)
 {
-    char err[256], path[128];
-    int i;
+    char err[256];
     (void)state;
-    for (i = 0; i < NUM_MOTIONS; ++i) {
-        snprintf(path, sizeof path, "motions/%s.json", g_names[i]);
-        if (bk_motion_load_file(path, &g_m[i], err, sizeof err) != 0)
-            fail_msg("%s", err);
-    }
+    if (bk_test_kicks_load(&g_k, err, sizeof err) != 0)
+        fail_msg("%s", err);
     return 0;
 }
 
 static const bk_motion *chosen(int foot, double th)
 {
-    const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot));
-    int i;
-    for (i = 0; i < NUM_MOTIONS; ++i)
-        if (strcmp(name, g_names[i]) == 0)
-            return &g_m[i];
-    fail_msg("no motion %s", name);
-    return NULL;
+    const int i = bk_test_kicks_choice(foot, th);
+    if (i < 0)
+        fail_msg("no motion for foot %d at %.4f rad", foot, th);
+    return &g_k.m[i][g_k.authored_foot[i]];
 }
 
 /* Outline corners of a sole (pose p), flattened into the standing sole's frame (sp). */

@@ -17,45 +17,28 @@
 
 #include "bk_kick_planner.h"
 #include "bk_motion_loader.h"
+#include "bk_test_kicks.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-#define NUM_MOTIONS 5
-static const char *const g_names[NUM_MOTIONS] = {"kick_forward", "kick_long", "kick_inside", "kick_cross",
-                                                 "kick_side"};
-static bk_motion g_m[2][NUM_MOTIONS]; /* [foot][motion] */
+static bk_test_kicks g_k; /* g_k.m[motion][foot] */
 
 static int setup(void **state)
 {
-    char err[256], path[128];
-    int i;
+    char err[256];
     (void)state;
-    for (i = 0; i < NUM_MOTIONS; ++i) {
-        bk_motion m;
-        snprintf(path, sizeof path, "motions/%s.json", g_names[i]);
-        if (bk_motion_load_file(path, &m, err, sizeof err) != 0)
-            fail_msg("%s", err);
-        if (m.kicking_foot == BK_FOOT_RIGHT) {
-            g_m[BK_FOOT_RIGHT][i] = m;
-            bk_motion_mirror(&g_m[BK_FOOT_LEFT][i], &m);
-        } else {
-            g_m[BK_FOOT_LEFT][i] = m;
-            bk_motion_mirror(&g_m[BK_FOOT_RIGHT][i], &m);
-        }
-    }
+    if (bk_test_kicks_load(&g_k, err, sizeof err) != 0)
+        fail_msg("%s", err);
     return 0;
 }
 
 static const bk_motion *chosen(int foot, double th)
 {
-    const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot));
-    int i;
-    for (i = 0; i < NUM_MOTIONS; ++i)
-        if (strcmp(name, g_names[i]) == 0)
-            return &g_m[foot][i];
-    fail_msg("no motion %s", name);
-    return NULL;
+    const int i = bk_test_kicks_choice(foot, th);
+    if (i < 0)
+        fail_msg("no motion for foot %d at %.4f rad", foot, th);
+    return &g_k.m[i][foot];
 }
 
 static bk_vec3 at(const bk_kick_plan_info *r, double th, double a, double b, bk_real z)
@@ -174,13 +157,13 @@ static void test_region_bad_input(void **state)
 {
     bk_kick_plan_info info;
     (void)state;
-    assert_int_equal(bk_kick_region(NULL, &g_m[1][0], 0.0f, 0.0f, &info), BK_PLAN_BAD_INPUT);
+    assert_int_equal(bk_kick_region(NULL, &g_k.m[0][1], 0.0f, 0.0f, &info), BK_PLAN_BAD_INPUT);
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, NULL, 0.0f, 0.0f, &info), BK_PLAN_BAD_INPUT);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_m[1][0], NAN, 0.0f, &info), BK_PLAN_BAD_INPUT);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_m[1][0], 0.0f, -1.0f, &info), BK_PLAN_BAD_INPUT);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_m[1][0], 0.0f, 0.0f, NULL), BK_PLAN_BAD_INPUT);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_k.m[0][1], NAN, 0.0f, &info), BK_PLAN_BAD_INPUT);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_k.m[0][1], 0.0f, -1.0f, &info), BK_PLAN_BAD_INPUT);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_k.m[0][1], 0.0f, 0.0f, NULL), BK_PLAN_BAD_INPUT);
     /* Outward beyond what the inside kick can turn: refused as a direction, no box. */
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_m[1][2], (bk_real)(-80 * DEG), 0.0f, &info),
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_k.m[2][1], (bk_real)(-80 * DEG), 0.0f, &info),
                      BK_PLAN_REFUSED);
     assert_int_equal(info.refusal, BK_PLAN_REFUSE_DIRECTION);
 }
@@ -203,8 +186,8 @@ static void expect_box(const bk_motion *m, double deg, double back, double fwd, 
 
 static void test_motion_file_region(void **state)
 {
-    const bk_motion *lr = &g_m[BK_FOOT_RIGHT][1], *ll = &g_m[BK_FOOT_LEFT][1];
-    const bk_motion *fr = &g_m[BK_FOOT_RIGHT][0];
+    const bk_motion *lr = &g_k.m[1][BK_FOOT_RIGHT], *ll = &g_k.m[1][BK_FOOT_LEFT];
+    const bk_motion *fr = &g_k.m[0][BK_FOOT_RIGHT];
     bk_kick_plan_info r;
     (void)state;
     assert_int_equal(lr->region_num_boxes, 5);
@@ -321,7 +304,7 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
  * (check_direction); a turn the side kick cannot make is refused as a direction. */
 static void test_side_kick_region(void **state)
 {
-    const bk_motion *sr = &g_m[BK_FOOT_RIGHT][4], *sl = &g_m[BK_FOOT_LEFT][4];
+    const bk_motion *sr = &g_k.m[4][BK_FOOT_RIGHT], *sl = &g_k.m[4][BK_FOOT_LEFT];
     bk_kick_plan_info r;
     (void)state;
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
@@ -351,7 +334,7 @@ static void test_side_kick_region(void **state)
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-78 * DEG), 0.0f, &r), BK_PLAN_REFUSED);
     assert_int_equal(r.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
     /* The inside-of-foot kick keeps its 15 mm limit (kick_inside refused from about 65 deg). */
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_m[BK_FOOT_RIGHT][2], (bk_real)(70 * DEG), 0.0f, &r),
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_k.m[2][BK_FOOT_RIGHT], (bk_real)(70 * DEG), 0.0f, &r),
                      BK_PLAN_REFUSED);
 }
 

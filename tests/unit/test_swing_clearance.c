@@ -19,43 +19,28 @@
 
 #include "bk_kick_planner.h"
 #include "bk_motion_loader.h"
+#include "bk_test_kicks.h"
 #include "bk_swing_clearance.h"
 
 #define PI 3.14159265358979323846
 
-#define NUM_MOTIONS 5
-static const char *const g_names[NUM_MOTIONS] = {"kick_forward", "kick_long", "kick_inside", "kick_cross",
-                                                 "kick_side"};
-static bk_motion g_m[NUM_MOTIONS][2]; /* [motion][foot] */
+static bk_test_kicks g_k; /* g_k.m[motion][foot] */
 
 static int setup(void **state)
 {
-    char err[256], path[128];
-    int i, f;
+    char err[256];
     (void)state;
-    for (i = 0; i < NUM_MOTIONS; ++i) {
-        bk_motion m;
-        snprintf(path, sizeof path, "motions/%s.json", g_names[i]);
-        if (bk_motion_load_file(path, &m, err, sizeof err) != 0)
-            fail_msg("%s", err);
-        for (f = 0; f < 2; ++f) {
-            g_m[i][f] = m;
-            if (m.kicking_foot != f)
-                bk_motion_mirror(&g_m[i][f], &m);
-        }
-    }
+    if (bk_test_kicks_load(&g_k, err, sizeof err) != 0)
+        fail_msg("%s", err);
     return 0;
 }
 
 static const bk_motion *chosen(int foot, double th)
 {
-    const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot));
-    int i;
-    for (i = 0; i < NUM_MOTIONS; ++i)
-        if (strcmp(name, g_names[i]) == 0)
-            return &g_m[i][foot];
-    fail_msg("no motion %s", name);
-    return NULL;
+    const int i = bk_test_kicks_choice(foot, th);
+    if (i < 0)
+        fail_msg("no motion for foot %d at %.4f rad", foot, th);
+    return &g_k.m[i][foot];
 }
 
 static void check_points(const bk_motion *m, const bk_dynamic_point *p, int n, bk_swing_clearance *sc)
@@ -191,7 +176,7 @@ static void test_bad_input(void **state)
     assert_int_equal(bk_swing_clearance_check(&bk_robot_nao_v5, &tr, p, 0, BK_FOOT_RIGHT, 0.02f, 0.0f, NULL), -1);
     assert_int_equal(bk_swing_clearance_fix(&bk_robot_nao_v5, NULL, p, 0, 0.0f, 0.0f, NULL, &moved, &sc), -1);
     assert_true(moved == 0.0f);
-    assert_int_equal(bk_swing_clearance_fix(&bk_robot_nao_v5, &g_m[0][1], p, 0, NAN, 0.0f, NULL, &moved, &sc), -1);
+    assert_int_equal(bk_swing_clearance_fix(&bk_robot_nao_v5, &g_k.m[0][1], p, 0, NAN, 0.0f, NULL, &moved, &sc), -1);
 }
 
 int main(void)

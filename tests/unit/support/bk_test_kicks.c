@@ -1,0 +1,41 @@
+/* bk_test_kicks.c - see bk_test_kicks.h. */
+#include "bk_test_kicks.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "bk_kick_planner.h"
+#include "bk_motion_loader.h"
+
+const char *const bk_test_kick_names[BK_TEST_KICKS] = {"kick_forward", "kick_long", "kick_inside",
+                                                        "kick_cross", "kick_side"};
+
+int bk_test_kicks_load(bk_test_kicks *k, char *err, size_t err_size)
+{
+    char path[128];
+    int i;
+    for (i = 0; i < BK_TEST_KICKS; ++i) {
+        bk_motion m;
+        int f;
+        snprintf(path, sizeof path, "motions/%s.json", bk_test_kick_names[i]);
+        if (bk_motion_load_file(path, &m, err, err_size) != 0)
+            return -1;
+        k->authored_foot[i] = m.kicking_foot;
+        for (f = 0; f < 2; ++f) {
+            k->m[i][f] = m;
+            if (m.kicking_foot != f)
+                bk_motion_mirror(&k->m[i][f], &m);
+        }
+    }
+    return 0;
+}
+
+int bk_test_kicks_choice(int foot, double direction_rad)
+{
+    const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)direction_rad, 0.0f, foot));
+    int i;
+    for (i = 0; i < BK_TEST_KICKS; ++i)
+        if (strcmp(name, bk_test_kick_names[i]) == 0)
+            return i;
+    return -1;
+}
