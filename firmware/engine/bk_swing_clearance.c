@@ -4,6 +4,9 @@
 
 #include <stddef.h>
 
+#include "bk_output_safety.h"
+#include "bk_swing_floor.h"
+
 /* Corners of foot f's sole outline (robot model) at pose p, in the frame of pose ref. */
 static void sole_corners(const bk_robot_model *rm, int f, const bk_pose *p, const bk_pose *ref,
                          bk_vec3 out[4])
@@ -51,14 +54,46 @@ static bk_real outline_gap(const bk_vec3 a[4], const bk_vec3 b[4])
     return best;
 }
 
+/* Signed distance from the point (px, py) to the convex quad c (corners in order) in the x-y
+ * plane: > 0 outside, < 0 inside (minus the depth to its nearest edge). */
+static bk_real point_quad_distance(const bk_vec3 c[4], bk_real px, bk_real py)
+{
+    bk_real inside = BK_R(1000.0), edge = BK_R(1000.0);
+    int e, out = 0;
+    /* orientation of the quad: the sign of its area */
+    const bk_real area = bk_mul(c[1].x - c[0].x, c[2].y - c[0].y) - bk_mul(c[1].y - c[0].y, c[2].x - c[0].x);
+    for (e = 0; e < 4; ++e) {
+        const bk_vec3 a = c[e], b = c[(e + 1) & 3];
+        const bk_real ex = b.x - a.x, ey = b.y - a.y;
+        const bk_real len = bk_sqrt(bk_mul(ex, ex) + bk_mul(ey, ey));
+        bk_real side, t, dx, dy;
+        if (!(len > BK_R(1e-4)))
+            continue; /* a sole seen edge-on: its other edges decide */
+        /* > 0: the point is on the outer side of this edge */
+        side = bk_div(bk_mul(ex, py - a.y) - bk_mul(ey, px - a.x), len);
+        if (area > BK_R(0.0))
+            side = -side;
+        inside = bk_min(inside, -side);
+        out |= side > BK_R(0.0);
+        /* the distance to the edge as a segment: outside, the nearest of these is the
+         * distance to the quad */
+        t = bk_clamp(bk_div(bk_mul(px - a.x, ex) + bk_mul(py - a.y, ey), bk_mul(len, len)), BK_R(0.0),
+                     BK_R(1.0));
+        dx = px - (a.x + bk_mul(t, ex));
+        dy = py - (a.y + bk_mul(t, ey));
+        edge = bk_min(edge, bk_sqrt(bk_mul(dx, dx) + bk_mul(dy, dy)));
+    }
+    return out ? edge : -inside;
+}
+
 void bk_swing_clearance_pose(const bk_robot_model *rm, int swing_foot, const bk_pose *sw,
-                             const bk_pose *st, bk_real tilt_rad, bk_real *gap_m, bk_real *low_m)
+                             const bk_pose *st, bk_real tilt_rad, bk_swing_clearance_sample *out)
 {
     const int sf = swing_foot == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
     const bk_vec3 hip_r = bk_v3(BK_R(0.0), sf == BK_FOOT_LEFT ? rm->hip_offset_y : -rm->hip_offset_y, BK_R(0.0));
     const bk_vec3 hip = bk_m3_tmul_v3(&st->rot, bk_v3_sub(hip_r, st->pos));
     bk_vec3 cs[4], cw[4];
-    bk_real low = BK_R(1000.0), drop = BK_R(0.0);
+    bk_real low = BK_R(1000.0), drop = BK_R(0.0), shrink;
     int k;
     sole_corners(rm, sf, st, st, cs);
     sole_corners(rm, swing_foot, sw, st, cw);
@@ -74,10 +109,16 @@ void bk_swing_clearance_pose(const bk_robot_model *rm, int swing_foot, const bk_
         low = bk_min(low, cw[k].z - bk_mul(tilt_rad, r));
         drop = bk_max(drop, hip.z - cw[k].z);
     }
-    *low_m = low;
-    /* Above the pass-over height the gap means nothing (and costs the most). */
-    *gap_m = low < BK_SWING_CLEARANCE_PASS_OVER_M ? outline_gap(cs, cw) - bk_mul(tilt_rad, drop)
-                                                  : BK_R(1.0);
+    shrink = bk_mul(tilt_rad, drop);
+    out->low_m = low;
+    out->outline_m = outline_gap(cs, cw) - shrink;
+    /* The standing foot's body: its outline up to BK_SWING_CLEARANCE_PASS_OVER_M (body top plus
+     * margin). Two convex solids are apart when some axis separates them: the outlines' normals
+     * (outline_m) or the vertical (the swing sole above that height): the larger separation. */
+    out->foot_m = bk_max(out->outline_m, low - BK_SWING_CLEARANCE_PASS_OVER_M);
+    /* The standing leg above the ankle: no height passes over it. */
+    out->leg_m = point_quad_distance(cw, BK_R(0.0), BK_R(0.0)) - BK_SWING_CLEARANCE_LEG_RADIUS_M - shrink;
+    out->gap_m = bk_min(out->foot_m, out->leg_m);
 }
 
 static void result_reset(bk_swing_clearance *out)
@@ -85,6 +126,7 @@ static void result_reset(bk_swing_clearance *out)
     int k;
     out->gap_m = out->floor_m = BK_R(1.0);
     out->gap_height_m = BK_R(0.0);
+    out->gap_outline_m = BK_R(1.0);
     out->gap_phase = out->floor_phase = -1;
     out->frames = 0;
     out->ball_gap_m = BK_R(1.0);
@@ -107,96 +149,137 @@ static bk_real outline_distance(const bk_robot_model *rm, int f, const bk_pose *
     return bk_sqrt(bk_mul(ex, ex) + bk_mul(ey, ey));
 }
 
+/* One frame of the engine's stages between the curves and the command, balancers off
+ * (bk_engine_step): the floor rule's fading lift on the sole targets, the leg IK (standing foot
+ * the HipYawPitch master), the safety stage (rule 2 slows the clock: *scale), then forward
+ * kinematics of the command. */
+static void command_soles(const bk_robot_model *rm, bk_swing_floor *fl, bk_output_safety *saf,
+                          int first, int stand, int support, bk_real dt_s, bk_pose soles[2],
+                          bk_real q[BK_NUM_JOINTS], bk_real *scale)
+{
+    static const uint32_t all = (1u << BK_NUM_JOINTS) - 1u;
+    bk_real meas[BK_NUM_JOINTS], stiff[BK_NUM_JOINTS], clearance = BK_R(0.0);
+    bk_ik_report rep;
+    bk_fk_result fk;
+    int j;
+    const int swing = stand == BK_STAND_LEFT ? BK_FOOT_RIGHT : stand == BK_STAND_RIGHT ? BK_FOOT_LEFT : -1;
+    (void)bk_swing_floor_apply(fl, stand, dt_s, soles, &clearance);
+    for (j = 0; j < BK_NUM_JOINTS; ++j) {
+        meas[j] = q[j]; /* servos that follow their command (the ideal robot) */
+        stiff[j] = BK_R(1.0);
+    }
+    (void)bk_leg_ik(rm, &soles[BK_FOOT_LEFT], &soles[BK_FOOT_RIGHT], support, q, &rep);
+    if (first) /* the robot stands in the start pose */
+        for (j = 0; j < BK_NUM_JOINTS; ++j)
+            meas[j] = q[j];
+    *scale = BK_R(1.0);
+    (void)bk_output_safety_apply(saf, rm, dt_s, meas, all, swing, clearance, q, stiff, scale);
+    (void)bk_fk(rm, q, &fk);
+    soles[BK_FOOT_LEFT] = fk.sole[BK_FOOT_LEFT];
+    soles[BK_FOOT_RIGHT] = fk.sole[BK_FOOT_RIGHT];
+}
+
+static void soles_at(const bk_trajectory *tr, int k, bk_real t, bk_pose soles[2])
+{
+    bk_vec3 limbs[BK_NUM_LIMBS];
+    (void)bk_trajectory_sample_phase(tr, k, t, limbs, NULL);
+    soles[BK_FOOT_LEFT].pos = limbs[BK_LIMB_LEFT_FOOT_POS];
+    soles[BK_FOOT_LEFT].rot = bk_m3_from_rpy(limbs[BK_LIMB_LEFT_FOOT_ROT]);
+    soles[BK_FOOT_RIGHT].pos = limbs[BK_LIMB_RIGHT_FOOT_POS];
+    soles[BK_FOOT_RIGHT].rot = bk_m3_from_rpy(limbs[BK_LIMB_RIGHT_FOOT_ROT]);
+}
+
 /* The check; ball_s (may be NULL): the ball centre in the standing sole's frame (it stands on
  * the ground, so it is fixed there), its gap to the swing sole's outline measured in the
- * one-leg frames of the phases before ball_until. */
+ * one-leg frames of the phases before ball_until. The frames are the engine's: the clock
+ * advances dt_s a frame (slowed by the safety stage's factor), a phase's overshoot carries
+ * into the next, whose points apply when it starts (bk_engine_advance); the first frame is
+ * dt_s into phase 0, the last the motion's end. */
 static int check_run(const bk_robot_model *rm, const bk_trajectory *tr, const bk_dynamic_point *pts,
                      int n, int kicking_foot, bk_real dt_s, bk_real tilt_rad, const bk_vec3 *ball_s,
                      int ball_until, bk_swing_clearance *out)
 {
     bk_trajectory run;
+    bk_swing_floor fl;
+    bk_output_safety saf;
     const int sf = kicking_foot == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
-    bk_real q[BK_NUM_JOINTS];
-    int k, i, j;
+    bk_real q[BK_NUM_JOINTS], t = BK_R(0.0), scale = BK_R(1.0);
+    bk_pose soles[2];
+    int k = 0, i, j, frames, done = 0;
     if (out == NULL)
         return -1;
     result_reset(out);
     if (rm == NULL || tr == NULL || (pts == NULL && n > 0) || n < 0 ||
         (kicking_foot != BK_FOOT_LEFT && kicking_foot != BK_FOOT_RIGHT) || !(dt_s > BK_R(1e-3)) ||
-        !(tilt_rad >= BK_R(0.0) && tilt_rad < BK_R(1.0)) || tr->num_phases < 1 ||
-        tr->num_phases > BK_MAX_PHASES)
+        !(dt_s < BK_R(1.0)) || !(tilt_rad >= BK_R(0.0) && tilt_rad < BK_R(1.0)) ||
+        tr->num_phases < 1 || tr->num_phases > BK_MAX_PHASES)
         return -1;
     run = *tr;
+    for (i = 0; i < n; ++i)
+        if (pts[i].phase < 0 || pts[i].phase >= run.num_phases)
+            return -1;
+    for (i = 0; i < n; ++i)
+        if (pts[i].phase == 0 && bk_trajectory_apply_dynamic_point(&run, &pts[i]) != 0) {
+            result_reset(out);
+            return -1;
+        }
+    /* The start: the joints of the pose the motion starts from, held (the safety stage's
+     * "previous command"). */
     for (j = 0; j < BK_NUM_JOINTS; ++j)
         q[j] = BK_R(0.0);
-    for (k = 0; k < run.num_phases; ++k) {
-        const bk_real d = run.duration_s[k];
-        const int one_leg = run.stand[k] != BK_STAND_BOTH;
-        int steps;
-        for (i = 0; i < n; ++i)
-            if (pts[i].phase == k && bk_trajectory_apply_dynamic_point(&run, &pts[i]) != 0) {
-                result_reset(out);
-                return -1;
+    bk_swing_floor_reset(&fl);
+    bk_output_safety_init(&saf);
+    soles_at(&run, 0, BK_R(0.0), soles);
+    command_soles(rm, &fl, &saf, 1, BK_STAND_BOTH, sf, dt_s, soles, q, &scale);
+    /* frames bounded: a clock slowed to a crawl (the safety factor is > 0) still ends */
+    for (frames = 0; !done && frames < BK_SWING_CLEARANCE_MAX_FRAMES; ++frames) {
+        bk_swing_clearance_sample g;
+        int one_leg;
+        /* bk_engine_advance */
+        t += dt_s;
+        while (t >= run.duration_s[k] - BK_PHASE_TIE_S) {
+            if (k + 1 >= run.num_phases) {
+                t = run.duration_s[k];
+                done = 1;
+                break;
             }
-        /* Whole frames; the phase's end sample is also the next phase's first (the curves
-         * are continuous there, the next phase's points apply from its start). */
-        steps = 0;
-        while (bk_mul(bk_from_int(steps), dt_s) < d - BK_PHASE_TIE_S && steps < 10000)
-            ++steps;
-        /* Double support: both soles stand, their relative pose moves little; every
-         * BK_SWING_CLEARANCE_BOTH_EVERY-th frame and the phase's end. */
-        for (i = 0; i <= steps; i = (i == steps || i + (one_leg ? 1 : BK_SWING_CLEARANCE_BOTH_EVERY) <= steps)
-                                        ? i + (one_leg ? 1 : BK_SWING_CLEARANCE_BOTH_EVERY) : steps) {
-            bk_vec3 limbs[BK_NUM_LIMBS];
-            bk_pose soles[2];
-            bk_fk_result fk;
-            bk_ik_report rep;
-            bk_real gap, low;
-            const bk_real t = bk_min(bk_mul(bk_from_int(i), dt_s), d);
-            (void)bk_trajectory_sample_phase(&run, k, t, limbs, NULL);
-            soles[BK_FOOT_LEFT].pos = limbs[BK_LIMB_LEFT_FOOT_POS];
-            soles[BK_FOOT_LEFT].rot = bk_m3_from_rpy(limbs[BK_LIMB_LEFT_FOOT_ROT]);
-            soles[BK_FOOT_RIGHT].pos = limbs[BK_LIMB_RIGHT_FOOT_POS];
-            soles[BK_FOOT_RIGHT].rot = bk_m3_from_rpy(limbs[BK_LIMB_RIGHT_FOOT_ROT]);
-            (void)bk_leg_ik(rm, &soles[BK_FOOT_LEFT], &soles[BK_FOOT_RIGHT], sf, q, &rep);
-            if (((rep.flags[BK_IK_LIMB_LEFT_LEG] | rep.flags[BK_IK_LIMB_RIGHT_LEG]) &
-                 ~BK_IK_YAW_RESIDUAL) == 0) {
-                /* Met but for the shared HipYawPitch's yaw: the kicking sole turned by the
-                 * residual about the vertical, as bk_leg_ik turns it (no FK needed). */
-                soles[kicking_foot].rot = bk_m3_rot_z_mul(rep.yaw_residual_rad, &soles[kicking_foot].rot);
-            } else {
-                /* A target the IK did not meet (reach, a joint limit): the soles where the
-                 * clamped joints put them. */
-                (void)bk_robot_clamp_joints(rm, q);
-                (void)bk_fk(rm, q, &fk);
-                soles[BK_FOOT_LEFT] = fk.sole[BK_FOOT_LEFT];
-                soles[BK_FOOT_RIGHT] = fk.sole[BK_FOOT_RIGHT];
-            }
-            bk_swing_clearance_pose(rm, kicking_foot, &soles[kicking_foot], &soles[sf],
-                                    one_leg ? tilt_rad : BK_R(0.0), &gap, &low);
-            out->frames++;
-            if (ball_s != NULL && one_leg && k < ball_until) {
-                const bk_vec3 b = bk_v3_add(soles[sf].pos, bk_m3_mul_v3(&soles[sf].rot, *ball_s));
-                const bk_real bg = outline_distance(rm, kicking_foot, &soles[kicking_foot], b);
-                out->ball_gap_m = bk_min(out->ball_gap_m, bg);
-            }
-            if (one_leg && low < out->phase_floor_m[k])
-                out->phase_floor_m[k] = low;
-            if (one_leg && low < out->floor_m) {
-                out->floor_m = low;
-                out->floor_phase = k;
-            }
-            if (low < BK_SWING_CLEARANCE_PASS_OVER_M) {
-                if (gap < out->phase_gap_m[k]) {
-                    out->phase_gap_m[k] = gap;
-                    out->phase_gap_at[k] = d > BK_R(0.0) ? bk_div(t, d) : BK_R(1.0);
+            t = bk_max(t - run.duration_s[k], BK_R(0.0));
+            ++k;
+            for (i = 0; i < n; ++i)
+                if (pts[i].phase == k && bk_trajectory_apply_dynamic_point(&run, &pts[i]) != 0) {
+                    result_reset(out);
+                    return -1;
                 }
-                if (gap < out->gap_m) {
-                    out->gap_m = gap;
-                    out->gap_height_m = low;
-                    out->gap_phase = k;
-                }
-            }
+        }
+        one_leg = run.stand[k] != BK_STAND_BOTH;
+        soles_at(&run, k, t, soles);
+        command_soles(rm, &fl, &saf, 0, run.stand[k], sf, dt_s, soles, q, &scale);
+        if (scale < BK_R(1.0))
+            t = bk_max(BK_R(0.0), t - bk_mul(dt_s, BK_R(1.0) - scale));
+        bk_swing_clearance_pose(rm, kicking_foot, &soles[kicking_foot], &soles[sf],
+                                one_leg ? tilt_rad : BK_R(0.0), &g);
+        out->frames++;
+        if (ball_s != NULL && one_leg && k < ball_until) {
+            const bk_vec3 b = bk_v3_add(soles[sf].pos, bk_m3_mul_v3(&soles[sf].rot, *ball_s));
+            const bk_real bg = outline_distance(rm, kicking_foot, &soles[kicking_foot], b);
+            out->ball_gap_m = bk_min(out->ball_gap_m, bg);
+        }
+        if (one_leg && g.low_m < out->phase_floor_m[k])
+            out->phase_floor_m[k] = g.low_m;
+        if (one_leg && g.low_m < out->floor_m) {
+            out->floor_m = g.low_m;
+            out->floor_phase = k;
+        }
+        if (g.gap_m < out->phase_gap_m[k]) {
+            const bk_real d = run.duration_s[k];
+            out->phase_gap_m[k] = g.gap_m;
+            out->phase_gap_at[k] = d > BK_R(0.0) ? bk_clamp(bk_div(t, d), BK_R(0.0), BK_R(1.0)) : BK_R(1.0);
+        }
+        if (g.gap_m < out->gap_m) {
+            out->gap_m = g.gap_m;
+            out->gap_height_m = g.low_m;
+            out->gap_outline_m = g.outline_m;
+            out->gap_phase = k;
         }
     }
     return 0;

@@ -8,16 +8,19 @@
  * commanded soles overlapping by up to 14 mm with the balancers off (lift and retraction of
  * the turned and inside kicks), and the swing sole 11 mm below the standing sole's plane.
  *
- * What it does: the trajectory as the engine runs it (the motion's curves from its start pose,
- * the dynamic points applied at their phase's start, bk_trajectory.h) sampled every frame of
- * every phase (dt_s, both phase ends included); per sample the leg IK (the standing foot is
- * the HipYawPitch master, as in bk_engine.c), the joints clamped into the model's limits, and
- * forward kinematics give the sole poses the robot would reach. In the standing sole's frame:
+ * What it does: the motion as the engine runs it with the balancers off, frame by frame
+ * (bk_engine_step's stages between the curves and the command): the clock advances dt_s a
+ * frame, a phase's overshoot carries into the next, whose dynamic points apply at its start;
+ * the curves (bk_trajectory.h), the floor rule's fading lift (bk_swing_floor.h), the leg IK (the
+ * standing foot the HipYawPitch master), the safety stage (bk_output_safety.h: joint limits,
+ * speed, acceleration, the swing leg's scaling that also slows the clock), and forward
+ * kinematics of that command give the sole poses the robot is sent to. (The check sampled
+ * the IK's targets before: where the safety stage slowed the swing leg, kick_cross at +75 deg,
+ * the commanded sole went 5 mm lower than the target, below the 4 cm pass-over height, and the
+ * engine's soles overlapped by 43 mm where the check saw none.) In the standing sole's frame:
  *  - the lowest corner of the swing sole's outline (robot model) above the standing sole's
  *    plane ("floor"), over the one-leg frames;
- *  - while that corner is less than BK_SWING_CLEARANCE_PASS_OVER_M up (the standing foot's body
- *    is in the way), the gap between the two outlines projected on that plane (separating
- *    axes; < 0: they overlap by that depth), over every frame.
+ *  - the feet's gap (bk_swing_clearance_pose, the definition below), over every frame.
  * Balancers: they change the joints after this check. tilt_rad is the rotation of the swing leg
  * about the standing hip that the check allows for: the gap shrinks by tilt_rad times the
  * standing hip's height above the swing corner, the floor by tilt_rad times the corner's
@@ -28,19 +31,49 @@
 #include "bk_kinematics.h"
 #include "bk_trajectory.h"
 
-/* A swing sole this far above the standing sole's plane passes over the standing foot (the
- * foot's body rises about 3 cm above its sole at the toe; 1 cm margin), m; the planner's
- * BK_PLAN_PASS_OVER_M. */
+/* "The feet touch" (one definition: this check, the planner's rule, make report-feet and
+ * test_swing_clearance all call bk_swing_clearance_pose). In the standing sole's frame the
+ * standing foot is a solid: its sole outline (robot model) up to the foot body's top,
+ * BK_SWING_CLEARANCE_FOOT_TOP_M, plus BK_SWING_CLEARANCE_MARGIN_M; and its leg above the
+ * ankle, a vertical column of radius BK_SWING_CLEARANCE_LEG_RADIUS_M around the sole point
+ * (the ankle's projection) that no height passes over. The swing sole is its outline at its
+ * lowest corner's height and above. The gap is the larger separation of the outlines or of
+ * the heights against the foot body (separating axes of two convex solids), the smaller of
+ * that and the swing outline's distance to the leg column: < 0 they touch, by that depth.
+ * Continuous: a swing sole just above the pass-over height over an overlap of 50 mm has a
+ * gap of a millimetre, not "nothing" (the old rule looked at the outlines only below 4 cm, so
+ * 1 mm of servo lag decided between 0 and 50 mm of overlap; make report-feet, kick_cross).
+ * Sources: the foot body 30 mm high above the sole over the whole outline is the simulator's
+ * foot collision box (docs/sim.md "Collision geometry"; the URDF's toe bumpers sit at 9.9 mm,
+ * 87.6 mm forward of the ankle: naoV50.urdf LFoot/Bumper frames at z -35.3 mm below the ankle,
+ * the sole 45.19 mm below it); the leg column's 25 mm is the simulator's tibia capsule radius
+ * (sim_host/models/nao_v5.xml RTibia_capsule); the margin covers what neither models (shell
+ * edges, the sole's rubber) and the balancers' small changes. */
+#define BK_SWING_CLEARANCE_FOOT_TOP_M BK_R(0.03)
+#define BK_SWING_CLEARANCE_MARGIN_M BK_R(0.01)
+/* body top plus margin: a swing sole this far above the standing sole's plane passes over the
+ * standing foot (the planner's BK_PLAN_PASS_OVER_M), m */
 #define BK_SWING_CLEARANCE_PASS_OVER_M BK_R(0.04)
-/* The engine's frame (BK_FRAME_DT_S of bk_engine.h): the fix below samples every frame. */
+#define BK_SWING_CLEARANCE_LEG_RADIUS_M BK_R(0.025)
+/* The engine's frame (BK_FRAME_DT_S of bk_engine.h). */
 #define BK_SWING_CLEARANCE_DT_S BK_R(0.02)
-/* Double-support phases: every this many frames (and their end). */
-#define BK_SWING_CLEARANCE_BOTH_EVERY 5
+/* A motion longer than this many frames is checked up to there (60 s at 50 Hz). */
+#define BK_SWING_CLEARANCE_MAX_FRAMES 3000
+
+/* One frame (bk_swing_clearance_pose), m. */
+typedef struct {
+    bk_real gap_m;     /* the feet's gap (header; < 0: they touch by that depth) */
+    bk_real outline_m; /* the outlines' gap on the standing sole's plane (< 0: overlap) */
+    bk_real foot_m;    /* the gap to the foot body (outlines or height) */
+    bk_real leg_m;     /* the swing outline's distance to the leg column (< 0: inside) */
+    bk_real low_m;     /* the swing sole's lowest corner above the standing sole's plane */
+} bk_swing_clearance_sample;
 
 typedef struct {
-    bk_real gap_m;            /* smallest outline gap while low (< 0: overlap depth), m; 1 when
-                                 the swing sole was never low */
+    bk_real gap_m;            /* smallest gap of the feet over the motion (header; < 0: they
+                                 touch by that depth), m */
     bk_real gap_height_m;     /* the swing sole's lowest corner at that frame, m */
+    bk_real gap_outline_m;    /* the outlines' gap at that frame (< 0: overlap), m */
     int gap_phase;            /* its phase, -1 none */
     bk_real floor_m;          /* lowest swing corner above the standing sole's plane over the
                                  one-leg frames (< 0: below it), m; 1 when there are none */
@@ -48,7 +81,7 @@ typedef struct {
     int frames;               /* samples checked */
     bk_real ball_gap_m;       /* bk_swing_clearance_fix only: the swing sole's outline to the
                                  ball's centre before the contact phase, m (1: not measured) */
-    bk_real phase_gap_m[BK_MAX_PHASES];   /* per phase: smallest gap while low (1: never low) */
+    bk_real phase_gap_m[BK_MAX_PHASES];   /* per phase: smallest gap (1: no frame) */
     bk_real phase_floor_m[BK_MAX_PHASES]; /* per one-leg phase: lowest corner (1: none) */
     bk_real phase_gap_at[BK_MAX_PHASES];  /* where in the phase (0 start .. 1 end) its smallest
                                              gap lies */
@@ -64,11 +97,10 @@ int bk_swing_clearance_check(const bk_robot_model *rm, const bk_trajectory *tr,
                              const bk_dynamic_point *pts, int n, int kicking_foot, bk_real dt_s,
                              bk_real tilt_rad, bk_swing_clearance *out);
 
-/* The outline gap of two sole poses and the lowest swing corner, in the standing sole's frame
- * (one sample of the check above; gap only meaningful while *low_m < the pass-over height).
- * swing_foot: enum bk_foot of sw. */
+/* One frame of the check: the swing sole sw (enum bk_foot swing_foot) against the standing
+ * foot (sole pose st), in the standing sole's frame (definition above); tilt_rad as above. */
 void bk_swing_clearance_pose(const bk_robot_model *rm, int swing_foot, const bk_pose *sw,
-                             const bk_pose *st, bk_real tilt_rad, bk_real *gap_m, bk_real *low_m);
+                             const bk_pose *st, bk_real tilt_rad, bk_swing_clearance_sample *out);
 
 #endif /* BK_SWING_CLEARANCE_H */
 

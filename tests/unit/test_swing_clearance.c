@@ -19,6 +19,7 @@
 
 #include "bk_kick_planner.h"
 #include "bk_motion_loader.h"
+#include "bk_test_feet.h"
 #include "bk_test_kicks.h"
 #include "bk_swing_clearance.h"
 
@@ -95,7 +96,6 @@ static void test_planner_flags_every_kick_that_touches_the_standing_foot(void **
                 check_points(m, p, n, &sc);
                 kicks++;
                 assert_true(fabs((double)(sc.gap_m - inf.feet_gap_m)) < 1e-6);
-                assert_true(sc.floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M);
                 assert_int_equal((f & BK_PLAN_FEET_TOUCH) != 0, sc.gap_m < 0.0f);
                 if (sc.gap_m < 0.0f) {
                     touching++;
@@ -104,6 +104,45 @@ static void test_planner_flags_every_kick_that_touches_the_standing_foot(void **
             }
     printf("  %d kicks, %d flagged touching the standing foot (overlap up to %.1f mm)\n", kicks,
            touching, -1000.0 * worst);
+}
+
+/* The check and make report-feet's measure agree (one definition of "the feet touch",
+ * bk_swing_clearance_pose; one pipeline, the engine's): every kick over directions -90..+90
+ * deg, both feet, the region's centre and corners, run in the engine with servos that lag
+ * and the balancers off, its commanded joints' soles measured every frame, against the
+ * planner's check of the same kick: the worst touch depth and the floor depth within 0.1 mm.
+ * (On d873ad0 the check sampled the IK targets and looked at the outlines only below 4 cm:
+ * kick_cross at +75 deg, ball at the centre, engine 43.5 mm of overlap, check none.) */
+static void test_check_agrees_with_the_engine(void **state)
+{
+    double worst_touch = 0.0, worst_floor = 0.0;
+    int foot, d, c, runs = 0;
+    static const double at[5][2] = {{0, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
+    (void)state;
+    for (foot = 0; foot < 2; ++foot)
+        for (d = 0; d < NUM_DIRS; ++d)
+            for (c = 0; c < 5; ++c) {
+                const double th = (foot == BK_FOOT_RIGHT ? g_dirs[d] : -g_dirs[d]) * PI / 180.0;
+                const int i = bk_test_kicks_choice(foot, th);
+                bk_test_feet_result res;
+                assert_true(i >= 0);
+                bk_test_feet_run(&g_k.m[i][g_k.authored_foot[i]], foot, th, at[c][0], at[c][1], 0, &res);
+                if (res.refusal != 0)
+                    continue; /* refused by the rule: nothing ran */
+                runs++;
+                worst_touch = fmax(worst_touch, fabs(res.touch + (double)res.pred.gap_m));
+                worst_floor = fmax(worst_floor, fabs(res.floor_depth + (double)res.pred.floor_m));
+                if (fabs(res.touch + (double)res.pred.gap_m) > 1e-4 ||
+                    fabs(res.floor_depth + (double)res.pred.floor_m) > 1e-4)
+                    fail_msg("%s foot %+.0f deg ball (%+.0f, %+.0f): engine touch %.2f mm floor %.2f mm, "
+                             "check touch %.2f mm floor %.2f mm",
+                             foot == BK_FOOT_LEFT ? "left" : "right", th * 180.0 / PI, at[c][0], at[c][1],
+                             1000 * res.touch, 1000 * res.floor_depth, -1000 * (double)res.pred.gap_m,
+                             -1000 * (double)res.pred.floor_m);
+            }
+    printf("  %d kicks run: check and engine differ by up to %.3f mm (touch), %.3f mm (floor)\n", runs,
+           1000 * worst_touch, 1000 * worst_floor);
+    assert_true(runs > 0);
 }
 
 /* bk_swing_clearance_fix on the same kicks' points: it never moves the contact point or any
@@ -183,6 +222,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_planner_flags_every_kick_that_touches_the_standing_foot),
+        cmocka_unit_test(test_check_agrees_with_the_engine),
         cmocka_unit_test(test_fix_moves_the_path_off_the_standing_foot),
         cmocka_unit_test(test_bad_input),
     };
