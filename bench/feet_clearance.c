@@ -36,6 +36,7 @@
 #define BK_TEST_FLOOR_TOL_M 0.001  /* 1 mm: rounding of a sole that stands on the floor */
 
 static bk_test_kicks g_k; /* the engine mirrors the authored file itself */
+static int g_check;       /* --check (make check-feet): fail when a kick is beyond a bound */
 
 static int setup(void **state)
 {
@@ -115,10 +116,22 @@ static void report_swing_foot_clearance(void **state)
     printf("  the planner's whole-motion check (bk_swing_clearance) of the same kicks: worst touch "
            "%.1f mm; balancers off it differs from the engine by up to %.2f mm\n",
            1000 * worst_check, 1000 * worst_diff);
+    if (g_check) {
+        /* The rule over every region kick: none touches, none digs in (balancers off: the
+         * motion as planned; the balancers' share is reported above, not bounded here). */
+        int off = 0;
+        for (i = 0; i < BK_TEST_KICKS; ++i)
+            off += fam_bad[i][0];
+        if (off > 0)
+            fail_msg("%d of %d kicks (balancers off) touch the standing foot or dig into the floor", off,
+                     2 * 16 * 5);
+        printf("  check-feet: no kick of the regions touches the standing foot or digs into the floor\n");
+    }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    g_check = argc > 1 && strcmp(argv[1], "--check") == 0;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(report_swing_foot_clearance),
     };

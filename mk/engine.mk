@@ -9,6 +9,7 @@
 #   make check-bench-engine  (in make check) the bench's kick starts and runs, untimed
 #   make report-feet     swing sole against the standing sole and the floor, every frame, over
 #                        directions x region corners x balancing (bench/feet_clearance.c)
+#   make check-feet      the same, failing when a kick (balancers off) touches or digs in
 
 golden-engine: $(BUILD)/host/tests/test_engine_golden
 	BK_GOLDEN_UPDATE=1 $(BUILD)/host/tests/test_engine_golden
@@ -76,8 +77,14 @@ $(FEET_REPORT): bench/feet_clearance.c $(UNIT_HELPERS) $(ENGINE_HDR) $(BUILD)/ho
 		$(BUILD)/host/libbezkick.a $(TEST_LIBS) -o $@
 report-feet: $(FEET_REPORT)
 	@$(FEET_REPORT)
+# The rule over the shipped motions: every kick of every direction's region (centre and
+# corners, both feet, -90..+90 deg) keeps the feet apart and the swing sole above the floor, in
+# the engine's commanded joints with the balancers off. Fails on d873ad0's motions (126 of
+# 160); not in make check until the kick families pass it (docs/engine.md "Safety" 3).
+check-feet: $(FEET_REPORT)
+	@$(FEET_REPORT) --check
 
 ALL_TARGETS += $(BENCH_ENGINE)
 BENCH_TARGETS += bench-engine
 CHECK_TARGETS += check-bench-engine
-.PHONY: golden-engine bench-engine bench-engine-dump check-bench-engine report-feet
+.PHONY: golden-engine bench-engine bench-engine-dump check-bench-engine report-feet check-feet

@@ -357,9 +357,11 @@ static int cmd_sample(int argc, char **argv)
             fprintf(stderr, "bezkick-motion: note: wind-up moved %.1f mm (reach or ball clearance)\n",
                     1000.0 * (double)info.swing_clamp_m);
         if (flags & BK_PLAN_FEET_TOUCH)
-            fprintf(stderr, "bezkick-motion: warning: the swing sole still overlaps the standing "
-                    "sole's outline by %.1f mm below the pass-over height\n",
-                    -1000.0 * (double)info.feet_gap_m);
+            fprintf(stderr, "bezkick-motion: warning: the swing foot touches the standing foot by "
+                    "%.1f mm (commanded joints, balancers off)\n", -1000.0 * (double)info.feet_gap_m);
+        if (flags & BK_PLAN_SWING_FLOOR)
+            fprintf(stderr, "bezkick-motion: warning: the swing sole goes %.1f mm below the floor "
+                    "plane (commanded joints, balancers off)\n", -1000.0 * (double)info.swing_floor_m);
         for (k = 0; k < n; ++k)
             if (bk_trajectory_apply_dynamic_point(tr, &pts[k]) != 0) {
                 fprintf(stderr, "%s: dynamic point %d rejected\n", file, k);

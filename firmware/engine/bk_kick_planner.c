@@ -1051,6 +1051,7 @@ static void info_init(bk_kick_plan_info *inf)
     inf->stand_yaw_rad = inf->foot_yaw_rad = inf->along_m = inf->side_m = BK_R(0.0);
     inf->contact_reach_m = inf->swing_clamp_m = BK_R(0.0);
     inf->feet_gap_m = BK_R(1.0);
+    inf->swing_floor_m = BK_R(1.0);
     inf->kick_position = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
     inf->back_m = inf->forward_m = inf->left_m = inf->right_m = BK_R(0.0);
     inf->swing_fraction = BK_R(1.0);
@@ -1140,13 +1141,17 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
          * probes finer and finds none): said as what it is. */
         inf.refusal = BK_PLAN_REFUSE_DIRECTION;
     if (inf.refusal == BK_PLAN_OK) {
-        /* Step 9: the whole motion through the IK'd joints (bk_swing_clearance.h). */
+        /* Step 9: the whole motion as the engine commands it (bk_swing_clearance.h); flagged,
+         * not refused (docs/engine.md "Safety" 3 says why). */
         bk_swing_clearance sc;
         if (bk_swing_clearance_check_motion(rm, m, out, n, &sc) != 0)
             return BK_PLAN_BAD_INPUT; /* the points did not apply: cannot happen for ours */
         inf.feet_gap_m = sc.gap_m;
+        inf.swing_floor_m = sc.floor_m;
         if (sc.gap_m < BK_R(0.0))
             flags |= BK_PLAN_FEET_TOUCH;
+        if (sc.floor_m < -BK_SWING_CLEARANCE_FLOOR_TOL_M)
+            flags |= BK_PLAN_SWING_FLOOR;
     }
     if (inf.refusal != BK_PLAN_OK) {
         if (info != NULL)

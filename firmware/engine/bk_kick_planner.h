@@ -68,13 +68,17 @@ enum bk_plan_flags {
                                       ball (info.swing_clamp_m); the ball is still met */
     BK_PLAN_REFUSED = 1 << 3,      /* the ball or direction is outside the region: no points,
                                       *count = 0, info.refusal says why */
-    /* 1 << 4: free */
+    BK_PLAN_SWING_FLOOR = 1 << 4,  /* step 9: the commanded swing sole goes more than
+                                      BK_SWING_CLEARANCE_FLOOR_TOL_M below the standing sole's
+                                      plane (info.swing_floor_m) */
     BK_PLAN_FEET_TOUCH = 1 << 5    /* the whole-motion check (step 9, bk_swing_clearance.h):
-                                      somewhere in the motion, through the IK'd joints, the
-                                      swing sole overlaps the standing sole's outline below
-                                      the pass-over height (info.feet_gap_m < 0: by how much,
-                                      m). The kick is planned all the same (docs/engine.md
-                                      "Safety" 3: 92 of 160 direction x corner kicks) */
+                                      somewhere in the motion as the engine commands it
+                                      (balancers off) the swing foot touches the standing
+                                      foot or leg (info.feet_gap_m < 0: by that depth, m).
+                                      Both are planned all the same (docs/engine.md "Safety"
+                                      3: refusing them would refuse 126 of the 160 direction x
+                                      corner kicks of d873ad0's motions; make check-feet fails
+                                      while any region kick has either flag) */
 };
 
 enum bk_plan_refusal {
@@ -128,9 +132,12 @@ typedef struct {
     bk_real swing_fraction;  /* wind-up length used, of the authored one (kick power), 0..1 */
     bk_real contact_reach_m; /* how far the reach limit moved the contact target (0 = not) */
     bk_real swing_clamp_m;   /* largest move of a wind-up target (0 = not) */
-    bk_real feet_gap_m;      /* step 9: the smallest outline gap of the swing and standing
-                                soles below the pass-over height over the whole motion, IK'd
-                                joints (< 0: overlap), m; 1 when never that low */
+    bk_real feet_gap_m;      /* step 9: the feet's smallest gap over the whole motion as the
+                                engine commands it (bk_swing_clearance.h; < 0: they touch by
+                                that depth), m; 1 when not checked */
+    bk_real swing_floor_m;   /* step 9: the commanded swing sole's lowest corner above the
+                                standing sole's plane over the one-leg frames (< 0: below),
+                                m; 1 when not checked */
 } bk_kick_plan_info;
 
 /* rm: robot model (legs, sole outline, joint limits); m: the motion as it will run (already

@@ -113,7 +113,7 @@ static void check_direction(int foot, int deg, int grid)
         assert_true(ea[1] - ea[0] >= 0.01 && eb[1] - eb[0] >= 0.01);
         /* A ball at the centre is never moved: only the foot-target flags may be set. */
         f = plan_at(m, at(&r, th, 0, 0, m->nominal_ball.z), th, &info);
-        if (f & ~(BK_PLAN_CONTACT_REACH | BK_PLAN_SWING_CLAMPED | BK_PLAN_FEET_TOUCH))
+        if (f & ~(BK_PLAN_CONTACT_REACH | BK_PLAN_SWING_CLAMPED | BK_PLAN_FEET_TOUCH | BK_PLAN_SWING_FLOOR))
             fail_msg("%s foot %+d deg (%s): the region's centre planned with flags 0x%x (%s)",
                      foot == BK_FOOT_LEFT ? "left" : "right", deg, m->name, (unsigned)f,
                      bk_kick_plan_refusal_text(info.refusal));

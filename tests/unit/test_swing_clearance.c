@@ -97,6 +97,8 @@ static void test_planner_flags_every_kick_that_touches_the_standing_foot(void **
                 kicks++;
                 assert_true(fabs((double)(sc.gap_m - inf.feet_gap_m)) < 1e-6);
                 assert_int_equal((f & BK_PLAN_FEET_TOUCH) != 0, sc.gap_m < 0.0f);
+                assert_true(fabs((double)(sc.floor_m - inf.swing_floor_m)) < 1e-6);
+                assert_int_equal((f & BK_PLAN_SWING_FLOOR) != 0, sc.floor_m < -BK_SWING_CLEARANCE_FLOOR_TOL_M);
                 if (sc.gap_m < 0.0f) {
                     touching++;
                     worst = fmin(worst, (double)sc.gap_m);
