@@ -77,11 +77,15 @@ $(FEET_REPORT): bench/feet_clearance.c $(UNIT_HELPERS) $(ENGINE_HDR) $(BUILD)/ho
 		$(BUILD)/host/libbezkick.a $(TEST_LIBS) -o $@
 report-feet: $(FEET_REPORT)
 	@$(FEET_REPORT)
-# The rule over the shipped motions: every kick of every direction's region (centre and
-# corners, both feet, -90..+90 deg) keeps the feet apart and the swing sole above the floor, in
-# the engine's commanded joints with the balancers off. Fails on d873ad0's motions (126 of
-# 160); not in make check until the kick families pass it (docs/engine.md "Safety" 3).
-check-feet: $(FEET_REPORT)
+# The rule over the shipped motions (docs/engine.md "Safety" 3): every kick of every
+# direction's region (centre and corners, both feet, -90..+90 deg) keeps the feet apart and the
+# swing sole above the floor: the planner's check of the motion it picks every 5 deg
+# (bezkick-motion feet --motion kick), then the engine's commanded joints with the balancers off
+# at 16 directions (bench/feet_clearance --check). Fails on d873ad0's motions; not in make
+# check until the kick families pass it.
+check-feet: $(FEET_REPORT) $(BIN)/bezkick-motion
+	@o=$$($(BIN)/bezkick-motion feet --motion kick) && r=0 || r=$$?; echo "$$o" | tail -n 1; \
+	  test $$r -eq 0 || { echo "check-feet: region kicks touch or dig in (bezkick-motion feet --motion kick lists them)" >&2; exit 1; }
 	@$(FEET_REPORT) --check
 
 ALL_TARGETS += $(BENCH_ENGINE)

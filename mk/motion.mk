@@ -12,6 +12,7 @@ MOTION_TOOL := $(BIN)/bezkick-motion
 MOTION_FILES := $(filter-out %.schema.json,$(wildcard motions/*.json))
 
 $(MOTION_TOOL): firmware/cli/bezkick_motion.c firmware/cli/bk_cli_joints.c firmware/cli/bk_cli_joints.h \
+		firmware/cli/bk_cli_feet.c firmware/cli/bk_cli_feet.h \
 		$(wildcard $(LOADER_DIR)/*.h) $(ENGINE_HDR) \
 		$(BUILD)/host/libbezkick_loader.a $(BUILD)/host/libbezkick.a | $(BIN) $(DEPS_STAMP)
 	$(CC) $(LOADER_WARN) $(CFLAGS_host) -I$(ENGINE_DIR) -I$(LOADER_DIR) $(filter %.c,$^) \

@@ -5,6 +5,9 @@
  *   bezkick-motion sample FILE [--dt S] [--ball X,Y[,Z]] [--direction DEG] [--foot left|right]
  *                              [--velocity] [--joints]
  *                                       CSV of every limb's curve every S seconds
+ *   bezkick-motion region ...           the planner's region for a direction
+ *   bezkick-motion feet FILE|--motion NAME  the feet check over every kick of the regions
+ *                                       (bk_cli_feet.c), exit 1 when a kick touches or digs in
  * Usage errors exit 2 with one line on stderr.
  *
  * Sampling starts from the motion's reference pose (the end of its last phase: P0 = P1 = that
@@ -20,6 +23,7 @@
 #include <string.h>
 
 #include "bk_version.h"
+#include "bk_cli_feet.h"
 #include "bk_cli_joints.h"
 #include "bk_kick_planner.h"
 #include "bk_motion_loader.h"
@@ -35,6 +39,8 @@ static const char usage_text[] =
     "                                  [--foot left|right] [--velocity] [--joints] [--robot NAME]\n"
     "       bezkick-motion region FILE|--motion NAME [--direction DEG] [--foot left|right]\n"
     "                             [--distance M] [--motions DIR] [--robot NAME]\n"
+    "       bezkick-motion feet FILE|--motion NAME [--foot left|right] [--step DEG]\n"
+    "                           [--motions DIR] [--robot NAME]\n"
     "       bezkick-motion --help | --version\n"
     "\n"
     "check     validate motion files (JSON, motions/README.md); prints one line per file,\n"
@@ -69,6 +75,13 @@ static const char usage_text[] =
     "                  the direction and foot (as bezkickd)\n"
     "  --motions DIR   motion directory for --motion (default motions)\n"
     "  --distance M    requested ball distance (kick power; 0 = full, the default)\n"
+    "feet      the planner's whole-motion feet check (docs/engine.md \"Safety\" 3) over every\n"
+    "          kick of the motion's regions: directions -90..+90 deg every --step (default\n"
+    "          5), each region's centre and four corners, both feet (or --foot). One line\n"
+    "          per kick whose swing foot touches the standing foot or leg, or whose\n"
+    "          commanded swing sole goes below the floor plane, then a summary; exit 1 when\n"
+    "          there is one (or no direction has a region). --motion kick: per direction\n"
+    "          the motion the planner picks (as bezkickd). --motions, --robot as region.\n"
     "--version print the version.\n"
     "\n"
     "exit codes: 0 ok, 1 invalid motion, refused ball or direction, write error, 2 usage\n";
@@ -510,6 +523,96 @@ done:
     return rc;
 }
 
+static int cmd_feet(int argc, char **argv)
+{
+    const char *file = NULL, *motion = NULL, *dir_path = "motions", *robot_name = "nao_v5";
+    const bk_robot_model *rm;
+    double step = 5.0;
+    int foot = -1, i, f, rc = 1, regions = 0;
+    bk_motion_file *mf;
+    bk_motion *run;
+    bk_cli_feet_stats st = {0, 0, 0, 1.0, 1.0};
+    char err[512], path[1024];
+    for (i = 0; i < argc; ++i) {
+        if (strcmp(argv[i], "--step") == 0) {
+            if (++i >= argc || parse_double(argv[i], &step) != 0 || !(step >= 0.5 && step <= 90.0))
+                return usage_error("feet: --step needs degrees, 0.5..90");
+        } else if (strcmp(argv[i], "--motion") == 0) {
+            if (++i >= argc)
+                return usage_error("feet: --motion needs a motion name (e.g. kick_long, or kick)");
+            motion = argv[i];
+        } else if (strcmp(argv[i], "--motions") == 0) {
+            if (++i >= argc)
+                return usage_error("feet: --motions needs a directory");
+            dir_path = argv[i];
+        } else if (strcmp(argv[i], "--foot") == 0) {
+            if (++i >= argc || (foot = parse_foot(argv[i])) < 0)
+                return usage_error("feet: --foot needs left or right");
+        } else if (strcmp(argv[i], "--robot") == 0) {
+            if (++i >= argc)
+                return usage_error("feet: --robot needs a model name (nao_v5, nao_v4, nao_v33)");
+            robot_name = argv[i];
+        } else if (argv[i][0] != '-' && file == NULL) {
+            file = argv[i];
+        } else {
+            char msg[160];
+            snprintf(msg, sizeof msg, "feet: unexpected argument '%.100s'", argv[i]);
+            return usage_error(msg);
+        }
+    }
+    if ((file == NULL) == (motion == NULL))
+        return usage_error("feet: give a FILE or --motion NAME (kick: the planner's choice)");
+    if (motion != NULL && (strchr(motion, '/') != NULL || strlen(motion) > 64))
+        return usage_error("feet: --motion takes a motion name (e.g. kick_long, or kick)");
+    rm = bk_robot_model_by_name(robot_name);
+    if (rm == NULL)
+        return usage_error("feet: unknown robot model (nao_v5, nao_v4, nao_v33)");
+    mf = malloc(sizeof *mf);
+    run = malloc(sizeof *run);
+    if (mf == NULL || run == NULL) {
+        fprintf(stderr, "bezkick-motion: out of memory\n");
+        goto done;
+    }
+    for (f = 0; f < 2; ++f) {
+        const int kf = f == 0 ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
+        int k;
+        if (foot >= 0 && kf != foot)
+            continue;
+        for (k = 0; -90.0 + k * step <= 90.0 + 1e-9; ++k) {
+            const double th = (-90.0 + k * step) * 3.14159265358979323846 / 180.0;
+            const char *load = file;
+            char label[160];
+            if (motion != NULL) {
+                const char *name = strcmp(motion, "kick") == 0
+                                       ? bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)th, BK_R(0.0), kf))
+                                       : motion;
+                snprintf(path, sizeof path, "%s/%s.json", dir_path, name);
+                load = path;
+            }
+            if (bk_motion_file_load(load, mf, err, sizeof err) != 0) {
+                fprintf(stderr, "%s\n", err);
+                goto done;
+            }
+            if (kf != mf->motion.kicking_foot)
+                bk_motion_mirror(run, &mf->motion);
+            else
+                *run = mf->motion;
+            snprintf(label, sizeof label, "%s %s foot", run->name, kf == BK_FOOT_LEFT ? "left" : "right");
+            if (bk_cli_feet_direction(stdout, label, rm, run, th, &st) == 0)
+                regions++;
+        }
+    }
+    printf("feet: %d kicks over %d direction regions: %d with the feet touching (worst %.1f mm), %d with "
+           "the swing sole below the floor plane (lowest %.1f mm)\n",
+           st.kicks, regions, st.touching, st.worst_gap_m < 0.0 ? -1000.0 * st.worst_gap_m : 0.0,
+           st.digging, 1000.0 * st.worst_floor_m);
+    rc = (st.touching > 0 || st.digging > 0 || st.kicks == 0) ? 1 : 0;
+done:
+    free(mf);
+    free(run);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2)
@@ -530,9 +633,11 @@ int main(int argc, char **argv)
         return cmd_sample(argc - 2, argv + 2);
     if (strcmp(argv[1], "region") == 0)
         return cmd_region(argc - 2, argv + 2);
+    if (strcmp(argv[1], "feet") == 0)
+        return cmd_feet(argc - 2, argv + 2);
     {
         char msg[160];
-        snprintf(msg, sizeof msg, "unknown command '%.100s' (check, describe, sample, region)", argv[1]);
+        snprintf(msg, sizeof msg, "unknown command '%.100s' (check, describe, sample, region, feet)", argv[1]);
         return usage_error(msg);
     }
 }
