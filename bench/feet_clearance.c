@@ -1,20 +1,17 @@
-/* feet_clearance.c (make report-feet) - the swing foot against the standing foot and the
- * floor, every frame of the whole motion (issue 27, item 2; a report: the kicks do not meet all
- * bounds yet, docs/engine.md "Safety" 3): the kick runs in the engine with servos that lag
- * (bk_test_servo), balancers on and off, for directions over -90..+90 deg (the motion the
- * planner picks) and the ball at the region's centre and its four corners (bk_kick_region);
- * each frame the sole outlines come from the robot model through the COMMANDED joints (bk_fk,
- * balancer corrections and every rule after them included). Printed for each run beyond a
- * bound, with the planner-side whole-motion check of the same kick (bk_swing_clearance_check
- * from the same start pose: no balancers, no servo lag, no safety stage) beside it:
- *  - while the swing sole's lowest corner is less than BK_TEST_PASS_OVER_M above the
- *    standing sole's plane, the two outlines do not overlap (separating-axis depth <= 0);
- *  - the swing sole's lowest corner never lies more than BK_TEST_FLOOR_TOL_M below that plane
- *    in one-leg phases.
- * Then the worst overlap and floor depth: 94 of the 160 kicks overlap with the balancers off
- * (up to 14.4 mm), 100 with them on (25.1 mm), the swing sole reaches 11.4 mm below the plane
- * (safety stage after the floor rule); the planner flags the overlapping kicks (step 9) but
- * does not change them (docs/engine.md "Safety" 3). Exit status 0 either way. */
+/* feet_clearance.c (make report-feet, make check-feet) - the swing foot against the standing
+ * foot and the floor, every frame of the whole motion (issue 27, item 2; docs/engine.md
+ * "Safety" 3): the kick runs in the engine with servos that lag (bk_test_servo), balancers on
+ * and off, for directions over -90..+90 deg (the motion the planner picks) and the ball at the
+ * region's centre and its four corners (bk_kick_region); each frame the soles come from the
+ * COMMANDED joints (bk_fk, balancer corrections and every rule after them included), measured
+ * by the planner's own definition (bk_swing_clearance_pose: the feet's gap, < 0 the depth of
+ * the touch; bk_test_feet.c). Printed for each run beyond a bound (feet touching, or the swing
+ * sole more than BK_TEST_FLOOR_TOL_M below the standing sole's plane in a one-leg phase), with
+ * the planner-side whole-motion check of the same kick (bk_swing_clearance_check from the same
+ * start pose) beside it; then per family and overall the worst touch and floor depth, and how
+ * far the check and the engine differ with the balancers off (they run the same stages: 0).
+ * Exit status 0 (report); with --check (make check-feet) 1 when a kick with the balancers off
+ * is beyond a bound. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

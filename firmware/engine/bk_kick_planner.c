@@ -57,12 +57,14 @@
  * 8. Foot yaw. The kicking sole's yaw target of each yaw phase is rot + s plus the IK's
  *    residual for that phase's pose, so the IK meets it exactly (no yaw-residual flags).
  * 9. Whole motion (bk_swing_clearance.h). Steps 4 and 7b look at end poses only; the curves
- *    between them bulge, the retraction and the set-down are not looked at, and the IK meets
- *    some targets only approximately. So the points are run as the engine will run them,
- *    every frame through the leg IK; a kick whose swing sole overlaps the standing sole's
- *    outline below BK_PLAN_PASS_OVER_M is flagged (FEET_TOUCH, info.feet_gap_m). It is not
- *    refused (the region would lose most of the turned kicks' corners) and not moved: every
- *    path move tried (bk_swing_clearance_fix) made the -45 deg kick fall in SIL. */
+ *    between them bulge, the retraction and the set-down are not looked at, and the IK and
+ *    the safety stage meet some targets only approximately. So the points are run as the
+ *    engine will command them (balancers off), every frame; a kick whose feet touch (the one
+ *    definition, bk_swing_clearance_pose) is flagged FEET_TOUCH (info.feet_gap_m), one whose
+ *    swing sole goes below the floor plane SWING_FLOOR (info.swing_floor_m). Not refused (126
+ *    of the 160 region kicks of d873ad0's motions would be: the region's box would not be
+ *    what is accepted) and not moved (every path move tried, bk_swing_clearance_fix, made the
+ *    -45 deg kick fall in SIL): the motion file fails `bezkick-motion feet` instead. */
 #include "bk_kick_planner.h"
 #include "bk_kick_follow.h"
 #include "bk_bezier.h"

@@ -4,9 +4,9 @@
  * Why not the targets: the planner's own rules look at the dynamic points (the curves' end
  * poses) up to the contact; in between, a Bezier curve bulges, the retraction and the landing
  * are never looked at, and the IK meets a target beyond the leg's reach or a joint limit only
- * approximately (the foot ends up elsewhere, usually tilted). make report-feet found the
- * commanded soles overlapping by up to 14 mm with the balancers off (lift and retraction of
- * the turned and inside kicks), and the swing sole 11 mm below the standing sole's plane.
+ * approximately (the foot ends up elsewhere, usually tilted), and the safety stage's speed
+ * limits move the commanded foot off its target (make report-feet: by 2-5 mm in kick_cross's
+ * crossing, 29 mm down in kick_long's follow-through before rule 2 kept the floor).
  *
  * What it does: the motion as the engine runs it with the balancers off, frame by frame
  * (bk_engine_step's stages between the curves and the command): the clock advances dt_s a
@@ -111,7 +111,7 @@ int bk_swing_clearance_check_motion(const bk_robot_model *rm, const bk_motion *m
                                     const bk_dynamic_point *pts, int n, bk_swing_clearance *out);
 
 /* A rule that moves the path (NOT called by the planner: in SIL its moved paths made the
- * turned kick fall, docs/engine.md "Safety" 3). The motion m (as it will run, mirrored for its
+ * turned kick fall, docs/engine.md "Safety" 3; kept for motion authors and its test). The motion m (as it will run, mirrored for its
  * kicking foot) from its reference pose with the points pts[0..n) is checked; while the
  * outlines come closer than min_gap_m in a phase, a kicking-foot position point moves: the one
  * nearer in time to that phase's worst frame (its end point for the second half, its start

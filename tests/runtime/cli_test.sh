@@ -114,6 +114,16 @@ yawl=$(echo "$rl" | awk '{for (i = 1; i < NF; ++i) if ($i == "stand_yaw") print 
 awk -v a="$yaw" -v b="$yawl" 'BEGIN { exit !((a + b) * (a + b) < 1e-6) }' ||
     bad "region --foot left +30 (stand_yaw $yawl) is not the mirror of the right foot's -30 ($yaw)"
 "$B/bin/bezkick-motion" --help | grep -q "stand_yaw.*degrees\|in degrees" || bad "bezkick-motion --help: region's stand_yaw unit"
+# feet: a motion file whose regions hold kicks with the feet touching fails (exit 1), each such
+# kick on a line; tests/data/feet_touch_kick_inside.json is d873ad0's kick_inside (its lift and
+# sweep touch the standing foot by up to 24.5 mm at +20..+45 deg).
+out=$("$m" feet tests/data/feet_touch_kick_inside.json --foot right --step 15); rc=$?
+[ $rc -eq 1 ] || bad "feet on a touching motion: exit $rc (expected 1)"
+echo "$out" | grep -q "feet touch by" || bad "feet on a touching motion: no kick listed"
+echo "$out" | tail -n 1 | grep -qE "^feet: [1-9][0-9]* kicks over [1-9][0-9]* direction regions: [1-9][0-9]* with the feet touching" ||
+    bad "feet: summary line: $(echo "$out" | tail -n 1)"
+refused "bezkick-motion feet without a motion" "give a FILE" "$m" feet
+refused "bezkick-motion feet --step 0" "--step" "$m" feet tests/data/feet_touch_kick_inside.json --step 0
 
 # bezkickd --max-seconds takes fractions (private network namespace: no packet leaves).
 for d in bezkickd bezkickd-fixed; do

@@ -1,12 +1,13 @@
 /* test_swing_clearance.c - the whole-motion swing-foot check (bk_swing_clearance.h, issue 27
  * item 2), over directions -90..+90 deg, both feet, the region's centre and its four corners
- * (bk_kick_region): the planner flags (BK_PLAN_FEET_TOUCH, info.feet_gap_m) exactly the kicks
- * whose swing sole overlaps the standing sole's outline below the pass-over height over the
- * whole motion through the IK'd joints (against the planner before step 9, 21afb1a, the test
- * fails: 92 of the 160 kicks overlap, by up to 14.4 mm, unflagged; make report-feet shows the
- * same overlaps in the engine's commanded joints); and bk_swing_clearance_fix, the path rule
- * the planner does not call (docs/engine.md "Safety" 3), clears most of them without moving
- * the contact or sweeping the ball. */
+ * (bk_kick_region): the planner flags (BK_PLAN_FEET_TOUCH / SWING_FLOOR, info.feet_gap_m /
+ * swing_floor_m) exactly the kicks the check finds; the check agrees with the engine's
+ * commanded soles (make report-feet's measure, bk_test_feet.c) with the balancers off to
+ * 0.1 mm (on d873ad0 it did not: kick_cross +75 deg, 43.5 mm of overlap in the engine, none in
+ * the check); and bk_swing_clearance_fix, the path rule the planner does not call
+ * (docs/engine.md "Safety" 3), clears many of the touching kicks without moving the contact or
+ * sweeping the ball. That no region kick touches is make check-feet (it fails while the kick
+ * families do). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -73,9 +74,9 @@ static const double g_dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30,
 
 /* The planner's kicks (bk_kick_plan, step 9 included) over directions -90..+90 deg, both feet,
  * the region's centre and corners, checked again here from their points: a kick is flagged
- * BK_PLAN_FEET_TOUCH exactly when its swing sole overlaps the standing sole's outline below
- * the pass-over height somewhere, with the overlap in info.feet_gap_m; the swing sole never
- * goes below the floor. Before step 9 (21afb1a) the 92 overlapping kicks were not flagged. */
+ * BK_PLAN_FEET_TOUCH exactly when the check finds the feet touching (gap < 0) somewhere, with
+ * the gap in info.feet_gap_m, and BK_PLAN_SWING_FLOOR exactly when the swing sole goes below
+ * the floor plane, with its height in info.swing_floor_m. */
 static void test_planner_flags_every_kick_that_touches_the_standing_foot(void **state)
 {
     double worst = 0.0;
@@ -147,55 +148,80 @@ static void test_check_agrees_with_the_engine(void **state)
     assert_true(runs > 0);
 }
 
-/* bk_swing_clearance_fix on the same kicks' points: it never moves the contact point or any
- * point but the kicking foot's positions, never brings the path before the contact nearer to
- * the ball than the rule allows, and leaves every kick it reports clear (0) with gap >= 0
- * (checked again here); of the 92 overlapping kicks it clears 52 (40 left, up to 12.9 mm). */
-#define MIN_CLEARED 50
+/* bk_swing_clearance_fix on one kick's points (motion m, direction th, corner c) when they
+ * touch: it never moves the contact point or any point but the kicking foot's positions, and
+ * leaves every kick it reports clear (0) with gap >= 0 and the sole above the floor (checked
+ * again here). Counts into *touching / *cleared, the worst gap left into *worst_left. */
+static void fix_one(const bk_motion *m, double th, int c, int *touching, int *cleared, double *worst_left)
+{
+    const int kpos = m->kicking_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
+    bk_kick_plan_info reg, inf;
+    bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS], q[BK_MAX_DYNAMIC_POINTS];
+    bk_swing_clearance before, after, again;
+    bk_real moved;
+    int n, i, rc, contact = -1, k;
+    const bk_vec3 ball = corner_ball(m, th, c, &reg);
+    (void)bk_kick_plan(&bk_robot_nao_v5, m, ball, (bk_real)th, p, &n, &inf);
+    check_points(m, p, n, &before);
+    if (before.gap_m >= 0.0f)
+        return;
+    (*touching)++;
+    memcpy(q, p, sizeof q);
+    rc = bk_swing_clearance_fix(&bk_robot_nao_v5, m, q, n, 0.0f, 0.0f, &ball, &moved, &after);
+    assert_true(rc == 0 || rc == 1);
+    for (k = 0; k < m->num_phases; ++k)
+        if ((m->phases[k].dynamic_limbs >> kpos) & 1)
+            contact = k;
+    for (i = 0; i < n; ++i)
+        if (q[i].limb != kpos || q[i].phase == contact)
+            assert_memory_equal(&q[i], &p[i], sizeof q[i]);
+    check_points(m, q, n, &again);
+    assert_true(fabs((double)(again.gap_m - after.gap_m)) < 1e-6);
+    if (rc == 0) {
+        assert_true(again.gap_m >= 0.0f);
+        assert_true(again.floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M);
+        (*cleared)++;
+    } else {
+        *worst_left = fmin(*worst_left, (double)again.gap_m);
+    }
+}
+
+/* The fix over the planner's kicks (however many touch today), and over a motion known to
+ * touch, tests/data/feet_touch_kick_inside.json (d873ad0's kick_inside: its 30 kicks at
+ * 20-45 deg inward, both feet, all touch by up to 24.5 mm): there it clears at least
+ * MIN_CLEARED. */
+#define MIN_CLEARED 16 /* 18 of 30 on d873ad0 */
 static void test_fix_moves_the_path_off_the_standing_foot(void **state)
 {
+    static const double inward[] = {20, 30, 45};
     double worst_left = 0.0;
     int foot, d, c, touching = 0, cleared = 0;
+    bk_motion fx[2];
+    char err[256];
     (void)state;
     for (foot = 0; foot < 2; ++foot)
         for (d = 0; d < NUM_DIRS; ++d)
             for (c = 0; c < 5; ++c) {
                 const double th = (foot == BK_FOOT_RIGHT ? g_dirs[d] : -g_dirs[d]) * PI / 180.0;
-                const bk_motion *m = chosen(foot, th);
-                const int kpos = foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
-                bk_kick_plan_info reg, inf;
-                bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS], q[BK_MAX_DYNAMIC_POINTS];
-                bk_swing_clearance before, after, again;
-                bk_real moved;
-                int n, i, rc, contact = -1, k;
-                const bk_vec3 ball = corner_ball(m, th, c, &reg);
-                (void)bk_kick_plan(&bk_robot_nao_v5, m, ball, (bk_real)th, p, &n, &inf);
-                check_points(m, p, n, &before);
-                if (before.gap_m >= 0.0f)
-                    continue;
-                touching++;
-                memcpy(q, p, sizeof q);
-                rc = bk_swing_clearance_fix(&bk_robot_nao_v5, m, q, n, 0.0f, 0.0f, &ball, &moved, &after);
-                assert_true(rc == 0 || rc == 1);
-                for (k = 0; k < m->num_phases; ++k)
-                    if ((m->phases[k].dynamic_limbs >> kpos) & 1)
-                        contact = k;
-                for (i = 0; i < n; ++i)
-                    if (q[i].limb != kpos || q[i].phase == contact)
-                        assert_memory_equal(&q[i], &p[i], sizeof q[i]);
-                check_points(m, q, n, &again);
-                assert_true(fabs((double)(again.gap_m - after.gap_m)) < 1e-6);
-                if (rc == 0) {
-                    assert_true(again.gap_m >= 0.0f);
-                    assert_true(again.floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M);
-                    cleared++;
-                } else {
-                    worst_left = fmin(worst_left, (double)again.gap_m);
-                }
+                fix_one(chosen(foot, th), th, c, &touching, &cleared, &worst_left);
             }
-    printf("  %d overlapping kicks: %d cleared by moving the path, %d left (up to %.1f mm)\n",
+    printf("  the planner's kicks: %d touching: %d cleared by moving the path, %d left (up to %.1f mm)\n",
            touching, cleared, touching - cleared, -1000.0 * worst_left);
-    assert_true(touching > 0);
+    if (bk_motion_load_file("tests/data/feet_touch_kick_inside.json", &fx[BK_FOOT_RIGHT], err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(fx[BK_FOOT_RIGHT].kicking_foot, BK_FOOT_RIGHT);
+    bk_motion_mirror(&fx[BK_FOOT_LEFT], &fx[BK_FOOT_RIGHT]);
+    touching = cleared = 0;
+    worst_left = 0.0;
+    for (foot = 0; foot < 2; ++foot)
+        for (d = 0; d < (int)(sizeof inward / sizeof inward[0]); ++d)
+            for (c = 0; c < 5; ++c) {
+                const double th = (foot == BK_FOOT_RIGHT ? inward[d] : -inward[d]) * PI / 180.0;
+                fix_one(&fx[foot], th, c, &touching, &cleared, &worst_left);
+            }
+    printf("  d873ad0's kick_inside: %d touching: %d cleared by moving the path, %d left (up to %.1f mm)\n",
+           touching, cleared, touching - cleared, -1000.0 * worst_left);
+    assert_int_equal(touching, 30);
     assert_true(cleared >= MIN_CLEARED);
 }
 
