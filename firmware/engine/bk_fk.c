@@ -134,6 +134,31 @@ static void fk_frames(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS],
     }
 }
 
+int bk_fk_soles(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_pose sole[2])
+{
+    const bk_real hyp = rm != NULL && q != NULL ? angle_or_zero(q, BK_J_HIP_YAW_PITCH) : BK_R(0.0);
+    const bk_real c_hyp = bk_cos(hyp), s_hyp = bk_sin(hyp);
+    int side;
+    if (rm == NULL || q == NULL || sole == NULL)
+        return -1;
+    for (side = 0; side < 2; ++side) {
+        /* the legs of fk_frames, the same products in the same order (same numbers) */
+        const bk_real sy = side == BK_FOOT_LEFT ? BK_R(1.0) : BK_R(-1.0);
+        const int j_hr = side == BK_FOOT_LEFT ? BK_J_L_HIP_ROLL : BK_J_R_HIP_ROLL;
+        fk_frame g[6];
+        g[0].p = bk_v3(BK_R(0.0), bk_mul(sy, rm->hip_offset_y), BK_R(0.0));
+        g[0].r = bk_hip_yaw_pitch_rot_cs(side, c_hyp, s_hyp);
+        g[1] = fk_child_x(&g[0], g[0].p, angle_or_zero(q, j_hr));
+        g[2] = fk_child_y(&g[1], g[1].p, angle_or_zero(q, j_hr + 1));
+        g[3] = fk_child_y(&g[2], fk_move_z(&g[2], -rm->thigh_length), angle_or_zero(q, j_hr + 2));
+        g[4] = fk_child_y(&g[3], fk_move_z(&g[3], -rm->tibia_length), angle_or_zero(q, j_hr + 3));
+        g[5] = fk_child_x(&g[4], g[4].p, angle_or_zero(q, j_hr + 4));
+        sole[side].rot = g[5].r;
+        sole[side].pos = fk_move_z(&g[5], -rm->foot_height);
+    }
+    return 0;
+}
+
 int bk_fk(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_fk_result *out)
 {
     fk_frame frame[BK_NUM_LINKS];

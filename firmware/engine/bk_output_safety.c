@@ -79,15 +79,15 @@ static bk_real bk_swing_command_clearance(const bk_robot_model *rm, int swing_le
     const int st = swing_leg == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
     const bk_real out = swing_leg == BK_FOOT_LEFT ? BK_SOLE_OUTER_M : -BK_SOLE_OUTER_M;
     const bk_real in = swing_leg == BK_FOOT_LEFT ? -BK_SOLE_INNER_M : BK_SOLE_INNER_M;
-    bk_fk_result fk;
+    bk_pose sole[2];
     bk_real lowest = BK_R(1.0);
     int k;
-    if (bk_fk(rm, q, &fk) != 0)
+    if (bk_fk_soles(rm, q, sole) != 0)
         return BK_R(1.0);
     for (k = 0; k < 4; ++k) {
         const bk_vec3 c = bk_v3(k < 2 ? BK_SOLE_FRONT_M : -BK_SOLE_BACK_M, (k & 1) ? out : in, BK_R(0.0));
-        const bk_vec3 p = bk_v3_add(fk.sole[swing_leg].pos, bk_m3_mul_v3(&fk.sole[swing_leg].rot, c));
-        lowest = bk_min(lowest, bk_m3_tmul_v3(&fk.sole[st].rot, bk_v3_sub(p, fk.sole[st].pos)).z);
+        const bk_vec3 p = bk_v3_add(sole[swing_leg].pos, bk_m3_mul_v3(&sole[swing_leg].rot, c));
+        lowest = bk_min(lowest, bk_m3_tmul_v3(&sole[st].rot, bk_v3_sub(p, sole[st].pos)).z);
     }
     return lowest;
 }

@@ -160,7 +160,6 @@ static void command_soles(const bk_robot_model *rm, bk_swing_floor *fl, bk_outpu
     static const uint32_t all = (1u << BK_NUM_JOINTS) - 1u;
     bk_real meas[BK_NUM_JOINTS], stiff[BK_NUM_JOINTS], clearance = BK_R(0.0);
     bk_ik_report rep;
-    bk_fk_result fk;
     int j;
     const int swing = stand == BK_STAND_LEFT ? BK_FOOT_RIGHT : stand == BK_STAND_RIGHT ? BK_FOOT_LEFT : -1;
     (void)bk_swing_floor_apply(fl, stand, dt_s, soles, &clearance);
@@ -174,9 +173,7 @@ static void command_soles(const bk_robot_model *rm, bk_swing_floor *fl, bk_outpu
             meas[j] = q[j];
     *scale = BK_R(1.0);
     (void)bk_output_safety_apply(saf, rm, dt_s, meas, all, swing, clearance, q, stiff, scale);
-    (void)bk_fk(rm, q, &fk);
-    soles[BK_FOOT_LEFT] = fk.sole[BK_FOOT_LEFT];
-    soles[BK_FOOT_RIGHT] = fk.sole[BK_FOOT_RIGHT];
+    (void)bk_fk_soles(rm, q, soles);
 }
 
 static void soles_at(const bk_trajectory *tr, int k, bk_real t, bk_pose soles[2])

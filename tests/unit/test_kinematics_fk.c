@@ -326,6 +326,38 @@ static void test_com_in_sole_equals_fk(void **st)
     }
 }
 
+/* bk_fk_soles (the feet checks' FK) is bk_fk's sole poses, bit for bit: 10^4 random joint
+ * vectors (limits -10 % .. +110 %, a NaN now and then), every model; NULL arguments refused. */
+static void test_fk_soles_equals_fk(void **st)
+{
+    const bk_robot_model *models[] = {&bk_robot_nao_v5, &bk_robot_nao_v4, &bk_robot_nao_v33};
+    uint32_t s = 7u;
+    int i, j;
+    bk_pose soles[2];
+    bk_real q0[BK_NUM_JOINTS];
+    (void)st;
+    for (i = 0; i < 10000; ++i) {
+        const bk_robot_model *rm = models[i % 3];
+        bk_real q[BK_NUM_JOINTS];
+        bk_fk_result fk;
+        for (j = 0; j < BK_NUM_JOINTS; ++j) {
+            float u;
+            s = s * 1103515245u + 12345u;
+            u = (float)((s >> 8) % 1000001u) / 1000000.0f * 1.2f - 0.1f;
+            q[j] = rm->joint_min[j] + u * (rm->joint_max[j] - rm->joint_min[j]);
+        }
+        if (i % 100 == 3)
+            q[(i / 100) % BK_NUM_JOINTS] = NAN;
+        assert_int_equal(bk_fk(rm, q, &fk), 0);
+        assert_int_equal(bk_fk_soles(rm, q, soles), 0);
+        assert_memory_equal(soles, fk.sole, sizeof soles);
+    }
+    zero_q(q0);
+    assert_int_equal(bk_fk_soles(NULL, q0, soles), -1);
+    assert_int_equal(bk_fk_soles(&bk_robot_nao_v5, NULL, soles), -1);
+    assert_int_equal(bk_fk_soles(&bk_robot_nao_v5, q0, NULL), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -335,6 +367,7 @@ int main(void)
         cmocka_unit_test(test_fk_bent_leg_by_hand), cmocka_unit_test(test_hip_yaw_pitch_axis),
         cmocka_unit_test(test_fk_mirror_symmetry),  cmocka_unit_test(test_fk_bad_input),
         cmocka_unit_test(test_point_in_sole),       cmocka_unit_test(test_com_in_sole_equals_fk),
+        cmocka_unit_test(test_fk_soles_equals_fk),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
