@@ -71,44 +71,6 @@ static bk_real bk_swing_factor(const bk_output_safety *o, const bk_robot_model *
     return s;
 }
 
-/* The lowest corner of the swing sole (outline of bk_output_safety.h) above the standing sole's
- * plane for the joints q, by forward kinematics, m. */
-static bk_real bk_swing_command_clearance(const bk_robot_model *rm, int swing_leg,
-                                          const bk_real q[BK_NUM_JOINTS])
-{
-    const int st = swing_leg == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
-    const bk_real out = swing_leg == BK_FOOT_LEFT ? BK_SOLE_OUTER_M : -BK_SOLE_OUTER_M;
-    const bk_real in = swing_leg == BK_FOOT_LEFT ? -BK_SOLE_INNER_M : BK_SOLE_INNER_M;
-    bk_pose sole[2];
-    bk_real lowest = BK_R(1.0);
-    int k;
-    if (bk_fk_soles(rm, q, sole) != 0)
-        return BK_R(1.0);
-    for (k = 0; k < 4; ++k) {
-        const bk_vec3 c = bk_v3(k < 2 ? BK_SOLE_FRONT_M : -BK_SOLE_BACK_M, (k & 1) ? out : in, BK_R(0.0));
-        const bk_vec3 p = bk_v3_add(sole[swing_leg].pos, bk_m3_mul_v3(&sole[swing_leg].rot, c));
-        lowest = bk_min(lowest, bk_m3_tmul_v3(&sole[st].rot, bk_v3_sub(p, sole[st].pos)).z);
-    }
-    return lowest;
-}
-
-/* Rule 2's blend of the swing leg's step (share w of the uniform scaling s, the rest clipped
- * per joint): its swing sole's lowest corner above the standing sole's plane, m. */
-static bk_real bk_blend_clearance(const bk_output_safety *o, const bk_robot_model *rm, bk_real dt_s,
-                                  int swing_leg, const bk_real q[BK_NUM_JOINTS], bk_real s, bk_real w)
-{
-    const int first = swing_leg == BK_FOOT_LEFT ? BK_J_L_HIP_ROLL : BK_J_R_HIP_ROLL;
-    bk_real cand[BK_NUM_JOINTS];
-    int j;
-    for (j = 0; j < BK_NUM_JOINTS; ++j)
-        cand[j] = q[j];
-    for (j = first; j < first + 5; ++j) {
-        bk_real d = q[j] - o->prev[j], lim = bk_mul(rm->joint_max_speed[j], dt_s);
-        cand[j] = o->prev[j] + bk_mul(bk_mul(w, d), s) + bk_mul(BK_R(1.0) - w, bk_clamp(d, -lim, lim));
-    }
-    return bk_swing_command_clearance(rm, swing_leg, cand);
-}
-
 /* The speed (or cap, when it is at least that) from which braking at a (in steps of a dt per frame) stops within dist, this
  * frame's step included: v dt + v^2 / (2 a) <= dist (the frames' braking steps sum to at most
  * the continuous v^2 / 2a). full: the distance cap needs, cap (dt + cap / 2a)
@@ -199,27 +161,6 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
              * so does the blend; continuous in the height, so no step where it changes). */
             bk_real w = bk_clamp(BK_R(1.0) - bk_div(swing_clearance_m, BK_SWING_SCALE_HEIGHT_M),
                                  BK_R(0.0), BK_R(1.0));
-            /* The blend's own sole: per-joint clipping leaves a fast joint behind and bends
-             * the leg off its path (kick_long at its forward corners: the knee 0.13 rad a
-             * frame behind, the hip on time, the toe 14 mm below the plane while its target
-             * was 15 mm up). Where the blend's swing sole (forward kinematics) would lie below
-             * the standing sole's plane, the share rises to the least that keeps it on the
-             * plane (bisection; all of it when even that does not): the least change, so a
-             * balancer's few millimetres change the command by little (test_engine_continuity). */
-            if (w < BK_R(1.0) && bk_blend_clearance(o, rm, dt_s, swing_leg, q, s, w) < BK_R(0.0)) {
-                bk_real lo = w, hi = BK_R(1.0);
-                int it;
-                if (bk_blend_clearance(o, rm, dt_s, swing_leg, q, s, hi) >= BK_R(0.0))
-                    for (it = 0; it < BK_SWING_FLOOR_BISECT; ++it) {
-                        const bk_real mid = bk_mul(BK_R(0.5), lo + hi);
-                        if (bk_blend_clearance(o, rm, dt_s, swing_leg, q, s, mid) >= BK_R(0.0))
-                            hi = mid;
-                        else
-                            lo = mid;
-                    }
-                w = hi;
-                flags |= BK_SAFETY_SWING_FLOOR;
-            }
             for (j = first; j < first + 5; ++j) {
                 bk_real d = q[j] - o->prev[j], lim = bk_mul(rm->joint_max_speed[j], dt_s);
                 q[j] = o->prev[j] + bk_mul(bk_mul(w, d), s) + bk_mul(BK_R(1.0) - w, bk_clamp(d, -lim, lim));

@@ -39,10 +39,6 @@
  * clipping now bends the sole by up to 0.155 rad (toe down) with its corner still >= 6 mm above
  * the floor (test_engine_safety.c); at the floor the sole is scaled as a whole, as before. */
 #define BK_SWING_SCALE_HEIGHT_M BK_R(0.01)
-/* Rule 2 also keeps the blended step's swing sole (forward kinematics) on or above the standing
- * sole's plane: where it would lie below, the scaling's share rises to the least that keeps it
- * there, found in this many halvings (1/64 of the share), SWING_FLOOR (issue 27 item 2). */
-#define BK_SWING_FLOOR_BISECT 6
 /* Short: the command starts at the measured position, so the servos' position error starts at
  * 0 and the ramp only softens the first jerk; a 0.5 s ramp let the standing SIL robot sag by
  * 3.5 deg before its servos held it (0.1 s: 1.1 deg, the stand test's bound is 2 deg). */
@@ -53,9 +49,7 @@ enum bk_safety_flags {
     BK_SAFETY_SPEED_LIMITED = 1 << 1,
     BK_SAFETY_ACCEL_LIMITED = 1 << 2,
     BK_SAFETY_SWING_SCALED = 1 << 3,
-    BK_SAFETY_SAFE_START = 1 << 4,
-    BK_SAFETY_SWING_FLOOR = 1 << 5  /* rule 2 raised the scaling's share to keep the swing sole
-                                       on the plane */
+    BK_SAFETY_SAFE_START = 1 << 4
 };
 
 typedef struct {

@@ -6,7 +6,8 @@
  * are never looked at, and the IK meets a target beyond the leg's reach or a joint limit only
  * approximately (the foot ends up elsewhere, usually tilted), and the safety stage's speed
  * limits move the commanded foot off its target (make report-feet: by 2-5 mm in kick_cross's
- * crossing, 29 mm down in kick_long's follow-through before rule 2 kept the floor).
+ * crossing; kick_long's toe 14 mm below the floor in its follow-through, 15 mm above in the
+ * targets).
  *
  * What it does: the motion as the engine runs it with the balancers off, frame by frame
  * (bk_engine_step's stages between the curves and the command): the clock advances dt_s a
