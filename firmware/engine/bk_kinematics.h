@@ -39,8 +39,8 @@ typedef struct {
  * as 0 (the result stays finite); angles outside the limits are used as given (measured
  * joints). Returns 0, or -1 (out untouched) when an argument is NULL. */
 int bk_fk(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_fk_result *out);
-/* The sole poses of bk_fk only (the legs; the same numbers), for the per-frame feet checks
- * (bk_swing_clearance.c, bk_output_safety.c). Returns 0, or -1 for a NULL argument. */
+/* The sole poses of bk_fk only (the legs; the same numbers), for the per-frame feet check
+ * (bk_swing_clearance.c). Returns 0, or -1 for a NULL argument. */
 int bk_fk_soles(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_pose sole[2]);
 
 /* The HipYawPitch rotation of one side (enum bk_foot) by q rad, about the URDF's axis; the _cs
