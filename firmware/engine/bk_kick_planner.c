@@ -29,8 +29,10 @@
  *    contact would come within BK_PLAN_FOOT_CLEARANCE_M of the standing sole (an inward kick
  *    crosses in front of it; an outward one swings its heel at it when lifted), the whole kick
  *    moves outward (along the torso's y, away from sf) in 5 mm steps; poses higher than
- *    BK_PLAN_PASS_OVER_M above the standing sole pass over it. The nominal ball moved the same
- *    way is b_nom(theta), the region's centre.
+ *    BK_PLAN_PASS_OVER_M above the standing sole pass over it. An inside-of-foot kick's run-on
+ *    (the retraction phase's curve, which first runs on along the kick: runon_touches) must
+ *    keep clear too: kick_inside moves 25-30 mm out at 42-50 deg. The nominal ball moved the
+ *    same way is b_nom(theta), the region's centre.
  * 5. Region. o = ball - b_nom(theta), in the kick frame u = (cos theta, sin theta),
  *    v = (-sin theta, cos theta): refused when o.u < -back (behind the robot when x < 0,
  *    else too close: under the foot) or the ball touches a foot of the stand pose (too
@@ -107,6 +109,8 @@
 /* Gap kept between the kicking and the standing sole outlines, m. */
 #define BK_PLAN_FOOT_CLEARANCE_M BK_R(0.015)
 #define BK_PLAN_SHIFT_STEP_M BK_R(0.005)
+/* Samples of an inside kick's run-on (runon_touches), as the contact path's. */
+#define BK_PLAN_RUNON_STEPS 8
 /* A toe kick's contact pose keeps this gap to the standing sole when the ball lies inward of
  * the region's centre (clear_standing_foot_contact), moving in steps of 1 mm, m. */
 #define BK_PLAN_CONTACT_CLEARANCE_M BK_R(0.003)
@@ -489,8 +493,48 @@ static bk_real clear_standing_foot_contact(const bk_plan_ctx *c, bk_vec3 *t, bk_
     return moved;
 }
 
+/* 1 for an inside-of-foot kick (the face toward the standing foot: kick_inside, kick_cross). */
+static int inside_face(const bk_plan_ctx *c)
+{
+    return bk_mul(bk_sin(c->face), c->out_sign) < BK_R(-0.7071);
+}
+
+/* The run-on of an inside-of-foot kick: the retraction phase after the contact inherits the
+ * kick's speed (equation 6) and first runs on along the kick, toward the standing foot; the
+ * ball is met there (docs/tuning.md "Inward kicks"). Its curve as the trajectory runs it (P0
+ * the contact target, P1 by equation 6, P2/P3 the retraction's turned target), sampled
+ * BK_PLAN_RUNON_STEPS - 1 times, the yaw linear between the end yaws; 1 when a low sample
+ * comes within the foot clearance of the standing sole. make report-feet on d873ad0: the +45
+ * deg inside kick's run-on overlapped the standing toe by 10-26 mm, 13-22 mm up, while its
+ * contact pose (all step 4 looked at) was clear. */
+static int runon_touches(const bk_plan_ctx *c, bk_real theta, bk_real s, bk_real shift)
+{
+    const bk_phase *pc, *pl;
+    bk_vec3 p[4];
+    bk_real yc, yl;
+    int i;
+    if (c->last == c->contact || !inside_face(c))
+        return 0;
+    pc = &c->m->phases[c->contact];
+    pl = &c->m->phases[c->last];
+    p[0] = turned_target(c, c->contact, theta, s, shift);
+    p[1] = bk_bezier_eq6_p1(bk_v3_add(p[0], rotz(theta + s, bk_v3_sub(pc->p2[c->kpos], pc->p3[c->kpos]))),
+                            p[0], pc->duration_s, pl->duration_s);
+    p[3] = turned_target(c, c->last, theta, s, shift);
+    p[2] = bk_v3_add(p[3], rotz(theta + s, bk_v3_sub(pl->p2[c->kpos], pl->p3[c->kpos])));
+    yc = pc->p3[c->krot].z + theta + s;
+    yl = pl->p3[c->krot].z + theta + s;
+    for (i = 1; i < BK_PLAN_RUNON_STEPS; ++i) {
+        const bk_real f = bk_div(bk_from_int(i), bk_from_int(BK_PLAN_RUNON_STEPS));
+        if (touches_standing_foot(c, c->last, bk_bezier_eq1_value(p, f), yc + bk_mul(f, yl - yc), s,
+                                  BK_PLAN_FOOT_CLEARANCE_M))
+            return 1;
+    }
+    return 0;
+}
+
 /* Step 4: outward shift so that no low yaw-phase pose of the turned kicking sole touches the
- * standing sole. */
+ * standing sole (for an inside-of-foot kick, its run-on neither). */
 static bk_real foot_shift(const bk_plan_ctx *c, bk_real theta, bk_real s)
 {
     bk_real shift = BK_R(0.0);
@@ -501,6 +545,8 @@ static bk_real foot_shift(const bk_plan_ctx *c, bk_real theta, bk_real s)
                 hit = touches_standing_foot(c, k, turned_target(c, k, theta, s, shift),
                                             c->m->phases[k].p3[c->krot].z + theta + s, s,
                                             BK_PLAN_FOOT_CLEARANCE_M);
+        if (!hit)
+            hit = runon_touches(c, theta, s, shift);
         if (!hit)
             break;
         shift += BK_PLAN_SHIFT_STEP_M;

@@ -106,8 +106,12 @@ enum bk_plan_refusal {
  * SIL, right foot, no perception noise, balls at and around the region's centre: 17 and
  * 17.5 deg kicked to 20.4-21.1 deg (4 of 4 each, 0.55-0.64 m). */
 #define BK_PLAN_SIDE_MAX_TURN_RAD BK_R(1.2829) /* 73.5 deg */
+/* 35 mm since the run-on is checked too (bk_kick_planner.c step 4): the inside kick at 42-50
+ * deg moves 25-30 mm out to keep its run-on off the standing toe; SIL, right foot, no noise,
+ * the centre and 4 offsets: 1.8-2.6 m at 40-45 deg, 1.35-2.4 at 50, within 4 deg (the old
+ * 15.1 mm limit came from kick_inside at 65-90 deg, which kick_cross serves now). */
 #ifndef BK_PLAN_SIDE_MAX_SHIFT_M
-#define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.0151)
+#define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.035)
 #endif
 /* The outside-of-foot kick (kick_side.json) moves ball, wind-up and contact outward together:
  * 30 mm lets it turn toes-in to 10 deg (outward 80 deg; SIL, right foot, no noise: balls

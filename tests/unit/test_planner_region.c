@@ -259,13 +259,37 @@ static void test_motion_file_region(void **state)
 
 /* The inward band (issue 19): for every inward direction 17..90 deg of either foot the planner
  * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block,
- * kick_inside 25 mm back, 15 forward, 10 inward, 35 outward (18 cm^2), kick_cross 25 / 15 /
- * 10 / 35 (18 cm^2; docs/tuning.md "Inward kicks after issue 19"), shrunk only where a ball
- * would drive the contact pose into the standing foot (the cross kick's inward side at 51-54
- * deg, to 5 mm), never below 16 cm^2. The centre lies in the
+ * kick_inside 25 mm back, 15 forward, 10 inward, 35 outward (18 cm^2) to 33 deg, the outward
+ * side narrowing to 28 mm at 40 deg and 22 mm at 50 (its boxes: the run-on rule moves the kick
+ * 25-30 mm out there and balls 30 mm outward went 11-16 deg off; docs/tuning.md "Inward kicks:
+ * the feet"), kick_cross 25 / 15 / 10 / 35 (18 cm^2; docs/tuning.md "Inward kicks after issue
+ * 19"), shrunk only where a ball would drive the contact pose into the standing foot (the
+ * cross kick's inward side at 51-54 deg, to 5 mm), never below 12.8 (kick_inside) or 16 cm^2. The centre lies in the
  * approach box's x range (0.10-0.25 m) and, up to 84 deg, in its y range (the right foot's
  * -0.17..+0.07 m); from 85 deg the cross kick's centre lies up to 15 mm beyond it (0.085 m at
  * 90 deg: nearer, the run-on meets the ball before it is fast; SIL 0.55-0.75 m). */
+/* The file's extents (back, forward, inward, outward, m) at the inward turn ti (rad): its one
+ * block, or its boxes interpolated linearly between the two measured turns around ti. */
+static void file_extents(const bk_motion *m, double ti, double e[4])
+{
+    int k = 0, i;
+    double f;
+    if (m->region_num_boxes < 2) {
+        e[0] = (double)m->region_back_m;
+        e[1] = (double)m->region_forward_m;
+        e[2] = (double)m->region_inward_m;
+        e[3] = (double)m->region_outward_m;
+        return;
+    }
+    while (k + 2 < m->region_num_boxes && ti > (double)m->region_box_turn_rad[k + 1])
+        ++k;
+    f = (ti - (double)m->region_box_turn_rad[k]) /
+        (double)(m->region_box_turn_rad[k + 1] - m->region_box_turn_rad[k]);
+    f = fmin(1.0, fmax(0.0, f));
+    for (i = 0; i < 4; ++i)
+        e[i] = (double)m->region_box_m[k][i] + f * (double)(m->region_box_m[k + 1][i] - m->region_box_m[k][i]);
+}
+
 static void test_inward_regions_are_the_measured_blocks(void **state)
 {
     int foot, deg;
@@ -275,20 +299,21 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
             const double th = (foot == BK_FOOT_RIGHT ? deg : -deg) * DEG;
             const bk_motion *m = chosen(foot, th);
             const double s = foot == BK_FOOT_RIGHT ? 1.0 : -1.0; /* +y inward */
-            double in, out, y;
+            double in, out, y, e[4];
             bk_kick_plan_info r;
             assert_string_equal(m->name, deg <= 50 ? "kick_inside" : "kick_cross");
             assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)th, 0.0f, &r), 0);
+            file_extents(m, (deg - 90) * DEG, e); /* both feet: the face turned out by 90 - deg */
             in = foot == BK_FOOT_RIGHT ? (double)r.left_m : (double)r.right_m;
             out = foot == BK_FOOT_RIGHT ? (double)r.right_m : (double)r.left_m;
-            assert_true((double)r.back_m <= (double)m->region_back_m + 1e-6);
-            assert_true((double)r.forward_m <= (double)m->region_forward_m + 1e-6);
-            assert_true(in <= (double)m->region_inward_m + 1e-6);
-            assert_true(fabs(out - (double)m->region_outward_m) < 1e-6);
+            assert_true((double)r.back_m <= e[0] + 1e-6);
+            assert_true((double)r.forward_m <= e[1] + 1e-6);
+            assert_true(in <= e[2] + 1e-6);
+            assert_true(fabs(out - e[3]) < 1e-6);
             if (deg < 51 || deg > 54)
-                assert_true(fabs(in - (double)m->region_inward_m) < 1e-6 &&
-                            fabs((double)r.back_m - (double)m->region_back_m) < 1e-6);
-            assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >= 16e-4 - 1e-9);
+                assert_true(fabs(in - e[2]) < 1e-6 && fabs((double)r.back_m - e[0]) < 1e-6);
+            assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >=
+                        (deg <= 50 ? 12.8e-4 : 16e-4) - 1e-9);
             assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
             y = s * (double)r.kick_position.y;
             assert_true(y >= -0.17);

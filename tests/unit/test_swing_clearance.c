@@ -109,8 +109,10 @@ static void test_planner_flags_every_kick_that_touches_the_standing_foot(void **
 /* bk_swing_clearance_fix on the same kicks' points: it never moves the contact point or any
  * point but the kicking foot's positions, never brings the path before the contact nearer to
  * the ball than the rule allows, and leaves every kick it reports clear (0) with gap >= 0
- * (checked again here); of the 92 overlapping kicks it clears 52 (40 left, up to 12.9 mm). */
-#define MIN_CLEARED 50
+ * (checked again here); of the 92 overlapping kicks it clears 52 (40 left, up to 12.9 mm).
+ * Since the inward kicks keep clear themselves (kick_cross passes over, kick_inside's run-on
+ * shifts out, h19i) only 40 kicks overlap: it clears 26 (14 left, up to 2.8 mm). */
+#define MIN_CLEARED 26
 static void test_fix_moves_the_path_off_the_standing_foot(void **state)
 {
     double worst_left = 0.0;
