@@ -150,8 +150,9 @@ static void test_check_agrees_with_the_engine(void **state)
 /* bk_swing_clearance_fix on the same kicks' points: it never moves the contact point or any
  * point but the kicking foot's positions, never brings the path before the contact nearer to
  * the ball than the rule allows, and leaves every kick it reports clear (0) with gap >= 0
- * (checked again here); of the 92 overlapping kicks it clears 52 (40 left, up to 12.9 mm). */
-#define MIN_CLEARED 50
+ * (checked again here). It clears at least half of the kicks that overlap (d873ad0's motions: 52
+ * of 92; after kick_cross was raised over the standing foot: 32 of 56): a count tied to the
+ * motion files would break whenever a family is re-authored. */
 static void test_fix_moves_the_path_off_the_standing_foot(void **state)
 {
     double worst_left = 0.0;
@@ -196,7 +197,7 @@ static void test_fix_moves_the_path_off_the_standing_foot(void **state)
     printf("  %d overlapping kicks: %d cleared by moving the path, %d left (up to %.1f mm)\n",
            touching, cleared, touching - cleared, -1000.0 * worst_left);
     assert_true(touching > 0);
-    assert_true(cleared >= MIN_CLEARED);
+    assert_true(2 * cleared >= touching);
 }
 
 static void test_bad_input(void **state)
