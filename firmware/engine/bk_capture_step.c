@@ -73,6 +73,30 @@ void bk_capture_params_default(bk_capture_params *p)
      * step there ended the motion for nothing; a kick's foot in its wind-up and strike
      * (30-35 mm) is above it. */
     p->catch_height_m = BK_R(0.025);
+    /* A fall outwards over the standing sole's outer side (away from the lifted foot) is out of
+     * the lifted foot's reach: it cannot land beyond the standing one (SIL, 0.5 kg rig from 90
+     * deg with the right foot lifted: the step put the foot down at min_width_m on the far side,
+     * ended the one-leg stage and the robot rolled over the outer edge in 3 of 3). */
+    p->step_outward = 0;
+    /* The rebound: behind the stage, a capture point beyond the edge opposite to the one the
+     * push first carried it over counts only while its excess is not shrinking. A capture
+     * point outside the sole runs away (LIPM: d excess / dt = excess / Tc > 0) unless
+     * something brings it back; a shrinking one on the rebound is the one-leg controller (and
+     * the floor under a sole rolling back flat) winning. SIL, the rig from 45 deg with the left
+     * foot lifted: the robot rocked onto its toe, rolled back onto the heel at 1.7 rad/s and
+     * the step fired on that rebound, 0.48 s after the hit, with the excess already falling
+     * (34 -> 26 mm), in 3 of 3 (the robot stands without it). Not on the first side: there
+     * the excess dips while the hip strategy acts and then grows again - from the front (180
+     * deg) waiting for the growth made the step 0.2 s late and the robot fell in 3 of 3. The
+     * push's direction is where the capture point first moved, not the first edge it crossed:
+     * from 45 deg with the right foot lifted it never left the toe, only the heel on the
+     * rebound. */
+    p->growing_only = 1;
+    /* The push's direction: the capture point 20 mm from where it rested (twice push_min_m);
+     * forgotten after 0.5 s with the capture point 10 mm inside the sole. */
+    p->first_m = BK_R(0.020);
+    p->quiet_m = BK_R(0.010);
+    p->quiet_frames = 25;
 }
 
 static int bk_in(bk_real v, bk_real lo, bk_real hi)
@@ -96,7 +120,10 @@ int bk_capture_params_valid(const bk_capture_params *p)
            bk_in(p->max_tilt_rad, BK_R(0.0), BK_R(1.5)) &&
            (p->step_forward == 0 || p->step_forward == 1) &&
            bk_in(p->margin_one_leg_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->push_min_m, BK_R(0.0), BK_R(0.1)) &&
-           bk_in(p->catch_height_m, BK_R(0.0), BK_R(0.1));
+           bk_in(p->catch_height_m, BK_R(0.0), BK_R(0.1)) &&
+           (p->step_outward == 0 || p->step_outward == 1) &&
+           (p->growing_only == 0 || p->growing_only == 1) && bk_in(p->quiet_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->first_m, BK_R(0.001), BK_R(0.1)) &&
+           p->quiet_frames >= 1 && p->quiet_frames <= 1000;
 }
 
 void bk_capture_step_init(bk_capture_step *c)
@@ -228,15 +255,68 @@ static int bk_capture_tilt(const bk_capture_params *p, bk_vec3 sole_rpy,
     return bk_capture_sole_tilt(sole_rpy, gyro_offset, imu_roll, imu_pitch, p->max_tilt_rad, tilt);
 }
 
+int bk_capture_outward(const bk_robot_model *rm, int stand_foot, bk_vec3 cp, bk_real excess_m)
+{
+    bk_real outer_excess;
+    if (rm == NULL || !bk_v3_is_sane(cp) || !bk_is_sane(excess_m))
+        return 0;
+    /* The outer side is +y for the left foot, -y for the right one. */
+    outer_excess = stand_foot == BK_FOOT_LEFT ? cp.y - rm->sole_outer : -rm->sole_outer - cp.y;
+    return outer_excess >= excess_m;
+}
+
+/* The push's direction (c->first_dir: the unit direction in which the capture point first
+ * moved more than first_m away from where it rested) and whether this frame's capture point is
+ * beyond the sole on the opposite side (the rebound, 1). The direction is forgotten after
+ * quiet_frames frames with the capture point quiet_m inside the sole, and when the standing foot
+ * changes; the rest point follows the quiet capture point (0.1 a frame). */
+static int bk_capture_track_push(bk_capture_step *c, const bk_capture_params *p, int sf,
+                                 bk_vec3 edge)
+{
+    bk_vec3 d;
+    bk_real n;
+    if (c->first_foot != sf || !c->has_rest) {
+        c->has_first = 0;
+        c->has_rest = 1;
+        c->first_foot = sf;
+        c->rest_cp = c->cp;
+    }
+    if (c->has_first && c->excess_m < -p->quiet_m) {
+        if (++c->quiet_count >= p->quiet_frames) {
+            c->has_first = 0;
+            c->rest_cp = c->cp;
+        }
+    } else {
+        c->quiet_count = 0;
+    }
+    if (!c->has_first) {
+        d = bk_v3_sub(c->cp, c->rest_cp);
+        d.z = BK_R(0.0);
+        n = bk_v3_norm(d);
+        if (n > p->first_m) {
+            c->first_dir = bk_v3_scale(d, bk_div(BK_R(1.0), n));
+            c->has_first = 1;
+            c->quiet_count = 0;
+        } else {
+            c->rest_cp = bk_v3_add(c->rest_cp, bk_v3_scale(d, BK_R(0.1)));
+        }
+        return 0;
+    }
+    if (!(c->excess_m > BK_R(0.0)))
+        return 0;
+    d = bk_v3_sub(c->cp, edge);
+    return bk_mul(d.x, c->first_dir.x) + bk_mul(d.y, c->first_dir.y) < BK_R(0.0);
+}
+
 int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
                           const bk_robot_model *rm, int stand, int on, int sensors_ok,
                           bk_real imu_roll, bk_real imu_pitch, bk_vec3 gyro, int com_ok,
                           bk_vec3 com_sole, const bk_vec3 limbs[BK_NUM_LIMBS],
                           const bk_pose soles[2], const bk_real gyro_offset[2])
 {
-    bk_real tilt[2];
-    int sf, wf;
-    bk_vec3 tgt, up;
+    bk_real tilt[2], prev;
+    int sf, wf, had_prev, rebound;
+    bk_vec3 tgt, up, edge;
     if (c == NULL || p == NULL || rm == NULL || limbs == NULL || soles == NULL ||
         gyro_offset == NULL || c->phase != BK_CAPTURE_IDLE)
         return 0;
@@ -244,6 +324,7 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
         (stand != BK_STAND_LEFT && stand != BK_STAND_RIGHT) || !bk_v3_is_sane(com_sole) ||
         !bk_v3_is_sane(gyro) || !bk_is_sane(imu_roll) || !bk_is_sane(imu_pitch)) {
         c->over_frames = 0;
+        c->has_excess = 0; /* no estimate this frame: the next one has nothing to compare */
         return 0;
     }
     sf = stand == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
@@ -252,13 +333,20 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
                                                      : BK_LIMB_RIGHT_FOOT_ROT],
                          gyro_offset, imu_roll, imu_pitch, tilt)) {
         c->over_frames = 0; /* not believed (header): no step */
+        c->has_excess = 0;
         return 0;
     }
     c->cp = bk_capture_point(com_sole, tilt, gyro);
-    c->excess_m = bk_capture_excess(rm, sf, c->cp, NULL);
+    prev = c->excess_m;
+    had_prev = c->has_excess;
+    c->excess_m = bk_capture_excess(rm, sf, c->cp, &edge);
+    c->has_excess = 1;
+    rebound = bk_capture_track_push(c, p, sf, edge);
     if (!(c->excess_m > (c->gated ? p->margin_one_leg_m : p->margin_m)) ||
         (c->gated && !(c->push_m > p->push_min_m)) ||
         (c->gated && bk_capture_lifted_catches(p, rm, sf, &soles[sf], &soles[wf], c->cp)) ||
+        (c->gated && p->growing_only && rebound && (!had_prev || c->excess_m < prev)) ||
+        (!p->step_outward && bk_capture_outward(rm, sf, c->cp, c->excess_m)) ||
         (!p->step_forward && c->cp.x - rm->sole_front >= c->excess_m)) {
         c->over_frames = 0;
         return 0;

@@ -77,7 +77,21 @@ typedef struct {
      * between the standing sole and the lifted one's far edge, within both soles' fore / aft
      * range, then makes no step (bk_capture_lifted_catches); 0: always step. */
     bk_real catch_height_m;
+    int step_outward;       /* 0: a capture point beyond the standing sole's outer side (the
+                               largest excess; bk_capture_outward) makes no step: the lifted
+                               foot cannot land there */
+    int growing_only;       /* 1: behind the stage, a capture point beyond the edge opposite
+                               to the push's direction (the rebound) counts towards the trigger
+                               only while its excess is not smaller than last frame's (a rebound
+                               the one-leg controller is catching makes no step) */
+    bk_real first_m;        /* the push's direction: the capture point this far from rest, m */
+    bk_real quiet_m;        /* it is forgotten after quiet_frames frames with the capture */
+    int quiet_frames;       /* point this far inside the sole, m */
 } bk_capture_params;
+
+/* 1 when cp (standing sole frame) is beyond the standing sole's outer side (away from the
+ * lifted foot) by at least excess_m, i.e. the outer side is where the fall goes. */
+int bk_capture_outward(const bk_robot_model *rm, int stand_foot, bk_vec3 cp, bk_real excess_m);
 
 /* 1 when the lifted foot (swing_sole, robot frame, parallel to the standing one) is within
  * p->catch_height_m of the standing sole's plane and cp (standing sole frame, m) lies inside
@@ -94,6 +108,10 @@ typedef struct {
     int over_frames;        /* frames in a row with the cp outside */
     bk_vec3 cp;             /* last estimate, standing sole frame (z 0), m */
     bk_real excess_m;       /* how far cp is outside the sole outline (<= 0: inside), m */
+    int has_excess;         /* excess_m is last frame's estimate (growing_only compares) */
+    bk_vec3 rest_cp;        /* where the capture point rests before a push (slow follower) */
+    bk_vec3 first_dir;      /* unit direction the capture point first moved in: the push's */
+    int has_rest, has_first, first_foot, quiet_count;
     int stand_foot, swing_foot;
     bk_real t_s;            /* time into the step (then into the hold) */
     bk_vec3 held[BK_NUM_LIMBS]; /* limb targets of the trigger frame */

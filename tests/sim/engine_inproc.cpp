@@ -3,8 +3,12 @@
 // a transport. Not a test; `make build/sim/engine_inproc`.
 //   engine_inproc [--scenario kick|pendulum] [--com on|off] [--gyro on|off] [--ball X,Y]
 //                 [--trace FILE] [--seed N] [--pendulum-direction DEG] [--substeps N]
-//                 [--swing-substeps N] [--fast-joint W]
-// The motion comes from motions/kick_forward.json or motions/stand_left.json.
+//                 [--swing-substeps N] [--fast-joint W] [--motion FILE] [--foot left|right]
+//                 [--pendulum-mass KG] [--pendulum-wait S] [--pendulum-in-kick 1]
+//                 [--debug FILE]
+// The motion comes from motions/kick_forward.json or motions/stand_left.json (--motion: any
+// motion file). --debug writes the engine's balance internals per frame (CSV: the one-leg
+// stage's capture point, push e and offsets, the capture step's capture point, excess, phase).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -48,6 +52,8 @@ public:
         bk_joint_command c;
         bk_engine_status es;
         bk_engine_step(&e_, &in, BK_FRAME_DT_S, &c, &es);
+        if (debug_ != nullptr)
+            write_debug(s, es);
         cmd->sequence = s.sequence;
         for (int j = 0; j < kNumJoints; ++j) {
             cmd->position[j] = c.position[j];
@@ -82,11 +88,39 @@ public:
     }
     const FirmwareStatus &status() const override { return st_; }
     int com_ = 1, gyro_ = 1;
+    FILE *debug_ = nullptr;
+
+    void write_debug(const SensorFrame &s, const bk_engine_status &es)
+    {
+        const bk_one_leg_balancer &b = e_.one_leg;
+        const bk_capture_step &k = e_.capture;
+        if (!debug_header_) {
+            std::fprintf(debug_, "time_s,state,phase,flags,torso_roll,torso_pitch,gyro_x,gyro_y,"
+                                 "ol_cp_x,ol_cp_y,ol_err_x,ol_err_y,ol_active,ol_fade,ol_hip_r,"
+                                 "ol_hip_p,ol_ankle_x,ol_ankle_y,cs_phase,cs_cp_x,cs_cp_y,"
+                                 "cs_excess,cs_gated,cs_push,cs_over,cs_target_x,cs_target_y,"
+                                 "cs_target_z,com_x,com_y,com_z\n");
+            debug_header_ = true;
+        }
+        std::fprintf(debug_,
+                     "%.3f,%d,%d,%u,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3f,%.4f,%.4f,"
+                     "%.4f,%.4f,%d,%.4f,%.4f,%.4f,%d,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                     s.timestamp_us * 1e-6, es.state, es.phase, static_cast<unsigned>(es.flags),
+                     s.torso_angle[0], s.torso_angle[1], s.gyro[0], s.gyro[1], (double)b.cp.x,
+                     (double)b.cp.y, (double)b.err[0], (double)b.err[1], b.active,
+                     (double)b.fade, (double)b.hip[0], (double)b.hip[1], (double)b.ankle[0],
+                     (double)b.ankle[1], k.phase, (double)k.cp.x, (double)k.cp.y,
+                     (double)k.excess_m, k.gated, (double)k.push_m, k.over_frames,
+                     (double)k.target_in_sole.x, (double)k.target_in_sole.y,
+                     (double)k.target_in_sole.z, (double)e_.com.measured.x,
+                     (double)e_.com.measured.y, (double)e_.com.measured.z);
+    }
 
 private:
     bk_engine e_;
     bk_motion motion_;
     FirmwareStatus st_;
+    bool debug_header_ = false;
 };
 
 }  // namespace
@@ -97,7 +131,7 @@ int main(int argc, char **argv)
     c.scenario = "kick";
     SimParams p;
     EngineLink link;
-    std::string trace_path;
+    std::string trace_path, motion_path, debug_path;
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i], v = argv[i + 1];
         if (a == "--scenario")
@@ -120,6 +154,20 @@ int main(int argc, char **argv)
             p.swing_substeps = std::atoi(v.c_str());
         else if (a == "--fast-joint")
             p.fast_joint_rad_s = std::atof(v.c_str());
+        else if (a == "--motion")
+            motion_path = v;
+        else if (a == "--foot" && (v == "left" || v == "right"))
+            c.foot = v == "left" ? 0 : 1;
+        else if (a == "--pendulum-mass")
+            c.pendulum_mass_kg = std::atof(v.c_str());
+        else if (a == "--pendulum-wait")
+            c.pendulum_wait_s = std::atof(v.c_str());
+        else if (a == "--pendulum-in-kick")
+            c.pendulum_in_kick = v == "1";
+        else if (a == "--duration")
+            c.duration_s = std::atof(v.c_str());
+        else if (a == "--debug")
+            debug_path = v;
         else {
             std::fprintf(stderr, "engine_inproc: bad option %s %s\n", argv[i], argv[i + 1]);
             return 2;
@@ -129,8 +177,14 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "engine_inproc: --scenario kick or pendulum\n");
         return 2;
     }
-    if (!link.load(c.scenario == "kick" ? "motions/kick_forward.json" : "motions/stand_left.json"))
+    if (motion_path.empty())
+        motion_path = c.scenario == "kick" ? "motions/kick_forward.json" : "motions/stand_left.json";
+    if (!link.load(motion_path.c_str()))
         return 1;
+    if (!debug_path.empty() && (link.debug_ = std::fopen(debug_path.c_str(), "w")) == nullptr) {
+        std::fprintf(stderr, "engine_inproc: cannot write %s\n", debug_path.c_str());
+        return 1;
+    }
     std::string err;
     auto w = SimWorld::load("sim_host/models/scene.xml", p, &err);
     if (!w) {
@@ -142,6 +196,8 @@ int main(int argc, char **argv)
     const bool ok = run_scenario(*w, link, c, trace, &o);
     if (trace)
         std::fclose(trace);
+    if (link.debug_)
+        std::fclose(link.debug_);
     std::fputs(outcome_json(o).c_str(), stdout);
     return ok ? 0 : 1;
 }

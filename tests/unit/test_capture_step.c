@@ -321,6 +321,113 @@ static void test_low_lifted_foot_catches(void **st)
     assert_false(bk_capture_params_valid(&p));
 }
 
+/* Behind the stage, n frames of one gyro reading (a push of 30 mm); returns 1 if a step began. */
+static int gated_frames(bk_capture_step *c, const bk_capture_params *p, bk_vec3 gyro, int n)
+{
+    int k, stepped = 0;
+    for (k = 0; k < n && !stepped; ++k) {
+        bk_capture_step_gate(c, 1, 0.03f);
+        stepped = check(c, p, BK_STAND_LEFT, 1, 1, gyro);
+    }
+    return stepped;
+}
+
+/* The rebound (growing_only): pushed forward (the capture point beyond the toe: no step, the
+ * PIDs' side), the robot rolls back and the capture point goes beyond the heel by 42 mm, then
+ * 34 mm: shrinking on the side opposite to the push, the one-leg controller is catching it: no
+ * step. Growing there (34, then 42 mm) it steps; without the forward push first (the push is
+ * from the front) the same shrinking sequence steps too (the push's own side); with
+ * growing_only 0 the rebound steps. */
+static void test_rebound_makes_no_step_while_it_shrinks(void **st)
+{
+    bk_capture_params p;
+    bk_capture_step c;
+    bk_vec3 quiet = bk_v3(0.0f, 0.0f, 0.0f), fwd = bk_v3(0.0f, 2.0f, 0.0f);
+    bk_vec3 back_hard = bk_v3(0.0f, -2.6f, 0.0f), back_less = bk_v3(0.0f, -2.4f, 0.0f);
+    (void)st;
+    bk_capture_params_default(&p);
+    assert_int_equal(p.growing_only, 1);
+    /* Rebound, shrinking: no step. */
+    bk_capture_step_init(&c);
+    assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
+    assert_int_equal(gated_frames(&c, &p, fwd, 5), 0);
+    assert_int_equal(c.has_first, 1);
+    assert_true(c.first_dir.x > 0.9f);
+    assert_int_equal(gated_frames(&c, &p, back_hard, 1), 0);
+    assert_true(c.excess_m > p.margin_one_leg_m);
+    assert_int_equal(gated_frames(&c, &p, back_less, 1), 0);
+    assert_true(c.excess_m > p.margin_one_leg_m); /* still beyond: a step but for the rule */
+    assert_int_equal(gated_frames(&c, &p, back_less, 1), 0); /* level is not shrinking: 1 frame */
+    assert_int_equal(gated_frames(&c, &p, back_less, 1), 1);  /* ...2 frames: the trigger */
+    /* Rebound, growing: steps on the second frame. */
+    bk_capture_step_init(&c);
+    assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
+    assert_int_equal(gated_frames(&c, &p, fwd, 5), 0);
+    assert_int_equal(gated_frames(&c, &p, back_less, 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_hard, 1), 1);
+    /* The push's own side (from the front, no forward swing first): shrinking steps. */
+    bk_capture_step_init(&c);
+    assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
+    assert_int_equal(gated_frames(&c, &p, back_hard, 1), 0);
+    assert_true(c.first_dir.x < -0.9f);
+    assert_int_equal(gated_frames(&c, &p, back_less, 1), 1);
+    /* The push's direction is forgotten after quiet_frames quiet frames: then the backward
+     * capture point is a new push and steps. */
+    bk_capture_step_init(&c);
+    assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
+    assert_int_equal(gated_frames(&c, &p, fwd, 5), 0);
+    assert_int_equal(gated_frames(&c, &p, quiet, p.quiet_frames), 0);
+    assert_int_equal(c.has_first, 0);
+    assert_int_equal(gated_frames(&c, &p, back_hard, 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_less, 1), 1);
+    /* growing_only 0: the shrinking rebound steps. */
+    p.growing_only = 0;
+    bk_capture_step_init(&c);
+    assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
+    assert_int_equal(gated_frames(&c, &p, fwd, 5), 0);
+    assert_int_equal(gated_frames(&c, &p, back_hard, 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_less, 1), 1);
+    p.growing_only = 2;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_params_default(&p);
+    p.quiet_frames = 0;
+    assert_false(bk_capture_params_valid(&p));
+}
+
+/* Outwards (step_outward 0): a capture point beyond the standing left sole's outer side (+y) is
+ * out of the lifted right foot's reach: no step, gated or not; inwards it steps; with
+ * step_outward 1 the outward one steps too. */
+static void test_no_step_outwards(void **st)
+{
+    const bk_robot_model *rm = &bk_robot_nao_v5;
+    bk_capture_params p;
+    bk_capture_step c;
+    bk_vec3 out = bk_v3(-2.0f, 0.0f, 0.0f); /* rolling left side down: cp +y */
+    int k, stepped;
+    (void)st;
+    bk_capture_params_default(&p);
+    assert_int_equal(bk_capture_outward(rm, BK_FOOT_LEFT, bk_v3(0.0f, 0.09f, 0.0f), 0.042f), 1);
+    assert_int_equal(bk_capture_outward(rm, BK_FOOT_LEFT, bk_v3(0.0f, -0.09f, 0.0f), 0.052f), 0);
+    assert_int_equal(bk_capture_outward(rm, BK_FOOT_RIGHT, bk_v3(0.0f, -0.09f, 0.0f), 0.042f), 1);
+    assert_int_equal(bk_capture_outward(rm, BK_FOOT_LEFT, bk_v3(-0.2f, 0.06f, 0.0f), 0.152f), 0);
+    assert_int_equal(bk_capture_outward(NULL, BK_FOOT_LEFT, bk_v3(0.0f, 0.09f, 0.0f), 0.04f), 0);
+    bk_capture_step_init(&c);
+    for (k = 0, stepped = 0; k < 10; ++k)
+        stepped |= check(&c, &p, BK_STAND_LEFT, 1, 1, out);
+    assert_int_equal(stepped, 0);
+    assert_true(c.excess_m > p.margin_m);
+    for (k = 0, stepped = 0; k < 10; ++k)
+        stepped |= gated_frames(&c, &p, out, 1);
+    assert_int_equal(stepped, 0);
+    p.step_outward = 1;
+    bk_capture_step_init(&c);
+    for (k = 0, stepped = 0; k < 3 && !stepped; ++k)
+        stepped = check(&c, &p, BK_STAND_LEFT, 1, 1, out);
+    assert_int_equal(stepped, 1);
+    p.step_outward = 3;
+    assert_false(bk_capture_params_valid(&p));
+}
+
 static void test_swing_path_and_hold(void **st)
 {
     bk_capture_params p;
@@ -476,6 +583,8 @@ int main(void)
         cmocka_unit_test(test_trigger_rules),
         cmocka_unit_test(test_gate_behind_the_one_leg_stage),
         cmocka_unit_test(test_low_lifted_foot_catches),
+        cmocka_unit_test(test_rebound_makes_no_step_while_it_shrinks),
+        cmocka_unit_test(test_no_step_outwards),
         cmocka_unit_test(test_swing_path_and_hold),
         cmocka_unit_test(test_engine_steps_on_push),
         cmocka_unit_test(test_engine_no_step_without_balancing),
