@@ -5,7 +5,7 @@
 //                 [--trace FILE] [--seed N] [--pendulum-direction DEG] [--substeps N]
 //                 [--swing-substeps N] [--fast-joint W] [--motion FILE] [--foot left|right]
 //                 [--pendulum-mass KG] [--pendulum-wait S] [--pendulum-in-kick 1]
-//                 [--debug FILE]
+//                 [--debug FILE] [--capture NAME=VALUE ...]
 // The motion comes from motions/kick_forward.json or motions/stand_left.json (--motion: any
 // motion file). --debug writes the engine's balance internals per frame (CSV: the one-leg
 // stage's capture point, push e and offsets, the capture step's capture point, excess, phase).
@@ -87,6 +87,34 @@ public:
         return true;
     }
     const FirmwareStatus &status() const override { return st_; }
+    // --capture NAME=VALUE: one capture step parameter (bk_capture_params) for a study.
+    bool set_capture(const std::string &kv)
+    {
+        const size_t eq = kv.find('=');
+        if (eq == std::string::npos)
+            return false;
+        const std::string k = kv.substr(0, eq);
+        const double v = std::atof(kv.c_str() + eq + 1);
+        bk_capture_params &cp = e_.capture_params;
+        struct { const char *n; bk_real *f; } reals[] = {
+            {"margin_m", &cp.margin_m}, {"lead", &cp.lead}, {"step_time_s", &cp.step_time_s},
+            {"lift_m", &cp.lift_m}, {"hold_s", &cp.hold_s}, {"settle_s", &cp.settle_s},
+            {"reach_back_m", &cp.reach_back_m}, {"reach_front_m", &cp.reach_front_m},
+            {"shift_x", &cp.shift_x}, {"shift_y", &cp.shift_y}, {"shift_s", &cp.shift_s},
+            {"min_width_m", &cp.min_width_m}, {"max_width_m", &cp.max_width_m},
+            {"margin_one_leg_m", &cp.margin_one_leg_m}, {"push_min_m", &cp.push_min_m},
+            {"land_tilt_share", &cp.land_tilt_share}};
+        for (auto &r : reals)
+            if (k == r.n) {
+                *r.f = static_cast<bk_real>(v);
+                return bk_capture_params_valid(&cp);
+            }
+        if (k == "trigger_frames") {
+            cp.trigger_frames = static_cast<int>(v);
+            return bk_capture_params_valid(&cp);
+        }
+        return false;
+    }
     int com_ = 1, gyro_ = 1;
     FILE *debug_ = nullptr;
 
@@ -99,12 +127,13 @@ public:
                                  "ol_cp_x,ol_cp_y,ol_err_x,ol_err_y,ol_active,ol_fade,ol_hip_r,"
                                  "ol_hip_p,ol_ankle_x,ol_ankle_y,cs_phase,cs_cp_x,cs_cp_y,"
                                  "cs_excess,cs_gated,cs_push,cs_over,cs_target_x,cs_target_y,"
-                                 "cs_target_z,com_x,com_y,com_z\n");
+                                 "cs_target_z,com_x,com_y,com_z,l_ankle_x,l_ankle_y,l_ankle_z,"
+                                 "r_ankle_x,r_ankle_y,r_ankle_z,com_w_x,com_w_y\n");
             debug_header_ = true;
         }
         std::fprintf(debug_,
                      "%.3f,%d,%d,%u,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3f,%.4f,%.4f,"
-                     "%.4f,%.4f,%d,%.4f,%.4f,%.4f,%d,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                     "%.4f,%.4f,%d,%.4f,%.4f,%.4f,%d,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,",
                      s.timestamp_us * 1e-6, es.state, es.phase, static_cast<unsigned>(es.flags),
                      s.torso_angle[0], s.torso_angle[1], s.gyro[0], s.gyro[1], (double)b.cp.x,
                      (double)b.cp.y, (double)b.err[0], (double)b.err[1], b.active,
@@ -114,7 +143,24 @@ public:
                      (double)k.target_in_sole.x, (double)k.target_in_sole.y,
                      (double)k.target_in_sole.z, (double)e_.com.measured.x,
                      (double)e_.com.measured.y, (double)e_.com.measured.z);
+        // The true ankles and whole-body COM in the world (the sim's, for the study only).
+        double la[3] = {0, 0, 0}, ra[3] = {0, 0, 0}, cw[2] = {0, 0};
+        if (world_ != nullptr) {
+            const mjModel *m = world_->model();
+            const mjData *d = world_->data();
+            const int l = mj_name2id(m, mjOBJ_BODY, "l_ankle"), r = mj_name2id(m, mjOBJ_BODY, "r_ankle");
+            const int t = mj_name2id(m, mjOBJ_BODY, "torso");
+            for (int i = 0; i < 3; ++i) {
+                la[i] = l >= 0 ? d->xpos[3 * l + i] : 0;
+                ra[i] = r >= 0 ? d->xpos[3 * r + i] : 0;
+            }
+            for (int i = 0; i < 2; ++i)
+                cw[i] = t >= 0 ? d->subtree_com[3 * t + i] : 0;
+        }
+        std::fprintf(debug_, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", la[0], la[1], la[2], ra[0],
+                     ra[1], ra[2], cw[0], cw[1]);
     }
+    SimWorld *world_ = nullptr;
 
 private:
     bk_engine e_;
@@ -168,6 +214,12 @@ int main(int argc, char **argv)
             c.duration_s = std::atof(v.c_str());
         else if (a == "--debug")
             debug_path = v;
+        else if (a == "--capture") {
+            if (!link.set_capture(v)) {
+                std::fprintf(stderr, "engine_inproc: bad --capture %s\n", v.c_str());
+                return 2;
+            }
+        }
         else {
             std::fprintf(stderr, "engine_inproc: bad option %s %s\n", argv[i], argv[i + 1]);
             return 2;
@@ -191,6 +243,7 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "engine_inproc: %s\n", err.c_str());
         return 1;
     }
+    link.world_ = w.get();
     FILE *trace = trace_path.empty() ? nullptr : std::fopen(trace_path.c_str(), "w");
     Outcome o;
     const bool ok = run_scenario(*w, link, c, trace, &o);
