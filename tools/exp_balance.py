@@ -192,7 +192,7 @@ def run_sides(n, work, kw):
         s = r["spec"]
         key = "%d/%s/%s" % (int(float(s["sim_args"][1])), s["foot"], "on" if s["balance"] else "off")
         c = cells.setdefault(key, {"trials": 0, "falls": 0, "errors": 0, "tilt": [], "settle": [],
-                                   "steps": 0, "given_up": 0, "imu": 0})
+                                   "steps": 0, "given_up": 0, "given_up_step": 0, "imu": 0})
         o = r["outcome"] or {}
         if r["error"] is not None:
             c["errors"] += 1
@@ -201,8 +201,10 @@ def run_sides(n, work, kw):
         c["falls"] += 1 if o.get("fell") else 0
         c["steps"] += 1 if _log_has_flag(r, FLAG_BITS["FLAG_CAPTURE_STEP"]) else 0
         c["imu"] += 1 if _log_has_flag(r, FLAG_BITS["FLAG_IMU_FAULT"]) else 0
-        # Given up: the engine ended stand_left before its end (a capture step's hold, or a fall).
+        # Given up: the engine ended stand_left before its end (a capture step's hold, or a fall);
+        # by a step: the ones that did not fall (the motion given up for a step).
         c["given_up"] += 1 if o.get("request_state") == "aborted" else 0
+        c["given_up_step"] += 1 if o.get("request_state") == "aborted" and not o.get("fell") else 0
         c["tilt"].append(o.get("max_torso_tilt_deg"))
         tr = _read(r)
         if tr is not None and not o.get("fell"):
@@ -221,6 +223,7 @@ def run_sides(n, work, kw):
                     "settle_max_s": float(np.max(settled)) if settled else None,
                     "unsettled": len(c["settle"]) - len(settled),
                     "capture_steps": c["steps"], "given_up": c["given_up"],
+                    "given_up_by_step": c["given_up_step"],
                     "imu_fault_trials": c["imu"]}
     return {"cells": out, "largest_balancer_step_rad": worst_step, "trials_per_cell": n}
 
@@ -589,31 +592,55 @@ def write(res, out_dir):
              "step stays behind it as the last resort: it needs the capture point 25 mm beyond "
              "the sole (the hip's reach) and a push of 10 mm, so an unpushed motion never steps, "
              "and makes no step where a low lifted foot (at most 25 mm up) catches the roll by "
-             "itself (docs/engine.md).", ""]
+             "itself, none outwards over the standing sole's outer side (out of the lifted "
+             "foot's reach) and none on a rebound the stage is catching (the capture point "
+             "beyond the side opposite to the push's direction with its excess shrinking) "
+             "(docs/engine.md).", ""]
     sd = res.get("sides")
     if sd:
         lines += ["## Pendulum from 8 directions (%d trials per cell)" % sd["trials_per_cell"], "",
                   "Balancing on: stand_left as shipped (the one-leg stage beside the paper's PIDs, "
                   "the capture step behind it as the last resort). \"given up\": trials with "
-                  "balancing in which the firmware ended the motion early (a capture step's hold "
-                  "or a fall); \"steps\": trials with balancing in which the capture step acted "
-                  "(FLAG_CAPTURE_STEP); \"false IMU fault\": trials (on and off) with "
-                  "FLAG_IMU_FAULT, none of which has a faulty IMU.", "",
-                  "| from (deg) | foot lifted | falls on | falls off | given up | steps | false IMU fault | max tilt on / off (deg) | settle on / off (s) |",
-                  "|---|---|---|---|---|---|---|---|---|"]
+                  "balancing in which the firmware ended the motion early, by a capture step's "
+                  "hold (the robot up) / by a fall; \"steps\": trials with balancing in which the "
+                  "capture step acted (FLAG_CAPTURE_STEP); \"false IMU fault\": trials (on and "
+                  "off) with FLAG_IMU_FAULT, none of which has a faulty IMU; settle: the mean, "
+                  "and the slowest trial with balancing (goal 2.5 s, the paper).", "",
+                  "| from (deg) | foot lifted | falls on | falls off | given up (step / fall) | steps | false IMU fault | max tilt on / off (deg) | settle on / off (s) | slowest settle on (s) |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
+        tot = {"cells": 0, "falls": 0, "steps": 0, "slow": 0, "imu": 0, "trials": 0}
         for d in DIRECTIONS:
             for foot in ("right", "left"):
                 on, off = sd["cells"].get("%d/%s/on" % (d, foot)), sd["cells"].get("%d/%s/off" % (d, foot))
                 if not on or not off:
                     continue
                 f = lambda v: "-" if v is None else "%.2f" % v  # noqa: E731
-                lines.append("| %d | %s | %d/%d | %d/%d | %d/%d | %d/%d | %d/%d | %s / %s | %s / %s |" % (
-                    d, foot, on["falls"], on["trials"], off["falls"], off["trials"],
-                    on.get("given_up", 0), on["trials"], on.get("capture_steps", 0), on["trials"],
+                by_step = on.get("given_up_by_step")
+                # (a balance.json from before the split: the total only)
+                given = ("%d (step or fall)" % on.get("given_up", 0) if by_step is None else
+                         "%d / %d" % (by_step, on.get("given_up", 0) - by_step))
+                if by_step is None:
+                    by_step = on.get("given_up", 0) - on["falls"]
+                lines.append("| %d | %s | %d/%d | %d/%d | %s | %d/%d | %d/%d | %s / %s | %s / %s | %s |" % (
+                    d, foot, on["falls"], on["trials"], off["falls"], off["trials"], given,
+                    on.get("capture_steps", 0), on["trials"],
                     on.get("imu_fault_trials", 0) + off.get("imu_fault_trials", 0),
                     on["trials"] + off["trials"],
-                    f(on["max_tilt_deg"]), f(off["max_tilt_deg"]), f(on["settle_s"]), f(off["settle_s"])))
-        lines += ["", "Largest balancer-made step over the pendulum trials: %.4f rad/frame." %
+                    f(on["max_tilt_deg"]), f(off["max_tilt_deg"]), f(on["settle_s"]), f(off["settle_s"]),
+                    f(on.get("settle_max_s"))))
+                tot["cells"] += 1
+                tot["falls"] += 1 if on["falls"] else 0
+                tot["steps"] += 1 if by_step else 0
+                tot["slow"] += 1 if (on["falls"] == 0 and (on.get("settle_max_s") is None or
+                                                           on["settle_max_s"] > 2.5)) else 0
+                tot["imu"] += on.get("imu_fault_trials", 0) + off.get("imu_fault_trials", 0)
+                tot["trials"] += on["trials"] + off["trials"]
+        lines += ["", "With balancing (goal: 0 falls, 0 motions given up, settled within 2.5 s): "
+                  "cells with a fall %d of %d, cells with a motion given up for a step %d, cells "
+                  "that stayed up but settled later than 2.5 s (or never) %d; false IMU faults "
+                  "%d of %d trials." % (tot["falls"], tot["cells"], tot["steps"], tot["slow"],
+                                        tot["imu"], tot["trials"]), "",
+                  "Largest balancer-made step over the pendulum trials: %.4f rad/frame." %
                   sd["largest_balancer_step_rad"], ""]
     ms = res.get("mass")
     if ms:
