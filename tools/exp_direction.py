@@ -80,10 +80,11 @@ def motion_for(motion, target_deg, foot=None):
     return "kick_long" if abs(target_deg) <= LONG_MAX_DEG + 1e-9 else "kick_forward"
 
 
-def region(motion, foot, target_deg, tool=MOTION_TOOL):
+def region(motion, foot, target_deg, tool=MOTION_TOOL, motions_dir=None):
     """The planner's region for one direction: dict(kick_position, stand_yaw, back, forward,
-    side) or None when the direction is refused (then 'reason' says why)."""
-    path = os.path.join(ROOT, "motions", motion_for(motion, target_deg, foot) + ".json")
+    side) or None when the direction is refused (then 'reason' says why). motions_dir: the
+    motion files to read (default the project's motions/)."""
+    path = os.path.join(motions_dir or os.path.join(ROOT, "motions"), motion_for(motion, target_deg, foot) + ".json")
     argv = [tool, "region", path, "--direction", "%.9f" % target_deg]
     if foot == "left":
         argv += ["--foot", "left"]

@@ -68,6 +68,32 @@ def grid_area(reg, target_deg, foot):
     return n
 
 
+def inward_deg(foot, target_deg):
+    """The direction as the right foot's: + inward (to the left for the right foot, to the
+    right for the left foot)."""
+    return int(round(target_deg if foot == "right" else -target_deg))
+
+
+def draw_ball(reg, target_deg, foot, rng):
+    """A ball uniform over the planner's box (kick frame: u along the target, w across it,
+    + inward), redrawn (up to 50 times) where nao_sim cannot place it (on a stand-pose foot).
+    The draws depend on the foot only through the mirror: the left foot's ball for target -t
+    is the right foot's for +t with y negated (when the boxes are mirror images)."""
+    th = math.radians(target_deg)
+    inward_left = foot == "right"  # +v (left of the kick line) is inward for the right foot
+    w_in = reg["left"] if inward_left else reg["right"]
+    w_out = reg["right"] if inward_left else reg["left"]
+    for _ in range(50):
+        u = -reg["back"] + (reg["back"] + reg["forward"]) * rng.uniform()
+        w = -w_out + (w_in + w_out) * rng.uniform()
+        v = w if inward_left else -w
+        x = reg["kick_position"][0] + u * math.cos(th) - v * math.sin(th)
+        y = reg["kick_position"][1] + u * math.sin(th) + v * math.cos(th)
+        if exp_direction.clear_of_feet(x, y):
+            break
+    return (round(x, 6), round(y, 6))
+
+
 def _deviation(o):
     d = o.get("ball_direction_deg")
     if d is None:
@@ -97,8 +123,8 @@ def _summ(rs, target):
 
 def run_table(trials, feet, targets, work, kw):
     rows, specs = [], []
-    for fi, foot in enumerate(feet):
-        for ti, tgt in enumerate(targets):
+    for foot in feet:
+        for tgt in targets:
             reg = exp_direction.region("kick", foot, tgt)
             row = {"foot": foot, "target_deg": tgt, "region": reg}
             if reg["refused"]:
@@ -107,13 +133,16 @@ def run_table(trials, feet, targets, work, kw):
                 continue
             row["area_cm2"] = grid_area(reg, tgt, foot)
             row["box_cm2"] = round((reg["back"] + reg["forward"]) * (reg["left"] + reg["right"]) * 1e4, 1)
-            rng = np.random.RandomState(9000 + 100 * fi + ti)
+            # Paired feet: the same draws (and nao_sim seeds) for a direction and its mirror
+            # image, so the left foot's cell is the right foot's with the balls mirrored.
+            inward = inward_deg(foot, tgt)
+            rng = np.random.RandomState(9000 + inward + 90)
             row["names"] = []
             for k in range(trials):
-                b = exp_direction.sample_ball(reg, tgt, rng, 1.0)
+                b = draw_ball(reg, tgt, foot, rng)
                 name = "reg_%s_%+03d_%02d" % (foot, tgt, k)
                 row["names"].append(name)
-                specs.append(_spec(name, foot, tgt, b, 90000 + 1000 * fi + 10 * ti + k,
+                specs.append(_spec(name, foot, tgt, b, 90000 + 10 * (inward + 90) + k,
                                    ["--ball-noise", "%g" % NOISE_SD_M]))
             rows.append(row)
     rs = {r["name"]: r for r in sil_run.run_batch(specs, os.path.join(work, "table"), **kw)} if specs else {}
@@ -177,7 +206,8 @@ def markdown(res):
     if "table" in res:
         n = res.get("trials_per_cell")
         out += ["## Region table", "",
-                "SIL: %s balls per cell drawn uniformly over the box, perception noise %g cm sd (nao_sim" % (n, NOISE_SD_M * 100),
+                "SIL: %s balls per cell drawn uniformly over the box (the same draws for a direction and its" % n,
+                "mirror image on the other foot), perception noise %g cm sd (nao_sim" % (NOISE_SD_M * 100),
                 "`--ball-noise`); accepted = not refused by the planner (noise moves some balls out); within",
                 "= of the accepted, the ball within 10 deg (|target| <= 45) or 15 deg of the target.", "",
                 "| foot | target deg | motion | box cm^2 | area on grid cm^2 | centre (m) | accepted | within | distance m | falls |",
@@ -284,14 +314,16 @@ def run(only, trials, out_dir, work, kw, feet=None, targets=None):
     return md
 
 
-def run_probe(targets, work, kw, along=range(-20, 41, 10), across=range(-40, 21, 10), foot="right"):
+def run_probe(targets, work, kw, along=range(-20, 41, 10), across=range(-40, 21, 10), foot="right",
+              motions_dir=None):
     """The box probe (how BK_PLAN_TOE_* were measured): balls on a 10 mm grid around the
     region's centre (along the kick line x across it, mm), no perception noise, with a firmware
     whose planner box is large (build it with the BK_PLAN_REGION_* overrides, see --probe).
     Prints a table per target: distance m / deviation deg, F fell, r refused."""
     specs = []
     for tgt in targets:
-        reg = exp_direction.region("kick", foot, tgt, tool=kw.pop("motion_tool", exp_direction.MOTION_TOOL))
+        reg = exp_direction.region("kick", foot, tgt, tool=kw.pop("motion_tool", exp_direction.MOTION_TOOL),
+                                   motions_dir=motions_dir)
         if reg["refused"]:
             continue
         th = math.radians(tgt)
@@ -300,7 +332,7 @@ def run_probe(targets, work, kw, along=range(-20, 41, 10), across=range(-40, 21,
             for b in across:
                 x = c[0] + a / 1000.0 * math.cos(th) - b / 1000.0 * math.sin(th)
                 y = c[1] + a / 1000.0 * math.sin(th) + b / 1000.0 * math.cos(th)
-                sp = _spec("probe_%+d_%+d_%+d" % (tgt, a, b), foot, tgt, (round(x, 5), round(y, 5)), 3,
+                sp = _spec("probe_%s_%+d_%+d_%+d" % (foot, tgt, a, b), foot, tgt, (round(x, 5), round(y, 5)), 3,
                            ["--ball-noise", "0"])
                 sp.update({"a": a, "b": b})
                 specs.append(sp)
@@ -329,7 +361,7 @@ def main(argv=None):
                            exit_codes="0 done, 2 usage or a trial could not run")
     ap.add_argument("--only", choices=["table", "offset", "update"])
     ap.add_argument("--trials", type=int, help="SIL balls per table cell (default 10)")
-    ap.add_argument("--feet", default=",".join(FEET))
+    ap.add_argument("--feet", help="comma-separated feet (default right,left; the probe: right)")
     ap.add_argument("--targets", help="comma-separated target directions, deg (default -90..90 step 15)")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs"))
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "experiments", "region"))
@@ -343,10 +375,14 @@ def main(argv=None):
                     help="the probe's grid along the kick line, mm (default -20,40,10)")
     ap.add_argument("--across", default="-40,20,10", metavar="LO,HI,STEP",
                     help="the probe's grid across it, mm, + left of the kick line (default -40,20,10)")
+    ap.add_argument("--motions", metavar="DIR",
+                    help="with --probe: the motion files the probe's firmware and planner read (default "
+                    "motions/), e.g. a copy with a motion's region box opened")
     ap.add_argument("--planner-only", action="store_true",
                     help="the table's planner columns only (no SIL): print and exit")
     a = ap.parse_args(argv)
-    feet = [f for f in a.feet.split(",") if f]
+    a.feet_given = a.feet is not None
+    feet = [f for f in (a.feet or ",".join(FEET)).split(",") if f]
     targets = [int(t) for t in a.targets.split(",")] if a.targets else None
     if a.planner_only:
         for foot in feet:
@@ -371,7 +407,8 @@ def main(argv=None):
 
 def _run_main(a, kw, feet, targets):
     if a.probe:
-        kw["firmware_cmd"] = sil_run.firmware_argv(firmware_bin=os.path.join(a.probe, "bin", "bezkickd"))
+        fw_kw = {"motions_dir": os.path.abspath(a.motions)} if a.motions else {}
+        kw["firmware_cmd"] = sil_run.firmware_argv(firmware_bin=os.path.join(a.probe, "bin", "bezkickd"), **fw_kw)
         kw["motion_tool"] = os.path.join(a.probe, "bin", "bezkick-motion")
         tool = kw["motion_tool"]
         out = []
@@ -380,7 +417,10 @@ def _run_main(a, kw, feet, targets):
             return range(lo, hi + 1, step)
         for t in (targets if targets is not None else [0, 15, -15]):
             kw["motion_tool"] = tool
-            out.append(run_probe([t], a.work, kw, along=grid(a.along), across=grid(a.across)))
+            for foot in feet if a.feet_given else ["right"]:
+                out.append(("%s foot: " % foot if a.feet_given else "") +
+                           run_probe([t], a.work, kw, along=grid(a.along), across=grid(a.across), foot=foot,
+                                     motions_dir=a.motions))
         print("\n".join(out))
         return 0
     print(run(a.only, a.trials, a.out, a.work, kw, feet, targets))

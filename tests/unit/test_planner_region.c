@@ -192,18 +192,22 @@ static void test_motion_file_region(void **state)
     (void)state;
     assert_int_equal(lr->region_num_boxes, 5);
     assert_int_equal(ll->region_num_boxes, 5); /* mirroring keeps the foot-relative boxes */
-    /* Straight: 10 mm back, 50 forward, 50 either side (left = inward for the right foot). */
-    expect_box(lr, 0, 0.010, 0.050, 0.050, 0.050);
-    expect_box(ll, 0, 0.010, 0.050, 0.050, 0.050);
-    /* +15 deg right foot (inward): 30 mm outward; the left foot's mirror image is -15. */
-    expect_box(lr, 15, 0.010, 0.050, 0.050, 0.030);
-    expect_box(ll, -15, 0.010, 0.050, 0.030, 0.050);
-    /* -15 deg right foot (outward): 50 mm inward, 40 outward; its back edge 9 mm (the shrink:
+    /* Straight: 20 mm back, 50 forward, 50 either side (left = inward for the right foot). */
+    expect_box(lr, 0, 0.020, 0.050, 0.050, 0.050);
+    expect_box(ll, 0, 0.020, 0.050, 0.050, 0.050);
+    /* +15 deg right foot (inward): 40 mm inward, 30 outward; the left foot's mirror image is -15. */
+    expect_box(lr, 15, 0.020, 0.050, 0.040, 0.030);
+    expect_box(ll, -15, 0.020, 0.050, 0.030, 0.040);
+    /* -15 deg right foot (outward): 55 mm inward, 45 outward; its back edge 9 mm (the shrink:
      * 1 mm nearer, the box's corner would touch the stand pose's toe). */
-    expect_box(lr, -15, 0.009, 0.040, 0.050, 0.040);
-    expect_box(ll, 15, 0.009, 0.040, 0.040, 0.050);
-    /* Halfway between 0 and -15: the extents interpolated (forward 45, outward 45 mm). */
-    expect_box(lr, -7.5, 0.009, 0.045, 0.050, 0.045);
+    expect_box(lr, -15, 0.009, 0.045, 0.055, 0.045);
+    expect_box(ll, 15, 0.009, 0.045, 0.045, 0.055);
+    /* Halfway between 0 and -15: the extents interpolated (forward 47.5, inward 52.5, outward
+     * 47.5 mm; the back 15 mm shrunk to 9 by the stand pose's toe). */
+    expect_box(lr, -7.5, 0.009, 0.0475, 0.0525, 0.0475);
+    /* -30 deg: the file's 22 mm inward is what the contact pose allows (1 mm more and it
+     * touches the standing sole: the shrink would take it back). */
+    expect_box(lr, -30, 0.0, 0.030, 0.022, 0.030);
     /* Beyond the last measured box (+15 .. +16.5 deg inward): the default box. */
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, (bk_real)(16 * DEG), 0.0f, &r), 0);
     assert_true(fabs((double)r.forward_m - (double)BK_PLAN_REGION_FORWARD_M) < 1e-6);
