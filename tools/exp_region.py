@@ -42,6 +42,8 @@ OFFSET_TARGETS = [-90, -45, -30, -15, 0, 15, 45, 90]
 UPDATE_TARGETS = [-45, 0, 45]
 UPDATE_FRAMES = 5
 GOAL_AREA_CM2 = 60.0
+# The motion files the planner's box and the firmware read (--motions; None: motions/).
+MOTIONS_DIR = None
 
 
 def tolerance_deg(target):
@@ -125,7 +127,7 @@ def run_table(trials, feet, targets, work, kw):
     rows, specs = [], []
     for foot in feet:
         for tgt in targets:
-            reg = exp_direction.region("kick", foot, tgt)
+            reg = exp_direction.region("kick", foot, tgt, motions_dir=MOTIONS_DIR)
             row = {"foot": foot, "target_deg": tgt, "region": reg}
             if reg["refused"]:
                 row["area_cm2"] = 0
@@ -166,7 +168,7 @@ def run_offsets(targets, work, kw, updates=False, feet=("right",)):
     rows, specs = [], []
     for foot in feet:
         for tgt in targets:
-            reg = exp_direction.region("kick", foot, tgt)
+            reg = exp_direction.region("kick", foot, tgt, motions_dir=MOTIONS_DIR)
             if reg["refused"]:
                 continue
             names = []
@@ -376,8 +378,8 @@ def main(argv=None):
     ap.add_argument("--across", default="-40,20,10", metavar="LO,HI,STEP",
                     help="the probe's grid across it, mm, + left of the kick line (default -40,20,10)")
     ap.add_argument("--motions", metavar="DIR",
-                    help="with --probe: the motion files the probe's firmware and planner read (default "
-                    "motions/), e.g. a copy with a motion's region box opened")
+                    help="the motion files the firmware and the planner's box read (default motions/), "
+                    "e.g. a copy with a motion's region box opened for the probe, or the boxes before a change")
     ap.add_argument("--planner-only", action="store_true",
                     help="the table's planner columns only (no SIL): print and exit")
     a = ap.parse_args(argv)
@@ -387,7 +389,7 @@ def main(argv=None):
     if a.planner_only:
         for foot in feet:
             for t in targets if targets is not None else TARGETS:
-                reg = exp_direction.region("kick", foot, t)
+                reg = exp_direction.region("kick", foot, t, motions_dir=os.path.abspath(a.motions) if a.motions else None)
                 if reg["refused"]:
                     print("%-5s %+4d refused: %s" % (foot, t, reg["reason"]))
                 else:
@@ -397,6 +399,10 @@ def main(argv=None):
                         reg["kick_position"][0], reg["kick_position"][1]))
         return 0
     kw = {"jobs": a.jobs or sil_run.default_jobs()}
+    if a.motions and not a.probe:
+        global MOTIONS_DIR
+        MOTIONS_DIR = os.path.abspath(a.motions)
+        kw["firmware_cmd"] = sil_run.firmware_argv(motions_dir=MOTIONS_DIR)
     sil_run.install_signal_handlers()
     try:
         return _run_main(a, kw, feet, targets)
