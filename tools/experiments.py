@@ -99,7 +99,7 @@ def nominal_ball(motion_name, foot):
 
 def aim_ball(motion_name, foot, target_deg=0.0):
     """Where a behaviour aims the ball for this motion, foot and direction: the middle of the
-    planner's box (`bezkick-motion region`; kick_long's measured straight box reaches 10 mm
+    planner's box (`bezkick-motion region`; kick_long's measured straight box reaches 20 mm
     behind its nominal ball and 50 mm beyond, docs/tuning.md), the nominal ball when the
     planner refuses the direction."""
     reg = exp_direction.region(motion_name, foot, target_deg)

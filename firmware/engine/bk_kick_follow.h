@@ -1,8 +1,10 @@
 /* bk_kick_follow.h - how the wind-up follows a ball off the region's centre along the kick
  * line (paper section 3.2: the dynamic points bend the curves to where the ball is).
  *
- * The contact target moves with the ball by its whole offset (the toe meets the ball where it
- * lies), across the kick line the wind-up moves with it too (the swing stays a straight
+ * The contact target moves with the ball by its whole offset across the kick line and beyond
+ * the centre (the toe meets the ball where it lies), by BK_FOLLOW_CONTACT_BACK_GAIN of it for a
+ * nearer ball (the foot meets it before the end of its swing, below); across the kick line the
+ * wind-up moves with it too (the swing stays a straight
  * hip-pitch swing, only beside the old one). Along the kick line the wind-up does NOT move with
  * the ball by default: a ball further away then gets a longer swing (the contact target is
  * clamped at the leg's reach, and a wind-up shifted forward with the ball made the swing short
@@ -25,9 +27,27 @@
 #define BK_FOLLOW_WINDUP_BACK_GAIN BK_R(0.5)    /* ball nearer than the centre */
 #endif
 
+/* The contact target along the line: a ball nearer than the centre is met before the end of
+ * the kick phase instead of the foot stopping at it: the contact target follows such a ball
+ * by BK_FOLLOW_CONTACT_BACK_GAIN of its offset along the line (1: to the ball, the old rule),
+ * so the foot passes through the ball's place at the speed it has near the end of the
+ * (fast-ending) kick phase and follows through; beyond the centre and across the line the
+ * contact follows the ball in full. SIL, kick_long, balls 9-19 mm nearer than the centre, 40 mm
+ * either side: gain 0.5 rolled them 0.0-0.4 m further than gain 1 (3.8-4.8 m against 3.7-4.7),
+ * the same direction within 0.3 deg; gain 0 sent 20 mm-near balls 30-50 mm inward only 2.3 m
+ * (docs/tuning.md "The straight band's boxes re-probed"). */
+#ifndef BK_FOLLOW_CONTACT_BACK_GAIN
+#define BK_FOLLOW_CONTACT_BACK_GAIN BK_R(0.5) /* ball nearer than the centre */
+#endif
+
 /* The wind-up's offset for a ball offset o (ground plane, m; z ignored) from the region's
  * centre, for the kick direction theta_rad (the kick line's unit vector (cos, sin)): o's part
  * across the line in full, its part along the line times the forward or back gain. z = 0. */
 bk_vec3 bk_kick_follow_windup(bk_vec3 o, bk_real theta_rad);
+
+/* The contact target's offset for a ball offset o (as bk_kick_follow_windup): o's part across
+ * the line and beyond the centre in full, a part nearer than the centre times
+ * BK_FOLLOW_CONTACT_BACK_GAIN. z = 0. */
+bk_vec3 bk_kick_follow_contact(bk_vec3 o, bk_real theta_rad);
 
 #endif /* BK_KICK_FOLLOW_H */

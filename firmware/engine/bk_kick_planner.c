@@ -758,6 +758,7 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
      * bk_kick_follow.h (side kicks sweep across their face: the whole swing moves). */
     const int follow = follows_ball(c, rot);
     const bk_vec3 ow = follow ? bk_kick_follow_windup(o, theta) : o;
+    const bk_vec3 oc = follow ? bk_kick_follow_contact(o, theta) : o; /* the contact's share */
     int k, n = 0, have_w = 0;
     bk_vec3 tw = {BK_R(0.0), BK_R(0.0), BK_R(0.0)}; /* the planned wind-up before the contact */
     bk_real yw = BK_R(0.0);
@@ -772,10 +773,10 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
             continue;
         t = turned_target(c, k, rot, s, shift);
         if (dyn)
-            t = bk_v3_add(t, rotz(s, k < c->contact ? ow : o));
+            t = bk_v3_add(t, rotz(s, k < c->contact ? ow : k == c->contact ? oc : o));
         if (dyn && k < c->contact && swing < BK_R(1.0)) {
             /* Kick power: the wind-up comes nearer the contact by the swing fraction. */
-            const bk_vec3 tc = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, o));
+            const bk_vec3 tc = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, oc));
             const bk_real z = t.z;
             t = bk_v3_add(tc, bk_v3_scale(bk_v3_sub(t, tc), swing));
             t.z = z;
@@ -840,7 +841,8 @@ static int ball_fits(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift
 {
     const bk_vec3 o = flat(bk_v3_sub(p, centre));
     const bk_real yaw = c->m->phases[c->contact].p3[c->krot].z + rot + s;
-    bk_vec3 t = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, o));
+    const bk_vec3 oc = follows_ball(c, rot) ? bk_kick_follow_contact(o, rot + c->face) : o;
+    bk_vec3 t = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, oc));
     if (stand_gap(c, p) < BK_R(0.0))
         return 0;
     (void)clamp_reach(c, c->contact, &t, rot + s);

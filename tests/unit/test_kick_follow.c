@@ -75,6 +75,26 @@ static void test_windup_turned(void **state)
     assert_near(w.y, g * a * sin(th) + b * cos(th), TOL, "turned y");
 }
 
+static void test_contact_share(void **state)
+{
+    /* Kick line at +15 deg: beyond the centre and across in full, nearer by the back gain. */
+    const double th = 15.0 * PI / 180.0;
+    const double cases[3][2] = {{0.03, 0.0}, {-0.02, 0.01}, {0.0, -0.04}};
+    int i;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        const double a = cases[i][0], b = cases[i][1];
+        const double g = a < 0.0 ? BK_FOLLOW_CONTACT_BACK_GAIN : 1.0;
+        const double ox = a * cos(th) - b * sin(th), oy = a * sin(th) + b * cos(th);
+        const bk_vec3 w = bk_kick_follow_contact(bk_v3((bk_real)ox, (bk_real)oy, 0.01f), (bk_real)th);
+        assert_near(w.x, g * a * cos(th) - b * sin(th), TOL, "contact x");
+        assert_near(w.y, g * a * sin(th) + b * cos(th), TOL, "contact y");
+        assert_near(w.z, 0.0, TOL, "contact z dropped");
+    }
+    /* the gain is a share: the contact never moves past the ball nor away from it */
+    assert_true(BK_FOLLOW_CONTACT_BACK_GAIN >= 0.0 && BK_FOLLOW_CONTACT_BACK_GAIN <= 1.0);
+}
+
 /* Plan kick_long straight for the ball at the region's centre plus (dx, dy); the kicking
  * foot's position targets of the wind-up (strike_out) and the contact (kick) phases. */
 static int plan(bk_real dx, bk_real dy, bk_vec3 *windup, bk_vec3 *contact, bk_kick_plan_info *info)
@@ -116,7 +136,7 @@ static void test_planner_follows_along(void **state)
     assert_near(w.y - w0.y, 0.0, 1e-4, "no sideways move");
     /* 1 cm nearer: the contact 1 cm back, the wind-up by the back gain: a shorter swing. */
     assert_false(plan(-0.01f, 0.0f, &w, &c, &info) & BK_PLAN_REFUSED);
-    assert_near(c.x - c0.x, -0.01, 1e-4, "contact follows back");
+    assert_near(c.x - c0.x, -0.01 * BK_FOLLOW_CONTACT_BACK_GAIN, 1e-4, "contact follows back by its gain");
     assert_near(w.x - w0.x, -0.01 * BK_FOLLOW_WINDUP_BACK_GAIN, 1e-4, "wind-up back");
     assert_true(c.x - w.x <= c0.x - w0.x + 1e-4);
 }
@@ -258,6 +278,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_windup_straight),
         cmocka_unit_test(test_windup_turned),
+        cmocka_unit_test(test_contact_share),
         cmocka_unit_test(test_planner_follows_along),
         cmocka_unit_test(test_planner_follows_across),
         cmocka_unit_test(test_planner_inward_contact_clear),
