@@ -168,7 +168,8 @@ enum bk_kick_choice {
     BK_KICK_CHOICE_LONG = 1,
     BK_KICK_CHOICE_INSIDE = 2,
     BK_KICK_CHOICE_CROSS = 3,
-    BK_KICK_CHOICE_SIDE = 4
+    BK_KICK_CHOICE_SIDE = 4,
+    BK_KICK_CHOICE_DIAG = 5
 };
 #define BK_KICK_LONG_MAX_DIRECTION_RAD BK_R(0.5236) /* 30 deg */
 int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
@@ -196,9 +197,18 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * (refused: STANDING_FOOT), and in SIL it missed the far half of the box at 76-78 deg and
  * fell at 70 (docs/tuning.md "Outward side kick"). */
 #define BK_KICK_SIDE_MIN_DIRECTION_RAD BK_R(1.3788) /* 79 deg */
+/* Outward from BK_KICK_DIAG_MIN_DIRECTION_RAD up to BK_KICK_DIAG_MAX_DIRECTION_RAD the diagonal
+ * toe kick (kick_diag.json): kick_forward's toe kick with its swing 3 cm nearer the hip's line
+ * and its ball 4 cm further ahead, so that turned toes-out by 45 deg its region's centre lies
+ * in front of the hip ((0.123, -0.186) m at 45 deg; kick_forward's (0.068, -0.187)). In SIL it
+ * kicks 1.2-3.3 m within 3 deg around that centre; nearer than it, toward the standing foot,
+ * the robot fell, and beyond 52 deg it rolls the far half 0.1-0.4 m (docs/tuning.md "Outward
+ * diagonal toe kick"). */
+#define BK_KICK_DIAG_MIN_DIRECTION_RAD BK_R(0.6545) /* 37.5 deg */
+#define BK_KICK_DIAG_MAX_DIRECTION_RAD BK_R(0.9163) /* 52.5 deg */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
 /* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross",
- * "kick_side"). */
+ * "kick_side", "kick_diag"). */
 const char *bk_kick_choice_name(int choice);
 
 /* Human-readable reason for a refusal ("ball behind the robot", ...); "ok" for BK_PLAN_OK. */

@@ -338,12 +338,49 @@ static void test_side_kick_region(void **state)
                      BK_PLAN_REFUSED);
 }
 
+/* The outward diagonal toe kick (kick_diag.json, issue 19): the planner picks it for the right
+ * foot 37.5-52.5 deg outward (the left mirrored); turned toes-out 45 deg its region's centre
+ * lies in front of the hip, 5.5 cm further ahead than kick_forward's (x 0.123 against 0.068 m:
+ * x >= 0.05 m, the goal, where kick_forward's centre at 52.5 deg is at 0.035), its box is the
+ * file's SIL-measured block (only ever shrunk by the geometry rules), the corners are accepted
+ * and a ball just beyond each edge is refused with that edge's reason (check_direction). */
+static void test_diag_kick_region(void **state)
+{
+    const bk_motion *dr = &g_k.m[5][BK_FOOT_RIGHT], *dl = &g_k.m[5][BK_FOOT_LEFT];
+    const bk_motion *fr = &g_k.m[0][BK_FOOT_RIGHT];
+    bk_kick_plan_info r, f;
+    static const int dirs[] = {38, 45, 52};
+    size_t i;
+    (void)state;
+    assert_string_equal(dr->name, "kick_diag");
+    assert_true(dr->region_forward_m > 0.0f); /* the file carries its SIL box */
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
+        const double th = -dirs[i] * DEG;
+        assert_ptr_equal(chosen(BK_FOOT_RIGHT, th), dr);
+        assert_ptr_equal(chosen(BK_FOOT_LEFT, -th), dl);
+        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, dr, (bk_real)th, 0.0f, &r), 0);
+        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, fr, (bk_real)th, 0.0f, &f), 0);
+        assert_true(r.kick_position.x >= 0.05f);
+        assert_true(r.kick_position.x > f.kick_position.x + 0.04f); /* further ahead than the toe kick */
+        assert_true(r.back_m <= dr->region_back_m + 1e-6f && r.forward_m <= dr->region_forward_m + 1e-6f);
+        assert_true(r.left_m <= dr->region_inward_m + 1e-6f && r.right_m <= dr->region_outward_m + 1e-6f);
+        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, dl, (bk_real)-th, 0.0f, &f), 0);
+        assert_true(fabs((double)(f.kick_position.x - r.kick_position.x)) < 1e-4 &&
+                    fabs((double)(f.kick_position.y + r.kick_position.y)) < 1e-4); /* mirrored */
+    }
+    failures = 0;
+    check_direction(BK_FOOT_RIGHT, -45, 1);
+    check_direction(BK_FOOT_LEFT, 45, 1);
+    assert_int_equal(failures, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_direction_box_is_the_accepted_region),
         cmocka_unit_test(test_motion_file_region),
         cmocka_unit_test(test_side_kick_region),
+        cmocka_unit_test(test_diag_kick_region),
         cmocka_unit_test(test_region_bad_input),
         cmocka_unit_test(test_inward_regions_are_the_measured_blocks),
     };
