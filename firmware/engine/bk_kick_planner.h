@@ -201,10 +201,10 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * toe kick (kick_diag.json): kick_forward's toe kick with its swing 3 cm nearer the hip's line
  * and its ball 4 cm further ahead, so that turned toes-out by 45 deg its region's centre lies
  * in front of the hip ((0.123, -0.186) m at 45 deg; kick_forward's (0.068, -0.187)). In SIL it
- * kicks 1.2-3.3 m within 3 deg around that centre; nearer than it, toward the standing foot,
- * the robot fell, and beyond 52 deg it rolls the far half 0.1-0.4 m (docs/tuning.md "Outward
- * diagonal toe kick"). */
-#define BK_KICK_DIAG_MIN_DIRECTION_RAD BK_R(0.6545) /* 37.5 deg */
+ * kicks 1.2-3.3 m within 3 deg around that centre; nearer than it and toward the standing foot
+ * the robot fell (at 40 deg already 5 mm inward of the centre, at 35 deg at the centre), and
+ * beyond 52 deg it rolls the far half 0.1-0.4 m (docs/tuning.md "Outward diagonal toe kick"). */
+#define BK_KICK_DIAG_MIN_DIRECTION_RAD BK_R(0.7418) /* 42.5 deg */
 #define BK_KICK_DIAG_MAX_DIRECTION_RAD BK_R(0.9163) /* 52.5 deg */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
 /* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross",

@@ -435,12 +435,12 @@ static void test_motion_choice_by_foot(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(78 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_TURN);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
-    /* Outward 37.5-52.5 deg the diagonal toe kick (kick_diag), either foot mirrored; 30-37.5 and
+    /* Outward 42.5-52.5 deg the diagonal toe kick (kick_diag), either foot mirrored; 30-42.5 and
      * 52.5-79 deg the turned toe kick. */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-38 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-43 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-52 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-37 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-42 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-53 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_INSIDE);
