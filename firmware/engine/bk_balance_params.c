@@ -110,6 +110,10 @@ void bk_one_leg_params_default(bk_one_leg_params *p)
     p->swing_max_m = BK_R(0.05);
     p->rate_rad_s = BK_R(3.0);
     p->release_tau_s = BK_R(0.5);
+    /* The foot centre itself unless the motion chooses its stance (stand_left does:
+     * docs/balance.md, stance). */
+    p->stance_x_m = BK_R(0.0);
+    p->stance_y_m = BK_R(0.0);
 }
 
 static int bk_ol_in(bk_real v, bk_real lo, bk_real hi)
@@ -128,6 +132,8 @@ int bk_one_leg_params_valid(const bk_one_leg_params *p)
            bk_ol_in(p->swing_gain, BK_R(0.0), BK_R(10.0)) &&
            bk_ol_in(p->swing_max_m, BK_R(0.0), BK_R(0.1)) &&
            bk_ol_in(p->rate_rad_s, BK_R(0.1), BK_R(10.0)) &&
-           bk_ol_in(p->release_tau_s, BK_R(0.02), BK_R(5.0));
+           bk_ol_in(p->release_tau_s, BK_R(0.02), BK_R(5.0)) &&
+           bk_ol_in(p->stance_x_m, BK_R(-0.04), BK_R(0.04)) &&
+           bk_ol_in(p->stance_y_m, BK_R(-0.03), BK_R(0.03));
 }
 

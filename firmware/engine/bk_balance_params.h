@@ -16,6 +16,10 @@ typedef struct {
     bk_real swing_max_m;    /* bound of that move */
     bk_real rate_rad_s;     /* fastest change of any offset */
     bk_real release_tau_s;  /* back to 0 once e is inside the deadband, s */
+    /* The stance: the one-leg COM target's offset from the standing foot's centre (m; x
+     * forward, y outwards, mirrored with the foot), the COM balancer's target in this mode's
+     * one-leg stand cases (bk_com_balancer.h, "Stance"). */
+    bk_real stance_x_m, stance_y_m;
 } bk_one_leg_params;
 
 typedef struct {

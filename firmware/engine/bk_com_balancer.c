@@ -24,6 +24,7 @@ void bk_com_balancer_reset(bk_com_balancer *b)
     b->preview.head = b->preview.n = b->preview.ref = 0;
     b->preview.t_s = b->preview.dt_s = BK_R(0.0);
     b->measured = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    b->stance[0] = b->stance[1] = BK_R(0.0);
     b->measured_ref = 0;
     b->has_measured = 0;
 }
@@ -280,12 +281,22 @@ void bk_com_balancer_stage(bk_com_balancer *b, const bk_balance_params *p,
                            bk_real tilt_out[2])
 {
     bk_real fade_step = bk_div(dt_s, BK_COM_FADE_S), slew = bk_mul(BK_COM_SLEW_RAD_S, dt_s);
-    bk_real want[2] = {BK_R(0.0), BK_R(0.0)};
+    bk_real want[2] = {BK_R(0.0), BK_R(0.0)}, st[2] = {BK_R(0.0), BK_R(0.0)};
     int i;
+    /* The motion's stance (header, "Stance"): on the standing foot of a one-leg stand case. */
+    if (on && p->one_leg == 1 &&
+        ((stand == BK_STAND_LEFT && ref == BK_FOOT_LEFT) || (stand == BK_STAND_RIGHT && ref == BK_FOOT_RIGHT))) {
+        st[0] = p->one_leg_gains.stance_x_m;
+        st[1] = ref == BK_FOOT_RIGHT ? -p->one_leg_gains.stance_y_m : p->one_leg_gains.stance_y_m;
+    }
+    for (i = 0; i < 2; ++i)
+        b->stance[i] = bk_com_towards(b->stance[i], st[i], bk_mul(BK_COM_STANCE_RATE_M_S, dt_s));
     if (on) {
         bk_vec3 desired, measured;
         desired = bk_com_balancer_desired_cached(b, tr, t_s, p->com_preview_frames, dt_s, ref,
                                                  reuse);
+        desired.x += b->stance[0];
+        desired.y += b->stance[1];
         /* bk_com_balancer_measured's value without bk_fk's body frames (bk_com.c). */
         if (b->com_k.rm != rm)
             bk_com_consts_init(&b->com_k, rm);

@@ -44,7 +44,14 @@
  * only the torso about the hips, and move the upper body's COM the other way.) Each foot
  * turns about its own hip, so in double support both soles rise and shift alike and stay on
  * one plane.
- * The closed-loop test (test_balance_com.c) proves the sign. */
+ * The closed-loop test (test_balance_com.c) proves the sign.
+ *
+ * Stance (the capture-point mode only, balance.one_leg "capture_point"): in the one-leg stand
+ * cases the target is the foot centre moved by the motion's one_leg_gains stance_x (forward)
+ * and stance_y (outwards of the standing foot), m: where over the sole the robot waits for a
+ * push is the motion's choice (docs/balance.md, stance), not the FSR centroid's. The offset
+ * moves in and out at BK_COM_STANCE_RATE_M_S at a stance change (b->stance), so the target
+ * never steps; in the paper's mode ("pid") and in double support it is 0. */
 #ifndef BK_COM_BALANCER_H
 #define BK_COM_BALANCER_H
 
@@ -72,6 +79,9 @@
 #define BK_COM_ERROR_TAU_S BK_R(0.04)
 #define BK_COM_SLEW_RAD_S BK_R(0.15)
 #define BK_COM_FADE_S BK_R(0.3)
+/* The stance offset's speed (header, "Stance"): the largest offset (40 mm) in 1 s, stand_left's
+ * within its 0.5 s lift_foot phase; far below what the tilt's slew would pass on. */
+#define BK_COM_STANCE_RATE_M_S BK_R(0.04)
 
 /* The preview window of the last frame (bk_com_balancer_desired_cached): the n support centres
  * at t + dt .. t + n dt, a ring starting at head. */
@@ -92,6 +102,7 @@ typedef struct {
     bk_real fade;        /* 0..1: share of the balancer in the applied tilt */
     bk_real leg_share[2];/* 0..1 per foot: how much of the tilt turns that leg */
     bk_com_preview preview;
+    bk_real stance[2];   /* applied stance offset of the target (x, y; sole frame of ref), m */
     /* This frame's measured COM (sole frame of measured_ref, m; z the height) while on:
      * the capture step's estimate reads it (bk_capture_step.h); has_measured 0 when off. */
     bk_vec3 measured;

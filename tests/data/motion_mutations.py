@@ -215,6 +215,8 @@ case("balance_one_leg_number.json", mutate(setp(("balance", "one_leg"), 1)),
      'balance.one_leg: must be "pid" or "capture_point"')
 case("balance_one_leg_gain_big.json", mutate(setp(("balance", "one_leg_gains"), {"hip_max": 0.9})),
      "balance.one_leg_gains.hip_max: must be within [0, 0.8] rad")
+case("balance_one_leg_stance_far.json", mutate(setp(("balance", "one_leg_gains"), {"stance_x": -0.05})),
+     "balance.one_leg_gains.stance_x: must be within [-0.04, 0.04] m")
 case("balance_one_leg_gain_unknown.json", mutate(setp(("balance", "one_leg_gains"), {"hip_gain": 1})),
      "balance.one_leg_gains.hip_gain: unknown key")
 case("balance_one_leg_gains_array.json", mutate(setp(("balance", "one_leg_gains"), [1])),

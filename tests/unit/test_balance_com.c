@@ -114,6 +114,77 @@ static void test_stage_measured_com_follows_the_model(void **st)
     assert_null(b.com_k.rm);
 }
 
+/* The capture-point mode's stance (bk_com_balancer.h, "Stance"): the one-leg target is the
+ * foot centre plus the motion's stance_x / stance_y (outwards mirrored with the foot), reached
+ * at BK_COM_STANCE_RATE_M_S without a step; 0 in the paper's mode and in double support. */
+static void stance_run(bk_com_balancer *b, const bk_balance_params *p, const bk_trajectory *tr,
+                       int stand, int ref, int frames, bk_real *max_step)
+{
+    bk_real q[BK_NUM_JOINTS];
+    int i, j;
+    for (j = 0; j < BK_NUM_JOINTS; ++j)
+        q[j] = 0.0f;
+    for (i = 0; i < frames; ++i) {
+        bk_pose soles[2];
+        bk_real tilt[2], prev[2] = {b->stance[0], b->stance[1]};
+        soles[0].pos = bk_v3(0.0f, 0.05f, -0.215f);
+        soles[1].pos = bk_v3(0.0f, -0.05f, -0.215f);
+        soles[0].rot = soles[1].rot = bk_m3_identity();
+        bk_com_balancer_stage(b, p, rm, tr, 0.02f * (bk_real)i, stand, ref, 1, 0, q, 0.02f, soles,
+                              tilt);
+        *max_step = fmaxf(*max_step, fmaxf(fabsf(b->stance[0] - prev[0]), fabsf(b->stance[1] - prev[1])));
+    }
+}
+
+static void test_stance_offset(void **st)
+{
+    bk_com_balancer b;
+    bk_trajectory tr;
+    bk_balance_params p;
+    bk_real max_step = 0.0f, q0[BK_NUM_JOINTS] = {0};
+    bk_vec3 plain, meas;
+    (void)st;
+    bk_balance_params_default(&p);
+    p.one_leg = 1;
+    p.one_leg_gains.stance_x_m = 0.012f;
+    p.one_leg_gains.stance_y_m = -0.009f;
+    assert_true(bk_balance_params_valid(&p));
+    hold_trajectory(&tr, BK_STAND_LEFT, bk_v3(0.0f, 0.0f, -0.215f), bk_v3(0.0f, -0.1f, -0.195f));
+    bk_com_balancer_reset(&b);
+    stance_run(&b, &p, &tr, BK_STAND_LEFT, BK_FOOT_LEFT, 30, &max_step);
+    assert_float_equal(b.stance[0], 0.012f, 1e-6);
+    assert_float_equal(b.stance[1], -0.009f, 1e-6);
+    /* the error is (foot centre + stance) - measured COM */
+    plain = bk_com_balancer_desired(&tr, 0.02f * 29.0f, p.com_preview_frames, 0.02f, BK_FOOT_LEFT);
+    meas = bk_com_eq7_in_sole(rm, q0, BK_FOOT_LEFT);
+    assert_float_equal(b.error.x, plain.x + 0.012f - meas.x, 1e-5);
+    assert_float_equal(b.error.y, plain.y - 0.009f - meas.y, 1e-5);
+    /* no step: at most BK_COM_STANCE_RATE_M_S per frame */
+    assert_true(max_step <= BK_COM_STANCE_RATE_M_S * 0.02f + 1e-6f);
+    assert_true(max_step > 0.0f);
+    /* double support: back to 0 */
+    stance_run(&b, &p, &tr, BK_STAND_BOTH, BK_FOOT_LEFT, 30, &max_step);
+    assert_float_equal(b.stance[0], 0.0f, 1e-7);
+    assert_float_equal(b.stance[1], 0.0f, 1e-7);
+    /* standing on the right foot: outwards is -y */
+    bk_com_balancer_reset(&b);
+    stance_run(&b, &p, &tr, BK_STAND_RIGHT, BK_FOOT_RIGHT, 30, &max_step);
+    assert_float_equal(b.stance[0], 0.012f, 1e-6);
+    assert_float_equal(b.stance[1], 0.009f, 1e-6);
+    /* the paper's mode keeps the foot centre */
+    p.one_leg = 0;
+    bk_com_balancer_reset(&b);
+    stance_run(&b, &p, &tr, BK_STAND_LEFT, BK_FOOT_LEFT, 30, &max_step);
+    assert_float_equal(b.stance[0], 0.0f, 0.0f);
+    assert_float_equal(b.stance[1], 0.0f, 0.0f);
+    /* out of range: invalid */
+    p.one_leg_gains.stance_x_m = 0.05f;
+    assert_false(bk_balance_params_valid(&p));
+    p.one_leg_gains.stance_x_m = 0.0f;
+    p.one_leg_gains.stance_y_m = NAN;
+    assert_false(bk_balance_params_valid(&p));
+}
+
 static void test_eq9_and_tilt_geometry(void **st)
 {
     bk_real bal[2] = {0.01f, -0.02f}, tilt[2];
@@ -254,6 +325,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_desired_and_preview),
         cmocka_unit_test(test_stage_measured_com_follows_the_model),
+        cmocka_unit_test(test_stance_offset),
         cmocka_unit_test(test_eq9_and_tilt_geometry),
         cmocka_unit_test(test_update_bad_input),
         cmocka_unit_test(test_closed_loop_drives_error_to_zero),
