@@ -188,6 +188,13 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
                 want_swing[1] = bk_min(want_swing[1], BK_R(0.0));
             else
                 want_swing[1] = bk_max(want_swing[1], BK_R(0.0));
+            /* The swing leg acts on pushes that are mostly fore / aft only: what it gains is
+             * the reaction of its fast turn about the hip (moved at a quarter of that speed it
+             * gained nothing in SIL), and sideways that reaction rolls the body over the
+             * standing edge - in the rebound after a push towards the lifted foot it did (SIL,
+             * stand_left from 270 deg: 1.02 -> 0.44 kg with it, 0.93 with this rule). */
+            if (bk_fabs(ey) > bk_fabs(ex))
+                want_swing[0] = want_swing[1] = BK_R(0.0);
         }
     }
     b->fade = bk_towards(b->fade, engaged ? BK_R(1.0) : BK_R(0.0), bk_div(dt_s, BK_ONE_LEG_FADE_S));

@@ -32,7 +32,7 @@
  * - swing leg: the lifted foot moves against the push by swing_gain * e, up to swing_max_m
  *   (sideways only away from the standing leg): its mass moves the COM back over the sole, and
  *   the leg's turn about the hip is the same sense as the fall, so its reaction also turns the
- *   body back;
+ *   body back; only while the push is mostly fore / aft (|e_x| >= |e_y|: the .c says why);
  * all move at most rate_rad_s (the foot: 0.2 m of leg times that) (the leg servos' speed under load, bk_robot_model) and fall
  * back to 0 with release_tau_s once the error is gone, so the robot stands as the motion says.
  * The offsets act only in one-leg stand cases with the gyro and the IMU good (a faulty sensor
