@@ -9,6 +9,7 @@
 #   make check-bench-engine  (in make check) the bench's kick starts and runs, untimed
 #   make report-feet     swing sole against the standing sole and the floor, every frame, over
 #                        directions x region corners x balancing (bench/feet_clearance.c)
+#   make check-feet      the same, failing when a kick (balancers off) touches or digs in
 
 golden-engine: $(BUILD)/host/tests/test_engine_golden
 	BK_GOLDEN_UPDATE=1 $(BUILD)/host/tests/test_engine_golden
@@ -76,8 +77,18 @@ $(FEET_REPORT): bench/feet_clearance.c $(UNIT_HELPERS) $(ENGINE_HDR) $(BUILD)/ho
 		$(BUILD)/host/libbezkick.a $(TEST_LIBS) -o $@
 report-feet: $(FEET_REPORT)
 	@$(FEET_REPORT)
+# The rule over the shipped motions (docs/engine.md "Safety" 3): every kick of every
+# direction's region (centre and corners, both feet, -90..+90 deg) keeps the feet apart and the
+# swing sole above the floor: the planner's check of the motion it picks every 5 deg
+# (bezkick-motion feet --motion kick), then the engine's commanded joints with the balancers off
+# at 16 directions (bench/feet_clearance --check). Fails on d873ad0's motions; not in make
+# check until the kick families pass it.
+check-feet: $(FEET_REPORT) $(BIN)/bezkick-motion
+	@o=$$($(BIN)/bezkick-motion feet --motion kick) && r=0 || r=$$?; echo "$$o" | tail -n 1; \
+	  test $$r -eq 0 || { echo "check-feet: region kicks touch or dig in (bezkick-motion feet --motion kick lists them)" >&2; exit 1; }
+	@$(FEET_REPORT) --check
 
 ALL_TARGETS += $(BENCH_ENGINE)
 BENCH_TARGETS += bench-engine
 CHECK_TARGETS += check-bench-engine
-.PHONY: golden-engine bench-engine bench-engine-dump check-bench-engine report-feet
+.PHONY: golden-engine bench-engine bench-engine-dump check-bench-engine report-feet check-feet

@@ -68,13 +68,17 @@ enum bk_plan_flags {
                                       ball (info.swing_clamp_m); the ball is still met */
     BK_PLAN_REFUSED = 1 << 3,      /* the ball or direction is outside the region: no points,
                                       *count = 0, info.refusal says why */
-    /* 1 << 4: free */
+    BK_PLAN_SWING_FLOOR = 1 << 4,  /* step 9: the commanded swing sole goes more than
+                                      BK_SWING_CLEARANCE_FLOOR_TOL_M below the standing sole's
+                                      plane (info.swing_floor_m) */
     BK_PLAN_FEET_TOUCH = 1 << 5    /* the whole-motion check (step 9, bk_swing_clearance.h):
-                                      somewhere in the motion, through the IK'd joints, the
-                                      swing sole overlaps the standing sole's outline below
-                                      the pass-over height (info.feet_gap_m < 0: by how much,
-                                      m). The kick is planned all the same (docs/engine.md
-                                      "Safety" 3: 92 of 160 direction x corner kicks) */
+                                      somewhere in the motion as the engine commands it
+                                      (balancers off) the swing foot touches the standing
+                                      foot or leg (info.feet_gap_m < 0: by that depth, m).
+                                      Both are planned all the same (docs/engine.md "Safety"
+                                      3: refusing them would refuse 126 of the 160 direction x
+                                      corner kicks of d873ad0's motions; make check-feet fails
+                                      while any region kick has either flag) */
 };
 
 enum bk_plan_refusal {
@@ -106,8 +110,12 @@ enum bk_plan_refusal {
  * SIL, right foot, no perception noise, balls at and around the region's centre: 17 and
  * 17.5 deg kicked to 20.4-21.1 deg (4 of 4 each, 0.55-0.64 m). */
 #define BK_PLAN_SIDE_MAX_TURN_RAD BK_R(1.2829) /* 73.5 deg */
+/* 35 mm since the run-on is checked too (bk_kick_planner.c step 4): the inside kick at 42-50
+ * deg moves 25-30 mm out to keep its run-on off the standing toe; SIL, right foot, no noise,
+ * the centre and 4 offsets: 1.8-2.6 m at 40-45 deg, 1.35-2.4 at 50, within 4 deg (the old
+ * 15.1 mm limit came from kick_inside at 65-90 deg, which kick_cross serves now). */
 #ifndef BK_PLAN_SIDE_MAX_SHIFT_M
-#define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.0151)
+#define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.035)
 #endif
 /* The outside-of-foot kick (kick_side.json) moves ball, wind-up and contact outward together:
  * 30 mm lets it turn toes-in to 10 deg (outward 80 deg; SIL, right foot, no noise: balls
@@ -128,9 +136,12 @@ typedef struct {
     bk_real swing_fraction;  /* wind-up length used, of the authored one (kick power), 0..1 */
     bk_real contact_reach_m; /* how far the reach limit moved the contact target (0 = not) */
     bk_real swing_clamp_m;   /* largest move of a wind-up target (0 = not) */
-    bk_real feet_gap_m;      /* step 9: the smallest outline gap of the swing and standing
-                                soles below the pass-over height over the whole motion, IK'd
-                                joints (< 0: overlap), m; 1 when never that low */
+    bk_real feet_gap_m;      /* step 9: the feet's smallest gap over the whole motion as the
+                                engine commands it (bk_swing_clearance.h; < 0: they touch by
+                                that depth), m; 1 when not checked */
+    bk_real swing_floor_m;   /* step 9: the commanded swing sole's lowest corner above the
+                                standing sole's plane over the one-leg frames (< 0: below),
+                                m; 1 when not checked */
 } bk_kick_plan_info;
 
 /* rm: robot model (legs, sole outline, joint limits); m: the motion as it will run (already

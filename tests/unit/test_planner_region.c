@@ -113,7 +113,7 @@ static void check_direction(int foot, int deg, int grid)
         assert_true(ea[1] - ea[0] >= 0.01 && eb[1] - eb[0] >= 0.01);
         /* A ball at the centre is never moved: only the foot-target flags may be set. */
         f = plan_at(m, at(&r, th, 0, 0, m->nominal_ball.z), th, &info);
-        if (f & ~(BK_PLAN_CONTACT_REACH | BK_PLAN_SWING_CLAMPED | BK_PLAN_FEET_TOUCH))
+        if (f & ~(BK_PLAN_CONTACT_REACH | BK_PLAN_SWING_CLAMPED | BK_PLAN_FEET_TOUCH | BK_PLAN_SWING_FLOOR))
             fail_msg("%s foot %+d deg (%s): the region's centre planned with flags 0x%x (%s)",
                      foot == BK_FOOT_LEFT ? "left" : "right", deg, m->name, (unsigned)f,
                      bk_kick_plan_refusal_text(info.refusal));
@@ -192,18 +192,22 @@ static void test_motion_file_region(void **state)
     (void)state;
     assert_int_equal(lr->region_num_boxes, 5);
     assert_int_equal(ll->region_num_boxes, 5); /* mirroring keeps the foot-relative boxes */
-    /* Straight: 10 mm back, 50 forward, 50 either side (left = inward for the right foot). */
-    expect_box(lr, 0, 0.010, 0.050, 0.050, 0.050);
-    expect_box(ll, 0, 0.010, 0.050, 0.050, 0.050);
-    /* +15 deg right foot (inward): 30 mm outward; the left foot's mirror image is -15. */
-    expect_box(lr, 15, 0.010, 0.050, 0.050, 0.030);
-    expect_box(ll, -15, 0.010, 0.050, 0.030, 0.050);
-    /* -15 deg right foot (outward): 50 mm inward, 40 outward; its back edge 9 mm (the shrink:
+    /* Straight: 20 mm back, 50 forward, 50 either side (left = inward for the right foot). */
+    expect_box(lr, 0, 0.020, 0.050, 0.050, 0.050);
+    expect_box(ll, 0, 0.020, 0.050, 0.050, 0.050);
+    /* +15 deg right foot (inward): 40 mm inward, 30 outward; the left foot's mirror image is -15. */
+    expect_box(lr, 15, 0.020, 0.050, 0.040, 0.030);
+    expect_box(ll, -15, 0.020, 0.050, 0.030, 0.040);
+    /* -15 deg right foot (outward): 55 mm inward, 45 outward; its back edge 9 mm (the shrink:
      * 1 mm nearer, the box's corner would touch the stand pose's toe). */
-    expect_box(lr, -15, 0.009, 0.040, 0.050, 0.040);
-    expect_box(ll, 15, 0.009, 0.040, 0.040, 0.050);
-    /* Halfway between 0 and -15: the extents interpolated (forward 45, outward 45 mm). */
-    expect_box(lr, -7.5, 0.009, 0.045, 0.050, 0.045);
+    expect_box(lr, -15, 0.009, 0.045, 0.055, 0.045);
+    expect_box(ll, 15, 0.009, 0.045, 0.045, 0.055);
+    /* Halfway between 0 and -15: the extents interpolated (forward 47.5, inward 52.5, outward
+     * 47.5 mm; the back 15 mm shrunk to 9 by the stand pose's toe). */
+    expect_box(lr, -7.5, 0.009, 0.0475, 0.0525, 0.0475);
+    /* -30 deg: the file's 22 mm inward is what the contact pose allows (1 mm more and it
+     * touches the standing sole: the shrink would take it back). */
+    expect_box(lr, -30, 0.0, 0.030, 0.022, 0.030);
     /* Beyond the last measured box (+15 .. +16.5 deg inward): the default box. */
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, (bk_real)(16 * DEG), 0.0f, &r), 0);
     assert_true(fabs((double)r.forward_m - (double)BK_PLAN_REGION_FORWARD_M) < 1e-6);
@@ -259,13 +263,37 @@ static void test_motion_file_region(void **state)
 
 /* The inward band (issue 19): for every inward direction 17..90 deg of either foot the planner
  * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block,
- * kick_inside 25 mm back, 15 forward, 10 inward, 35 outward (18 cm^2), kick_cross 25 / 15 /
- * 10 / 35 (18 cm^2; docs/tuning.md "Inward kicks after issue 19"), shrunk only where a ball
- * would drive the contact pose into the standing foot (the cross kick's inward side at 51-54
- * deg, to 5 mm), never below 16 cm^2. The centre lies in the
+ * kick_inside 25 mm back, 15 forward, 10 inward, 35 outward (18 cm^2) to 33 deg, the outward
+ * side narrowing to 28 mm at 40 deg and 22 mm at 50 (its boxes: the run-on rule moves the kick
+ * 25-30 mm out there and balls 30 mm outward went 11-16 deg off; docs/tuning.md "Inward kicks:
+ * the feet"), kick_cross 25 / 15 / 10 / 35 (18 cm^2; docs/tuning.md "Inward kicks after issue
+ * 19"), shrunk only where a ball would drive the contact pose into the standing foot (the
+ * cross kick's inward side at 51-54 deg, to 5 mm), never below 12.8 (kick_inside) or 16 cm^2. The centre lies in the
  * approach box's x range (0.10-0.25 m) and, up to 84 deg, in its y range (the right foot's
  * -0.17..+0.07 m); from 85 deg the cross kick's centre lies up to 15 mm beyond it (0.085 m at
  * 90 deg: nearer, the run-on meets the ball before it is fast; SIL 0.55-0.75 m). */
+/* The file's extents (back, forward, inward, outward, m) at the inward turn ti (rad): its one
+ * block, or its boxes interpolated linearly between the two measured turns around ti. */
+static void file_extents(const bk_motion *m, double ti, double e[4])
+{
+    int k = 0, i;
+    double f;
+    if (m->region_num_boxes < 2) {
+        e[0] = (double)m->region_back_m;
+        e[1] = (double)m->region_forward_m;
+        e[2] = (double)m->region_inward_m;
+        e[3] = (double)m->region_outward_m;
+        return;
+    }
+    while (k + 2 < m->region_num_boxes && ti > (double)m->region_box_turn_rad[k + 1])
+        ++k;
+    f = (ti - (double)m->region_box_turn_rad[k]) /
+        (double)(m->region_box_turn_rad[k + 1] - m->region_box_turn_rad[k]);
+    f = fmin(1.0, fmax(0.0, f));
+    for (i = 0; i < 4; ++i)
+        e[i] = (double)m->region_box_m[k][i] + f * (double)(m->region_box_m[k + 1][i] - m->region_box_m[k][i]);
+}
+
 static void test_inward_regions_are_the_measured_blocks(void **state)
 {
     int foot, deg;
@@ -275,20 +303,21 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
             const double th = (foot == BK_FOOT_RIGHT ? deg : -deg) * DEG;
             const bk_motion *m = chosen(foot, th);
             const double s = foot == BK_FOOT_RIGHT ? 1.0 : -1.0; /* +y inward */
-            double in, out, y;
+            double in, out, y, e[4];
             bk_kick_plan_info r;
             assert_string_equal(m->name, deg <= 50 ? "kick_inside" : "kick_cross");
             assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)th, 0.0f, &r), 0);
+            file_extents(m, (deg - 90) * DEG, e); /* both feet: the face turned out by 90 - deg */
             in = foot == BK_FOOT_RIGHT ? (double)r.left_m : (double)r.right_m;
             out = foot == BK_FOOT_RIGHT ? (double)r.right_m : (double)r.left_m;
-            assert_true((double)r.back_m <= (double)m->region_back_m + 1e-6);
-            assert_true((double)r.forward_m <= (double)m->region_forward_m + 1e-6);
-            assert_true(in <= (double)m->region_inward_m + 1e-6);
-            assert_true(fabs(out - (double)m->region_outward_m) < 1e-6);
+            assert_true((double)r.back_m <= e[0] + 1e-6);
+            assert_true((double)r.forward_m <= e[1] + 1e-6);
+            assert_true(in <= e[2] + 1e-6);
+            assert_true(fabs(out - e[3]) < 1e-6);
             if (deg < 51 || deg > 54)
-                assert_true(fabs(in - (double)m->region_inward_m) < 1e-6 &&
-                            fabs((double)r.back_m - (double)m->region_back_m) < 1e-6);
-            assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >= 16e-4 - 1e-9);
+                assert_true(fabs(in - e[2]) < 1e-6 && fabs((double)r.back_m - e[0]) < 1e-6);
+            assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >=
+                        (deg <= 50 ? 12.8e-4 : 16e-4) - 1e-9);
             assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
             y = s * (double)r.kick_position.y;
             assert_true(y >= -0.17);
