@@ -131,9 +131,10 @@ static void test_hip_turns_into_a_forward_fall(void **st)
     assert_true(b.hip[1] < -0.05f);
 }
 
-/* With a swing gain the lifted (right) foot moves against the push: a fall forward moves it
- * back (-x); a fall to the left moves it right (-y); a fall to the right would move it towards
- * the standing leg, which it never does. */
+/* With a swing gain the lifted (right) foot moves against a mostly fore / aft push: a fall
+ * forward and to the left moves it back (-x) and right (-y); a fall to the right would move it
+ * towards the standing leg, which it never does; a mostly sideways push leaves it where it is
+ * (its reaction would roll the body: bk_one_leg_balancer.c). */
 static void test_swing_leg_counterweight(void **st)
 {
     bk_one_leg_balancer b;
@@ -144,13 +145,28 @@ static void test_swing_leg_counterweight(void **st)
     p.swing_gain = 1.0f;
     bk_one_leg_balancer_reset(&b);
     run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
-    run(&b, &p, 5, 1, 1, BK_STAND_LEFT, -0.05f, 0.05f, bk_v3(-1.0f, 1.0f, 0.0f));
+    run(&b, &p, 5, 1, 1, BK_STAND_LEFT, -0.03f, 0.05f, bk_v3(-0.6f, 1.0f, 0.0f));
+    assert_true(fabsf(b.err[0]) >= fabsf(b.err[1]));
     assert_true(b.swing[0] < -0.005f);
-    assert_true(b.swing[1] < -0.005f);
+    assert_true(b.swing[1] < -0.003f);
     assert_true(fabsf(b.swing[0]) <= p.swing_max_m + 1e-6f);
     bk_one_leg_balancer_reset(&b);
     run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
-    run(&b, &p, 5, 1, 1, BK_STAND_LEFT, 0.05f, 0.0f, bk_v3(1.0f, 0.0f, 0.0f));
+    run(&b, &p, 5, 1, 1, BK_STAND_LEFT, 0.0f, 0.05f, bk_v3(0.6f, 1.0f, 0.0f));
+    assert_true(b.swing[0] < -0.005f);
+    assert_float_equal(b.swing[1], 0.0f, 1e-7f);
+    /* mostly sideways, either way: no move */
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    run(&b, &p, 5, 1, 1, BK_STAND_LEFT, -0.05f, 0.01f, bk_v3(-1.0f, 0.3f, 0.0f));
+    assert_true(b.err[1] > fabsf(b.err[0]) && b.active);
+    assert_float_equal(b.swing[0], 0.0f, 1e-7f);
+    assert_float_equal(b.swing[1], 0.0f, 1e-7f);
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    run(&b, &p, 5, 1, 1, BK_STAND_LEFT, 0.05f, 0.01f, bk_v3(1.0f, 0.3f, 0.0f));
+    assert_true(-b.err[1] > fabsf(b.err[0]));
+    assert_float_equal(b.swing[0], 0.0f, 1e-7f);
     assert_float_equal(b.swing[1], 0.0f, 1e-7f);
 }
 
