@@ -26,11 +26,14 @@ Recovery", Humanoids 2006, the linear inverted pendulum with a flywheel):
   unbalanced robot survives (exp_balance.py multiplies R with the measured toppling mass
   without balancing).
 What is assumed (named): the COM's ground point at the COM balancer's target (the foot centre,
-20 mm ahead of and 4 mm outwards of the sole point, bk_com_balancer.h), the COM height 0.245 m
-(stand_left's sole 0.215 m below the torso origin plus the body's COM above it), the stance's
-hip angles of stand_left in nao_sim (LHipRoll -0.341 rad, 0.038 rad above its limit -0.379,
-measured with the one-leg stage just before the hit: docs/balance.md's stance table; LHipPitch
--0.485 rad),
+20 mm ahead of and 4 mm outwards of the sole point, bk_com_balancer.h, moved by stand_left's
+stance: balance.one_leg_gains stance_x / stance_y, read from motions/stand_left.json), the COM
+height 0.245 m (stand_left's sole 0.215 m below the torso origin plus the body's COM above it),
+the stance's hip angles of stand_left in nao_sim (LHipRoll -0.313 rad, 0.066 rad above its
+limit -0.379, LHipPitch -0.466 rad: measured with the one-leg stage just before the hit,
+stance 10 mm forward and 12 mm inwards; 0.341 / 0.485 with the foot centre as the target),
+the ceiling's mass scale: the unbalanced robot's toppling mass, whose COM is where the motion
+alone puts it (not the target): a stance change moves the ratio, not that scale,
 the zero pose's mass distribution for J (arms and the lifted leg as in the MJCF's zero pose),
 the hip's turn capped at HIP_TURN_CAP_RAD (below)."""
 
@@ -44,14 +47,25 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MJCF = os.path.join(ROOT, "sim_host", "models", "nao_v5.xml")
 G = 9.81
 COM_HEIGHT_M = 0.245
-COM_IN_SOLE = (0.020, 0.004)        # x forward, y outwards of the left sole point, m
+FOOT_CENTRE = (0.020, 0.004)        # bk_com_balancer.h: x forward, y outwards of the sole point, m
+
+
+def stance_offset(path=os.path.join(ROOT, "motions", "stand_left.json")):
+    """stand_left's stance (balance.one_leg_gains stance_x, stance_y, m; 0 when not set): the
+    one-leg COM target's offset from the foot centre (bk_com_balancer.h, "Stance")."""
+    with open(path) as f:
+        g = (json.load(f).get("balance") or {}).get("one_leg_gains") or {}
+    return float(g.get("stance_x", 0.0)), float(g.get("stance_y", 0.0))
+
+
+COM_IN_SOLE = tuple(c + o for c, o in zip(FOOT_CENTRE, stance_offset()))  # the target, m
 SOLE = {"front": 0.114, "back": 0.048, "inner": 0.038, "outer": 0.048}  # bk_robot_model, m
 HIP_AXIS_IN_TORSO = (0.0, 0.05, -0.085)  # the left hip (MJCF LPelvis), torso frame, m
 # The servo model (docs/sim.md "Servo model"): e * tau_stall (Nm), no-load speed w0 (rad/s),
 # the speed cap v_max (rad/s).
 SERVO = {"roll": (7.78, 4.162, 4.1), "pitch": (5.06, 6.402, 6.4)}
 # stand_left's standing-hip angles in nao_sim (rad) and the joint ranges (bk_robot_model).
-STANCE = {"roll": (-0.341, -0.379, 0.790), "pitch": (-0.485, -1.535, 0.484)}
+STANCE = {"roll": (-0.313, -0.379, 0.790), "pitch": (-0.466, -1.535, 0.484)}
 # The flywheel model keeps the turning body's COM in place; a torso turning about the hip moves
 # its COM into the fall by about (m_above / m) * 0.1 m * angle, which the model leaves out. The
 # turn counted is therefore capped at 0.4 rad (23 deg, the COM moving ~30 mm): a named

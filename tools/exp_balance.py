@@ -283,6 +283,11 @@ def run_mass(seeds, work, kw, foot="right"):
 # quantity"): the lifted foot's sole height in lift_foot and hold (m below the hip midpoint; the
 # standing sole is at -0.215). The shipped one is what motions/stand_left.json says.
 STANCE_LIFT_Z = [("lifted 35 mm (before)", -0.180)]
+# ...and the one-leg COM target (balance.one_leg_gains stance_x / stance_y, m: forward /
+# outwards of the foot centre; the capture-point mode only, so the arm without balancing is
+# the mass table's): the shipped one against the foot centre itself (before) and 10 mm back.
+STANCE_COM = [("COM target at the foot centre (before)", 0.0, 0.0),
+              ("COM target 10 mm behind the shipped one", None, None)]
 STANCE_PROBE_MASS_KG = 0.05  # a bob too light to move the robot: the stance before the hit
 
 
@@ -348,6 +353,23 @@ def run_stance(work, kw, foot="right"):
             row["directions"][str(d)] = {
                 "on": _bisect(d, foot, True, 1, work, kw_on, "st%d" % i).get("topple_kg"),
                 "off": _bisect(d, foot, False, 1, work, kw_off, "st%d" % i).get("topple_kg")}
+        rows.append(row)
+    gains = balance_ceiling.stance_offset()
+    for i, (name, sx, sy) in enumerate(STANCE_COM):
+        if sx is None:
+            sx, sy = gains[0] - 0.010, gains[1]
+        arm = dict(ARM_CP_NO_STEP)
+        with open(os.path.join(ROOT, "motions", "stand_left.json")) as f:
+            og = dict((json.load(f)["balance"].get("one_leg_gains") or {}))
+        og.update({"stance_x": sx, "stance_y": sy})
+        arm["one_leg_gains"] = og
+        kw_on = _kw_for(kw, work, arm, name="stancecom%d" % i)
+        row = {"name": name, "lift_z": None, "stance_m": [sx, sy], "directions": {},
+               "probe": _stance_probe(work, kw_on, kw, "c%d" % i, foot)}
+        for d in DIRECTIONS:
+            row["directions"][str(d)] = {
+                "on": _bisect(d, foot, True, 1, work, kw_on, "sc%d" % i).get("topple_kg"),
+                "off": None}
         rows.append(row)
     return {"rows": rows, "foot_lifted": foot}
 
@@ -832,39 +854,48 @@ def ceiling_section():
         v = c["directions"][str(d)]
         lines.append("| %d | %.0f | %.0f | %.2f |" % (d, v["margin_m"] * 1000, v["with_hip_m"] * 1000,
                                                      v["ratio"]))
+    st = balance_ceiling.stance_offset()
     lines += ["", "Towards the lifted foot (225-315 deg with the right foot lifted) the hip "
-              "strategy has no room in the model: its stance puts the standing HipRoll at the "
-              "joint limit (%.3f rad; measured just before the hit: the stance table below) to "
-              "carry the body over the left foot, and turning the torso into a fall to the right "
-              "needs it lower still. There the model's ratio is 1 and it is no bound: the "
-              "measured toppling masses towards the lifted foot exceed the unbalanced ones "
-              "(table above), by what the model leaves out - the gyro PID's and the stage's "
-              "static torso lean against the fall (room the other way: +1.17 rad), and the "
-              "lifted foot, which catches a roll towards its side (stand_left lifts it 20 mm: "
+              "strategy has little room in the model: the stance puts the standing HipRoll near "
+              "the joint limit (%.3f rad, limit -0.379; measured just before the hit) to carry "
+              "the body over the left foot, and turning the torso into a fall to the right needs "
+              "it lower still (with the foot centre as the target it was -0.341 and the reach "
+              "4 mm). There the model is no bound: what it leaves out - the gyro PID's and the "
+              "stage's static torso lean against the fall (room the other way: +1.1 rad), and "
+              "the lifted foot, which catches a roll towards its side (stand_left lifts it 20 mm: "
               "about 11 deg of roll at 0.1 m from the standing foot; not checked per trial: a "
-              "fall is the torso's tilt, docs/sim.md)." % balance_ceiling.STANCE["roll"][0], "",
+              "fall is the torso's tilt, docs/sim.md) - keeps the measured toppling masses "
+              "there above the ceiling. The ceiling's mass scale is the unbalanced robot's "
+              "toppling mass, whose COM is where the motion alone puts it: a stance change moves "
+              "the ratio, not that scale." % balance_ceiling.STANCE["roll"][0], "",
               "## Stance: COM-to-edge margins of the one-leg phases", "",
-              "With balancing on, the COM balancer holds the COM's ground point at the foot centre "
-              "(bk_com_balancer.h: the FSR centroid, %.0f mm ahead of the sole point and %.0f mm "
-              "outwards) in every one-leg phase of every motion - stand_left and the kicks' "
-              "lift / wind-up / strike / return phases alike - so their margins are the sole "
-              "outline's distances from it (bk_robot_model: toe %.0f, heel %.0f, inner %.0f, outer "
-              "%.0f mm from the sole point):" % (cx * 1000, cy * 1000, sole["front"] * 1000,
-                                                  sole["back"] * 1000, sole["inner"] * 1000,
-                                                  sole["outer"] * 1000), "",
-              "| edge | margin (mm) | pushes that use it |", "|---|---|---|",
-              "| toe | %.0f | from behind (0 deg) |" % ((sole["front"] - cx) * 1000),
-              "| heel | %.0f | from the front (180 deg) |" % ((sole["back"] + cx) * 1000),
-              "| outer side | %.0f | from the lifted foot's side (90 deg, right foot lifted) |" %
-              ((sole["outer"] - cy) * 1000),
-              "| inner side | %.0f | towards the lifted foot (270 deg) |" % ((sole["inner"] + cy) * 1000),
-              "", "The unpushed robot in nao_sim leans a little on top of that (stand_left: 3 deg "
-              "of roll towards the lifted foot's side, ~13 mm of capture point; the one-leg stage "
-              "learns it as its bias). The heel margin is the smallest fore / aft one and the "
-              "pushes from the front (135-225 deg) are where the robot falls first; the foot "
-              "centre is kept where the robot measures its support (its FSRs) rather than moved "
-              "to the sole's middle (81 mm each way), which would lean a standing Nao forward by "
-              "~6 deg for every motion.", ""]
+              "With balancing on, the COM balancer holds the COM's ground point at its target in "
+              "every one-leg phase: the foot centre (bk_com_balancer.h: the FSR centroid, 20 mm "
+              "ahead of the sole point and 4 mm outwards) for the kicks' lift / wind-up / strike "
+              "/ return phases (balance.one_leg \"pid\"), and for stand_left (\"capture_point\") "
+              "the foot centre moved by its stance (balance.one_leg_gains stance_x %+.0f mm, "
+              "stance_y %+.0f mm outwards), so the margins are the sole outline's distances from "
+              "it (bk_robot_model: toe %.0f, heel %.0f, inner %.0f, outer %.0f mm from the sole "
+              "point):" % (st[0] * 1000, st[1] * 1000, sole["front"] * 1000, sole["back"] * 1000,
+                           sole["inner"] * 1000, sole["outer"] * 1000), "",
+              "| edge | stand_left (mm) | the kicks (mm) | pushes that use it |", "|---|---|---|---|",
+              "| toe | %.0f | %.0f | from behind (0 deg) |" % ((sole["front"] - cx) * 1000,
+                                                            (sole["front"] - 0.020) * 1000),
+              "| heel | %.0f | %.0f | from the front (180 deg) |" % ((sole["back"] + cx) * 1000,
+                                                                   (sole["back"] + 0.020) * 1000),
+              "| outer side | %.0f | %.0f | from the lifted foot's side (90 deg, right foot lifted) |" %
+              ((sole["outer"] - cy) * 1000, (sole["outer"] - 0.004) * 1000),
+              "| inner side | %.0f | %.0f | towards the lifted foot (270 deg) |" %
+              ((sole["inner"] + cy) * 1000, (sole["inner"] + 0.004) * 1000),
+              "", "The unpushed robot in nao_sim leans a little on top of that (stand_left: ~3 deg "
+              "of roll towards the lifted foot's side; the one-leg stage learns it as its bias). "
+              "stand_left's stance is chosen for the robot's sake, for the weakest direction: "
+              "the pushes from the front (135-225 deg) topple it first, so the target moves "
+              "forward (more heel margin), and inwards, which takes the standing HipRoll off its "
+              "limit (-0.313 instead of -0.341 rad) and gives the outer edge, which no lifted foot "
+              "catches, the margin; the inner side has the lifted foot. What each choice costs "
+              "and gains per direction: the stance table below (the foot centre itself, and 10 mm "
+              "back).", ""]
     return lines
 
 
@@ -875,11 +906,12 @@ def stance_section(res):
         return []
     ms = (res.get("mass") or {}).get("directions", {})
     f = lambda v: "-" if v is None else "%.2f" % v  # noqa: E731
-    lines = ["### The stance measured: lifted-foot height (%s foot lifted, 1 seed, capture step "
-             "off)" % st["foot_lifted"], "",
+    lines = ["### The stance measured: COM target and lifted-foot height (%s foot lifted, 1 "
+             "seed, capture step off)" % st["foot_lifted"], "",
              "The smallest toppling bob mass per direction (kg, one-leg stage / without) for "
-             "stand_left as shipped (the toppling table above) and with the lifted foot at "
-             "another height; \"before the hit\": the standing HipRoll (rad, measured; its "
+             "stand_left as shipped (the toppling table above), with another COM target (the "
+             "capture-point mode's stance: \"without\" is the mass table's, the target is that "
+             "mode's) and with the lifted foot at another height; \"before the hit\": the standing HipRoll (rad, measured; its "
              "limit -0.379) and the torso roll (deg, + right side down) at the impact frame of a "
              "%.2f kg bob, stage / without." % STANCE_PROBE_MASS_KG, "",
              "| stance | " + " | ".join("from %d" % d for d in DIRECTIONS) +
@@ -888,9 +920,12 @@ def stance_section(res):
     for row in st["rows"]:
         cells = []
         for d in DIRECTIONS:
-            v = ms.get(str(d), {}) if row["lift_z"] is None else row["directions"].get(str(d), {})
-            on = v.get("on", {}).get("topple_kg") if row["lift_z"] is None else v.get("on")
-            off = v.get("off", {}).get("topple_kg") if row["lift_z"] is None else v.get("off")
+            own = row["lift_z"] is not None or row.get("stance_m") is not None
+            v = row["directions"].get(str(d), {}) if own else ms.get(str(d), {})
+            on = v.get("on") if own else v.get("on", {}).get("topple_kg")
+            off = v.get("off") if own else v.get("off", {}).get("topple_kg")
+            if off is None and row.get("stance_m") is not None:
+                off = (ms.get(str(d), {}).get("off") or {}).get("topple_kg")
             cells.append("%s / %s" % (f(on), f(off)))
         pr = row.get("probe") or {}
         hr = " / ".join("-" if not pr.get(a) else "%.3f" % pr[a]["hip_roll_rad"] for a in ("on", "off"))
