@@ -472,16 +472,22 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         const double th = dirs[i] * DEG;
         const bk_vec3 b = kick_position(&g_inside, th);
         const bk_dynamic_point *pos;
+        double out_m;
         int n = 0, m = 0, k;
         assert_false(plan(&g_inside, b, th, p, &n, &info) & BK_PLAN_REFUSED);
         assert_int_equal(info.refusal, BK_PLAN_OK);
         assert_true(n > 0);
+        out_m = (double)info.right_m; /* the box's outward edge (right of the kick line) */
         /* The inner side (+y of the right sole) looks along theta: the foot turns toes out by
          * 90 deg - theta over the ground. */
         assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
         /* The region's back edge is the one measured in SIL for this motion (its file's
-         * "region": a ball nearer the sweep's start meets the foot before it is fast). */
-        assert_true(fabs((double)info.back_m - (double)g_inside.region_back_m) < 1e-5);
+         * "region", here its boxes, which all share one back edge: a ball nearer the sweep's
+         * start meets the foot before it is fast). */
+        assert_true(g_inside.region_num_boxes > 0);
+        for (k = 1; k < g_inside.region_num_boxes; ++k)
+            assert_true(g_inside.region_box_m[k][0] == g_inside.region_box_m[0][0]);
+        assert_true(fabs((double)info.back_m - (double)g_inside.region_box_m[0][0]) < 1e-5);
         /* The kick position keeps the ball's radius from the stand pose's kicking foot: in
          * front of its toe (114 mm) or beyond its outer side (48 mm from y = -0.05), so a ball
          * can be put there. */
@@ -508,9 +514,12 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.04f * (float)sin(th), b.y - 0.04f * (float)cos(th), b.z),
                               th, p, &n, &info), BK_PLAN_REFUSED);
         assert_int_equal(info.refusal, BK_PLAN_REFUSE_SIDEWAYS);
-        /* ... while 3 cm outward lies in the measured region (35 mm outward: SIL kicked balls
-         * there 2.3-2.7 m, docs/region.md) and is planned. */
-        assert_false(plan(&g_inside, bk_v3(b.x + 0.03f * (float)sin(th), b.y - 0.03f * (float)cos(th), b.z),
+        /* ... while 2 cm or more outward lies in the measured region (its boxes: 35 mm outward
+         * to 33 deg, 22 mm at 50; SIL kicked balls there 2.3-2.7 m, docs/region.md) and a ball
+         * 1 mm inside its outward edge is planned. */
+        assert_true(out_m >= 0.02);
+        assert_false(plan(&g_inside, bk_v3(b.x + (float)(out_m - 0.001) * (float)sin(th),
+                                           b.y - (float)(out_m - 0.001) * (float)cos(th), b.z),
                           th, p, &n, &info) & BK_PLAN_REFUSED);
     }
 }
