@@ -472,8 +472,11 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
          * 90 deg - theta over the ground. */
         assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
         /* The region's back edge is the one measured in SIL for this motion (its file's
-         * "region": a ball nearer the sweep's start meets the foot before it is fast). */
-        assert_true(fabs((double)info.back_m - (double)g_inside.region_back_m) < 1e-5);
+         * "region" boxes, 25 mm back in each: a ball nearer the sweep's start meets the foot
+         * before it is fast). */
+        assert_int_equal(g_inside.region_num_boxes, 4);
+        assert_true(fabs((double)info.back_m - (double)g_inside.region_box_m[0][0]) < 1e-5);
+        assert_true(fabs((double)g_inside.region_box_m[3][0] - (double)g_inside.region_box_m[0][0]) < 1e-9);
         /* The kick position keeps the ball's radius from the stand pose's kicking foot: in
          * front of its toe (114 mm) or beyond its outer side (48 mm from y = -0.05), so a ball
          * can be put there. */
@@ -500,9 +503,10 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.04f * (float)sin(th), b.y - 0.04f * (float)cos(th), b.z),
                               th, p, &n, &info), BK_PLAN_REFUSED);
         assert_int_equal(info.refusal, BK_PLAN_REFUSE_SIDEWAYS);
-        /* ... while 3 cm outward lies in the measured region (35 mm outward: SIL kicked balls
-         * there 2.3-2.7 m, docs/region.md) and is planned. */
-        assert_false(plan(&g_inside, bk_v3(b.x + 0.03f * (float)sin(th), b.y - 0.03f * (float)cos(th), b.z),
+        /* ... while 2 cm outward lies in the measured region (35 mm outward to 33 deg, 22 mm
+         * at 50: SIL kicked balls there 2.3-2.7 m, docs/tuning.md "Inward kicks: the feet")
+         * and is planned. */
+        assert_false(plan(&g_inside, bk_v3(b.x + 0.02f * (float)sin(th), b.y - 0.02f * (float)cos(th), b.z),
                           th, p, &n, &info) & BK_PLAN_REFUSED);
     }
 }
