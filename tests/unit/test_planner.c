@@ -427,7 +427,7 @@ static void test_motion_choice_by_foot(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_CROSS);
     /* Outward beyond 79 deg (near sideways, away from the standing foot): the outside-of-foot
-     * side kick; 30-79 deg outward still the turned toe kick. */
+     * side kick. */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
@@ -435,7 +435,14 @@ static void test_motion_choice_by_foot(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(78 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_TURN);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    /* Outward 42.5-52.5 deg the diagonal toe kick (kick_diag), either foot mirrored; 30-42.5 and
+     * 52.5-79 deg the turned toe kick. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-43 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-52 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-42 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-53 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_INSIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(60 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_TURN);
     /* Near straight ahead the long kick for either foot and either side. */
@@ -451,6 +458,7 @@ static void test_motion_choice_by_foot(void **state)
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_LONG), "kick_long");
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_TURN), "kick_forward");
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_SIDE), "kick_side");
+    assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_DIAG), "kick_diag");
 }
 
 static void test_inside_kick_strikes_with_the_inner_side(void **state)
@@ -464,19 +472,22 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         const double th = dirs[i] * DEG;
         const bk_vec3 b = kick_position(&g_inside, th);
         const bk_dynamic_point *pos;
+        double out_m;
         int n = 0, m = 0, k;
         assert_false(plan(&g_inside, b, th, p, &n, &info) & BK_PLAN_REFUSED);
         assert_int_equal(info.refusal, BK_PLAN_OK);
         assert_true(n > 0);
+        out_m = (double)info.right_m; /* the box's outward edge (right of the kick line) */
         /* The inner side (+y of the right sole) looks along theta: the foot turns toes out by
          * 90 deg - theta over the ground. */
         assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
         /* The region's back edge is the one measured in SIL for this motion (its file's
-         * "region" boxes, 25 mm back in each: a ball nearer the sweep's start meets the foot
-         * before it is fast). */
-        assert_int_equal(g_inside.region_num_boxes, 4);
+         * "region", here its boxes, which all share one back edge: a ball nearer the sweep's
+         * start meets the foot before it is fast). */
+        assert_true(g_inside.region_num_boxes > 0);
+        for (k = 1; k < g_inside.region_num_boxes; ++k)
+            assert_true(g_inside.region_box_m[k][0] == g_inside.region_box_m[0][0]);
         assert_true(fabs((double)info.back_m - (double)g_inside.region_box_m[0][0]) < 1e-5);
-        assert_true(fabs((double)g_inside.region_box_m[3][0] - (double)g_inside.region_box_m[0][0]) < 1e-9);
         /* The kick position keeps the ball's radius from the stand pose's kicking foot: in
          * front of its toe (114 mm) or beyond its outer side (48 mm from y = -0.05), so a ball
          * can be put there. */
@@ -503,10 +514,12 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.04f * (float)sin(th), b.y - 0.04f * (float)cos(th), b.z),
                               th, p, &n, &info), BK_PLAN_REFUSED);
         assert_int_equal(info.refusal, BK_PLAN_REFUSE_SIDEWAYS);
-        /* ... while 2 cm outward lies in the measured region (35 mm outward to 33 deg, 22 mm
-         * at 50: SIL kicked balls there 2.3-2.7 m, docs/tuning.md "Inward kicks: the feet")
-         * and is planned. */
-        assert_false(plan(&g_inside, bk_v3(b.x + 0.02f * (float)sin(th), b.y - 0.02f * (float)cos(th), b.z),
+        /* ... while 2 cm or more outward lies in the measured region (its boxes: 35 mm outward
+         * to 33 deg, 22 mm at 50; SIL kicked balls there 2.3-2.7 m, docs/region.md) and a ball
+         * 1 mm inside its outward edge is planned. */
+        assert_true(out_m >= 0.02);
+        assert_false(plan(&g_inside, bk_v3(b.x + (float)(out_m - 0.001) * (float)sin(th),
+                                           b.y - (float)(out_m - 0.001) * (float)cos(th), b.z),
                           th, p, &n, &info) & BK_PLAN_REFUSED);
     }
 }
