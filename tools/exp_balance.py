@@ -691,6 +691,7 @@ def write(res, out_dir):
         ms0 = (res.get("mass") or {}).get("directions", {})
         hdr = " | ".join("from %d: stage / without (kg)" % d for d in se["directions"])
         lines += ["## Sensitivity to the unsourced sim parameters (one seed, right foot lifted)", "",
+                  "stand_left as shipped (the lifted foot 20 mm up), the capture step off. "
                   "The smallest toppling bob mass from the weakest sides with one parameter at "
                   "either end of its plausible range (docs/sim.md \"Model options\" gives each "
                   "range and its reason), the rest at the defaults; the first row is the default "
