@@ -268,8 +268,9 @@ int bk_capture_outward(const bk_robot_model *rm, int stand_foot, bk_vec3 cp, bk_
 /* The push's direction (c->first_dir: the unit direction in which the capture point first
  * moved more than first_m away from where it rested) and whether this frame's capture point is
  * beyond the sole on the opposite side (the rebound, 1). The direction is forgotten after
- * quiet_frames frames with the capture point quiet_m inside the sole, and when the standing foot
- * changes; the rest point follows the quiet capture point (0.1 a frame). */
+ * quiet_frames frames with the capture point quiet_m inside the sole, when the standing foot
+ * changes and after any frame without an estimate (not on one leg, a sensor not good); the rest
+ * point follows the quiet capture point (0.1 a frame). */
 static int bk_capture_track_push(bk_capture_step *c, const bk_capture_params *p, int sf,
                                  bk_vec3 edge)
 {
@@ -325,6 +326,7 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
         !bk_v3_is_sane(gyro) || !bk_is_sane(imu_roll) || !bk_is_sane(imu_pitch)) {
         c->over_frames = 0;
         c->has_excess = 0; /* no estimate this frame: the next one has nothing to compare */
+        c->has_rest = 0;   /* ...and the push's direction starts afresh */
         return 0;
     }
     sf = stand == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
@@ -334,6 +336,7 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
                          gyro_offset, imu_roll, imu_pitch, tilt)) {
         c->over_frames = 0; /* not believed (header): no step */
         c->has_excess = 0;
+        c->has_rest = 0;
         return 0;
     }
     c->cp = bk_capture_point(com_sole, tilt, gyro);

@@ -380,6 +380,15 @@ static void test_rebound_makes_no_step_while_it_shrinks(void **st)
     assert_int_equal(c.has_first, 0);
     assert_int_equal(gated_frames(&c, &p, back_hard, 1), 0);
     assert_int_equal(gated_frames(&c, &p, back_less, 1), 1);
+    /* A frame off one leg (double support) forgets it too. */
+    bk_capture_step_init(&c);
+    assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
+    assert_int_equal(gated_frames(&c, &p, fwd, 5), 0);
+    assert_int_equal(c.has_first, 1);
+    bk_capture_step_gate(&c, 1, 0.03f);
+    assert_int_equal(check(&c, &p, BK_STAND_BOTH, 1, 1, quiet), 0);
+    assert_int_equal(gated_frames(&c, &p, quiet, 1), 0);
+    assert_int_equal(c.has_first, 0);
     /* growing_only 0: the shrinking rebound steps. */
     p.growing_only = 0;
     bk_capture_step_init(&c);
