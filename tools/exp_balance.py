@@ -673,8 +673,9 @@ def write(res, out_dir):
                   "(balance.one_leg \"pid\"), the paper comparison; \"ceiling\": the "
                   "unbalanced toppling mass times tools/balance_ceiling.py's ratio (rigid body, "
                   "ankle and hip strategies within the servo model's torque, speed and range).", "",
-                  "| from (deg) | one-leg stage (kg) | PIDs only (kg) | without (kg) | ceiling (kg) | ratio stage / without (goal >= 1.3 or within 10 % of the ceiling) | ratio PIDs / without |",
-                  "|---|---|---|---|---|---|---|"]
+                  "| from (deg) | one-leg stage (kg) | PIDs only (kg) | without (kg) | ceiling (kg) | ratio stage / without (goal >= 1.3 or within 10 % of the ceiling) | ratio PIDs / without | goal met (ratio or ceiling; >= 0.6 kg) |",
+                  "|---|---|---|---|---|---|---|---|"]
+        met = [0, 0]
         for d in DIRECTIONS:
             row = ms["directions"].get(str(d))
             if not row:
@@ -687,10 +688,19 @@ def write(res, out_dir):
                 return "%.2f" % x["topple_kg"]
             def h(v):
                 return "-" if v is None else "%.2f" % v
-            lines.append("| %d | %s | %s | %s | %s | %s | %s |" % (
+            on_kg, ck, ra = (row.get("on") or {}).get("topple_kg"), row.get("ceiling_kg"), row.get("ratio")
+            g1 = on_kg is not None and ((ra is not None and ra >= 1.3) or
+                                        (ck is not None and on_kg >= 0.9 * ck))
+            g2 = on_kg is not None and on_kg >= 0.6
+            met[0] += g1
+            met[1] += g2
+            lines.append("| %d | %s | %s | %s | %s | %s | %s | %s; %s |" % (
                 d, g(row.get("on")), g(row.get("pid")), g(row.get("off")), h(row.get("ceiling_kg")),
-                h(row.get("ratio")), h(row.get("ratio_pid"))))
-        lines += ["", "![toppling masses](balance_mass.png)", ""]
+                h(row.get("ratio")), h(row.get("ratio_pid")), "yes" if g1 else "no",
+                "yes" if g2 else "no"))
+        lines += ["", "Goals met: the ratio or the ceiling in %d of %d directions, >= 0.6 kg in %d "
+                  "of %d." % (met[0], len(DIRECTIONS), met[1], len(DIRECTIONS)),
+                  "", "![toppling masses](balance_mass.png)", ""]
     kp = res.get("kickpush")
     if kp:
         lines += ["## Pushes during a kick (%s, right foot kicking, %.1f kg bob, %d trial(s) per cell)" %
@@ -934,7 +944,12 @@ def stance_section(res):
     lines += ["", "The lifted foot is lowered to 20 mm for the robot's sake: towards its side "
               "(225-315 deg, right foot lifted) a low foot catches the roll before the robot "
               "is past its standing edge, with and without balancing; the other directions do "
-              "not use it.", ""]
+              "not use it. The COM target trades the fore / aft directions against each other "
+              "(forward: the pushes from the front hold more, those from behind less; inwards: "
+              "the side of the standing foot's outer edge more, towards the lifted foot less); "
+              "the shipped one is chosen for the weakest direction (the largest smallest "
+              "toppling mass over the 8), which a robot that cannot know where the next push "
+              "comes from needs most.", ""]
     return lines
 
 
