@@ -92,6 +92,12 @@ void bk_capture_params_default(bk_capture_params *p)
      * from 45 deg with the right foot lifted it never left the toe, only the heel on the
      * rebound. */
     p->growing_only = 1;
+    /* ...and beyond 50 mm (twice margin_one_leg_m): on the rebound the sole rolls back flat
+     * from its toe, and the whole-body rate the estimate assumes is the body landing on it (SIL,
+     * stand_left with the 10 mm forward COM target, from 45 deg with the right foot lifted: the
+     * rebound's excess grew to 40 mm at -2.0 rad/s and the step fired in 3 of 3, though the
+     * stage alone holds that push: toppling mass 0.73 kg). */
+    p->rebound_margin_m = BK_R(0.050);
     /* The push's direction: the capture point 20 mm from where it rested (twice push_min_m);
      * forgotten after 0.5 s with the capture point 10 mm inside the sole. */
     p->first_m = BK_R(0.020);
@@ -122,7 +128,7 @@ int bk_capture_params_valid(const bk_capture_params *p)
            bk_in(p->margin_one_leg_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->push_min_m, BK_R(0.0), BK_R(0.1)) &&
            bk_in(p->catch_height_m, BK_R(0.0), BK_R(0.1)) &&
            (p->step_outward == 0 || p->step_outward == 1) &&
-           (p->growing_only == 0 || p->growing_only == 1) && bk_in(p->quiet_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->first_m, BK_R(0.001), BK_R(0.1)) &&
+           (p->growing_only == 0 || p->growing_only == 1) && bk_in(p->rebound_margin_m, BK_R(0.0), BK_R(0.2)) && bk_in(p->quiet_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->first_m, BK_R(0.001), BK_R(0.1)) &&
            p->quiet_frames >= 1 && p->quiet_frames <= 1000;
 }
 
@@ -348,7 +354,8 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
     if (!(c->excess_m > (c->gated ? p->margin_one_leg_m : p->margin_m)) ||
         (c->gated && !(c->push_m > p->push_min_m)) ||
         (c->gated && bk_capture_lifted_catches(p, rm, sf, &soles[sf], &soles[wf], c->cp)) ||
-        (c->gated && p->growing_only && rebound && (!had_prev || c->excess_m < prev)) ||
+        (c->gated && p->growing_only && rebound &&
+         (!had_prev || c->excess_m < prev || !(c->excess_m > p->rebound_margin_m))) ||
         (!p->step_outward && bk_capture_outward(rm, sf, c->cp, c->excess_m)) ||
         (!p->step_forward && c->cp.x - rm->sole_front >= c->excess_m)) {
         c->over_frames = 0;

@@ -84,6 +84,7 @@ typedef struct {
                                to the push's direction (the rebound) counts towards the trigger
                                only while its excess is not smaller than last frame's (a rebound
                                the one-leg controller is catching makes no step) */
+    bk_real rebound_margin_m; /* ...and only beyond this excess, m */
     bk_real first_m;        /* the push's direction: the capture point this far from rest, m */
     bk_real quiet_m;        /* it is forgotten after quiet_frames frames with the capture */
     int quiet_frames;       /* point this far inside the sole, m */

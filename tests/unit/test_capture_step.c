@@ -333,10 +333,11 @@ static int gated_frames(bk_capture_step *c, const bk_capture_params *p, bk_vec3 
 }
 
 /* The rebound (growing_only): pushed forward (the capture point beyond the toe: no step, the
- * PIDs' side), the robot rolls back and the capture point goes beyond the heel by 42 mm, then
- * 34 mm: shrinking on the side opposite to the push, the one-leg controller is catching it: no
- * step. Growing there (34, then 42 mm) it steps; without the forward push first (the push is
- * from the front) the same shrinking sequence steps too (the push's own side); with
+ * PIDs' side), the robot rolls back and the capture point goes beyond the heel by 76 mm, then
+ * 68 mm: shrinking on the side opposite to the push, the one-leg controller is catching it: no
+ * step. Growing there but within rebound_margin_m (34, then 42 mm) no step either; growing
+ * beyond it (68, then 76 mm) it steps; without the forward push first (the push is from the
+ * front) a shrinking 42 -> 34 mm sequence steps (the push's own side: margin_one_leg_m); with
  * growing_only 0 the rebound steps. */
 static void test_rebound_makes_no_step_while_it_shrinks(void **st)
 {
@@ -344,6 +345,8 @@ static void test_rebound_makes_no_step_while_it_shrinks(void **st)
     bk_capture_step c;
     bk_vec3 quiet = bk_v3(0.0f, 0.0f, 0.0f), fwd = bk_v3(0.0f, 2.0f, 0.0f);
     bk_vec3 back_hard = bk_v3(0.0f, -2.6f, 0.0f), back_less = bk_v3(0.0f, -2.4f, 0.0f);
+    /* 76 and 68 mm beyond the heel: beyond rebound_margin_m (50 mm). */
+    bk_vec3 back_huge = bk_v3(0.0f, -3.4f, 0.0f), back_big = bk_v3(0.0f, -3.2f, 0.0f);
     (void)st;
     bk_capture_params_default(&p);
     assert_int_equal(p.growing_only, 1);
@@ -353,18 +356,22 @@ static void test_rebound_makes_no_step_while_it_shrinks(void **st)
     assert_int_equal(gated_frames(&c, &p, fwd, 5), 0);
     assert_int_equal(c.has_first, 1);
     assert_true(c.first_dir.x > 0.9f);
-    assert_int_equal(gated_frames(&c, &p, back_hard, 1), 0);
-    assert_true(c.excess_m > p.margin_one_leg_m);
-    assert_int_equal(gated_frames(&c, &p, back_less, 1), 0);
-    assert_true(c.excess_m > p.margin_one_leg_m); /* still beyond: a step but for the rule */
-    assert_int_equal(gated_frames(&c, &p, back_less, 1), 0); /* level is not shrinking: 1 frame */
-    assert_int_equal(gated_frames(&c, &p, back_less, 1), 1);  /* ...2 frames: the trigger */
-    /* Rebound, growing: steps on the second frame. */
+    assert_int_equal(gated_frames(&c, &p, back_huge, 1), 0);
+    assert_true(c.excess_m > p.rebound_margin_m);
+    assert_int_equal(gated_frames(&c, &p, back_big, 1), 0);
+    assert_true(c.excess_m > p.rebound_margin_m); /* still beyond: a step but for the rule */
+    assert_int_equal(gated_frames(&c, &p, back_big, 1), 0); /* level is not shrinking: 1 frame */
+    assert_int_equal(gated_frames(&c, &p, back_big, 1), 1);  /* ...2 frames: the trigger */
+    /* Rebound, growing but within rebound_margin_m (34, then 42 mm): no step. */
     bk_capture_step_init(&c);
     assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
     assert_int_equal(gated_frames(&c, &p, fwd, 5), 0);
     assert_int_equal(gated_frames(&c, &p, back_less, 1), 0);
-    assert_int_equal(gated_frames(&c, &p, back_hard, 1), 1);
+    assert_int_equal(gated_frames(&c, &p, back_hard, 3), 0);
+    assert_true(c.excess_m > p.margin_one_leg_m && c.excess_m < p.rebound_margin_m);
+    /* Rebound, growing beyond it: steps on the second frame. */
+    assert_int_equal(gated_frames(&c, &p, back_big, 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_huge, 1), 1);
     /* The push's own side (from the front, no forward swing first): shrinking steps. */
     bk_capture_step_init(&c);
     assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
