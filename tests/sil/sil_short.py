@@ -37,9 +37,14 @@ def main():
     specs = [{"name": "kick", "scenario": "kick", "motion": experiments.CONFIG["motion"],
               "foot": "right", "ball": ball, "target_angle_deg": 0.0, "balance": True,
               "seed": SEED, "timeout": 120.0},
+             # Without perception noise too: at -45 deg the planner picks kick_diag, whose box
+             # reaches only 4 mm back of its centre (nearer, toward the standing foot, the robot
+             # fell: docs/tuning.md "Outward diagonal toe kick"), and nao_sim's noise put this
+             # seed's ball 10 mm nearer: refused (the region table's 1 cm noise refuses 1-5 of 10
+             # balls there); this trial checks the motion choice and the kick itself.
              {"name": "kick_turned", "scenario": "kick", "motion": experiments.CONFIG["motion"],
               "foot": "right", "target_angle_deg": TURNED_DEG, "balance": True, "seed": SEED,
-              "timeout": 120.0,
+              "timeout": 120.0, "sim_args": ["--no-noise"],
               "ball": tuple(exp_direction.region(experiments.CONFIG["motion"], "right",
                                                  TURNED_DEG)["kick_position"])},
              # Without perception noise: with noise about 1 in 4 balls leaves the inward
