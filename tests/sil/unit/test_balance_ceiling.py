@@ -42,17 +42,37 @@ class TestCeiling(unittest.TestCase):
 
     def test_ceiling_shape(self):
         r = C.ceiling()
-        # The standing HipRoll 0.038 rad above its limit: little room towards the lifted foot.
+        # The standing HipRoll 0.066 rad above its limit (stand_left's stance): little room
+        # towards the lifted foot.
         self.assertGreater(r["model"]["hip_delta_m"]["-y"], 0.0)
         self.assertLess(r["model"]["hip_delta_m"]["-y"], 0.5 * r["model"]["hip_delta_m"]["+y"])
         self.assertGreater(r["model"]["hip_delta_m"]["+y"], 0.01)
         for a, v in r["directions"].items():
             self.assertGreaterEqual(v["ratio"], 1.0, a)
-            self.assertGreater(v["margin_m"], 0.03, a)
-        self.assertLess(r["directions"]["270"]["ratio"], 1.15)
+            self.assertGreater(v["margin_m"], 0.02, a)
+        self.assertLess(r["directions"]["270"]["ratio"], r["directions"]["90"]["ratio"])
         self.assertGreater(r["directions"]["90"]["ratio"], 1.2)
         self.assertAlmostEqual(r["model"]["mass_kg"], 5.3, delta=0.2)  # the V5's mass
 
+    def test_stance_moves_the_com(self):
+        # The COM's ground point is the foot centre plus stand_left's stance (motions/), and the
+        # margins follow it: from behind the toe's distance, towards the lifted foot the inner
+        # edge's.
+        sx, sy = C.stance_offset()
+        self.assertAlmostEqual(C.COM_IN_SOLE[0], C.FOOT_CENTRE[0] + sx, places=9)
+        self.assertAlmostEqual(C.COM_IN_SOLE[1], C.FOOT_CENTRE[1] + sy, places=9)
+        r = C.ceiling()
+        self.assertAlmostEqual(r["directions"]["0"]["margin_m"], C.SOLE["front"] - C.COM_IN_SOLE[0],
+                               places=9)
+        self.assertAlmostEqual(r["directions"]["270"]["margin_m"], C.SOLE["inner"] + C.COM_IN_SOLE[1],
+                               places=9)
+        saved = C.COM_IN_SOLE
+        try:
+            C.COM_IN_SOLE = (saved[0] + 0.01, saved[1])
+            self.assertAlmostEqual(C.ceiling()["directions"]["180"]["margin_m"],
+                                   r["directions"]["180"]["margin_m"] + 0.01, places=9)
+        finally:
+            C.COM_IN_SOLE = saved
 
 if __name__ == "__main__":
     unittest.main()
