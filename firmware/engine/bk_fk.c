@@ -82,6 +82,25 @@ bk_mat3 bk_hip_yaw_pitch_rot_cs(int side, bk_real c, bk_real s)
     return r;
 }
 
+/* One leg: pelvis, hip, thigh, tibia, ankle pitch, foot (g[0..5]); the sole point is
+ * FootHeight below the ankle along the foot's own -z. Shared by fk_frames and bk_fk_soles, so
+ * both give the same numbers. */
+static void fk_leg(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], int side, bk_real c_hyp,
+                   bk_real s_hyp, fk_frame g[6], bk_pose *sole)
+{
+    const bk_real sy = side == BK_FOOT_LEFT ? BK_R(1.0) : BK_R(-1.0);
+    const int j_hr = side == BK_FOOT_LEFT ? BK_J_L_HIP_ROLL : BK_J_R_HIP_ROLL;
+    g[0].p = bk_v3(BK_R(0.0), bk_mul(sy, rm->hip_offset_y), BK_R(0.0));
+    g[0].r = bk_hip_yaw_pitch_rot_cs(side, c_hyp, s_hyp);
+    g[1] = fk_child_x(&g[0], g[0].p, angle_or_zero(q, j_hr));
+    g[2] = fk_child_y(&g[1], g[1].p, angle_or_zero(q, j_hr + 1));
+    g[3] = fk_child_y(&g[2], fk_move_z(&g[2], -rm->thigh_length), angle_or_zero(q, j_hr + 2));
+    g[4] = fk_child_y(&g[3], fk_move_z(&g[3], -rm->tibia_length), angle_or_zero(q, j_hr + 3));
+    g[5] = fk_child_x(&g[4], g[4].p, angle_or_zero(q, j_hr + 4));
+    sole->rot = g[5].r;
+    sole->pos = fk_move_z(&g[5], -rm->foot_height);
+}
+
 /* Head, arms and legs; link_frame[i] is body i's frame, sole/hand points as documented.
  * The torso's rotation is the identity: its children's frames are their offsets and joint
  * rotations themselves (the same numbers the products with I would give). */
@@ -105,7 +124,6 @@ static void fk_frames(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS],
         const int left = side == BK_FOOT_LEFT;
         const bk_real sy = left ? BK_R(1.0) : BK_R(-1.0);
         const int j_sp = left ? BK_J_L_SHOULDER_PITCH : BK_J_R_SHOULDER_PITCH;
-        const int j_hr = left ? BK_J_L_HIP_ROLL : BK_J_R_HIP_ROLL;
         const int l_arm = left ? BK_LINK_L_SHOULDER : BK_LINK_R_SHOULDER;
         const int l_leg = left ? BK_LINK_L_PELVIS : BK_LINK_R_PELVIS;
         fk_frame *a = &link_frame[l_arm], *g = &link_frame[l_leg];
@@ -120,17 +138,7 @@ static void fk_frames(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS],
         /* Hand point: HandOffsetX along the wrist axis (on the WristYaw axis, see header). */
         hand[side] = fk_move_x(&a[4], rm->hand_offset_x);
 
-        /* Leg: pelvis, hip, thigh, tibia, ankle pitch, foot. */
-        g[0].p = bk_v3(BK_R(0.0), bk_mul(sy, rm->hip_offset_y), BK_R(0.0));
-        g[0].r = bk_hip_yaw_pitch_rot_cs(side, c_hyp, s_hyp);
-        g[1] = fk_child_x(&g[0], g[0].p, angle_or_zero(q, j_hr));
-        g[2] = fk_child_y(&g[1], g[1].p, angle_or_zero(q, j_hr + 1));
-        g[3] = fk_child_y(&g[2], fk_move_z(&g[2], -rm->thigh_length), angle_or_zero(q, j_hr + 2));
-        g[4] = fk_child_y(&g[3], fk_move_z(&g[3], -rm->tibia_length), angle_or_zero(q, j_hr + 3));
-        g[5] = fk_child_x(&g[4], g[4].p, angle_or_zero(q, j_hr + 4));
-        /* Sole point: FootHeight below the ankle along the foot's own -z. */
-        sole[side].rot = g[5].r;
-        sole[side].pos = fk_move_z(&g[5], -rm->foot_height);
+        fk_leg(rm, q, side, c_hyp, s_hyp, g, &sole[side]);
     }
 }
 
@@ -142,19 +150,8 @@ int bk_fk_soles(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_pos
     if (rm == NULL || q == NULL || sole == NULL)
         return -1;
     for (side = 0; side < 2; ++side) {
-        /* the legs of fk_frames, the same products in the same order (same numbers) */
-        const bk_real sy = side == BK_FOOT_LEFT ? BK_R(1.0) : BK_R(-1.0);
-        const int j_hr = side == BK_FOOT_LEFT ? BK_J_L_HIP_ROLL : BK_J_R_HIP_ROLL;
         fk_frame g[6];
-        g[0].p = bk_v3(BK_R(0.0), bk_mul(sy, rm->hip_offset_y), BK_R(0.0));
-        g[0].r = bk_hip_yaw_pitch_rot_cs(side, c_hyp, s_hyp);
-        g[1] = fk_child_x(&g[0], g[0].p, angle_or_zero(q, j_hr));
-        g[2] = fk_child_y(&g[1], g[1].p, angle_or_zero(q, j_hr + 1));
-        g[3] = fk_child_y(&g[2], fk_move_z(&g[2], -rm->thigh_length), angle_or_zero(q, j_hr + 2));
-        g[4] = fk_child_y(&g[3], fk_move_z(&g[3], -rm->tibia_length), angle_or_zero(q, j_hr + 3));
-        g[5] = fk_child_x(&g[4], g[4].p, angle_or_zero(q, j_hr + 4));
-        sole[side].rot = g[5].r;
-        sole[side].pos = fk_move_z(&g[5], -rm->foot_height);
+        fk_leg(rm, q, side, c_hyp, s_hyp, g, &sole[side]);
     }
     return 0;
 }
