@@ -52,7 +52,6 @@ static void run_kick(double th, int balance, run_log *log)
     bk_joint_command cmd;
     bk_engine_status st;
     bk_test_servo sv;
-    bk_sensors s;
     bk_real t = 0.0f;
     int i, started = 0;
     bk_engine_init(&e, NULL);
@@ -75,10 +74,7 @@ static void run_kick(double th, int balance, run_log *log)
     assert_int_equal(bk_engine_start(&e, &r), BK_START_OK);
     log->frames = 0;
     for (i = 0; i < 2000 && log->frames < MAX_FRAMES; ++i) {
-        bk_test_sensors(&s, sv.meas, t);
-        bk_engine_step(&e, &s, BK_FRAME_DT_S, &cmd, &st);
-        bk_test_servo_step(&sv, cmd.position);
-        t += BK_FRAME_DT_S;
+        bk_test_step_lagging(&e, &sv, &t, &cmd, &st);
         if (st.state != BK_ENGINE_RUNNING) {
             if (started)
                 break;

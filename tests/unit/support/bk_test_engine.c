@@ -96,3 +96,13 @@ void bk_test_servo_step(bk_test_servo *sv, const bk_real cmd[BK_NUM_JOINTS])
         sv->prev_cmd[j] = cmd[j];
     }
 }
+
+void bk_test_step_lagging(bk_engine *e, bk_test_servo *sv, bk_real *t, bk_joint_command *cmd,
+                          bk_engine_status *st)
+{
+    bk_sensors s;
+    bk_test_sensors(&s, sv->meas, *t);
+    bk_engine_step(e, &s, BK_FRAME_DT_S, cmd, st);
+    bk_test_servo_step(sv, cmd->position);
+    *t += BK_FRAME_DT_S;
+}

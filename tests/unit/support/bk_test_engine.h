@@ -33,5 +33,9 @@ typedef struct {
 void bk_test_servo_init(bk_test_servo *sv, const bk_real q[BK_NUM_JOINTS]);
 /* Advance one frame with the command just produced; writes the next measured joints. */
 void bk_test_servo_step(bk_test_servo *sv, const bk_real cmd[BK_NUM_JOINTS]);
+/* One closed-loop frame at time *t: sensors from the servo's measured joints, the engine
+ * step, the servo fed the command; *t advances a frame. */
+void bk_test_step_lagging(bk_engine *e, bk_test_servo *sv, bk_real *t, bk_joint_command *cmd,
+                          bk_engine_status *st);
 
 #endif

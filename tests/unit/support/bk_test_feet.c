@@ -26,7 +26,6 @@ void bk_test_feet_run(const bk_motion *m, int foot, double th, double da, double
     bk_joint_command cmd;
     bk_engine_status st;
     bk_test_servo sv;
-    bk_sensors s;
     bk_real t = 0.0f;
     int i, started = 0;
     res->touch = res->overlap = res->floor_depth = -1.0;
@@ -79,10 +78,7 @@ void bk_test_feet_run(const bk_motion *m, int foot, double th, double da, double
     for (i = 0; i < 2000; ++i) {
         bk_fk_result fk;
         bk_swing_clearance_sample g;
-        bk_test_sensors(&s, sv.meas, t);
-        bk_engine_step(&e, &s, BK_FRAME_DT_S, &cmd, &st);
-        bk_test_servo_step(&sv, cmd.position);
-        t += BK_FRAME_DT_S;
+        bk_test_step_lagging(&e, &sv, &t, &cmd, &st);
         if (st.state != BK_ENGINE_RUNNING) {
             if (started)
                 break;
