@@ -368,9 +368,10 @@ static void test_side_kick_region(void **state)
 }
 
 /* The outward diagonal toe kick (kick_diag.json, issue 19): the planner picks it for the right
- * foot 42.5-52.5 deg outward (the left mirrored); turned toes-out 45 deg its region's centre
- * lies in front of the hip, 5.5 cm further ahead than kick_forward's (x 0.123 against 0.068 m:
- * x >= 0.05 m, the goal, where kick_forward's centre at 52.5 deg is at 0.035), its box is the
+ * foot 42.5-64 deg outward (the left mirrored); turned toes-out 45 deg its region's centre
+ * lies in front of the hip, 5.5 cm further ahead than kick_forward's (x 0.123 against 0.068 m;
+ * at 64 deg 0.050 against -0.002: x >= 0.05 m, the goal, which kick_forward's centre misses
+ * beyond 52.5 deg), its box is the
  * file's SIL-measured block (only ever shrunk by the geometry rules), the corners are accepted
  * and a ball just beyond each edge is refused with that edge's reason (check_direction). */
 static void test_diag_kick_region(void **state)
@@ -378,7 +379,7 @@ static void test_diag_kick_region(void **state)
     const bk_motion *dr = &g_k.m[5][BK_FOOT_RIGHT], *dl = &g_k.m[5][BK_FOOT_LEFT];
     const bk_motion *fr = &g_k.m[0][BK_FOOT_RIGHT];
     bk_kick_plan_info r, f;
-    static const int dirs[] = {43, 45, 52};
+    static const int dirs[] = {43, 45, 52, 60, 64};
     size_t i;
     (void)state;
     assert_string_equal(dr->name, "kick_diag");
