@@ -268,6 +268,17 @@ void bk_com_balancer_apply_tilt_shares(const bk_real tilt[2], const bk_real shar
     }
 }
 
+/* 1 when the trajectory's stand case BK_COM_STANCE_LEAD_S after t_s is still stand (the
+ * one-leg case the stance belongs to). */
+static int bk_com_stance_lasts(const bk_trajectory *tr, bk_real t_s, int stand)
+{
+    bk_real u;
+    int phase;
+    if (tr->num_phases < 1 || tr->num_phases > BK_MAX_PHASES)
+        return 0;
+    return bk_com_locate(tr, t_s + BK_COM_STANCE_LEAD_S, &phase, &u) == stand;
+}
+
 /* v moved towards target by at most step. */
 static bk_real bk_com_towards(bk_real v, bk_real target, bk_real step)
 {
@@ -283,9 +294,12 @@ void bk_com_balancer_stage(bk_com_balancer *b, const bk_balance_params *p,
     bk_real fade_step = bk_div(dt_s, BK_COM_FADE_S), slew = bk_mul(BK_COM_SLEW_RAD_S, dt_s);
     bk_real want[2] = {BK_R(0.0), BK_R(0.0)}, st[2] = {BK_R(0.0), BK_R(0.0)};
     int i;
-    /* The motion's stance (header, "Stance"): on the standing foot of a one-leg stand case. */
-    if (on && p->one_leg == 1 &&
-        ((stand == BK_STAND_LEFT && ref == BK_FOOT_LEFT) || (stand == BK_STAND_RIGHT && ref == BK_FOOT_RIGHT))) {
+    /* The motion's stance (header, "Stance"): on the standing foot of a one-leg stand case
+     * that still lasts BK_COM_STANCE_LEAD_S, so the offset is gone before the other foot
+     * lands (.h says why). */
+    if (on && p->one_leg == 1 && tr != NULL && bk_is_sane(t_s) &&
+        ((stand == BK_STAND_LEFT && ref == BK_FOOT_LEFT) || (stand == BK_STAND_RIGHT && ref == BK_FOOT_RIGHT)) &&
+        bk_com_stance_lasts(tr, t_s, stand)) {
         st[0] = p->one_leg_gains.stance_x_m;
         st[1] = ref == BK_FOOT_RIGHT ? -p->one_leg_gains.stance_y_m : p->one_leg_gains.stance_y_m;
     }
@@ -302,6 +316,16 @@ void bk_com_balancer_stage(bk_com_balancer *b, const bk_balance_params *p,
             bk_com_consts_init(&b->com_k, rm);
         measured = bk_com_eq7_in_sole_k(&b->com_k, q_com, ref);
         (void)bk_com_balancer_update(b, p, desired, measured, dt_s, want);
+        /* The stance as a feedforward lean (eq. 9 of the offset itself): the PID's integral
+         * does not have to build it up, nor to unwind it (at ki 0.2 that took longer than the
+         * motion had left, and the stand move after it turned the whole body back at once:
+         * docs/balance.md, stance). */
+        if (b->stance[0] != BK_R(0.0) || b->stance[1] != BK_R(0.0)) {
+            bk_real ff[2], h = bk_is_sane(measured.z) ? measured.z : BK_COM_MIN_HEIGHT_M;
+            bk_com_balancer_eq9(b->stance, h, ff);
+            want[0] += ff[0];
+            want[1] += ff[1];
+        }
         b->measured = measured;
         b->measured_ref = ref;
         b->has_measured = bk_v3_is_sane(measured);

@@ -51,7 +51,13 @@
  * and stance_y (outwards of the standing foot), m: where over the sole the robot waits for a
  * push is the motion's choice (docs/balance.md, stance), not the FSR centroid's. The offset
  * moves in and out at BK_COM_STANCE_RATE_M_S at a stance change (b->stance), so the target
- * never steps; in the paper's mode ("pid") and in double support it is 0. */
+ * never steps; in the paper's mode ("pid") and in double support it is 0. It goes out
+ * BK_COM_STANCE_LEAD_S before the one-leg case ends (the trajectory says when), so it is 0
+ * when the other foot lands, and it acts as a feedforward lean (eq. 9 of the offset added to
+ * the PID's tilt) as well as in the target: left to the PID's integral (ki 0.2) the lean was
+ * still there when the motion ended, and the stand move turned the body back over 20 frames
+ * (stand_left: 0.18 rad/s of pitch against 0.09 without the stance, docs/results.md's
+ * "frames to compensate" 102 -> 248). */
 #ifndef BK_COM_BALANCER_H
 #define BK_COM_BALANCER_H
 
@@ -81,7 +87,10 @@
 #define BK_COM_FADE_S BK_R(0.3)
 /* The stance offset's speed (header, "Stance"): the largest offset (40 mm) in 1 s, stand_left's
  * within its 0.5 s lift_foot phase; far below what the tilt's slew would pass on. */
-#define BK_COM_STANCE_RATE_M_S BK_R(0.04)
+#define BK_COM_STANCE_RATE_M_S BK_R(0.02)
+/* ... and it is out before the one-leg case ends: 0.4 s covers the ramp of a 12 mm offset
+ * (0.3 s) and the preview's own blend towards the next support (com_preview_frames). */
+#define BK_COM_STANCE_LEAD_S BK_R(0.8)
 
 /* The preview window of the last frame (bk_com_balancer_desired_cached): the n support centres
  * at t + dt .. t + n dt, a ring starting at head. */

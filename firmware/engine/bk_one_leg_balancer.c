@@ -28,6 +28,7 @@ void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
     b->sole_rate[0] = b->sole_rate[1] = BK_R(0.0);
     b->has_sole = 0;
     b->pulse[0] = b->pulse[1] = 0;
+    b->swing_pulse[0] = b->swing_pulse[1] = 0;
     b->fade = BK_R(0.0);
     b->stand_foot = BK_FOOT_LEFT;
     b->active = 0;
@@ -106,18 +107,17 @@ static void bk_one_leg_error(bk_one_leg_balancer *b, bk_real ex, bk_real ey, bk_
  * back into the deadband. Held out, the turned torso puts its mass over the edge the robot
  * falls to (SIL, pushes from the side: the legs kept rolling over the sole edge under a torso
  * held 0.25 rad into the fall). */
-static bk_real bk_one_leg_pulse(bk_one_leg_balancer *b, int i, bk_real want, bk_real step,
+static bk_real bk_one_leg_pulse(int *pulse, bk_real cur, bk_real want, bk_real step,
                                 bk_real decay)
 {
-    bk_real cur = b->hip[i];
     if (want == BK_R(0.0))
-        b->pulse[i] = 0; /* re-armed */
-    if (b->pulse[i] == 0 && want != BK_R(0.0)) {
+        *pulse = 0; /* re-armed */
+    if (*pulse == 0 && want != BK_R(0.0)) {
         bk_real next = bk_towards(cur, want, step);
         if (bk_fabs(want) > bk_fabs(cur) + BK_R(0.001) && ((want > BK_R(0.0)) == (cur >= BK_R(0.0)) ||
                                                            cur == BK_R(0.0)))
             return next; /* still going out */
-        b->pulse[i] = 1; /* the peak: from here back */
+        *pulse = 1; /* the peak: from here back */
     }
     return bk_towards(cur, BK_R(0.0), bk_min(step, bk_mul(decay, bk_fabs(cur)) + BK_R(0.0002)));
 }
@@ -146,6 +146,7 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
     if (!on && bk_one_leg_balancer_idle(b)) {
         b->active = 0;
         b->pulse[0] = b->pulse[1] = 0;
+        b->swing_pulse[0] = b->swing_pulse[1] = 0;
         if (one_leg)
             b->stand_foot = stand == BK_STAND_LEFT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
         return;
@@ -200,9 +201,11 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
     b->fade = bk_towards(b->fade, engaged ? BK_R(1.0) : BK_R(0.0), bk_div(dt_s, BK_ONE_LEG_FADE_S));
     for (i = 0; i < 2; ++i) {
         b->ankle[i] = bk_one_leg_move(b->ankle[i], bk_mul(want_ankle[i], b->fade), step, decay);
-        b->swing[i] = bk_one_leg_move(b->swing[i], bk_mul(want_swing[i], b->fade),
-                                      bk_mul(step, BK_R(0.2)), decay);
-        b->hip[i] = bk_one_leg_pulse(b, i, bk_mul(want_hip[i], b->fade), step, decay);
+        b->swing[i] = bk_one_leg_pulse(&b->swing_pulse[i], b->swing[i],
+                                       bk_mul(want_swing[i], b->fade), bk_mul(step, BK_R(0.2)),
+                                       decay);
+        b->hip[i] = bk_one_leg_pulse(&b->pulse[i], b->hip[i], bk_mul(want_hip[i], b->fade), step,
+                                     decay);
     }
     {
         int sw = b->stand_foot == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;

@@ -65,6 +65,7 @@ typedef struct {
     int has_sole;
     int pulse[2];        /* per axis: 1 once the hip's pulse passed its peak (.c) */
     bk_real swing[2];    /* applied move of the lifted foot (x, y, robot frame), m */
+    int swing_pulse[2];  /* per axis: 1 once the swing foot's pulse passed its peak (.c) */
     bk_real fade;        /* 0..1 */
     int stand_foot;      /* the foot the offsets belong to */
     int active;          /* 1 while |e| is beyond the deadband (this frame) */

@@ -168,11 +168,13 @@ static void test_stance_offset(void **st)
     assert_float_equal(b.stance[1], 0.0f, 1e-7);
     /* standing on the right foot: outwards is -y */
     bk_com_balancer_reset(&b);
+    hold_trajectory(&tr, BK_STAND_RIGHT, bk_v3(0.0f, 0.1f, -0.195f), bk_v3(0.0f, 0.0f, -0.215f));
     stance_run(&b, &p, &tr, BK_STAND_RIGHT, BK_FOOT_RIGHT, 30, &max_step);
     assert_float_equal(b.stance[0], 0.012f, 1e-6);
     assert_float_equal(b.stance[1], 0.009f, 1e-6);
     /* the paper's mode keeps the foot centre */
     p.one_leg = 0;
+    hold_trajectory(&tr, BK_STAND_LEFT, bk_v3(0.0f, 0.0f, -0.215f), bk_v3(0.0f, -0.1f, -0.195f));
     bk_com_balancer_reset(&b);
     stance_run(&b, &p, &tr, BK_STAND_LEFT, BK_FOOT_LEFT, 30, &max_step);
     assert_float_equal(b.stance[0], 0.0f, 0.0f);
@@ -183,6 +185,65 @@ static void test_stance_offset(void **st)
     p.one_leg_gains.stance_x_m = 0.0f;
     p.one_leg_gains.stance_y_m = NAN;
     assert_false(bk_balance_params_valid(&p));
+}
+
+/* The stance goes out before the one-leg case ends (BK_COM_STANCE_LEAD_S, so it is 0 when
+ * the other foot lands), still without a step, and it leans the leg as a feedforward: the
+ * applied tilt is the PID's eq. 9 output plus eq. 9 of the offset. */
+static void test_stance_leads_the_landing(void **st)
+{
+    bk_com_balancer b;
+    bk_trajectory tr;
+    bk_balance_params p;
+    bk_real q[BK_NUM_JOINTS] = {0}, max_step = 0.0f, peak = 0.0f;
+    const bk_real dt = 0.02f, t_end = 3.0f;
+    int i, frames = (int)(t_end / dt + 0.5f);
+    (void)st;
+    bk_balance_params_default(&p);
+    p.one_leg = 1;
+    p.one_leg_gains.stance_x_m = 0.01f;
+    p.one_leg_gains.stance_y_m = -0.012f;
+    hold_trajectory(&tr, BK_STAND_LEFT, bk_v3(0.0f, 0.0f, -0.215f), bk_v3(0.0f, -0.1f, -0.195f));
+    tr.num_phases = 2;
+    tr.duration_s[0] = t_end;
+    tr.duration_s[1] = 1.0f;
+    tr.stand[1] = BK_STAND_BOTH;
+    for (i = 0; i < BK_NUM_LIMBS; ++i) {
+        tr.p2[1][i] = tr.p2[0][i];
+        tr.p3[1][i] = tr.p3[0][i];
+    }
+    bk_com_balancer_reset(&b);
+    for (i = 0; i < frames; ++i) {
+        bk_pose soles[2];
+        bk_real tilt[2], prev[2] = {b.stance[0], b.stance[1]}, t = dt * (bk_real)i;
+        soles[0].pos = bk_v3(0.0f, 0.0f, -0.215f);
+        soles[1].pos = bk_v3(0.0f, -0.1f, -0.195f);
+        soles[0].rot = soles[1].rot = bk_m3_identity();
+        bk_com_balancer_stage(&b, &p, rm, &tr, t, BK_STAND_LEFT, BK_FOOT_LEFT, 1, 0, q, dt, soles,
+                              tilt);
+        max_step = fmaxf(max_step, fmaxf(fabsf(b.stance[0] - prev[0]), fabsf(b.stance[1] - prev[1])));
+        peak = fmaxf(peak, fabsf(b.stance[1]));
+        if (i == (int)(1.5f / dt)) {
+            /* held: the applied tilt (fade and slew done: the measured COM is constant, so the
+             * PID's output is too once its integral is at its limit) is the PID's plus the
+             * stance's own lean */
+            bk_real ff[2];
+            bk_com_balancer_eq9(b.stance, b.measured.z, ff);
+            assert_float_equal(b.stance[0], 0.01f, 1e-6);
+            assert_float_equal(b.applied[0], b.tilt[0] + ff[0], 1e-5);
+            assert_float_equal(b.applied[1], b.tilt[1] + ff[1], 1e-5);
+            assert_true(fabsf(ff[0]) > 0.02f);
+        }
+        if (t + BK_COM_STANCE_LEAD_S < t_end - 1e-4f)
+            continue;
+        /* within the lead: only going out */
+        assert_true(fabsf(b.stance[1]) <= fabsf(prev[1]) + 1e-7f);
+    }
+    /* the last one-leg frame: out */
+    assert_float_equal(b.stance[0], 0.0f, 1e-7);
+    assert_float_equal(b.stance[1], 0.0f, 1e-7);
+    assert_float_equal(peak, 0.012f, 1e-6);
+    assert_true(max_step <= BK_COM_STANCE_RATE_M_S * dt + 1e-6f);
 }
 
 static void test_eq9_and_tilt_geometry(void **st)
@@ -326,6 +387,7 @@ int main(void)
         cmocka_unit_test(test_desired_and_preview),
         cmocka_unit_test(test_stage_measured_com_follows_the_model),
         cmocka_unit_test(test_stance_offset),
+        cmocka_unit_test(test_stance_leads_the_landing),
         cmocka_unit_test(test_eq9_and_tilt_geometry),
         cmocka_unit_test(test_update_bad_input),
         cmocka_unit_test(test_closed_loop_drives_error_to_zero),

@@ -170,6 +170,39 @@ static void test_swing_leg_counterweight(void **st)
     assert_float_equal(b.swing[1], 0.0f, 1e-7f);
 }
 
+/* The swing foot's move is a pulse, as the hip's: out while the wanted move grows, then back
+ * even though the push still reads (held out and re-driven every frame, its reaction through
+ * the lagging servos fed the capture point and kept stand_left shaking at 6 Hz for 4 s after
+ * a hit: docs/balance.md); a new pulse only after e fell back into the deadband. */
+static void test_swing_leg_is_a_pulse(void **st)
+{
+    bk_one_leg_balancer b;
+    bk_one_leg_params p;
+    bk_real peak = 0.0f;
+    int k;
+    (void)st;
+    stand_joints();
+    bk_one_leg_params_default(&p);
+    p.swing_gain = 3.0f;
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    for (k = 0; k < 8; ++k) {
+        run(&b, &p, 1, 1, 1, BK_STAND_LEFT, 0.0f, 0.01f * (bk_real)(k + 1), bk_v3(0.0f, 1.0f, 0.0f));
+        peak = fminf(peak, b.swing[0]);
+    }
+    assert_true(peak < -0.01f);
+    /* the push holds still: past the peak, the foot comes back */
+    run(&b, &p, 40, 1, 1, BK_STAND_LEFT, 0.0f, 0.08f, bk_v3(0.0f, 1.0f, 0.0f));
+    assert_true(b.active);
+    assert_true(b.swing[0] > 0.5f * peak);
+    assert_true(b.swing[0] <= 0.0f);
+    /* after the push (e back in the deadband) a new push gets a new pulse */
+    run(&b, &p, 200, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    assert_true(fabsf(b.swing[0]) < 0.002f);
+    run(&b, &p, 8, 1, 1, BK_STAND_LEFT, 0.0f, 0.06f, bk_v3(0.0f, 1.0f, 0.0f));
+    assert_true(b.swing[0] < -0.01f);
+}
+
 /* Off, double support, a bad sensor, or NaN: no new action (what was applied fades out). */
 static void test_off_cases(void **st)
 {
@@ -266,6 +299,7 @@ int main(void)
         cmocka_unit_test(test_hip_turns_into_a_sideways_fall),
         cmocka_unit_test(test_hip_turns_into_a_forward_fall),
         cmocka_unit_test(test_swing_leg_counterweight),
+        cmocka_unit_test(test_swing_leg_is_a_pulse),
         cmocka_unit_test(test_off_cases),
         cmocka_unit_test(test_engine_selects_the_stage),
     };
