@@ -59,6 +59,10 @@ DIRECTIONS = [0, 45, 90, 135, 180, 225, 270, 315]  # deg, swing direction in the
 SETTLE_BAND_RAD_S = 0.1      # settled: |true gyro| (x and y) below this for 0.25 s
 SETTLE_HOLD_FRAMES = 12
 PEND_DURATION_S = 9.0        # settle ~1.5 s + 3 s wait + 4.5 s after the hit
+# The 8-side rig runs until stand_left can end even after a capture step it resumes from: the
+# hit comes ~3.3 s into its 7.8 s, a step stops its clock for ~3.2 s (bk_capture_params_default:
+# 0.15 + 1.5 + 1.0 + 0.5 s), so it ends ~12.5 s into the trial.
+SIDES_DURATION_S = 13.5
 MASS_LO_KG, MASS_HI_KG, MASS_STEPS = 0.25, 5.0, 6
 KICK_ONE_LEG = ("m0.62", "m2.4")  # kick_forward: phases lift_foot .. lower_foot (0.6-2.4 s)
 FAULTS = [  # (name, --fault spec, the status flag that must show it, today's result)
@@ -183,8 +187,10 @@ def run_sides(n, work, kw):
         for foot in ("right", "left"):
             for bal in (True, False):
                 for k in range(n):
-                    specs.append(pend_spec("side_%03d_%s_%s_%02d" % (d, foot, "on" if bal else "off", k),
-                                           d, foot, bal, 7000 + k))
+                    sp = pend_spec("side_%03d_%s_%s_%02d" % (d, foot, "on" if bal else "off", k),
+                                   d, foot, bal, 7000 + k)
+                    sp["duration"] = SIDES_DURATION_S
+                    specs.append(sp)
     rs = sil_run.run_batch(specs, os.path.join(work, "sides"), **kw)
     cells = {}
     worst_step = 0.0
@@ -192,7 +198,8 @@ def run_sides(n, work, kw):
         s = r["spec"]
         key = "%d/%s/%s" % (int(float(s["sim_args"][1])), s["foot"], "on" if s["balance"] else "off")
         c = cells.setdefault(key, {"trials": 0, "falls": 0, "errors": 0, "tilt": [], "settle": [],
-                                   "steps": 0, "given_up": 0, "given_up_step": 0, "imu": 0})
+                                   "steps": 0, "given_up": 0, "given_up_step": 0, "imu": 0,
+                                   "done": 0, "done_step": 0})
         o = r["outcome"] or {}
         if r["error"] is not None:
             c["errors"] += 1
@@ -205,6 +212,10 @@ def run_sides(n, work, kw):
         # by a step: the ones that did not fall (the motion given up for a step).
         c["given_up"] += 1 if o.get("request_state") == "aborted" else 0
         c["given_up_step"] += 1 if o.get("request_state") == "aborted" and not o.get("fell") else 0
+        # Done: stand_left ran to its end (after a capture step too: the motion resumed).
+        stepped = _log_has_flag(r, FLAG_BITS["FLAG_CAPTURE_STEP"])
+        c["done"] += 1 if o.get("request_state") == "done" and not o.get("fell") else 0
+        c["done_step"] += 1 if o.get("request_state") == "done" and not o.get("fell") and stepped else 0
         c["tilt"].append(o.get("max_torso_tilt_deg"))
         tr = _read(r)
         if tr is not None and not o.get("fell"):
@@ -224,8 +235,10 @@ def run_sides(n, work, kw):
                     "unsettled": len(c["settle"]) - len(settled),
                     "capture_steps": c["steps"], "given_up": c["given_up"],
                     "given_up_by_step": c["given_up_step"],
+                    "done": c["done"], "done_after_step": c["done_step"],
                     "imu_fault_trials": c["imu"]}
-    return {"cells": out, "largest_balancer_step_rad": worst_step, "trials_per_cell": n}
+    return {"cells": out, "largest_balancer_step_rad": worst_step, "trials_per_cell": n,
+            "duration_s": SIDES_DURATION_S}
 
 
 def _falls(direction, foot, balance, mass, seeds, work, kw, tag, extra=()):
@@ -625,12 +638,17 @@ def write(res, out_dir):
                   "the capture step behind it as the last resort). \"given up\": trials with "
                   "balancing in which the firmware ended the motion early, by a capture step's "
                   "hold (the robot up) / by a fall; \"steps\": trials with balancing in which the "
-                  "capture step acted (FLAG_CAPTURE_STEP); \"false IMU fault\": trials (on and "
+                  "capture step acted (FLAG_CAPTURE_STEP); \"done\": trials with balancing in "
+                  "which stand_left ran to its end, up (\"after a step\": it resumed after a "
+                  "capture step: the foot back up, its clock on from where it stopped); trials "
+                  "of %s s; \"false IMU fault\": trials (on and "
                   "off) with FLAG_IMU_FAULT, none of which has a faulty IMU; settle: the mean, "
-                  "and the slowest trial with balancing (goal 2.5 s, the paper).", "",
-                  "| from (deg) | foot lifted | falls on | falls off | given up (step / fall) | steps | false IMU fault | max tilt on / off (deg) | settle on / off (s) | slowest settle on (s) |",
-                  "|---|---|---|---|---|---|---|---|---|---|"]
-        tot = {"cells": 0, "falls": 0, "steps": 0, "slow": 0, "imu": 0, "trials": 0}
+                  "and the slowest trial with balancing (goal 2.5 s, the paper)." %
+                  ("%g" % sd["duration_s"] if sd.get("duration_s") else "%g" % PEND_DURATION_S), "",
+                  "| from (deg) | foot lifted | falls on | falls off | given up (step / fall) | done (after a step) | steps | false IMU fault | max tilt on / off (deg) | settle on / off (s) | slowest settle on (s) |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
+        tot = {"cells": 0, "falls": 0, "steps": 0, "slow": 0, "imu": 0, "trials": 0,
+               "done": 0, "resumed": 0, "on_trials": 0}
         for d in DIRECTIONS:
             for foot in ("right", "left"):
                 on, off = sd["cells"].get("%d/%s/on" % (d, foot)), sd["cells"].get("%d/%s/off" % (d, foot))
@@ -643,8 +661,10 @@ def write(res, out_dir):
                          "%d / %d" % (by_step, on.get("given_up", 0) - by_step))
                 if by_step is None:
                     by_step = on.get("given_up", 0) - on["falls"]
-                lines.append("| %d | %s | %d/%d | %d/%d | %s | %d/%d | %d/%d | %s / %s | %s / %s | %s |" % (
-                    d, foot, on["falls"], on["trials"], off["falls"], off["trials"], given,
+                done = ("-" if on.get("done") is None else
+                        "%d/%d (%d)" % (on["done"], on["trials"], on.get("done_after_step", 0)))
+                lines.append("| %d | %s | %d/%d | %d/%d | %s | %s | %d/%d | %d/%d | %s / %s | %s / %s | %s |" % (
+                    d, foot, on["falls"], on["trials"], off["falls"], off["trials"], given, done,
                     on.get("capture_steps", 0), on["trials"],
                     on.get("imu_fault_trials", 0) + off.get("imu_fault_trials", 0),
                     on["trials"] + off["trials"],
@@ -657,11 +677,17 @@ def write(res, out_dir):
                                                            on["settle_max_s"] > 2.5)) else 0
                 tot["imu"] += on.get("imu_fault_trials", 0) + off.get("imu_fault_trials", 0)
                 tot["trials"] += on["trials"] + off["trials"]
+                tot["done"] += on.get("done", 0)
+                tot["resumed"] += on.get("done_after_step", 0)
+                tot["on_trials"] += on["trials"]
         lines += ["", "With balancing (goal: 0 falls, 0 motions given up, settled within 2.5 s): "
                   "cells with a fall %d of %d, cells with a motion given up for a step %d, cells "
                   "that stayed up but settled later than 2.5 s (or never) %d; false IMU faults "
                   "%d of %d trials." % (tot["falls"], tot["cells"], tot["steps"], tot["slow"],
-                                        tot["imu"], tot["trials"]), "",
+                                        tot["imu"], tot["trials"]) +
+                  (" Motions done with balancing: %d of %d trials, %d of them after a capture step "
+                   "(resumed)." % (tot["done"], tot["on_trials"], tot["resumed"])
+                   if any("done" in c for c in sd["cells"].values()) else ""), "",
                   "Largest balancer-made step over the pendulum trials: %.4f rad/frame." %
                   sd["largest_balancer_step_rad"], ""]
     ms = res.get("mass")

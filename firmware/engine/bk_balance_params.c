@@ -64,6 +64,9 @@ void bk_balance_params_default(bk_balance_params *p)
      * of the standing sole (SIL, kick_forward at +-75/90 deg: most trials ended early by a
      * step, without falls when it is off; motions/README.md). */
     p->capture_step = 1;
+    /* After a step the motion goes on: the robot keeps doing its job (issue 20: a one-leg
+     * stand caught by a step stands on one leg again). The kicks say otherwise. */
+    p->capture_resume = 1;
     /* The paper's PIDs alone unless the motion selects the capture-point stage (old motion
      * files keep their behaviour; stand_left selects it: docs/balance.md). */
     p->one_leg = 0;
@@ -90,7 +93,8 @@ int bk_balance_params_valid(const bk_balance_params *p)
            bk_balance_gains_valid(&p->gyro_roll) && bk_balance_gains_valid(&p->gyro_pitch) &&
            p->gyro_alpha > BK_R(0.0) && p->gyro_alpha <= BK_R(1.0) &&
            p->com_preview_frames >= 1 && p->com_preview_frames <= BK_MAX_PREVIEW &&
-           (p->capture_step == 0 || p->capture_step == 1) && (p->one_leg == 0 || p->one_leg == 1) &&
+           (p->capture_step == 0 || p->capture_step == 1) &&
+           (p->capture_resume == 0 || p->capture_resume == 1) && (p->one_leg == 0 || p->one_leg == 1) &&
            bk_one_leg_params_valid(&p->one_leg_gains);
 }
 

@@ -35,6 +35,10 @@ typedef struct {
     /* 1: the capture step (bk_capture_step.h) may act in this motion's one-leg phases; 0: it
      * never does (a motion whose own swing reads as a push, e.g. a side kick). */
     int capture_step;
+    /* After a capture step: 1 the motion goes on (the foot back up, its clock runs on from where
+     * it stopped: a one-leg stand keeps standing); 0 it ends early (ABORT_ENGINE; the kicks,
+     * whose ball has moved relative to the foot). bk_capture_step.h. */
+    int capture_resume;
     /* What balances the one-leg phases (enum bk_one_leg_mode of bk_one_leg_balancer.h): 0 the
      * paper's PIDs alone (the baseline), 1 the capture-point stage beside them. */
     int one_leg;

@@ -103,6 +103,13 @@ void bk_capture_params_default(bk_capture_params *p)
     p->first_m = BK_R(0.020);
     p->quiet_m = BK_R(0.010);
     p->quiet_frames = 25;
+    /* Resuming (stand_left): 1.0 s back over the standing foot on both feet, about the
+     * motion's own weight shift (stand_left's shift_masses: 0.6 s for 5 cm; the hold's shift is
+     * up to 9 cm), then 0.5 s for the foot back up (lift_foot's 0.5 s), 10 mm above the line
+     * (as the step) so it leaves the floor at once. */
+    p->back_s = BK_R(1.0);
+    p->return_s = BK_R(0.5);
+    p->return_lift_m = BK_R(0.010);
 }
 
 static int bk_in(bk_real v, bk_real lo, bk_real hi)
@@ -129,7 +136,9 @@ int bk_capture_params_valid(const bk_capture_params *p)
            bk_in(p->catch_height_m, BK_R(0.0), BK_R(0.1)) &&
            (p->step_outward == 0 || p->step_outward == 1) &&
            (p->growing_only == 0 || p->growing_only == 1) && bk_in(p->rebound_margin_m, BK_R(0.0), BK_R(0.2)) && bk_in(p->quiet_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->first_m, BK_R(0.001), BK_R(0.1)) &&
-           p->quiet_frames >= 1 && p->quiet_frames <= 1000;
+           p->quiet_frames >= 1 && p->quiet_frames <= 1000 &&
+           bk_in(p->back_s, BK_R(0.05), BK_R(5.0)) && bk_in(p->return_s, BK_R(0.05), BK_R(5.0)) &&
+           bk_in(p->return_lift_m, BK_R(0.0), BK_R(0.1));
 }
 
 void bk_capture_step_init(bk_capture_step *c)
@@ -151,11 +160,26 @@ void bk_capture_step_gate(bk_capture_step *c, int gated, bk_real push_m)
 void bk_capture_step_reset(bk_capture_step *c)
 {
     uint32_t steps;
+    int resumes;
     if (c == NULL)
         return;
     steps = c->steps;
+    resumes = c->resumes;
     bk_capture_step_init(c);
     c->steps = steps;
+    c->resumes = resumes;
+}
+
+void bk_capture_step_resume(bk_capture_step *c, int resume)
+{
+    if (c != NULL)
+        c->want_resume = resume != 0;
+}
+
+int bk_capture_step_holds_balance(const bk_capture_step *c)
+{
+    return c != NULL && (c->phase == BK_CAPTURE_STEPPING || c->phase == BK_CAPTURE_HOLDING ||
+                         c->phase == BK_CAPTURE_SHIFTING_BACK);
 }
 
 bk_vec3 bk_capture_point(bk_vec3 com_sole, const bk_real tilt[2], bk_vec3 gyro)
@@ -383,15 +407,42 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
     c->rot_to = limbs[sf == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT : BK_LIMB_RIGHT_FOOT_ROT];
     c->t_s = BK_R(0.0);
     c->phase = BK_CAPTURE_STEPPING;
+    c->resume = c->want_resume;
     c->over_frames = 0;
     c->steps++;
     return 1;
 }
 
+static bk_real bk_capture_ease(bk_real t_s, bk_real span_s)
+{
+    bk_real v = span_s > BK_R(0.0) ? bk_clamp(bk_div(t_s, span_s), BK_R(0.0), BK_R(1.0)) : BK_R(1.0);
+    return bk_mul(bk_mul(v, v), BK_R(3.0) - bk_mul(BK_R(2.0), v)); /* 3v^2 - 2v^3 */
+}
+
+/* On both feet: the landed foot with its height eased back to the sole plane by `down` (0..1)
+ * and both feet moved by minus `share` (0..1) of the body's shift over the step. */
+static void bk_capture_both_feet(const bk_capture_step *c, const bk_capture_params *p,
+                                 bk_real down, bk_real share, bk_vec3 limbs[BK_NUM_LIMBS])
+{
+    int wp = c->swing_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
+    int sp = c->stand_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
+    bk_vec3 t = c->target_in_sole, shift;
+    t.z = bk_mul(t.z, BK_R(1.0) - down);
+    limbs[wp] = bk_v3_add(c->stand_sole.pos, bk_m3_mul_v3(&c->stand_sole.rot, t));
+    /* The body moves over the middle of both feet: both feet move by minus a share of the
+     * step relative to the torso (see bk_capture_params_default's shift_x / shift_y). */
+    shift = bk_m3_mul_v3(&c->stand_sole.rot,
+                         bk_v3(bk_mul(p->shift_x, c->target_in_sole.x),
+                               bk_mul(p->shift_y, c->target_in_sole.y), BK_R(0.0)));
+    shift = bk_v3_scale(shift, share);
+    limbs[wp] = bk_v3_sub(limbs[wp], shift);
+    limbs[sp] = bk_v3_sub(limbs[sp], shift);
+}
+
 int bk_capture_step_sample(bk_capture_step *c, const bk_capture_params *p, bk_real dt_s,
                            bk_vec3 limbs[BK_NUM_LIMBS])
 {
-    int wp, wr;
+    int wp, wr, one_leg;
     bk_real u, s;
     if (c == NULL || p == NULL || limbs == NULL || c->phase == BK_CAPTURE_IDLE)
         return BK_STAND_BOTH;
@@ -400,45 +451,71 @@ int bk_capture_step_sample(bk_capture_step *c, const bk_capture_params *p, bk_re
     memcpy(limbs, c->held, sizeof c->held);
     wp = c->swing_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
     wr = c->swing_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_ROT : BK_LIMB_RIGHT_FOOT_ROT;
+    one_leg = c->stand_foot == BK_FOOT_LEFT ? BK_STAND_LEFT : BK_STAND_RIGHT;
     c->t_s += dt_s;
     if (c->phase == BK_CAPTURE_STEPPING && c->t_s >= p->step_time_s) {
         c->t_s -= p->step_time_s;
         c->phase = BK_CAPTURE_HOLDING;
     }
-    if (c->phase == BK_CAPTURE_HOLDING && c->t_s >= p->hold_s)
-        c->phase = BK_CAPTURE_OVER;
-    u = c->phase == BK_CAPTURE_STEPPING ? bk_clamp(bk_div(c->t_s, p->step_time_s), BK_R(0.0),
-                                                   BK_R(1.0))
-                                        : BK_R(1.0);
-    s = bk_mul(bk_mul(u, u), BK_R(3.0) - bk_mul(BK_R(2.0), u)); /* ease 3u^2 - 2u^3 */
-    if (c->phase == BK_CAPTURE_STEPPING) {
-        limbs[wp] = bk_bezier_eq1_value(c->curve, u);
-    } else {
-        /* Holding: the landed foot's height eases back to the sole plane (header). */
-        bk_real v = p->settle_s > BK_R(0.0) ? bk_clamp(bk_div(c->t_s, p->settle_s), BK_R(0.0),
-                                                       BK_R(1.0))
-                                            : BK_R(1.0);
-        bk_real e = bk_mul(bk_mul(v, v), BK_R(3.0) - bk_mul(BK_R(2.0), v));
-        bk_vec3 t = c->target_in_sole, shift;
-        int sp = c->stand_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
-        t.z = bk_mul(t.z, BK_R(1.0) - e);
-        limbs[wp] = bk_v3_add(c->stand_sole.pos, bk_m3_mul_v3(&c->stand_sole.rot, t));
-        /* ...and the body moves sideways over the middle of both feet: both feet move by
-         * minus half the step's lateral distance relative to the torso (not fore / aft: after
-         * a step backwards the body is behind the standing foot already; moving it further
-         * back threw the robot over, SIL hits from 225 deg). */
-        shift = bk_m3_mul_v3(&c->stand_sole.rot,
-                             bk_v3(bk_mul(p->shift_x, c->target_in_sole.x),
-                                   bk_mul(p->shift_y, c->target_in_sole.y), BK_R(0.0)));
-        v = bk_clamp(bk_div(c->t_s, p->shift_s), BK_R(0.0), BK_R(1.0));
-        shift = bk_v3_scale(shift, bk_mul(bk_mul(v, v), BK_R(3.0) - bk_mul(BK_R(2.0), v)));
-        limbs[wp] = bk_v3_sub(limbs[wp], shift);
-        limbs[sp] = bk_v3_sub(limbs[sp], shift);
+    if (c->phase == BK_CAPTURE_HOLDING && c->t_s >= p->hold_s) {
+        if (!c->resume) {
+            c->phase = BK_CAPTURE_OVER;
+        } else {
+            c->t_s -= p->hold_s;
+            c->phase = BK_CAPTURE_SHIFTING_BACK;
+        }
     }
-    limbs[wr] = bk_v3_add(c->rot_from, bk_v3_scale(bk_v3_sub(c->rot_to, c->rot_from), s));
-    if (c->phase == BK_CAPTURE_STEPPING)
-        return c->stand_foot == BK_FOOT_LEFT ? BK_STAND_LEFT : BK_STAND_RIGHT;
-    return BK_STAND_BOTH;
+    if (c->phase == BK_CAPTURE_SHIFTING_BACK && c->t_s >= p->back_s) {
+        /* On the standing foot again: the landed foot's path back up to the motion's target
+         * of the trigger frame, starting where it stands (on the sole plane, no shift). */
+        bk_vec3 up = bk_v3(c->stand_sole.rot.m[0][2], c->stand_sole.rot.m[1][2],
+                           c->stand_sole.rot.m[2][2]);
+        bk_vec3 t = c->target_in_sole;
+        t.z = BK_R(0.0);
+        c->t_s -= p->back_s;
+        c->phase = BK_CAPTURE_RETURNING;
+        c->curve[0] = bk_v3_add(c->stand_sole.pos, bk_m3_mul_v3(&c->stand_sole.rot, t));
+        c->curve[1] = bk_v3_add(c->curve[0], bk_v3_scale(up, p->return_lift_m));
+        c->curve[3] = c->held[wp];
+        c->curve[2] = bk_v3_add(c->curve[3], bk_v3_scale(up, p->return_lift_m));
+    }
+    if (c->phase == BK_CAPTURE_RETURNING && c->t_s >= p->return_s) {
+        /* Back where the motion stopped: its targets exactly (limbs hold them), its clock runs
+         * on from the next frame (the engine samples the same point: no joint step). */
+        c->resumes++;
+        bk_capture_step_reset(c);
+        return one_leg;
+    }
+    switch (c->phase) {
+    case BK_CAPTURE_STEPPING:
+        u = bk_clamp(bk_div(c->t_s, p->step_time_s), BK_R(0.0), BK_R(1.0));
+        s = bk_capture_ease(c->t_s, p->step_time_s);
+        limbs[wp] = bk_bezier_eq1_value(c->curve, u);
+        limbs[wr] = bk_v3_add(c->rot_from, bk_v3_scale(bk_v3_sub(c->rot_to, c->rot_from), s));
+        return one_leg;
+    case BK_CAPTURE_RETURNING:
+        u = bk_clamp(bk_div(c->t_s, p->return_s), BK_R(0.0), BK_R(1.0));
+        s = bk_capture_ease(c->t_s, p->return_s);
+        limbs[wp] = bk_bezier_eq1_value(c->curve, u);
+        limbs[wr] = bk_v3_add(c->rot_to, bk_v3_scale(bk_v3_sub(c->rot_from, c->rot_to), s));
+        return one_leg;
+    case BK_CAPTURE_SHIFTING_BACK:
+        /* The hold's shift undone: the body back over the standing foot, the landed foot on
+         * the floor where it is. */
+        bk_capture_both_feet(c, p, BK_R(1.0),
+                             BK_R(1.0) - bk_capture_ease(c->t_s, p->back_s), limbs);
+        limbs[wr] = c->rot_to;
+        return BK_STAND_BOTH;
+    default: /* HOLDING, OVER */
+        /* Holding: the landed foot's height eases back to the sole plane (header) while the
+         * body moves over the middle (not fore / aft beyond shift_x: after a step backwards
+         * the body is behind the standing foot already; moving it further back threw the
+         * robot over, SIL hits from 225 deg). */
+        bk_capture_both_feet(c, p, bk_capture_ease(c->t_s, p->settle_s),
+                             bk_capture_ease(c->t_s, p->shift_s), limbs);
+        limbs[wr] = c->rot_to;
+        return BK_STAND_BOTH;
+    }
 }
 
 void bk_capture_step_slow(bk_capture_step *c, bk_real dt_s, bk_real scale)

@@ -34,8 +34,15 @@
  * above the straight line, its rotation eased (3u^2 - 2u^3). The standing foot and the hands
  * hold the targets of the trigger frame; the motion's clock stops. After landing the robot
  * holds both feet for hold_s (the stand case is "both") while the landed foot's height eases
- * back to the sole plane over settle_s (the robot rights itself on both feet), then the motion
- * ends early (the firmware reports ABORT_ENGINE) and the stand behaviour takes over. */
+ * back to the sole plane over settle_s (the robot rights itself on both feet). Then, by the
+ * motion's choice (bk_capture_step_resume; balance.capture_resume):
+ *   - resume (stand_left): the body moves back over the standing foot on both feet over
+ *     back_s (the hold's shift undone, the landed foot stays where it is), the landed foot
+ *     rises back to the motion's own target of the trigger frame over return_s (a cubic
+ *     Bezier return_lift_m above the straight line, the standing leg balanced again) and the
+ *     motion's clock runs on from where it stopped: the robot goes on doing its job;
+ *   - end (the kicks, whose ball has moved relative to the foot): the motion ends early (the
+ *     firmware reports ABORT_ENGINE) and the stand behaviour takes over. */
 #ifndef BK_CAPTURE_STEP_H
 #define BK_CAPTURE_STEP_H
 
@@ -88,6 +95,10 @@ typedef struct {
     bk_real first_m;        /* the push's direction: the capture point this far from rest, m */
     bk_real quiet_m;        /* it is forgotten after quiet_frames frames with the capture */
     int quiet_frames;       /* point this far inside the sole, m */
+    /* Resuming the motion after the hold (bk_capture_step_resume): */
+    bk_real back_s;         /* the body back over the standing foot, on both feet, s */
+    bk_real return_s;       /* the landed foot back to the motion's target, s */
+    bk_real return_lift_m;  /* Bezier control points above its start and end, m */
 } bk_capture_params;
 
 /* 1 when cp (standing sole frame) is beyond the standing sole's outer side (away from the
@@ -101,8 +112,11 @@ int bk_capture_outward(const bk_robot_model *rm, int stand_foot, bk_vec3 cp, bk_
 int bk_capture_lifted_catches(const bk_capture_params *p, const bk_robot_model *rm, int stand_foot,
                               const bk_pose *stand_sole, const bk_pose *swing_sole, bk_vec3 cp);
 
+/* STEPPING -> HOLDING -> OVER (the motion ends), or with resume HOLDING -> SHIFTING_BACK ->
+ * RETURNING -> IDLE (the motion's clock runs on). */
 enum bk_capture_phase { BK_CAPTURE_IDLE = 0, BK_CAPTURE_STEPPING = 1, BK_CAPTURE_HOLDING = 2,
-                        BK_CAPTURE_OVER = 3 };
+                        BK_CAPTURE_OVER = 3, BK_CAPTURE_SHIFTING_BACK = 4,
+                        BK_CAPTURE_RETURNING = 5 };
 
 typedef struct {
     int phase;              /* enum bk_capture_phase */
@@ -122,6 +136,9 @@ typedef struct {
     bk_pose stand_sole;     /* the standing sole's target of the trigger frame, robot frame */
     bk_real tilt[2];        /* the sole tilt estimate (roll, pitch) of the trigger, rad */
     uint32_t steps;         /* capture steps begun since init */
+    int want_resume;        /* this frame: the motion resumes after a step (..._resume) */
+    int resume;             /* ...latched at the trigger for the running capture */
+    int resumes;            /* captures after which the motion went on, since init */
     int gated;              /* this frame: the one-leg stage runs (bk_capture_step_gate) */
     bk_real push_m;         /* ...and its push |e|, m */
 } bk_capture_step;
@@ -154,6 +171,12 @@ bk_vec3 bk_capture_target(const bk_capture_params *p, const bk_robot_model *rm, 
 /* Before bk_capture_step_check each frame: whether the one-leg stage runs and its push |e| (m);
  * gated 0 keeps the plain rule (margin_m, no push needed). */
 void bk_capture_step_gate(bk_capture_step *c, int gated, bk_real push_m);
+/* Before bk_capture_step_check each frame: 1 when the motion resumes after a step (its
+ * balance.capture_resume), 0 when it ends; latched when a step begins. */
+void bk_capture_step_resume(bk_capture_step *c, int resume);
+/* 1 while the capture replaces the balancers' output (stepping, holding, shifting back); 0
+ * idle and while the landed foot returns on one leg (the motion's balancing acts again). */
+int bk_capture_step_holds_balance(const bk_capture_step *c);
 /* One frame of a motion that is not stepping yet: the estimate and the trigger. stand: this
  * frame's stand case (enum bk_stand_case); on: balancing is on; sensors_ok: gyro and IMU good;
  * imu_roll / imu_pitch: the IMU torso angles, rad; gyro rad/s; com_sole: measured COM in the
@@ -168,7 +191,9 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
                           const bk_pose soles[2], const bk_real gyro_offset[2]);
 /* One frame of a running capture: advances by dt_s (scaled by the output safety afterwards,
  * see bk_capture_step_slow), writes the limb targets and returns the stand case (one leg while
- * stepping, BK_STAND_BOTH while holding). c->phase becomes OVER at the end of the hold. */
+ * stepping and returning, BK_STAND_BOTH while holding and shifting back). c->phase becomes
+ * OVER at the end of the hold, or with resume IDLE at the end of the return (its last frame
+ * writes the motion's targets of the trigger frame; c->resumes counts it). */
 int bk_capture_step_sample(bk_capture_step *c, const bk_capture_params *p, bk_real dt_s,
                            bk_vec3 limbs[BK_NUM_LIMBS]);
 /* The output safety slowed the swing leg to scale (0..1) this frame: so does the step. */

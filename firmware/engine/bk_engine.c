@@ -506,6 +506,8 @@ static int bk_engine_capture(bk_engine *e, const bk_sensors *s, uint32_t flags, 
                                                  bk_mul(e->one_leg.err[1], e->one_leg.err[1]))
                                        : BK_R(0.0));
         }
+        /* ...and whether it goes on after a step (balance.capture_resume). */
+        bk_capture_step_resume(&e->capture, e->motion.balance.capture_resume);
         /* The motion may switch the step off (bk_balance_params.capture_step). */
         if (!bk_capture_step_check(&e->capture, &e->capture_params, e->rm, stand_case,
                                    e->com_on && e->motion.balance.capture_step,
@@ -603,9 +605,10 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
         /* Beyond section 4: the capture step. */
         if (!finished)
             stand_case = bk_engine_capture(e, s, flags, stand_case, dt_s, limbs, soles);
-        capturing = e->capture.phase != BK_CAPTURE_IDLE;
-        if (capturing)
+        if (e->capture.phase != BK_CAPTURE_IDLE)
             flags |= BK_STATUS_CAPTURE_STEP;
+        /* The step replaces balancing until the landed foot returns on one leg (resume). */
+        capturing = bk_capture_step_holds_balance(&e->capture);
         ref = stand_case == BK_STAND_LEFT ? BK_FOOT_LEFT
               : stand_case == BK_STAND_RIGHT ? BK_FOOT_RIGHT : e->support_foot;
         /* Section 4.1: COM balancing turns the standing leg(s) (fading out during a step). */
@@ -659,7 +662,8 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
     /* Section 4.2: gyro balancing on the standing hip(s). */
     if (running)
         bk_gyro_balancer_stage(&e->gyro, &e->motion.balance, stand_case,
-                               e->gyro_on && e->capture.phase <= BK_CAPTURE_STEPPING,
+                               e->gyro_on && (e->capture.phase <= BK_CAPTURE_STEPPING ||
+                                              e->capture.phase == BK_CAPTURE_RETURNING),
                                e->sense.gyro_ok, limbs[e->support_foot == BK_FOOT_LEFT
                                                        ? BK_LIMB_LEFT_FOOT_ROT
                                                        : BK_LIMB_RIGHT_FOOT_ROT],

@@ -368,7 +368,7 @@ static int bk_parse_one_leg(bk_load_ctx *c, const cJSON *v, bk_one_leg_params *g
 static int bk_parse_balance(bk_load_ctx *c, const cJSON *v, bk_balance_params *b)
 {
     static const char *const keys[] = {"com_x", "com_y", "com_preview_frames", "gyro_alpha",
-                                       "gyro_roll", "gyro_pitch", "capture_step", "one_leg",
+                                       "gyro_roll", "gyro_pitch", "capture_step", "capture_resume", "one_leg",
                                        "one_leg_gains", NULL};
     const char *jp = "balance";
     const cJSON *m;
@@ -399,6 +399,11 @@ static int bk_parse_balance(bk_load_ctx *c, const cJSON *v, bk_balance_params *b
         if (!cJSON_IsBool(m))
             return bk_fail(c, "balance.capture_step", "must be true or false");
         b->capture_step = cJSON_IsTrue(m) ? 1 : 0;
+    }
+    if ((m = cJSON_GetObjectItemCaseSensitive(v, "capture_resume")) != NULL) {
+        if (!cJSON_IsBool(m))
+            return bk_fail(c, "balance.capture_resume", "must be true or false");
+        b->capture_resume = cJSON_IsTrue(m) ? 1 : 0;
     }
     if ((m = cJSON_GetObjectItemCaseSensitive(v, "one_leg")) != NULL) {
         /* bk_one_leg_balancer.h: the paper's PIDs alone, or the capture-point stage beside. */

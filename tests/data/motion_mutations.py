@@ -209,6 +209,8 @@ case("balance_negative_gain.json", mutate(setp(("balance", "gyro_roll", "kp"), -
      "balance.gyro_roll.kp: must be within [0, 100]")
 case("balance_gain_unknown.json", mutate(setp(("balance", "com_x", "kq"), 1)), "balance.com_x.kq: unknown key")
 case("balance_not_object.json", mutate(setp(("balance",), [])), "balance: must be an object, not an array")
+case("balance_capture_resume_number.json", mutate(setp(("balance", "capture_resume"), 1)),
+     "balance.capture_resume: must be true or false")
 case("balance_one_leg_unknown.json", mutate(setp(("balance", "one_leg"), "zmp")),
      'balance.one_leg: must be "pid" or "capture_point"')
 case("balance_one_leg_number.json", mutate(setp(("balance", "one_leg"), 1)),

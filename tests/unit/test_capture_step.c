@@ -495,8 +495,9 @@ static void test_swing_path_and_hold(void **st)
  * the IMU reports the robot rolling towards its lifted right foot (1.2 rad/s, tilting). Returns
  * the last status; *flagged: frames with BK_STATUS_CAPTURE_STEP; *ended_early: the motion left
  * RUNNING without a DONE. */
-static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, int *flagged,
-                                 int *ended_early)
+static bk_engine_status run_push_resume(int balance, int gyro_nan, int motion_capture,
+                                        int resume, int *flagged, int *ended_early, int *done_out,
+                                        int *one_leg_after)
 {
     static bk_motion m;
     char err[256];
@@ -512,7 +513,9 @@ static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, 
         fail();
     }
     assert_int_equal(m.balance.capture_step, 1); /* stand_left keeps the default */
+    assert_int_equal(m.balance.capture_resume, 1);
     m.balance.capture_step = motion_capture;
+    m.balance.capture_resume = resume;
     bk_engine_init(&e, NULL);
     bk_test_run_ideal(&e, 60, &t, &cmd, &st);
     bk_test_request(&r, &m, BK_FOOT_RIGHT);
@@ -520,7 +523,8 @@ static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, 
     assert_int_equal(bk_engine_start(&e, &r), BK_START_OK);
     *flagged = 0;
     *ended_early = 0;
-    for (k = 0; k < 300; ++k) {
+    *one_leg_after = 0;
+    for (k = 0; k < 600; ++k) {
         bk_test_sensors(&s, cmd.position, t);
         if (k >= 100 && k < 115) { /* the push: in the hold phase (1.1 s on) */
             s.gyro = bk_v3(1.2f, 0.0f, 0.0f);
@@ -534,13 +538,26 @@ static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, 
         t += 0.02f;
         if (st.flags & BK_STATUS_CAPTURE_STEP)
             (*flagged)++;
+        /* After the capture: running again on the left leg alone, the right foot up. */
+        if (*flagged > 0 && !(st.flags & BK_STATUS_CAPTURE_STEP) && st.state == BK_ENGINE_RUNNING &&
+            e.capture.phase == BK_CAPTURE_IDLE && st.phase == 2 /* stand_left's hold */)
+            (*one_leg_after)++;
         if (st.state == BK_ENGINE_DONE)
             done = 1;
         if (was_running && st.state == BK_ENGINE_STAND && !done)
             *ended_early = 1;
         was_running = st.state == BK_ENGINE_RUNNING;
     }
+    *done_out = done;
     return st;
+}
+
+static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, int *flagged,
+                                 int *ended_early)
+{
+    int done, after;
+    return run_push_resume(balance, gyro_nan, motion_capture, 0, flagged, ended_early, &done,
+                           &after);
 }
 
 static void test_engine_steps_on_push(void **st)
@@ -552,6 +569,21 @@ static void test_engine_steps_on_push(void **st)
     assert_int_equal(s.capture_steps, 1);
     assert_true(flagged > 10);
     assert_true(early); /* the motion was given up: the firmware reports ABORT_ENGINE */
+}
+
+/* With balance.capture_resume (stand_left's default) the same push is caught by the step and
+ * the motion goes on: the foot returns, the one-leg stand runs on and ends DONE, never early. */
+static void test_engine_resumes_after_step(void **st)
+{
+    int flagged, early, done, after;
+    bk_engine_status s;
+    (void)st;
+    s = run_push_resume(1, 0, 1, 1, &flagged, &early, &done, &after);
+    assert_int_equal(s.capture_steps, 1);
+    assert_true(flagged > 10);
+    assert_false(early);
+    assert_true(done);
+    assert_true(after > 10); /* frames of the motion itself after the capture */
 }
 
 static void test_engine_no_step_without_balancing(void **st)
@@ -603,6 +635,7 @@ int main(void)
         cmocka_unit_test(test_no_step_outwards),
         cmocka_unit_test(test_swing_path_and_hold),
         cmocka_unit_test(test_engine_steps_on_push),
+        cmocka_unit_test(test_engine_resumes_after_step),
         cmocka_unit_test(test_engine_no_step_without_balancing),
         cmocka_unit_test(test_engine_no_step_on_gyro_fault),
         cmocka_unit_test(test_engine_no_step_when_motion_says_so),

@@ -238,9 +238,19 @@ static void test_defaults_partial_balance_and_bom(void **state)
     if (bk_motion_load_mem("<mini>", text, strlen(text), &m, err, sizeof err) != 0)
         fail_msg("%s", err);
     assert_int_equal(m.balance.capture_step, 0);
+    assert_int_equal(m.balance.capture_resume, 1); /* default: the motion goes on after a step */
     snprintf(text, sizeof text, minimal, ", \"balance\": {\"capture_step\": 0}");
     assert_int_not_equal(bk_motion_load_mem("<mini>", text, strlen(text), &m, err, sizeof err), 0);
     assert_non_null(strstr(err, "balance.capture_step: must be true or false"));
+    /* After a step the motion goes on unless it says otherwise (bk_capture_step.h). */
+    snprintf(text, sizeof text, minimal, ", \"balance\": {\"capture_resume\": false}");
+    if (bk_motion_load_mem("<mini>", text, strlen(text), &m, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(m.balance.capture_resume, 0);
+    assert_int_equal(m.balance.capture_step, 1);
+    snprintf(text, sizeof text, minimal, ", \"balance\": {\"capture_resume\": \"yes\"}");
+    assert_int_not_equal(bk_motion_load_mem("<mini>", text, strlen(text), &m, err, sizeof err), 0);
+    assert_non_null(strstr(err, "balance.capture_resume: must be true or false"));
     snprintf(text, sizeof text, minimal, ", \"balance\": {\"com_y\": {\"kp\": 1.5}, \"gyro_alpha\": 1}");
     assert_int_equal(bk_motion_load_mem("<mini>", text, strlen(text), &m, err, sizeof err), 0);
     /* A UTF-8 byte order mark is ignored (RFC 8259 allows it). */
