@@ -17,6 +17,18 @@ bk_vec3 bk_kick_follow_windup(bk_vec3 o, bk_real theta_rad)
     return scale_along(o, theta_rad, BK_FOLLOW_WINDUP_FORWARD_GAIN, BK_FOLLOW_WINDUP_BACK_GAIN);
 }
 
+bk_vec3 bk_kick_follow_windup_reach(bk_vec3 o, bk_real theta_rad, bk_real lost_m)
+{
+    const bk_real ux = bk_cos(theta_rad), uy = bk_sin(theta_rad);
+    const bk_vec3 w = bk_kick_follow_windup(o, theta_rad);
+    const bk_real along = bk_mul(w.x, ux) + bk_mul(w.y, uy);
+    bk_real cut;
+    if (!(along > BK_R(0.0)) || !(lost_m > BK_R(0.0)))
+        return w;
+    cut = bk_min(lost_m, along); /* never behind the centre's wind-up */
+    return bk_v3(w.x - bk_mul(cut, ux), w.y - bk_mul(cut, uy), BK_R(0.0));
+}
+
 bk_vec3 bk_kick_follow_contact(bk_vec3 o, bk_real theta_rad)
 {
     return scale_along(o, theta_rad, BK_R(1.0), BK_FOLLOW_CONTACT_BACK_GAIN);

@@ -45,6 +45,14 @@
  * across the line in full, its part along the line times the forward or back gain. z = 0. */
 bk_vec3 bk_kick_follow_windup(bk_vec3 o, bk_real theta_rad);
 
+/* bk_kick_follow_windup for a ball whose contact target the leg's reach holds back: lost_m
+ * (m, >= 0) is how much less the contact target moved along the kick line than the ball
+ * beyond the centre (the reach clamp's share along the line, beyond the centre's own). The
+ * wind-up's part along the line beyond the centre is that much smaller (not below 0), so the
+ * swing keeps its length and its run-up instead of starting nearer a contact that cannot move:
+ * the kick phase's 0.15 s then cover the centre's swing, not a shorter one at a lower speed. */
+bk_vec3 bk_kick_follow_windup_reach(bk_vec3 o, bk_real theta_rad, bk_real lost_m);
+
 /* The contact target's offset for a ball offset o (as bk_kick_follow_windup): o's part across
  * the line and beyond the centre in full, a part nearer than the centre times
  * BK_FOLLOW_CONTACT_BACK_GAIN. z = 0. */

@@ -795,6 +795,23 @@ static int plan_centre(const bk_plan_ctx *c, bk_real theta, bk_real rot, const b
     return BK_PLAN_OK;
 }
 
+/* How far the reach clamp holds the contact target back along the kick line for the contact
+ * offset oc (reference frame), beyond what it holds back the centre's: >= 0, m. The kick line
+ * in the contact phase's frame is rot + s (a toe kick: face 0). */
+static bk_real contact_along_clamp(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift, bk_vec3 oc)
+{
+    const bk_vec3 t0 = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, oc));
+    bk_vec3 t = t0;
+    (void)clamp_reach(c, c->contact, &t, rot + s);
+    return bk_mul(t0.x - t.x, bk_cos(rot + s)) + bk_mul(t0.y - t.y, bk_sin(rot + s));
+}
+
+static bk_real reach_lost_along(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift, bk_vec3 oc)
+{
+    return bk_max(BK_R(0.0), contact_along_clamp(c, rot, s, shift, oc) -
+                                 contact_along_clamp(c, rot, s, shift, bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0))));
+}
+
 /* The points for the ball offset o (kick frame of the reference pose, relative to the
  * centre) and the real ball (for the wind-ups' ball clearance). Writes out, *n, the clamp
  * amounts in *inf, and the contact target in *contact_t. Returns 0, or -1 when the contact
@@ -808,8 +825,8 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
     /* Toe kicks: the wind-up follows the ball across the kick line, along it by the gains of
      * bk_kick_follow.h (side kicks sweep across their face: the whole swing moves). */
     const int follow = follows_ball(c, rot);
-    const bk_vec3 ow = follow ? bk_kick_follow_windup(o, theta) : o;
     const bk_vec3 oc = follow ? bk_kick_follow_contact(o, theta) : o; /* the contact's share */
+    const bk_vec3 ow = follow ? bk_kick_follow_windup_reach(o, theta, reach_lost_along(c, rot, s, shift, oc)) : o;
     int k, n = 0, have_w = 0;
     bk_vec3 tw = {BK_R(0.0), BK_R(0.0), BK_R(0.0)}; /* the planned wind-up before the contact */
     bk_real yw = BK_R(0.0);

@@ -95,6 +95,37 @@ static void test_contact_share(void **state)
     assert_true(BK_FOLLOW_CONTACT_BACK_GAIN >= 0.0 && BK_FOLLOW_CONTACT_BACK_GAIN <= 1.0);
 }
 
+/* bk_kick_follow_windup_reach: the wind-up's part along the line beyond the centre less what
+ * the reach held the contact back, never behind the centre's wind-up; across, and for a nearer
+ * ball, as bk_kick_follow_windup. */
+static void test_windup_reach(void **state)
+{
+    const double th = 15.0 * PI / 180.0;
+    const double ux = cos(th), uy = sin(th), vx = -sin(th), vy = cos(th);
+    const double a = 0.04, b = -0.02;
+    const bk_vec3 o = bk_v3((bk_real)(a * ux + b * vx), (bk_real)(a * uy + b * vy), 0.0f);
+    const bk_vec3 w0 = bk_kick_follow_windup(o, (bk_real)th);
+    bk_vec3 w;
+    (void)state;
+    w = bk_kick_follow_windup_reach(o, (bk_real)th, 0.0f);
+    assert_near(w.x, w0.x, TOL, "no loss x");
+    assert_near(w.y, w0.y, TOL, "no loss y");
+    w = bk_kick_follow_windup_reach(o, (bk_real)th, 0.015f);
+    assert_near(w.x * ux + w.y * uy, a * BK_FOLLOW_WINDUP_FORWARD_GAIN - 0.015, TOL, "along less the loss");
+    assert_near(w.x * vx + w.y * vy, b, TOL, "across kept");
+    w = bk_kick_follow_windup_reach(o, (bk_real)th, 0.2f);
+    assert_near(w.x * ux + w.y * uy, 0.0, TOL, "not behind the centre's wind-up");
+    assert_near(w.x * vx + w.y * vy, b, TOL, "across kept at the bound");
+    /* a nearer ball: its wind-up does not depend on a loss beyond the centre */
+    {
+        const bk_vec3 on = bk_v3((bk_real)(-0.01 * ux), (bk_real)(-0.01 * uy), 0.0f);
+        const bk_vec3 wn0 = bk_kick_follow_windup(on, (bk_real)th);
+        w = bk_kick_follow_windup_reach(on, (bk_real)th, 0.01f);
+        assert_near(w.x, wn0.x, TOL, "nearer x");
+        assert_near(w.y, wn0.y, TOL, "nearer y");
+    }
+}
+
 /* Plan kick_long straight for the ball at the region's centre plus (dx, dy); the kicking
  * foot's position targets of the wind-up (strike_out) and the contact (kick) phases. */
 static int plan(bk_real dx, bk_real dy, bk_vec3 *windup, bk_vec3 *contact, bk_kick_plan_info *info)
@@ -132,13 +163,32 @@ static void test_planner_follows_along(void **state)
     assert_false(plan(0.02f, 0.0f, &w, &c, &info) & BK_PLAN_REFUSED);
     /* (a reach clamp under 1 mm is not reported: BK_PLAN_CLAMP_REPORT_M) */
     assert_near(c.x - c0.x, 0.02 - info.contact_reach_m, 0.001 + 1e-4, "contact follows forward");
-    assert_near(w.x - w0.x, 0.02 * BK_FOLLOW_WINDUP_FORWARD_GAIN, 1e-4, "wind-up forward");
+    /* the wind-up by the gain, less what the reach held the contact back (0.75 mm here) */
+    assert_near(w.x - w0.x, 0.02 * BK_FOLLOW_WINDUP_FORWARD_GAIN - (0.02 - (c.x - c0.x)), 1e-4, "wind-up forward");
     assert_near(w.y - w0.y, 0.0, 1e-4, "no sideways move");
     /* 1 cm nearer: the contact 1 cm back, the wind-up by the back gain: a shorter swing. */
     assert_false(plan(-0.01f, 0.0f, &w, &c, &info) & BK_PLAN_REFUSED);
     assert_near(c.x - c0.x, -0.01 * BK_FOLLOW_CONTACT_BACK_GAIN, 1e-4, "contact follows back by its gain");
     assert_near(w.x - w0.x, -0.01 * BK_FOLLOW_WINDUP_BACK_GAIN, 1e-4, "wind-up back");
     assert_true(c.x - w.x <= c0.x - w0.x + 1e-4);
+}
+
+/* A ball beyond the leg's reach (45 mm beyond the straight centre: the contact target held
+ * back by the reach clamp) gets the centre's swing length: its wind-up moves forward only as
+ * far as the contact target did, so the foot runs the same 0.15 s swing instead of a shorter,
+ * slower one (bk_kick_follow_windup_reach). */
+static void test_planner_reach_keeps_swing(void **state)
+{
+    bk_vec3 w0, c0, w, c;
+    bk_kick_plan_info info;
+    (void)state;
+    assert_false(plan(0.0f, 0.0f, &w0, &c0, &info) & BK_PLAN_REFUSED);
+    assert_true(plan(0.045f, 0.0f, &w, &c, &info) & BK_PLAN_CONTACT_REACH);
+    assert_true(info.contact_reach_m > 0.01f); /* the test's premise: the reach holds it back */
+    assert_true(c.x - c0.x < 0.045 - 0.01);
+    assert_near(c.x - w.x, c0.x - w0.x, 1e-4, "swing length along the line kept");
+    assert_true(w.x - w0.x > -1e-4); /* not behind the centre's wind-up */
+    assert_near(w.y - w0.y, 0.0, 1e-4, "no sideways move");
 }
 
 static void test_planner_follows_across(void **state)
@@ -279,7 +329,9 @@ int main(void)
         cmocka_unit_test(test_windup_straight),
         cmocka_unit_test(test_windup_turned),
         cmocka_unit_test(test_contact_share),
+        cmocka_unit_test(test_windup_reach),
         cmocka_unit_test(test_planner_follows_along),
+        cmocka_unit_test(test_planner_reach_keeps_swing),
         cmocka_unit_test(test_planner_follows_across),
         cmocka_unit_test(test_planner_inward_contact_clear),
         cmocka_unit_test(test_planner_kick_path_clear),

@@ -210,7 +210,7 @@ static void test_motion_file_region(void **state)
     expect_box(lr, 7.5, 0.020, 0.055, 0.0475, 0.040);
     /* -30 deg: the file's 22 mm inward is what the contact pose allows (1 mm more and it
      * touches the standing sole: the shrink would take it back). */
-    expect_box(lr, -30, 0.0, 0.025, 0.022, 0.030);
+    expect_box(lr, -30, 0.0, 0.040, 0.022, 0.030);
     /* Beyond the last measured box (+15 .. +16.5 deg inward): the default box. */
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, lr, (bk_real)(16 * DEG), 0.0f, &r), 0);
     assert_true(fabs((double)r.forward_m - (double)BK_PLAN_REGION_FORWARD_M) < 1e-6);
