@@ -268,15 +268,18 @@ void bk_com_balancer_apply_tilt_shares(const bk_real tilt[2], const bk_real shar
     }
 }
 
-/* 1 when the trajectory's stand case BK_COM_STANCE_LEAD_S after t_s is still stand (the
- * one-leg case the stance belongs to). */
-static int bk_com_stance_lasts(const bk_trajectory *tr, bk_real t_s, int stand)
+/* 1 when the trajectory's stand case is still stand (the one-leg case the stance belongs to)
+ * after the time the stance st needs to go out (its larger component at
+ * BK_COM_STANCE_RATE_M_S) plus BK_COM_STANCE_LEAD_S: a constant of the motion, so the
+ * decision does not dither as the applied offset shrinks. */
+static int bk_com_stance_lasts(const bk_trajectory *tr, bk_real t_s, int stand, const bk_real st[2])
 {
-    bk_real u;
+    bk_real u, lead = bk_div(bk_max(bk_fabs(st[0]), bk_fabs(st[1])), BK_COM_STANCE_RATE_M_S) +
+                      BK_COM_STANCE_LEAD_S;
     int phase;
-    if (tr->num_phases < 1 || tr->num_phases > BK_MAX_PHASES)
+    if (tr->num_phases < 1 || tr->num_phases > BK_MAX_PHASES || !bk_is_sane(lead))
         return 0;
-    return bk_com_locate(tr, t_s + BK_COM_STANCE_LEAD_S, &phase, &u) == stand;
+    return bk_com_locate(tr, t_s + lead, &phase, &u) == stand;
 }
 
 /* v moved towards target by at most step. */
@@ -295,13 +298,13 @@ void bk_com_balancer_stage(bk_com_balancer *b, const bk_balance_params *p,
     bk_real want[2] = {BK_R(0.0), BK_R(0.0)}, st[2] = {BK_R(0.0), BK_R(0.0)};
     int i;
     /* The motion's stance (header, "Stance"): on the standing foot of a one-leg stand case
-     * that still lasts BK_COM_STANCE_LEAD_S, so the offset is gone before the other foot
-     * lands (.h says why). */
-    if (on && p->one_leg == 1 && tr != NULL && bk_is_sane(t_s) &&
-        ((stand == BK_STAND_LEFT && ref == BK_FOOT_LEFT) || (stand == BK_STAND_RIGHT && ref == BK_FOOT_RIGHT)) &&
-        bk_com_stance_lasts(tr, t_s, stand)) {
+     * that lasts long enough for the offset to go out before the other foot lands (.h). */
+    if (on && p->one_leg == 1 &&
+        ((stand == BK_STAND_LEFT && ref == BK_FOOT_LEFT) || (stand == BK_STAND_RIGHT && ref == BK_FOOT_RIGHT))) {
         st[0] = p->one_leg_gains.stance_x_m;
         st[1] = ref == BK_FOOT_RIGHT ? -p->one_leg_gains.stance_y_m : p->one_leg_gains.stance_y_m;
+        if (tr == NULL || !bk_is_sane(t_s) || !bk_com_stance_lasts(tr, t_s, stand, st))
+            st[0] = st[1] = BK_R(0.0);
     }
     for (i = 0; i < 2; ++i)
         b->stance[i] = bk_com_towards(b->stance[i], st[i], bk_mul(BK_COM_STANCE_RATE_M_S, dt_s));

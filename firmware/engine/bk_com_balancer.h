@@ -85,12 +85,15 @@
 #define BK_COM_ERROR_TAU_S BK_R(0.04)
 #define BK_COM_SLEW_RAD_S BK_R(0.15)
 #define BK_COM_FADE_S BK_R(0.3)
-/* The stance offset's speed (header, "Stance"): the largest offset (40 mm) in 1 s, stand_left's
- * within its 0.5 s lift_foot phase; far below what the tilt's slew would pass on. */
-#define BK_COM_STANCE_RATE_M_S BK_R(0.02)
-/* ... and it is out before the one-leg case ends: 0.4 s covers the ramp of a 12 mm offset
- * (0.3 s) and the preview's own blend towards the next support (com_preview_frames). */
-#define BK_COM_STANCE_LEAD_S BK_R(0.8)
+/* The stance offset's speed (header, "Stance"): as a feedforward lean of the whole body about
+ * the ankle (over h = 0.25 m) 0.06 rad/s, below the 0.1 rad/s band of the pendulum experiment's
+ * "compensated" (docs/results.md), so going in and out is no disturbance of its own; stand_left's
+ * 20 mm take 1.3 s. */
+#define BK_COM_STANCE_RATE_M_S BK_R(0.015)
+/* ... and it is out before the one-leg case ends: it starts going out this long plus its own
+ * ramp time (the applied offset at BK_COM_STANCE_RATE_M_S) before the end, so the ramp is done
+ * before the preview blends the target towards the next support (com_preview_frames). */
+#define BK_COM_STANCE_LEAD_S BK_R(0.3)
 
 /* The preview window of the last frame (bk_com_balancer_desired_cached): the n support centres
  * at t + dt .. t + n dt, a ring starting at head. */

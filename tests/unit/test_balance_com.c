@@ -151,11 +151,11 @@ static void test_stance_offset(void **st)
     assert_true(bk_balance_params_valid(&p));
     hold_trajectory(&tr, BK_STAND_LEFT, bk_v3(0.0f, 0.0f, -0.215f), bk_v3(0.0f, -0.1f, -0.195f));
     bk_com_balancer_reset(&b);
-    stance_run(&b, &p, &tr, BK_STAND_LEFT, BK_FOOT_LEFT, 30, &max_step);
+    stance_run(&b, &p, &tr, BK_STAND_LEFT, BK_FOOT_LEFT, 50, &max_step);
     assert_float_equal(b.stance[0], 0.012f, 1e-6);
     assert_float_equal(b.stance[1], -0.009f, 1e-6);
     /* the error is (foot centre + stance) - measured COM */
-    plain = bk_com_balancer_desired(&tr, 0.02f * 29.0f, p.com_preview_frames, 0.02f, BK_FOOT_LEFT);
+    plain = bk_com_balancer_desired(&tr, 0.02f * 49.0f, p.com_preview_frames, 0.02f, BK_FOOT_LEFT);
     meas = bk_com_eq7_in_sole(rm, q0, BK_FOOT_LEFT);
     assert_float_equal(b.error.x, plain.x + 0.012f - meas.x, 1e-5);
     assert_float_equal(b.error.y, plain.y - 0.009f - meas.y, 1e-5);
@@ -163,13 +163,13 @@ static void test_stance_offset(void **st)
     assert_true(max_step <= BK_COM_STANCE_RATE_M_S * 0.02f + 1e-6f);
     assert_true(max_step > 0.0f);
     /* double support: back to 0 */
-    stance_run(&b, &p, &tr, BK_STAND_BOTH, BK_FOOT_LEFT, 30, &max_step);
+    stance_run(&b, &p, &tr, BK_STAND_BOTH, BK_FOOT_LEFT, 50, &max_step);
     assert_float_equal(b.stance[0], 0.0f, 1e-7);
     assert_float_equal(b.stance[1], 0.0f, 1e-7);
     /* standing on the right foot: outwards is -y */
     bk_com_balancer_reset(&b);
     hold_trajectory(&tr, BK_STAND_RIGHT, bk_v3(0.0f, 0.1f, -0.195f), bk_v3(0.0f, 0.0f, -0.215f));
-    stance_run(&b, &p, &tr, BK_STAND_RIGHT, BK_FOOT_RIGHT, 30, &max_step);
+    stance_run(&b, &p, &tr, BK_STAND_RIGHT, BK_FOOT_RIGHT, 50, &max_step);
     assert_float_equal(b.stance[0], 0.012f, 1e-6);
     assert_float_equal(b.stance[1], 0.009f, 1e-6);
     /* the paper's mode keeps the foot centre */
@@ -187,8 +187,8 @@ static void test_stance_offset(void **st)
     assert_false(bk_balance_params_valid(&p));
 }
 
-/* The stance goes out before the one-leg case ends (BK_COM_STANCE_LEAD_S, so it is 0 when
- * the other foot lands), still without a step, and it leans the leg as a feedforward: the
+/* The stance goes out before the one-leg case ends (its ramp time plus BK_COM_STANCE_LEAD_S
+ * before it, so it is 0 when the other foot lands), still without a step, and it leans the leg as a feedforward: the
  * applied tilt is the PID's eq. 9 output plus eq. 9 of the offset. */
 static void test_stance_leads_the_landing(void **st)
 {
@@ -234,7 +234,7 @@ static void test_stance_leads_the_landing(void **st)
             assert_float_equal(b.applied[1], b.tilt[1] + ff[1], 1e-5);
             assert_true(fabsf(ff[0]) > 0.02f);
         }
-        if (t + BK_COM_STANCE_LEAD_S < t_end - 1e-4f)
+        if (t + 0.012f / BK_COM_STANCE_RATE_M_S + BK_COM_STANCE_LEAD_S < t_end - 1e-4f)
             continue;
         /* within the lead: only going out */
         assert_true(fabsf(b.stance[1]) <= fabsf(prev[1]) + 1e-7f);
