@@ -638,7 +638,8 @@ def write(res, out_dir):
                   "the capture step behind it as the last resort). \"given up\": trials with "
                   "balancing in which the firmware ended the motion early, by a capture step's "
                   "hold (the robot up) / by a fall; \"steps\": trials with balancing in which the "
-                  "capture step acted (FLAG_CAPTURE_STEP); \"done\": trials with balancing in "
+                  "capture step acted (FLAG_CAPTURE_STEP); \"never\": trials up that did not "
+                  "settle before the trial's end; \"done\": trials with balancing in "
                   "which stand_left ran to its end, up (\"after a step\": it resumed after a "
                   "capture step: the foot back up, its clock on from where it stopped); trials "
                   "of %s s; \"false IMU fault\": trials (on and "
@@ -669,12 +670,13 @@ def write(res, out_dir):
                     on.get("imu_fault_trials", 0) + off.get("imu_fault_trials", 0),
                     on["trials"] + off["trials"],
                     f(on["max_tilt_deg"]), f(off["max_tilt_deg"]), f(on["settle_s"]), f(off["settle_s"]),
-                    f(on.get("settle_max_s"))))
+                    f(on.get("settle_max_s")) + (" (%d never)" % on["unsettled"] if on.get("unsettled") else "")))
                 tot["cells"] += 1
                 tot["falls"] += 1 if on["falls"] else 0
                 tot["steps"] += 1 if by_step else 0
                 tot["slow"] += 1 if (on["falls"] == 0 and (on.get("settle_max_s") is None or
-                                                           on["settle_max_s"] > 2.5)) else 0
+                                                           on["settle_max_s"] > 2.5 or
+                                                           on.get("unsettled"))) else 0
                 tot["imu"] += on.get("imu_fault_trials", 0) + off.get("imu_fault_trials", 0)
                 tot["trials"] += on["trials"] + off["trials"]
                 tot["done"] += on.get("done", 0)

@@ -489,6 +489,90 @@ static void test_swing_path_and_hold(void **st)
     assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_ROT].x, 0.0f, 1e-6f);
 }
 
+/* With resume (bk_capture_step_resume, latched at the trigger): after the hold the body moves
+ * back over the standing foot on both feet, the landed foot rises back to the motion's target
+ * of the trigger frame on one leg, and the capture ends idle with exactly those targets. */
+static void test_resume_path(void **st)
+{
+    bk_capture_params p;
+    bk_capture_step c;
+    bk_vec3 limbs[BK_NUM_LIMBS], start[BK_NUM_LIMBS];
+    bk_pose soles[2];
+    int k, j, stand, seen[6] = {0, 0, 0, 0, 0, 0}, last_phase = BK_CAPTURE_STEPPING;
+    bk_vec3 prev;
+    (void)st;
+    bk_capture_params_default(&p);
+    bk_capture_step_init(&c);
+    bk_capture_step_resume(&c, 1);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(1.5f, 0.0f, 0.0f)), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(1.5f, 0.0f, 0.0f)), 1);
+    bk_capture_step_resume(&c, 0); /* latched: a later change does not alter this capture */
+    assert_int_equal(c.resume, 1);
+    one_leg_limbs(start, soles);
+    prev = start[BK_LIMB_RIGHT_FOOT_POS];
+    for (k = 0; k < 400 && c.phase != BK_CAPTURE_IDLE; ++k) {
+        int phase_before = c.phase;
+        stand = bk_capture_step_sample(&c, &p, 0.02f, limbs);
+        /* Phases only move forwards, never to OVER (the motion is not ended). */
+        assert_true(c.phase == BK_CAPTURE_IDLE || c.phase >= phase_before ||
+                    (phase_before == BK_CAPTURE_HOLDING && c.phase == BK_CAPTURE_SHIFTING_BACK));
+        assert_int_not_equal(c.phase, BK_CAPTURE_OVER);
+        assert_true(bk_v3_norm(bk_v3_sub(limbs[BK_LIMB_RIGHT_FOOT_POS], prev)) < 0.03f);
+        prev = limbs[BK_LIMB_RIGHT_FOOT_POS];
+        /* The hands hold the trigger frame's targets throughout. */
+        assert_float_equal(limbs[BK_LIMB_LEFT_HAND_POS].x, start[BK_LIMB_LEFT_HAND_POS].x, 1e-6f);
+        if (c.phase == BK_CAPTURE_IDLE)
+            break;
+        seen[c.phase]++;
+        last_phase = c.phase;
+        if (c.phase == BK_CAPTURE_STEPPING || c.phase == BK_CAPTURE_RETURNING)
+            assert_int_equal(stand, BK_STAND_LEFT);
+        else
+            assert_int_equal(stand, BK_STAND_BOTH);
+        /* The balancers are replaced until the foot returns on one leg. */
+        assert_int_equal(bk_capture_step_holds_balance(&c), c.phase != BK_CAPTURE_RETURNING);
+        if (c.phase == BK_CAPTURE_SHIFTING_BACK) {
+            /* The landed foot stays on the floor where it landed, relative to the standing one. */
+            assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_POS].z, limbs[BK_LIMB_LEFT_FOOT_POS].z, 1e-5f);
+            assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_POS].y - limbs[BK_LIMB_LEFT_FOOT_POS].y,
+                               c.target_in_sole.y, 1e-5f);
+        }
+    }
+    assert_int_equal(c.phase, BK_CAPTURE_IDLE);
+    assert_int_equal(last_phase, BK_CAPTURE_RETURNING);
+    assert_false(bk_capture_step_holds_balance(&c));
+    assert_true(seen[BK_CAPTURE_STEPPING] > 0 && seen[BK_CAPTURE_HOLDING] > 0 &&
+                seen[BK_CAPTURE_SHIFTING_BACK] >= (int)lroundf(p.back_s / 0.02f) - 1 &&
+                seen[BK_CAPTURE_RETURNING] >= (int)lroundf(p.return_s / 0.02f) - 1);
+    assert_int_equal(c.resumes, 1);
+    assert_int_equal(c.steps, 1);
+    /* The last frame is the motion's targets of the trigger frame, exactly. */
+    for (j = 0; j < BK_NUM_LIMBS; ++j) {
+        assert_true(limbs[j].x == start[j].x && limbs[j].y == start[j].y && limbs[j].z == start[j].z);
+    }
+    /* Without resume the same push ends OVER after the hold. */
+    bk_capture_step_init(&c);
+    bk_capture_step_resume(&c, 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(1.5f, 0.0f, 0.0f)), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(1.5f, 0.0f, 0.0f)), 1);
+    for (k = 0; k < 400 && c.phase != BK_CAPTURE_OVER; ++k)
+        (void)bk_capture_step_sample(&c, &p, 0.02f, limbs);
+    assert_int_equal(c.phase, BK_CAPTURE_OVER);
+    assert_int_equal(c.resumes, 0);
+    /* Out-of-range resume timings are invalid. */
+    bk_capture_params_default(&p);
+    p.back_s = 0.0f;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_params_default(&p);
+    p.return_s = NAN;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_params_default(&p);
+    p.return_lift_m = -0.01f;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_step_resume(NULL, 1); /* no crash */
+    assert_false(bk_capture_step_holds_balance(NULL));
+}
+
 /* --------------------------------------------------------------- the engine stage */
 
 /* Runs stand_left (standing on the left foot) with an ideal servo; from frame 100 on, for 0.3 s
@@ -634,6 +718,7 @@ int main(void)
         cmocka_unit_test(test_rebound_makes_no_step_while_it_shrinks),
         cmocka_unit_test(test_no_step_outwards),
         cmocka_unit_test(test_swing_path_and_hold),
+        cmocka_unit_test(test_resume_path),
         cmocka_unit_test(test_engine_steps_on_push),
         cmocka_unit_test(test_engine_resumes_after_step),
         cmocka_unit_test(test_engine_no_step_without_balancing),
