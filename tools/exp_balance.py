@@ -692,6 +692,15 @@ def write(res, out_dir):
                    if any("done" in c for c in sd["cells"].values()) else ""), "",
                   "Largest balancer-made step over the pendulum trials: %.4f rad/frame." %
                   sd["largest_balancer_step_rad"], ""]
+        # Where the rig's 0.5 kg is beyond the one-leg ceiling (the mass table below): a fall
+        # there is physics unless a step catches it (docs/engine.md "Capture step").
+        ceil = {d: ((res.get("mass") or {}).get("directions", {}).get(str(d)) or {}).get("ceiling_kg")
+                for d in DIRECTIONS}
+        over = ["%d deg (%.2f kg)" % (d, c) for d, c in sorted(ceil.items()) if c is not None and c < 0.5]
+        if over:
+            lines += ["The rig's 0.5 kg is beyond the computed one-leg ceiling (right foot lifted, "
+                      "the mass table below) from %s: there only a step can keep the robot up." %
+                      ", ".join(over), ""]
     ms = res.get("mass")
     if ms:
         lines += ["## Smallest toppling bob mass (%s foot lifted, %d seeds per mass; fall in any)" %
