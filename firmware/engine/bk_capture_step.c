@@ -98,6 +98,13 @@ void bk_capture_params_default(bk_capture_params *p)
      * rebound's excess grew to 40 mm at -2.0 rad/s and the step fired in 3 of 3, though the
      * stage alone holds that push: toppling mass 0.73 kg). */
     p->rebound_margin_m = BK_R(0.050);
+    /* ...for 4 frames (80 ms) in a row: the sole slapping back flat from its toe makes a 2-3
+     * frame spike of the whole-body rate the estimate assumes (SIL, h20a's stage of c2244d6,
+     * the rig from 315 deg with the right foot lifted, seed 7001: -2.6 rad/s for 3 frames, the
+     * excess 61 and 63 mm, then 37 mm and back inside; the step fired on the second frame though
+     * the robot stands without it, tilt 11.9 deg either way). Real falls grow for longer: from
+     * 135 / 225 deg the excess grows for > 10 frames. */
+    p->rebound_frames = 4;
     /* The push's direction: the capture point 20 mm from where it rested (twice push_min_m);
      * forgotten after 0.5 s with the capture point 10 mm inside the sole. */
     p->first_m = BK_R(0.020);
@@ -135,7 +142,8 @@ int bk_capture_params_valid(const bk_capture_params *p)
            bk_in(p->margin_one_leg_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->push_min_m, BK_R(0.0), BK_R(0.1)) &&
            bk_in(p->catch_height_m, BK_R(0.0), BK_R(0.1)) &&
            (p->step_outward == 0 || p->step_outward == 1) &&
-           (p->growing_only == 0 || p->growing_only == 1) && bk_in(p->rebound_margin_m, BK_R(0.0), BK_R(0.2)) && bk_in(p->quiet_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->first_m, BK_R(0.001), BK_R(0.1)) &&
+           (p->growing_only == 0 || p->growing_only == 1) && bk_in(p->rebound_margin_m, BK_R(0.0), BK_R(0.2)) &&
+           p->rebound_frames >= 1 && p->rebound_frames <= 50 && bk_in(p->quiet_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->first_m, BK_R(0.001), BK_R(0.1)) &&
            p->quiet_frames >= 1 && p->quiet_frames <= 1000 &&
            bk_in(p->back_s, BK_R(0.05), BK_R(5.0)) && bk_in(p->return_s, BK_R(0.05), BK_R(5.0)) &&
            bk_in(p->return_lift_m, BK_R(0.0), BK_R(0.1));
@@ -369,6 +377,8 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
         c->has_rest = 0;
         return 0;
     }
+    c->sole_tilt[0] = tilt[0];
+    c->sole_tilt[1] = tilt[1];
     c->cp = bk_capture_point(com_sole, tilt, gyro);
     prev = c->excess_m;
     had_prev = c->has_excess;
@@ -385,7 +395,8 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
         c->over_frames = 0;
         return 0;
     }
-    if (++c->over_frames < p->trigger_frames)
+    if (++c->over_frames < (c->gated && p->growing_only && rebound && p->rebound_frames > p->trigger_frames
+                                ? p->rebound_frames : p->trigger_frames))
         return 0;
 
     /* Step: from where the swing foot is to the target on the standing sole's floor plane. */

@@ -92,6 +92,9 @@ typedef struct {
                                only while its excess is not smaller than last frame's (a rebound
                                the one-leg controller is catching makes no step) */
     bk_real rebound_margin_m; /* ...and only beyond this excess, m */
+    int rebound_frames;     /* ...for this many frames in a row (not trigger_frames): a sole
+                               slapping back flat from its toe reads as a fall over the heel
+                               for 2-3 frames */
     bk_real first_m;        /* the push's direction: the capture point this far from rest, m */
     bk_real quiet_m;        /* it is forgotten after quiet_frames frames with the capture */
     int quiet_frames;       /* point this far inside the sole, m */
@@ -135,6 +138,7 @@ typedef struct {
     bk_vec3 target_in_sole; /* target sole point, standing sole frame, m (z: the floor) */
     bk_pose stand_sole;     /* the standing sole's target of the trigger frame, robot frame */
     bk_real tilt[2];        /* the sole tilt estimate (roll, pitch) of the trigger, rad */
+    bk_real sole_tilt[2];   /* ...of the last frame with an estimate, rad */
     uint32_t steps;         /* capture steps begun since init */
     int want_resume;        /* this frame: the motion resumes after a step (..._resume) */
     int resume;             /* ...latched at the trigger for the running capture */

@@ -103,7 +103,7 @@ public:
             {"shift_x", &cp.shift_x}, {"shift_y", &cp.shift_y}, {"shift_s", &cp.shift_s},
             {"min_width_m", &cp.min_width_m}, {"max_width_m", &cp.max_width_m},
             {"margin_one_leg_m", &cp.margin_one_leg_m}, {"push_min_m", &cp.push_min_m},
-            {"land_tilt_share", &cp.land_tilt_share}};
+            {"land_tilt_share", &cp.land_tilt_share}, {"rebound_margin_m", &cp.rebound_margin_m}};
         for (auto &r : reals)
             if (k == r.n) {
                 *r.f = static_cast<bk_real>(v);
@@ -111,6 +111,10 @@ public:
             }
         if (k == "trigger_frames") {
             cp.trigger_frames = static_cast<int>(v);
+            return bk_capture_params_valid(&cp);
+        }
+        if (k == "rebound_frames") {
+            cp.rebound_frames = static_cast<int>(v);
             return bk_capture_params_valid(&cp);
         }
         return false;
@@ -128,7 +132,7 @@ public:
                                  "ol_hip_p,ol_ankle_x,ol_ankle_y,cs_phase,cs_cp_x,cs_cp_y,"
                                  "cs_excess,cs_gated,cs_push,cs_over,cs_target_x,cs_target_y,"
                                  "cs_target_z,com_x,com_y,com_z,l_ankle_x,l_ankle_y,l_ankle_z,"
-                                 "r_ankle_x,r_ankle_y,r_ankle_z,com_w_x,com_w_y\n");
+                                 "r_ankle_x,r_ankle_y,r_ankle_z,com_w_x,com_w_y,cs_tilt_roll,cs_tilt_pitch\n");
             debug_header_ = true;
         }
         std::fprintf(debug_,
@@ -157,8 +161,9 @@ public:
             for (int i = 0; i < 2; ++i)
                 cw[i] = t >= 0 ? d->subtree_com[3 * t + i] : 0;
         }
-        std::fprintf(debug_, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", la[0], la[1], la[2], ra[0],
-                     ra[1], ra[2], cw[0], cw[1]);
+        std::fprintf(debug_, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", la[0], la[1], la[2],
+                     ra[0], ra[1], ra[2], cw[0], cw[1], (double)e_.capture.sole_tilt[0],
+                     (double)e_.capture.sole_tilt[1]);
     }
     SimWorld *world_ = nullptr;
 

@@ -360,8 +360,10 @@ static void test_rebound_makes_no_step_while_it_shrinks(void **st)
     assert_true(c.excess_m > p.rebound_margin_m);
     assert_int_equal(gated_frames(&c, &p, back_big, 1), 0);
     assert_true(c.excess_m > p.rebound_margin_m); /* still beyond: a step but for the rule */
-    assert_int_equal(gated_frames(&c, &p, back_big, 1), 0); /* level is not shrinking: 1 frame */
-    assert_int_equal(gated_frames(&c, &p, back_big, 1), 1);  /* ...2 frames: the trigger */
+    /* Level is not shrinking: it counts, but a rebound needs rebound_frames (4) in a row. */
+    assert_int_equal(p.rebound_frames, 4);
+    assert_int_equal(gated_frames(&c, &p, back_big, p.rebound_frames - 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_big, 1), 1);  /* ...the 4th: the trigger */
     /* Rebound, growing but within rebound_margin_m (34, then 42 mm): no step. */
     bk_capture_step_init(&c);
     assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
@@ -369,9 +371,24 @@ static void test_rebound_makes_no_step_while_it_shrinks(void **st)
     assert_int_equal(gated_frames(&c, &p, back_less, 1), 0);
     assert_int_equal(gated_frames(&c, &p, back_hard, 3), 0);
     assert_true(c.excess_m > p.margin_one_leg_m && c.excess_m < p.rebound_margin_m);
-    /* Rebound, growing beyond it: steps on the second frame. */
+    /* Rebound, growing beyond it: steps on its rebound_frames-th frame, not on the 2nd
+     * (trigger_frames) as on the push's own side. */
     assert_int_equal(gated_frames(&c, &p, back_big, 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_huge, 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_huge, p.rebound_frames - 3), 0);
     assert_int_equal(gated_frames(&c, &p, back_huge, 1), 1);
+    /* A sole slapping back flat from its toe: 3 frames beyond the heel by > 50 mm, then back
+     * inside: no step (SIL, the rig from 315 deg, right foot lifted). */
+    bk_capture_step_init(&c);
+    assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
+    assert_int_equal(gated_frames(&c, &p, fwd, 5), 0);
+    assert_int_equal(gated_frames(&c, &p, back_big, 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_huge, 2), 0);
+    assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
+    assert_int_equal(c.steps, 0);
+    p.rebound_frames = 0;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_params_default(&p);
     /* The push's own side (from the front, no forward swing first): shrinking steps. */
     bk_capture_step_init(&c);
     assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
