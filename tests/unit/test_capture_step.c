@@ -360,8 +360,10 @@ static void test_rebound_makes_no_step_while_it_shrinks(void **st)
     assert_true(c.excess_m > p.rebound_margin_m);
     assert_int_equal(gated_frames(&c, &p, back_big, 1), 0);
     assert_true(c.excess_m > p.rebound_margin_m); /* still beyond: a step but for the rule */
-    assert_int_equal(gated_frames(&c, &p, back_big, 1), 0); /* level is not shrinking: 1 frame */
-    assert_int_equal(gated_frames(&c, &p, back_big, 1), 1);  /* ...2 frames: the trigger */
+    /* Level is not shrinking: it counts, but a rebound needs rebound_frames (4) in a row. */
+    assert_int_equal(p.rebound_frames, 4);
+    assert_int_equal(gated_frames(&c, &p, back_big, p.rebound_frames - 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_big, 1), 1);  /* ...the 4th: the trigger */
     /* Rebound, growing but within rebound_margin_m (34, then 42 mm): no step. */
     bk_capture_step_init(&c);
     assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
@@ -369,9 +371,24 @@ static void test_rebound_makes_no_step_while_it_shrinks(void **st)
     assert_int_equal(gated_frames(&c, &p, back_less, 1), 0);
     assert_int_equal(gated_frames(&c, &p, back_hard, 3), 0);
     assert_true(c.excess_m > p.margin_one_leg_m && c.excess_m < p.rebound_margin_m);
-    /* Rebound, growing beyond it: steps on the second frame. */
+    /* Rebound, growing beyond it: steps on its rebound_frames-th frame, not on the 2nd
+     * (trigger_frames) as on the push's own side. */
     assert_int_equal(gated_frames(&c, &p, back_big, 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_huge, 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_huge, p.rebound_frames - 3), 0);
     assert_int_equal(gated_frames(&c, &p, back_huge, 1), 1);
+    /* A sole slapping back flat from its toe: 3 frames beyond the heel by > 50 mm, then back
+     * inside: no step (SIL, the rig from 315 deg, right foot lifted). */
+    bk_capture_step_init(&c);
+    assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
+    assert_int_equal(gated_frames(&c, &p, fwd, 5), 0);
+    assert_int_equal(gated_frames(&c, &p, back_big, 1), 0);
+    assert_int_equal(gated_frames(&c, &p, back_huge, 2), 0);
+    assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
+    assert_int_equal(c.steps, 0);
+    p.rebound_frames = 0;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_params_default(&p);
     /* The push's own side (from the front, no forward swing first): shrinking steps. */
     bk_capture_step_init(&c);
     assert_int_equal(gated_frames(&c, &p, quiet, 10), 0);
@@ -489,14 +506,99 @@ static void test_swing_path_and_hold(void **st)
     assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_ROT].x, 0.0f, 1e-6f);
 }
 
+/* With resume (bk_capture_step_resume, latched at the trigger): after the hold the body moves
+ * back over the standing foot on both feet, the landed foot rises back to the motion's target
+ * of the trigger frame on one leg, and the capture ends idle with exactly those targets. */
+static void test_resume_path(void **st)
+{
+    bk_capture_params p;
+    bk_capture_step c;
+    bk_vec3 limbs[BK_NUM_LIMBS], start[BK_NUM_LIMBS];
+    bk_pose soles[2];
+    int k, j, stand, seen[6] = {0, 0, 0, 0, 0, 0}, last_phase = BK_CAPTURE_STEPPING;
+    bk_vec3 prev;
+    (void)st;
+    bk_capture_params_default(&p);
+    bk_capture_step_init(&c);
+    bk_capture_step_resume(&c, 1);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(1.5f, 0.0f, 0.0f)), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(1.5f, 0.0f, 0.0f)), 1);
+    bk_capture_step_resume(&c, 0); /* latched: a later change does not alter this capture */
+    assert_int_equal(c.resume, 1);
+    one_leg_limbs(start, soles);
+    prev = start[BK_LIMB_RIGHT_FOOT_POS];
+    for (k = 0; k < 400 && c.phase != BK_CAPTURE_IDLE; ++k) {
+        int phase_before = c.phase;
+        stand = bk_capture_step_sample(&c, &p, 0.02f, limbs);
+        /* Phases only move forwards, never to OVER (the motion is not ended). */
+        assert_true(c.phase == BK_CAPTURE_IDLE || c.phase >= phase_before ||
+                    (phase_before == BK_CAPTURE_HOLDING && c.phase == BK_CAPTURE_SHIFTING_BACK));
+        assert_int_not_equal(c.phase, BK_CAPTURE_OVER);
+        assert_true(bk_v3_norm(bk_v3_sub(limbs[BK_LIMB_RIGHT_FOOT_POS], prev)) < 0.03f);
+        prev = limbs[BK_LIMB_RIGHT_FOOT_POS];
+        /* The hands hold the trigger frame's targets throughout. */
+        assert_float_equal(limbs[BK_LIMB_LEFT_HAND_POS].x, start[BK_LIMB_LEFT_HAND_POS].x, 1e-6f);
+        if (c.phase == BK_CAPTURE_IDLE)
+            break;
+        seen[c.phase]++;
+        last_phase = c.phase;
+        if (c.phase == BK_CAPTURE_STEPPING || c.phase == BK_CAPTURE_RETURNING)
+            assert_int_equal(stand, BK_STAND_LEFT);
+        else
+            assert_int_equal(stand, BK_STAND_BOTH);
+        /* The balancers are replaced until the foot returns on one leg. */
+        assert_int_equal(bk_capture_step_holds_balance(&c), c.phase != BK_CAPTURE_RETURNING);
+        if (c.phase == BK_CAPTURE_SHIFTING_BACK) {
+            /* The landed foot stays on the floor where it landed, relative to the standing one. */
+            assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_POS].z, limbs[BK_LIMB_LEFT_FOOT_POS].z, 1e-5f);
+            assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_POS].y - limbs[BK_LIMB_LEFT_FOOT_POS].y,
+                               c.target_in_sole.y, 1e-5f);
+        }
+    }
+    assert_int_equal(c.phase, BK_CAPTURE_IDLE);
+    assert_int_equal(last_phase, BK_CAPTURE_RETURNING);
+    assert_false(bk_capture_step_holds_balance(&c));
+    assert_true(seen[BK_CAPTURE_STEPPING] > 0 && seen[BK_CAPTURE_HOLDING] > 0 &&
+                seen[BK_CAPTURE_SHIFTING_BACK] >= (int)lroundf(p.back_s / 0.02f) - 1 &&
+                seen[BK_CAPTURE_RETURNING] >= (int)lroundf(p.return_s / 0.02f) - 1);
+    assert_int_equal(c.resumes, 1);
+    assert_int_equal(c.steps, 1);
+    /* The last frame is the motion's targets of the trigger frame, exactly. */
+    for (j = 0; j < BK_NUM_LIMBS; ++j) {
+        assert_true(limbs[j].x == start[j].x && limbs[j].y == start[j].y && limbs[j].z == start[j].z);
+    }
+    /* Without resume the same push ends OVER after the hold. */
+    bk_capture_step_init(&c);
+    bk_capture_step_resume(&c, 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(1.5f, 0.0f, 0.0f)), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(1.5f, 0.0f, 0.0f)), 1);
+    for (k = 0; k < 400 && c.phase != BK_CAPTURE_OVER; ++k)
+        (void)bk_capture_step_sample(&c, &p, 0.02f, limbs);
+    assert_int_equal(c.phase, BK_CAPTURE_OVER);
+    assert_int_equal(c.resumes, 0);
+    /* Out-of-range resume timings are invalid. */
+    bk_capture_params_default(&p);
+    p.back_s = 0.0f;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_params_default(&p);
+    p.return_s = NAN;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_params_default(&p);
+    p.return_lift_m = -0.01f;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_step_resume(NULL, 1); /* no crash */
+    assert_false(bk_capture_step_holds_balance(NULL));
+}
+
 /* --------------------------------------------------------------- the engine stage */
 
 /* Runs stand_left (standing on the left foot) with an ideal servo; from frame 100 on, for 0.3 s
  * the IMU reports the robot rolling towards its lifted right foot (1.2 rad/s, tilting). Returns
  * the last status; *flagged: frames with BK_STATUS_CAPTURE_STEP; *ended_early: the motion left
  * RUNNING without a DONE. */
-static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, int *flagged,
-                                 int *ended_early)
+static bk_engine_status run_push_resume(int balance, int gyro_nan, int motion_capture,
+                                        int resume, int *flagged, int *ended_early, int *done_out,
+                                        int *one_leg_after)
 {
     static bk_motion m;
     char err[256];
@@ -512,7 +614,9 @@ static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, 
         fail();
     }
     assert_int_equal(m.balance.capture_step, 1); /* stand_left keeps the default */
+    assert_int_equal(m.balance.capture_resume, 1);
     m.balance.capture_step = motion_capture;
+    m.balance.capture_resume = resume;
     bk_engine_init(&e, NULL);
     bk_test_run_ideal(&e, 60, &t, &cmd, &st);
     bk_test_request(&r, &m, BK_FOOT_RIGHT);
@@ -520,7 +624,8 @@ static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, 
     assert_int_equal(bk_engine_start(&e, &r), BK_START_OK);
     *flagged = 0;
     *ended_early = 0;
-    for (k = 0; k < 300; ++k) {
+    *one_leg_after = 0;
+    for (k = 0; k < 600; ++k) {
         bk_test_sensors(&s, cmd.position, t);
         if (k >= 100 && k < 115) { /* the push: in the hold phase (1.1 s on) */
             s.gyro = bk_v3(1.2f, 0.0f, 0.0f);
@@ -534,13 +639,26 @@ static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, 
         t += 0.02f;
         if (st.flags & BK_STATUS_CAPTURE_STEP)
             (*flagged)++;
+        /* After the capture: running again on the left leg alone, the right foot up. */
+        if (*flagged > 0 && !(st.flags & BK_STATUS_CAPTURE_STEP) && st.state == BK_ENGINE_RUNNING &&
+            e.capture.phase == BK_CAPTURE_IDLE && st.phase == 2 /* stand_left's hold */)
+            (*one_leg_after)++;
         if (st.state == BK_ENGINE_DONE)
             done = 1;
         if (was_running && st.state == BK_ENGINE_STAND && !done)
             *ended_early = 1;
         was_running = st.state == BK_ENGINE_RUNNING;
     }
+    *done_out = done;
     return st;
+}
+
+static bk_engine_status run_push(int balance, int gyro_nan, int motion_capture, int *flagged,
+                                 int *ended_early)
+{
+    int done, after;
+    return run_push_resume(balance, gyro_nan, motion_capture, 0, flagged, ended_early, &done,
+                           &after);
 }
 
 static void test_engine_steps_on_push(void **st)
@@ -552,6 +670,21 @@ static void test_engine_steps_on_push(void **st)
     assert_int_equal(s.capture_steps, 1);
     assert_true(flagged > 10);
     assert_true(early); /* the motion was given up: the firmware reports ABORT_ENGINE */
+}
+
+/* With balance.capture_resume (stand_left's default) the same push is caught by the step and
+ * the motion goes on: the foot returns, the one-leg stand runs on and ends DONE, never early. */
+static void test_engine_resumes_after_step(void **st)
+{
+    int flagged, early, done, after;
+    bk_engine_status s;
+    (void)st;
+    s = run_push_resume(1, 0, 1, 1, &flagged, &early, &done, &after);
+    assert_int_equal(s.capture_steps, 1);
+    assert_true(flagged > 10);
+    assert_false(early);
+    assert_true(done);
+    assert_true(after > 10); /* frames of the motion itself after the capture */
 }
 
 static void test_engine_no_step_without_balancing(void **st)
@@ -602,7 +735,9 @@ int main(void)
         cmocka_unit_test(test_rebound_makes_no_step_while_it_shrinks),
         cmocka_unit_test(test_no_step_outwards),
         cmocka_unit_test(test_swing_path_and_hold),
+        cmocka_unit_test(test_resume_path),
         cmocka_unit_test(test_engine_steps_on_push),
+        cmocka_unit_test(test_engine_resumes_after_step),
         cmocka_unit_test(test_engine_no_step_without_balancing),
         cmocka_unit_test(test_engine_no_step_on_gyro_fault),
         cmocka_unit_test(test_engine_no_step_when_motion_says_so),
