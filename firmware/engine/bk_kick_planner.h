@@ -210,12 +210,13 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
 #define BK_KICK_SIDE_MIN_DIRECTION_RAD BK_R(1.3788) /* 79 deg */
 /* Outward from BK_KICK_DIAG_MIN_DIRECTION_RAD up to BK_KICK_DIAG_MAX_DIRECTION_RAD the diagonal
  * toe kick (kick_diag.json): kick_forward's toe kick with its swing 3 cm nearer the hip's line,
- * its wind-up 2 cm higher and its ball 4 cm further ahead, so that turned toes-out its region's
- * centre lies in front of the hip ((0.123, -0.186) m at 45 deg, (0.068, -0.222) at 60, (0.050,
- * -0.232) at 64: x >= 0.05 m; kick_forward's (0.068, -0.187), (0.013, -0.212), (-0.002, -0.215)).
- * In SIL (no noise) it kicks 0.2-2.2 m within 8.2 deg over its box at 43, 45, 52, 60 and 64 deg;
- * at 40 deg the ball 5 mm inward of the centre fell, beyond 64 the centre leaves x >= 0.05
- * (docs/tuning.md "Outward diagonal toe kick", "kick_diag's wind-up raised"). */
+ * its wind-up 1 cm nearer and 2 cm higher (the turned heel passes over the standing heel) and
+ * its ball 4 cm further ahead, so that turned toes-out its region's centre lies in front of the
+ * hip ((0.123, -0.186) m at 45 deg, (0.068, -0.222) at 60, (0.050, -0.232) at 64: x >= 0.05 m;
+ * kick_forward's (0.068, -0.187), (0.013, -0.212), (-0.002, -0.215)). In SIL (no noise) it
+ * kicks 0.2-1.7 m within 9.3 deg over its box at 45, 52 and 60 deg without a fall (its first
+ * variant also at 43 and 64); at 40 deg the ball 5 mm inward of the centre fell, beyond 64 the
+ * centre leaves x >= 0.05 (docs/tuning.md "kick_diag's wind-up raised"). */
 #define BK_KICK_DIAG_MIN_DIRECTION_RAD BK_R(0.7418) /* 42.5 deg */
 #define BK_KICK_DIAG_MAX_DIRECTION_RAD BK_R(1.1171) /* 64 deg (64.005) */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
