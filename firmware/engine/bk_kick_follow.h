@@ -5,16 +5,20 @@
  * the centre (the toe meets the ball where it lies), by BK_FOLLOW_CONTACT_BACK_GAIN of it for a
  * nearer ball (the foot meets it before the end of its swing, below); across the kick line the
  * wind-up moves with it too (the swing stays a straight
- * hip-pitch swing, only beside the old one). Along the kick line the wind-up does NOT move with
- * the ball by default: a ball further away then gets a longer swing (the contact target is
- * clamped at the leg's reach, and a wind-up shifted forward with the ball made the swing short
- * and the ball slow: SIL, kick_long straight, balls 50-60 mm beyond the centre rolled 2.2-4.1 m
- * with the old whole-swing shift), a nearer ball a shorter one that starts from the same
- * run-up (docs/tuning.md "The straight band with point-following"). Used for toe kicks of
- * motions with boxes measured per direction, within their turns (kick_long: bk_kick_planner.c
- * follows_ball); elsewhere the whole swing moves with the ball. The gains (0 = the wind-up keeps its
- * place along the line, 1 = it moves with the ball, the old rule) are fit in SIL; overridable
- * at build time for the probe (tools/exp_region.py --probe). */
+ * hip-pitch swing, only beside the old one). Along the kick line the wind-up moves by a gain:
+ * BK_FOLLOW_WINDUP_FORWARD_GAIN beyond the centre (1: the swing keeps its length; gain 0, a
+ * longer swing in the same 0.15 s, was weaker), BK_FOLLOW_WINDUP_BACK_GAIN for a nearer ball (a
+ * shorter swing from nearly the same run-up; docs/tuning.md "The straight band with
+ * point-following"). Where the leg's reach holds the contact target back (a ball far beyond
+ * the centre), the wind-up moves forward only as far as the contact target does
+ * (bk_kick_follow_windup_reach), so the swing keeps the centre's length instead of shortening:
+ * SIL, kick_long at -30 deg, balls 35-45 mm beyond the centre, -30..+20 mm across: 8 of 12 fell
+ * with the shortened swing, 0 of 12 with the kept one (docs/tuning.md "The straight band: why
+ * the ball goes off across, the swing kept at the reach"). Used for toe kicks of motions with
+ * boxes measured per direction, within their turns (kick_long: bk_kick_planner.c
+ * follows_ball); elsewhere the whole swing moves with the ball. The gains (0 = the wind-up
+ * keeps its place along the line, 1 = it moves with the ball) are fit in SIL; overridable at
+ * build time for the probe (tools/exp_region.py --probe). */
 #ifndef BK_KICK_FOLLOW_H
 #define BK_KICK_FOLLOW_H
 

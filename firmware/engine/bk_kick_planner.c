@@ -50,7 +50,10 @@
  *    contact target whose outline still overlaps the standing sole's after the clamp (the lean limit took
  *    back the shift of step 4) refuses the direction: for the toe kick, inward beyond about
  *    15 deg (in SIL the right foot met the ball at 15 deg; at 20-25 deg it missed it or
- *    the feet touched and the robot fell).
+ *    the feet touched and the robot fell). A toe kick that follows the ball (follows_ball)
+ *    moves its wind-up forward only as far as the reach lets the contact target move
+ *    (reach_lost_along, bk_kick_follow_windup_reach): in SIL a swing shortened against a
+ *    clamped contact kicked kick_long's far balls weakly and the robot fell after the kick.
  * 7. Ball clearance. A wind-up whose sole outline comes within ball radius + 1 cm of the
  *    ball is moved back along the foot until the toe clears it (SWING_CLAMPED).
  * 7b. Standing-foot clearance. A wind-up that the ball's inward offset brings within
