@@ -268,6 +268,20 @@ void bk_com_balancer_apply_tilt_shares(const bk_real tilt[2], const bk_real shar
     }
 }
 
+/* 1 when the trajectory's stand case is still stand (the one-leg case the stance belongs to)
+ * after the time the stance st needs to go out (its larger component at
+ * BK_COM_STANCE_RATE_M_S) plus BK_COM_STANCE_LEAD_S: a constant of the motion, so the
+ * decision does not dither as the applied offset shrinks. */
+static int bk_com_stance_lasts(const bk_trajectory *tr, bk_real t_s, int stand, const bk_real st[2])
+{
+    bk_real u, lead = bk_div(bk_max(bk_fabs(st[0]), bk_fabs(st[1])), BK_COM_STANCE_RATE_M_S) +
+                      BK_COM_STANCE_LEAD_S;
+    int phase;
+    if (tr->num_phases < 1 || tr->num_phases > BK_MAX_PHASES || !bk_is_sane(lead))
+        return 0;
+    return bk_com_locate(tr, t_s + lead, &phase, &u) == stand;
+}
+
 /* v moved towards target by at most step. */
 static bk_real bk_com_towards(bk_real v, bk_real target, bk_real step)
 {
@@ -283,11 +297,14 @@ void bk_com_balancer_stage(bk_com_balancer *b, const bk_balance_params *p,
     bk_real fade_step = bk_div(dt_s, BK_COM_FADE_S), slew = bk_mul(BK_COM_SLEW_RAD_S, dt_s);
     bk_real want[2] = {BK_R(0.0), BK_R(0.0)}, st[2] = {BK_R(0.0), BK_R(0.0)};
     int i;
-    /* The motion's stance (header, "Stance"): on the standing foot of a one-leg stand case. */
+    /* The motion's stance (header, "Stance"): on the standing foot of a one-leg stand case
+     * that lasts long enough for the offset to go out before the other foot lands (.h). */
     if (on && p->one_leg == 1 &&
         ((stand == BK_STAND_LEFT && ref == BK_FOOT_LEFT) || (stand == BK_STAND_RIGHT && ref == BK_FOOT_RIGHT))) {
         st[0] = p->one_leg_gains.stance_x_m;
         st[1] = ref == BK_FOOT_RIGHT ? -p->one_leg_gains.stance_y_m : p->one_leg_gains.stance_y_m;
+        if (tr == NULL || !bk_is_sane(t_s) || !bk_com_stance_lasts(tr, t_s, stand, st))
+            st[0] = st[1] = BK_R(0.0);
     }
     for (i = 0; i < 2; ++i)
         b->stance[i] = bk_com_towards(b->stance[i], st[i], bk_mul(BK_COM_STANCE_RATE_M_S, dt_s));
@@ -302,6 +319,16 @@ void bk_com_balancer_stage(bk_com_balancer *b, const bk_balance_params *p,
             bk_com_consts_init(&b->com_k, rm);
         measured = bk_com_eq7_in_sole_k(&b->com_k, q_com, ref);
         (void)bk_com_balancer_update(b, p, desired, measured, dt_s, want);
+        /* The stance as a feedforward lean (eq. 9 of the offset itself): the PID's integral
+         * does not have to build it up, nor to unwind it (at ki 0.2 that took longer than the
+         * motion had left, and the stand move after it turned the whole body back at once:
+         * docs/balance.md, stance). */
+        if (b->stance[0] != BK_R(0.0) || b->stance[1] != BK_R(0.0)) {
+            bk_real ff[2], h = bk_is_sane(measured.z) ? measured.z : BK_COM_MIN_HEIGHT_M;
+            bk_com_balancer_eq9(b->stance, h, ff);
+            want[0] += ff[0];
+            want[1] += ff[1];
+        }
         b->measured = measured;
         b->measured_ref = ref;
         b->has_measured = bk_v3_is_sane(measured);
