@@ -431,6 +431,8 @@ static uint32_t bk_engine_safety(bk_engine *e, int running, int stand_case, bk_r
         flags |= BK_STATUS_ACCEL_LIMITED;
     if (sf & BK_SAFETY_SAFE_START)
         flags |= BK_STATUS_SAFE_START;
+    if (sf & BK_SAFETY_SWING_FLOOR) /* the command's swing sole lifted (bk_swing_step_floor.h) */
+        flags |= BK_STATUS_SWING_FLOOR;
     if (sf & BK_SAFETY_SWING_SCALED) {
         flags |= BK_STATUS_SWING_SCALED;
         /* The motion's clock advanced only scale * dt this frame (the COM preview's window

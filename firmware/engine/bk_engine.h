@@ -56,7 +56,8 @@ enum bk_status_flags {
     BK_STATUS_SPEED_LIMITED = 1 << 6,  /* a joint's step was cut to its speed limit */
     BK_STATUS_ACCEL_LIMITED = 1 << 7,  /* a joint's velocity change was cut (or braked) */
     BK_STATUS_SWING_SCALED = 1 << 8,   /* the swing leg was slowed as a whole (motion time too) */
-    BK_STATUS_SWING_FLOOR = 1 << 9,    /* the swing sole target was lifted to the floor plane */
+    BK_STATUS_SWING_FLOOR = 1 << 9,    /* the swing sole target, or the command's swing sole
+                                          (bk_swing_step_floor.h), was lifted to the floor plane */
     BK_STATUS_SAFE_START = 1 << 10,    /* stiffness ramp of the start running */
     /* Sensor faults (bk_sensor_health.h), one per kind: */
     BK_STATUS_GYRO_FAULT = 1 << 11,    /* gyro NaN / implausible / stuck: gyro PID disabled */

@@ -4,6 +4,7 @@
 #include <stddef.h>
 
 #include "bk_limb.h"
+#include "bk_swing_step_floor.h"
 
 void bk_output_safety_init(bk_output_safety *o)
 {
@@ -169,6 +170,10 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
             flags |= BK_SAFETY_SWING_SCALED;
             o->swing_scaled_frames++;
         }
+        /* The commanded swing sole on or above the standing sole's plane (bk_swing_step_floor.h):
+         * per-joint clipping bends the leg off its path. */
+        if (bk_swing_step_floor_apply(rm, swing_leg, dt_s, o->prev, q))
+            flags |= BK_SAFETY_SWING_FLOOR;
     }
     if (time_scale != NULL)
         *time_scale = s;

@@ -49,7 +49,9 @@ enum bk_safety_flags {
     BK_SAFETY_SPEED_LIMITED = 1 << 1,
     BK_SAFETY_ACCEL_LIMITED = 1 << 2,
     BK_SAFETY_SWING_SCALED = 1 << 3,
-    BK_SAFETY_SAFE_START = 1 << 4
+    BK_SAFETY_SAFE_START = 1 << 4,
+    BK_SAFETY_SWING_FLOOR = 1 << 5  /* rule 2 raised its scaling's share to keep the commanded
+                                       swing sole on the floor plane (bk_swing_step_floor.h) */
 };
 
 typedef struct {
