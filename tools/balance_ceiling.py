@@ -29,9 +29,11 @@ What is assumed (named): the COM's ground point at the COM balancer's target (th
 20 mm ahead of and 4 mm outwards of the sole point, bk_com_balancer.h, moved by stand_left's
 stance: balance.one_leg_gains stance_x / stance_y, read from motions/stand_left.json), the COM
 height 0.245 m (stand_left's sole 0.215 m below the torso origin plus the body's COM above it),
-the stance's hip angles of stand_left in nao_sim (LHipRoll -0.313 rad, 0.066 rad above its
-limit -0.379, LHipPitch -0.466 rad: measured with the one-leg stage just before the hit,
-stance 10 mm forward and 12 mm inwards; 0.341 / 0.485 with the foot centre as the target),
+the stance's hip angles of stand_left in nao_sim (LHipRoll -0.310 rad, 0.069 rad above its
+limit -0.379, LHipPitch -0.380 rad: measured with the one-leg stage just before the hit,
+stance 20 mm forward and 6 mm inwards (exp_balance.py's stance probe); with the earlier
+stance 10 mm forward and 12 mm inwards -0.313 / -0.466, with the foot centre as the target
+-0.341 / -0.485),
 the ceiling's mass scale: the unbalanced robot's toppling mass, whose COM is where the motion
 alone puts it (not the target): a stance change moves the ratio, not that scale,
 the zero pose's mass distribution for J (arms and the lifted leg as in the MJCF's zero pose),
@@ -65,7 +67,7 @@ HIP_AXIS_IN_TORSO = (0.0, 0.05, -0.085)  # the left hip (MJCF LPelvis), torso fr
 # the speed cap v_max (rad/s).
 SERVO = {"roll": (7.78, 4.162, 4.1), "pitch": (5.06, 6.402, 6.4)}
 # stand_left's standing-hip angles in nao_sim (rad) and the joint ranges (bk_robot_model).
-STANCE = {"roll": (-0.313, -0.379, 0.790), "pitch": (-0.466, -1.535, 0.484)}
+STANCE = {"roll": (-0.310, -0.379, 0.790), "pitch": (-0.380, -1.535, 0.484)}
 # The flywheel model keeps the turning body's COM in place; a torso turning about the hip moves
 # its COM into the fall by about (m_above / m) * 0.1 m * angle, which the model leaves out. The
 # turn counted is therefore capped at 0.4 rad (23 deg, the COM moving ~30 mm): a named

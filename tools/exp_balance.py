@@ -902,11 +902,16 @@ def ceiling_section():
               "of roll towards the lifted foot's side; the one-leg stage learns it as its bias). "
               "stand_left's stance is chosen for the robot's sake, for the weakest direction: "
               "the pushes from the front (135-225 deg) topple it first, so the target moves "
-              "forward (more heel margin), and inwards, which takes the standing HipRoll off its "
-              "limit (-0.313 instead of -0.341 rad) and gives the outer edge, which no lifted foot "
-              "catches, the margin; the inner side has the lifted foot. What each choice costs "
-              "and gains per direction: the stance table below (the foot centre itself, and 10 mm "
-              "back).", ""]
+              "forward (more heel margin: 20 mm puts the smallest toppling mass of the 8 "
+              "directions above the paper's 0.5 kg bob; 10 mm left 135 and 225 deg at 0.42 kg), "
+              "and a little inwards, which takes the standing HipRoll off its limit (-0.310 "
+              "instead of -0.341 rad) and gives the outer edge, which no lifted foot catches, the "
+              "margin; the inner side has the lifted foot. The offset is a feedforward lean as "
+              "well as the COM PID's target, ramped at 0.015 m/s and out before the other foot "
+              "lands (bk_com_balancer.h, \"Stance\"): before that it was left to the PID's "
+              "integral, which had not reached it at the hit and had not unwound it at the "
+              "motion's end. What each choice costs and gains per direction: the stance table "
+              "below (the foot centre itself, and 10 mm back).", ""]
     return lines
 
 

@@ -106,7 +106,10 @@ static void bk_one_leg_error(bk_one_leg_balancer *b, bk_real ex, bk_real ey, bk_
  * hip_max_rad - back to 0 with release_tau_s, whatever e does; a new pulse only after e fell
  * back into the deadband. Held out, the turned torso puts its mass over the edge the robot
  * falls to (SIL, pushes from the side: the legs kept rolling over the sole edge under a torso
- * held 0.25 rad into the fall). */
+ * held 0.25 rad into the fall). The swing foot's move is the same kind of pulse (its own
+ * state, cur and *pulse): moved back and forth with e every frame, its reaction reached e
+ * again 2-3 frames later through the servos and kept stand_left shaking after a hit (SIL,
+ * results.md's pendulum: +-1 rad/s at ~6 Hz for 4 s). */
 static bk_real bk_one_leg_pulse(int *pulse, bk_real cur, bk_real want, bk_real step,
                                 bk_real decay)
 {

@@ -33,6 +33,9 @@
  *   (sideways only away from the standing leg): its mass moves the COM back over the sole, and
  *   the leg's turn about the hip is the same sense as the fall, so its reaction also turns the
  *   body back; only while the push is mostly fore / aft (|e_x| >= |e_y|: the .c says why);
+ *   a pulse like the hip's (out while the wanted move grows, then back, re-armed in the
+ *   deadband): re-driven every frame, its reaction reached e through the servos' lag and
+ *   stand_left shook at ~6 Hz (+-1 rad/s of pitch) for 4 s after a hit;
  * all move at most rate_rad_s (the foot: 0.2 m of leg times that) (the leg servos' speed under load, bk_robot_model) and fall
  * back to 0 with release_tau_s once the error is gone, so the robot stands as the motion says.
  * The offsets act only in one-leg stand cases with the gyro and the IMU good (a faulty sensor
