@@ -187,7 +187,7 @@ void bk_capture_step_resume(bk_capture_step *c, int resume)
 int bk_capture_step_holds_balance(const bk_capture_step *c)
 {
     return c != NULL && (c->phase == BK_CAPTURE_STEPPING || c->phase == BK_CAPTURE_HOLDING ||
-                         c->phase == BK_CAPTURE_SHIFTING_BACK);
+                         c->phase == BK_CAPTURE_OVER || c->phase == BK_CAPTURE_SHIFTING_BACK);
 }
 
 bk_vec3 bk_capture_point(bk_vec3 com_sole, const bk_real tilt[2], bk_vec3 gyro)

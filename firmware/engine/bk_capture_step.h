@@ -178,8 +178,9 @@ void bk_capture_step_gate(bk_capture_step *c, int gated, bk_real push_m);
 /* Before bk_capture_step_check each frame: 1 when the motion resumes after a step (its
  * balance.capture_resume), 0 when it ends; latched when a step begins. */
 void bk_capture_step_resume(bk_capture_step *c, int resume);
-/* 1 while the capture replaces the balancers' output (stepping, holding, shifting back); 0
- * idle and while the landed foot returns on one leg (the motion's balancing acts again). */
+/* 1 while the capture replaces the balancers' output (stepping, holding, its last frame OVER,
+ * shifting back); 0 idle and while the landed foot returns on one leg (the motion's balancing
+ * acts again). */
 int bk_capture_step_holds_balance(const bk_capture_step *c);
 /* One frame of a motion that is not stepping yet: the estimate and the trigger. stand: this
  * frame's stand case (enum bk_stand_case); on: balancing is on; sensors_ok: gyro and IMU good;

@@ -575,6 +575,7 @@ static void test_resume_path(void **st)
     for (k = 0; k < 400 && c.phase != BK_CAPTURE_OVER; ++k)
         (void)bk_capture_step_sample(&c, &p, 0.02f, limbs);
     assert_int_equal(c.phase, BK_CAPTURE_OVER);
+    assert_true(bk_capture_step_holds_balance(&c)); /* its last frame: no balancer either */
     assert_int_equal(c.resumes, 0);
     /* Out-of-range resume timings are invalid. */
     bk_capture_params_default(&p);
