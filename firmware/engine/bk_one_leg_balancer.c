@@ -12,6 +12,7 @@
  * step's max_tilt_rad). */
 #define BK_ONE_LEG_MAX_TILT_RAD BK_R(0.5)
 #define BK_ONE_LEG_BIAS_TAU_S BK_R(0.5)
+#define BK_ONE_LEG_G_M_S2 BK_R(9.81) /* as bk_capture_point's */
 
 void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
 {
@@ -27,6 +28,11 @@ void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
     b->sole_prev[0] = b->sole_prev[1] = BK_R(0.0);
     b->sole_rate[0] = b->sole_rate[1] = BK_R(0.0);
     b->has_sole = 0;
+    b->com_prev[0] = b->com_prev[1] = BK_R(0.0);
+    b->com_last[0] = b->com_last[1] = BK_R(0.0);
+    b->com_rate[0] = b->com_rate[1] = BK_R(0.0);
+    b->has_com = 0;
+    b->com_foot = BK_FOOT_LEFT;
     b->pulse[0] = b->pulse[1] = 0;
     b->swing_pulse[0] = b->swing_pulse[1] = 0;
     b->fade = BK_R(0.0);
@@ -66,6 +72,31 @@ static int bk_one_leg_sole_motion(bk_one_leg_balancer *b, const bk_pose *sole_in
     b->sole_prev[1] = rpy.y;
     b->has_sole = 1;
     return bk_fabs(tilt[0]) <= BK_ONE_LEG_MAX_TILT_RAD && bk_fabs(tilt[1]) <= BK_ONE_LEG_MAX_TILT_RAD;
+}
+
+/* The COM's velocity over the standing sole from the measured joints (m/s, x and y): the mean
+ * of the last two frames' differences, as the sole's rate (12-bit encoders: one 1.5 mrad step
+ * of the ankle moves the COM ~0.4 mm, 0.02 m/s in one frame). A hit turns the body about the
+ * ankle first (the servo gives under the load: 0.05 rad in the hit's frame in nao_sim) while
+ * the sole stays flat, and the sole's tilt and rate do not see that; after a stance change the
+ * rate starts from 0. */
+static void bk_one_leg_com_rate(bk_one_leg_balancer *b, bk_vec3 c, bk_real dt_s)
+{
+    if (b->has_com && b->com_foot == b->stand_foot) {
+        bk_real rx = bk_div(c.x - b->com_prev[0], dt_s), ry = bk_div(c.y - b->com_prev[1], dt_s);
+        bk_real mx = bk_mul(BK_R(0.5), rx + b->com_last[0]), my = bk_mul(BK_R(0.5), ry + b->com_last[1]);
+        b->com_last[0] = rx;
+        b->com_last[1] = ry;
+        b->com_rate[0] = bk_is_sane(mx) ? mx : BK_R(0.0);
+        b->com_rate[1] = bk_is_sane(my) ? my : BK_R(0.0);
+    } else {
+        b->com_last[0] = b->com_last[1] = BK_R(0.0);
+        b->com_rate[0] = b->com_rate[1] = BK_R(0.0);
+    }
+    b->com_prev[0] = c.x;
+    b->com_prev[1] = c.y;
+    b->com_foot = b->stand_foot;
+    b->has_com = 1;
 }
 
 /* An offset towards its target: away from 0 as fast as the servos go (step per frame), back
@@ -166,8 +197,14 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
         bk_vec3 c = bk_point_in_sole(&fk.sole[b->stand_foot], fk.com);
         if (bk_v3_is_sane(c)) {
             bk_real h = bk_max(c.z, BK_COM_MIN_HEIGHT_M), ex, ey;
+            bk_real tc = bk_sqrt(bk_div(h, BK_ONE_LEG_G_M_S2)); /* s, as bk_capture_point */
             engaged = 1;
             b->cp = bk_capture_point(c, tilt, gyro);
+            /* ... plus the COM's own velocity over the sole (.h: the body turning about a
+             * compliant ankle while the sole stays flat) */
+            bk_one_leg_com_rate(b, c, dt_s);
+            b->cp.x += bk_mul(tc, b->com_rate[0]);
+            b->cp.y += bk_mul(tc, b->com_rate[1]);
             bk_one_leg_error(b, b->cp.x - c.x, b->cp.y - c.y, p->deadband_m, dt_s);
             ex = bk_div(bk_beyond(b->err[0], p->deadband_m), h); /* rad of the body's lean */
             ey = bk_div(bk_beyond(b->err[1], p->deadband_m), h);

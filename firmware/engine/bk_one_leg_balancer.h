@@ -66,6 +66,10 @@ typedef struct {
     bk_real sole_prev[2];/* last measured sole orientation relative to the torso (roll, pitch) */
     bk_real sole_rate[2];/* its last rate, rad/s */
     int has_sole;
+    bk_real com_prev[2]; /* last measured COM over the standing sole (x, y), m */
+    bk_real com_last[2]; /* its last one-frame rate, m/s */
+    bk_real com_rate[2]; /* the two-frame mean of that rate, m/s (.c) */
+    int has_com, com_foot;
     int pulse[2];        /* per axis: 1 once the hip's pulse passed its peak (.c) */
     bk_real swing[2];    /* applied move of the lifted foot (x, y, robot frame), m */
     int swing_pulse[2];  /* per axis: 1 once the swing foot's pulse passed its peak (.c) */

@@ -203,6 +203,41 @@ static void test_swing_leg_is_a_pulse(void **st)
     assert_true(b.swing[0] < -0.01f);
 }
 
+/* The body turning forward about the standing ankle while the sole stays flat (the IMU's pitch
+ * and the measured ankle cancel, so the sole's tilt and rate read 0): the COM's own velocity
+ * over the sole makes the push (e.x > 0, the COM runs to the toe), and the same pose held
+ * still is none. */
+static void test_com_velocity_over_a_flat_sole(void **st)
+{
+    bk_one_leg_balancer b;
+    bk_one_leg_params p;
+    bk_real q0 = 0.0f;
+    int k;
+    (void)st;
+    stand_joints();
+    q0 = g_q[BK_J_L_ANKLE_PITCH];
+    bk_one_leg_params_default(&p);
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    assert_float_equal(b.err[0], 0.0f, 1e-4f);
+    /* 1 rad/s about the ankle for 4 frames: the ankle pitch closes (the shank leans forward
+     * over the foot), the torso pitches forward with it, the gyro reads it; sole in the world
+     * stays flat */
+    for (k = 1; k <= 4; ++k) {
+        bk_real a = 0.02f * (bk_real)k;
+        g_q[BK_J_L_ANKLE_PITCH] = q0 - a;
+        run(&b, &p, 1, 1, 1, BK_STAND_LEFT, 0.0f, a, bk_v3(0.0f, 1.0f, 0.0f));
+    }
+    assert_true(b.com_rate[0] > 0.1f);
+    assert_true(b.err[0] > p.deadband_m);
+    assert_true(b.active);
+    /* held there: the rate dies out and the learned bias takes the new pose */
+    run(&b, &p, 200, 1, 1, BK_STAND_LEFT, 0.0f, 0.08f, bk_v3(0.0f, 0.0f, 0.0f));
+    assert_float_equal(b.com_rate[0], 0.0f, 1e-4f);
+    assert_true(fabsf(b.err[0]) <= p.deadband_m);
+    g_q[BK_J_L_ANKLE_PITCH] = q0;
+}
+
 /* Off, double support, a bad sensor, or NaN: no new action (what was applied fades out). */
 static void test_off_cases(void **st)
 {
@@ -300,6 +335,7 @@ int main(void)
         cmocka_unit_test(test_hip_turns_into_a_forward_fall),
         cmocka_unit_test(test_swing_leg_counterweight),
         cmocka_unit_test(test_swing_leg_is_a_pulse),
+        cmocka_unit_test(test_com_velocity_over_a_flat_sole),
         cmocka_unit_test(test_off_cases),
         cmocka_unit_test(test_engine_selects_the_stage),
     };
