@@ -16,10 +16,14 @@
  *   tilt = the sole's own tilt on the floor: IMU torso angles plus the MEASURED sole
  *          orientation relative to the torso; its rate w = gyro + that orientation's rate
  *          (the .c says why not the commanded angles), v = h * (w_y, -w_x);
- *   cp   = bk_capture_point(c, tilt, gyro); the undisturbed capture point is c itself (a sole
- *          flat on the floor, no whole-body rotation), so
- *   e    = cp - c - bias is the push: 0 in an unpushed motion whatever its COM does (bias:
- *          the unpushed pose's own lean, learned while e is within the deadband, .c).
+ *   dc   = c's own velocity over the sole (measured joints, two-frame mean): a hit turns the
+ *          body about the compliant ankle first, the sole still flat, which w does not see;
+ *   cp   = bk_capture_point(c, tilt, gyro) + dc * Tc (Tc = sqrt(h / g)); the undisturbed
+ *          capture point is c itself (a sole flat on the floor, no whole-body rotation, a
+ *          still pose), so
+ *   e    = cp - c - bias is the push: 0 in an unpushed, still pose (bias: the unpushed pose's
+ *          own lean, learned while e is within the deadband, .c); the motion's own COM speed
+ *          counts (stand_left holds still; no kick selects the stage).
  * Control, on the part of e beyond deadband_m (sensor noise and the motion's own swing):
  * - ankle strategy: the standing leg leans about its ankle (the foot target turns about the
  *   hip, as the COM balancer's tilt does) by -ankle_gain * e / h, up to ankle_max_rad: the
