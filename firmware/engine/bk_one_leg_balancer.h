@@ -16,10 +16,14 @@
  *   tilt = the sole's own tilt on the floor: IMU torso angles plus the MEASURED sole
  *          orientation relative to the torso; its rate w = gyro + that orientation's rate
  *          (the .c says why not the commanded angles), v = h * (w_y, -w_x);
- *   cp   = bk_capture_point(c, tilt, gyro); the undisturbed capture point is c itself (a sole
- *          flat on the floor, no whole-body rotation), so
- *   e    = cp - c - bias is the push: 0 in an unpushed motion whatever its COM does (bias:
- *          the unpushed pose's own lean, learned while e is within the deadband, .c).
+ *   dc   = c's own velocity over the sole (measured joints, two-frame mean): a hit turns the
+ *          body about the compliant ankle first, the sole still flat, which w does not see;
+ *   cp   = bk_capture_point(c, tilt, gyro) + dc * Tc (Tc = sqrt(h / g)); the undisturbed
+ *          capture point is c itself (a sole flat on the floor, no whole-body rotation, a
+ *          still pose), so
+ *   e    = cp - c - bias is the push: 0 in an unpushed, still pose (bias: the unpushed pose's
+ *          own lean, learned while e is within the deadband, .c); the motion's own COM speed
+ *          counts (stand_left holds still; no kick selects the stage).
  * Control, on the part of e beyond deadband_m (sensor noise and the motion's own swing):
  * - ankle strategy: the standing leg leans about its ankle (the foot target turns about the
  *   hip, as the COM balancer's tilt does) by -ankle_gain * e / h, up to ankle_max_rad: the
@@ -33,6 +37,9 @@
  *   (sideways only away from the standing leg): its mass moves the COM back over the sole, and
  *   the leg's turn about the hip is the same sense as the fall, so its reaction also turns the
  *   body back; only while the push is mostly fore / aft (|e_x| >= |e_y|: the .c says why);
+ *   a pulse like the hip's (out while the wanted move grows, then back, re-armed in the
+ *   deadband): re-driven every frame, its reaction reached e through the servos' lag and
+ *   stand_left shook at ~6 Hz (+-1 rad/s of pitch) for 4 s after a hit;
  * all move at most rate_rad_s (the foot: 0.2 m of leg times that) (the leg servos' speed under load, bk_robot_model) and fall
  * back to 0 with release_tau_s once the error is gone, so the robot stands as the motion says.
  * The offsets act only in one-leg stand cases with the gyro and the IMU good (a faulty sensor
@@ -63,6 +70,10 @@ typedef struct {
     bk_real sole_prev[2];/* last measured sole orientation relative to the torso (roll, pitch) */
     bk_real sole_rate[2];/* its last rate, rad/s */
     int has_sole;
+    bk_real com_prev[2]; /* last measured COM over the standing sole (x, y), m */
+    bk_real com_last[2]; /* its last one-frame rate, m/s */
+    bk_real com_rate[2]; /* the two-frame mean of that rate, m/s (.c) */
+    int has_com, com_foot;
     int pulse[2];        /* per axis: 1 once the hip's pulse passed its peak (.c) */
     bk_real swing[2];    /* applied move of the lifted foot (x, y, robot frame), m */
     int swing_pulse[2];  /* per axis: 1 once the swing foot's pulse passed its peak (.c) */
