@@ -128,13 +128,45 @@ static bk_real bk_limit_joint(bk_output_safety *o, const struct bk_safety_consts
     return out;
 }
 
+#ifndef BK_SWING_STEP_FLOOR_OFF
+/* The command's swing sole on or above the standing sole's plane (bk_swing_step_floor.h), on
+ * the command as the rules above made it: each swing joint within what rules 3 and 4 allow
+ * from the last command (prev0, vel0) and its joint limits; a lifted joint's state follows. */
+static uint32_t bk_swing_floor_command(bk_output_safety *o, const struct bk_safety_consts *k,
+                                       const bk_robot_model *rm, bk_real dt_s, int swing_leg,
+                                       const bk_real prev0[BK_NUM_JOINTS], const bk_real vel0[BK_NUM_JOINTS],
+                                       bk_real q[BK_NUM_JOINTS])
+{
+    const int first = swing_leg == BK_FOOT_LEFT ? BK_J_L_HIP_ROLL : BK_J_R_HIP_ROLL;
+    bk_real lo[BK_NUM_JOINTS], hi[BK_NUM_JOINTS];
+    int j;
+    for (j = 0; j < BK_NUM_JOINTS; ++j)
+        lo[j] = hi[j] = q[j];
+    for (j = first; j < first + 5; ++j) {
+        const bk_real vmax = rm->joint_max_speed[j];
+        if (!(o->started >> j & 1u))
+            continue; /* never measured: not driven, not moved */
+        lo[j] = bk_min(q[j], bk_max(rm->joint_min[j], prev0[j] + bk_mul(bk_max(-vmax, vel0[j] - k->amax_dt[j]), dt_s)));
+        hi[j] = bk_max(q[j], bk_min(rm->joint_max[j], prev0[j] + bk_mul(bk_min(vmax, vel0[j] + k->amax_dt[j]), dt_s)));
+    }
+    if (!bk_swing_step_floor_apply(rm, swing_leg, lo, hi, q))
+        return 0;
+    for (j = first; j < first + 5; ++j)
+        if (q[j] != o->prev[j]) {
+            o->vel[j] = bk_div(q[j] - prev0[j], dt_s);
+            o->prev[j] = q[j];
+        }
+    return BK_SAFETY_SWING_FLOOR;
+}
+#endif
+
 uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, bk_real dt_s,
                                 const bk_real meas[BK_NUM_JOINTS], uint32_t known, int swing_leg,
                                 bk_real swing_clearance_m, bk_real q[BK_NUM_JOINTS], bk_real stiffness[BK_NUM_JOINTS],
                                 bk_real *time_scale)
 {
     uint32_t flags = 0;
-    bk_real s = BK_R(1.0);
+    bk_real s = BK_R(1.0), prev0[BK_NUM_JOINTS], vel0[BK_NUM_JOINTS];
     int j, clamped = bk_robot_clamp_joints(rm, q);
     const struct bk_safety_consts *k = bk_safety_constants(o, rm, dt_s);
     if (clamped > 0) {
@@ -170,13 +202,13 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
             flags |= BK_SAFETY_SWING_SCALED;
             o->swing_scaled_frames++;
         }
-        /* The commanded swing sole on or above the standing sole's plane (bk_swing_step_floor.h):
-         * per-joint clipping bends the leg off its path. */
-        if (bk_swing_step_floor_apply(rm, swing_leg, dt_s, o->prev, q))
-            flags |= BK_SAFETY_SWING_FLOOR;
     }
     if (time_scale != NULL)
         *time_scale = s;
+    for (j = 0; j < BK_NUM_JOINTS; ++j) {
+        prev0[j] = o->prev[j];
+        vel0[j] = o->vel[j];
+    }
     for (j = 0; j < BK_NUM_JOINTS; ++j) {
         uint32_t bit = (uint32_t)1 << j;
         if (!(o->started & bit)) {
@@ -199,6 +231,10 @@ uint32_t bk_output_safety_apply(bk_output_safety *o, const bk_robot_model *rm, b
         if (!(o->ramp[j] < BK_R(1.0)))
             o->ramped |= bit;
     }
+#ifndef BK_SWING_STEP_FLOOR_OFF /* (a build without it, for comparing in SIL) */
+    if (swing_leg == BK_FOOT_LEFT || swing_leg == BK_FOOT_RIGHT)
+        flags |= bk_swing_floor_command(o, k, rm, dt_s, swing_leg, prev0, vel0, q);
+#endif
     return flags;
 }
 

@@ -23,6 +23,9 @@
  *    a joint never measured is commanded at stiffness 0 (it is not driven anywhere). Each
  *    joint's stiffness ramps from 0 to its target over BK_SAFETY_STIFFNESS_RAMP_S from its
  *    first known reading (SAFE_START while any ramp runs).
+ * 6. Last, on the command as rules 1-5 made it: the swing leg's sole (forward kinematics) on or
+ *    above the standing sole's plane, by the least joint change rules 3 and 4 allow
+ *    (bk_swing_step_floor.h; SWING_FLOOR).
  * Pure, caller-owned state, no heap. */
 #ifndef BK_OUTPUT_SAFETY_H
 #define BK_OUTPUT_SAFETY_H

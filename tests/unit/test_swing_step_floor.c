@@ -28,6 +28,19 @@
 
 static bk_test_kicks g_k;
 
+/* The speed rule's bounds of each joint's command a frame of dt after prev, inside its
+ * limits (the safety stage adds its acceleration rule to these). */
+static void speed_bounds(const bk_real prev[BK_NUM_JOINTS], float dt, bk_real lo[BK_NUM_JOINTS],
+                         bk_real hi[BK_NUM_JOINTS])
+{
+    int j;
+    for (j = 0; j < BK_NUM_JOINTS; ++j) {
+        const bk_real lim = bk_robot_nao_v5.joint_max_speed[j] * dt;
+        lo[j] = fmaxf(bk_robot_nao_v5.joint_min[j], prev[j] - lim);
+        hi[j] = fminf(bk_robot_nao_v5.joint_max[j], prev[j] + lim);
+    }
+}
+
 static int setup(void **state)
 {
     char err[256];
@@ -55,16 +68,17 @@ static void pose_joints(float x, float z, float pitch_rad, bk_real q[BK_NUM_JOIN
  * within its speed limit of the last command; by about 5 mrad per millimetre. */
 static void test_dug_in_command_is_lifted_onto_the_plane(void **state)
 {
-    bk_real prev[BK_NUM_JOINTS], q[BK_NUM_JOINTS], before[BK_NUM_JOINTS];
+    bk_real prev[BK_NUM_JOINTS], q[BK_NUM_JOINTS], before[BK_NUM_JOINTS], lo[BK_NUM_JOINTS], hi[BK_NUM_JOINTS];
     double c0, c1, norm = 0.0;
     int j;
     (void)state;
     pose_joints(0.08f, -0.228f, 0.1f, q);
     memcpy(prev, q, sizeof prev); /* room of a whole speed-limited step either way */
     memcpy(before, q, sizeof before);
+    speed_bounds(prev, DT, lo, hi);
     c0 = bk_swing_step_floor_clearance(&bk_robot_nao_v5, BK_FOOT_RIGHT, q);
     assert_true(c0 < -0.010); /* the toe 11 mm + 3 mm below */
-    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, DT, prev, q), 1);
+    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, lo, hi, q), 1);
     c1 = bk_swing_step_floor_clearance(&bk_robot_nao_v5, BK_FOOT_RIGHT, q);
     for (j = 0; j < BK_NUM_JOINTS; ++j) {
         const double d = (double)(q[j] - before[j]);
@@ -86,29 +100,31 @@ static void test_dug_in_command_is_lifted_onto_the_plane(void **state)
 /* A command above the plane is left as it is, bit for bit. */
 static void test_command_above_the_plane_is_untouched(void **state)
 {
-    bk_real prev[BK_NUM_JOINTS], q[BK_NUM_JOINTS], before[BK_NUM_JOINTS];
+    bk_real prev[BK_NUM_JOINTS], q[BK_NUM_JOINTS], before[BK_NUM_JOINTS], lo[BK_NUM_JOINTS], hi[BK_NUM_JOINTS];
     (void)state;
     pose_joints(0.05f, -0.215f, 0.0f, q); /* 10 mm up, flat */
     memcpy(prev, q, sizeof prev);
     memcpy(before, q, sizeof before);
+    speed_bounds(prev, DT, lo, hi);
     assert_true(bk_swing_step_floor_clearance(&bk_robot_nao_v5, BK_FOOT_RIGHT, q) > 0.005);
-    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, DT, prev, q), 0);
+    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, lo, hi, q), 0);
     assert_memory_equal(q, before, sizeof before);
 }
 
-/* Where the speed limits allow less than the lift needs (a 0.5 ms frame: about 3 mrad per
- * joint), it lifts as far as they allow and no joint passes its limit. */
+/* Where the bounds allow less than the lift needs (the speed limits of a 0.5 ms frame: about
+ * 3 mrad per joint), it lifts as far as they allow and no joint passes them. */
 static void test_lift_stays_within_the_speed_limits(void **state)
 {
     const float dt = 0.0005f;
-    bk_real prev[BK_NUM_JOINTS], q[BK_NUM_JOINTS];
+    bk_real prev[BK_NUM_JOINTS], q[BK_NUM_JOINTS], lo[BK_NUM_JOINTS], hi[BK_NUM_JOINTS];
     double c0, c1;
     int j;
     (void)state;
     pose_joints(0.08f, -0.228f, 0.1f, q);
     memcpy(prev, q, sizeof prev);
+    speed_bounds(prev, dt, lo, hi);
     c0 = bk_swing_step_floor_clearance(&bk_robot_nao_v5, BK_FOOT_RIGHT, q);
-    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, dt, prev, q), 1);
+    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, lo, hi, q), 1);
     c1 = bk_swing_step_floor_clearance(&bk_robot_nao_v5, BK_FOOT_RIGHT, q);
     for (j = BK_J_R_HIP_ROLL; j <= BK_J_R_ANKLE_ROLL; ++j)
         assert_true(fabs((double)(q[j] - prev[j])) <= (double)(bk_robot_nao_v5.joint_max_speed[j] * dt) + 1e-6);
@@ -118,18 +134,21 @@ static void test_lift_stays_within_the_speed_limits(void **state)
 
 static void test_bad_arguments_change_nothing(void **state)
 {
-    bk_real prev[BK_NUM_JOINTS], q[BK_NUM_JOINTS], before[BK_NUM_JOINTS];
+    bk_real prev[BK_NUM_JOINTS], q[BK_NUM_JOINTS], before[BK_NUM_JOINTS], lo[BK_NUM_JOINTS], hi[BK_NUM_JOINTS];
     (void)state;
     pose_joints(0.08f, -0.228f, 0.1f, q);
     memcpy(prev, q, sizeof prev);
     memcpy(before, q, sizeof before);
-    assert_int_equal(bk_swing_step_floor_apply(NULL, BK_FOOT_RIGHT, DT, prev, q), 0);
-    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, DT, NULL, q), 0);
-    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, DT, prev, NULL), 0);
-    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, -1, DT, prev, q), 0);
-    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, 2, DT, prev, q), 0);
-    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, 0.0f, prev, q), 0);
-    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, NAN, prev, q), 0);
+    speed_bounds(prev, DT, lo, hi);
+    assert_int_equal(bk_swing_step_floor_apply(NULL, BK_FOOT_RIGHT, lo, hi, q), 0);
+    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, NULL, hi, q), 0);
+    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, lo, NULL, q), 0);
+    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, lo, hi, NULL), 0);
+    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, -1, lo, hi, q), 0);
+    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, 2, lo, hi, q), 0);
+    assert_memory_equal(q, before, sizeof before);
+    /* bounds that allow no move (lo = hi = q): nothing moves, the sole stays where it is */
+    assert_int_equal(bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, q, q, q), 0);
     assert_memory_equal(q, before, sizeof before);
 }
 
