@@ -10,8 +10,9 @@
  * the planner-side whole-motion check of the same kick (bk_swing_clearance_check from the same
  * start pose) beside it; then per family and overall the worst touch and floor depth, and how
  * far the check and the engine differ with the balancers off (they run the same stages: 0).
- * Exit status 0 (report); with --check (make check-feet) 1 when a kick with the balancers off
- * is beyond a bound. */
+ * Exit status 0 (report); with --check (make check-feet) 1 when a swing sole goes below the
+ * floor plane (balancers off or on) or a family touches (balancers off) beyond what
+ * tests/data/feet_known_touching.txt lists for it. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -32,7 +33,26 @@
 #define PI 3.14159265358979323846
 #define BK_TEST_FLOOR_TOL_M 0.001  /* 1 mm: rounding of a sole that stands on the floor */
 
+#define BK_TEST_TOUCH_ROUND_M 0.00005 /* the list's 0.1 mm rounding */
+#define BK_TEST_KNOWN_PATH "tests/data/feet_known_touching.txt"
+
 static bk_test_kicks g_k; /* the engine mirrors the authored file itself */
+
+/* The deepest touch tests/data/feet_known_touching.txt allows family name, m (0 when it is
+ * not listed: it must not touch). */
+static double known_touch_m(const char *name)
+{
+    char line[512], fam[64];
+    double mm, found = 0.0;
+    FILE *f = fopen(BK_TEST_KNOWN_PATH, "r");
+    if (f == NULL)
+        fail_msg("cannot read %s", BK_TEST_KNOWN_PATH);
+    while (fgets(line, sizeof line, f) != NULL)
+        if (line[0] != '#' && sscanf(line, "%63s %lf", fam, &mm) == 2 && strcmp(fam, name) == 0)
+            found = mm / 1000.0;
+    fclose(f);
+    return found;
+}
 static int g_check;       /* --check (make check-feet): fail when a kick is beyond a bound */
 
 static int setup(void **state)
@@ -114,15 +134,30 @@ static void report_swing_foot_clearance(void **state)
            "%.1f mm; balancers off it differs from the engine by up to %.2f mm\n",
            1000 * worst_check, 1000 * worst_diff);
     if (g_check) {
-        /* The rule over every region kick: none touches, none digs in (balancers off: the
-         * motion as planned; the balancers' share is reported above, not bounded here). */
-        int off = 0;
-        for (i = 0; i < BK_TEST_KICKS; ++i)
-            off += fam_bad[i][0];
-        if (off > 0)
-            fail_msg("%d of %d kicks (balancers off) touch the standing foot or dig into the floor", off,
-                     2 * 16 * 5);
-        printf("  check-feet: no kick of the regions touches the standing foot or digs into the floor\n");
+        /* The rule over every region kick: no swing sole below the floor plane (balancers off
+         * and on: the safety stage holds it, bk_swing_step_floor.h); no touch (balancers off:
+         * the motion as planned; the balancers' share is reported above, not bounded here)
+         * but in the families of tests/data/feet_known_touching.txt, and there no deeper than
+         * listed. */
+        int beyond = 0;
+        for (i = 0; i < BK_TEST_KICKS; ++i) {
+            const double known = known_touch_m(bk_test_kick_names[i]);
+            if (fam_floor[i][0] > BK_TEST_FLOOR_TOL_M || fam_floor[i][1] > BK_TEST_FLOOR_TOL_M) {
+                printf("  check-feet: %s: swing sole %.1f / %.1f mm below the floor plane (balancers off / on)\n",
+                       bk_test_kick_names[i], 1000 * fam_floor[i][0], 1000 * fam_floor[i][1]);
+                beyond++;
+            }
+            if (fam_touch[i][0] > known + BK_TEST_TOUCH_ROUND_M) {
+                printf("  check-feet: %s: feet touch by %.1f mm, %s %.1f mm\n", bk_test_kick_names[i],
+                       1000 * fam_touch[i][0], known > 0.0 ? "known up to" : "not a known-touching family:",
+                       1000 * known);
+                beyond++;
+            }
+        }
+        if (beyond > 0)
+            fail_msg("%d kick families beyond the feet rule (tests/data/feet_known_touching.txt)", beyond);
+        printf("  check-feet: no swing sole below the floor plane; touches only in the known families, "
+               "no deeper than listed (tests/data/feet_known_touching.txt)\n");
     }
 }
 

@@ -3,9 +3,6 @@
 #include "bk_swing_step_floor.h"
 
 #include <stddef.h>
-#ifdef BK_DEBUG_FLOOR
-#include <stdio.h>
-#endif
 
 #include "bk_joints.h"
 #include "bk_robot_model.h"
@@ -81,7 +78,7 @@ static bk_real least_norm(const bk_real g[LEG_JOINTS], const bk_real lo[LEG_JOIN
 int bk_swing_step_floor_apply(const bk_robot_model *rm, int swing_leg, const bk_real lo_q[BK_NUM_JOINTS],
                               const bk_real hi_q[BK_NUM_JOINTS], bk_real q[BK_NUM_JOINTS])
 {
-    int first, round, j, acted = 0;
+    int first, round, j, moved, acted = 0;
     if (rm == NULL || lo_q == NULL || hi_q == NULL || q == NULL ||
         (swing_leg != BK_FOOT_LEFT && swing_leg != BK_FOOT_RIGHT))
         return 0;
@@ -101,18 +98,15 @@ int bk_swing_step_floor_apply(const bk_robot_model *rm, int swing_leg, const bk_
             hi[j] = bk_max(BK_R(0.0), hi_q[jj] - keep);
         }
         (void)least_norm(g, lo, hi, BK_SWING_STEP_FLOOR_AIM_M - c, dq);
-#ifdef BK_DEBUG_FLOOR
-        fprintf(stderr, "FLOOR round %d c %.2f mm dq %.4f %.4f %.4f %.4f %.4f g %.3f %.3f %.3f %.3f %.3f lo %.3f %.3f %.3f %.3f %.3f hi %.3f %.3f %.3f %.3f %.3f\n", round, 1000 * (double)c,
-                (double)dq[0], (double)dq[1], (double)dq[2], (double)dq[3], (double)dq[4], (double)g[0], (double)g[1], (double)g[2], (double)g[3], (double)g[4],
-                (double)lo[0], (double)lo[1], (double)lo[2], (double)lo[3], (double)lo[4], (double)hi[0], (double)hi[1], (double)hi[2], (double)hi[3], (double)hi[4]);
-#endif
+        moved = 0;
         for (j = 0; j < LEG_JOINTS; ++j)
             if (dq[j] != BK_R(0.0)) {
                 q[first + j] += dq[j];
-                acted = 1;
+                moved = 1;
             }
-        if (!acted)
-            break; /* the bounds allow no lift */
+        if (!moved)
+            break; /* the bounds allow no more lift */
+        acted = 1;
     }
     return acted;
 }
