@@ -51,9 +51,9 @@
  * and stance_y (outwards of the standing foot), m: where over the sole the robot waits for a
  * push is the motion's choice (docs/balance.md, stance), not the FSR centroid's. The offset
  * moves in and out at BK_COM_STANCE_RATE_M_S at a stance change (b->stance), so the target
- * never steps; in the paper's mode ("pid") and in double support it is 0. It goes out
- * BK_COM_STANCE_LEAD_S before the one-leg case ends (the trajectory says when), so it is 0
- * when the other foot lands, and it acts as a feedforward lean (eq. 9 of the offset added to
+ * never steps; in the paper's mode ("pid") and in double support it is 0. It goes out its
+ * own ramp time plus BK_COM_STANCE_LEAD_S before the one-leg case ends (the trajectory says
+ * when), so it is 0 when the other foot lands, and it acts as a feedforward lean (eq. 9 of the offset added to
  * the PID's tilt) as well as in the target: left to the PID's integral (ki 0.2) the lean was
  * still there when the motion ended, and the stand move turned the body back over 20 frames
  * (stand_left: 0.18 rad/s of pitch against 0.09 without the stance, docs/results.md's
