@@ -75,12 +75,12 @@ static bk_real least_norm(const bk_real g[LEG_JOINTS], const bk_real lo[LEG_JOIN
     }
 }
 
-int bk_swing_step_floor_apply(const bk_robot_model *rm, int swing_leg, bk_real dt_s,
-                              const bk_real prev[BK_NUM_JOINTS], bk_real q[BK_NUM_JOINTS])
+int bk_swing_step_floor_apply(const bk_robot_model *rm, int swing_leg, const bk_real lo_q[BK_NUM_JOINTS],
+                              const bk_real hi_q[BK_NUM_JOINTS], bk_real q[BK_NUM_JOINTS])
 {
-    int first, round, j, acted = 0;
-    if (rm == NULL || prev == NULL || q == NULL || (swing_leg != BK_FOOT_LEFT && swing_leg != BK_FOOT_RIGHT) ||
-        !(dt_s > BK_R(0.0)))
+    int first, round, j, moved, acted = 0;
+    if (rm == NULL || lo_q == NULL || hi_q == NULL || q == NULL ||
+        (swing_leg != BK_FOOT_LEFT && swing_leg != BK_FOOT_RIGHT))
         return 0;
     first = swing_leg == BK_FOOT_LEFT ? BK_J_L_HIP_ROLL : BK_J_R_HIP_ROLL;
     for (round = 0; round < BK_SWING_STEP_FLOOR_ROUNDS; ++round) {
@@ -90,18 +90,22 @@ int bk_swing_step_floor_apply(const bk_robot_model *rm, int swing_leg, bk_real d
             break;
         for (j = 0; j < LEG_JOINTS; ++j) {
             const int jj = first + j;
-            const bk_real lim = bk_mul(rm->joint_max_speed[jj], dt_s);
             const bk_real keep = q[jj];
             q[jj] = keep + BK_SWING_STEP_FLOOR_DQ_RAD;
             g[j] = bk_div(bk_swing_step_floor_clearance(rm, swing_leg, q) - c, BK_SWING_STEP_FLOOR_DQ_RAD);
             q[jj] = keep;
-            /* within the speed limit from the last command and inside the joint limits */
-            lo[j] = bk_min(BK_R(0.0), bk_max(prev[jj] - lim, rm->joint_min[jj]) - keep);
-            hi[j] = bk_max(BK_R(0.0), bk_min(prev[jj] + lim, rm->joint_max[jj]) - keep);
+            lo[j] = bk_min(BK_R(0.0), lo_q[jj] - keep);
+            hi[j] = bk_max(BK_R(0.0), hi_q[jj] - keep);
         }
         (void)least_norm(g, lo, hi, BK_SWING_STEP_FLOOR_AIM_M - c, dq);
+        moved = 0;
         for (j = 0; j < LEG_JOINTS; ++j)
-            q[first + j] += dq[j];
+            if (dq[j] != BK_R(0.0)) {
+                q[first + j] += dq[j];
+                moved = 1;
+            }
+        if (!moved)
+            break; /* the bounds allow no more lift */
         acted = 1;
     }
     return acted;
