@@ -214,8 +214,8 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * its ball 4 cm further ahead, so that turned toes-out its region's centre lies in front of the
  * hip ((0.123, -0.186) m at 45 deg, (0.068, -0.222) at 60, (0.050, -0.232) at 64: x >= 0.05 m;
  * kick_forward's (0.068, -0.187), (0.013, -0.212), (-0.002, -0.215)). In SIL (no noise) it
- * kicks 0.2-3.6 m within 10.2 deg over its box at 45 and 60 deg without a fall (its 0.2 s
- * variant also at 43, 52 and 64), missing only the forward-outward corner; at 40 deg the ball
+ * kicks 0.1-2.2 m within 5.3 deg over its box at 45 deg without a fall (its 0.2 s variant
+ * also at 43, 52, 60 and 64; the forward-outward corner is missed); at 40 deg the ball
  * 5 mm inward of the centre fell, beyond 64 the centre leaves x >= 0.05 (docs/tuning.md
  * "kick_diag's wind-up raised"). */
 #define BK_KICK_DIAG_MIN_DIRECTION_RAD BK_R(0.7418) /* 42.5 deg */
