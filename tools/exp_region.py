@@ -9,9 +9,11 @@
            kicked in SIL with 1 cm sd perception noise (nao_sim --ball-noise 0.01): accepted,
            within tolerance (10 deg for |target| <= 45, 15 beyond), ball distance, falls
   offset   true ball at the region's centre, perceived 2 cm off in 8 directions (no other
-           noise: --ball-offset, --ball-noise 0), per direction: accepted, falls, deviation
+           noise: --ball-offset, --ball-noise 0), per foot and direction (every table
+           direction, both feet): accepted, falls, deviation
   update   the same 2 cm offsets, corrected by updates of the request every 5 frames while the
-           kick runs (--ball-updates 5, fresh perception without the offset): within 10 deg
+           kick runs (--ball-updates 5, fresh perception without the offset), right foot at
+           -45, 0 and +45 deg: within 10 deg
 
     tools/exp_region.py [--only table|offset|update] [--trials N] [--feet right,left]
                         [--targets -90,-45,0] [--out DIR] [--work DIR] [--jobs N]
@@ -38,7 +40,9 @@ APPROACH_X = (0.10, 0.25)
 APPROACH_Y_RIGHT = (-0.17, 0.07)
 NOISE_SD_M = 0.01
 OFFSET_M = 0.02
-OFFSET_TARGETS = [-90, -45, -30, -15, 0, 15, 45, 90]
+# The offset sweep runs at every table direction for both feet (issue 19: "a sweep of
+# true-vs-perceived offsets per direction"); the update case at three of them.
+OFFSET_TARGETS = list(range(-90, 91, 15))
 UPDATE_TARGETS = [-45, 0, 45]
 UPDATE_FRAMES = 5
 GOAL_AREA_CM2 = 60.0
@@ -230,15 +234,16 @@ def markdown(res):
                              ("update", "Online updates", "as the offset sweep, with the request re-sent every %d frames while the kick runs (fresh perception, no offset)" % UPDATE_FRAMES)):
         if key not in res:
             continue
-        out += ["## " + title, "", note + "; right foot.", "",
-                "| target deg | accepted | within tolerance | falls | worst deviation deg | per offset (deg off; r = refused) |",
-                "|---|---|---|---|---|---|"]
+        out += ["## " + title, "", note + ".", "",
+                "| foot | target deg | accepted | within tolerance | falls | worst deviation deg | per offset (deg off; r = refused) |",
+                "|---|---|---|---|---|---|---|"]
         for r in res[key]:
             s = r["sil"]
             per = " ".join("r" if c["state"] == "refused" else ("F" if c["fell"] else _f(c["deviation_deg"], "%+.0f"))
                            for c in r["cases"])
-            out.append("| %+d | %d/%d | %d | %d | %s | %s |" % (r["target_deg"], s["accepted"], s["trials"], s["within"],
-                                                               s["falls"], _f(s["deviation_abs_max_deg"], "%.1f"), per))
+            out.append("| %s | %+d | %d/%d | %d | %d | %s | %s |" % (r["foot"], r["target_deg"], s["accepted"], s["trials"],
+                                                                    s["within"], s["falls"],
+                                                                    _f(s["deviation_abs_max_deg"], "%.1f"), per))
         out.append("")
     return "\n".join(out) + "\n"
 
@@ -302,7 +307,7 @@ def run(only, trials, out_dir, work, kw, feet=None, targets=None):
         res["table"] = run_table(trials, feet, targets, work, kw)
         res["trials_per_cell"] = trials
     if only in (None, "offset"):
-        res["offset"] = run_offsets(OFFSET_TARGETS, work, kw)
+        res["offset"] = run_offsets(OFFSET_TARGETS, work, kw, feet=FEET)
     if only in (None, "update"):
         res["update"] = run_offsets(UPDATE_TARGETS, work, kw, updates=True)
     os.makedirs(out_dir, exist_ok=True)
