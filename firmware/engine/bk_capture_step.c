@@ -190,10 +190,15 @@ int bk_capture_step_holds_balance(const bk_capture_step *c)
                          c->phase == BK_CAPTURE_OVER || c->phase == BK_CAPTURE_SHIFTING_BACK);
 }
 
+bk_real bk_capture_time_constant(bk_real com_height_m)
+{
+    return bk_sqrt(bk_div(bk_max(com_height_m, BK_COM_MIN_HEIGHT_M), BK_CAPTURE_G_M_S2));
+}
+
 bk_vec3 bk_capture_point(bk_vec3 com_sole, const bk_real tilt[2], bk_vec3 gyro)
 {
     bk_real h = bk_max(com_sole.z, BK_COM_MIN_HEIGHT_M);
-    bk_real tc = bk_sqrt(bk_div(h, BK_CAPTURE_G_M_S2)); /* s, the LIPM's time constant */
+    bk_real tc = bk_capture_time_constant(h); /* s */
     bk_real x = com_sole.x + bk_mul(h, bk_sin(tilt[1])); /* pitch forward moves the COM +x */
     bk_real y = com_sole.y - bk_mul(h, bk_sin(tilt[0])); /* roll right-side-down moves it -y */
     bk_real vx = bk_mul(h, gyro.y), vy = -bk_mul(h, gyro.x);

@@ -159,6 +159,9 @@ void bk_capture_step_reset(bk_capture_step *c);
 /* The capture point (standing sole frame, z = 0) from the joint COM com_sole (z = height),
  * the sole tilt (roll, pitch, rad) and the gyro (x, y, rad/s). */
 bk_vec3 bk_capture_point(bk_vec3 com_sole, const bk_real tilt[2], bk_vec3 gyro);
+/* The linear inverted pendulum's time constant sqrt(h / g) (s) for a COM height h (m, at least
+ * BK_COM_MIN_HEIGHT_M): what bk_capture_point multiplies the COM's velocity by. */
+bk_real bk_capture_time_constant(bk_real com_height_m);
 /* The standing sole's tilt on the floor (roll, pitch, rad): IMU torso angles plus the sole's
  * commanded rpy target relative to the torso plus last frame's gyro offsets (eq. 13). Returns
  * 0 when either is beyond max_tilt_rad (not believed). */

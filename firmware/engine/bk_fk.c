@@ -156,6 +156,21 @@ int bk_fk_soles(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_pos
     return 0;
 }
 
+void bk_fk_sole_corners(const bk_robot_model *rm, int f, const bk_pose *p, const bk_pose *ref,
+                        bk_vec3 out[4])
+{
+    /* +y is the foot's left: the outer side of the left foot, the inner side of the right */
+    const bk_real left = f == BK_FOOT_LEFT ? rm->sole_outer : rm->sole_inner;
+    const bk_real right = f == BK_FOOT_LEFT ? rm->sole_inner : rm->sole_outer;
+    const bk_vec3 local[4] = {{rm->sole_front, left, BK_R(0.0)}, {rm->sole_front, -right, BK_R(0.0)},
+                              {-rm->sole_back, -right, BK_R(0.0)}, {-rm->sole_back, left, BK_R(0.0)}};
+    int k;
+    for (k = 0; k < 4; ++k) {
+        const bk_vec3 w = bk_v3_add(p->pos, bk_m3_mul_v3(&p->rot, local[k]));
+        out[k] = bk_m3_tmul_v3(&ref->rot, bk_v3_sub(w, ref->pos));
+    }
+}
+
 int bk_fk(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_fk_result *out)
 {
     fk_frame frame[BK_NUM_LINKS];

@@ -42,6 +42,12 @@ int bk_fk(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_fk_result
 /* The sole poses of bk_fk only (the legs; the same numbers), for the per-frame feet check
  * (bk_swing_clearance.c). Returns 0, or -1 for a NULL argument. */
 int bk_fk_soles(const bk_robot_model *rm, const bk_real q[BK_NUM_JOINTS], bk_pose sole[2]);
+/* The four corners of foot f's sole outline (robot model: sole_front / sole_back / sole_inner
+ * / sole_outer) with the sole at pose p, in the frame of pose ref (z: height over ref's plane);
+ * in order front-left, front-right, back-right, back-left. Used by the feet check
+ * (bk_swing_clearance.c) and the command's floor rule (bk_swing_step_floor.c). */
+void bk_fk_sole_corners(const bk_robot_model *rm, int f, const bk_pose *p, const bk_pose *ref,
+                        bk_vec3 out[4]);
 
 /* The HipYawPitch rotation of one side (enum bk_foot) by q rad, about the URDF's axis; the _cs
  * form from c = cos q, s = sin q (both sides share them). */

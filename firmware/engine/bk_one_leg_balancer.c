@@ -12,7 +12,6 @@
  * step's max_tilt_rad). */
 #define BK_ONE_LEG_MAX_TILT_RAD BK_R(0.5)
 #define BK_ONE_LEG_BIAS_TAU_S BK_R(0.5)
-#define BK_ONE_LEG_G_M_S2 BK_R(9.81) /* as bk_capture_point's */
 
 void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
 {
@@ -197,7 +196,7 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
         bk_vec3 c = bk_point_in_sole(&fk.sole[b->stand_foot], fk.com);
         if (bk_v3_is_sane(c)) {
             bk_real h = bk_max(c.z, BK_COM_MIN_HEIGHT_M), ex, ey;
-            bk_real tc = bk_sqrt(bk_div(h, BK_ONE_LEG_G_M_S2)); /* s, as bk_capture_point */
+            bk_real tc = bk_capture_time_constant(h); /* s */
             engaged = 1;
             b->cp = bk_capture_point(c, tilt, gyro);
             /* ... plus the COM's own velocity over the sole (.h: the body turning about a

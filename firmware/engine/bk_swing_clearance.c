@@ -7,21 +7,6 @@
 #include "bk_output_safety.h"
 #include "bk_swing_floor.h"
 
-/* Corners of foot f's sole outline (robot model) at pose p, in the frame of pose ref. */
-static void sole_corners(const bk_robot_model *rm, int f, const bk_pose *p, const bk_pose *ref,
-                         bk_vec3 out[4])
-{
-    const bk_real left = f == BK_FOOT_LEFT ? rm->sole_outer : rm->sole_inner;
-    const bk_real right = f == BK_FOOT_LEFT ? rm->sole_inner : rm->sole_outer;
-    const bk_vec3 local[4] = {{rm->sole_front, left, BK_R(0.0)}, {rm->sole_front, -right, BK_R(0.0)},
-                              {-rm->sole_back, -right, BK_R(0.0)}, {-rm->sole_back, left, BK_R(0.0)}};
-    int k;
-    for (k = 0; k < 4; ++k) {
-        const bk_vec3 w = bk_v3_add(p->pos, bk_m3_mul_v3(&p->rot, local[k]));
-        out[k] = bk_m3_tmul_v3(&ref->rot, bk_v3_sub(w, ref->pos));
-    }
-}
-
 /* Signed gap of two rectangles projected on the x-y plane (corners in order): the largest
  * separation along an edge normal of either (< 0: the smallest overlap depth over those
  * normals, which for two convex polygons is the penetration depth). Opposite edges are
@@ -95,8 +80,8 @@ void bk_swing_clearance_pose(const bk_robot_model *rm, int swing_foot, const bk_
     bk_vec3 cs[4], cw[4];
     bk_real low = BK_R(1000.0), drop = BK_R(0.0), shrink;
     int k;
-    sole_corners(rm, sf, st, st, cs);
-    sole_corners(rm, swing_foot, sw, st, cw);
+    bk_fk_sole_corners(rm, sf, st, st, cs);
+    bk_fk_sole_corners(rm, swing_foot, sw, st, cw);
     for (k = 0; k < 4; ++k) {
         bk_real r = BK_R(0.0);
         if (tilt_rad > BK_R(0.0)) {

@@ -13,19 +13,15 @@ bk_real bk_swing_step_floor_clearance(const bk_robot_model *rm, int swing_leg,
                                       const bk_real q[BK_NUM_JOINTS])
 {
     const int st = swing_leg == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
-    /* the outline's lateral edges: outer and inner on the swing foot's own sides */
-    const bk_real left = swing_leg == BK_FOOT_LEFT ? rm->sole_outer : rm->sole_inner;
-    const bk_real right = swing_leg == BK_FOOT_LEFT ? rm->sole_inner : rm->sole_outer;
     bk_pose sole[2];
+    bk_vec3 corner[4];
     bk_real lowest = BK_R(1.0);
     int k;
     if (bk_fk_soles(rm, q, sole) != 0)
         return BK_R(1.0);
-    for (k = 0; k < 4; ++k) {
-        const bk_vec3 c = bk_v3(k < 2 ? rm->sole_front : -rm->sole_back, (k & 1) ? left : -right, BK_R(0.0));
-        const bk_vec3 p = bk_v3_add(sole[swing_leg].pos, bk_m3_mul_v3(&sole[swing_leg].rot, c));
-        lowest = bk_min(lowest, bk_m3_tmul_v3(&sole[st].rot, bk_v3_sub(p, sole[st].pos)).z);
-    }
+    bk_fk_sole_corners(rm, swing_leg, &sole[swing_leg], &sole[st], corner);
+    for (k = 0; k < 4; ++k)
+        lowest = bk_min(lowest, corner[k].z);
     return lowest;
 }
 
