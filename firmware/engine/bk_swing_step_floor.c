@@ -97,7 +97,10 @@ int bk_swing_step_floor_apply(const bk_robot_model *rm, int swing_leg, const bk_
         moved = 0;
         for (j = 0; j < LEG_JOINTS; ++j)
             if (dq[j] != BK_R(0.0)) {
-                q[first + j] += dq[j];
+                /* clamped: q + (lo - q) can round past lo (the fuzzer's knee 1 ulp below
+                 * its limit), and the command's promise is inside the bounds */
+                const int jj = first + j;
+                q[jj] = bk_clamp(q[jj] + dq[j], bk_min(q[jj], lo_q[jj]), bk_max(q[jj], hi_q[jj]));
                 moved = 1;
             }
         if (!moved)

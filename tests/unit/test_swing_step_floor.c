@@ -132,6 +132,33 @@ static void test_lift_stays_within_the_speed_limits(void **state)
     assert_true(c1 < 0.0);         /* ... as far as the limits allow, not onto the plane */
 }
 
+/* The lifted command lies inside the bounds exactly, not within a rounding of them: the fuzzer
+ * found a knee command 1 ulp below its limit (q + (lo - q) is not lo in floating point; the
+ * output-safety promise is "inside the model's limits"). Over dug-in poses and frames of
+ * 0.2 .. 20 ms, each swing joint's command is >= lo and <= hi as compared in bk_real. */
+static void test_lift_stays_inside_the_bounds_exactly(void **state)
+{
+    int i, j, saturated = 0;
+    (void)state;
+    for (i = 0; i < 400; ++i) {
+        bk_real prev[BK_NUM_JOINTS], q[BK_NUM_JOINTS], lo[BK_NUM_JOINTS], hi[BK_NUM_JOINTS];
+        const float x = 0.02f + 0.0003f * (float)(i % 200), z = -0.232f + 0.00002f * (float)i;
+        const float dt = 0.0002f * (float)(1 + i % 100);
+        pose_joints(x, z, 0.05f + 0.0002f * (float)i, q);
+        memcpy(prev, q, sizeof prev);
+        speed_bounds(prev, dt, lo, hi);
+        if (bk_swing_step_floor_apply(&bk_robot_nao_v5, BK_FOOT_RIGHT, lo, hi, q) == 0)
+            continue;
+        for (j = BK_J_R_HIP_ROLL; j <= BK_J_R_ANKLE_ROLL; ++j) {
+            if (!(q[j] >= lo[j] && q[j] <= hi[j]))
+                fail_msg("pose %d joint %d: %.9g outside [%.9g, %.9g]", i, j, (double)q[j], (double)lo[j],
+                         (double)hi[j]);
+            saturated += q[j] == lo[j] || q[j] == hi[j];
+        }
+    }
+    assert_true(saturated > 0); /* some lifts ran into the bounds: the case the clamp is for */
+}
+
 static void test_bad_arguments_change_nothing(void **state)
 {
     bk_real prev[BK_NUM_JOINTS], q[BK_NUM_JOINTS], before[BK_NUM_JOINTS], lo[BK_NUM_JOINTS], hi[BK_NUM_JOINTS];
@@ -193,6 +220,7 @@ int main(void)
         cmocka_unit_test(test_dug_in_command_is_lifted_onto_the_plane),
         cmocka_unit_test(test_command_above_the_plane_is_untouched),
         cmocka_unit_test(test_lift_stays_within_the_speed_limits),
+        cmocka_unit_test(test_lift_stays_inside_the_bounds_exactly),
         cmocka_unit_test(test_bad_arguments_change_nothing),
         cmocka_unit_test(test_engine_swing_sole_never_below_the_floor_over_the_regions),
     };
