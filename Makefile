@@ -123,8 +123,9 @@ all: $(ALL_TARGETS)
 
 # The README's test command: builds everything, runs every test. Stops at the first failure.
 check: all
-	@for t in $(CHECK_TARGETS); do echo "==== make $$t"; $(MAKE) --no-print-directory $$t || exit 1; done
-	@echo "==== make check: all passed"
+	@start=$$(date +%s); for t in $(CHECK_TARGETS); do t0=$$(date +%s); echo "==== make $$t"; \
+	  $(MAKE) --no-print-directory $$t || exit 1; echo "==== $$t: $$(( $$(date +%s) - t0 )) s"; done; \
+	  echo "==== make check: all passed in $$(( $$(date +%s) - start )) s (after the build)"
 
 bench: all
 	@for t in $(BENCH_TARGETS); do $(MAKE) --no-print-directory $$t || exit 1; done
