@@ -32,9 +32,9 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity > $$b.fine.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --foot $$other > $$b.mirror.csv; \
 	  pb=0.16,-0.105,-0.1925; pm=0.165,0.125,-0.1925; pd=-17.188733853924695; \
-	  case $$(basename $$f .json) in kick_inside) pd=45 ;; kick_cross) pd=80 ;; kick_side) pd=-85 ;; kick_diag) pd=-45 ;; esac; \
+	  case $$(basename $$f .json) in kick_inside) pd=45 ;; kick_cross) pd=80 ;; kick_side) pd=-85 ;; kick_diag) pd=-45 ;; kick_wide) pd=-72 ;; esac; \
 	  if [ "$$pd" != -17.188733853924695 ]; then \
-	    : "side kicks cannot kick every way: plan them in the middle of the range the planner chooses them for (inside kicks inward, kick_side and kick_diag outward), 5 mm off the kick position"; \
+	    : "side kicks cannot kick every way: plan them in the middle of the range the planner chooses them for (inside kicks inward, kick_side, kick_diag and kick_wide outward), 5 mm off the kick position"; \
 	    set -- $$($(MOTION_TOOL) region $$f --direction $$pd); \
 	    pb=$$(awk -v x=$$2 -v y=$$3 'BEGIN { printf "%.4f,%.4f,-0.1925", x + 0.005, y + 0.005 }'); \
 	    pm=$$(awk -v x=$$2 -v y=$$3 'BEGIN { printf "%.4f,%.4f,-0.1925", x + 0.005, -y - 0.005 }'); \

@@ -68,7 +68,7 @@ def motion_for(motion, target_deg, foot=None):
     """The motion file a request runs: "kick" lets the firmware choose (as
     bk_kick_choose_motion_foot: inward, i.e. to the left for the right foot and to the right
     for the left foot, kick_inside beyond 16.5 deg and kick_cross beyond 50 deg; outward
-    beyond 79 deg kick_side, beyond 42.5 up to 64 deg kick_diag; otherwise kick_long within 30 deg of straight ahead and
+    beyond 79 deg kick_side, beyond 42.5 up to 64 deg kick_diag, beyond 64 up to 79 deg kick_wide; otherwise kick_long within 30 deg of straight ahead and
     kick_forward beyond)."""
     if motion != "kick":
         return motion
@@ -81,6 +81,8 @@ def motion_for(motion, target_deg, foot=None):
         return "kick_side"
     if foot in ("right", "left") and -DIAG_MAX_DEG <= inward < -DIAG_MIN_DEG:
         return "kick_diag"
+    if foot in ("right", "left") and inward < -DIAG_MAX_DEG:
+        return "kick_wide"
     return "kick_long" if abs(target_deg) <= LONG_MAX_DEG + 1e-9 else "kick_forward"
 
 

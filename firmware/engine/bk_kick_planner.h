@@ -180,7 +180,8 @@ enum bk_kick_choice {
     BK_KICK_CHOICE_INSIDE = 2,
     BK_KICK_CHOICE_CROSS = 3,
     BK_KICK_CHOICE_SIDE = 4,
-    BK_KICK_CHOICE_DIAG = 5
+    BK_KICK_CHOICE_DIAG = 5,
+    BK_KICK_CHOICE_WIDE = 6
 };
 #define BK_KICK_LONG_MAX_DIRECTION_RAD BK_R(0.5236) /* 30 deg */
 int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
@@ -220,9 +221,16 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * "kick_diag's wind-up raised"). */
 #define BK_KICK_DIAG_MIN_DIRECTION_RAD BK_R(0.7418) /* 42.5 deg */
 #define BK_KICK_DIAG_MAX_DIRECTION_RAD BK_R(1.1171) /* 64 deg (64.005) */
+/* Outward beyond BK_KICK_DIAG_MAX_DIRECTION_RAD up to BK_KICK_SIDE_MIN_DIRECTION_RAD the wide
+ * toe kick (kick_wide.json): kick_diag's swing and ball 2 cm further ahead and 6.8 cm further
+ * inward, so that turned 64-79 deg toes-out its region's centre stays in front of the hip
+ * ((0.115, -0.207) m at 64 deg, (0.069, -0.229) at 75, (0.052, -0.234) at 78.9; kick_diag
+ * (0.004, -0.242) and kick_forward (-0.045, -0.219) at 75, the latter served 64-79 before). SIL
+ * probe (no noise): within 15 deg and no fall over its boxes; outward of the centre it missed
+ * or fell (docs/tuning.md "Outward wide toe kick"). */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
 /* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross",
- * "kick_side", "kick_diag"). */
+ * "kick_side", "kick_diag", "kick_wide"). */
 const char *bk_kick_choice_name(int choice);
 
 /* Human-readable reason for a refusal ("ball behind the robot", ...); "ok" for BK_PLAN_OK. */

@@ -342,7 +342,7 @@ static void test_side_kick_region(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_SIDE), "kick_side");
     assert_true(sr->region_forward_m > 0.0f); /* the file carries its SIL box */
@@ -407,6 +407,45 @@ static void test_diag_kick_region(void **state)
     assert_int_equal(failures, 0);
 }
 
+/* The wide outward toe kick (kick_wide.json, issue 19): the planner picks it for the right
+ * foot 64-79 deg outward (the left mirrored), where it served the turned kick_forward before,
+ * whose region's centre lies behind the hip there (x -0.045 m at 75 deg). kick_wide's centre
+ * lies in front of it (x >= 0.05 m, the goal) and 9 cm further ahead than kick_forward's;
+ * its box is the file's SIL-probed per-direction blocks (only ever shrunk by the geometry
+ * rules), the corners are accepted and a ball just beyond each edge is refused with that
+ * edge's reason (check_direction). */
+static void test_wide_kick_region(void **state)
+{
+    const bk_motion *wr = &g_k.m[6][BK_FOOT_RIGHT], *wl = &g_k.m[6][BK_FOOT_LEFT];
+    const bk_motion *fr = &g_k.m[0][BK_FOOT_RIGHT];
+    bk_kick_plan_info r, f;
+    static const double dirs[] = {64.2, 67, 70, 75, 78.9};
+    size_t i;
+    (void)state;
+    assert_string_equal(wr->name, "kick_wide");
+    assert_true(wr->region_num_boxes >= 2); /* the file carries its SIL boxes */
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
+        const double th = -dirs[i] * DEG;
+        assert_ptr_equal(chosen(BK_FOOT_RIGHT, th), wr);
+        assert_ptr_equal(chosen(BK_FOOT_LEFT, -th), wl);
+        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, wr, (bk_real)th, 0.0f, &r), 0);
+        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, fr, (bk_real)th, 0.0f, &f), 0);
+        assert_true(r.kick_position.x >= 0.05f);
+        assert_true(r.kick_position.x > f.kick_position.x + 0.09f); /* further ahead than the toe kick */
+        assert_true(r.back_m <= 0.02f + 1e-6f && r.forward_m <= 0.01f + 1e-6f);
+        assert_true(r.left_m <= 0.02f + 1e-6f && r.right_m <= 0.02f + 1e-6f);
+        assert_true(r.back_m + r.forward_m > 0.015f); /* a box, not a point */
+        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, wl, (bk_real)-th, 0.0f, &f), 0);
+        assert_true(fabs((double)(f.kick_position.x - r.kick_position.x)) < 1e-4 &&
+                    fabs((double)(f.kick_position.y + r.kick_position.y)) < 1e-4); /* mirrored */
+    }
+    failures = 0;
+    check_direction(BK_FOOT_RIGHT, -75, 1);
+    check_direction(BK_FOOT_LEFT, 75, 1);
+    check_direction(BK_FOOT_RIGHT, -70, 1);
+    assert_int_equal(failures, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -414,6 +453,7 @@ int main(void)
         cmocka_unit_test(test_motion_file_region),
         cmocka_unit_test(test_side_kick_region),
         cmocka_unit_test(test_diag_kick_region),
+        cmocka_unit_test(test_wide_kick_region),
         cmocka_unit_test(test_region_bad_input),
         cmocka_unit_test(test_inward_regions_are_the_measured_blocks),
     };

@@ -8,7 +8,8 @@
 #include "bk_motion_loader.h"
 
 const char *const bk_test_kick_names[BK_TEST_KICKS] = {"kick_forward", "kick_long", "kick_inside",
-                                                        "kick_cross", "kick_side", "kick_diag"};
+                                                        "kick_cross", "kick_side", "kick_diag",
+                                                        "kick_wide"};
 
 int bk_test_kicks_load(bk_test_kicks *k, char *err, size_t err_size)
 {

@@ -7,7 +7,7 @@
 
 #include "bk_motion.h"
 
-#define BK_TEST_KICKS 6
+#define BK_TEST_KICKS 7
 
 /* The files the planner chooses between (bk_kick_choice_name), in this order. */
 extern const char *const bk_test_kick_names[BK_TEST_KICKS];
