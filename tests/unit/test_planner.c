@@ -486,12 +486,22 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
          * 90 deg - theta over the ground. */
         assert_true(fabs((double)info.foot_yaw_rad - (th - PI / 2)) < 1e-4);
         /* The region's back edge is the one measured in SIL for this motion (its file's
-         * "region", here its boxes, which all share one back edge: a ball nearer the sweep's
-         * start meets the foot before it is fast). */
-        assert_true(g_inside.region_num_boxes > 0);
-        for (k = 1; k < g_inside.region_num_boxes; ++k)
-            assert_true(g_inside.region_box_m[k][0] == g_inside.region_box_m[0][0]);
-        assert_true(fabs((double)info.back_m - (double)g_inside.region_box_m[0][0]) < 1e-5);
+         * "region", here its boxes: 25 mm to 25 deg, 35 at 30, 25 at 50; a ball further back
+         * meets the foot before it is fast), interpolated between the two boxes around the
+         * turn (the inner side turned out by 90 deg - theta). */
+        assert_true(g_inside.region_num_boxes >= 2);
+        {
+            const double ti = th - PI / 2;
+            double f;
+            for (k = 0; k + 2 < g_inside.region_num_boxes && ti > (double)g_inside.region_box_turn_rad[k + 1]; ++k)
+                ;
+            f = (ti - (double)g_inside.region_box_turn_rad[k]) /
+                (double)(g_inside.region_box_turn_rad[k + 1] - g_inside.region_box_turn_rad[k]);
+            f = fmin(1.0, fmax(0.0, f));
+            assert_true(fabs((double)info.back_m - ((double)g_inside.region_box_m[k][0] +
+                                                    f * (double)(g_inside.region_box_m[k + 1][0] -
+                                                                 g_inside.region_box_m[k][0]))) < 1e-5);
+        }
         /* The kick position keeps the ball's radius from the stand pose's kicking foot: in
          * front of its toe (114 mm) or beyond its outer side (48 mm from y = -0.05), so a ball
          * can be put there. */
@@ -515,11 +525,12 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.03f * (float)cos(th), b.y + 0.03f * (float)sin(th), b.z),
                               th, p, &n, &info), BK_PLAN_REFUSED);
         assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_FAR);
-        assert_int_equal(plan(&g_inside, bk_v3(b.x + 0.04f * (float)sin(th), b.y - 0.04f * (float)cos(th), b.z),
+        assert_int_equal(plan(&g_inside, bk_v3(b.x + (float)(out_m + 0.005) * (float)sin(th),
+                                               b.y - (float)(out_m + 0.005) * (float)cos(th), b.z),
                               th, p, &n, &info), BK_PLAN_REFUSED);
         assert_int_equal(info.refusal, BK_PLAN_REFUSE_SIDEWAYS);
         /* ... while 2 cm or more outward lies in the measured region (its boxes: 35 mm outward
-         * to 33 deg, 22 mm at 50; SIL kicked balls there 2.3-2.7 m, docs/region.md) and a ball
+         * to 25 deg, 45 at 30, 25 at 50; SIL kicked balls there 2.0-2.7 m, docs/region.md) and a ball
          * 1 mm inside its outward edge is planned. */
         assert_true(out_m >= 0.02);
         assert_false(plan(&g_inside, bk_v3(b.x + (float)(out_m - 0.001) * (float)sin(th),

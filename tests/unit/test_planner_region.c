@@ -265,13 +265,16 @@ static void test_motion_file_region(void **state)
 }
 
 /* The inward band (issue 19): for every inward direction 17..90 deg of either foot the planner
- * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block,
- * kick_inside 25 mm back, 15 forward, 10 inward, 35 outward (18 cm^2) to 33 deg, the outward
- * side narrowing to 28 mm at 40 deg and 22 mm at 50 (its boxes: the run-on rule moves the kick
- * 25-30 mm out there and balls 30 mm outward went 11-16 deg off; docs/tuning.md "Inward kicks:
- * the feet"), kick_cross 25 / 15 / 10 / 35 (18 cm^2; docs/tuning.md "Inward kicks after issue
- * 19"), shrunk only where a ball would drive the contact pose into the standing foot (the
- * cross kick's inward side at 51-54 deg, to 5 mm), never below 12.8 (kick_inside) or 16 cm^2. The centre lies in the
+ * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block
+ * (docs/tuning.md "Inward kicks: the boxes widened to the probe"): kick_inside 25 mm back, 15
+ * forward, 3 inward, 35 outward to 25 deg, 35 / 15 / 8 / 45 at 30 deg, 30 / 15 / 10 / 35 at 40
+ * and 25 / 15 / 10 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
+ * balls 40 mm outward at 45 deg went 16-29 deg off, 50 mm at 30 deg 13-20 deg), kick_cross 25 /
+ * 20 / 10 / 50 at 50 deg, 30 / 20 / 10 / 70 at 60 and 75, 30 / 20 / 8 / 70 at 90 (forward 25 mm
+ * with 50 mm or more outward touches the standing foot, bezkick-motion feet). The back and outward
+ * edges are the file's; the inward side is shrunk only where a ball would drive the contact pose
+ * into the standing foot (the cross kick's, to 7.5 mm at most), the back edge only at 51-54 deg;
+ * never below 14 (kick_inside) or 28 cm^2 (kick_cross). The centre lies in the
  * approach box's x range (0.10-0.25 m) and, up to 84 deg, in its y range (the right foot's
  * -0.17..+0.07 m); from 85 deg the cross kick's centre lies up to 15 mm beyond it (0.085 m at
  * 90 deg: nearer, the run-on meets the ball before it is fast; SIL 0.55-0.75 m). */
@@ -318,9 +321,13 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
             assert_true(in <= e[2] + 1e-6);
             assert_true(fabs(out - e[3]) < 1e-6);
             if (deg < 51 || deg > 54)
-                assert_true(fabs(in - e[2]) < 1e-6 && fabs((double)r.back_m - e[0]) < 1e-6);
+                assert_true(fabs((double)r.back_m - e[0]) < 1e-6);
+            if (deg <= 50)
+                assert_true(fabs(in - e[2]) < 1e-6);
+            else
+                assert_true(in >= 0.0075 - 1e-6);
             assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >=
-                        (deg <= 50 ? 12.8e-4 : 16e-4) - 1e-9);
+                        (deg <= 50 ? 14e-4 : 28e-4) - 1e-9);
             assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
             y = s * (double)r.kick_position.y;
             assert_true(y >= -0.17);
