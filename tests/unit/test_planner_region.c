@@ -275,9 +275,9 @@ static void test_motion_file_region(void **state)
  * edges are the file's; the inward side is shrunk only where a ball would drive the contact pose
  * into the standing foot (the cross kick's, to 7.5 mm at most), the back edge only at 51-54 deg;
  * never below 14 (kick_inside) or 28 cm^2 (kick_cross). The centre lies in the
- * approach box's x range (0.10-0.25 m) and, up to 84 deg, in its y range (the right foot's
- * -0.17..+0.07 m); from 85 deg the cross kick's centre lies up to 15 mm beyond it (0.085 m at
- * 90 deg: nearer, the run-on meets the ball before it is fast; SIL 0.55-0.75 m). */
+ * approach box (x 0.10-0.25 m, y -0.17..+0.07 m right foot) at every direction: the cross
+ * kick's nominal ball at y 0.065 m puts its 90 deg centre there (0.075 before; SIL, 1 cm noise:
+ * 1.51 / 1.40 m right / left at 90 deg, 1.39 / 1.42 with 0.075; 0.055 went 1.19 m, 7/8 within). */
 /* The file's extents (back, forward, inward, outward, m) at the inward turn ti (rad): its one
  * block, or its boxes interpolated linearly between the two measured turns around ti. */
 static void file_extents(const bk_motion *m, double ti, double e[4])
@@ -331,7 +331,7 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
             assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
             y = s * (double)r.kick_position.y;
             assert_true(y >= -0.17);
-            assert_true(deg <= 84 ? y <= 0.07 : y <= 0.0851);
+            assert_true(y <= 0.07);
         }
 }
 
