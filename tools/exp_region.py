@@ -10,7 +10,7 @@
            within tolerance (10 deg for |target| <= 45, 15 beyond), ball distance, falls
   offset   true ball at the region's centre, perceived 2 cm off in 8 directions (no other
            noise: --ball-offset, --ball-noise 0), per foot and direction (every table
-           direction, both feet): accepted, falls, deviation
+           direction, both feet; --targets / --feet narrow it): accepted, falls, deviation
   update   the same 2 cm offsets, corrected by updates of the request every 5 frames while the
            kick runs (--ball-updates 5, fresh perception without the offset), right foot at
            -45, 0 and +45 deg: within 10 deg
@@ -296,6 +296,9 @@ def run(only, trials, out_dir, work, kw, feet=None, targets=None):
     except OSError:
         pass
     trials = trials or 10
+    # --targets / --feet narrow the offset sweep too (default: every table direction, both feet)
+    offset_targets = targets if targets is not None else OFFSET_TARGETS
+    offset_feet = feet or FEET
     feet = feet or FEET
     targets = targets if targets is not None else TARGETS
     res_path = os.path.join(out_dir, "region.json")
@@ -307,7 +310,7 @@ def run(only, trials, out_dir, work, kw, feet=None, targets=None):
         res["table"] = run_table(trials, feet, targets, work, kw)
         res["trials_per_cell"] = trials
     if only in (None, "offset"):
-        res["offset"] = run_offsets(OFFSET_TARGETS, work, kw, feet=FEET)
+        res["offset"] = run_offsets(offset_targets, work, kw, feet=offset_feet)
     if only in (None, "update"):
         res["update"] = run_offsets(UPDATE_TARGETS, work, kw, updates=True)
     os.makedirs(out_dir, exist_ok=True)

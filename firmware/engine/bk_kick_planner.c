@@ -43,6 +43,10 @@
  *    along u until it is clear.
  *    Otherwise every dynamic kf
  *    target gets Rz(s_k) o added (the kick follows the ball); z stays as authored.
+ * 5b. Printed centre. For kick_long's measured boxes the centre a behaviour aims at
+ *    (kick_position) lies in front of the box's back edge by a perception error's margin
+ *    (aim_shift); o is still taken from the kick's reference ball, so the box and the points
+ *    of every ball stay as measured.
  * 6. Reach. Each kf target is kept within the leg's reach in the leg's yawed frame: the
  *    ankle at most thigh + tibia - 5 mm from H, the sideways lean (across the foot) at most
  *    tan(0.369 rad) of the height (flat-foot roll range). A moved contact target sets
@@ -135,6 +139,10 @@
 #define BK_PLAN_REGION_SHRINK_M BK_R(0.001)
 #define BK_PLAN_REGION_MAX_SHRINKS 80
 #define BK_PLAN_REGION_EPS_M BK_R(0.00005)
+/* The region's printed centre (aim_shift): at least this far from the box's back edge (a 2 cm
+ * perception error along the line, 1 mm for where nao_sim puts a ball and 1 mm to spare), at
+ * most the box's middle, m. */
+#define BK_PLAN_REGION_AIM_MARGIN_M BK_R(0.022)
 /* Samples per phase of the side kicks' path check (path_gap_fine). */
 #define BK_PLAN_PATH_STEPS 4
 
@@ -1027,8 +1035,10 @@ static int shrink_box(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real 
  * bk_kick_region (bezkick-motion region), so the printed box is the accepted one. */
 typedef struct {
     bk_real theta, rot, s, shift, swing;
-    bk_vec3 centre;
-    bk_real ext[4]; /* back, forward, left, right, m */
+    bk_vec3 centre; /* the kick's reference ball: the points follow the offset from it */
+    bk_real ext[4]; /* back, forward, left, right from centre, m */
+    bk_real aim;    /* the printed centre (kick_position) lies this far beyond centre along
+                       the kick line (aim_shift), m */
 } bk_plan_region_state;
 
 /* The motion's per-direction boxes (bk_motion.h region_box_*) at the turn rot: the extents
@@ -1057,6 +1067,26 @@ static int region_boxes(const bk_plan_ctx *c, bk_real rot, bk_real ext[4])
     return 1;
 }
 
+/* Step 5b, the printed centre. The box of a toe kick that follows the ball (kick_long) is
+ * measured per direction in SIL, and its back edge is where the ball would touch the stand
+ * pose's toe: 0-9 mm behind the kick's reference ball at -30..-15 deg, 20 mm at 0 and +15.
+ * A behaviour aims at the printed centre (kick_position), so there a 2 cm perception error
+ * along the line moved the perceived ball out of the box (offset sweep, docs/region.md: -30
+ * deg 4 of 8 offsets accepted, -15 5, 0 and +15 7, every refusal a back offset). The printed
+ * centre therefore lies at least BK_PLAN_REGION_AIM_MARGIN_M in front of the back edge, at
+ * most at the box's middle; the box (the same balls, accepted by the same test) and the
+ * points (which still follow the offset from the reference ball, with the gains the boxes
+ * were measured with: bk_kick_follow.h) are unchanged, so every accepted ball is kicked as
+ * before. Returns the shift along the kick line, m (0 for the other families, whose boxes
+ * start at the reference ball by rule: plan_centre). */
+static bk_real aim_shift(const bk_plan_ctx *c, const bk_plan_region_state *r)
+{
+    const bk_real middle = bk_mul(BK_R(0.5), r->ext[1] - r->ext[0]);
+    if (!follows_ball(c, r->rot) || !(r->ext[0] < BK_PLAN_REGION_AIM_MARGIN_M))
+        return BK_R(0.0);
+    return bk_clamp(BK_PLAN_REGION_AIM_MARGIN_M - r->ext[0], BK_R(0.0), bk_max(BK_R(0.0), middle));
+}
+
 static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swing,
                        bk_plan_region_state *r, bk_kick_plan_info *inf)
 {
@@ -1075,7 +1105,7 @@ static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swin
     /* Two passes: the second solves s for the contact target the first one planned for the
      * centre (after the shift and the reach clamp), so the yaw is exact where the foot
      * really meets the ball. */
-    r->s = r->shift = BK_R(0.0);
+    r->s = r->shift = r->aim = BK_R(0.0);
     r->centre = c->m->nominal_ball;
     refusal = plan_centre(c, r->theta, r->rot, NULL, &r->s, &r->shift, &r->centre, &back);
     inf->stand_yaw_rad = r->s;
@@ -1105,8 +1135,13 @@ static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swin
         (void)region_boxes(c, r->rot, r->ext);
     if (shrink_box(c, r->theta, r->rot, r->s, r->shift, r->centre, r->ext) != 0)
         return BK_PLAN_REFUSE_DIRECTION; /* no ball can be kicked to theta */
-    inf->back_m = r->ext[0];
-    inf->forward_m = r->ext[1];
+    r->aim = aim_shift(c, r);
+    inf->kick_position = r->centre;
+    inf->kick_position.x += bk_mul(r->aim, bk_cos(r->theta));
+    inf->kick_position.y += bk_mul(r->aim, bk_sin(r->theta));
+    inf->centre_shift_m = r->aim;
+    inf->back_m = r->ext[0] + r->aim;
+    inf->forward_m = r->ext[1] - r->aim;
     inf->left_m = r->ext[2];
     inf->right_m = r->ext[3];
     return BK_PLAN_OK;
@@ -1126,6 +1161,7 @@ static void info_init(bk_kick_plan_info *inf)
     inf->feet_gap_m = BK_R(1.0);
     inf->swing_floor_m = BK_R(1.0);
     inf->kick_position = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
+    inf->centre_shift_m = BK_R(0.0);
     inf->back_m = inf->forward_m = inf->left_m = inf->right_m = BK_R(0.0);
     inf->swing_fraction = BK_R(1.0);
 }
@@ -1195,7 +1231,7 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
     v = bk_v3(-u.y, u.x, BK_R(0.0));
     ou = bk_v3_dot(o, u);
     ov = bk_v3_dot(o, v);
-    inf.along_m = ou;
+    inf.along_m = ou - r.aim; /* from the printed centre (step 5b) */
     inf.side_m = ov;
     if (ou < -r.ext[0] - BK_PLAN_REGION_EPS_M && ball.x < BK_R(0.0))
         inf.refusal = BK_PLAN_REFUSE_BEHIND;

@@ -128,7 +128,11 @@ typedef struct {
     int refusal;             /* enum bk_plan_refusal */
     bk_real stand_yaw_rad;   /* s: standing sole yaw relative to the torso at contact */
     bk_real foot_yaw_rad;    /* kicking sole yaw over the ground at contact (= direction) */
-    bk_vec3 kick_position;   /* b_nom(theta), the region's centre, robot frame, m */
+    bk_vec3 kick_position;   /* the region's centre (where to aim), robot frame, m */
+    bk_real centre_shift_m;  /* kick_position lies this far beyond the kick's reference ball
+                                b_nom(theta) along u (bk_kick_planner.c step 5b; 0 but for
+                                kick_long's measured boxes): the points follow the ball's
+                                offset from the reference, m */
     bk_real along_m, side_m; /* the ball's offset from it in the kick frame (u, v), m */
     bk_real back_m;          /* the region's box for this direction, from its centre along
                                 -u (back), +u (forward), +v (left), -v (right), m */

@@ -126,7 +126,15 @@ static void test_windup_reach(void **state)
     }
 }
 
-/* Plan kick_long straight for the ball at the region's centre plus (dx, dy); the kicking
+/* The kick's reference ball (the points follow the offset from it): the printed centre less
+ * its shift along the kick line (bk_kick_planner.c step 5b). */
+static bk_vec3 reference_ball(const bk_kick_plan_info *reg, double th)
+{
+    return bk_v3(reg->kick_position.x - reg->centre_shift_m * (bk_real)cos(th),
+                 reg->kick_position.y - reg->centre_shift_m * (bk_real)sin(th), g_long.nominal_ball.z);
+}
+
+/* Plan kick_long straight for the kick's reference ball plus (dx, dy); the kicking
  * foot's position targets of the wind-up (strike_out) and the contact (kick) phases. */
 static int plan(bk_real dx, bk_real dy, bk_vec3 *windup, bk_vec3 *contact, bk_kick_plan_info *info)
 {
@@ -134,9 +142,10 @@ static int plan(bk_real dx, bk_real dy, bk_vec3 *windup, bk_vec3 *contact, bk_ki
     bk_kick_plan_info reg;
     int n = 0, i, flags, found = 0;
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_long, 0.0f, 0.0f, &reg), 0);
-    flags = bk_kick_plan(&bk_robot_nao_v5, &g_long,
-                         bk_v3(reg.kick_position.x + dx, reg.kick_position.y + dy, g_long.nominal_ball.z),
-                         0.0f, p, &n, info);
+    {
+        const bk_vec3 r0 = reference_ball(&reg, 0.0);
+        flags = bk_kick_plan(&bk_robot_nao_v5, &g_long, bk_v3(r0.x + dx, r0.y + dy, r0.z), 0.0f, p, &n, info);
+    }
     for (i = 0; i < n; ++i) {
         if (p[i].limb != BK_LIMB_RIGHT_FOOT_POS)
             continue;
@@ -290,10 +299,12 @@ static void test_planner_kick_path_clear(void **state)
     assert_int_equal(bk_kick_region(rm, &g_long, (bk_real)th, 0.0f, &reg), 0);
     if (!(reg.left_m >= 0.04f))
         fail_msg("kick_long's -15 deg box reaches %.3f m inward, the test needs 0.04", reg.left_m);
-    flags = bk_kick_plan(rm, &g_long,
-                         bk_v3(reg.kick_position.x - 0.04f * (bk_real)sin(th),
-                               reg.kick_position.y + 0.04f * (bk_real)cos(th), g_long.nominal_ball.z),
-                         (bk_real)th, p, &n, &info);
+    {
+        const bk_vec3 r0 = reference_ball(&reg, th);
+        flags = bk_kick_plan(rm, &g_long,
+                             bk_v3(r0.x - 0.04f * (bk_real)sin(th), r0.y + 0.04f * (bk_real)cos(th), r0.z),
+                             (bk_real)th, p, &n, &info);
+    }
     assert_false(flags & (BK_PLAN_REFUSED | BK_PLAN_BAD_INPUT));
     for (l = 0; l < BK_NUM_LIMBS; ++l)
         start[l] = g_long.phases[g_long.num_phases - 1].p3[l];

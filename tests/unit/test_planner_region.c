@@ -173,13 +173,29 @@ static void test_region_bad_input(void **state)
  * turn the planner uses that box (shrunk only where a ball would lie on a foot), between two it
  * interpolates the extents, beyond the last the default box; the left foot gets the mirror
  * image (its inward is to the right); a motion without the block keeps the default box. */
+/* The printed centre of a box measured per direction (kick_long: bk_kick_planner.c step 5b)
+ * lies 22 mm in front of its back edge, at most at its middle; back and fwd are the extents
+ * from the kick's reference ball (the file's, after the shrink), the printed ones from there. */
+#define AIM_MARGIN_M 0.022
+static void printed_extents(const bk_motion *m, double *back, double *fwd)
+{
+    double d;
+    if (m->region_num_boxes < 2 || *back >= AIM_MARGIN_M)
+        return;
+    d = fmin(AIM_MARGIN_M - *back, fmax(0.0, 0.5 * (*fwd - *back)));
+    *back += d;
+    *fwd -= d;
+}
+
 static void expect_box(const bk_motion *m, double deg, double back, double fwd, double left, double right)
 {
     bk_kick_plan_info r;
+    printed_extents(m, &back, &fwd);
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)(deg * DEG), 0.0f, &r), 0);
     if (!(fabs((double)r.back_m - back) < 2e-4 && fabs((double)r.forward_m - fwd) < 1e-6 &&
           fabs((double)r.left_m - left) < 1e-6 && fabs((double)r.right_m - right) < 1e-6))
-        fail_msg("%s foot %+g deg: box back %.4f forward %.4f left %.4f right %.4f, want %.4f %.4f %.4f %.4f",
+        fail_msg("%s foot %+g deg: box back %.4f forward %.4f left %.4f right %.4f, want %.4f %.4f %.4f %.4f "
+                 "(back / forward from the printed centre),",
                  m->kicking_foot == BK_FOOT_LEFT ? "left" : "right", deg, (double)r.back_m,
                  (double)r.forward_m, (double)r.left_m, (double)r.right_m, back, fwd, left, right);
 }
@@ -262,6 +278,44 @@ static void test_motion_file_region(void **state)
         assert_false(bk_motion_valid(&bad));
         assert_true(bk_motion_valid(lr));
     }
+}
+
+/* The straight band (kick_long, -30..+15 deg inward turn, both feet): a ball perceived 2 cm
+ * off the printed centre in any of the offset sweep's 8 directions (tools/exp_region.py) is
+ * accepted wherever its part across the line lies within the box's side, and the printed centre keeps AIM_MARGIN_M to the back edge or sits at the box's
+ * middle. Before step 5b the centre of -30..-15 deg lay 0-9 mm in front of the back edge (the
+ * stand pose's toe) and every offset with a part toward the robot was refused. */
+static void test_straight_band_centre_takes_a_2cm_error(void **state)
+{
+    int foot, deg, k;
+    (void)state;
+    for (foot = 0; foot < 2; ++foot)
+        for (deg = -30; deg <= 15; ++deg) {
+            const double th = (foot == BK_FOOT_RIGHT ? deg : -deg) * DEG;
+            const bk_motion *m = chosen(foot, th);
+            bk_kick_plan_info r;
+            assert_string_equal(m->name, "kick_long");
+            assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)th, 0.0f, &r), 0);
+            if (!((double)r.back_m >= fmin(AIM_MARGIN_M, 0.5 * (double)(r.back_m + r.forward_m)) - 1e-4))
+                fail_msg("foot %d %+d deg: printed centre %.1f mm in front of the back edge (box %.1f mm long)",
+                         foot, deg, 1000 * (double)r.back_m, 1000 * (double)(r.back_m + r.forward_m));
+            for (k = 0; k < 8; ++k) {
+                const double a = k * 45 * DEG, across = 0.02 * sin(a - th);
+                bk_kick_plan_info info;
+                const bk_vec3 b = bk_v3(r.kick_position.x + (bk_real)(0.02 * cos(a)),
+                                        r.kick_position.y + (bk_real)(0.02 * sin(a)), m->nominal_ball.z);
+                /* along the line the centre takes 2 cm either way; across, the box's sides are
+                 * the measured ones (-26..-29 deg: the inward side shrunk to 14-20 mm where the
+                 * contact pose meets the standing sole) */
+                if (across > (double)r.left_m || -across > (double)r.right_m)
+                    continue;
+                if (plan_at(m, b, th, &info) & BK_PLAN_REFUSED)
+                    fail_msg("foot %d %+d deg: the ball 2 cm off the centre toward %d deg refused: %s "
+                             "(%.1f mm along, %.1f across)", foot, deg, k * 45,
+                             bk_kick_plan_refusal_text(info.refusal), 1000 * (double)info.along_m,
+                             1000 * (double)info.side_m);
+            }
+        }
 }
 
 /* The inward band (issue 19): for every inward direction 17..90 deg of either foot the planner
@@ -412,6 +466,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_direction_box_is_the_accepted_region),
         cmocka_unit_test(test_motion_file_region),
+        cmocka_unit_test(test_straight_band_centre_takes_a_2cm_error),
         cmocka_unit_test(test_side_kick_region),
         cmocka_unit_test(test_diag_kick_region),
         cmocka_unit_test(test_region_bad_input),
