@@ -118,6 +118,15 @@ void bk_one_leg_params_default(bk_one_leg_params *p)
      * docs/balance.md, stance). */
     p->stance_x_m = BK_R(0.0);
     p->stance_y_m = BK_R(0.0);
+    /* The push-aware stance off unless the motion chooses it (stand_left does:
+     * docs/balance.md). Its other values are where it acts once on: 10 mm from the edge (the
+     * sole's compliance and the estimate's error), a push of 5 mm beyond the deadband (twice
+     * the 1-frame noise of the COM rate term), and 0.06 s of lag: one 20 ms frame of command
+     * delay plus the servo's ~40 ms response (docs/sim.md). */
+    p->push_max_m = BK_R(0.0);
+    p->push_margin_m = BK_R(0.010);
+    p->push_trigger_m = BK_R(0.005);
+    p->push_lag_s = BK_R(0.06);
 }
 
 static int bk_ol_in(bk_real v, bk_real lo, bk_real hi)
@@ -138,6 +147,10 @@ int bk_one_leg_params_valid(const bk_one_leg_params *p)
            bk_ol_in(p->rate_rad_s, BK_R(0.1), BK_R(10.0)) &&
            bk_ol_in(p->release_tau_s, BK_R(0.02), BK_R(5.0)) &&
            bk_ol_in(p->stance_x_m, BK_R(-0.04), BK_R(0.04)) &&
-           bk_ol_in(p->stance_y_m, BK_R(-0.03), BK_R(0.03));
+           bk_ol_in(p->stance_y_m, BK_R(-0.03), BK_R(0.03)) &&
+           bk_ol_in(p->push_max_m, BK_R(0.0), BK_R(0.08)) &&
+           bk_ol_in(p->push_margin_m, BK_R(0.0), BK_R(0.05)) &&
+           bk_ol_in(p->push_trigger_m, BK_R(0.0), BK_R(0.1)) &&
+           bk_ol_in(p->push_lag_s, BK_R(0.0), BK_R(0.2));
 }
 

@@ -34,6 +34,8 @@ void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
     b->com_foot = BK_FOOT_LEFT;
     b->pulse[0] = b->pulse[1] = 0;
     b->swing_pulse[0] = b->swing_pulse[1] = 0;
+    bk_push_lean_reset(&b->push);
+    b->push_lean[0] = b->push_lean[1] = BK_R(0.0);
     b->fade = BK_R(0.0);
     b->stand_foot = BK_FOOT_LEFT;
     b->active = 0;
@@ -169,7 +171,8 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
     bk_fk_result fk;
     bk_real want_ankle[2] = {BK_R(0.0), BK_R(0.0)}, want_hip[2] = {BK_R(0.0), BK_R(0.0)};
     bk_real want_swing[2] = {BK_R(0.0), BK_R(0.0)};
-    bk_real step, decay, tilt[2];
+    bk_real step, decay, tilt[2], push_e[2] = {BK_R(0.0), BK_R(0.0)}, push_h = BK_R(0.25);
+    bk_vec3 push_c = bk_v3(BK_R(0.0), BK_R(0.0), BK_R(0.0));
     int one_leg = stand == BK_STAND_LEFT || stand == BK_STAND_RIGHT, i, engaged = 0;
     if (b == NULL || p == NULL || rm == NULL || soles == NULL || !(dt_s > BK_R(0.0)))
         return;
@@ -208,6 +211,10 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
             ex = bk_div(bk_beyond(b->err[0], p->deadband_m), h); /* rad of the body's lean */
             ey = bk_div(bk_beyond(b->err[1], p->deadband_m), h);
             b->active = ex != BK_R(0.0) || ey != BK_R(0.0);
+            push_e[0] = b->err[0];
+            push_e[1] = b->err[1];
+            push_c = c;
+            push_h = h;
             if (b->active)
                 b->frames_active++;
             /* Ankle: lean the body back against the capture point (theta_x > 0 moves the COM
@@ -238,6 +245,8 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
         }
     }
     b->fade = bk_towards(b->fade, engaged ? BK_R(1.0) : BK_R(0.0), bk_div(dt_s, BK_ONE_LEG_FADE_S));
+    bk_push_lean_step(&b->push, p, rm, engaged, push_e, push_c, b->stand_foot, push_h, dt_s,
+                      b->push_lean);
     for (i = 0; i < 2; ++i) {
         b->ankle[i] = bk_one_leg_move(b->ankle[i], bk_mul(want_ankle[i], b->fade), step, decay);
         b->swing[i] = bk_one_leg_pulse(&b->swing_pulse[i], b->swing[i],
@@ -251,10 +260,16 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
         soles[sw].pos.x += b->swing[0];
         soles[sw].pos.y += b->swing[1];
     }
-    if (b->ankle[0] != BK_R(0.0) || b->ankle[1] != BK_R(0.0)) {
-        bk_real share[2] = {BK_R(0.0), BK_R(0.0)};
-        share[b->stand_foot] = BK_R(1.0);
-        bk_com_balancer_apply_tilt_shares(b->ankle, share, rm->hip_offset_y, soles);
+    {
+        /* the ankle lean and the push-aware stance's, both faded with the stage */
+        bk_real lean[2];
+        lean[0] = b->ankle[0] + bk_mul(b->push_lean[0], b->fade);
+        lean[1] = b->ankle[1] + bk_mul(b->push_lean[1], b->fade);
+        if (lean[0] != BK_R(0.0) || lean[1] != BK_R(0.0)) {
+            bk_real share[2] = {BK_R(0.0), BK_R(0.0)};
+            share[b->stand_foot] = BK_R(1.0);
+            bk_com_balancer_apply_tilt_shares(lean, share, rm->hip_offset_y, soles);
+        }
     }
 }
 

@@ -50,6 +50,7 @@
 
 #include "bk_balance_params.h"
 #include "bk_kinematics.h"
+#include "bk_push_lean.h"
 #include "bk_robot_model.h"
 
 #define BK_ONE_LEG_FADE_S BK_R(0.3)
@@ -77,6 +78,8 @@ typedef struct {
     int pulse[2];        /* per axis: 1 once the hip's pulse passed its peak (.c) */
     bk_real swing[2];    /* applied move of the lifted foot (x, y, robot frame), m */
     int swing_pulse[2];  /* per axis: 1 once the swing foot's pulse passed its peak (.c) */
+    bk_push_lean push;   /* the push-aware stance (bk_push_lean.h) */
+    bk_real push_lean[2];/* its lean this frame (theta_x, theta_y), rad */
     bk_real fade;        /* 0..1 */
     int stand_foot;      /* the foot the offsets belong to */
     int active;          /* 1 while |e| is beyond the deadband (this frame) */
@@ -103,7 +106,7 @@ static inline int bk_one_leg_balancer_idle(const bk_one_leg_balancer *b)
 {
     return b->fade == BK_R(0.0) && b->ankle[0] == BK_R(0.0) && b->ankle[1] == BK_R(0.0) &&
            b->hip[0] == BK_R(0.0) && b->hip[1] == BK_R(0.0) && b->swing[0] == BK_R(0.0) &&
-           b->swing[1] == BK_R(0.0);
+           b->swing[1] == BK_R(0.0) && bk_push_lean_idle(&b->push);
 }
 
 #endif /* BK_ONE_LEG_BALANCER_H */

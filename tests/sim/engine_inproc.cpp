@@ -132,7 +132,8 @@ public:
                                  "ol_hip_p,ol_ankle_x,ol_ankle_y,cs_phase,cs_cp_x,cs_cp_y,"
                                  "cs_excess,cs_gated,cs_push,cs_over,cs_target_x,cs_target_y,"
                                  "cs_target_z,com_x,com_y,com_z,l_ankle_x,l_ankle_y,l_ankle_z,"
-                                 "r_ankle_x,r_ankle_y,r_ankle_z,com_w_x,com_w_y,cs_tilt_roll,cs_tilt_pitch\n");
+                                 "r_ankle_x,r_ankle_y,r_ankle_z,com_w_x,com_w_y,cs_tilt_roll,cs_tilt_pitch,"
+                                 "ol_push_phase,ol_push_x,ol_push_y\n");
             debug_header_ = true;
         }
         std::fprintf(debug_,
@@ -161,9 +162,10 @@ public:
             for (int i = 0; i < 2; ++i)
                 cw[i] = t >= 0 ? d->subtree_com[3 * t + i] : 0;
         }
-        std::fprintf(debug_, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", la[0], la[1], la[2],
-                     ra[0], ra[1], ra[2], cw[0], cw[1], (double)e_.capture.sole_tilt[0],
-                     (double)e_.capture.sole_tilt[1]);
+        std::fprintf(debug_, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.4f,%.4f\n", la[0],
+                     la[1], la[2], ra[0], ra[1], ra[2], cw[0], cw[1], (double)e_.capture.sole_tilt[0],
+                     (double)e_.capture.sole_tilt[1], e_.one_leg.push.phase,
+                     (double)e_.one_leg.push.shift[0], (double)e_.one_leg.push.shift[1]);
     }
     SimWorld *world_ = nullptr;
 
