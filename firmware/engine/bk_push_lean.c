@@ -20,6 +20,7 @@ void bk_push_lean_reset(bk_push_lean *s)
     s->held_s = BK_R(0.0);
     s->room_m = BK_R(0.0);
     s->peak_m = BK_R(0.0);
+    s->quiet_s = BK_PUSH_LEAN_QUIET_S;
     s->pushes = 0;
 }
 
@@ -83,7 +84,10 @@ void bk_push_lean_step(bk_push_lean *s, const bk_one_leg_params *p, const bk_rob
     lag_frames = (int)bk_real_to_float(bk_div(p->push_lag_s, dt_s) + BK_R(0.5));
     lag_frames = lag_frames < 0 ? 0 : (lag_frames > BK_PUSH_LEAN_HIST - 3 ? BK_PUSH_LEAN_HIST - 3 : lag_frames);
     if (!engaged || !(p->push_max_m > BK_R(0.0)) || !bk_is_sane(err[0]) || !bk_is_sane(err[1])) {
-        s->phase = engaged ? s->phase : 0;
+        if (!engaged) {
+            s->phase = 0;
+            s->quiet_s = BK_PUSH_LEAN_QUIET_S;
+        }
         s->has_prev = 0;
     } else {
         /* The shift's own motion is in the capture point too (the COM's velocity over the
@@ -107,8 +111,16 @@ void bk_push_lean_step(bk_push_lean *s, const bk_one_leg_params *p, const bk_rob
         s->e_prev[1] = e[1];
         s->has_prev = 1;
         mag = bk_sqrt(bk_mul(ep[0], ep[0]) + bk_mul(ep[1], ep[1]));
-        if (e[0] == BK_R(0.0) && e[1] == BK_R(0.0))
-            s->phase = 0; /* back in the deadband: re-armed */
+        /* re-armed once e stayed in the deadband BK_PUSH_LEAN_QUIET_S: the rebounds of one push
+         * are not new pushes (leaning into each of them kept the robot rocking fore / aft at
+         * +-0.1 rad for 3 s in SIL, 225 deg) */
+        if (e[0] == BK_R(0.0) && e[1] == BK_R(0.0)) {
+            s->quiet_s = bk_min(s->quiet_s + dt_s, BK_PUSH_LEAN_QUIET_S);
+            if (s->phase == 2 && s->quiet_s >= BK_PUSH_LEAN_QUIET_S)
+                s->phase = 0;
+        } else {
+            s->quiet_s = BK_R(0.0);
+        }
         /* armed by a push that is there (e beyond the deadband) and predicted beyond the
          * trigger; e's own fall back at the end of a push predicts a push the other way */
         if (s->phase == 0 && (e[0] != BK_R(0.0) || e[1] != BK_R(0.0)) &&

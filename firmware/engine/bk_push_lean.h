@@ -10,18 +10,21 @@
  * give each push the room on the side it needs, for as long as the push lasts.
  *
  * What (every frame of the one-leg stage, standing sole frame S, m):
- *   e    = the push (bk_one_leg_balancer: capture point minus the unpushed one, beyond the
- *          deadband), predicted over the command's lag L (push_lag_s: one frame of command
- *          delay plus the servo's response, docs/sim.md) as e + L de/dt, the LIPM's growth over
- *          L being the same to first order;
- *   on   |e| > push_trigger_m: a lean is armed along u = -e / |e| (the direction the COM
- *          target goes), latched for this push; its target is the room from the COM c to the
- *          sole outline along u minus push_margin_m, at most push_max_m, taken as the
- *          push is seen (a target that stays put while the COM moves);
- *   hold while e still points the push's way (e . u < 0), at most BK_PUSH_LEAN_HOLD_S;
- *   then back to 0 with the stage's release_tau_s; a new push only after e fell back into
- *          the deadband (so the rebound of one push does not lean the robot the other way at
- *          once).
+ *   e    = the stage's push (bk_one_leg_balancer: capture point minus the unpushed one) minus
+ *          the shift's own motion as it reaches the capture point (the COM's velocity over the
+ *          sole times Tc, push_lag_s after the command), beyond the deadband; predicted over
+ *          the lag as ep = e + push_lag_s de/dt (push_lag_s: one 20 ms frame of command delay
+ *          plus the servo's response, docs/sim.md);
+ *   arm  when |ep| > push_trigger_m (with e itself beyond the deadband and the same way): a
+ *          lean along u = -ep / |ep| (the direction the COM target goes), latched for this
+ *          push; its size is the room from the COM c to the sole outline along u minus
+ *          push_margin_m, at most push_max_m, taken as the push is seen;
+ *   out  at the servos' speed while e along the push grows; once it fell back to
+ *          BK_PUSH_LEAN_PEAK_SHARE of its peak (the push is taken out), or after
+ *          BK_PUSH_LEAN_HOLD_S, back to 0 with the stage's release_tau_s (a pulse: held on, the
+ *          leaned COM met the rebound on the other edge);
+ *   re-armed only after e stayed in the deadband BK_PUSH_LEAN_QUIET_S (a push's rebounds are
+ *          no new pushes: leaning into each of them rocked the robot for seconds in SIL).
  * The shift moves at most rate_rad_s * h per second (the leg servos' speed) and its vector
  * moves as a whole, so a new direction never steps. It is applied as a lean of the standing
  * leg about its ankle, shift / h (rad), with the stage's ankle lean (bk_com_balancer's
@@ -39,6 +42,9 @@
  * stopped would throw it back over the other edge; 1 s is longer than any pendulum push lasts
  * in SIL (the capture point is back inside 0.3-0.6 s after the hit). */
 #define BK_PUSH_LEAN_HOLD_S BK_R(1.0)
+/* A new lean only after e stayed inside the deadband this long (a push's rebounds are no new
+ * pushes; the capture point settles within ~1.5 s of a hit in SIL). */
+#define BK_PUSH_LEAN_QUIET_S BK_R(0.5)
 /* The lean goes back once e along the push has fallen to this share of its peak. */
 #define BK_PUSH_LEAN_PEAK_SHARE BK_R(0.8)
 
@@ -52,6 +58,7 @@ typedef struct {
     int has_prev;
     int phase;          /* 0 armed, 1 leaning (out / hold), 2 released (until e is back) */
     bk_real held_s;     /* time in phase 1 */
+    bk_real quiet_s;    /* how long e has been inside the deadband (up to the QUIET time) */
     bk_real peak_m;     /* this push's largest e along -dir so far, m */
     bk_real room_m;     /* this push's shift: the room along dir at the trigger - margin */
     unsigned long pushes; /* leans armed so far */

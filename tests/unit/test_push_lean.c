@@ -137,7 +137,7 @@ static void test_push_sideways(void **st)
 }
 
 /* Held while the push lasts; once e is back the shift returns (release_tau) to 0; a rebound
- * the other way leans again only after e was inside the deadband. */
+ * the other way leans only after e stayed inside the deadband BK_PUSH_LEAN_QUIET_S. */
 static void test_release_and_rearm(void **st)
 {
     bk_push_lean s;
@@ -156,6 +156,11 @@ static void test_release_and_rearm(void **st)
     steps(&s, &p, 10, -0.06f, 0.0f, c, lean, &max_step);
     assert_int_equal(s.pushes, 1);
     assert_true(s.shift[0] < 0.0f && s.shift[0] > -0.03f); /* going back, not the other way */
+    /* e back in the deadband for less than BK_PUSH_LEAN_QUIET_S: a rebound, no new lean */
+    steps(&s, &p, (int)(BK_PUSH_LEAN_QUIET_S / DT) - 5, 0.0f, 0.0f, c, lean, NULL);
+    steps(&s, &p, 5, -0.06f, 0.0f, c, lean, NULL);
+    assert_int_equal(s.pushes, 1);
+    assert_true(s.shift[0] <= 0.0f);
     steps(&s, &p, 200, 0.0f, 0.0f, c, lean, NULL);
     assert_true(bk_push_lean_idle(&s));
     assert_int_equal(s.phase, 0);
