@@ -127,6 +127,8 @@ void bk_one_leg_params_default(bk_one_leg_params *p)
     p->push_margin_m = BK_R(0.010);
     p->push_trigger_m = BK_R(0.005);
     p->push_lag_s = BK_R(0.06);
+    /* 1: the COM target moves as far as the capture point ran past the COM (within the room). */
+    p->push_gain = BK_R(1.0);
 }
 
 static int bk_ol_in(bk_real v, bk_real lo, bk_real hi)
@@ -151,6 +153,7 @@ int bk_one_leg_params_valid(const bk_one_leg_params *p)
            bk_ol_in(p->push_max_m, BK_R(0.0), BK_R(0.08)) &&
            bk_ol_in(p->push_margin_m, BK_R(0.0), BK_R(0.05)) &&
            bk_ol_in(p->push_trigger_m, BK_R(0.0), BK_R(0.1)) &&
-           bk_ol_in(p->push_lag_s, BK_R(0.0), BK_R(0.2));
+           bk_ol_in(p->push_lag_s, BK_R(0.0), BK_R(0.2)) &&
+           bk_ol_in(p->push_gain, BK_R(0.0), BK_R(10.0));
 }
 

@@ -22,8 +22,9 @@ typedef struct {
     bk_real stance_x_m, stance_y_m;
     /* The push-aware stance (bk_push_lean.h): the COM target's largest move away from a seen
      * push (m; 0: off), the margin it keeps from the sole edge (m), the push that arms it (m of
-     * the capture point beyond the deadband) and the command's lag it is predicted over (s). */
-    bk_real push_max_m, push_margin_m, push_trigger_m, push_lag_s;
+     * the capture point beyond the deadband), the command's lag it is predicted over (s) and
+     * the move per m of the predicted push (m per m). */
+    bk_real push_max_m, push_margin_m, push_trigger_m, push_lag_s, push_gain;
 } bk_one_leg_params;
 
 typedef struct {

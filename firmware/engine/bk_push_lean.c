@@ -20,6 +20,7 @@ void bk_push_lean_reset(bk_push_lean *s)
     s->held_s = BK_R(0.0);
     s->room_m = BK_R(0.0);
     s->peak_m = BK_R(0.0);
+    s->peak_pred_m = BK_R(0.0);
     s->quiet_s = BK_PUSH_LEAN_QUIET_S;
     s->pushes = 0;
 }
@@ -131,6 +132,7 @@ void bk_push_lean_step(bk_push_lean *s, const bk_one_leg_params *p, const bk_rob
             s->phase = 1;
             s->held_s = BK_R(0.0);
             s->peak_m = BK_R(0.0);
+            s->peak_pred_m = BK_R(0.0);
             s->pushes++;
             /* the room from where the COM is as the push is seen (a target that stays put) */
             s->room_m = bk_clamp(bk_push_lean_room(rm, foot, c, s->dir) - p->push_margin_m,
@@ -147,8 +149,15 @@ void bk_push_lean_step(bk_push_lean *s, const bk_one_leg_params *p, const bk_rob
                 s->phase = 2;
         }
         if (s->phase == 1) {
-            target[0] = bk_mul(s->room_m, s->dir[0]);
-            target[1] = bk_mul(s->room_m, s->dir[1]);
+            /* sized to the push: push_gain times the largest predicted e along it so far,
+             * within the room (a full lean against a small push threw the robot over the
+             * other edge: SIL, 45 deg, 0.25 kg, 45 mm back) */
+            bk_real along_p = -(bk_mul(ep[0], s->dir[0]) + bk_mul(ep[1], s->dir[1]));
+            bk_real size;
+            s->peak_pred_m = bk_max(s->peak_pred_m, along_p);
+            size = bk_min(s->room_m, bk_mul(p->push_gain, s->peak_pred_m));
+            target[0] = bk_mul(size, s->dir[0]);
+            target[1] = bk_mul(size, s->dir[1]);
         }
     }
     if (s->phase != 1) {

@@ -17,8 +17,9 @@
  *          plus the servo's response, docs/sim.md);
  *   arm  when |ep| > push_trigger_m (with e itself beyond the deadband and the same way): a
  *          lean along u = -ep / |ep| (the direction the COM target goes), latched for this
- *          push; its size is the room from the COM c to the sole outline along u minus
- *          push_margin_m, at most push_max_m, taken as the push is seen;
+ *          push; its size is push_gain times the largest ep along the push so far, within
+ *          the room from the COM c to the sole outline along u minus push_margin_m (taken as
+ *          the push is seen) and push_max_m;
  *   out  at the servos' speed while e along the push grows; once it fell back to
  *          BK_PUSH_LEAN_PEAK_SHARE of its peak (the push is taken out), or after
  *          BK_PUSH_LEAN_HOLD_S, back to 0 with the stage's release_tau_s (a pulse: held on, the
@@ -60,6 +61,7 @@ typedef struct {
     bk_real held_s;     /* time in phase 1 */
     bk_real quiet_s;    /* how long e has been inside the deadband (up to the QUIET time) */
     bk_real peak_m;     /* this push's largest e along -dir so far, m */
+    bk_real peak_pred_m;/* ...of the predicted e, m (the lean's size) */
     bk_real room_m;     /* this push's shift: the room along dir at the trigger - margin */
     unsigned long pushes; /* leans armed so far */
 } bk_push_lean;

@@ -331,14 +331,14 @@ static int bk_parse_one_leg(bk_load_ctx *c, const cJSON *v, bk_one_leg_params *g
     static const char *const keys[] = {"deadband", "ankle_gain", "ankle_max", "hip_roll_gain",
                                        "hip_pitch_gain", "hip_max", "rate", "release_tau",
                                        "swing_gain", "swing_max", "stance_x", "stance_y",
-                                       "push_max", "push_margin", "push_trigger", "push_lag", NULL};
+                                       "push_max", "push_margin", "push_trigger", "push_lag", "push_gain", NULL};
     static const double lo[] = {0.0, -10.0, 0.0, -10.0, -10.0, 0.0, 0.1, 0.02, 0.0, 0.0, -0.04, -0.03,
-                                0.0, 0.0, 0.0, 0.0};
+                                0.0, 0.0, 0.0, 0.0, 0.0};
     static const double hi[] = {0.1, 10.0, 0.5, 10.0, 10.0, 0.8, 10.0, 5.0, 10.0, 0.1, 0.04, 0.03,
-                                0.08, 0.05, 0.1, 0.2};
+                                0.08, 0.05, 0.1, 0.2, 10.0};
     static const char *const units[] = {"m", "", "rad", "", "", "rad", "rad/s", "s", "", "m", "m", "m",
-                                        "m", "m", "m", "s"};
-    bk_real *dst[16];
+                                        "m", "m", "m", "s", ""};
+    bk_real *dst[17];
     char path[64];
     int i;
     dst[0] = &g->deadband_m;
@@ -357,6 +357,7 @@ static int bk_parse_one_leg(bk_load_ctx *c, const cJSON *v, bk_one_leg_params *g
     dst[13] = &g->push_margin_m;
     dst[14] = &g->push_trigger_m;
     dst[15] = &g->push_lag_s;
+    dst[16] = &g->push_gain;
     if (bk_need_object(c, v, "balance.one_leg_gains") != 0 ||
         bk_check_keys(c, v, "balance.one_leg_gains", keys) != 0)
         return -1;
