@@ -298,9 +298,13 @@ def run_mass(seeds, work, kw, foot="right"):
 STANCE_LIFT_Z = [("lifted 35 mm (before)", -0.180)]
 # ...and the one-leg COM target (balance.one_leg_gains stance_x / stance_y, m: forward /
 # outwards of the foot centre; the capture-point mode only, so the arm without balancing is
-# the mass table's): the shipped one against the foot centre itself (before) and 10 mm back.
-STANCE_COM = [("COM target at the foot centre (before)", 0.0, 0.0),
-              ("COM target 10 mm behind the shipped one", None, None)]
+# the mass table's): the shipped one against the foot centre itself (before) and 10 mm back;
+# and the shipped target without the push-aware stance (bk_push_lean.h; before it, push_max 0).
+# (name, stance_x, stance_y or None: the shipped one minus 10 mm / "shipped", other gains)
+STANCE_COM = [("COM target at the foot centre (before)", 0.0, 0.0, {}),
+              ("COM target 10 mm behind the shipped one", None, None, {}),
+              ("shipped COM target, push-aware stance off (push_max 0, before)", "shipped", None,
+               {"push_max": 0.0})]
 STANCE_PROBE_MASS_KG = 0.05  # a bob too light to move the robot: the stance before the hit
 
 
@@ -368,13 +372,16 @@ def run_stance(work, kw, foot="right"):
                 "off": _bisect(d, foot, False, 1, work, kw_off, "st%d" % i).get("topple_kg")}
         rows.append(row)
     gains = balance_ceiling.stance_offset()
-    for i, (name, sx, sy) in enumerate(STANCE_COM):
+    for i, (name, sx, sy, extra) in enumerate(STANCE_COM):
         if sx is None:
             sx, sy = gains[0] - 0.010, gains[1]
+        elif sx == "shipped":
+            sx, sy = gains[0], gains[1]
         arm = dict(ARM_CP_NO_STEP)
         with open(os.path.join(ROOT, "motions", "stand_left.json")) as f:
             og = dict((json.load(f)["balance"].get("one_leg_gains") or {}))
         og.update({"stance_x": sx, "stance_y": sy})
+        og.update(extra)
         arm["one_leg_gains"] = og
         kw_on = _kw_for(kw, work, arm, name="stancecom%d" % i)
         row = {"name": name, "lift_z": None, "stance_m": [sx, sy], "directions": {},
