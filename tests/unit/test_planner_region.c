@@ -299,6 +299,13 @@ static void test_straight_band_centre_takes_a_2cm_error(void **state)
             if (!((double)r.back_m >= fmin(AIM_MARGIN_M, 0.5 * (double)(r.back_m + r.forward_m)) - 1e-4))
                 fail_msg("foot %d %+d deg: printed centre %.1f mm in front of the back edge (box %.1f mm long)",
                          foot, deg, 1000 * (double)r.back_m, 1000 * (double)(r.back_m + r.forward_m));
+            /* the plan's along / across (what a refusal says) are from the printed centre */
+            {
+                bk_kick_plan_info info;
+                assert_false(plan_at(m, at(&r, th, 0, 0, m->nominal_ball.z), th, &info) & BK_PLAN_REFUSED);
+                assert_true(fabs((double)info.along_m) < 1e-4 && fabs((double)info.side_m) < 1e-4);
+                assert_true(fabs((double)(info.centre_shift_m - r.centre_shift_m)) < 1e-6);
+            }
             for (k = 0; k < 8; ++k) {
                 const double a = k * 45 * DEG, across = 0.02 * sin(a - th);
                 bk_kick_plan_info info;
