@@ -135,6 +135,7 @@ static void bk_engine_begin_stand(bk_engine *e)
     e->motion_flags = 0;
     bk_capture_step_reset(&e->capture);
     bk_swing_floor_reset(&e->swing_floor);
+    bk_swing_clear_reset(&e->swing_clear);
 }
 
 void bk_engine_init(bk_engine *e, const bk_robot_model *rm)
@@ -156,6 +157,7 @@ void bk_engine_init(bk_engine *e, const bk_robot_model *rm)
     bk_one_leg_balancer_reset(&e->one_leg);
     bk_output_safety_init(&e->safety);
     bk_swing_floor_reset(&e->swing_floor);
+    bk_swing_clear_reset(&e->swing_clear);
     bk_fall_detect_init(&e->fall);
     e->abort_reason = BK_ABORT_NONE;
     /* Until a sensor frame arrives, the robot is assumed to be in the stand pose (it is not
@@ -305,6 +307,7 @@ int bk_engine_start(bk_engine *e, const bk_kick_request *req)
     bk_gyro_balancer_reset(&e->gyro);
     bk_capture_step_reset(&e->capture);
     bk_swing_floor_reset(&e->swing_floor);
+    bk_swing_clear_reset(&e->swing_clear);
     bk_one_leg_balancer_reset(&e->one_leg);
     e->com_tilt[0] = e->com_tilt[1] = BK_R(0.0);
     e->gyro_offset[0] = e->gyro_offset[1] = BK_R(0.0);
@@ -613,6 +616,20 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
         capturing = bk_capture_step_holds_balance(&e->capture);
         ref = stand_case == BK_STAND_LEFT ? BK_FOOT_LEFT
               : stand_case == BK_STAND_RIGHT ? BK_FOOT_RIGHT : e->support_foot;
+        /* Swing foot: out of the standing foot, measured before the balancers
+         * (bk_swing_clear.h), shifted after them. */
+        {
+            bk_pose unbalanced[2];
+            unbalanced[0] = soles[0];
+            unbalanced[1] = soles[1];
+            const int hold = bk_swing_clear_holds(&e->traj, e->motion.kicking_foot, e->phase);
+            if (bk_swing_clear_apply(&e->swing_clear, e->rm, stand_case, hold,
+                                     e->traj.duration_s[e->phase] > BK_R(0.0)
+                                         ? BK_R(1.0) - bk_div(e->phase_time_s, e->traj.duration_s[e->phase])
+                                         : BK_R(0.0),
+                                     dt_s, unbalanced))
+                flags |= BK_STATUS_SWING_CLEAR;
+        }
         /* Section 4.1: COM balancing turns the standing leg(s) (fading out during a step). */
         bk_com_balancer_stage(&e->com, &e->motion.balance, e->rm, &e->traj,
                               e->phase_start_s + e->phase_time_s, stand_case, ref,
@@ -633,6 +650,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                                       s != NULL ? s->torso_pitch : BK_R(0.0), e->sense.gyro, dt_s,
                                       soles);
         }
+        bk_swing_clear_shift(&e->swing_clear, soles);
         /* Swing foot: never below the floor plane. */
         if (bk_swing_floor_apply(&e->swing_floor, stand_case, dt_s, soles, &clearance)) {
             flags |= BK_STATUS_SWING_FLOOR;

@@ -67,8 +67,11 @@ enum bk_status_flags {
     BK_STATUS_FSR_FAULT = 1 << 15,     /* an FSR NaN / out of range */
     /* Beyond the paper (bk_capture_step.h): */
     BK_STATUS_CAPTURE_STEP = 1 << 16,  /* a capture step runs: the motion was given up */
-    BK_STATUS_FALLEN = 1 << 17         /* the IMU says the robot is falling or down
+    BK_STATUS_FALLEN = 1 << 17,        /* the IMU says the robot is falling or down
                                           (bk_fall_detect.h): no motion runs, stiffness low */
+    /* Output safety, continued: */
+    BK_STATUS_SWING_CLEAR = 1 << 18    /* the swing sole's target was moved off the standing
+                                          foot and its margin (bk_swing_clear.h) */
 };
 
 /* Why the engine ended a motion before its end (bk_engine_status.abort_reason, set in the

@@ -16,6 +16,7 @@
 #include "bk_output_safety.h"
 #include "bk_sensor_health.h"
 #include "bk_stand.h"
+#include "bk_swing_clear.h"
 #include "bk_swing_floor.h"
 
 /* Set by bk_engine_init; any other value means "not initialised" (the step then only writes
@@ -57,6 +58,8 @@ typedef struct bk_engine {
     bk_capture_step capture;
     /* The swing-floor rule's lift, fading out (bk_swing_floor.h). */
     bk_swing_floor swing_floor;
+    /* The swing sole target's shift off the standing foot, fading (bk_swing_clear.h). */
+    bk_swing_clear swing_clear;
     /* Falls (bk_fall_detect.h): a fall aborts the motion and lowers the stiffness. */
     bk_fall_detect fall;
     int abort_reason;          /* enum bk_abort_reason of the last motion */

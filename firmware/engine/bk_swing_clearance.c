@@ -5,6 +5,7 @@
 #include <stddef.h>
 
 #include "bk_output_safety.h"
+#include "bk_swing_clear.h"
 #include "bk_swing_floor.h"
 
 /* Signed gap of two rectangles projected on the x-y plane (corners in order): the largest
@@ -135,11 +136,11 @@ static bk_real outline_distance(const bk_robot_model *rm, int f, const bk_pose *
 }
 
 /* One frame of the engine's stages between the curves and the command, balancers off
- * (bk_engine_step): the floor rule's fading lift on the sole targets, the leg IK (standing foot
+ * (bk_engine_step): the feet rule's shift (bk_swing_clear.h) and the floor rule's fading lift on the sole targets, the leg IK (standing foot
  * the HipYawPitch master), the safety stage (rule 2 slows the clock: *scale), then forward
  * kinematics of the command. */
-static void command_soles(const bk_robot_model *rm, bk_swing_floor *fl, bk_output_safety *saf,
-                          int first, int stand, int support, bk_real dt_s, bk_pose soles[2],
+static void command_soles(const bk_robot_model *rm, bk_swing_clear *cl, bk_swing_floor *fl, bk_output_safety *saf,
+                          int first, int stand, int hold, bk_real left, int support, bk_real dt_s, bk_pose soles[2],
                           bk_real q[BK_NUM_JOINTS], bk_real *scale)
 {
     static const uint32_t all = (1u << BK_NUM_JOINTS) - 1u;
@@ -147,6 +148,7 @@ static void command_soles(const bk_robot_model *rm, bk_swing_floor *fl, bk_outpu
     bk_ik_report rep;
     int j;
     const int swing = stand == BK_STAND_LEFT ? BK_FOOT_RIGHT : stand == BK_STAND_RIGHT ? BK_FOOT_LEFT : -1;
+    (void)bk_swing_clear_apply(cl, rm, stand, hold, left, dt_s, soles);
     (void)bk_swing_floor_apply(fl, stand, dt_s, soles, &clearance);
     for (j = 0; j < BK_NUM_JOINTS; ++j) {
         meas[j] = q[j]; /* servos that follow their command (the ideal robot) */
@@ -183,6 +185,7 @@ static int check_run(const bk_robot_model *rm, const bk_trajectory *tr, const bk
 {
     bk_trajectory run;
     bk_swing_floor fl;
+    bk_swing_clear cl;
     bk_output_safety saf;
     const int sf = kicking_foot == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
     bk_real q[BK_NUM_JOINTS], t = BK_R(0.0), scale = BK_R(1.0);
@@ -200,6 +203,7 @@ static int check_run(const bk_robot_model *rm, const bk_trajectory *tr, const bk
     for (i = 0; i < n; ++i)
         if (pts[i].phase < 0 || pts[i].phase >= run.num_phases)
             return -1;
+
     for (i = 0; i < n; ++i)
         if (pts[i].phase == 0 && bk_trajectory_apply_dynamic_point(&run, &pts[i]) != 0) {
             result_reset(out);
@@ -210,9 +214,10 @@ static int check_run(const bk_robot_model *rm, const bk_trajectory *tr, const bk
     for (j = 0; j < BK_NUM_JOINTS; ++j)
         q[j] = BK_R(0.0);
     bk_swing_floor_reset(&fl);
+    bk_swing_clear_reset(&cl);
     bk_output_safety_init(&saf);
     soles_at(&run, 0, BK_R(0.0), soles);
-    command_soles(rm, &fl, &saf, 1, BK_STAND_BOTH, sf, dt_s, soles, q, &scale);
+    command_soles(rm, &cl, &fl, &saf, 1, BK_STAND_BOTH, 2, BK_R(1.0), sf, dt_s, soles, q, &scale);
     /* frames bounded: a clock slowed to a crawl (the safety factor is > 0) still ends */
     for (frames = 0; !done && frames < BK_SWING_CLEARANCE_MAX_FRAMES; ++frames) {
         bk_swing_clearance_sample g;
@@ -235,7 +240,9 @@ static int check_run(const bk_robot_model *rm, const bk_trajectory *tr, const bk
         }
         one_leg = run.stand[k] != BK_STAND_BOTH;
         soles_at(&run, k, t, soles);
-        command_soles(rm, &fl, &saf, 0, run.stand[k], sf, dt_s, soles, q, &scale);
+        command_soles(rm, &cl, &fl, &saf, 0, run.stand[k], bk_swing_clear_holds(&run, kicking_foot, k),
+                      run.duration_s[k] > BK_R(0.0) ? BK_R(1.0) - bk_div(t, run.duration_s[k]) : BK_R(0.0),
+                      sf, dt_s, soles, q, &scale);
         if (scale < BK_R(1.0))
             t = bk_max(BK_R(0.0), t - bk_mul(dt_s, BK_R(1.0) - scale));
         bk_swing_clearance_pose(rm, kicking_foot, &soles[kicking_foot], &soles[sf],

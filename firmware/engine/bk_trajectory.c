@@ -30,6 +30,7 @@ int bk_trajectory_init(bk_trajectory *tr, const bk_motion *m, const bk_vec3 star
         const int used = i < m->num_phases;
         tr->duration_s[i] = used ? m->phases[i].duration_s : BK_R(0.0);
         tr->stand[i] = used ? m->phases[i].stand : BK_STAND_BOTH;
+        tr->dynamic_limbs[i] = used ? m->phases[i].dynamic_limbs : 0;
         for (l = 0; l < BK_NUM_LIMBS; ++l) {
             tr->p2[i][l] = used ? m->phases[i].p2[l] : bk_traj_zero();
             tr->p3[i][l] = used ? m->phases[i].p3[l] : bk_traj_zero();

@@ -18,6 +18,9 @@ typedef struct {
     int num_phases;
     bk_real duration_s[BK_MAX_PHASES];
     int stand[BK_MAX_PHASES];
+    unsigned dynamic_limbs[BK_MAX_PHASES];   /* the motion's (bk_motion.h): the curves the
+                                                planner bends (bk_swing_clear.h finds the
+                                                contact phase by them) */
     bk_vec3 start[BK_NUM_LIMBS];              /* P0 = P1 of phase 0 */
     bk_vec3 p2[BK_MAX_PHASES][BK_NUM_LIMBS];
     bk_vec3 p3[BK_MAX_PHASES][BK_NUM_LIMBS];
