@@ -617,12 +617,14 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
         ref = stand_case == BK_STAND_LEFT ? BK_FOOT_LEFT
               : stand_case == BK_STAND_RIGHT ? BK_FOOT_RIGHT : e->support_foot;
         /* Swing foot: out of the standing foot, measured before the balancers
-         * (bk_swing_clear.h), shifted after them. */
+         * (bk_swing_clear.h), shifted after them (-DBK_SWING_CLEAR_OFF: a build without it, for
+         * comparing in SIL). */
+#ifndef BK_SWING_CLEAR_OFF
         {
+            const int hold = bk_swing_clear_holds(&e->traj, e->motion.kicking_foot, e->phase);
             bk_pose unbalanced[2];
             unbalanced[0] = soles[0];
             unbalanced[1] = soles[1];
-            const int hold = bk_swing_clear_holds(&e->traj, e->motion.kicking_foot, e->phase);
             if (bk_swing_clear_apply(&e->swing_clear, e->rm, stand_case, hold,
                                      e->traj.duration_s[e->phase] > BK_R(0.0)
                                          ? BK_R(1.0) - bk_div(e->phase_time_s, e->traj.duration_s[e->phase])
@@ -630,6 +632,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
                                      dt_s, unbalanced))
                 flags |= BK_STATUS_SWING_CLEAR;
         }
+#endif
         /* Section 4.1: COM balancing turns the standing leg(s) (fading out during a step). */
         bk_com_balancer_stage(&e->com, &e->motion.balance, e->rm, &e->traj,
                               e->phase_start_s + e->phase_time_s, stand_case, ref,

@@ -148,7 +148,13 @@ static void command_soles(const bk_robot_model *rm, bk_swing_clear *cl, bk_swing
     bk_ik_report rep;
     int j;
     const int swing = stand == BK_STAND_LEFT ? BK_FOOT_RIGHT : stand == BK_STAND_RIGHT ? BK_FOOT_LEFT : -1;
+#ifndef BK_SWING_CLEAR_OFF /* as the engine (bk_engine.c) */
     (void)bk_swing_clear_apply(cl, rm, stand, hold, left, dt_s, soles);
+#else
+    (void)cl;
+    (void)hold;
+    (void)left;
+#endif
     (void)bk_swing_floor_apply(fl, stand, dt_s, soles, &clearance);
     for (j = 0; j < BK_NUM_JOINTS; ++j) {
         meas[j] = q[j]; /* servos that follow their command (the ideal robot) */

@@ -1,0 +1,197 @@
+/* test_swing_clear.c - the feet rule (bk_swing_clear.h, issue 27 item 2): the swing sole's
+ * target moves away from the standing foot where the feet come within the band, faded in and
+ * out at a bounded rate; and over the region kicks (directions -90..+90 deg, the region's
+ * centre and corners, both feet, balancers off and on) the engine's commanded feet touch less
+ * than without it (with the rule compiled out, -DBK_SWING_CLEAR_OFF, the kick_forward /
+ * kick_diag / kick_long bounds below fail: 8.8 / 7.8 / 2.2 mm). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "bk_swing_clear.h"
+#include "bk_swing_clearance.h"
+#include "bk_test_feet.h"
+#include "bk_test_kicks.h"
+
+#define PI 3.14159265358979323846
+#define DT 0.02f
+
+static double gap_of(int sw, const bk_pose soles[2])
+{
+    bk_swing_clearance_sample s;
+    bk_swing_clearance_pose(&bk_robot_nao_v5, sw, &soles[sw], &soles[1 - sw], 0.0f, &s);
+    return s.gap_m;
+}
+
+/* The left foot stands; the right swing sole 25 mm up, its outline over the standing one's by
+ * overlap_m sideways. */
+static void touching_soles(double overlap_m, bk_pose soles[2])
+{
+    const bk_robot_model *rm = &bk_robot_nao_v5;
+    memset(soles, 0, 2 * sizeof soles[0]);
+    soles[BK_FOOT_LEFT].rot = soles[BK_FOOT_RIGHT].rot = bk_m3_from_rpy(bk_v3(0.0f, 0.0f, 0.0f));
+    soles[BK_FOOT_LEFT].pos = bk_v3(0.0f, 0.05f, -0.23f);
+    soles[BK_FOOT_RIGHT].pos =
+        bk_v3(0.0f, (bk_real)(0.05 - rm->sole_inner - rm->sole_inner + overlap_m), -0.205f);
+}
+
+static void test_fade_is_continuous_and_ends_at_the_margin(void **state)
+{
+    const double b = BK_SWING_CLEAR_BAND_M;
+    double g, last = -1.0;
+    (void)state;
+    assert_float_equal(bk_swing_clear_target((bk_real)b), b, 1e-6);
+    assert_float_equal(bk_swing_clear_target((bk_real)-b), 0.0, 1e-6);
+    assert_float_equal(bk_swing_clear_target(-0.05f), 0.0, 1e-6);
+    assert_float_equal(bk_swing_clear_target(0.03f), 0.03, 1e-6);
+    for (g = -2 * b; g <= 2 * b; g += 0.0001) {
+        const double t = bk_swing_clear_target((bk_real)g);
+        assert_true(t >= g - 1e-6);     /* never asks the feet closer */
+        assert_true(t >= -1e-6);        /* a touch is always asked out of it */
+        assert_true(t >= last - 1e-6);  /* monotone */
+        if (last >= 0.0)
+            assert_true(t - last <= 0.0001 + 1e-6); /* slope <= 1: no jump */
+        last = t;
+    }
+}
+
+static void test_touching_target_moves_away_at_the_rate(void **state)
+{
+    bk_swing_clear c;
+    bk_pose soles[2];
+    double last_y = 0.0, g0;
+    int k, moved = 0;
+    (void)state;
+    bk_swing_clear_reset(&c);
+    touching_soles(0.012, soles);
+    g0 = gap_of(BK_FOOT_RIGHT, soles);
+    assert_true(g0 < -0.01); /* 12 mm into each other */
+    for (k = 0; k < 40; ++k) {
+        {
+            bk_pose f[2] = {soles[0], soles[1]};
+            const int acted = bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 1.0f, DT, f);
+            const double dy = (double)f[BK_FOOT_RIGHT].pos.y - soles[BK_FOOT_RIGHT].pos.y;
+            moved |= acted;
+            /* sideways, away from the standing foot (to the right), never up or forward */
+            assert_true(dy <= 1e-7);
+            assert_float_equal(f[BK_FOOT_RIGHT].pos.z, soles[BK_FOOT_RIGHT].pos.z, 1e-7);
+            assert_float_equal(f[BK_FOOT_RIGHT].pos.x, soles[BK_FOOT_RIGHT].pos.x, 1e-6);
+            /* the standing sole is never moved */
+            assert_memory_equal(&f[BK_FOOT_LEFT], &soles[BK_FOOT_LEFT], sizeof f[0]);
+            /* at most the rate a frame */
+            assert_true(fabs(dy - last_y) <= BK_SWING_CLEAR_RATE_M_S * DT + 1e-6);
+            last_y = dy;
+            if (k == 39)
+                /* settled: the feet apart by the fade's target of a touch (>= 0) */
+                assert_true(gap_of(BK_FOOT_RIGHT, f) >= 0.0);
+        }
+    }
+    assert_true(moved);
+    /* double support: the held shift falls at the release rate to 0 */
+    for (k = 0; k < 40; ++k) {
+        bk_pose f[2] = {soles[0], soles[1]};
+        const int acted = bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_BOTH, 2, 1.0f, DT, f);
+        const double dy = (double)f[BK_FOOT_RIGHT].pos.y - soles[BK_FOOT_RIGHT].pos.y;
+        assert_true(fabs(dy - last_y) <= BK_SWING_CLEAR_RELEASE_M_S * DT + 1e-6);
+        last_y = dy;
+        if (!acted)
+            assert_memory_equal(f, soles, sizeof f);
+    }
+    assert_float_equal(last_y, 0.0, 1e-9);
+    assert_int_equal(c.foot, -1);
+}
+
+static void test_contact_phase_wants_nothing(void **state)
+{
+    bk_swing_clear c;
+    bk_pose soles[2];
+    int k;
+    (void)state;
+    bk_swing_clear_reset(&c);
+    touching_soles(0.012, soles);
+    for (k = 0; k < 20; ++k) {
+        bk_pose f[2] = {soles[0], soles[1]};
+        assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 0, 1.0f, DT, f), 0);
+        assert_memory_equal(f, soles, sizeof f);
+    }
+}
+
+static void test_apart_feet_are_untouched_and_bad_input(void **state)
+{
+    bk_swing_clear c;
+    bk_pose soles[2], f[2];
+    (void)state;
+    bk_swing_clear_reset(&c);
+    touching_soles(-0.04, soles); /* 40 mm apart: beyond the band */
+    assert_true(gap_of(BK_FOOT_RIGHT, soles) > BK_SWING_CLEAR_BAND_M);
+    memcpy(f, soles, sizeof f);
+    assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 1.0f, DT, f), 0);
+    assert_memory_equal(f, soles, sizeof f);
+    assert_int_equal(bk_swing_clear_apply(NULL, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 1.0f, DT, f), 0);
+    assert_int_equal(bk_swing_clear_apply(&c, NULL, BK_STAND_LEFT, 2, 1.0f, DT, f), 0);
+    assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 1.0f, 0.0f, f), 0);
+    assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 1.0f, DT, NULL), 0);
+    assert_memory_equal(f, soles, sizeof f);
+    assert_int_equal(bk_swing_clear_holds(NULL, BK_FOOT_RIGHT, 0), 0);
+}
+
+/* The region kicks in the engine (bench/feet_clearance.c's runs): per family the deepest touch,
+ * balancers off and on, within what the rule reaches (measured on h27 58fe18f: balancers off
+ * kick_forward 6.8, kick_diag 4.2, kick_long 1.1 mm; on 19.0, 14.8, 0.3; without the rule 8.8,
+ * 7.8, 2.2 / 19.0, 17.2, 1.8). */
+static void test_region_kicks_touch_less(void **state)
+{
+    static const double dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
+    static const double at[5][2] = {{0, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
+    static const struct {
+        const char *name;
+        double off_mm, on_mm;
+    } bound[] = {{"kick_forward", 6.85, 19.05}, {"kick_diag", 4.25, 14.85}, {"kick_long", 1.15, 0.35}};
+    static bk_test_kicks k;
+    double worst[BK_TEST_KICKS][2];
+    char err[256];
+    int foot, d, c, bal, i, j;
+    (void)state;
+    if (bk_test_kicks_load(&k, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    for (i = 0; i < BK_TEST_KICKS; ++i)
+        worst[i][0] = worst[i][1] = -1.0;
+    for (foot = 0; foot < 2; ++foot)
+        for (d = 0; d < (int)(sizeof dirs / sizeof dirs[0]); ++d)
+            for (c = 0; c < 5; ++c)
+                for (bal = 0; bal < 2; ++bal) {
+                    const double th = (foot == BK_FOOT_RIGHT ? dirs[d] : -dirs[d]) * PI / 180.0;
+                    const int fam = bk_test_kicks_choice(foot, th);
+                    bk_test_feet_result res;
+                    assert_true(fam >= 0);
+                    bk_test_feet_run(&k.m[fam][k.authored_foot[fam]], foot, th, at[c][0], at[c][1], bal, &res);
+                    if (res.refusal == 0 && res.touch > worst[fam][bal])
+                        worst[fam][bal] = res.touch;
+                }
+    for (j = 0; j < (int)(sizeof bound / sizeof bound[0]); ++j)
+        for (i = 0; i < BK_TEST_KICKS; ++i)
+            if (strcmp(bk_test_kick_names[i], bound[j].name) == 0) {
+                printf("  %-13s touch %5.1f mm balancers off (bound %.2f), %5.1f mm on (bound %.2f)\n",
+                       bound[j].name, 1000 * worst[i][0], bound[j].off_mm, 1000 * worst[i][1], bound[j].on_mm);
+                assert_true(1000 * worst[i][0] <= bound[j].off_mm);
+                assert_true(1000 * worst[i][1] <= bound[j].on_mm);
+            }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fade_is_continuous_and_ends_at_the_margin),
+        cmocka_unit_test(test_touching_target_moves_away_at_the_rate),
+        cmocka_unit_test(test_contact_phase_wants_nothing),
+        cmocka_unit_test(test_apart_feet_are_untouched_and_bad_input),
+        cmocka_unit_test(test_region_kicks_touch_less),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
