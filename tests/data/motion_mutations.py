@@ -219,6 +219,10 @@ case("balance_one_leg_gain_big.json", mutate(setp(("balance", "one_leg_gains"), 
      "balance.one_leg_gains.hip_max: must be within [0, 0.8] rad")
 case("balance_one_leg_stance_far.json", mutate(setp(("balance", "one_leg_gains"), {"stance_x": -0.05})),
      "balance.one_leg_gains.stance_x: must be within [-0.04, 0.04] m")
+case("balance_one_leg_push_far.json", mutate(setp(("balance", "one_leg_gains"), {"push_max": 0.1})),
+     "balance.one_leg_gains.push_max: must be within [0, 0.08] m")
+case("balance_one_leg_push_lag_negative.json", mutate(setp(("balance", "one_leg_gains"), {"push_lag": -0.01})),
+     "balance.one_leg_gains.push_lag: must be within [0, 0.2] s")
 case("balance_one_leg_gain_unknown.json", mutate(setp(("balance", "one_leg_gains"), {"hip_gain": 1})),
      "balance.one_leg_gains.hip_gain: unknown key")
 case("balance_one_leg_gains_array.json", mutate(setp(("balance", "one_leg_gains"), [1])),
