@@ -299,12 +299,13 @@ STANCE_LIFT_Z = [("lifted 35 mm (before)", -0.180)]
 # ...and the one-leg COM target (balance.one_leg_gains stance_x / stance_y, m: forward /
 # outwards of the foot centre; the capture-point mode only, so the arm without balancing is
 # the mass table's): the shipped one against the foot centre itself (before) and 10 mm back;
-# and the shipped target without the push-aware stance (bk_push_lean.h; before it, push_max 0).
+# and the shipped target with the push-aware stance on (bk_push_lean.h; stand_left keeps it
+# off: it lengthened the pendulum's settling, docs/engine.md).
 # (name, stance_x, stance_y or None: the shipped one minus 10 mm / "shipped", other gains)
 STANCE_COM = [("COM target at the foot centre (before)", 0.0, 0.0, {}),
               ("COM target 10 mm behind the shipped one", None, None, {}),
-              ("shipped COM target, push-aware stance off (push_max 0, before)", "shipped", None,
-               {"push_max": 0.0})]
+              ("shipped COM target with the push-aware stance (push_max 0.03, push_trigger 0.02)",
+               "shipped", None, {"push_max": 0.03, "push_trigger": 0.02})]
 STANCE_PROBE_MASS_KG = 0.05  # a bob too light to move the robot: the stance before the hit
 
 
