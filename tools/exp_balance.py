@@ -16,8 +16,9 @@
           axis (the joints the balancers move, upper bound) over the kick and the pendulum
 
   kickpush the bob (0.5 kg) hits kick_long in its one-leg phase (wind-up, just after the
-          strike) from behind, the front and both sides: falls with balancing as shipped, with
-          the one-leg stage, and without (nao_sim --pendulum-in-kick)
+          strike) from behind, the front and both sides, 3 trials per cell: falls with
+          balancing as shipped, with the one-leg stage, and without (nao_sim
+          --pendulum-in-kick), and where the falls go
 
   stance  the stance choice measured: the toppling masses (one-leg stage and without) of
           stand_left with its lifted foot at another height (the 35 mm of before), and each
@@ -531,6 +532,35 @@ KICK_PUSH_TIMES = [("wind-up", 0.8, "strike_out, 1.22 s into the motion"),
                    ("after the strike", 1.25, "take_foot_back, 1.66 s into the motion")]
 KICK_PUSH_DIRS = [(0, "behind"), (180, "front"), (90, "right"), (270, "left")]
 ARM_KICK_CP = {"one_leg": "capture_point", "capture_step": True}
+KICK_PUSH_TRIALS = 3   # seeds 7300.. per cell and arm (the issue's goal is 0 falls: one trial hid
+                       # the cells that fall in some seeds, e.g. the wind-up from the right)
+FALL_TILT_DEG = 40.0   # the torso past this: the fall's heading is read here
+
+
+def fall_heading(trace):
+    """Where a fallen robot went (deg in the robot frame: 0 forward, 90 left, 180 back, -90
+    right; torso roll > 0 is the right side down) and how long after the hit (s), read at the
+    first frame with the torso tilted FALL_TILT_DEG; (None, None) when it never got there."""
+    tilt, roll, pitch = (sil_trace.find(trace, k) for k in ("torso_tilt_deg", "torso_roll", "torso_pitch"))
+    t, c = sil_trace.find(trace, "t"), sil_trace.find(trace, "pendulum_contact")
+    if tilt is None or roll is None or pitch is None:
+        return None, None
+    i = sil_trace.first_index(tilt, lambda v: v >= FALL_TILT_DEG)
+    if i is None:
+        return None, None
+    heading = math.degrees(math.atan2(-roll[i], pitch[i]))
+    imp = sil_trace.first_index(c, lambda v: v > 0.5) if c is not None else None
+    after = t[i] - t[imp] if t is not None and imp is not None and imp <= i else None
+    return heading, after
+
+
+def mean_heading(degs):
+    """Circular mean of headings (deg, in (-180, 180]), None for none."""
+    if not degs:
+        return None
+    x = sum(math.cos(math.radians(d)) for d in degs)
+    y = sum(math.sin(math.radians(d)) for d in degs)
+    return math.degrees(math.atan2(y, x))
 
 
 def run_kickpush(n, work, kw, mass=0.5):
@@ -551,10 +581,21 @@ def run_kickpush(n, work, kw, mass=0.5):
                                        "--pendulum-mass", "%.3f" % mass]} for j in range(n)]
                 rs = sil_run.run_batch(specs, os.path.join(work, "kickpush"), **k)
                 ok = [r for r in rs if r["error"] is None]
+                heads, afters = [], []
+                for r in ok:
+                    tr = _read(r) if (r["outcome"] or {}).get("fell") else None
+                    if tr is not None:
+                        hd, af = fall_heading(tr)
+                        if hd is not None:
+                            heads.append(hd)
+                        if af is not None:
+                            afters.append(af)
                 cell[arm] = {"trials": len(ok),
                              "falls": sum(1 for r in ok if (r["outcome"] or {}).get("fell")),
                              "steps": sum(1 for r in ok if _log_has_flag(r, FLAG_BITS["FLAG_CAPTURE_STEP"])),
-                             "kicked": sum(1 for r in ok if (r["outcome"] or {}).get("ball_distance_m"))}
+                             "kicked": sum(1 for r in ok if (r["outcome"] or {}).get("ball_distance_m")),
+                             "fall_heading_deg": mean_heading(heads),
+                             "fall_after_hit_s": float(np.mean(afters)) if afters else None}
             out["cells"].append(cell)
     return out
 
@@ -746,14 +787,37 @@ def write(res, out_dir):
                   "one-leg phase. \"as shipped\": kick_long's balancing (the paper's PIDs, no "
                   "capture step); \"one-leg stage\": kick_long with balance.one_leg "
                   "\"capture_point\" and the capture step behind it; \"kicked\": trials in "
-                  "which the ball moved.", "",
-                  "| push | from | falls as shipped | falls with the one-leg stage (steps) | falls without balancing | kicked (shipped / stage / off) |",
-                  "|---|---|---|---|---|---|"]
+                  "which the ball moved; \"falls go\": the mean heading of the falls (deg in the "
+                  "robot frame: 0 forward, 90 left, 180 back, -90 right) when the torso passed "
+                  "%.0f deg, and how long after the hit (s)." % FALL_TILT_DEG, "",
+                  "| push | from | falls as shipped | falls with the one-leg stage (steps) | falls without balancing | kicked (shipped / stage / off) | falls go: shipped / stage / off (deg, s) |",
+                  "|---|---|---|---|---|---|---|"]
+
+        def went(a):
+            hd, af = a.get("fall_heading_deg"), a.get("fall_after_hit_s")
+            if hd is None:
+                return "-"
+            return "%.0f, %s" % (hd, "%.2f" % af if af is not None else "-")
         for c in kp["cells"]:
             on, st, off = c["on"], c["stage"], c["off"]
-            lines.append("| %s (%s) | %s | %d/%d | %d/%d (%d) | %d/%d | %d / %d / %d |" % (
+            lines.append("| %s (%s) | %s | %d/%d | %d/%d (%d) | %d/%d | %d / %d / %d | %s / %s / %s |" % (
                 c["time"], c["what"], c["from"], on["falls"], on["trials"], st["falls"], st["trials"],
-                st["steps"], off["falls"], off["trials"], on["kicked"], st["kicked"], off["kicked"]))
+                st["steps"], off["falls"], off["trials"], on["kicked"], st["kicked"], off["kicked"],
+                went(on), went(st), went(off)))
+        front = [c for c in kp["cells"] if c["time"] == "wind-up" and c["from_deg"] == 180]
+        # The right foot kicks: the standing (left) foot's outer back corner is back-left.
+        if front and front[0]["stage"]["falls"] and front[0]["stage"]["steps"] and \
+                100.0 < (front[0]["stage"].get("fall_heading_deg") or 0.0) < 170.0:
+            f0 = front[0]
+            lines += ["", "From the front in the wind-up the step lands (the wound-back foot put down "
+                      "behind, the reach box's 8 cm) and stops the fall backwards, but the robot then "
+                      "goes over the standing foot's outer back corner: the stage's falls head %.0f "
+                      "deg, without balancing %s (docs/engine.md, \"Pushes in kick_long's wind-up\": "
+                      "the landed foot is 8-10 cm beside the COM, so the support force that stops the "
+                      "fall pushes the COM sideways over the standing foot)." % (
+                          f0["stage"]["fall_heading_deg"],
+                          "%.0f deg" % f0["off"]["fall_heading_deg"]
+                          if f0["off"].get("fall_heading_deg") is not None else "-")]
         lines += [""]
     se = res.get("sensitivity")
     if se:
@@ -1040,7 +1104,7 @@ def run(only=None, trials=None, out_dir=None, work=None, runner_kwargs=None, mas
     if "faults" in sel:
         res["faults"] = run_faults(trials or 5, work, kw)
     if "kickpush" in sel:
-        res["kickpush"] = run_kickpush(trials or 1, work, kw)
+        res["kickpush"] = run_kickpush(trials or KICK_PUSH_TRIALS, work, kw)
     if "stance" in sel:
         res["stance"] = run_stance(work, kw, foot=mass_foot)
     if "sensitivity" in sel:
