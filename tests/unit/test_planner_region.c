@@ -173,13 +173,29 @@ static void test_region_bad_input(void **state)
  * turn the planner uses that box (shrunk only where a ball would lie on a foot), between two it
  * interpolates the extents, beyond the last the default box; the left foot gets the mirror
  * image (its inward is to the right); a motion without the block keeps the default box. */
+/* The printed centre of a box measured per direction (kick_long: bk_kick_planner.c step 5b)
+ * lies 22 mm in front of its back edge, at most at its middle; back and fwd are the extents
+ * from the kick's reference ball (the file's, after the shrink), the printed ones from there. */
+#define AIM_MARGIN_M 0.022
+static void printed_extents(const bk_motion *m, double *back, double *fwd)
+{
+    double d;
+    if (m->region_num_boxes < 2 || *back >= AIM_MARGIN_M)
+        return;
+    d = fmin(AIM_MARGIN_M - *back, fmax(0.0, 0.5 * (*fwd - *back)));
+    *back += d;
+    *fwd -= d;
+}
+
 static void expect_box(const bk_motion *m, double deg, double back, double fwd, double left, double right)
 {
     bk_kick_plan_info r;
+    printed_extents(m, &back, &fwd);
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)(deg * DEG), 0.0f, &r), 0);
     if (!(fabs((double)r.back_m - back) < 2e-4 && fabs((double)r.forward_m - fwd) < 1e-6 &&
           fabs((double)r.left_m - left) < 1e-6 && fabs((double)r.right_m - right) < 1e-6))
-        fail_msg("%s foot %+g deg: box back %.4f forward %.4f left %.4f right %.4f, want %.4f %.4f %.4f %.4f",
+        fail_msg("%s foot %+g deg: box back %.4f forward %.4f left %.4f right %.4f, want %.4f %.4f %.4f %.4f "
+                 "(back / forward from the printed centre),",
                  m->kicking_foot == BK_FOOT_LEFT ? "left" : "right", deg, (double)r.back_m,
                  (double)r.forward_m, (double)r.left_m, (double)r.right_m, back, fwd, left, right);
 }
@@ -264,17 +280,58 @@ static void test_motion_file_region(void **state)
     }
 }
 
+/* The straight band (kick_long, -30..+15 deg inward turn, both feet): a ball perceived 2 cm
+ * off the printed centre in any of the offset sweep's 8 directions (tools/exp_region.py) is
+ * accepted wherever its part across the line lies within the box's side, and the printed centre keeps AIM_MARGIN_M to the back edge or sits at the box's
+ * middle. Before step 5b the centre of -30..-15 deg lay 0-9 mm in front of the back edge (the
+ * stand pose's toe) and every offset with a part toward the robot was refused. */
+static void test_straight_band_centre_takes_a_2cm_error(void **state)
+{
+    int foot, deg, k;
+    (void)state;
+    for (foot = 0; foot < 2; ++foot)
+        for (deg = -30; deg <= 15; ++deg) {
+            const double th = (foot == BK_FOOT_RIGHT ? deg : -deg) * DEG;
+            const bk_motion *m = chosen(foot, th);
+            bk_kick_plan_info r;
+            assert_string_equal(m->name, "kick_long");
+            assert_int_equal(bk_kick_region(&bk_robot_nao_v5, m, (bk_real)th, 0.0f, &r), 0);
+            if (!((double)r.back_m >= fmin(AIM_MARGIN_M, 0.5 * (double)(r.back_m + r.forward_m)) - 1e-4))
+                fail_msg("foot %d %+d deg: printed centre %.1f mm in front of the back edge (box %.1f mm long)",
+                         foot, deg, 1000 * (double)r.back_m, 1000 * (double)(r.back_m + r.forward_m));
+            for (k = 0; k < 8; ++k) {
+                const double a = k * 45 * DEG, across = 0.02 * sin(a - th);
+                bk_kick_plan_info info;
+                const bk_vec3 b = bk_v3(r.kick_position.x + (bk_real)(0.02 * cos(a)),
+                                        r.kick_position.y + (bk_real)(0.02 * sin(a)), m->nominal_ball.z);
+                /* along the line the centre takes 2 cm either way; across, the box's sides are
+                 * the measured ones (-26..-29 deg: the inward side shrunk to 14-20 mm where the
+                 * contact pose meets the standing sole) */
+                if (across > (double)r.left_m || -across > (double)r.right_m)
+                    continue;
+                if (plan_at(m, b, th, &info) & BK_PLAN_REFUSED)
+                    fail_msg("foot %d %+d deg: the ball 2 cm off the centre toward %d deg refused: %s "
+                             "(%.1f mm along, %.1f across)", foot, deg, k * 45,
+                             bk_kick_plan_refusal_text(info.refusal), 1000 * (double)info.along_m,
+                             1000 * (double)info.side_m);
+            }
+        }
+}
+
 /* The inward band (issue 19): for every inward direction 17..90 deg of either foot the planner
- * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block,
- * kick_inside 25 mm back, 15 forward, 10 inward, 35 outward (18 cm^2) to 33 deg, the outward
- * side narrowing to 28 mm at 40 deg and 22 mm at 50 (its boxes: the run-on rule moves the kick
- * 25-30 mm out there and balls 30 mm outward went 11-16 deg off; docs/tuning.md "Inward kicks:
- * the feet"), kick_cross 25 / 15 / 10 / 35 (18 cm^2; docs/tuning.md "Inward kicks after issue
- * 19"), shrunk only where a ball would drive the contact pose into the standing foot (the
- * cross kick's inward side at 51-54 deg, to 5 mm), never below 12.8 (kick_inside) or 16 cm^2. The centre lies in the
- * approach box's x range (0.10-0.25 m) and, up to 84 deg, in its y range (the right foot's
- * -0.17..+0.07 m); from 85 deg the cross kick's centre lies up to 15 mm beyond it (0.085 m at
- * 90 deg: nearer, the run-on meets the ball before it is fast; SIL 0.55-0.75 m). */
+ * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block
+ * (docs/tuning.md "Inward kicks: the boxes widened to the probe"): kick_inside 25 mm back, 15
+ * forward, 3 inward, 35 outward to 25 deg, 35 / 15 / 8 / 45 at 30 deg, 30 / 15 / 10 / 35 at 40
+ * and 25 / 15 / 10 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
+ * balls 40 mm outward at 45 deg went 16-29 deg off, 50 mm at 30 deg 13-20 deg), kick_cross 25 /
+ * 20 / 10 / 50 at 50 deg, 30 / 20 / 10 / 70 at 60 and 75, 30 / 20 / 8 / 70 at 90 (forward 25 mm
+ * with 50 mm or more outward touches the standing foot, bezkick-motion feet). The back and outward
+ * edges are the file's; the inward side is shrunk only where a ball would drive the contact pose
+ * into the standing foot (the cross kick's, to 7.5 mm at most), the back edge only at 51-54 deg;
+ * never below 14 (kick_inside) or 28 cm^2 (kick_cross). The centre lies in the
+ * approach box (x 0.10-0.25 m, y -0.17..+0.07 m right foot) at every direction: the cross
+ * kick's nominal ball at y 0.065 m puts its 90 deg centre there (0.075 before; SIL, 1 cm noise:
+ * 1.51 / 1.40 m right / left at 90 deg, 1.39 / 1.42 with 0.075; 0.055 went 1.19 m, 7/8 within). */
 /* The file's extents (back, forward, inward, outward, m) at the inward turn ti (rad): its one
  * block, or its boxes interpolated linearly between the two measured turns around ti. */
 static void file_extents(const bk_motion *m, double ti, double e[4])
@@ -318,13 +375,17 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
             assert_true(in <= e[2] + 1e-6);
             assert_true(fabs(out - e[3]) < 1e-6);
             if (deg < 51 || deg > 54)
-                assert_true(fabs(in - e[2]) < 1e-6 && fabs((double)r.back_m - e[0]) < 1e-6);
+                assert_true(fabs((double)r.back_m - e[0]) < 1e-6);
+            if (deg <= 50)
+                assert_true(fabs(in - e[2]) < 1e-6);
+            else
+                assert_true(in >= 0.0075 - 1e-6);
             assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >=
-                        (deg <= 50 ? 12.8e-4 : 16e-4) - 1e-9);
+                        (deg <= 50 ? 14e-4 : 28e-4) - 1e-9);
             assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
             y = s * (double)r.kick_position.y;
             assert_true(y >= -0.17);
-            assert_true(deg <= 84 ? y <= 0.07 : y <= 0.0851);
+            assert_true(y <= 0.07);
         }
 }
 
@@ -412,6 +473,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_direction_box_is_the_accepted_region),
         cmocka_unit_test(test_motion_file_region),
+        cmocka_unit_test(test_straight_band_centre_takes_a_2cm_error),
         cmocka_unit_test(test_side_kick_region),
         cmocka_unit_test(test_diag_kick_region),
         cmocka_unit_test(test_region_bad_input),
