@@ -59,7 +59,7 @@ OUTSIDE = [("behind", (-0.10, -0.05)), ("beside the foot", (0.05, -0.14)), ("too
 LONG_MAX_DEG = 30.0  # bk_kick_planner.h BK_KICK_LONG_MAX_DIRECTION_RAD
 INSIDE_MIN_DEG = 16.5  # bk_kick_planner.h BK_KICK_INSIDE_MIN_DIRECTION_RAD
 CROSS_MIN_DEG = 50.0  # bk_kick_planner.h BK_KICK_CROSS_MIN_DIRECTION_RAD
-SIDE_MIN_DEG = 79.0  # bk_kick_planner.h BK_KICK_SIDE_MIN_DIRECTION_RAD
+SIDE_MIN_DEG = math.degrees(1.3788)  # bk_kick_planner.h BK_KICK_SIDE_MIN_DIRECTION_RAD (79)
 DIAG_MIN_DEG = math.degrees(0.7418)  # bk_kick_planner.h BK_KICK_DIAG_MIN_DIRECTION_RAD (42.5)
 DIAG_MAX_DEG = math.degrees(1.1171)  # bk_kick_planner.h BK_KICK_DIAG_MAX_DIRECTION_RAD (64)
 
@@ -77,7 +77,7 @@ def motion_for(motion, target_deg, foot=None):
         return "kick_cross"
     if inward > INSIDE_MIN_DEG:
         return "kick_inside"
-    if foot in ("right", "left") and inward < -SIDE_MIN_DEG - 0.0057:
+    if foot in ("right", "left") and inward < -SIDE_MIN_DEG:
         return "kick_side"
     if foot in ("right", "left") and -DIAG_MAX_DEG <= inward < -DIAG_MIN_DEG:
         return "kick_diag"
