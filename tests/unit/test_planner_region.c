@@ -331,12 +331,12 @@ static void test_straight_band_centre_takes_a_2cm_error(void **state)
  * forward, 3 inward, 35 outward to 25 deg, 35 / 15 / 8 / 45 at 30 deg, 30 / 15 / 10 / 35 at 40
  * and 25 / 15 / 10 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
  * balls 40 mm outward at 45 deg went 16-29 deg off, 50 mm at 30 deg 13-20 deg), kick_cross 25 /
- * 20 / 10 / 50 at 50 deg, 30 / 20 / 10 / 100 at 60 and 75, 30 / 20 / 8 / 90 at 90 (forward 25 mm
- * with 50 mm or more outward touches the standing foot, bezkick-motion feet; 100 mm out at 90
- * deg went 15-18 deg off). kick_inside's box is the file's; kick_cross's outward edge is, and its
+ * 5 / 10 / 50 at 50 deg, 30 / 5 / 10 / 100 at 60 and 75, 30 / 5 / 8 / 90 at 90 (with the feet
+ * rule, bk_swing_clear.h, forward 10 mm with 45 mm or more outward touches the standing foot in
+ * the run-on, bezkick-motion feet; 100 mm out at 90 deg went 15-18 deg off). kick_inside's box is the file's; kick_cross's outward edge is, and its
  * inward side (to 7.5 mm at most) or its back edge (by 2.5 mm at most beyond 54 deg) is shrunk
  * where a ball at the back-inward corner would lie on a stand-pose foot;
- * never below 14 (kick_inside) or 28 cm^2 (kick_cross). The centre lies in the
+ * never below 14 (kick_inside) or 19 cm^2 (kick_cross, 51 deg). The centre lies in the
  * approach box (x 0.10-0.25 m, y -0.17..+0.07 m right foot) at every direction: the cross
  * kick's nominal ball at y 0.065 m puts its 90 deg centre there (0.075 before; SIL, 1 cm noise:
  * 1.51 / 1.40 m right / left at 90 deg, 1.39 / 1.42 with 0.075; 0.055 went 1.19 m, 7/8 within). */
@@ -393,7 +393,7 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
                     assert_true((double)r.back_m >= e[0] - 0.0025);
             }
             assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >=
-                        (deg <= 50 ? 14e-4 : 28e-4) - 1e-9);
+                        (deg <= 50 ? 14e-4 : 19e-4) - 1e-9);
             assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
             y = s * (double)r.kick_position.y;
             assert_true(y >= -0.17);
