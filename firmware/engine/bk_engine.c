@@ -626,9 +626,8 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
             unbalanced[0] = soles[0];
             unbalanced[1] = soles[1];
             if (bk_swing_clear_apply(&e->swing_clear, e->rm, stand_case, hold,
-                                     e->traj.duration_s[e->phase] > BK_R(0.0)
-                                         ? BK_R(1.0) - bk_div(e->phase_time_s, e->traj.duration_s[e->phase])
-                                         : BK_R(0.0),
+                                     bk_swing_clear_to_contact(&e->traj, e->motion.kicking_foot, e->phase,
+                                                               e->phase_time_s),
                                      dt_s, unbalanced))
                 flags |= BK_STATUS_SWING_CLEAR;
         }

@@ -97,8 +97,8 @@ static bk_real wanted(const bk_robot_model *rm, int sw, const bk_pose soles[2], 
     }
 }
 
-int bk_swing_clear_apply(bk_swing_clear *c, const bk_robot_model *rm, int stand, int hold, bk_real left,
-                         bk_real dt_s, bk_pose soles[2])
+int bk_swing_clear_apply(bk_swing_clear *c, const bk_robot_model *rm, int stand, int hold,
+                         bk_real to_contact_s, bk_real dt_s, bk_pose soles[2])
 {
     const int sw = stand == BK_STAND_LEFT ? BK_FOOT_RIGHT : stand == BK_STAND_RIGHT ? BK_FOOT_LEFT : -1;
     const bk_real up = bk_mul(BK_SWING_CLEAR_RATE_M_S, dt_s);
@@ -120,10 +120,14 @@ int bk_swing_clear_apply(bk_swing_clear *c, const bk_robot_model *rm, int stand,
     }
     if (sw == c->foot)
         want = wanted(rm, sw, soles, d, hold);
-    if (hold == 3)
-        /* the wind-up: the want falls with the phase's time left, so the shift that follows
-         * it is gone when the contact phase starts */
-        want = bk_mul(want, bk_clamp(left, BK_R(0.0), BK_R(1.0)));
+    /* never more than the release rate takes away before the contact phase starts: the strike
+     * meets the ball where the planner aimed it */
+#if BK_SWING_CLEAR_BEFORE_CONTACT
+    want = bk_min(want, bk_mul(BK_SWING_CLEAR_RELEASE_M_S, bk_max(BK_R(0.0), to_contact_s)));
+#else
+    if (to_contact_s < BK_SWING_CLEAR_NO_CONTACT_S)
+        want = BK_R(0.0);
+#endif
     /* towards the wanted shift by at most the rate (a held shift of a foot that now stands, or
      * of a double-support frame, fades out the same way) */
     c->shift_m += bk_clamp(want - c->shift_m, -down, up);
@@ -146,19 +150,32 @@ void bk_swing_clear_shift(const bk_swing_clear *c, bk_pose soles[2])
 
 int bk_swing_clear_holds(const bk_trajectory *tr, int kicking_foot, int phase)
 {
-    const int limb = kicking_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
-    int k, last = -1, contact = -1;
+    int k, last = -1;
+    (void)kicking_foot;
     if (tr == NULL || tr->num_phases > BK_MAX_PHASES || phase < 0 || phase >= tr->num_phases)
         return 0;
-    for (k = 0; k < tr->num_phases; ++k) {
+    for (k = 0; k < tr->num_phases; ++k)
         if (tr->stand[k] != BK_STAND_BOTH)
             last = k;
+    return phase >= last ? 1 : 2;
+}
+
+bk_real bk_swing_clear_to_contact(const bk_trajectory *tr, int kicking_foot, int phase, bk_real t_s)
+{
+    const int limb = kicking_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
+    bk_real left;
+    int k, contact = -1;
+    if (tr == NULL || tr->num_phases > BK_MAX_PHASES || phase < 0 || phase >= tr->num_phases)
+        return BK_R(0.0);
+    for (k = 0; k < tr->num_phases; ++k)
         if ((tr->dynamic_limbs[k] >> limb) & 1u)
             contact = k; /* the motion's last bent phase of the kicking foot */
-    }
+    if (contact < 0 || phase > contact)
+        return BK_SWING_CLEAR_NO_CONTACT_S;
     if (phase == contact)
-        return 0;
-    if ((tr->dynamic_limbs[phase] >> limb) & 1u)
-        return 3; /* the wind-up the planner bends */
-    return phase >= last ? 1 : 2;
+        return BK_R(0.0);
+    left = bk_max(BK_R(0.0), tr->duration_s[phase] - t_s);
+    for (k = phase + 1; k < contact; ++k)
+        left += tr->duration_s[k];
+    return left;
 }

@@ -87,25 +87,35 @@ void bk_swing_clear_reset(bk_swing_clear *c);
 bk_real bk_swing_clear_target(bk_real gap_m);
 
 /* One frame on the sole targets (robot frame; stand: enum bk_stand_case; rm: the sole outline;
- * hold (bk_swing_clear_holds): 2 in full; 0 nothing wanted (the contact phase); 1 (the landing)
- * the wanted shift fades out from BK_SWING_CLEAR_LANDING_M + BK_SWING_CLEAR_FLOOR_BAND_M above
+ * hold (bk_swing_clear_holds): 2 in full; 1 (the landing): the wanted shift fades out from BK_SWING_CLEAR_LANDING_M + BK_SWING_CLEAR_FLOOR_BAND_M above
  * the floor down, so the foot sets down where the motion puts it (held down to 10 mm, the shifted landing made the COM
  * balancer's standing-hip step 0.0103 rad at -90 deg against 0.0097 without the rule,
  * test_engine_continuity.c's bound 0.01; 20 and 12 mm: the same; 30 mm: 0.0099; none in the
  * landing: 0.0099 and kick_diag 5.4 mm deep instead of 4.2).
  * Returns 1 when the swing sole's target was moved this frame (BK_STATUS_SWING_CLEAR), 0
  * otherwise (also for a bad argument: soles untouched). */
-int bk_swing_clear_apply(bk_swing_clear *c, const bk_robot_model *rm, int stand, int hold, bk_real left,
-                         bk_real dt_s, bk_pose soles[2]);
-/* The hold of bk_swing_clear_apply for a frame of phase: 0 in the contact phase (the motion's
- * last phase whose kicking-foot position the planner bends, tr->dynamic_limbs: nothing wanted,
- * so the strike meets the ball where the planner aimed it; with the shift held into it,
- * test_engine.c's kick end target was passed 2.3 mm off); 3 in an earlier bent phase (the
- * wind-up: the want scaled by the fraction left of the phase, left 1 at its start, 0 at its
- * end, so the shift is gone when the contact starts; a fast release within the contact phase
- * instead made a 0.0152 rad balancer-made step); 1 in the last one-leg phase (the landing:
- * from BK_SWING_CLEAR_LANDING_M up); 2 in the other phases (kicking_foot: enum bk_foot). */
+int bk_swing_clear_apply(bk_swing_clear *c, const bk_robot_model *rm, int stand, int hold,
+                         bk_real to_contact_s, bk_real dt_s, bk_pose soles[2]);
+/* The hold of bk_swing_clear_apply for a frame of phase: 1 in the last one-leg phase (the
+ * landing: from BK_SWING_CLEAR_LANDING_M up), 2 in the other phases (kicking_foot: enum
+ * bk_foot). */
 int bk_swing_clear_holds(const bk_trajectory *tr, int kicking_foot, int phase);
+/* Its to_contact_s at t_s into phase: the time until the contact phase (the motion's last phase
+ * whose kicking-foot position the planner bends, tr->dynamic_limbs) starts; 0 in it,
+ * BK_SWING_CLEAR_NO_CONTACT_S after it or without one. The wanted shift is capped at
+ * BK_SWING_CLEAR_RELEASE_M_S times it, so a shift is always gone when the contact starts and
+ * the strike meets the ball where the planner aimed it (held into the wind-up and the strike,
+ * SIL kick_diag at -60 deg, balls 10 mm beyond the centre: 2 of 3 missed, 0.0 m, against 1.1-2.2
+ * m without the rule; test_engine.c's kick end target was passed 2.3 mm off). */
+#define BK_SWING_CLEAR_NO_CONTACT_S BK_R(100.0)
+/* 0: nothing wanted before the contact either (the lift, the wind-up); 1: the capped want there
+ * too (SIL, right foot, no noise, 9 balls each at -45 / -60 deg against a build without it: a
+ * fall at -60 deg, 10 mm right of the centre, where it kicked 2.2 m, and 4 of the other 11
+ * balls shorter by 0.5-1.4 m; the lift's touches 8.8 -> 6.8 mm, kick_diag 7.8 -> 4.2). */
+#ifndef BK_SWING_CLEAR_BEFORE_CONTACT
+#define BK_SWING_CLEAR_BEFORE_CONTACT 0
+#endif
+bk_real bk_swing_clear_to_contact(const bk_trajectory *tr, int kicking_foot, int phase, bk_real t_s);
 
 /* The shift of the last bk_swing_clear_apply added to soles (the engine measures the gap on the
  * targets before the balancers and shifts the balanced ones). */

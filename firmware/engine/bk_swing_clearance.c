@@ -140,7 +140,8 @@ static bk_real outline_distance(const bk_robot_model *rm, int f, const bk_pose *
  * the HipYawPitch master), the safety stage (rule 2 slows the clock: *scale), then forward
  * kinematics of the command. */
 static void command_soles(const bk_robot_model *rm, bk_swing_clear *cl, bk_swing_floor *fl, bk_output_safety *saf,
-                          int first, int stand, int hold, bk_real left, int support, bk_real dt_s, bk_pose soles[2],
+                          int first, int stand, int hold, bk_real to_contact_s, int support, bk_real dt_s,
+                          bk_pose soles[2],
                           bk_real q[BK_NUM_JOINTS], bk_real *scale)
 {
     static const uint32_t all = (1u << BK_NUM_JOINTS) - 1u;
@@ -149,11 +150,11 @@ static void command_soles(const bk_robot_model *rm, bk_swing_clear *cl, bk_swing
     int j;
     const int swing = stand == BK_STAND_LEFT ? BK_FOOT_RIGHT : stand == BK_STAND_RIGHT ? BK_FOOT_LEFT : -1;
 #ifndef BK_SWING_CLEAR_OFF /* as the engine (bk_engine.c) */
-    (void)bk_swing_clear_apply(cl, rm, stand, hold, left, dt_s, soles);
+    (void)bk_swing_clear_apply(cl, rm, stand, hold, to_contact_s, dt_s, soles);
 #else
     (void)cl;
     (void)hold;
-    (void)left;
+    (void)to_contact_s;
 #endif
     (void)bk_swing_floor_apply(fl, stand, dt_s, soles, &clearance);
     for (j = 0; j < BK_NUM_JOINTS; ++j) {
@@ -223,7 +224,7 @@ static int check_run(const bk_robot_model *rm, const bk_trajectory *tr, const bk
     bk_swing_clear_reset(&cl);
     bk_output_safety_init(&saf);
     soles_at(&run, 0, BK_R(0.0), soles);
-    command_soles(rm, &cl, &fl, &saf, 1, BK_STAND_BOTH, 2, BK_R(1.0), sf, dt_s, soles, q, &scale);
+    command_soles(rm, &cl, &fl, &saf, 1, BK_STAND_BOTH, 2, BK_R(0.0), sf, dt_s, soles, q, &scale);
     /* frames bounded: a clock slowed to a crawl (the safety factor is > 0) still ends */
     for (frames = 0; !done && frames < BK_SWING_CLEARANCE_MAX_FRAMES; ++frames) {
         bk_swing_clearance_sample g;
@@ -247,8 +248,7 @@ static int check_run(const bk_robot_model *rm, const bk_trajectory *tr, const bk
         one_leg = run.stand[k] != BK_STAND_BOTH;
         soles_at(&run, k, t, soles);
         command_soles(rm, &cl, &fl, &saf, 0, run.stand[k], bk_swing_clear_holds(&run, kicking_foot, k),
-                      run.duration_s[k] > BK_R(0.0) ? BK_R(1.0) - bk_div(t, run.duration_s[k]) : BK_R(0.0),
-                      sf, dt_s, soles, q, &scale);
+                      bk_swing_clear_to_contact(&run, kicking_foot, k, t), sf, dt_s, soles, q, &scale);
         if (scale < BK_R(1.0))
             t = bk_max(BK_R(0.0), t - bk_mul(dt_s, BK_R(1.0) - scale));
         bk_swing_clearance_pose(rm, kicking_foot, &soles[kicking_foot], &soles[sf],

@@ -2,8 +2,8 @@
  * target moves away from the standing foot where the feet come within the band, faded in and
  * out at a bounded rate; and over the region kicks (directions -90..+90 deg, the region's
  * centre and corners, both feet, balancers off and on) the engine's commanded feet touch less
- * than without it (with the rule compiled out, -DBK_SWING_CLEAR_OFF, the kick_forward /
- * kick_diag / kick_long bounds below fail: 8.8 / 7.8 / 2.2 mm). */
+ * than without it (with the rule compiled out, -DBK_SWING_CLEAR_OFF, kick_long's bound below
+ * fails: 2.2 mm). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -75,7 +75,7 @@ static void test_touching_target_moves_away_at_the_rate(void **state)
     for (k = 0; k < 40; ++k) {
         {
             bk_pose f[2] = {soles[0], soles[1]};
-            const int acted = bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 1.0f, DT, f);
+            const int acted = bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, BK_SWING_CLEAR_NO_CONTACT_S, DT, f);
             const double dy = (double)f[BK_FOOT_RIGHT].pos.y - soles[BK_FOOT_RIGHT].pos.y;
             moved |= acted;
             /* sideways, away from the standing foot (to the right), never up or forward */
@@ -96,7 +96,7 @@ static void test_touching_target_moves_away_at_the_rate(void **state)
     /* double support: the held shift falls at the release rate to 0 */
     for (k = 0; k < 40; ++k) {
         bk_pose f[2] = {soles[0], soles[1]};
-        const int acted = bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_BOTH, 2, 1.0f, DT, f);
+        const int acted = bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_BOTH, 2, BK_SWING_CLEAR_NO_CONTACT_S, DT, f);
         const double dy = (double)f[BK_FOOT_RIGHT].pos.y - soles[BK_FOOT_RIGHT].pos.y;
         assert_true(fabs(dy - last_y) <= BK_SWING_CLEAR_RELEASE_M_S * DT + 1e-6);
         last_y = dy;
@@ -107,6 +107,8 @@ static void test_touching_target_moves_away_at_the_rate(void **state)
     assert_int_equal(c.foot, -1);
 }
 
+/* In the contact phase (to_contact_s 0) and, by default (BK_SWING_CLEAR_BEFORE_CONTACT 0),
+ * before it, nothing is wanted: the targets stay as they are. */
 static void test_contact_phase_wants_nothing(void **state)
 {
     bk_swing_clear c;
@@ -117,8 +119,12 @@ static void test_contact_phase_wants_nothing(void **state)
     touching_soles(0.012, soles);
     for (k = 0; k < 20; ++k) {
         bk_pose f[2] = {soles[0], soles[1]};
-        assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 0, 1.0f, DT, f), 0);
+        assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 0.0f, DT, f), 0);
         assert_memory_equal(f, soles, sizeof f);
+#if !BK_SWING_CLEAR_BEFORE_CONTACT
+        assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 0.3f, DT, f), 0);
+        assert_memory_equal(f, soles, sizeof f);
+#endif
     }
 }
 
@@ -131,20 +137,20 @@ static void test_apart_feet_are_untouched_and_bad_input(void **state)
     touching_soles(-0.04, soles); /* 40 mm apart: beyond the band */
     assert_true(gap_of(BK_FOOT_RIGHT, soles) > BK_SWING_CLEAR_BAND_M);
     memcpy(f, soles, sizeof f);
-    assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 1.0f, DT, f), 0);
+    assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, BK_SWING_CLEAR_NO_CONTACT_S, DT, f), 0);
     assert_memory_equal(f, soles, sizeof f);
-    assert_int_equal(bk_swing_clear_apply(NULL, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 1.0f, DT, f), 0);
-    assert_int_equal(bk_swing_clear_apply(&c, NULL, BK_STAND_LEFT, 2, 1.0f, DT, f), 0);
+    assert_int_equal(bk_swing_clear_apply(NULL, &bk_robot_nao_v5, BK_STAND_LEFT, 2, BK_SWING_CLEAR_NO_CONTACT_S, DT, f), 0);
+    assert_int_equal(bk_swing_clear_apply(&c, NULL, BK_STAND_LEFT, 2, BK_SWING_CLEAR_NO_CONTACT_S, DT, f), 0);
     assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 1.0f, 0.0f, f), 0);
-    assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, 1.0f, DT, NULL), 0);
+    assert_int_equal(bk_swing_clear_apply(&c, &bk_robot_nao_v5, BK_STAND_LEFT, 2, BK_SWING_CLEAR_NO_CONTACT_S, DT, NULL), 0);
     assert_memory_equal(f, soles, sizeof f);
     assert_int_equal(bk_swing_clear_holds(NULL, BK_FOOT_RIGHT, 0), 0);
 }
 
 /* The region kicks in the engine (bench/feet_clearance.c's runs): per family the deepest touch,
- * balancers off and on, within what the rule reaches (measured on h27 58fe18f: balancers off
- * kick_forward 6.8, kick_diag 4.2, kick_long 1.1 mm; on 19.0, 14.8, 0.3; without the rule 8.8,
- * 7.8, 2.2 / 19.0, 17.2, 1.8). */
+ * balancers off and on, within what the rule reaches (measured on h27: balancers off
+ * kick_forward 8.8, kick_diag 7.8, kick_long 1.1 mm; on 19.0, 17.2, 0.3; without the rule the
+ * same but kick_long 2.2 / 1.8: the rule acts after the contact only, BK_SWING_CLEAR_BEFORE_CONTACT). */
 static void test_region_kicks_touch_less(void **state)
 {
     static const double dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
@@ -152,7 +158,7 @@ static void test_region_kicks_touch_less(void **state)
     static const struct {
         const char *name;
         double off_mm, on_mm;
-    } bound[] = {{"kick_forward", 6.85, 19.05}, {"kick_diag", 4.25, 14.85}, {"kick_long", 1.15, 0.35}};
+    } bound[] = {{"kick_forward", 8.85, 19.05}, {"kick_diag", 7.85, 17.25}, {"kick_long", 1.15, 0.35}};
     static bk_test_kicks k;
     double worst[BK_TEST_KICKS][2];
     char err[256];
