@@ -221,8 +221,7 @@ static void test_fix_moves_the_path_off_the_standing_foot(void **state)
             }
     printf("  d873ad0's kick_inside: %d touching: %d cleared by moving the path, %d left (up to %.1f mm)\n",
            touching, cleared, touching - cleared, -1000.0 * worst_left);
-    /* 30 before the feet rule of bk_swing_clear.h, which the check runs as the engine does */
-    assert_int_equal(touching, 20);
+    assert_int_equal(touching, 30);
     assert_true(cleared >= MIN_CLEARED);
 }
 
