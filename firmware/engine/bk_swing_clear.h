@@ -67,8 +67,11 @@
 #ifndef BK_SWING_CLEAR_LANDING_M
 #define BK_SWING_CLEAR_LANDING_M BK_R(0.03)
 #endif
-/* The largest shift, m. */
-#define BK_SWING_CLEAR_MAX_M BK_R(0.03)
+/* The largest shift, m: 10 mm (30 mm put kick_cross's crossing retraction, +75 deg, 18 mm into
+ * the standing foot on main 8c0e4bc's kick_cross: the shifted target beyond the leg's reach). */
+#ifndef BK_SWING_CLEAR_MAX_M
+#define BK_SWING_CLEAR_MAX_M BK_R(0.01)
+#endif
 /* Bisection steps on the distance: 12 leave 0.007 mm of BK_SWING_CLEAR_MAX_M. */
 #define BK_SWING_CLEAR_STEPS 12
 
