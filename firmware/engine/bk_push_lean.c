@@ -82,8 +82,11 @@ void bk_push_lean_step(bk_push_lean *s, const bk_one_leg_params *p, const bk_rob
         return;
     h = bk_is_sane(h) && h > BK_R(0.1) ? h : BK_R(0.1);
     step = bk_mul(bk_mul(p->rate_rad_s, h), dt_s);
-    lag_frames = (int)bk_real_to_float(bk_div(p->push_lag_s, dt_s) + BK_R(0.5));
-    lag_frames = lag_frames < 0 ? 0 : (lag_frames > BK_PUSH_LEAN_HIST - 3 ? BK_PUSH_LEAN_HIST - 3 : lag_frames);
+    /* the lag in whole frames, rounded (no float: the fixed-point build has none) */
+    lag_frames = 0;
+    while (lag_frames < BK_PUSH_LEAN_HIST - 3 &&
+           bk_mul(bk_from_int(lag_frames) + BK_R(0.5), dt_s) < p->push_lag_s)
+        lag_frames++;
     if (!engaged || !(p->push_max_m > BK_R(0.0)) || !bk_is_sane(err[0]) || !bk_is_sane(err[1])) {
         if (!engaged) {
             s->phase = 0;
