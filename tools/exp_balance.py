@@ -539,6 +539,7 @@ KICK_PUSH_TIMES = [("wind-up", 0.8, "strike_out, 1.22 s into the motion"),
                    ("after the strike", 1.25, "take_foot_back, 1.66 s into the motion")]
 KICK_PUSH_DIRS = [(0, "behind"), (180, "front"), (90, "right"), (270, "left")]
 ARM_KICK_CP = {"one_leg": "capture_point", "capture_step": True}
+ARM_KICK_NO_STEP = {"capture_step": False}  # the PIDs alone (kick_long's balancing before the step)
 KICK_PUSH_TRIALS = 3   # seeds 7300.. per cell and arm (the issue's goal is 0 falls: one trial hid
                        # the cells that fall in some seeds, e.g. the wind-up from the right)
 FALL_TILT_DEG = 40.0   # the torso past this: the fall's heading is read here
@@ -572,8 +573,11 @@ def mean_heading(degs):
 
 def run_kickpush(n, work, kw, mass=0.5):
     """The bob hits kick_long (right foot kicking) in its one-leg phase: falls with balancing
-    as shipped (the PIDs), with the one-leg stage and the gated capture step, and without."""
-    arms = [("on", True, kw), ("stage", True, _kw_for(kw, work, ARM_KICK_CP, KICK_PUSH_MOTION, "kick_cp")),
+    as shipped (the PIDs and the capture step), with the PIDs alone, with the one-leg stage and
+    the gated capture step, and without."""
+    arms = [("on", True, kw),
+            ("nostep", True, _kw_for(kw, work, ARM_KICK_NO_STEP, KICK_PUSH_MOTION, "kick_nostep")),
+            ("stage", True, _kw_for(kw, work, ARM_KICK_CP, KICK_PUSH_MOTION, "kick_cp")),
             ("off", False, kw)]
     out = {"mass_kg": mass, "motion": KICK_PUSH_MOTION, "trials": n, "cells": []}
     for tname, wait, what in KICK_PUSH_TIMES:
@@ -791,40 +795,30 @@ def write(res, out_dir):
         lines += ["## Pushes during a kick (%s, right foot kicking, %.1f kg bob, %d trial(s) per cell)" %
                   (kp["motion"], kp["mass_kg"], kp["trials"]), "",
                   "nao_sim --pendulum-in-kick: the rig of the paper hits the robot in the kick's "
-                  "one-leg phase. \"as shipped\": kick_long's balancing (the paper's PIDs, no "
-                  "capture step); \"one-leg stage\": kick_long with balance.one_leg "
-                  "\"capture_point\" and the capture step behind it; \"kicked\": trials in "
+                  "one-leg phase. \"as shipped\": kick_long's balancing (the paper's PIDs and "
+                  "the capture step, which ends the kick: status aborted, reason capture step); "
+                  "\"PIDs alone\": balance.capture_step false; \"one-leg stage\": kick_long "
+                  "with balance.one_leg \"capture_point\" and the capture step behind it; "
+                  "\"steps\": trials in which the capture step acted; \"kicked\": trials in "
                   "which the ball moved; \"falls go\": the mean heading of the falls (deg in the "
                   "robot frame: 0 forward, 90 left, 180 back, -90 right) when the torso passed "
                   "%.0f deg, and how long after the hit (s)." % FALL_TILT_DEG, "",
-                  "| push | from | falls as shipped | falls with the one-leg stage (steps) | falls without balancing | kicked (shipped / stage / off) | falls go: shipped / stage / off (deg, s) |",
-                  "|---|---|---|---|---|---|---|"]
+                  "| push | from | falls as shipped (steps) | falls with the PIDs alone | falls with the one-leg stage (steps) | falls without balancing | kicked (shipped / PIDs / stage / off) | falls go: shipped / PIDs / stage / off (deg, s) |",
+                  "|---|---|---|---|---|---|---|---|"]
 
         def went(a):
             hd, af = a.get("fall_heading_deg"), a.get("fall_after_hit_s")
             if hd is None:
                 return "-"
             return "%.0f, %s" % (hd, "%.2f" % af if af is not None else "-")
+        none = {"falls": 0, "trials": 0, "steps": 0, "kicked": 0}
         for c in kp["cells"]:
-            on, st, off = c["on"], c["stage"], c["off"]
-            lines.append("| %s (%s) | %s | %d/%d | %d/%d (%d) | %d/%d | %d / %d / %d | %s / %s / %s |" % (
-                c["time"], c["what"], c["from"], on["falls"], on["trials"], st["falls"], st["trials"],
-                st["steps"], off["falls"], off["trials"], on["kicked"], st["kicked"], off["kicked"],
-                went(on), went(st), went(off)))
-        front = [c for c in kp["cells"] if c["time"] == "wind-up" and c["from_deg"] == 180]
-        # The right foot kicks: the standing (left) foot's outer back corner is back-left.
-        if front and front[0]["stage"]["falls"] and front[0]["stage"]["steps"] and \
-                100.0 < (front[0]["stage"].get("fall_heading_deg") or 0.0) < 170.0:
-            f0 = front[0]
-            lines += ["", "From the front in the wind-up the step lands (the wound-back foot put down "
-                      "behind, the reach box's 8 cm) and stops the fall backwards, but the robot then "
-                      "goes over the standing foot's outer back corner: the stage's falls head %.0f "
-                      "deg, without balancing %s (docs/engine.md, \"Pushes in kick_long's wind-up\": "
-                      "the landed foot is 8-10 cm beside the COM, so the support force that stops the "
-                      "fall pushes the COM sideways over the standing foot)." % (
-                          f0["stage"]["fall_heading_deg"],
-                          "%.0f deg" % f0["off"]["fall_heading_deg"]
-                          if f0["off"].get("fall_heading_deg") is not None else "-")]
+            on, ns, st, off = c["on"], c.get("nostep", none), c["stage"], c["off"]
+            lines.append("| %s (%s) | %s | %d/%d (%d) | %d/%d | %d/%d (%d) | %d/%d | %d / %d / %d / %d | %s / %s / %s / %s |" % (
+                c["time"], c["what"], c["from"], on["falls"], on["trials"], on["steps"],
+                ns["falls"], ns["trials"], st["falls"], st["trials"], st["steps"], off["falls"],
+                off["trials"], on["kicked"], ns["kicked"], st["kicked"], off["kicked"],
+                went(on), went(ns), went(st), went(off)))
         lines += [""]
     se = res.get("sensitivity")
     if se:

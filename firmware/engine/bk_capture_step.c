@@ -56,6 +56,13 @@ void bk_capture_params_default(bk_capture_params *p)
     /* ...eased over 1.2 s: the standing leg's joints then move < 0.01 rad per frame (over
      * 0.6 s: up to 0.017). */
     p->shift_s = BK_R(1.2);
+    /* 0.35 of the sideways distance (3.3 cm at the 9.5 cm minimum) already while the foot
+     * swings (header). SIL, kick_long with the step, pushed at 0.5 kg in its wind-up, seeds
+     * 7300-7302: from the front 0 -> 3 of 3 stand with 3-4 cm (1-2 cm: all fell, later; the
+     * body moved the other way, -2 cm: fell sooner), from behind (the step on the rebound
+     * after the kick) 0 -> 1 of 1. Moving it over in the hold alone, even within 0.1 s of the
+     * landing, came too late (all fell). */
+    p->step_shift_y = BK_R(0.35);
     /* A sole tilt estimate beyond 0.5 rad (29 deg) is an IMU fault or a fall already past
      * catching: no step. */
     p->max_tilt_rad = BK_R(0.5);
@@ -134,7 +141,7 @@ int bk_capture_params_valid(const bk_capture_params *p)
            bk_in(p->land_tilt_share, BK_R(0.0), BK_R(2.0)) && bk_in(p->reach_back_m, BK_R(0.0), BK_R(0.2)) &&
            bk_in(p->reach_front_m, BK_R(0.0), BK_R(0.2)) && bk_in(p->shift_x, BK_R(0.0), BK_R(1.0)) &&
            bk_in(p->shift_y, BK_R(0.0), BK_R(1.0)) &&
-           bk_in(p->shift_s, BK_R(0.05), p->hold_s) &&
+           bk_in(p->shift_s, BK_R(0.05), p->hold_s) && bk_in(p->step_shift_y, BK_R(0.0), BK_R(1.0)) &&
            bk_in(p->min_width_m, BK_R(0.05), BK_R(0.3)) &&
            bk_in(p->max_width_m, p->min_width_m, BK_R(0.3)) &&
            bk_in(p->max_tilt_rad, BK_R(0.0), BK_R(1.5)) &&
@@ -435,24 +442,33 @@ static bk_real bk_capture_ease(bk_real t_s, bk_real span_s)
     return bk_mul(bk_mul(v, v), BK_R(3.0) - bk_mul(BK_R(2.0), v)); /* 3v^2 - 2v^3 */
 }
 
+/* Both feet moved by minus the body's shift relative to the torso: `share_x` of the step's
+ * fore / aft distance, `share_y` of its lateral one (standing sole axes). */
+static void bk_capture_shift_feet(const bk_capture_step *c, bk_real share_x, bk_real share_y,
+                                  bk_vec3 limbs[BK_NUM_LIMBS])
+{
+    bk_vec3 shift = bk_m3_mul_v3(&c->stand_sole.rot,
+                                 bk_v3(bk_mul(share_x, c->target_in_sole.x),
+                                       bk_mul(share_y, c->target_in_sole.y), BK_R(0.0)));
+    limbs[BK_LIMB_LEFT_FOOT_POS] = bk_v3_sub(limbs[BK_LIMB_LEFT_FOOT_POS], shift);
+    limbs[BK_LIMB_RIGHT_FOOT_POS] = bk_v3_sub(limbs[BK_LIMB_RIGHT_FOOT_POS], shift);
+}
+
 /* On both feet: the landed foot with its height eased back to the sole plane by `down` (0..1)
- * and both feet moved by minus `share` (0..1) of the body's shift over the step. */
+ * and both feet moved by minus `share` (0..1) of the body's shift over the step; sideways the
+ * shift runs from `from_y` (share 0) to shift_y (share 1). */
 static void bk_capture_both_feet(const bk_capture_step *c, const bk_capture_params *p,
-                                 bk_real down, bk_real share, bk_vec3 limbs[BK_NUM_LIMBS])
+                                 bk_real down, bk_real share, bk_real from_y,
+                                 bk_vec3 limbs[BK_NUM_LIMBS])
 {
     int wp = c->swing_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
-    int sp = c->stand_foot == BK_FOOT_LEFT ? BK_LIMB_LEFT_FOOT_POS : BK_LIMB_RIGHT_FOOT_POS;
-    bk_vec3 t = c->target_in_sole, shift;
+    bk_vec3 t = c->target_in_sole;
     t.z = bk_mul(t.z, BK_R(1.0) - down);
     limbs[wp] = bk_v3_add(c->stand_sole.pos, bk_m3_mul_v3(&c->stand_sole.rot, t));
     /* The body moves over the middle of both feet: both feet move by minus a share of the
      * step relative to the torso (see bk_capture_params_default's shift_x / shift_y). */
-    shift = bk_m3_mul_v3(&c->stand_sole.rot,
-                         bk_v3(bk_mul(p->shift_x, c->target_in_sole.x),
-                               bk_mul(p->shift_y, c->target_in_sole.y), BK_R(0.0)));
-    shift = bk_v3_scale(shift, share);
-    limbs[wp] = bk_v3_sub(limbs[wp], shift);
-    limbs[sp] = bk_v3_sub(limbs[sp], shift);
+    bk_capture_shift_feet(c, bk_mul(p->shift_x, share),
+                          from_y + bk_mul(p->shift_y - from_y, share), limbs);
 }
 
 int bk_capture_step_sample(bk_capture_step *c, const bk_capture_params *p, bk_real dt_s,
@@ -508,6 +524,8 @@ int bk_capture_step_sample(bk_capture_step *c, const bk_capture_params *p, bk_re
         s = bk_capture_ease(c->t_s, p->step_time_s);
         limbs[wp] = bk_bezier_eq1_value(c->curve, u);
         limbs[wr] = bk_v3_add(c->rot_from, bk_v3_scale(bk_v3_sub(c->rot_to, c->rot_from), s));
+        /* ...while the body already moves over towards it (header: step_shift_y). */
+        bk_capture_shift_feet(c, BK_R(0.0), bk_mul(p->step_shift_y, s), limbs);
         return one_leg;
     case BK_CAPTURE_RETURNING:
         u = bk_clamp(bk_div(c->t_s, p->return_s), BK_R(0.0), BK_R(1.0));
@@ -519,7 +537,7 @@ int bk_capture_step_sample(bk_capture_step *c, const bk_capture_params *p, bk_re
         /* The hold's shift undone: the body back over the standing foot, the landed foot on
          * the floor where it is. */
         bk_capture_both_feet(c, p, BK_R(1.0),
-                             BK_R(1.0) - bk_capture_ease(c->t_s, p->back_s), limbs);
+                             BK_R(1.0) - bk_capture_ease(c->t_s, p->back_s), BK_R(0.0), limbs);
         limbs[wr] = c->rot_to;
         return BK_STAND_BOTH;
     default: /* HOLDING, OVER */
@@ -528,7 +546,7 @@ int bk_capture_step_sample(bk_capture_step *c, const bk_capture_params *p, bk_re
          * the body is behind the standing foot already; moving it further back threw the
          * robot over, SIL hits from 225 deg). */
         bk_capture_both_feet(c, p, bk_capture_ease(c->t_s, p->settle_s),
-                             bk_capture_ease(c->t_s, p->shift_s), limbs);
+                             bk_capture_ease(c->t_s, p->shift_s), p->step_shift_y, limbs);
         limbs[wr] = c->rot_to;
         return BK_STAND_BOTH;
     }

@@ -32,7 +32,13 @@
  * then threw the robot over the other side (SIL, hits from the front and the right). The
  * foot follows a cubic Bezier (eq. 1) from where it is to the target in step_time_s, lift_m
  * above the straight line, its rotation eased (3u^2 - 2u^3). The standing foot and the hands
- * hold the targets of the trigger frame; the motion's clock stops. After landing the robot
+ * hold the targets of the trigger frame, but the body already moves sideways towards the
+ * landed foot by step_shift_y of the step's lateral distance while it swings: the landed foot
+ * is beside the COM, so the support force that stops the fall (pointing from the foot at the
+ * COM) pushes the COM sideways, over the standing foot's outer side, unless the body is on its
+ * way over (SIL, kick_long pushed from the front in its wind-up: without it the step caught
+ * the fall backwards and the robot went over the standing foot's outer back corner, docs/
+ * engine.md); the motion's clock stops. After landing the robot
  * holds both feet for hold_s (the stand case is "both") while the landed foot's height eases
  * back to the sole plane over settle_s (the robot rights itself on both feet). Then, by the
  * motion's choice (bk_capture_step_resume; balance.capture_resume):
@@ -66,6 +72,9 @@ typedef struct {
     bk_real reach_front_m;  /* [-reach_back_m, reach_front_m], m */
     bk_real shift_x, shift_y; /* share of the step the body moves over while holding */
     bk_real shift_s;        /* ...eased over this time, s (<= hold_s) */
+    bk_real step_shift_y;   /* share of the step's lateral distance the body moves over
+                               towards the landed foot while the foot swings there (eased with
+                               the step; the hold then goes on from it to shift_y), 0..1 */
     bk_real min_width_m;    /* lateral distance of the sole points, m (feet do not touch) */
     bk_real max_width_m;
     bk_real max_tilt_rad;   /* a sole tilt estimate beyond this is not believed: no step */

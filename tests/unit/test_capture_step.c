@@ -506,6 +506,69 @@ static void test_swing_path_and_hold(void **st)
     assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_ROT].x, 0.0f, 1e-6f);
 }
 
+/* A step backwards: while the foot swings, the body already moves sideways towards it by
+ * step_shift_y of the step's lateral distance (both feet move by minus that relative to the
+ * torso, the standing foot's height and fore / aft place held); the hold goes on from there to
+ * shift_y without a jump; with step_shift_y 0 the standing foot holds still while stepping. */
+static void test_body_moves_over_while_stepping(void **st)
+{
+    bk_capture_params p;
+    bk_capture_step c;
+    bk_vec3 limbs[BK_NUM_LIMBS], start[BK_NUM_LIMBS];
+    bk_pose soles[2];
+    int k, run, stepping_frames = 0;
+    (void)st;
+    one_leg_limbs(start, soles);
+    for (run = 0; run < 2; ++run) {
+        bk_real prev_y = start[BK_LIMB_LEFT_FOOT_POS].y, want, ty;
+        bk_capture_params_default(&p);
+        assert_true(p.step_shift_y > 0.0f && p.step_shift_y <= 1.0f);
+        if (run == 1)
+            p.step_shift_y = 0.0f;
+        bk_capture_step_init(&c);
+        /* Falling backwards (gyro y < 0: the COM moves back). */
+        assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(0.0f, -3.0f, 0.0f)), 0);
+        assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, bk_v3(0.0f, -3.0f, 0.0f)), 1);
+        assert_true(c.target_in_sole.x < 0.0f);
+        ty = c.target_in_sole.y;
+        assert_true(ty < -0.05f); /* the right foot lands on the right */
+        want = start[BK_LIMB_LEFT_FOOT_POS].y - p.step_shift_y * ty;
+        for (k = 0; k < 200 && c.phase != BK_CAPTURE_OVER; ++k) {
+            int was = c.phase;
+            (void)bk_capture_step_sample(&c, &p, 0.02f, limbs);
+            /* Smooth through the switch to holding: < 1 cm per 20 ms frame sideways. */
+            assert_true(fabsf(limbs[BK_LIMB_LEFT_FOOT_POS].y - prev_y) < 0.01f);
+            prev_y = limbs[BK_LIMB_LEFT_FOOT_POS].y;
+            if (was == BK_CAPTURE_STEPPING && c.phase == BK_CAPTURE_STEPPING) {
+                stepping_frames++;
+                /* Fore / aft and height held; sideways between the start and the step's share. */
+                assert_float_equal(limbs[BK_LIMB_LEFT_FOOT_POS].x, start[BK_LIMB_LEFT_FOOT_POS].x, 1e-6f);
+                assert_float_equal(limbs[BK_LIMB_LEFT_FOOT_POS].z, start[BK_LIMB_LEFT_FOOT_POS].z, 1e-6f);
+                if (run == 1) {
+                    assert_float_equal(limbs[BK_LIMB_LEFT_FOOT_POS].y, start[BK_LIMB_LEFT_FOOT_POS].y, 1e-6f);
+                } else {
+                    assert_true(limbs[BK_LIMB_LEFT_FOOT_POS].y >= start[BK_LIMB_LEFT_FOOT_POS].y - 1e-6f);
+                    assert_true(limbs[BK_LIMB_LEFT_FOOT_POS].y <= want + 1e-6f);
+                }
+            }
+            if (c.phase == BK_CAPTURE_HOLDING && c.t_s < 0.021f) {
+                /* The first frame of the hold: the step's whole share, the feet their step apart. */
+                assert_float_equal(limbs[BK_LIMB_LEFT_FOOT_POS].y, want, 2e-3f);
+                assert_float_equal(limbs[BK_LIMB_RIGHT_FOOT_POS].y - limbs[BK_LIMB_LEFT_FOOT_POS].y, ty, 1e-5f);
+            }
+        }
+        assert_int_equal(c.phase, BK_CAPTURE_OVER);
+        /* The hold ends at shift_y, as before. */
+        assert_float_equal(limbs[BK_LIMB_LEFT_FOOT_POS].y, start[BK_LIMB_LEFT_FOOT_POS].y - p.shift_y * ty, 1e-5f);
+    }
+    assert_true(stepping_frames > 0);
+    bk_capture_params_default(&p);
+    p.step_shift_y = 1.5f;
+    assert_false(bk_capture_params_valid(&p));
+    p.step_shift_y = NAN;
+    assert_false(bk_capture_params_valid(&p));
+}
+
 /* With resume (bk_capture_step_resume, latched at the trigger): after the hold the body moves
  * back over the standing foot on both feet, the landed foot rises back to the motion's target
  * of the trigger frame on one leg, and the capture ends idle with exactly those targets. */
@@ -736,6 +799,7 @@ int main(void)
         cmocka_unit_test(test_rebound_makes_no_step_while_it_shrinks),
         cmocka_unit_test(test_no_step_outwards),
         cmocka_unit_test(test_swing_path_and_hold),
+        cmocka_unit_test(test_body_moves_over_while_stepping),
         cmocka_unit_test(test_resume_path),
         cmocka_unit_test(test_engine_steps_on_push),
         cmocka_unit_test(test_engine_resumes_after_step),
