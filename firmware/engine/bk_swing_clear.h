@@ -11,15 +11,24 @@
  * and refusing the kicks would cut most of the turned kicks' regions.
  *
  * What: each one-leg frame, on the sole targets as the curves give them (before the COM
- * balancer, so that a kick runs the same rule with the balancers on and off), the feet's gap g
- * by that one definition; where it is smaller than B = BK_SWING_CLEAR_BAND_M the swing sole's
- * target moves horizontally (the standing sole's plane) away from the standing outline's
- * centre (the direction of this frame: it turns with the feet), by the least distance
- * (bisection, at most BK_SWING_CLEAR_MAX_M) whose gap reaches the fade's target: g + (B - g)^2
- * / 4B within B of 0 (B at g = B: it starts without a step; B/4 at 0), 0 below -B. The applied
- * distance follows that wanted one by at most BK_SWING_CLEAR_RATE_M_S (growing and shrinking),
- * in double-support frames too (where nothing is wanted: it fades out on the foot it was made
- * for).
+ * balancer, so that a kick runs the same rule with the balancers on and off; the shift is
+ * added to the balanced targets, bk_swing_clear_shift), the feet's gap g by that one
+ * definition; where it is smaller than B = BK_SWING_CLEAR_BAND_M the swing sole's target moves
+ * horizontally (the standing sole's plane) away from the standing outline's centre (this
+ * frame's direction: it turns with the feet), by the least distance (bisection, at most
+ * BK_SWING_CLEAR_MAX_M) whose gap reaches the fade's target: g + (B - g)^2 / 4B within B of 0
+ * (B at g = B: it starts without a step; B/4 at 0), 0 below -B; where even the largest shift
+ * does not reach it, 90 % of what that gains, nothing where it gains nothing. The wanted
+ * shift is scaled down near the floor (lift-off, touch-down) and is 0 until the contact is
+ * over (BK_SWING_CLEAR_BEFORE_CONTACT, bk_swing_clear_to_contact: the lift and the wind-up are
+ * left to the motion); the applied distance follows it by at most BK_SWING_CLEAR_RATE_M_S
+ * growing and BK_SWING_CLEAR_RELEASE_M_S shrinking, in double-support frames too (where
+ * nothing is wanted: it fades out on the foot it was made for).
+ *
+ * What it reaches (make report-feet, 320 runs; docs/engine.md "Safety" 3): kick_long's
+ * retraction 2.2 -> 1.1 mm deep (balancers on 1.8 -> 0.3), kick_cross's closest gap 0.9 ->
+ * 1.6 mm; the lifts of kick_forward (8.8 mm) and kick_diag (7.8 mm) are before the contact,
+ * where the rule made the turned kick fall in SIL (BK_SWING_CLEAR_BEFORE_CONTACT).
  *
  * Tried first and not kept (measured, make report-feet and test_engine_continuity.c): the same
  * on the COMMAND in the safety stage (forward kinematics of the joints sent, balancers
@@ -30,8 +39,8 @@
  * Rate-limited to 0.003-0.008 rad a frame per joint it no longer cleared the balancers' share
  * (on: 11-14 mm) and, reacting to the balancers, it added its own steps to theirs: the
  * balancer-made step (on minus off) 0.0097 -> 0.012-0.020 rad (bound 0.01). A fixed sideways
- * direction (hip and ankle roll, pitch pairs) on the command: the same trade. On the targets
- * before the balancers the rule is the same with them on and off. Pure, caller-owned state. */
+ * direction (hip and ankle roll, pitch pairs) on the command: the same trade. Up instead of
+ * away on the targets: kick_forward 7.4, kick_diag 5.8 mm. Pure, caller-owned state. */
 #ifndef BK_SWING_CLEAR_H
 #define BK_SWING_CLEAR_H
 
@@ -50,7 +59,7 @@
 #define BK_SWING_CLEAR_RATE_M_S BK_R(0.075)
 #endif
 /* ... and falls by at most this much, m/s (30 mm/s: test_engine_continuity.c 0.028 rad at -90
- * deg, the shift held into the retraction). */
+ * deg, the shift held longer into the retraction). */
 #ifndef BK_SWING_CLEAR_RELEASE_M_S
 #define BK_SWING_CLEAR_RELEASE_M_S BK_R(0.075)
 #endif
