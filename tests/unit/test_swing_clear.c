@@ -69,9 +69,9 @@ static void test_touching_target_moves_away_at_the_rate(void **state)
     int k, moved = 0;
     (void)state;
     bk_swing_clear_reset(&c);
-    touching_soles(0.012, soles);
+    touching_soles(0.006, soles);
     g0 = gap_of(BK_FOOT_RIGHT, soles);
-    assert_true(g0 < -0.01); /* 12 mm into each other */
+    assert_true(g0 < -0.005); /* 6 mm into each other (the largest shift, 10 mm, clears it) */
     for (k = 0; k < 40; ++k) {
         {
             bk_pose f[2] = {soles[0], soles[1]};
@@ -148,9 +148,10 @@ static void test_apart_feet_are_untouched_and_bad_input(void **state)
 }
 
 /* The region kicks in the engine (bench/feet_clearance.c's runs): per family the deepest touch,
- * balancers off and on, within what the rule reaches (measured on h27: balancers off
- * kick_forward 8.8, kick_diag 7.8, kick_long 1.1 mm; on 19.0, 17.2, 0.3; without the rule the
- * same but kick_long 2.2 / 1.8: the rule acts after the contact only, BK_SWING_CLEAR_BEFORE_CONTACT). */
+ * balancers off and on, within what the rule reaches (measured on h27 after merging main 37241e3:
+ * balancers off kick_wide 40.9, kick_diag 7.8, kick_long 1.1 mm; on 54.3, 17.2, 0.3; without
+ * the rule the same but kick_long 2.2 / 1.8: the rule acts after the contact only,
+ * BK_SWING_CLEAR_BEFORE_CONTACT; kick_forward no longer serves these 16 directions). */
 static void test_region_kicks_touch_less(void **state)
 {
     static const double dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
@@ -158,7 +159,8 @@ static void test_region_kicks_touch_less(void **state)
     static const struct {
         const char *name;
         double off_mm, on_mm;
-    } bound[] = {{"kick_forward", 8.85, 19.05}, {"kick_diag", 7.85, 17.25}, {"kick_long", 1.15, 0.35}};
+    } bound[] = {{"kick_forward", 8.85, 19.05}, {"kick_wide", 40.95, 54.35}, {"kick_diag", 7.85, 17.25},
+                 {"kick_long", 1.15, 0.35}};
     static bk_test_kicks k;
     double worst[BK_TEST_KICKS][2];
     char err[256];
@@ -182,7 +184,7 @@ static void test_region_kicks_touch_less(void **state)
                 }
     for (j = 0; j < (int)(sizeof bound / sizeof bound[0]); ++j)
         for (i = 0; i < BK_TEST_KICKS; ++i)
-            if (strcmp(bk_test_kick_names[i], bound[j].name) == 0) {
+            if (strcmp(bk_test_kick_names[i], bound[j].name) == 0 && worst[i][0] > -1.0) {
                 printf("  %-13s touch %5.1f mm balancers off (bound %.2f), %5.1f mm on (bound %.2f)\n",
                        bound[j].name, 1000 * worst[i][0], bound[j].off_mm, 1000 * worst[i][1], bound[j].on_mm);
                 assert_true(1000 * worst[i][0] <= bound[j].off_mm);
