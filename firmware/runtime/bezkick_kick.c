@@ -131,7 +131,7 @@ static void flag_names(uint32_t flags, char *out, size_t len)
         {ST(FLAG_GYRO_FAULT), "gyro_fault"}, {ST(FLAG_JOINT_FAULT), "joint_fault"},
         {ST(FLAG_JOINT_DEVIATION), "joint_deviation"}, {ST(FLAG_IMU_FAULT), "imu_fault"},
         {ST(FLAG_FSR_FAULT), "fsr_fault"}, {ST(FLAG_CAPTURE_STEP), "capture_step"},
-        {ST(FLAG_FALLEN), "fallen"},
+        {ST(FLAG_FALLEN), "fallen"}, {ST(FLAG_SWING_CLEAR), "swing_clear"},
     };
     size_t i, n = 0;
     uint32_t rest = flags;

@@ -133,8 +133,9 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
     st->gyro_offset[1] = bk_real_to_float(rt->est.gyro_offset[1]);
     st->yaw_residual = bk_real_to_float(rt->est.yaw_residual_rad);
     /* The engine's bits 0..5 are the wire's FLAG_ bits 1..32 by design (same values); its
-     * bits 6..16 (safety, sensor faults, capture step) are the wire's 65536.. (shifted by 10). */
-    flags = (rt->est.flags & 0x3fu) | ((rt->est.flags & 0x3ffc0u) << 10);
+     * bits 6..18 (safety, sensor faults, capture step, fallen, the feet rule) are the wire's
+     * 65536.. (shifted by 10). */
+    flags = (rt->est.flags & 0x3fu) | ((rt->est.flags & 0x7ffc0u) << 10);
     if (rt->request_rejected)
         flags |= BEZKICK_ENGINE_STATUS_T_FLAG_REQUEST_REJECTED;
     else
