@@ -105,8 +105,16 @@ int bk_swing_clear_apply(bk_swing_clear *c, const bk_robot_model *rm, int stand,
     const bk_real down = bk_mul(BK_SWING_CLEAR_RELEASE_M_S, dt_s);
     bk_real want = BK_R(0.0);
     bk_vec3 d;
+    int wants;
     if (c == NULL || rm == NULL || soles == NULL || !(dt_s > BK_R(0.0)))
         return 0;
+#if BK_SWING_CLEAR_BEFORE_CONTACT
+    wants = sw >= 0;
+#else
+    wants = sw >= 0 && !(to_contact_s < BK_SWING_CLEAR_NO_CONTACT_S);
+#endif
+    if (!wants && !(c->shift_m > BK_R(0.0)))
+        return 0; /* nothing wanted, nothing held: no geometry this frame (most frames) */
     if (sw >= 0 && sw != c->foot && c->shift_m == BK_R(0.0))
         c->foot = sw; /* nothing held for the other foot: this one's */
     if (c->foot < 0)
@@ -118,15 +126,12 @@ int bk_swing_clear_apply(bk_swing_clear *c, const bk_robot_model *rm, int stand,
         c->foot = -1;
         return 0;
     }
-    if (sw == c->foot)
+    if (wants && sw == c->foot)
         want = wanted(rm, sw, soles, d, hold);
+#if BK_SWING_CLEAR_BEFORE_CONTACT
     /* never more than the release rate takes away before the contact phase starts: the strike
      * meets the ball where the planner aimed it */
-#if BK_SWING_CLEAR_BEFORE_CONTACT
     want = bk_min(want, bk_mul(BK_SWING_CLEAR_RELEASE_M_S, bk_max(BK_R(0.0), to_contact_s)));
-#else
-    if (to_contact_s < BK_SWING_CLEAR_NO_CONTACT_S)
-        want = BK_R(0.0);
 #endif
     /* towards the wanted shift by at most the rate (a held shift of a foot that now stands, or
      * of a double-support frame, fades out the same way) */
