@@ -16,10 +16,12 @@ void bk_capture_params_default(bk_capture_params *p)
     if (p == NULL)
         return;
     p->enabled = 1;
-    /* 10 mm beyond the edge: a capture point just outside the sole is still held by the PIDs
-     * and the ankle, and the kick's own swing must never make a step (the SIL direction sweep
-     * with balancing: no step). */
-    p->margin_m = BK_R(0.010);
+    /* 20 mm beyond the edge: a capture point just outside the sole is still held by the PIDs
+     * and the ankle, and the kick's own swing must never make a step (kick_long ships the step
+     * on its PIDs: with 10 mm an unpushed kick_long at -30 deg rocked sideways at 0.4 rad/s while
+     * its foot came down and stepped after the kick, 1 of 32 SIL straight-band kicks, 0 with
+     * 20 mm; its pushes in the wind-up, 44-46 mm out at the trigger, are caught as with 10). */
+    p->margin_m = BK_R(0.020);
     /* 2 frames: one noisy or spiking gyro sample does not step. (1 frame lowered the peak tilt
      * of the caught hits by ~1 deg in SIL and caught no more of them.) */
     p->trigger_frames = 2;

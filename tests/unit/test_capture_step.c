@@ -201,15 +201,16 @@ static void test_gate_behind_the_one_leg_stage(void **st)
 {
     bk_capture_params p;
     bk_capture_step c;
-    bk_vec3 mid = bk_v3(1.2f, 0.0f, 0.0f), hard = bk_v3(2.0f, 0.0f, 0.0f);
+    bk_vec3 mid = bk_v3(1.45f, 0.0f, 0.0f), hard = bk_v3(2.0f, 0.0f, 0.0f);
     int k;
     (void)st;
     bk_capture_params_default(&p);
     assert_true(bk_capture_params_valid(&p));
-    /* Plain rule: the mid push steps. */
+    /* Plain rule: the mid push (its excess between margin_m and margin_one_leg_m) steps. */
     bk_capture_step_init(&c);
     bk_capture_step_gate(&c, 0, 0.0f);
     assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, mid), 0);
+    assert_true(c.excess_m > p.margin_m && c.excess_m < p.margin_one_leg_m);
     assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, mid), 1);
     /* Behind the stage, with a push: the mid one does not (the stage holds it)... */
     bk_capture_step_init(&c);
