@@ -70,6 +70,37 @@ bool bob_touches_robot(SimWorld &w)
     return false;
 }
 
+// The deepest contact between a left-leg and a right-leg geom now, m (0: none). The legs
+// collide in the model (docs/sim.md "Collision geometry"): this is what the physics met when
+// the swing foot passes the standing one, beside the engine's own, deliberately larger,
+// outline check (bezkick-motion feet: the standing foot's solid plus a 10 mm margin).
+double legs_contact_depth(SimWorld &w, std::string *pair)
+{
+    const mjModel *m = w.model();
+    const mjData *d = w.data();
+    const int legs[2] = {mj_name2id(m, mjOBJ_BODY, "LPelvis"), mj_name2id(m, mjOBJ_BODY, "RPelvis")};
+    auto side = [&](int geom) {
+        for (int b = m->geom_bodyid[geom]; b > 0; b = m->body_parentid[b])
+            for (int s = 0; s < 2; ++s)
+                if (b == legs[s])
+                    return s;
+        return -1;
+    };
+    double depth = 0;
+    if (legs[0] < 0 || legs[1] < 0)
+        return 0;
+    for (int i = 0; i < d->ncon; ++i) {
+        const int a = side(d->contact[i].geom1), b = side(d->contact[i].geom2);
+        if (a >= 0 && b >= 0 && a != b && -d->contact[i].dist > depth) {
+            depth = -d->contact[i].dist;
+            const char *n1 = mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom1);
+            const char *n2 = mj_id2name(m, mjOBJ_GEOM, d->contact[i].geom2);
+            *pair = std::string(n1 ? n1 : "?") + "/" + (n2 ? n2 : "?");
+        }
+    }
+    return depth;
+}
+
 }  // namespace
 
 bool fit_direction(const std::vector<Eigen::Vector2d> &path, double *angle_rad)
@@ -262,6 +293,15 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
         if (fall_time < 0 && (tilt > w.params().fall_tilt_deg || w.torso_height() < w.params().fall_height_m)) {
             o.fell = true;
             fall_time = t;
+        }
+        std::string legs_pair;
+        const double legs = legs_contact_depth(w, &legs_pair);
+        if (legs > 0) {
+            o.legs_contact_frames++;
+            if (legs > o.legs_contact_depth_max_m) {
+                o.legs_contact_depth_max_m = legs;
+                o.legs_contact_geoms = legs_pair;
+            }
         }
         const bool contact = bob && released && bob_touches_robot(w);
         if (contact && !hit) {
@@ -536,6 +576,9 @@ std::string outcome_json(const Outcome &o)
     key("two_instance_frames", std::to_string(o.two_instance_frames));
     key("firmware_instances", std::to_string(o.firmware_instances));
     key("kick_frame", o.kick_frame >= 0 ? std::to_string(o.kick_frame) : "null");
+    key("legs_contact_frames", std::to_string(o.legs_contact_frames));
+    key("legs_contact_depth_max_m", num(o.legs_contact_depth_max_m, 4));
+    key("legs_contact_geoms", o.legs_contact_geoms.empty() ? "null" : str(o.legs_contact_geoms));
     // A distance only for a kick the firmware took: a refused or unanswered request (or no
     // firmware) moved no ball, and where the ball lies is not a distance (issue 22).
     const bool taken = o.request_state == "accepted" || o.request_state == "running" ||

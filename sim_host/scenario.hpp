@@ -123,6 +123,11 @@ struct Outcome {
     int request_result = 0;          // the firmware's answer; -4 (ABORTED) when it was abandoned
     std::string request_state;       // this run's request: done, aborted, refused, running, unanswered
     int64_t two_instance_frames = 0; // frames answered by two firmware instances
+    // frames (sampled at each frame's start) with a left-leg geom in contact with a right-leg
+    // one, and the deepest such contact, m
+    int64_t legs_contact_frames = 0;
+    double legs_contact_depth_max_m = 0;
+    std::string legs_contact_geoms;  // the deepest contact's two geoms, "a/b"
     int firmware_instances = 0;
     bool has_ball = false, has_pendulum = false, has_direction = false;
     int64_t impact_frame = -1, release_frame = -1, kick_frame = -1;

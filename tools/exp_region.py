@@ -120,7 +120,11 @@ def _summ(rs, target):
     dists = [r["outcome"].get("ball_distance_m", 0.0) for r in acc]
     falls = sum(1 for r in rs if r["outcome"] and r["outcome"].get("fell"))
     errors = sum(1 for r in rs if r["error"] and not (r["outcome"] and r["outcome"].get("request_state") == "refused"))
+    # the legs met in the physics (nao_sim legs_contact_*: the model's leg geoms collide)
+    legs = [r["outcome"] for r in rs if r["outcome"] and (r["outcome"].get("legs_contact_frames") or 0) > 0]
     return {"trials": len(rs), "accepted": len(acc), "within": within, "falls": falls,
+            "legs_touched": len(legs),
+            "legs_depth_max_mm": max((o.get("legs_contact_depth_max_m", 0.0) * 1000 for o in legs), default=0.0),
             "errors": errors,
             "distance_mean_m": float(np.mean(dists)) if dists else None,
             "distance_sd_m": float(np.std(dists)) if dists else None,
@@ -215,20 +219,22 @@ def markdown(res):
                 "SIL: %s balls per cell drawn uniformly over the box (the same draws for a direction and its" % n,
                 "mirror image on the other foot), perception noise %g cm sd (nao_sim" % (NOISE_SD_M * 100),
                 "`--ball-noise`); accepted = not refused by the planner (noise moves some balls out); within",
-                "= of the accepted, the ball within 10 deg (|target| <= 45) or 15 deg of the target.", "",
-                "| foot | target deg | motion | box cm^2 | area on grid cm^2 | centre (m) | accepted | within | distance m | falls |",
-                "|---|---|---|---|---|---|---|---|---|---|"]
+                "= of the accepted, the ball within 10 deg (|target| <= 45) or 15 deg of the target; legs",
+                "touched = trials in which nao_sim's leg geoms collided (the swing leg met the standing one",
+                "in the physics; `legs_contact_*` in its outcome), with the deepest contact in mm.", "",
+                "| foot | target deg | motion | box cm^2 | area on grid cm^2 | centre (m) | accepted | within | distance m | falls | legs touched (deepest mm) |",
+                "|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in res["table"]:
             reg = r["region"]
             if reg["refused"]:
-                out.append("| %s | %+d | - | refused: %s | 0 | - | - | - | - | - |" % (r["foot"], r["target_deg"], reg["reason"]))
+                out.append("| %s | %+d | - | refused: %s | 0 | - | - | - | - | - | - |" % (r["foot"], r["target_deg"], reg["reason"]))
                 continue
             s = r.get("sil", {})
-            out.append("| %s | %+d | %s | %s | %d | (%.3f, %.3f) | %s/%s | %s/%s | %s +/- %s | %s |" % (
+            out.append("| %s | %+d | %s | %s | %d | (%.3f, %.3f) | %s/%s | %s/%s | %s +/- %s | %s | %s (%.1f) |" % (
                 r["foot"], r["target_deg"], reg.get("motion", ""), r.get("box_cm2"), r["area_cm2"],
                 reg["kick_position"][0], reg["kick_position"][1], s.get("accepted"), s.get("trials"),
                 s.get("within"), s.get("accepted"), _f(s.get("distance_mean_m")), _f(s.get("distance_sd_m")),
-                s.get("falls")))
+                s.get("falls"), s.get("legs_touched", "-"), s.get("legs_depth_max_mm", 0.0)))
         out.append("")
     for key, title, note in (("offset", "Offset sweep", "true ball at the region's centre, perceived %g cm off in 8 directions (0, 45, .. 315 deg), no other noise" % (OFFSET_M * 100)),
                              ("update", "Online updates", "as the offset sweep, with the request re-sent every %d frames while the kick runs (fresh perception, no offset)" % UPDATE_FRAMES)):
