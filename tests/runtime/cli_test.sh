@@ -11,6 +11,10 @@
 #   - bezkickd --max-seconds takes fractions; bezkick-kick without arguments prints its help.
 # Environment: BUILD (default build).
 set -uo pipefail
+# Output is matched from here-strings (grep -q PATTERN <<< "$out") or by a grep that reads it all
+# (> /dev/null): with pipefail, `producer | grep -q` fails when grep exits before the producer
+# has written everything (SIGPIPE). One check-cli failure under load (bezkick-kick without arguments,
+# exit 2) may have been that; its message now prints the output, in case it was not.
 B=${BUILD:-build}
 V=$(sed -n 's/#define BEZKICK_VERSION "\(.*\)"/\1/p' firmware/engine/bk_version.h)
 [ -n "$V" ] || { echo "cli_test: no version in bk_version.h"; exit 1; }
@@ -30,14 +34,14 @@ check() { # NAME CMD... : --version, --help, --no-such-option
     out=$("$@" --version 2>&1); rc=$?
     [ $rc -eq 0 ] || bad "$name --version: exit $rc"
     case "$name" in
-    *.sh) echo "$out" | grep -qF "$name" || bad "$name --version: '$out' does not name $name" ;;
-    *) echo "$out" | grep -qF "$V" || bad "$name --version: '$out' lacks $V"
-       echo "$out" | grep -qE "^($name|$base)( |$)" || bad "$name --version: '$out' does not start with its name" ;;
+    *.sh) grep -qF "$name" <<< "$out" || bad "$name --version: '$out' does not name $name" ;;
+    *) grep -qF "$V" <<< "$out" || bad "$name --version: '$out' lacks $V"
+       grep -qE "^($name|$base)( |$)" <<< "$out" || bad "$name --version: '$out' does not start with its name" ;;
     esac
     out=$("$@" --help 2>&1); rc=$?
     [ $rc -eq 0 ] && [ -n "$out" ] || bad "$name --help: exit $rc"
-    echo "$out" | grep -q -- "--version" || bad "$name --help does not list --version"
-    echo "$out" | grep -qi "exit codes" || bad "$name --help does not list the exit codes"
+    grep -q -- "--version" <<< "$out" || bad "$name --help does not list --version"
+    grep -qi "exit codes" <<< "$out" || bad "$name --help does not list the exit codes"
     out=$("$@" --no-such-option 2>&1 >/dev/null); rc=$?
     [ $rc -eq 2 ] || bad "$name --no-such-option: exit $rc, expected 2"
     one_line "$name --no-such-option" "$out"
@@ -48,7 +52,7 @@ refused() { # DESC NEW CMD...: exit 2, one line on stderr that names NEW
     out=$("$@" 2>&1 >/dev/null) || rc=$?
     [ $rc -eq 2 ] || bad "$desc: exit $rc, expected 2"
     one_line "$desc" "$out"
-    echo "$out" | grep -qF -- "$new" || bad "$desc: '$out' does not point at $new"
+    grep -qF -- "$new" <<< "$out" || bad "$desc: '$out' does not point at $new"
 }
 progs="bezkickd bezkickd-fixed bezkick-kick bezkick-motion nao_sim nao_replay bench_kinematics bk_fk_dump bezkick-lola"
 for b in $progs; do
@@ -65,19 +69,19 @@ done
 
 # bezkick-kick without arguments: the help, not a kick.
 out=$("$B/bin/bezkick-kick" 2>&1); rc=$?
-[ $rc -eq 2 ] && echo "$out" | grep -q "usage: bezkick-kick" || bad "bezkick-kick without arguments: exit $rc (expected 2 with the help)"
-"$B/bin/bezkick-kick" --help | grep -q "32.5 mm" || bad "bezkick-kick --help: ball radius not 32.5 mm"
+[ $rc -eq 2 ] && grep -q "usage: bezkick-kick" <<< "$out" || bad "bezkick-kick without arguments: exit $rc (expected 2 with the help): $(head -c 400 <<< "$out")"
+"$B/bin/bezkick-kick" --help | grep "32.5 mm" > /dev/null || bad "bezkick-kick --help: ball radius not 32.5 mm"
 
 # One flag per concept, one unit per quantity.
 for b in bezkick-kick bezkick-motion nao_sim; do
     h=$("$B/bin/$b" --help)
-    echo "$h" | grep -q -- "--direction DEG" || bad "$b --help: no --direction DEG"
-    echo "$h" | grep -q -- "--foot left|right" || bad "$b --help: no --foot left|right"
-    echo "$h" | grep -q -- "--ball X,Y\[,Z\]" || bad "$b --help: no --ball X,Y[,Z]"
-    echo "$h" | grep -qE -- "--(target-angle|mirror)" && bad "$b --help still lists an old spelling"
+    grep -q -- "--direction DEG" <<< "$h" || bad "$b --help: no --direction DEG"
+    grep -q -- "--foot left|right" <<< "$h" || bad "$b --help: no --foot left|right"
+    grep -q -- "--ball X,Y\[,Z\]" <<< "$h" || bad "$b --help: no --ball X,Y[,Z]"
+    grep -qE -- "--(target-angle|mirror)" <<< "$h" && bad "$b --help still lists an old spelling"
 done
 for t in demo.py sil_run.py fixed_sil.py kick_client.py; do
-    "$P" "tools/$t" --help | grep -q -- "--direction" || bad "$t --help: no --direction"
+    "$P" "tools/$t" --help | grep -- "--direction" > /dev/null || bad "$t --help: no --direction"
 done
 refused "nao_sim --target-angle" "--direction" "$B/bin/nao_sim" --scenario kick --target-angle 10
 refused "nao_sim --target-angle (no value)" "--direction" "$B/bin/nao_sim" --target-angle
@@ -93,7 +97,7 @@ refused "bezkick-motion bad --ball" "--ball" "$B/bin/bezkick-motion" sample moti
 refused "nao_sim --ball with a Z off the floor" "Z must be" "$B/bin/nao_sim" --scenario kick --ball 0.17,-0.05,-0.5
 refused "nao_sim --ball with four numbers" "X,Y[,Z]" "$B/bin/nao_sim" --scenario kick --ball 0.17,-0.05,-0.1925,1
 out=$("$B/bin/nao_sim" --scenario kick --ball 0.17,-0.05,-0.1925 --model /nonexistent.xml 2>&1)
-echo "$out" | grep -q -- "--ball" && bad "nao_sim refused --ball X,Y,Z on the floor: $out"
+grep -q -- "--ball" <<< "$out" && bad "nao_sim refused --ball X,Y,Z on the floor: $out"
 # bezkick-motion sample: --ball X,Y is X,Y,-0.1925; --foot right is the authored kick_forward,
 # --foot left its mirror.
 m=$B/bin/bezkick-motion
@@ -113,13 +117,13 @@ rl=$("$m" region motions/kick_forward.json --direction 30 --foot left)
 yawl=$(echo "$rl" | awk '{for (i = 1; i < NF; ++i) if ($i == "stand_yaw") print $(i + 1)}')
 awk -v a="$yaw" -v b="$yawl" 'BEGIN { exit !((a + b) * (a + b) < 1e-6) }' ||
     bad "region --foot left +30 (stand_yaw $yawl) is not the mirror of the right foot's -30 ($yaw)"
-"$B/bin/bezkick-motion" --help | grep -q "stand_yaw.*degrees\|in degrees" || bad "bezkick-motion --help: region's stand_yaw unit"
+"$B/bin/bezkick-motion" --help | grep "stand_yaw.*degrees\|in degrees" > /dev/null || bad "bezkick-motion --help: region's stand_yaw unit"
 # feet: a motion file whose regions hold kicks with the feet touching fails (exit 1), each such
 # kick on a line; tests/data/feet_touch_kick_inside.json is d873ad0's kick_inside (its lift and
 # sweep touch the standing foot by up to 24.5 mm at +20..+45 deg).
 out=$("$m" feet tests/data/feet_touch_kick_inside.json --foot right --step 15); rc=$?
 [ $rc -eq 1 ] || bad "feet on a touching motion: exit $rc (expected 1)"
-echo "$out" | grep -q "feet touch by" || bad "feet on a touching motion: no kick listed"
+grep -q "feet touch by" <<< "$out" || bad "feet on a touching motion: no kick listed"
 echo "$out" | tail -n 1 | grep -qE "^feet: [1-9][0-9]* kicks over [1-9][0-9]* direction regions: [1-9][0-9]* with the feet touching" ||
     bad "feet: summary line: $(echo "$out" | tail -n 1)"
 refused "bezkick-motion feet without a motion" "give a FILE" "$m" feet
