@@ -64,60 +64,50 @@ static int setup(void **state)
     return 0;
 }
 
-static const bk_motion *chosen(int foot, double th)
-{
-    const int i = bk_test_kicks_choice(foot, th);
-    if (i < 0)
-        fail_msg("no motion for foot %d at %.4f rad", foot, th);
-    return &g_k.m[i][g_k.authored_foot[i]];
-}
-
 static void report_swing_foot_clearance(void **state)
 {
-    static const double dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
-    static const double at[5][2] = {{0, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
     /* per family (bk_test_kick_names), balancers off / on: worst touch depth, worst floor
      * depth, worst touch depth the check predicted, runs; largest |engine - check| off */
     double fam_touch[BK_TEST_KICKS][2], fam_floor[BK_TEST_KICKS][2], fam_check[BK_TEST_KICKS];
     int fam_runs[BK_TEST_KICKS][2], fam_bad[BK_TEST_KICKS][2];
     double worst_touch = -1, worst_floor = -1, worst_check = -1, worst_diff = 0;
-    int foot, d, c, bal, bad = 0, i;
+    int bad = 0, i;
     (void)state;
     for (i = 0; i < BK_TEST_KICKS; ++i) {
         fam_touch[i][0] = fam_touch[i][1] = fam_floor[i][0] = fam_floor[i][1] = -1;
         fam_check[i] = -1;
         fam_runs[i][0] = fam_runs[i][1] = fam_bad[i][0] = fam_bad[i][1] = 0;
     }
-    for (foot = 0; foot < 2; ++foot)
-        for (d = 0; d < (int)(sizeof dirs / sizeof dirs[0]); ++d)
-            for (c = 0; c < 5; ++c)
-                for (bal = 0; bal < 2; ++bal) {
-                    const double th = (foot == BK_FOOT_RIGHT ? dirs[d] : -dirs[d]) * PI / 180.0;
-                    const int fam = bk_test_kicks_choice(foot, th);
-                    bk_test_feet_result res;
-                    bk_test_feet_run(chosen(foot, th), foot, th, at[c][0], at[c][1], bal, &res);
-                    fam_runs[fam][bal]++;
-                    if (res.touch > 0.0 || res.floor_depth > BK_TEST_FLOOR_TOL_M) {
-                        fam_bad[fam][bal]++;
-                        if (bad++ < 400)
-                            printf("  %s foot %+.0f deg (%s), ball (%+.0f, %+.0f), balance %s: touch %.1f mm (outlines %.1f mm, "
-                                   "%.1f mm up, phase %d), floor depth %.1f mm (phase %d); check: touch %.1f mm (phase %d), floor depth %.1f mm (phase %d)\n",
-                                   foot == BK_FOOT_LEFT ? "left" : "right", th * 180.0 / PI,
-                                   bk_test_kick_names[fam], at[c][0], at[c][1], bal ? "on" : "off",
-                                   1000 * res.touch, 1000 * res.overlap, 1000 * res.overlap_height,
-                                   res.overlap_phase, 1000 * res.floor_depth, res.floor_phase,
-                                   -1000 * (double)res.pred.gap_m, res.pred.gap_phase,
-                                   -1000 * (double)res.pred.floor_m, res.pred.floor_phase);
-                    }
-                    fam_touch[fam][bal] = fmax(fam_touch[fam][bal], res.touch);
-                    fam_floor[fam][bal] = fmax(fam_floor[fam][bal], res.floor_depth);
-                    fam_check[fam] = fmax(fam_check[fam], -(double)res.pred.gap_m);
-                    worst_touch = fmax(worst_touch, res.touch);
-                    worst_floor = fmax(worst_floor, res.floor_depth);
-                    worst_check = fmax(worst_check, -(double)res.pred.gap_m);
-                    if (!bal)
-                        worst_diff = fmax(worst_diff, fabs(res.touch + (double)res.pred.gap_m));
-                }
+    for (i = 0; i < BK_TEST_FEET_REGION_KICKS; ++i) {
+        bk_test_feet_kick rk;
+        bk_test_feet_result res;
+        int fam, bal;
+        bk_test_feet_region_kick(i, &rk);
+        fam = rk.family;
+        bal = rk.balance;
+        bk_test_feet_run_kick(&g_k, &rk, &res);
+        fam_runs[fam][bal]++;
+        if (res.touch > 0.0 || res.floor_depth > BK_TEST_FLOOR_TOL_M) {
+            fam_bad[fam][bal]++;
+            if (bad++ < 400)
+                printf("  %s foot %+.0f deg (%s), ball (%+.0f, %+.0f), balance %s: touch %.1f mm (outlines %.1f mm, "
+                       "%.1f mm up, phase %d), floor depth %.1f mm (phase %d); check: touch %.1f mm (phase %d), floor depth %.1f mm (phase %d)\n",
+                       rk.foot == BK_FOOT_LEFT ? "left" : "right", rk.th_rad * 180.0 / PI,
+                       bk_test_kick_names[fam], rk.da, rk.db, bal ? "on" : "off",
+                       1000 * res.touch, 1000 * res.overlap, 1000 * res.overlap_height,
+                       res.overlap_phase, 1000 * res.floor_depth, res.floor_phase,
+                       -1000 * (double)res.pred.gap_m, res.pred.gap_phase,
+                       -1000 * (double)res.pred.floor_m, res.pred.floor_phase);
+        }
+        fam_touch[fam][bal] = fmax(fam_touch[fam][bal], res.touch);
+        fam_floor[fam][bal] = fmax(fam_floor[fam][bal], res.floor_depth);
+        fam_check[fam] = fmax(fam_check[fam], -(double)res.pred.gap_m);
+        worst_touch = fmax(worst_touch, res.touch);
+        worst_floor = fmax(worst_floor, res.floor_depth);
+        worst_check = fmax(worst_check, -(double)res.pred.gap_m);
+        if (!bal)
+            worst_diff = fmax(worst_diff, fabs(res.touch + (double)res.pred.gap_m));
+    }
     printf("  per family (touch: the feet's depth into each other, bk_swing_clearance.h; < 0: the "
            "smallest gap; floor: the swing sole's depth below the standing sole's plane):\n");
     for (i = 0; i < BK_TEST_KICKS; ++i)
@@ -129,7 +119,7 @@ static void report_swing_foot_clearance(void **state)
                    1000 * fam_floor[i][1], fam_bad[i][1], 1000 * fam_check[i]);
     printf("  worst: touch %.1f mm (negative: the closest gap), swing sole %.1f mm below the "
            "standing sole's plane; %d of %d runs beyond the bounds\n",
-           1000 * worst_touch, 1000 * worst_floor, bad, 2 * 16 * 5 * 2);
+           1000 * worst_touch, 1000 * worst_floor, bad, BK_TEST_FEET_REGION_KICKS);
     printf("  the planner's whole-motion check (bk_swing_clearance) of the same kicks: worst touch "
            "%.1f mm; balancers off it differs from the engine by up to %.2f mm\n",
            1000 * worst_check, 1000 * worst_diff);

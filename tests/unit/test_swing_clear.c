@@ -154,8 +154,6 @@ static void test_apart_feet_are_untouched_and_bad_input(void **state)
  * BK_SWING_CLEAR_BEFORE_CONTACT; kick_forward no longer serves these 16 directions). */
 static void test_region_kicks_touch_less(void **state)
 {
-    static const double dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
-    static const double at[5][2] = {{0, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
     static const struct {
         const char *name;
         double off_mm, on_mm;
@@ -164,24 +162,20 @@ static void test_region_kicks_touch_less(void **state)
     static bk_test_kicks k;
     double worst[BK_TEST_KICKS][2];
     char err[256];
-    int foot, d, c, bal, i, j;
+    int i, j;
     (void)state;
     if (bk_test_kicks_load(&k, err, sizeof err) != 0)
         fail_msg("%s", err);
     for (i = 0; i < BK_TEST_KICKS; ++i)
         worst[i][0] = worst[i][1] = -1.0;
-    for (foot = 0; foot < 2; ++foot)
-        for (d = 0; d < (int)(sizeof dirs / sizeof dirs[0]); ++d)
-            for (c = 0; c < 5; ++c)
-                for (bal = 0; bal < 2; ++bal) {
-                    const double th = (foot == BK_FOOT_RIGHT ? dirs[d] : -dirs[d]) * PI / 180.0;
-                    const int fam = bk_test_kicks_choice(foot, th);
-                    bk_test_feet_result res;
-                    assert_true(fam >= 0);
-                    bk_test_feet_run(&k.m[fam][k.authored_foot[fam]], foot, th, at[c][0], at[c][1], bal, &res);
-                    if (res.refusal == 0 && res.touch > worst[fam][bal])
-                        worst[fam][bal] = res.touch;
-                }
+    for (i = 0; i < BK_TEST_FEET_REGION_KICKS; ++i) {
+        bk_test_feet_kick rk;
+        bk_test_feet_result res;
+        bk_test_feet_region_kick(i, &rk);
+        bk_test_feet_run_kick(&k, &rk, &res);
+        if (res.refusal == 0 && res.touch > worst[rk.family][rk.balance])
+            worst[rk.family][rk.balance] = res.touch;
+    }
     for (j = 0; j < (int)(sizeof bound / sizeof bound[0]); ++j)
         for (i = 0; i < BK_TEST_KICKS; ++i)
             if (strcmp(bk_test_kick_names[i], bound[j].name) == 0 && worst[i][0] > -1.0) {

@@ -184,31 +184,26 @@ static void test_bad_arguments_change_nothing(void **state)
  * balancers off and on: the swing sole in the one-leg phases never below the plane. */
 static void test_engine_swing_sole_never_below_the_floor_over_the_regions(void **state)
 {
-    static const double dirs[] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
-    static const double at[5][2] = {{0, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
     double worst = -1.0;
-    int foot, d, c, bal, runs = 0;
+    int i, runs = 0;
     (void)state;
-    for (foot = 0; foot < 2; ++foot)
-        for (d = 0; d < (int)(sizeof dirs / sizeof dirs[0]); ++d)
-            for (c = 0; c < 5; ++c)
-                for (bal = 0; bal < 2; ++bal) {
-                    const double th = (foot == BK_FOOT_RIGHT ? dirs[d] : -dirs[d]) * PI / 180.0;
-                    const int i = bk_test_kicks_choice(foot, th);
-                    bk_test_feet_result res;
-                    assert_true(i >= 0);
-                    bk_test_feet_run(&g_k.m[i][g_k.authored_foot[i]], foot, th, at[c][0], at[c][1], bal, &res);
-                    if (res.refusal != 0)
-                        continue;
-                    ++runs;
-                    if (res.floor_depth > worst)
-                        worst = res.floor_depth;
-                    if (res.floor_depth > FLOOR_TOL_M)
-                        fail_msg("%s foot %+.0f deg (%s), ball (%+.0f, %+.0f), balancers %s: swing sole %.2f mm "
-                                 "below the standing sole's plane (phase %d)",
-                                 foot == BK_FOOT_LEFT ? "left" : "right", th * 180.0 / PI, bk_test_kick_names[i],
-                                 at[c][0], at[c][1], bal ? "on" : "off", 1000 * res.floor_depth, res.floor_phase);
-                }
+    for (i = 0; i < BK_TEST_FEET_REGION_KICKS; ++i) {
+        bk_test_feet_kick rk;
+        bk_test_feet_result res;
+        bk_test_feet_region_kick(i, &rk);
+        bk_test_feet_run_kick(&g_k, &rk, &res);
+        if (res.refusal != 0)
+            continue;
+        ++runs;
+        if (res.floor_depth > worst)
+            worst = res.floor_depth;
+        if (res.floor_depth > FLOOR_TOL_M)
+            fail_msg("%s foot %+.0f deg (%s), ball (%+.0f, %+.0f), balancers %s: swing sole %.2f mm "
+                     "below the standing sole's plane (phase %d)",
+                     rk.foot == BK_FOOT_LEFT ? "left" : "right", rk.th_rad * 180.0 / PI,
+                     bk_test_kick_names[rk.family], rk.da, rk.db, rk.balance ? "on" : "off",
+                     1000 * res.floor_depth, res.floor_phase);
+    }
     printf("  %d kicks: the commanded swing sole at most %.2f mm below the plane (< 0: its lowest height)\n", runs,
            1000 * worst);
     assert_true(runs >= 300);

@@ -102,3 +102,23 @@ void bk_test_feet_run(const bk_motion *m, int foot, double th, double da, double
     assert_true(started);
 }
 
+
+void bk_test_feet_region_kick(int i, bk_test_feet_kick *k)
+{
+    static const double dirs_deg[16] = {-90, -75, -60, -45, -30, -15, 0, 15, 16, 20, 30, 45, 60, 65, 75, 90};
+    static const double at[5][2] = {{0, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
+    const int d = i / 10 % 16, c = i / 2 % 5;
+    k->foot = i / 160;
+    k->balance = i % 2;
+    k->th_rad = (k->foot == BK_FOOT_RIGHT ? dirs_deg[d] : -dirs_deg[d]) * PI / 180.0;
+    k->da = at[c][0];
+    k->db = at[c][1];
+    k->family = bk_test_kicks_choice(k->foot, k->th_rad);
+}
+
+void bk_test_feet_run_kick(const bk_test_kicks *ks, const bk_test_feet_kick *k, bk_test_feet_result *res)
+{
+    assert_true(k->family >= 0);
+    bk_test_feet_run(&ks->m[k->family][ks->authored_foot[k->family]], k->foot, k->th_rad, k->da, k->db,
+                     k->balance, res);
+}

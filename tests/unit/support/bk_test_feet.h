@@ -3,7 +3,8 @@
  * direction's region; each frame the soles from forward kinematics of the COMMANDED joints,
  * measured by the check's own definition (bk_swing_clearance_pose); beside it the planner-side
  * whole-motion check (bk_swing_clearance_check) of the same kick from the same start pose.
- * Used by make report-feet (bench/feet_clearance.c) and test_swing_clearance. */
+ * Used by make report-feet (bench/feet_clearance.c), test_swing_clearance, test_swing_step_floor
+ * and test_swing_clear. */
 #ifndef BK_TEST_FEET_H
 #define BK_TEST_FEET_H
 
@@ -27,5 +28,22 @@ typedef struct {
  * centre), balancing on or off. A refused kick: res->refusal set, nothing measured. */
 void bk_test_feet_run(const bk_motion *m, int foot, double th_rad, double da, double db,
                       int balance, bk_test_feet_result *res);
+
+/* The region kicks the feet are measured over (make report-feet, test_swing_step_floor,
+ * test_swing_clear): both feet, 16 directions -90..+90 deg (right foot; the left mirrored), the
+ * region's centre and its four corners, balancers off and on. */
+#define BK_TEST_FEET_REGION_KICKS (2 * 16 * 5 * 2)
+
+typedef struct {
+    int foot, family, balance; /* family: the planner's choice (bk_test_kicks_choice; -1 none) */
+    double th_rad, da, db;     /* direction; the ball's place in the box as bk_test_feet_run's */
+} bk_test_feet_kick;
+
+/* The i-th region kick, 0 .. BK_TEST_FEET_REGION_KICKS - 1 (foot, then direction, corner,
+ * balancers). */
+void bk_test_feet_region_kick(int i, bk_test_feet_kick *k);
+
+/* Runs region kick k with its family's motion of ks (bk_test_feet_run). */
+void bk_test_feet_run_kick(const bk_test_kicks *ks, const bk_test_feet_kick *k, bk_test_feet_result *res);
 
 #endif
