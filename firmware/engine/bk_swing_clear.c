@@ -58,10 +58,12 @@ static int away(const bk_robot_model *rm, int sw, const bk_pose soles[2], bk_vec
 static bk_real wanted(const bk_robot_model *rm, int sw, const bk_pose soles[2], bk_vec3 d, int hold)
 {
     const int st = 1 - sw;
-    const bk_real g0 = gap_of(rm, sw, &soles[sw], &soles[st]);
+    bk_swing_clearance_sample s0; /* the unshifted soles: their gap and the swing sole's height */
     bk_pose moved = soles[sw];
-    bk_real target, gmax, lo = BK_R(0.0), hi = BK_SWING_CLEAR_MAX_M;
+    bk_real g0, target, gmax, lo = BK_R(0.0), hi = BK_SWING_CLEAR_MAX_M;
     int k;
+    bk_swing_clearance_pose(rm, sw, &soles[sw], &soles[st], BK_R(0.0), &s0);
+    g0 = s0.gap_m;
     if (!(g0 < BK_SWING_CLEAR_BAND_M) || hold <= 0)
         return BK_R(0.0);
     target = bk_swing_clear_target(g0);
@@ -89,10 +91,8 @@ static bk_real wanted(const bk_robot_model *rm, int sw, const bk_pose soles[2], 
      * test_engine_continuity.c, -90 deg: the standing hip's balancer-made step 0.0102 rad with
      * the shifted landing) */
     {
-        bk_swing_clearance_sample smp;
-        bk_swing_clearance_pose(rm, sw, &soles[sw], &soles[st], BK_R(0.0), &smp);
         const bk_real floor_m = hold > 1 ? BK_SWING_CLEAR_FLOOR_M : BK_SWING_CLEAR_LANDING_M;
-        return bk_mul(hi, bk_clamp(bk_div(smp.low_m - floor_m, BK_SWING_CLEAR_FLOOR_BAND_M),
+        return bk_mul(hi, bk_clamp(bk_div(s0.low_m - floor_m, BK_SWING_CLEAR_FLOOR_BAND_M),
                                    BK_R(0.0), BK_R(1.0)));
     }
 }
