@@ -65,6 +65,11 @@ PEND_DURATION_S = 9.0        # settle ~1.5 s + 3 s wait + 4.5 s after the hit
 # 0.15 + 1.5 + 1.0 + 0.5 s), so it ends ~12.5 s into the trial.
 SIDES_DURATION_S = 13.5
 MASS_LO_KG, MASS_HI_KG, MASS_STEPS = 0.25, 5.0, 6
+JOINT_NAMES = ["HeadYaw", "HeadPitch", "LShoulderPitch", "LShoulderRoll", "LElbowYaw",
+               "LElbowRoll", "LWristYaw", "LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch",
+               "LAnklePitch", "LAnkleRoll", "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch",
+               "RAnkleRoll", "RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll",
+               "RWristYaw", "LHand", "RHand"]  # LoLA order (firmware/engine/bk_joints.h)
 KICK_ONE_LEG = ("m0.62", "m2.4")  # kick_forward: phases lift_foot .. lower_foot (0.6-2.4 s)
 FAULTS = [  # (name, --fault spec, the status flag that must show it, today's result)
     ("gyro off (NaN)", "gyro:off@%s-%s", "FLAG_GYRO_FAULT"),
@@ -305,9 +310,45 @@ STANCE_LIFT_Z = [("lifted 35 mm (before)", -0.180)]
 # (name, stance_x, stance_y or None: the shipped one minus 10 mm / "shipped", other gains)
 STANCE_COM = [("COM target at the foot centre (before)", 0.0, 0.0, {}),
               ("COM target 10 mm behind the shipped one", None, None, {}),
+              # where the unbalanced robot's own COM is before the hit (the probe's COM column:
+              # ~9 mm ahead of the sole point, the shipped target puts it ~31 mm; stance_x
+              # -0.005 measured to put the stage's there): the stance difference alone
+              ("COM target at the unbalanced robot's own COM (stance_x -0.005)", -0.005,
+               "shipped", {}),
+              # 18 mm further inwards (towards the lifted foot): the HipRoll further off its
+              # limit, more outer-edge margin; the side that loses it has the lifted foot
+              ("COM target 18 mm further inwards (stance_y -0.024)", "shipped", -0.024, {}),
               ("shipped COM target with the push-aware stance (push_max 0.03, push_trigger 0.02)",
                "shipped", None, {"push_max": 0.03, "push_trigger": 0.02})]
 STANCE_PROBE_MASS_KG = 0.05  # a bob too light to move the robot: the stance before the hit
+STANCE_RIG_MASS_KG = 0.5     # the paper's bob: each stance's falls on the 8-side rig
+URDF = os.path.join(ROOT, "sim_host", "models", "source", "naoV50.urdf")
+
+
+def com_in_sole(q, foot="left"):
+    """The whole-body COM (eq. 7) in the standing sole's frame (m: x forward, y outwards of
+    that foot) from one joint vector (LoLA order), by tests/oracle/fk_oracle.py (the URDF read
+    independently of the engine; the engine's bk_com_eq7_in_sole agrees within 0.01 mm, make
+    check-kinematics-oracle)."""
+    sys.path.insert(0, os.path.join(ROOT, "tests", "oracle"))
+    import fk_oracle
+    u = getattr(com_in_sole, "_urdf", None)
+    if u is None:
+        u = com_in_sole._urdf = fk_oracle.Urdf(URDF)
+    qd = {fk_oracle.LOLA[i]: float(q[i]) for i in range(25)}
+    qd["RHipYawPitch"] = qd["LHipYawPitch"]
+    cache = {}
+    msum, c = 0.0, np.zeros(3)
+    for link, (m, com) in u.inertial.items():
+        if m < fk_oracle.MIN_LINK_MASS:
+            continue
+        r, p = u.frame(link, qd, cache)
+        c += m * (p + r @ com)
+        msum += m
+    r, p = u.frame(u.by_name["LAnkleRoll" if foot == "left" else "RAnkleRoll"]["child"], qd, cache)
+    sole = p + r @ np.array([0.0, 0.0, -fk_oracle.FOOT_HEIGHT])
+    v = r.T @ (c / msum - sole)
+    return float(v[0]), float(v[1]) if foot == "left" else -float(v[1])
 
 
 def stance_variant(work, name, lift_z, balance=None):
@@ -354,7 +395,26 @@ def _stance_probe(work, kw_on, kw_off, tag, foot="right"):
             continue
         out[arm] = {"hip_roll_rad": float(hr[i]), "torso_roll_deg": math.degrees(float(ro[i])),
                     "fell": bool(o.get("fell"))}
+        q = [sil_trace.find(tr, "meas_" + n) for n in JOINT_NAMES]
+        if all(c is not None and i < len(c) for c in q):
+            cx, cy = com_in_sole([c[i] for c in q], "left" if foot == "right" else "right")
+            out[arm]["com_mm"] = [cx * 1000.0, cy * 1000.0]
     return out
+
+
+def _stance_rig(work, kw, tag, foot="right"):
+    """The paper's rig for one stance: the 0.5 kg bob from the 8 sides, one trial each,
+    balancing on with the capture step as shipped; the falls (a stance that holds more from one
+    side may need the step, and fall, from another)."""
+    specs = []
+    for d in DIRECTIONS:
+        sp = pend_spec("rig_%s_%03d" % (tag, d), d, foot, True, 7000, STANCE_RIG_MASS_KG)
+        sp["duration"] = SIDES_DURATION_S
+        specs.append(sp)
+    rs = sil_run.run_batch(specs, os.path.join(work, "stance_rig"), **kw)
+    return {"falls": sum(1 for r in rs if (r["outcome"] or {}).get("fell")),
+            "errors": sum(1 for r in rs if r["error"] is not None), "trials": len(rs),
+            "fell_from": [d for d, r in zip(DIRECTIONS, rs) if (r["outcome"] or {}).get("fell")]}
 
 
 def run_stance(work, kw, foot="right"):
@@ -362,7 +422,8 @@ def run_stance(work, kw, foot="right"):
     the one-leg stage and without, and the stance probe; the shipped stance's masses are the
     mass table's."""
     rows = [{"name": "shipped (motions/stand_left.json)", "lift_z": None,
-             "probe": _stance_probe(work, _kw_for(kw, work, ARM_CP_NO_STEP), kw, "shipped", foot)}]
+             "probe": _stance_probe(work, _kw_for(kw, work, ARM_CP_NO_STEP), kw, "shipped", foot),
+             "rig": _stance_rig(work, kw, "shipped", foot)}]
     for i, (name, z) in enumerate(STANCE_LIFT_Z):
         kw_on = _with_motions(kw, stance_variant(work, "stance%d_cp" % i, z, ARM_CP_NO_STEP))
         kw_off = _with_motions(kw, stance_variant(work, "stance%d" % i, z))
@@ -378,7 +439,9 @@ def run_stance(work, kw, foot="right"):
         if sx is None:
             sx, sy = gains[0] - 0.010, gains[1]
         elif sx == "shipped":
-            sx, sy = gains[0], gains[1]
+            sx, sy = gains[0], gains[1] if sy is None else sy
+        if sy == "shipped":
+            sy = gains[1]
         arm = dict(ARM_CP_NO_STEP)
         with open(os.path.join(ROOT, "motions", "stand_left.json")) as f:
             og = dict((json.load(f)["balance"].get("one_leg_gains") or {}))
@@ -386,8 +449,11 @@ def run_stance(work, kw, foot="right"):
         og.update(extra)
         arm["one_leg_gains"] = og
         kw_on = _kw_for(kw, work, arm, name="stancecom%d" % i)
+        rig_arm = {"one_leg_gains": og}  # the capture step as shipped
+        kw_rig = _kw_for(kw, work, rig_arm, name="stancerig%d" % i)
         row = {"name": name, "lift_z": None, "stance_m": [sx, sy], "directions": {},
-               "probe": _stance_probe(work, kw_on, kw, "c%d" % i, foot)}
+               "probe": _stance_probe(work, kw_on, kw, "c%d" % i, foot),
+               "rig": _stance_rig(work, kw_rig, "c%d" % i, foot)}
         for d in DIRECTIONS:
             row["directions"][str(d)] = {
                 "on": _bisect(d, foot, True, 1, work, kw_on, "sc%d" % i).get("topple_kg"),
@@ -1031,11 +1097,15 @@ def stance_section(res):
              "stand_left as shipped (the toppling table above), with another COM target (the "
              "capture-point mode's stance: \"without\" is the mass table's, the target is that "
              "mode's) and with the lifted foot at another height; \"before the hit\": the standing HipRoll (rad, measured; its "
-             "limit -0.379) and the torso roll (deg, + right side down) at the impact frame of a "
-             "%.2f kg bob, stage / without." % STANCE_PROBE_MASS_KG, "",
+             "limit -0.379), the torso roll (deg, + right side down) and the whole-body COM over "
+             "the standing sole point (mm forward, outwards; eq. 7 from the measured joints) at "
+             "the impact frame of a %.2f kg bob, stage / without; the rig: the paper's %.1f kg "
+             "bob from the 8 sides, one trial each, balancing as shipped with that stance (the "
+             "capture step on)." % (STANCE_PROBE_MASS_KG, STANCE_RIG_MASS_KG), "",
              "| stance | " + " | ".join("from %d" % d for d in DIRECTIONS) +
-             " | HipRoll before the hit | torso roll before the hit |",
-             "|---" * (len(DIRECTIONS) + 3) + "|"]
+             " | HipRoll before the hit | torso roll before the hit | COM before the hit (mm) "
+             "| %.1f kg rig: falls |" % STANCE_RIG_MASS_KG,
+             "|---" * (len(DIRECTIONS) + 5) + "|"]
     for row in st["rows"]:
         cells = []
         for d in DIRECTIONS:
@@ -1049,7 +1119,13 @@ def stance_section(res):
         pr = row.get("probe") or {}
         hr = " / ".join("-" if not pr.get(a) else "%.3f" % pr[a]["hip_roll_rad"] for a in ("on", "off"))
         tr = " / ".join("-" if not pr.get(a) else "%.1f" % pr[a]["torso_roll_deg"] for a in ("on", "off"))
-        lines.append("| %s | %s | %s | %s |" % (row["name"], " | ".join(cells), hr, tr))
+        cm = " / ".join("-" if not (pr.get(a) or {}).get("com_mm") else
+                        "%+.0f, %+.0f" % tuple(pr[a]["com_mm"]) for a in ("on", "off"))
+        rig = row.get("rig")
+        rg = "-" if not rig else "%d/%d%s" % (rig["falls"], rig["trials"], (
+            " (from %s)" % ", ".join(str(d) for d in rig["fell_from"]) if rig["fell_from"] else ""))
+        lines.append("| %s | %s | %s | %s | %s | %s |" % (row["name"], " | ".join(cells), hr, tr,
+                                                          cm, rg))
     lines += ["", "The lifted foot is lowered to 20 mm for the robot's sake: towards its side "
               "(225-315 deg, right foot lifted) a low foot catches the roll before the robot "
               "is past its standing edge, with and without balancing; the other directions do "
@@ -1058,7 +1134,26 @@ def stance_section(res):
               "the side of the standing foot's outer edge more, towards the lifted foot less); "
               "the shipped one is chosen for the weakest direction (the largest smallest "
               "toppling mass over the 8), which a robot that cannot know where the next push "
-              "comes from needs most.", ""]
+              "comes from needs most.", "",
+              "Why the one-leg stage topples at a smaller mass than the robot without balancing "
+              "from behind (0, 45, 315 deg; the toppling table above) is the stance, not its "
+              "dynamics: \"without\" leaves the COM where stand_left's poses put it (the COM "
+              "column: ~9 mm ahead of the sole point), the shipped target holds it ~31 mm ahead, "
+              "which leaves 83 instead of 105 mm to the toe (0.79 of it; the masses from behind "
+              "0.67 / 0.84 = 0.80 on main 31cc6aa). With the target at the unbalanced robot's "
+              "own COM the stage is at or above \"without\" in all 8 directions, by what the "
+              "dynamic strategies add on the same stance (0 to 3 steps of the 5 % bisection, "
+              "+0 to +15 %), and "
+              "the pushes from the front lose the heel margin they had (135-225 deg down to "
+              "about the unbalanced masses), so the rig falls where the capture step must act "
+              "(its column). No stance is at or above \"without\" from behind and keeps the "
+              "rig up: the one-leg stage would have to add ~25 % from behind by its dynamics, "
+              "what the ceiling's hip strategy allows at most there; the hip-pitch pulse, the "
+              "ankle lean, the swing leg, the push-aware stance and the gyro PIDs off each moved "
+              "the masses by at most one step, or lost (the ankle lean, gain 1 and 3, toppled "
+              "the robot at the lightest bob, 0.25 kg, from 45, 180 and 315 deg). The inward target (its row) lifts the push from the "
+              "right over the outer edge, where no lifted foot catches, and costs the rig the "
+              "same way.", ""]
     return lines
 
 
