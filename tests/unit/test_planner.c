@@ -623,9 +623,12 @@ static void test_cross_kick_passes_over_the_standing_foot(void **state)
         assert_false(plan(&g_cross_left, bk_v3(b.x, -b.y, b.z), -th, q, &m, &linfo) & BK_PLAN_REFUSED);
         assert_int_equal(m, n);
         assert_true(fabs((double)(linfo.kick_position.y + info.kick_position.y)) < 1e-4);
-        /* A ball 3 cm beyond the region's front edge is too far. */
-        assert_int_equal(plan(&g_cross, bk_v3(b.x + 0.03f * (float)cos(th), b.y + 0.03f * (float)sin(th), b.z),
-                              th, p, &n, &info), BK_PLAN_REFUSED);
+        /* A ball 5 mm beyond the region's front edge is too far. */
+        {
+            const float f = (float)info.forward_m + 0.005f;
+            assert_int_equal(plan(&g_cross, bk_v3(b.x + f * (float)cos(th), b.y + f * (float)sin(th), b.z),
+                                  th, p, &n, &info), BK_PLAN_REFUSED);
+        }
         assert_int_equal(info.refusal, BK_PLAN_REFUSE_TOO_FAR);
     }
 }
