@@ -93,17 +93,13 @@ $(foreach v,host asan nao-v5,$(eval $(call unit_rules,$(v))))
 UNIT_BINS_asan := $(addprefix $(BUILD)/asan/tests/,$(UNIT_NAMES))
 UNIT_BINS_32 := $(addprefix $(BUILD)/nao-v5/tests/,$(UNIT_NAMES))
 
-# Run each test program; print cmocka's own summary; fail on the first failure at the end.
-define run_tests
-	@fail=0; for t in $(1); do echo "== $$t"; \
-	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  $$t || { echo "FAILED: $$t"; fail=1; }; done; exit $$fail
-endef
-
+# Run the test programs side by side (CHECK_JOBS at a time), each one's output printed whole
+# in order; fail at the end if any failed.
+CHECK_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 check-unit-asan: $(UNIT_BINS_asan)
-	$(call run_tests,$(UNIT_BINS_asan))
+	@tools/run-tests.sh -j $(CHECK_JOBS) $(UNIT_BINS_asan)
 check-unit-32: $(UNIT_BINS_32)
-	$(call run_tests,$(UNIT_BINS_32))
+	@tools/run-tests.sh -j $(CHECK_JOBS) $(UNIT_BINS_32)
 
 # The engine references no allocator, no stdio and no double-precision libm routine.
 check-nm: $(BUILD)/host/libbezkick.a $(BUILD)/nao-v5/libbezkick.a $(BUILD)/nao-v6/libbezkick.a
@@ -116,13 +112,23 @@ $(BIN):
 # Subsystem fragments add to these.
 ALL_TARGETS := lib nao
 CHECK_TARGETS := check-nm check-unit-asan check-unit-32
+# What the check targets build (programs, generated code, the page): make check builds these
+# first, CHECK_JOBS at a time, then runs the targets one by one. Subsystem fragments add theirs.
+CHECK_BUILD := $(UNIT_BINS_asan) $(UNIT_BINS_32)
+# Installers the checks need, run before the parallel build.
+CHECK_TOOLS := $(DEPS_STAMP)
 BENCH_TARGETS :=
 include $(sort $(wildcard mk/*.mk))
 
 all: $(ALL_TARGETS)
 
 # The README's test command: builds everything, runs every test. Stops at the first failure.
-check: all
+# Tools first, one at a time (apt and pip must not run side by side); then everything the
+# checks build, in parallel; then the checks, one by one, each with its wall time.
+check:
+	@$(MAKE) --no-print-directory $(CHECK_TOOLS)
+	@t0=$$(date +%s); $(MAKE) --no-print-directory -j$(CHECK_JOBS) all $(CHECK_BUILD) && \
+	  echo "==== build for make check (-j$(CHECK_JOBS)): $$(( $$(date +%s) - t0 )) s"
 	@start=$$(date +%s); for t in $(CHECK_TARGETS); do t0=$$(date +%s); echo "==== make $$t"; \
 	  $(MAKE) --no-print-directory $$t || exit 1; echo "==== $$t: $$(( $$(date +%s) - t0 )) s"; done; \
 	  echo "==== make check: all passed in $$(( $$(date +%s) - start )) s (after the build)"

@@ -84,4 +84,6 @@ designer-test: designer-site $(DESIGNER_MOTION_TOOL) $(DESIGNER_BEZKICKD)
 		--motion-tool $(DESIGNER_MOTION_TOOL) --bezkickd $(DESIGNER_BEZKICKD) --npm $(abspath $(DESIGNER_NPM))/node_modules
 
 CHECK_TARGETS += designer-test
+CHECK_BUILD += designer-site
+CHECK_TOOLS += $(DESIGNER_DEPS_STAMP)
 .PHONY: designer designer-site designer-test designer-deps

@@ -100,4 +100,5 @@ check-feet: $(FEET_REPORT) $(BIN)/bezkick-motion $(FEET_KNOWN)
 ALL_TARGETS += $(BENCH_ENGINE)
 BENCH_TARGETS += bench-engine
 CHECK_TARGETS += check-bench-engine check-feet
+CHECK_BUILD += $(BENCH_ENGINE) $(FEET_REPORT)
 .PHONY: golden-engine bench-engine bench-engine-dump check-bench-engine report-feet check-feet

@@ -74,6 +74,7 @@ check-fixed-nofp: $(BUILD)/fixed/libbezkick.a $(BUILD)/fixed-32/libbezkick.a | $
 	  echo "check-fixed-nofp self-test: the float library passed" >&2; exit 1; \
 	else echo "check-fixed-nofp self-test: ok (the float library is rejected)"; fi
 CHECK_TARGETS += check-fixed-nofp
+CHECK_BUILD += $(BUILD)/fixed/libbezkick.a $(BUILD)/fixed-32/libbezkick.a
 .PHONY: fixed check-real-ops check-fixed-nofp
 
 # ---------------------------------------------------------------------------- fixed vs float
@@ -108,6 +109,7 @@ check-fixed: $(FIXED_UNIT) $(FIXED_PROBES) | $(DEPS_STAMP)
 	@$(FIXED_COMPARE)
 ALL_TARGETS += $(FIXED_UNIT) $(FIXED_PROBES)
 CHECK_TARGETS += check-fixed
+CHECK_BUILD += $(FIXED_UNIT) $(FIXED_PROBES)
 .PHONY: golden-fixed check-fixed
 
 # ---------------------------------------------------------------------------- bezkickd-fixed
@@ -138,6 +140,7 @@ FIXED_SIL_N ?= 4
 check-fixed-sil: $(BIN)/bezkickd $(BIN)/bezkickd-fixed $(BIN)/nao_sim | $(DEPS_STAMP)
 	$(PYTHON) tools/fixed_sil.py --n $(FIXED_SIL_N) --check
 CHECK_TARGETS += check-fixed-sil
+CHECK_BUILD += $(BIN)/bezkickd-fixed
 .PHONY: check-fixed-sil
 
 # ---------------------------------------------------------------------------- bench

@@ -77,6 +77,7 @@ fuzz: $(FUZZ_BINS) $(MUTATION_STAMP)
 check-fuzz: $(FUZZ_BINS) $(MUTATION_STAMP)
 	@BUILD=$(BUILD) FUZZ_SECONDS=$(FUZZ_SMOKE_SECONDS) $(FUZZ_ENV) tools/fuzz-run.sh check $(FUZZ_NAMES)
 CHECK_TARGETS += check-fuzz
+CHECK_BUILD += $(FUZZ_BINS) $(MUTATION_STAMP)
 .PHONY: fuzz fuzz-build fuzz-seeds check-fuzz
 # The objects are made by a pattern chain: keep them (make would delete them as intermediates
 # and rebuild them for every check).

@@ -39,6 +39,7 @@ bench-kinematics: $(KIN_BENCH)
 
 ALL_TARGETS += $(KIN_FK_DUMP) $(KIN_BENCH)
 CHECK_TARGETS += check-kinematics-oracle
+CHECK_BUILD += $(KIN_FK_DUMP)
 BENCH_TARGETS += bench-kinematics
 # Leg IK on 10^6 random reachable poses (the unit test runs 10^5): kicking foot <= 1 mrad.
 check-ik-robust: $(BUILD)/host/tests/test_kinematics_ik

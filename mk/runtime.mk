@@ -154,6 +154,8 @@ $(BUILD)/asan/rt/test_rt_latency: $(RT_TEST_DIR)/test_rt_latency.c $(BUILD)/asan
 check-runtime-latency: $(BUILD)/asan/rt/test_rt_latency
 	env $(RT_ASAN_ENV) $<
 CHECK_TARGETS += check-runtime-latency
+CHECK_BUILD += $(BUILD)/asan/rt/test_bus $(BUILD)/asan/rt/test_rt_stream $(BUILD)/asan/rt/test_rt_daemon \
+	$(BUILD)/asan/rt/test_rt_latency
 
 # --version, --help and refusal of unknown arguments for every program and tool.
 check-cli: all
@@ -215,6 +217,7 @@ $(BUILD)/rt/dds_capture: $(RT_TEST_DIR)/dds_capture.c $(DDS_GEN_STAMP)
 $(addprefix check-runtime-,$(RT_SCENARIOS)): check-runtime-%: $(RT_TEST_DEPS)
 	tools/netns-run.sh env $(RT_ASAN_ENV) BUILD=$(BUILD) $(RT_TEST_DIR)/daemon_test.sh $(subst -,_,$*)
 CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
+CHECK_BUILD += $(BUILD)/rt/dds_capture
 
 .PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-daemon check-runtime-latency check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
 

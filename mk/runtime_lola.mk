@@ -79,6 +79,7 @@ $(BUILD)/asan/lola-tests/test_lola_conformance: $(LOLA_TEST_DIR)/test_lola_confo
 check-lola-conformance: $(BUILD)/asan/lola-tests/test_lola_conformance $(BUILD)/asan/bin/bezkick-lola
 	tools/netns-run.sh env $(RT_ASAN_ENV) BEZKICK_LOLA=$(BUILD)/asan/bin/bezkick-lola $<
 CHECK_TARGETS += check-lola-conformance
+CHECK_BUILD += $(BUILD)/asan/lola-tests/test_lola_conformance $(BUILD)/asan/bin/bezkick-lola
 .PHONY: check-lola-conformance
 
 # SIL through the bridge: a lockstep kick and pendulum; the sit-down in real time (bezkickd
@@ -89,6 +90,7 @@ check-lola-sil: $(LOLA_SIL_BINS) | $(DEPS_STAMP)
 	$(PYTHON) tests/lola/lola_sil_check.py silence
 	$(PYTHON) tests/lola/lola_sil_check.py busy
 CHECK_TARGETS += check-lola-sil
+CHECK_BUILD += $(LOLA_SIL_BINS)
 
 # Bridge vs direct over seeds, and the engine at 83 Hz (not in make check: about 2 minutes).
 lola-compare: $(LOLA_SIL_BINS) | $(DEPS_STAMP)
@@ -108,4 +110,5 @@ nao-bundle: $(NAO_BUNDLE_BINS)
 check-nao-bundle: nao-bundle $(BIN)/nao_sim
 	tools/netns-run.sh tests/lola/bundle_chroot_test.sh $(BUILD)/nao-v6/bundle $(BIN)/nao_sim
 CHECK_TARGETS += check-nao-bundle
+CHECK_BUILD += $(NAO_BUNDLE_BINS)
 .PHONY: nao-bundle check-nao-bundle

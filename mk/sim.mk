@@ -53,12 +53,13 @@ CHECK_TARGETS += check-sim-mjcf
 # model-agreement test, the engine's host library). Run from the repository root.
 SIM_TEST_SRC := $(sort $(wildcard tests/sim/test_*.cpp))
 SIM_TEST_BINS := $(patsubst tests/sim/%.cpp,$(SIM_BUILD)/tests/%,$(SIM_TEST_SRC))
+CHECK_BUILD += $(SIM_TEST_BINS) $(SIM_BUILD)/stand_responder
 $(SIM_BUILD)/tests/%: tests/sim/%.cpp tests/sim/sim_check.hpp tests/sim/sim_measure.hpp $(SIM_CORE_LIB) $(BUILD)/host/libbezkick.a
 	@mkdir -p $(@D)
 	$(CXX) $(SIM_CXXFLAGS) -I$(ENGINE_DIR) -Itests/sim $< $(SIM_CORE_LIB) $(BUILD)/host/libbezkick.a $(SIM_LIBS) -lm -o $@
 
 check-sim-physics: $(SIM_TEST_BINS)
-	@fail=0; for t in $(SIM_TEST_BINS); do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; exit $$fail
+	@tools/run-tests.sh -j $(CHECK_JOBS) $(SIM_TEST_BINS)
 CHECK_TARGETS += check-sim-physics
 
 .PHONY: nao_sim check-sim-mjcf check-sim-physics

@@ -22,6 +22,16 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
+/* Every planned ball runs the whole-motion feet check, about 2 ms under the sanitizers: the
+ * ASan build (check-unit-asan) walks every third degree, the 32-bit build (check-unit-32) and
+ * the host build every degree. The memory checks need no more than a third; every degree's
+ * box is still checked where the arithmetic is the robot's. */
+#if defined(__SANITIZE_ADDRESS__)
+#define DIR_STEP_DEG 3
+#else
+#define DIR_STEP_DEG 1
+#endif
+
 static bk_test_kicks g_k; /* g_k.m[motion][foot] */
 
 static int setup(void **state)
@@ -147,9 +157,9 @@ static void test_every_direction_box_is_the_accepted_region(void **state)
     (void)state;
     failures = 0;
     for (foot = 0; foot < 2; ++foot)
-        for (deg = -90; deg <= 90; ++deg)
-            check_direction(foot, deg, deg % 5 == 0);
-    printf("  %d region violations over 181 directions x 2 feet\n", failures);
+        for (deg = -90; deg <= 90; deg += DIR_STEP_DEG)
+            check_direction(foot, deg, deg % (5 * DIR_STEP_DEG) == 0);
+    printf("  %d region violations over %d directions x 2 feet\n", failures, 180 / DIR_STEP_DEG + 1);
     assert_int_equal(failures, 0);
 }
 
@@ -290,7 +300,7 @@ static void test_straight_band_centre_takes_a_2cm_error(void **state)
     int foot, deg, k;
     (void)state;
     for (foot = 0; foot < 2; ++foot)
-        for (deg = -30; deg <= 15; ++deg) {
+        for (deg = -30; deg <= 15; deg += DIR_STEP_DEG) {
             const double th = (foot == BK_FOOT_RIGHT ? deg : -deg) * DEG;
             const bk_motion *m = chosen(foot, th);
             bk_kick_plan_info r;

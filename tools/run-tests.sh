@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# tools/run-tests.sh [-j N] TEST...  run test programs (cmocka units, the sim's physics tests), N
+# at a time (default: the machine's cores), and print each one's output whole, in the order
+# given, so a parallel run reads like a serial one. Exits 1 if any program failed (each is
+# named: "FAILED: path"). The programs are pure computation (no network, no shared files):
+# running them side by side only shortens make check's wall time.
+set -u
+jobs=$(nproc 2>/dev/null || echo 1)
+if [ "${1:-}" = "-j" ]; then
+    jobs=${2:?run-tests.sh: -j needs a number}
+    shift 2
+fi
+case "$jobs" in
+    ''|*[!0-9]*|0) echo "run-tests.sh: -j wants a positive number, not '$jobs'" >&2; exit 2 ;;
+esac
+[ $# -gt 0 ] || { echo "usage: tools/run-tests.sh [-j N] TEST..." >&2; exit 2; }
+for t in "$@"; do
+    [ -x "$t" ] || { echo "run-tests.sh: $t is not an executable test program" >&2; exit 2; }
+done
+
+logs=$(mktemp -d "${TMPDIR:-/tmp}/bk-unit.XXXXXX")
+trap 'rm -rf "$logs"' EXIT
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+# Program i writes its output to $logs/i.out and its exit status to $logs/i.rc.
+i=0
+for t in "$@"; do
+    printf '%s\0%s\0' "$i" "$t"
+    i=$((i + 1))
+done | xargs -0 -n 2 -P "$jobs" sh -c '"$2" > "$0/$1.out" 2>&1; echo $? > "$0/$1.rc"' "$logs"
+
+fail=0
+i=0
+for t in "$@"; do
+    echo "== $t"
+    cat "$logs/$i.out"
+    rc=$(cat "$logs/$i.rc" 2>/dev/null || echo missing)
+    if [ "$rc" != 0 ]; then
+        echo "FAILED: $t (exit status $rc)"
+        fail=1
+    fi
+    i=$((i + 1))
+done
+exit $fail
