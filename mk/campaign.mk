@@ -24,4 +24,6 @@ tune-kick: $(BIN)/bezkickd $(BIN)/nao_sim $(BIN)/bezkick-motion $(CAMPAIGN_STAMP
 	RAY_USAGE_STATS_ENABLED=0 $(CAMPAIGN_PY) tools/tune_kick.py $(TUNE_ARGS)
 
 CHECK_TARGETS += check-campaign
+# PyPI downloads overlap the compilers in make check's parallel build.
+CHECK_BUILD += $(CAMPAIGN_STAMP)
 .PHONY: campaign-venv check-campaign tune-kick

@@ -15,4 +15,5 @@ check-logs: logs-venv $(LCM_PY_STAMP) $(BIN)/bezkickd $(BIN)/nao_sim $(BIN)/nao_
 	@if [ -f $(LOGS_VENV)/SKIP ]; then echo "check-logs: SKIPPED: $$(cat $(LOGS_VENV)/SKIP)"; else \
 	  tools/netns-run.sh tests/logs/logs_check.sh $(BUILD) $(LOGS_VENV)/bin/python $(BUILD)/logs-check; fi
 CHECK_TARGETS += check-logs
+CHECK_BUILD += logs-venv
 .PHONY: logs-venv check-logs
