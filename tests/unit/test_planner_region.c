@@ -341,9 +341,9 @@ static void test_straight_band_centre_takes_a_2cm_error(void **state)
  * forward, 3 inward, 35 outward to 25 deg, 35 / 15 / 8 / 45 at 30 deg, 30 / 15 / 10 / 35 at 40
  * and 25 / 15 / 10 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
  * balls 40 mm outward at 45 deg went 16-29 deg off, 50 mm at 30 deg 13-20 deg), kick_cross 25 /
- * 20 / 10 / 50 at 50 deg, 30 / 35 / 10 / 100 at 60 and 75, 30 / 20 / 8 / 90 at 90 (further
- * ahead the run-on sags onto the standing toe, bezkick-motion feet: 22 mm with the flat sweep,
- * 40 with the rising one; 100 mm out at 90 deg went 15-18 deg off). kick_inside's box is the file's; kick_cross's outward edge is, and its
+ * 20 / 10 / 50 at 50 deg, 30 / 20 / 10 / 100 at 60 and 75, 30 / 20 / 8 / 90 at 90 (forward
+ * 22 mm or more the run-on sags onto the standing toe, bezkick-motion feet; 100 mm out at 90
+ * deg went 15-18 deg off). kick_inside's box is the file's; kick_cross's outward edge is, and its
  * inward side (to 7.5 mm at most) or its back edge (by 2.5 mm at most beyond 54 deg) is shrunk
  * where a ball at the back-inward corner would lie on a stand-pose foot;
  * never below 14 (kick_inside) or 19 cm^2 (kick_cross, 51 deg). The centre lies in the
