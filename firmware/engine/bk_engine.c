@@ -642,6 +642,7 @@ void bk_engine_step(bk_engine *e, const bk_sensors *s, bk_real dt_s, bk_joint_co
          * motion on the paper's PIDs whose stage is idle skips it (no output either way). */
         if (e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT ||
             !bk_one_leg_balancer_idle(&e->one_leg)) {
+            bk_one_leg_balancer_motion_com(&e->one_leg, e->com.stance);
             bk_one_leg_balancer_stage(&e->one_leg, &e->motion.balance.one_leg_gains, e->rm,
                                       e->com_on && e->gyro_on && !capturing &&
                                           e->motion.balance.one_leg == BK_ONE_LEG_CAPTURE_POINT,

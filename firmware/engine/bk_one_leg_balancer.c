@@ -32,6 +32,8 @@ void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
     b->com_rate[0] = b->com_rate[1] = BK_R(0.0);
     b->has_com = 0;
     b->com_foot = BK_FOOT_LEFT;
+    b->motion_com[0] = b->motion_com[1] = BK_R(0.0);
+    b->motion_moving = 0;
     b->pulse[0] = b->pulse[1] = 0;
     b->swing_pulse[0] = b->swing_pulse[1] = 0;
     bk_push_lean_reset(&b->push);
@@ -40,6 +42,18 @@ void bk_one_leg_balancer_reset(bk_one_leg_balancer *b)
     b->stand_foot = BK_FOOT_LEFT;
     b->active = 0;
     b->frames_active = 0;
+}
+
+void bk_one_leg_balancer_motion_com(bk_one_leg_balancer *b, const bk_real offset_m[2])
+{
+    bk_real x, y;
+    if (b == NULL)
+        return;
+    x = offset_m != NULL && bk_is_sane(offset_m[0]) ? offset_m[0] : BK_R(0.0);
+    y = offset_m != NULL && bk_is_sane(offset_m[1]) ? offset_m[1] : BK_R(0.0);
+    b->motion_moving = x != b->motion_com[0] || y != b->motion_com[1];
+    b->motion_com[0] = x;
+    b->motion_com[1] = y;
 }
 
 /* v moved towards target by at most step. */
@@ -204,7 +218,13 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
             b->cp = bk_capture_point(c, tilt, gyro);
             /* ... plus the COM's own velocity over the sole (.h: the body turning about a
              * compliant ankle while the sole stays flat) */
-            bk_one_leg_com_rate(b, c, dt_s);
+            {
+                /* relative to the motion's own COM move (.h: bk_one_leg_balancer_motion_com) */
+                bk_vec3 cr = c;
+                cr.x -= b->motion_com[0];
+                cr.y -= b->motion_com[1];
+                bk_one_leg_com_rate(b, cr, dt_s);
+            }
             b->cp.x += bk_mul(tc, b->com_rate[0]);
             b->cp.y += bk_mul(tc, b->com_rate[1]);
             bk_one_leg_error(b, b->cp.x - c.x, b->cp.y - c.y, p->deadband_m, dt_s);
@@ -241,6 +261,10 @@ void bk_one_leg_balancer_stage(bk_one_leg_balancer *b, const bk_one_leg_params *
              * standing edge - in the rebound after a push towards the lifted foot it did (SIL,
              * stand_left from 270 deg: 1.02 -> 0.44 kg with it, 0.93 with this rule). */
             if (bk_fabs(ey) > bk_fabs(ex))
+                want_swing[0] = want_swing[1] = BK_R(0.0);
+            /* ...and none while the motion moves the COM itself (.h:
+             * bk_one_leg_balancer_motion_com). */
+            if (b->motion_moving)
                 want_swing[0] = want_swing[1] = BK_R(0.0);
         }
     }

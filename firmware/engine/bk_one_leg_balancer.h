@@ -74,6 +74,9 @@ typedef struct {
     bk_real com_prev[2]; /* last measured COM over the standing sole (x, y), m */
     bk_real com_last[2]; /* its last one-frame rate, m/s */
     bk_real com_rate[2]; /* the two-frame mean of that rate, m/s (.c) */
+    bk_real motion_com[2];/* the motion's own COM offset over the standing sole this frame
+                            (bk_one_leg_balancer_motion_com), m */
+    int motion_moving;   /* 1: it changed since the last frame (the swing leg starts no pulse) */
     int has_com, com_foot;
     int pulse[2];        /* per axis: 1 once the hip's pulse passed its peak (.c) */
     bk_real swing[2];    /* applied move of the lifted foot (x, y, robot frame), m */
@@ -87,6 +90,20 @@ typedef struct {
 } bk_one_leg_balancer;
 
 void bk_one_leg_balancer_reset(bk_one_leg_balancer *b);
+
+/* Before the stage each frame: where the motion itself moves the COM over the standing sole
+ * this frame (x, y, m; the COM balancer's stance offset, bk_com_balancer.h "Stance"). It is the
+ * motion's undisturbed reference, not a push: (1) the COM's velocity the estimate adds (dc
+ * above) is taken relative to it; (2) while it moves, the swing leg starts no pulse (one
+ * already out goes back as usual). Why: stand_left's stance goes out at 15 mm/s from ~2.2 s
+ * after the hit, ~1.6 s before its foot comes down. Read as a push, the ramp's COM speed moved
+ * the capture point ~2.4 mm; with (1) alone the ramp's start still rocked the body at
+ * 0.14-0.18 rad/s of pitch (the servos' compliance), 7 mm of capture point. Either way e left
+ * the deadband, the swing leg pulsed 0.04 rad in a frame, and the robot rocked again (SIL, the
+ * rig at 0.5 kg: from 45 deg with the right foot lifted it settled in 2.58 s instead of 2.36,
+ * from 315 deg with the left foot lifted in 2.56 s). A push is what the swing leg is for; the
+ * hip strategy still acts during the ramp. NULL: 0. */
+void bk_one_leg_balancer_motion_com(bk_one_leg_balancer *b, const bk_real offset_m[2]);
 
 /* Stage part 1 (before IK): estimate e and move the offsets. on: the motion selects the
  * capture-point controller and balancing is on; sensors_ok: gyro and IMU good; stand: this

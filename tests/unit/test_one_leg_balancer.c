@@ -238,6 +238,100 @@ static void test_com_velocity_over_a_flat_sole(void **st)
     g_q[BK_J_L_ANKLE_PITCH] = q0;
 }
 
+/* A lean the motion makes itself (stand_left's stance going out before its foot comes down;
+ * bk_one_leg_balancer_motion_com): the body turns about the standing ankle, the sole flat, its
+ * rate ramping up to 0.5 rad/s (0.12 m/s of the COM). Given as the motion's own COM move it is
+ * the undisturbed reference, not a push: no error beyond the deadband, no pulse of the swing
+ * leg. Without the reference the same frames read a push and the swing leg pulses. */
+static void lean_frames(bk_one_leg_balancer *b, const bk_one_leg_params *p, int with_ref,
+                        int *was_active)
+{
+    bk_fk_result fk;
+    bk_vec3 c0, c;
+    bk_real q0 = g_q[BK_J_L_ANKLE_PITCH], a = 0.0f, rate, off[2];
+    int k;
+    assert_int_equal(bk_fk(&bk_robot_nao_v5, g_q, &fk), 0);
+    c0 = bk_point_in_sole(&fk.sole[BK_FOOT_LEFT], fk.com);
+    *was_active = 0;
+    for (k = 1; k <= 10; ++k) {
+        rate = 0.1f * (bk_real)(k < 5 ? k : 5); /* rad/s */
+        a += rate * 0.02f;
+        g_q[BK_J_L_ANKLE_PITCH] = q0 - a;
+        assert_int_equal(bk_fk(&bk_robot_nao_v5, g_q, &fk), 0);
+        c = bk_point_in_sole(&fk.sole[BK_FOOT_LEFT], fk.com);
+        off[0] = c.x - c0.x;
+        off[1] = c.y - c0.y;
+        bk_one_leg_balancer_motion_com(b, with_ref ? off : NULL);
+        run(b, p, 1, 1, 1, BK_STAND_LEFT, 0.0f, a, bk_v3(0.0f, rate, 0.0f));
+        *was_active |= b->active;
+    }
+    assert_true(off[0] > 0.015f); /* the COM did move (2 cm in 10 frames) */
+    g_q[BK_J_L_ANKLE_PITCH] = q0;
+}
+
+static void test_motion_own_lean_is_no_push(void **st)
+{
+    bk_one_leg_balancer b;
+    bk_one_leg_params p;
+    bk_real bad[2] = {NAN, 0.01f}, zero[2] = {0.0f, 0.0f};
+    int was_active;
+    (void)st;
+    stand_joints();
+    bk_one_leg_params_default(&p);
+    p.swing_gain = 3.0f;
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    lean_frames(&b, &p, 1, &was_active);
+    assert_false(was_active);
+    assert_true(fabsf(b.com_rate[0]) < 0.01f);
+    assert_true(fabsf(b.err[0]) <= p.deadband_m);
+    assert_float_equal(b.swing[0], 0.0f, 1e-7f);
+    /* the same lean without the reference: a push, the swing leg moves against it */
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    lean_frames(&b, &p, 0, &was_active);
+    assert_true(was_active);
+    assert_true(b.com_rate[0] > 0.05f);
+    assert_true(b.swing[0] < -0.002f);
+    /* bad input is no reference (0), and NULL too */
+    bk_one_leg_balancer_motion_com(&b, bad);
+    assert_float_equal(b.motion_com[0], 0.0f, 0.0f);
+    assert_float_equal(b.motion_com[1], 0.01f, 1e-7f);
+    bk_one_leg_balancer_motion_com(&b, NULL);
+    assert_float_equal(b.motion_com[1], 0.0f, 0.0f);
+    bk_one_leg_balancer_motion_com(NULL, zero);
+}
+
+/* While the motion moves the COM itself (stand_left's stance ramp; a frame whose
+ * bk_one_leg_balancer_motion_com differs from the last one's) the swing leg starts no pulse,
+ * even on a push; the same push with the motion's reference still moves it. */
+static void test_no_swing_pulse_while_the_motion_moves(void **st)
+{
+    bk_one_leg_balancer b;
+    bk_one_leg_params p;
+    bk_real off[2] = {0.0f, 0.0f};
+    int k;
+    (void)st;
+    stand_joints();
+    bk_one_leg_params_default(&p);
+    p.swing_gain = 3.0f;
+    bk_one_leg_balancer_reset(&b);
+    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    for (k = 0; k < 5; ++k) {
+        off[0] -= 0.0003f; /* 15 mm/s backwards, the stance going out */
+        bk_one_leg_balancer_motion_com(&b, off);
+        assert_true(b.motion_moving);
+        run(&b, &p, 1, 1, 1, BK_STAND_LEFT, 0.0f, 0.05f, bk_v3(0.6f, 1.0f, 0.0f));
+        assert_true(b.active);
+        assert_float_equal(b.swing[0], 0.0f, 1e-7f);
+    }
+    /* the motion holds still (the same offset twice): the push moves the swing leg */
+    bk_one_leg_balancer_motion_com(&b, off);
+    assert_false(b.motion_moving);
+    run(&b, &p, 3, 1, 1, BK_STAND_LEFT, 0.0f, 0.05f, bk_v3(0.6f, 1.0f, 0.0f));
+    assert_true(b.swing[0] < -0.005f);
+}
+
 /* Off, double support, a bad sensor, or NaN: no new action (what was applied fades out). */
 static void test_off_cases(void **st)
 {
@@ -336,6 +430,8 @@ int main(void)
         cmocka_unit_test(test_swing_leg_counterweight),
         cmocka_unit_test(test_swing_leg_is_a_pulse),
         cmocka_unit_test(test_com_velocity_over_a_flat_sole),
+        cmocka_unit_test(test_motion_own_lean_is_no_push),
+        cmocka_unit_test(test_no_swing_pulse_while_the_motion_moves),
         cmocka_unit_test(test_off_cases),
         cmocka_unit_test(test_engine_selects_the_stage),
     };
