@@ -114,6 +114,13 @@ void bk_capture_params_default(bk_capture_params *p)
      * the robot stands without it, tilt 11.9 deg either way). Real falls grow for longer: from
      * 135 / 225 deg the excess grows for > 10 frames. */
     p->rebound_frames = 4;
+    /* ...but a capture point that stays beyond the edge on the rebound for 8 frames (0.16 s, one
+     * LIPM time constant) is a robot resting on that edge, not a slap: it steps (SIL, kick_long
+     * pushed from the right in its wind-up, seed 7302: the body rolled back from its outer
+     * edge over the inner one, 24-40 mm beyond it for 14 frames, sole roll 0.19 rad, and fell
+     * later without the step; the slaps and rebounds the PIDs hold from behind and the front
+     * stayed beyond 20 mm for at most 5 frames). */
+    p->rebound_hold_frames = 8;
     /* The push's direction: the capture point 20 mm from where it rested (twice push_min_m);
      * forgotten after 0.5 s with the capture point 10 mm inside the sole. */
     p->first_m = BK_R(0.020);
@@ -152,7 +159,8 @@ int bk_capture_params_valid(const bk_capture_params *p)
            bk_in(p->catch_height_m, BK_R(0.0), BK_R(0.1)) &&
            (p->step_outward == 0 || p->step_outward == 1) &&
            (p->growing_only == 0 || p->growing_only == 1) && bk_in(p->rebound_margin_m, BK_R(0.0), BK_R(0.2)) &&
-           p->rebound_frames >= 1 && p->rebound_frames <= 50 && bk_in(p->quiet_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->first_m, BK_R(0.001), BK_R(0.1)) &&
+           p->rebound_frames >= 1 && p->rebound_frames <= 50 &&
+           p->rebound_hold_frames >= 0 && p->rebound_hold_frames <= 50 && bk_in(p->quiet_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->first_m, BK_R(0.001), BK_R(0.1)) &&
            p->quiet_frames >= 1 && p->quiet_frames <= 1000 &&
            bk_in(p->back_s, BK_R(0.05), BK_R(5.0)) && bk_in(p->return_s, BK_R(0.05), BK_R(5.0)) &&
            bk_in(p->return_lift_m, BK_R(0.0), BK_R(0.1));
@@ -358,7 +366,14 @@ static int bk_capture_track_push(bk_capture_step *c, const bk_capture_params *p,
     if (!(c->excess_m > BK_R(0.0)))
         return 0;
     d = bk_v3_sub(c->cp, edge);
-    return bk_mul(d.x, c->first_dir.x) + bk_mul(d.y, c->first_dir.y) < BK_R(0.0);
+    d.z = BK_R(0.0);
+    /* Opposite: more than 120 deg from the push's direction. A kick's own swing can set that
+     * direction (kick_long's strike carries the capture point 20 mm forward, first_dir +x); a
+     * push from the side then leaves the sole at 90 deg to it, which is no rebound (SIL,
+     * kick_long pushed from the left after the strike: with "beyond 90 deg" the fall over the
+     * lifted foot's side read as a rebound). */
+    return bk_mul(d.x, c->first_dir.x) + bk_mul(d.y, c->first_dir.y) <
+           -bk_mul(BK_R(0.5), bk_v3_norm(d));
 }
 
 int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
@@ -367,8 +382,8 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
                           bk_vec3 com_sole, const bk_vec3 limbs[BK_NUM_LIMBS],
                           const bk_pose soles[2], const bk_real gyro_offset[2])
 {
-    bk_real tilt[2], prev;
-    int sf, wf, had_prev, rebound;
+    bk_real tilt[2], prev, margin;
+    int sf, wf, had_prev, rebound, rests;
     bk_vec3 tgt, up, edge;
     if (c == NULL || p == NULL || rm == NULL || limbs == NULL || soles == NULL ||
         gyro_offset == NULL || c->phase != BK_CAPTURE_IDLE)
@@ -377,6 +392,7 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
         (stand != BK_STAND_LEFT && stand != BK_STAND_RIGHT) || !bk_v3_is_sane(com_sole) ||
         !bk_v3_is_sane(gyro) || !bk_is_sane(imu_roll) || !bk_is_sane(imu_pitch)) {
         c->over_frames = 0;
+        c->rebound_over = 0;
         c->has_excess = 0; /* no estimate this frame: the next one has nothing to compare */
         c->has_rest = 0;   /* ...and the push's direction starts afresh */
         return 0;
@@ -387,6 +403,7 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
                                                      : BK_LIMB_RIGHT_FOOT_ROT],
                          gyro_offset, imu_roll, imu_pitch, tilt)) {
         c->over_frames = 0; /* not believed (header): no step */
+        c->rebound_over = 0;
         c->has_excess = 0;
         c->has_rest = 0;
         return 0;
@@ -399,17 +416,21 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
     c->excess_m = bk_capture_excess(rm, sf, c->cp, &edge);
     c->has_excess = 1;
     rebound = bk_capture_track_push(c, p, sf, edge);
-    if (!(c->excess_m > (c->gated ? p->margin_one_leg_m : p->margin_m)) ||
+    margin = c->gated ? p->margin_one_leg_m : p->margin_m;
+    c->rebound_over = rebound && c->excess_m > margin ? c->rebound_over + 1 : 0;
+    /* resting on the rebound's edge (bk_capture_params.rebound_hold_frames): no slap */
+    rests = p->rebound_hold_frames > 0 && c->rebound_over >= p->rebound_hold_frames;
+    if (!(c->excess_m > margin) ||
         (c->gated && !(c->push_m > p->push_min_m)) ||
         (c->gated && bk_capture_lifted_catches(p, rm, sf, &soles[sf], &soles[wf], c->cp)) ||
-        (c->gated && p->growing_only && rebound &&
+        (p->growing_only && rebound && !rests &&
          (!had_prev || c->excess_m < prev || !(c->excess_m > p->rebound_margin_m))) ||
         (!p->step_outward && bk_capture_outward(rm, sf, c->cp, c->excess_m)) ||
         (!p->step_forward && c->cp.x - rm->sole_front >= c->excess_m)) {
         c->over_frames = 0;
         return 0;
     }
-    if (++c->over_frames < (c->gated && p->growing_only && rebound && p->rebound_frames > p->trigger_frames
+    if (++c->over_frames < (p->growing_only && rebound && !rests && p->rebound_frames > p->trigger_frames
                                 ? p->rebound_frames : p->trigger_frames))
         return 0;
 

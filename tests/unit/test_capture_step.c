@@ -333,6 +333,66 @@ static int gated_frames(bk_capture_step *c, const bk_capture_params *p, bk_vec3 
     return stepped;
 }
 
+/* On the paper's PIDs (not gated: kick_long) the rebound rule holds too: pushed forward first
+ * (the capture point beyond the toe, no step), a rebound 42 mm beyond the heel - within
+ * rebound_margin_m, not growing - makes no step where the plain rule stepped on its 2nd frame
+ * (SIL, kick_long pushed from behind: the PIDs alone hold it); resting there for
+ * rebound_hold_frames it steps. Without the forward push first (a push from the front) the same
+ * capture point steps on the 2nd frame. A fall sideways after a forward first direction (a
+ * kick's own swing) is no rebound: 90 deg from it, it steps on the 2nd frame. */
+static void test_rebound_on_the_pids(void **st)
+{
+    bk_capture_params p;
+    bk_capture_step c;
+    bk_vec3 quiet = bk_v3(0.0f, 0.0f, 0.0f), fwd = bk_v3(-0.1f, 2.0f, 0.0f);
+    bk_vec3 back_hard = bk_v3(0.0f, -2.6f, 0.0f), right = bk_v3(1.5f, 0.0f, 0.0f);
+    int k;
+    (void)st;
+    bk_capture_params_default(&p);
+    assert_int_equal(p.rebound_hold_frames, 8);
+    bk_capture_step_init(&c);
+    for (k = 0; k < 10; ++k)
+        assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, quiet), 0);
+    for (k = 0; k < 5; ++k)
+        assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, fwd), 0);
+    assert_true(c.has_first && c.first_dir.x > 0.9f && c.first_dir.y > 0.0f);
+    assert_int_equal(c.gated, 0);
+    for (k = 0; k < p.rebound_hold_frames; ++k)
+        assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, back_hard), 0);
+    assert_true(c.excess_m > p.margin_m && c.excess_m < p.rebound_margin_m);
+    assert_int_equal(c.rebound_over, p.rebound_hold_frames);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, back_hard), 1); /* resting: a step */
+    /* rebound_hold_frames 0: never by that rule */
+    p.rebound_hold_frames = 0;
+    assert_true(bk_capture_params_valid(&p));
+    bk_capture_step_init(&c);
+    for (k = 0; k < 10; ++k)
+        (void)check(&c, &p, BK_STAND_LEFT, 1, 1, quiet);
+    for (k = 0; k < 5; ++k)
+        (void)check(&c, &p, BK_STAND_LEFT, 1, 1, fwd);
+    for (k = 0; k < 30; ++k)
+        assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, back_hard), 0);
+    p.rebound_hold_frames = 51;
+    assert_false(bk_capture_params_valid(&p));
+    bk_capture_params_default(&p);
+    /* a push from the front: the same capture point is the push's own side */
+    bk_capture_step_init(&c);
+    for (k = 0; k < 10; ++k)
+        (void)check(&c, &p, BK_STAND_LEFT, 1, 1, quiet);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, back_hard), 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, back_hard), 1);
+    /* sideways after the forward first direction: no rebound */
+    bk_capture_step_init(&c);
+    for (k = 0; k < 10; ++k)
+        (void)check(&c, &p, BK_STAND_LEFT, 1, 1, quiet);
+    for (k = 0; k < 5; ++k)
+        (void)check(&c, &p, BK_STAND_LEFT, 1, 1, fwd);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, right), 0);
+    assert_true(c.excess_m > p.margin_m);
+    assert_int_equal(c.rebound_over, 0);
+    assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, right), 1);
+}
+
 /* The rebound (growing_only): pushed forward (the capture point beyond the toe: no step, the
  * PIDs' side), the robot rolls back and the capture point goes beyond the heel by 76 mm, then
  * 68 mm: shrinking on the side opposite to the push, the one-leg controller is catching it: no
@@ -798,6 +858,7 @@ int main(void)
         cmocka_unit_test(test_gate_behind_the_one_leg_stage),
         cmocka_unit_test(test_low_lifted_foot_catches),
         cmocka_unit_test(test_rebound_makes_no_step_while_it_shrinks),
+        cmocka_unit_test(test_rebound_on_the_pids),
         cmocka_unit_test(test_no_step_outwards),
         cmocka_unit_test(test_swing_path_and_hold),
         cmocka_unit_test(test_body_moves_over_while_stepping),
