@@ -5,8 +5,10 @@
 #                              motions (authored, planned for a ball in the -0.3 rad region
 #                              or, for the side kicks, in the middle of their band,
 #                              mirrored, mirrored and planned with a ball at the region's
-#                              outer side, the reach clamped) continuous in position and
-#                              velocity (tests/motion/check_continuity.py).
+#                              outer side, the reach clamped; and, the ball at the region's
+#                              centre, at both edges of the direction band the planner serves
+#                              the motion for) continuous in position and velocity, no limb
+#                              faster than 2.5 m/s or rad/s (tests/motion/check_continuity.py).
 
 MOTION_TOOL := $(BIN)/bezkick-motion
 MOTION_FILES := $(filter-out %.schema.json,$(wildcard motions/*.json))
@@ -41,7 +43,17 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	  fi; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball $$pb --direction $$pd > $$b.planned.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --foot $$other --ball $$pm --direction $$(awk -v d=$$pd 'BEGIN { print -d }') > $$b.planned-mirror.csv; \
-	  $(PYTHON) tests/motion/check_continuity.py $$f $$b.csv $$b.fine.csv $$b.mirror.csv $$b.planned.csv $$b.planned-mirror.csv; \
+	  : "and at the edges of the band the planner serves it for (bk_kick_choose_motion_foot; the yaw the feet turn by, and so their rate, grows towards one end), the ball at the region's centre, both feet"; \
+	  edges=""; case $$(basename $$f .json) in kick_long) edges="-29.9 16.4" ;; kick_forward) edges="-30.1 -42.4" ;; \
+	    kick_inside) edges="49.9" ;; kick_cross) edges="90" ;; kick_side) edges="-79.1 -90" ;; \
+	    kick_diag) edges="-42.6" ;; kick_wide) edges="-64.1 -78.9" ;; esac; \
+	  for e in $$edges; do \
+	    set -- $$($(MOTION_TOOL) region $$f --direction $$e); \
+	    $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball $$2,$$3,-0.1925 --direction $$e > $$b.edge$$e.csv; \
+	    $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --foot $$other --ball $$2,$$(awk -v y=$$3 'BEGIN { print -y }'),-0.1925 --direction $$(awk -v d=$$e 'BEGIN { print -d }') > $$b.edge$$e-mirror.csv; \
+	  done; \
+	  edgecsv=$$(ls $$b.edge*.csv 2>/dev/null || true); \
+	  $(PYTHON) tests/motion/check_continuity.py $$f $$b.csv $$b.fine.csv $$b.mirror.csv $$b.planned.csv $$b.planned-mirror.csv $$edgecsv; \
 	done; rm -rf $$d
 	@# Feasibility: the IK reaches every frame of every motion, authored and mirrored, on each
 	@# robot model (issue 3's "no unreachable frame"); an unknown model is a usage error.
