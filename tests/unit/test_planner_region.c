@@ -22,6 +22,16 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
+/* Every planned ball runs the whole-motion feet check, about 2 ms under the sanitizers: the
+ * ASan build (check-unit-asan) walks every third degree, the 32-bit build (check-unit-32) and
+ * the host build every degree. The memory checks need no more than a third; every degree's
+ * box is still checked where the arithmetic is the robot's. */
+#if defined(__SANITIZE_ADDRESS__)
+#define DIR_STEP_DEG 3
+#else
+#define DIR_STEP_DEG 1
+#endif
+
 static bk_test_kicks g_k; /* g_k.m[motion][foot] */
 
 static int setup(void **state)
@@ -147,9 +157,9 @@ static void test_every_direction_box_is_the_accepted_region(void **state)
     (void)state;
     failures = 0;
     for (foot = 0; foot < 2; ++foot)
-        for (deg = -90; deg <= 90; ++deg)
-            check_direction(foot, deg, deg % 5 == 0);
-    printf("  %d region violations over 181 directions x 2 feet\n", failures);
+        for (deg = -90; deg <= 90; deg += DIR_STEP_DEG)
+            check_direction(foot, deg, deg % (5 * DIR_STEP_DEG) == 0);
+    printf("  %d region violations over %d directions x 2 feet\n", failures, 180 / DIR_STEP_DEG + 1);
     assert_int_equal(failures, 0);
 }
 
@@ -290,7 +300,7 @@ static void test_straight_band_centre_takes_a_2cm_error(void **state)
     int foot, deg, k;
     (void)state;
     for (foot = 0; foot < 2; ++foot)
-        for (deg = -30; deg <= 15; ++deg) {
+        for (deg = -30; deg <= 15; deg += DIR_STEP_DEG) {
             const double th = (foot == BK_FOOT_RIGHT ? deg : -deg) * DEG;
             const bk_motion *m = chosen(foot, th);
             bk_kick_plan_info r;
@@ -328,12 +338,12 @@ static void test_straight_band_centre_takes_a_2cm_error(void **state)
 /* The inward band (issue 19): for every inward direction 17..90 deg of either foot the planner
  * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block
  * (docs/tuning.md "Inward kicks: the boxes widened to the probe"): kick_inside 25 mm back, 15
- * forward, 3 inward, 35 outward to 25 deg, 35 / 15 / 8 / 45 at 30 deg, 30 / 15 / 10 / 35 at 40
+ * forward, 3 inward, 35 outward to 25 deg, 40 / 15 / 8 / 45 at 30 deg, 30 / 15 / 10 / 35 at 40
  * and 25 / 15 / 10 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
  * balls 40 mm outward at 45 deg went 16-29 deg off, 50 mm at 30 deg 13-20 deg), kick_cross 25 /
- * 7 / 10 / 50 at 50 deg, 30 / 7 / 10 / 100 at 60 and 75, 30 / 7 / 8 / 90 at 90 (with the feet
- * rule, bk_swing_clear.h, forward 8 mm with 45 mm or more outward touches the standing foot in
- * the run-on, bezkick-motion feet; 100 mm out at 90 deg went 15-18 deg off). kick_inside's box is the file's; kick_cross's outward edge is, and its
+ * 20 / 10 / 50 at 50 deg, 30 / 20 / 10 / 100 at 60 and 75, 30 / 20 / 8 / 90 at 90 (forward
+ * 22 mm or more the run-on sags onto the standing toe, bezkick-motion feet; 100 mm out at 90
+ * deg went 15-18 deg off). kick_inside's box is the file's; kick_cross's outward edge is, and its
  * inward side (to 7.5 mm at most) or its back edge (by 2.5 mm at most beyond 54 deg) is shrunk
  * where a ball at the back-inward corner would lie on a stand-pose foot;
  * never below 14 (kick_inside) or 19 cm^2 (kick_cross, 51 deg). The centre lies in the
