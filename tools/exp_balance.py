@@ -21,8 +21,11 @@
           --pendulum-in-kick), and where the falls go
 
   stance  the stance choice measured: the toppling masses (one-leg stage and without) of
-          stand_left with its lifted foot at another height (the 35 mm of before), and each
-          stance's standing HipRoll and torso roll just before the hit (an unpushed trial)
+          stand_left with its lifted foot at another height (the 35 mm of before) and with
+          other one-leg COM targets (the foot centre, 10 mm back, the unbalanced robot's own
+          COM, 18 mm inwards, the push-aware stance), each stance's standing HipRoll, torso
+          roll and COM over the standing sole just before the hit (an unpushed trial), and its
+          falls on the 0.5 kg rig from the 8 sides (one trial each, capture step on)
 
   sensitivity  the toppling masses from 90 and 180 deg (stage and without) with one unsourced
           sim parameter (gear efficiency, gyro delay and lag, servo kp and kd, sole friction, bob
