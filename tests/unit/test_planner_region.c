@@ -448,7 +448,7 @@ static void test_side_kick_region(void **state)
  * lies in front of the hip, 5.5 cm further ahead than kick_forward's (x 0.123 against 0.068 m;
  * at 64 deg 0.050 against -0.002: x >= 0.05 m, the goal, which kick_forward's centre misses
  * beyond 52.5 deg), its box is the
- * file's SIL-measured block (only ever shrunk by the geometry rules), the corners are accepted
+ * file's SIL-measured per-direction blocks (only ever shrunk by the geometry rules), the corners are accepted
  * and a ball just beyond each edge is refused with that edge's reason (check_direction). */
 static void test_diag_kick_region(void **state)
 {
@@ -456,10 +456,14 @@ static void test_diag_kick_region(void **state)
     const bk_motion *fr = &g_k.m[0][BK_FOOT_RIGHT];
     bk_kick_plan_info r, f;
     static const int dirs[] = {43, 45, 52, 60, 64};
-    size_t i;
+    float mx[4] = {0.0f, 0.0f, 0.0f, 0.0f}; /* the largest back, forward, inward, outward */
+    size_t i, j;
     (void)state;
     assert_string_equal(dr->name, "kick_diag");
-    assert_true(dr->region_forward_m > 0.0f); /* the file carries its SIL box */
+    assert_true(dr->region_num_boxes >= 2); /* the file carries its SIL boxes */
+    for (i = 0; i < (size_t)dr->region_num_boxes; ++i)
+        for (j = 0; j < 4; ++j)
+            mx[j] = (float)dr->region_box_m[i][j] > mx[j] ? (float)dr->region_box_m[i][j] : mx[j];
     for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
         const double th = -dirs[i] * DEG;
         assert_ptr_equal(chosen(BK_FOOT_RIGHT, th), dr);
@@ -468,8 +472,9 @@ static void test_diag_kick_region(void **state)
         assert_int_equal(bk_kick_region(&bk_robot_nao_v5, fr, (bk_real)th, 0.0f, &f), 0);
         assert_true(r.kick_position.x >= 0.05f);
         assert_true(r.kick_position.x > f.kick_position.x + 0.04f); /* further ahead than the toe kick */
-        assert_true(r.back_m <= dr->region_back_m + 1e-6f && r.forward_m <= dr->region_forward_m + 1e-6f);
-        assert_true(r.left_m <= dr->region_inward_m + 1e-6f && r.right_m <= dr->region_outward_m + 1e-6f);
+        assert_true(r.back_m <= mx[0] + 1e-6f && r.forward_m <= mx[1] + 1e-6f);
+        assert_true(r.left_m <= mx[2] + 1e-6f && r.right_m <= mx[3] + 1e-6f);
+        assert_true(r.back_m + r.forward_m >= 0.05f - 1e-6f); /* the SIL boxes: 50 mm deep along the kick line */
         assert_int_equal(bk_kick_region(&bk_robot_nao_v5, dl, (bk_real)-th, 0.0f, &f), 0);
         assert_true(fabs((double)(f.kick_position.x - r.kick_position.x)) < 1e-4 &&
                     fabs((double)(f.kick_position.y + r.kick_position.y)) < 1e-4); /* mirrored */
