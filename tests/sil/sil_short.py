@@ -38,10 +38,10 @@ def main():
               "foot": "right", "ball": ball, "target_angle_deg": 0.0, "balance": True,
               "seed": SEED, "timeout": 120.0},
              # Without perception noise too: at -45 deg the planner picks kick_diag, whose box
-             # reaches only 4 mm back of its centre (nearer, toward the standing foot, the robot
-             # fell: docs/tuning.md "Outward diagonal toe kick"), and nao_sim's noise put this
-             # seed's ball 10 mm nearer: refused (the region table's 1 cm noise refuses 1-5 of 10
-             # balls there); this trial checks the motion choice and the kick itself.
+             # reached only 5 mm back of its centre when this trial was written (its SIL boxes
+             # now 30 mm: docs/tuning.md "kick_diag's boxes per direction"; the region table's
+             # 1 cm noise still refuses 1-5 of 10 balls there); this trial checks the motion
+             # choice and the kick itself, not the noise.
              {"name": "kick_turned", "scenario": "kick", "motion": experiments.CONFIG["motion"],
               "foot": "right", "target_angle_deg": TURNED_DEG, "balance": True, "seed": SEED,
               "timeout": 120.0, "sim_args": ["--no-noise"],
