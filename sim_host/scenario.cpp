@@ -22,6 +22,9 @@ constexpr double kBallStopped = 0.005;    // m/s
 constexpr double kBallMoved = 0.02;       // m: path points closer to the start are not fitted
 constexpr double kBobRadius = 0.03;       // m, scene.xml pendulum_bob
 constexpr double kAfterFall_s = 1.0;      // keep simulating this long after a fall
+// and this long after a refused kick request: the firmware keeps standing, so nothing is left
+// to measure (the region experiments' refused balls ran the whole 20 s, twice a kick's time)
+constexpr double kAfterRefusal_s = 1.0;
 
 double wrap_deg(double a)
 {
@@ -255,7 +258,7 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
     bool requested = false, accepted = false, saw_running = false, motion_done = false;
     bool released = false, hit = false;
     int ball_still = 0;
-    double request_time = -1, fall_time = -1, bob_speed = 0;
+    double request_time = -1, fall_time = -1, bob_speed = 0, refusal_time = -1;
     Eigen::Vector2d ball_start(0, 0);
     std::vector<Eigen::Vector2d> path;
     KickRequest req;
@@ -267,6 +270,8 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
         if (t >= duration - 1e-9)
             break;
         if (fall_time >= 0 && t > fall_time + kAfterFall_s)
+            break;
+        if (refusal_time >= 0 && t > refusal_time + kAfterRefusal_s)
             break;
         SensorFrame s = w.sensor_frame();
         JointCommand cmd;
@@ -388,6 +393,8 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
                 o.request_result = st.last_request_result;
                 req_instance = st.instance_id;
                 o.request_state = st.last_request_result < 0 ? "refused" : "accepted";
+                if (kick && st.last_request_result < 0)
+                    refusal_time = t;
                 if (st.last_request_result < 0)
                     o.request_error = !st.reason.empty() ? st.reason
                         : (st.last_error.empty() ? "request refused" : st.last_error);

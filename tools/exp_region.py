@@ -331,11 +331,12 @@ def run(only, trials, out_dir, work, kw, feet=None, targets=None):
 
 
 def run_probe(targets, work, kw, along=range(-20, 41, 10), across=range(-40, 21, 10), foot="right",
-              motions_dir=None):
+              motions_dir=None, touch=False):
     """The box probe (how BK_PLAN_TOE_* were measured): balls on a 10 mm grid around the
     region's centre (along the kick line x across it, mm), no perception noise, with a firmware
     whose planner box is large (build it with the BK_PLAN_REGION_* overrides, see --probe).
-    Prints a table per target: distance m / deviation deg, F fell, r refused."""
+    Prints a table per target: distance m / deviation deg, F fell, a aborted, r refused
+    (probe_cell; touch: the legs' contact depth too)."""
     specs = []
     for tgt in targets:
         reg = exp_direction.region("kick", foot, tgt, tool=kw.pop("motion_tool", exp_direction.MOTION_TOOL),
@@ -359,16 +360,31 @@ def run_probe(targets, work, kw, along=range(-20, 41, 10), across=range(-40, 21,
         if not cell:
             continue
         lines.append("target %+d deg (rows: along mm, columns: across mm, + = left of the kick line)" % tgt)
-        lines.append("      " + " ".join("%11d" % b for b in across))
+        lines.append("      " + " ".join("%*d" % (17 if touch else 11, b) for b in across))
         for a in along:
-            row = []
-            for b in across:
-                o = (cell[(a, b)]["outcome"] or {})
-                d = _deviation(o) if o else None
-                row.append("F" if o.get("fell") else "r" if o.get("request_state") != "done" else
-                           "%4.1f/%+5.1f" % (o.get("ball_distance_m", 0.0), d if d is not None else 999))
-            lines.append("%5d " % a + " ".join("%11s" % c for c in row))
+            row = [probe_cell(cell[(a, b)]["outcome"], touch) for b in across]
+            w = 17 if touch else 11
+            lines.append("%5d " % a + " ".join("%*s" % (w, c) for c in row))
     return "\n".join(lines)
+
+
+def probe_cell(o, touch=False):
+    """One probe cell: F fell, a aborted without a fall (the capture step ended the kick), r
+    refused or not placed, else distance m / deviation deg (+999: the ball not touched); with
+    touch, " t" and the legs' deepest contact in the physics (mm) when they met (nao_sim
+    legs_contact_*, the swing leg against the standing one)."""
+    o = o or {}
+    if o.get("fell"):
+        return "F"
+    if o.get("request_state") == "aborted":
+        return "a"
+    if o.get("request_state") != "done":
+        return "r"
+    d = _deviation(o)
+    c = "%4.1f/%+5.1f" % (o.get("ball_distance_m") or 0.0, d if d is not None else 999)
+    if touch and (o.get("legs_contact_frames") or 0) > 0:
+        c += " t%.1f" % ((o.get("legs_contact_depth_max_m") or 0.0) * 1000.0)
+    return c
 
 
 def main(argv=None):
@@ -391,6 +407,8 @@ def main(argv=None):
                     help="the probe's grid along the kick line, mm (default -20,40,10)")
     ap.add_argument("--across", default="-40,20,10", metavar="LO,HI,STEP",
                     help="the probe's grid across it, mm, + left of the kick line (default -40,20,10)")
+    ap.add_argument("--touch", action="store_true",
+                    help="the probe's cells also give the legs' deepest contact in the physics, mm (\" t1.5\")")
     ap.add_argument("--motions", metavar="DIR",
                     help="the motion files the firmware and the planner's box read (default motions/), "
                     "e.g. a copy with a motion's region box opened for the probe, or the boxes before a change")
@@ -440,7 +458,7 @@ def _run_main(a, kw, feet, targets):
             for foot in feet if a.feet_given else ["right"]:
                 out.append(("%s foot: " % foot if a.feet_given else "") +
                            run_probe([t], a.work, kw, along=grid(a.along), across=grid(a.across), foot=foot,
-                                     motions_dir=a.motions))
+                                     motions_dir=a.motions, touch=a.touch))
         print("\n".join(out))
         return 0
     print(run(a.only, a.trials, a.out, a.work, kw, feet, targets))

@@ -169,8 +169,9 @@ assert o["request_state"] == "done" and o["request_result"] == 1, o["request_err
 assert not o["fell"]
 PY
     done
-    # a refused kick: exit 3, the whole reason in the JSON, no distance (issue 22)
-    rc=0; "$B/bin/nao_sim" --scenario kick --ball 0.40,-0.05 --duration 4 --json "$work/refused.json" > "$work/refused.log" 2>&1 || rc=$?
+    # a refused kick: exit 3, the whole reason in the JSON, no distance (issue 22); the run
+    # ends 1 s after the refusal, not at the kick's 20 s limit (settling takes at most 5 s)
+    rc=0; "$B/bin/nao_sim" --scenario kick --ball 0.40,-0.05 --json "$work/refused.json" > "$work/refused.log" 2>&1 || rc=$?
     /usr/bin/python3 - "$work/refused.json" "$rc" <<'PY'
 import json, sys
 o = json.load(open(sys.argv[1]))
@@ -180,6 +181,7 @@ assert sys.argv[2] == "3" and o["exit_code"] == 3, "exit %s" % sys.argv[2]
 assert o["request_state"] == "refused" and o["request_result"] == -6, o
 assert o["request_error"].endswith("across the kick line)"), "reason cut: %r" % o["request_error"]
 assert o["ball_distance_m"] is None
+assert o["sim_seconds"] <= 6.5, "a refused kick ran %.2f s of sim time" % o["sim_seconds"]
 PY
     stop_daemon
     c=$(grep -c "the robot side restarted" "$work/bezkickd.log" || true)

@@ -58,5 +58,25 @@ class DrawTest(unittest.TestCase):
                 self.assertGreaterEqual(sign * v, -1e-9)
 
 
+class ProbeCellTest(unittest.TestCase):
+    """The probe's cells (probe_cell): a fall, an abort without a fall (the capture step) and
+    a refusal read differently, and --touch adds the legs' contact depth only when they met."""
+
+    KICKED = {"request_state": "done", "fell": False, "ball_distance_m": 5.85, "ball_direction_deg": -29.8,
+              "target_direction_deg": -30.0, "legs_contact_frames": 17, "legs_contact_depth_max_m": 0.0015}
+
+    def test_outcomes(self):
+        self.assertEqual(R.probe_cell(dict(self.KICKED, request_state="aborted", fell=True)), "F")
+        self.assertEqual(R.probe_cell(dict(self.KICKED, request_state="aborted")), "a")
+        self.assertEqual(R.probe_cell(dict(self.KICKED, request_state="refused")), "r")
+        self.assertEqual(R.probe_cell(None), "r")
+        self.assertEqual(R.probe_cell(self.KICKED), " 5.8/ +0.2")
+        self.assertEqual(R.probe_cell(dict(self.KICKED, ball_direction_deg=None)), " 5.8/+999.0")
+
+    def test_touch(self):
+        self.assertEqual(R.probe_cell(self.KICKED, touch=True), " 5.8/ +0.2 t1.5")
+        self.assertEqual(R.probe_cell(dict(self.KICKED, legs_contact_frames=0), touch=True), " 5.8/ +0.2")
+
+
 if __name__ == "__main__":
     unittest.main()
