@@ -682,8 +682,9 @@ def write(res, out_dir):
              "and makes no step where a low lifted foot (at most 25 mm up) catches the roll by "
              "itself, none outwards over the standing sole's outer side (out of the lifted "
              "foot's reach) and none on a rebound the stage is catching (the capture point "
-             "beyond the side opposite to the push's direction with its excess shrinking) "
-             "(docs/engine.md).", ""]
+             "beyond the side opposite to the push's direction, more than 120 deg from it, "
+             "with its excess shrinking or within 50 mm, unless it rests there for 8 frames; "
+             "on the paper's PIDs too: kick_long) (docs/engine.md).", ""]
     sd = res.get("sides")
     if sd:
         lines += ["## Pendulum from 8 directions (%d trials per cell)" % sd["trials_per_cell"], "",
@@ -797,7 +798,8 @@ def write(res, out_dir):
                   (kp["motion"], kp["mass_kg"], kp["trials"]), "",
                   "nao_sim --pendulum-in-kick: the rig of the paper hits the robot in the kick's "
                   "one-leg phase. \"as shipped\": kick_long's balancing (the paper's PIDs and "
-                  "the capture step, which ends the kick: status aborted, reason capture step); "
+                  "the capture step as the last resort, no step on a rebound the PIDs hold; a "
+                  "step ends the kick: status aborted, reason capture step); "
                   "\"PIDs alone\": balance.capture_step false; \"one-leg stage\": kick_long "
                   "with balance.one_leg \"capture_point\" and the capture step behind it; "
                   "\"steps\": trials in which the capture step acted; \"kicked\": trials in "
@@ -820,6 +822,13 @@ def write(res, out_dir):
                 ns["falls"], ns["trials"], st["falls"], st["trials"], st["steps"], off["falls"],
                 off["trials"], on["kicked"], ns["kicked"], st["kicked"], off["kicked"],
                 went(on), went(ns), went(st), went(off)))
+        # The last resort (issue 20): a step where the PIDs alone stay up is a motion given up
+        # for nothing.
+        spare = [c for c in kp["cells"] if c.get("nostep") and c["nostep"]["falls"] == 0]
+        lines += ["", "The capture step as the last resort: in the %d cells where the PIDs alone "
+                  "never fell, the shipped kick stepped in %d of %d trials." % (
+                      len(spare), sum(c["on"]["steps"] for c in spare),
+                      sum(c["on"]["trials"] for c in spare))]
         lines += [""]
     se = res.get("sensitivity")
     if se:
