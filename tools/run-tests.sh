@@ -5,6 +5,15 @@
 # named: "FAILED: path"). The programs are pure computation (no network, no shared files):
 # running them side by side only shortens make check's wall time.
 set -u
+case "${1:-}" in
+--help|-h) echo "usage: $0 [-j N] TEST..."; sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'
+    echo "  -j N: N programs at a time (default: the cores). --help, --version: this text, the version."
+    echo "  exit codes: 0 all passed, 1 a program failed, 2 usage (no program, not executable, bad -j)"
+    exit 0 ;;
+--version) echo "run-tests.sh 1.0"; exit 0 ;;
+-j) ;;
+-*) echo "run-tests.sh: unknown option '$1' (-j N, then the programs; --help)" >&2; exit 2 ;;
+esac
 jobs=$(nproc 2>/dev/null || echo 1)
 if [ "${1:-}" = "-j" ]; then
     jobs=${2:?run-tests.sh: -j needs a number}
