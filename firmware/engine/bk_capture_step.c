@@ -115,11 +115,13 @@ void bk_capture_params_default(bk_capture_params *p)
      * 135 / 225 deg the excess grows for > 10 frames. */
     p->rebound_frames = 4;
     /* ...but a capture point that stays beyond the edge on the rebound for 8 frames (0.16 s, one
-     * LIPM time constant) is a robot resting on that edge, not a slap: it steps (SIL, kick_long
+     * LIPM time constant; counted beyond half the trigger's margin, so an excess hovering about
+     * the margin counts) is a robot resting on that edge, not a slap: it steps (SIL, kick_long
      * pushed from the right in its wind-up, seed 7302: the body rolled back from its outer
      * edge over the inner one, 24-40 mm beyond it for 14 frames, sole roll 0.19 rad, and fell
-     * later without the step; the slaps and rebounds the PIDs hold from behind and the front
-     * stayed beyond 20 mm for at most 5 frames). */
+     * later without the step; seed 7304: 13-30 mm for 15 frames, dipping below 20 mm twice; the
+     * slaps and rebounds the PIDs hold from behind and the front stayed beyond 10 mm for at
+     * most 5 frames). */
     p->rebound_hold_frames = 8;
     /* The push's direction: the capture point 20 mm from where it rested (twice push_min_m);
      * forgotten after 0.5 s with the capture point 10 mm inside the sole. */
@@ -417,7 +419,7 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
     c->has_excess = 1;
     rebound = bk_capture_track_push(c, p, sf, edge);
     margin = c->gated ? p->margin_one_leg_m : p->margin_m;
-    c->rebound_over = rebound && c->excess_m > margin ? c->rebound_over + 1 : 0;
+    c->rebound_over = rebound && c->excess_m > bk_mul(BK_R(0.5), margin) ? c->rebound_over + 1 : 0;
     /* resting on the rebound's edge (bk_capture_params.rebound_hold_frames): no slap */
     rests = p->rebound_hold_frames > 0 && c->rebound_over >= p->rebound_hold_frames;
     if (!(c->excess_m > margin) ||

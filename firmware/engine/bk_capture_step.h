@@ -105,9 +105,9 @@ typedef struct {
     int rebound_frames;     /* ...for this many frames in a row (not trigger_frames): a sole
                                slapping back flat from its toe reads as a fall over the heel
                                for 2-3 frames */
-    int rebound_hold_frames;/* ...unless it stays beyond the trigger's margin this many frames
-                               in a row, growing or not: the robot rests on that edge, which no
-                               slap does; then it steps (0: never by this rule) */
+    int rebound_hold_frames;/* ...unless it stays beyond half the trigger's margin this many
+                               frames in a row, growing or not: the robot rests on that edge,
+                               which no slap does; then it steps (0: never by this rule) */
     bk_real first_m;        /* the push's direction: the capture point this far from rest, m */
     bk_real quiet_m;        /* it is forgotten after quiet_frames frames with the capture */
     int quiet_frames;       /* point this far inside the sole, m */
@@ -143,7 +143,7 @@ typedef struct {
     bk_vec3 rest_cp;        /* where the capture point rests before a push (slow follower) */
     bk_vec3 first_dir;      /* unit direction the capture point first moved in: the push's */
     int has_rest, has_first, first_foot, quiet_count;
-    int rebound_over;       /* frames in a row on the rebound beyond the trigger's margin */
+    int rebound_over;       /* frames in a row on the rebound beyond half the trigger's margin */
     int stand_foot, swing_foot;
     bk_real t_s;            /* time into the step (then into the hold) */
     bk_vec3 held[BK_NUM_LIMBS]; /* limb targets of the trigger frame */
