@@ -217,8 +217,7 @@ $(BUILD)/rt/dds_capture: $(RT_TEST_DIR)/dds_capture.c $(DDS_GEN_STAMP)
 $(addprefix check-runtime-,$(RT_SCENARIOS)): check-runtime-%: $(RT_TEST_DEPS)
 	tools/netns-run.sh env $(RT_ASAN_ENV) BUILD=$(BUILD) $(RT_TEST_DIR)/daemon_test.sh $(subst -,_,$*)
 CHECK_TARGETS += $(addprefix check-runtime-,$(RT_SCENARIOS))
-CHECK_BUILD += $(BUILD)/rt/dds_capture
-CHECK_BUILD += peer-venv $(ROS2_STAMP)
+CHECK_BUILD += $(BUILD)/rt/dds_capture peer-venv $(ROS2_STAMP)
 
 .PHONY: ros2-msgs lcm-python peer-venv bus check-cli check-runtime-bus check-runtime-stream check-runtime-daemon check-runtime-latency check-runtime-lcm2idl $(addprefix check-runtime-,$(RT_SCENARIOS))
 

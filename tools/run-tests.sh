@@ -11,14 +11,10 @@ case "${1:-}" in
     echo "  exit codes: 0 all passed, 1 a program failed, 2 usage (no program, not executable, bad -j)"
     exit 0 ;;
 --version) echo "run-tests.sh 1.0"; exit 0 ;;
--j) ;;
+-j) [ $# -ge 2 ] || { echo "run-tests.sh: -j needs a number" >&2; exit 2; }; jobs=$2; shift 2 ;;
 -*) echo "run-tests.sh: unknown option '$1' (-j N, then the programs; --help)" >&2; exit 2 ;;
+*) jobs=$(nproc 2>/dev/null || echo 1) ;;
 esac
-jobs=$(nproc 2>/dev/null || echo 1)
-if [ "${1:-}" = "-j" ]; then
-    jobs=${2:?run-tests.sh: -j needs a number}
-    shift 2
-fi
 case "$jobs" in
     ''|*[!0-9]*|0) echo "run-tests.sh: -j wants a positive number, not '$jobs'" >&2; exit 2 ;;
 esac
@@ -27,7 +23,8 @@ for t in "$@"; do
     [ -x "$t" ] || { echo "run-tests.sh: $t is not an executable test program" >&2; exit 2; }
 done
 
-logs=$(mktemp -d "${TMPDIR:-/tmp}/bk-unit.XXXXXX")
+# each program's output and exit status, until they are printed in order
+logs=$(mktemp -d "${TMPDIR:-/tmp}/bk-run-tests.XXXXXX")
 trap 'rm -rf "$logs"' EXIT
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
