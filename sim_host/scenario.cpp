@@ -76,12 +76,18 @@ bool bob_touches_robot(SimWorld &w)
 // The deepest contact between a left-leg and a right-leg geom now, m (0: none). The legs
 // collide in the model (docs/sim.md "Collision geometry"): this is what the physics met when
 // the swing foot passes the standing one, beside the engine's own, deliberately larger,
-// outline check (bezkick-motion feet: the standing foot's solid plus a 10 mm margin).
-double legs_contact_depth(SimWorld &w, std::string *pair)
+// outline check (bezkick-motion feet: the standing foot's solid plus a 10 mm margin). legs:
+// the two legs' root bodies (leg_roots), looked up once per run.
+void leg_roots(SimWorld &w, int legs[2])
+{
+    legs[0] = mj_name2id(w.model(), mjOBJ_BODY, "LPelvis");
+    legs[1] = mj_name2id(w.model(), mjOBJ_BODY, "RPelvis");
+}
+
+double legs_contact_depth(SimWorld &w, const int legs[2], std::string *pair)
 {
     const mjModel *m = w.model();
     const mjData *d = w.data();
-    const int legs[2] = {mj_name2id(m, mjOBJ_BODY, "LPelvis"), mj_name2id(m, mjOBJ_BODY, "RPelvis")};
     auto side = [&](int geom) {
         for (int b = m->geom_bodyid[geom]; b > 0; b = m->body_parentid[b])
             for (int s = 0; s < 2; ++s)
@@ -264,6 +270,8 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
     KickRequest req;
     double kick_yaw = 0;
     int64_t req_instance = 0;  // the firmware instance that accepted this run's request
+    int legs_root[2];
+    leg_roots(w, legs_root);
 
     for (;;) {
         const double t = w.time();
@@ -300,7 +308,7 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
             fall_time = t;
         }
         std::string legs_pair;
-        const double legs = legs_contact_depth(w, &legs_pair);
+        const double legs = legs_contact_depth(w, legs_root, &legs_pair);
         if (legs > 0) {
             o.legs_contact_frames++;
             if (legs > o.legs_contact_depth_max_m) {
