@@ -385,7 +385,7 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
                           const bk_pose soles[2], const bk_real gyro_offset[2])
 {
     bk_real tilt[2], prev, margin;
-    int sf, wf, had_prev, rebound, rests;
+    int sf, wf, had_prev, rebound, rests, slow;
     bk_vec3 tgt, up, edge;
     if (c == NULL || p == NULL || rm == NULL || limbs == NULL || soles == NULL ||
         gyro_offset == NULL || c->phase != BK_CAPTURE_IDLE)
@@ -422,18 +422,19 @@ int bk_capture_step_check(bk_capture_step *c, const bk_capture_params *p,
     c->rebound_over = rebound && c->excess_m > bk_mul(BK_R(0.5), margin) ? c->rebound_over + 1 : 0;
     /* resting on the rebound's edge (bk_capture_params.rebound_hold_frames): no slap */
     rests = p->rebound_hold_frames > 0 && c->rebound_over >= p->rebound_hold_frames;
+    /* a rebound judged by the growing-only rule (bk_capture_params.growing_only) */
+    slow = p->growing_only && rebound && !rests;
     if (!(c->excess_m > margin) ||
         (c->gated && !(c->push_m > p->push_min_m)) ||
         (c->gated && bk_capture_lifted_catches(p, rm, sf, &soles[sf], &soles[wf], c->cp)) ||
-        (p->growing_only && rebound && !rests &&
-         (!had_prev || c->excess_m < prev || !(c->excess_m > p->rebound_margin_m))) ||
+        (slow && (!had_prev || c->excess_m < prev || !(c->excess_m > p->rebound_margin_m))) ||
         (!p->step_outward && bk_capture_outward(rm, sf, c->cp, c->excess_m)) ||
         (!p->step_forward && c->cp.x - rm->sole_front >= c->excess_m)) {
         c->over_frames = 0;
         return 0;
     }
-    if (++c->over_frames < (p->growing_only && rebound && !rests && p->rebound_frames > p->trigger_frames
-                                ? p->rebound_frames : p->trigger_frames))
+    if (++c->over_frames < (slow && p->rebound_frames > p->trigger_frames ? p->rebound_frames
+                                                                          : p->trigger_frames))
         return 0;
 
     /* Step: from where the swing foot is to the target on the standing sole's floor plane. */

@@ -136,13 +136,13 @@ static bk_real outline_distance(const bk_robot_model *rm, int f, const bk_pose *
 }
 
 /* One frame of the engine's stages between the curves and the command, balancers off
- * (bk_engine_step): the feet rule's shift (bk_swing_clear.h) and the floor rule's fading lift on the sole targets, the leg IK (standing foot
- * the HipYawPitch master), the safety stage (rule 2 slows the clock: *scale), then forward
- * kinematics of the command. */
-static void command_soles(const bk_robot_model *rm, bk_swing_clear *cl, bk_swing_floor *fl, bk_output_safety *saf,
-                          int first, int stand, int hold, bk_real to_contact_s, int support, bk_real dt_s,
-                          bk_pose soles[2],
-                          bk_real q[BK_NUM_JOINTS], bk_real *scale)
+ * (bk_engine_step): the feet rule's shift (bk_swing_clear.h) and the floor rule's fading lift
+ * on the sole targets, the leg IK (standing foot the HipYawPitch master), the safety stage
+ * (rule 2 slows the clock: *scale), then forward kinematics of the command. */
+static void command_soles(const bk_robot_model *rm, bk_swing_clear *cl, bk_swing_floor *fl,
+                          bk_output_safety *saf, int first, int stand, int hold, bk_real to_contact_s,
+                          int support, bk_real dt_s, bk_pose soles[2], bk_real q[BK_NUM_JOINTS],
+                          bk_real *scale)
 {
     static const uint32_t all = (1u << BK_NUM_JOINTS) - 1u;
     bk_real meas[BK_NUM_JOINTS], stiff[BK_NUM_JOINTS], clearance = BK_R(0.0);
@@ -210,7 +210,6 @@ static int check_run(const bk_robot_model *rm, const bk_trajectory *tr, const bk
     for (i = 0; i < n; ++i)
         if (pts[i].phase < 0 || pts[i].phase >= run.num_phases)
             return -1;
-
     for (i = 0; i < n; ++i)
         if (pts[i].phase == 0 && bk_trajectory_apply_dynamic_point(&run, &pts[i]) != 0) {
             result_reset(out);
