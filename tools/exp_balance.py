@@ -59,6 +59,9 @@ import sil_trace  # noqa: E402
 import balance_ceiling  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# the URDF read independently of the engine (make check-kinematics-oracle): the stance's COM
+sys.path.insert(0, os.path.join(ROOT, "tests", "oracle"))
+import fk_oracle  # noqa: E402
 DIRECTIONS = [0, 45, 90, 135, 180, 225, 270, 315]  # deg, swing direction in the robot frame
 SETTLE_BAND_RAD_S = 0.1      # settled: |true gyro| (x and y) below this for 0.25 s
 SETTLE_HOLD_FRAMES = 12
@@ -68,11 +71,7 @@ PEND_DURATION_S = 9.0        # settle ~1.5 s + 3 s wait + 4.5 s after the hit
 # 0.15 + 1.5 + 1.0 + 0.5 s), so it ends ~12.5 s into the trial.
 SIDES_DURATION_S = 13.5
 MASS_LO_KG, MASS_HI_KG, MASS_STEPS = 0.25, 5.0, 6
-JOINT_NAMES = ["HeadYaw", "HeadPitch", "LShoulderPitch", "LShoulderRoll", "LElbowYaw",
-               "LElbowRoll", "LWristYaw", "LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch",
-               "LAnklePitch", "LAnkleRoll", "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch",
-               "RAnkleRoll", "RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll",
-               "RWristYaw", "LHand", "RHand"]  # LoLA order (firmware/engine/bk_joints.h)
+JOINT_NAMES = fk_oracle.LOLA  # LoLA order (firmware/engine/bk_joints.h)
 KICK_ONE_LEG = ("m0.62", "m2.4")  # kick_forward: phases lift_foot .. lower_foot (0.6-2.4 s)
 FAULTS = [  # (name, --fault spec, the status flag that must show it, today's result)
     ("gyro off (NaN)", "gyro:off@%s-%s", "FLAG_GYRO_FAULT"),
@@ -333,8 +332,6 @@ def com_in_sole(q, foot="left"):
     that foot) from one joint vector (LoLA order), by tests/oracle/fk_oracle.py (the URDF read
     independently of the engine; the engine's bk_com_eq7_in_sole agrees within 0.01 mm, make
     check-kinematics-oracle)."""
-    sys.path.insert(0, os.path.join(ROOT, "tests", "oracle"))
-    import fk_oracle
     u = getattr(com_in_sole, "_urdf", None)
     if u is None:
         u = com_in_sole._urdf = fk_oracle.Urdf(URDF)

@@ -360,10 +360,10 @@ def run_probe(targets, work, kw, along=range(-20, 41, 10), across=range(-40, 21,
         if not cell:
             continue
         lines.append("target %+d deg (rows: along mm, columns: across mm, + = left of the kick line)" % tgt)
-        lines.append("      " + " ".join("%*d" % (17 if touch else 11, b) for b in across))
+        w = 17 if touch else 11  # a cell's width (probe_cell)
+        lines.append("      " + " ".join("%*d" % (w, b) for b in across))
         for a in along:
             row = [probe_cell(cell[(a, b)]["outcome"], touch) for b in across]
-            w = 17 if touch else 11
             lines.append("%5d " % a + " ".join("%*s" % (w, c) for c in row))
     return "\n".join(lines)
 
