@@ -64,6 +64,35 @@ static int setup(void **state)
     return 0;
 }
 
+/* check-feet's verdict over the per-family worsts of report_swing_foot_clearance (balancers
+ * off [0] / on [1], m). The rule over every region kick: no swing sole below the floor plane
+ * (balancers off and on: the safety stage holds it, bk_swing_step_floor.h); no touch
+ * (balancers off: the motion as planned; the balancers' share is reported, not bounded here)
+ * but in the families of tests/data/feet_known_touching.txt, and there no deeper than listed. */
+static void check_feet_rule(const double fam_touch[BK_TEST_KICKS][2],
+                            const double fam_floor[BK_TEST_KICKS][2])
+{
+    int beyond = 0, i;
+    for (i = 0; i < BK_TEST_KICKS; ++i) {
+        const double known = known_touch_m(bk_test_kick_names[i]);
+        if (fam_floor[i][0] > BK_TEST_FLOOR_TOL_M || fam_floor[i][1] > BK_TEST_FLOOR_TOL_M) {
+            printf("  check-feet: %s: swing sole %.1f / %.1f mm below the floor plane (balancers off / on)\n",
+                   bk_test_kick_names[i], 1000 * fam_floor[i][0], 1000 * fam_floor[i][1]);
+            beyond++;
+        }
+        if (fam_touch[i][0] > known + BK_TEST_TOUCH_ROUND_M) {
+            printf("  check-feet: %s: feet touch by %.1f mm, %s %.1f mm\n", bk_test_kick_names[i],
+                   1000 * fam_touch[i][0], known > 0.0 ? "known up to" : "not a known-touching family:",
+                   1000 * known);
+            beyond++;
+        }
+    }
+    if (beyond > 0)
+        fail_msg("%d kick families beyond the feet rule (tests/data/feet_known_touching.txt)", beyond);
+    printf("  check-feet: no swing sole below the floor plane; touches only in the known families, "
+           "no deeper than listed (tests/data/feet_known_touching.txt)\n");
+}
+
 static void report_swing_foot_clearance(void **state)
 {
     /* per family (bk_test_kick_names), balancers off / on: worst touch depth, worst floor
@@ -123,32 +152,8 @@ static void report_swing_foot_clearance(void **state)
     printf("  the planner's whole-motion check (bk_swing_clearance) of the same kicks: worst touch "
            "%.1f mm; balancers off it differs from the engine by up to %.2f mm\n",
            1000 * worst_check, 1000 * worst_diff);
-    if (g_check) {
-        /* The rule over every region kick: no swing sole below the floor plane (balancers off
-         * and on: the safety stage holds it, bk_swing_step_floor.h); no touch (balancers off:
-         * the motion as planned; the balancers' share is reported above, not bounded here)
-         * but in the families of tests/data/feet_known_touching.txt, and there no deeper than
-         * listed. */
-        int beyond = 0;
-        for (i = 0; i < BK_TEST_KICKS; ++i) {
-            const double known = known_touch_m(bk_test_kick_names[i]);
-            if (fam_floor[i][0] > BK_TEST_FLOOR_TOL_M || fam_floor[i][1] > BK_TEST_FLOOR_TOL_M) {
-                printf("  check-feet: %s: swing sole %.1f / %.1f mm below the floor plane (balancers off / on)\n",
-                       bk_test_kick_names[i], 1000 * fam_floor[i][0], 1000 * fam_floor[i][1]);
-                beyond++;
-            }
-            if (fam_touch[i][0] > known + BK_TEST_TOUCH_ROUND_M) {
-                printf("  check-feet: %s: feet touch by %.1f mm, %s %.1f mm\n", bk_test_kick_names[i],
-                       1000 * fam_touch[i][0], known > 0.0 ? "known up to" : "not a known-touching family:",
-                       1000 * known);
-                beyond++;
-            }
-        }
-        if (beyond > 0)
-            fail_msg("%d kick families beyond the feet rule (tests/data/feet_known_touching.txt)", beyond);
-        printf("  check-feet: no swing sole below the floor plane; touches only in the known families, "
-               "no deeper than listed (tests/data/feet_known_touching.txt)\n");
-    }
+    if (g_check)
+        check_feet_rule(fam_touch, fam_floor);
 }
 
 int main(int argc, char **argv)

@@ -44,6 +44,13 @@ static void run(bk_one_leg_balancer *b, const bk_one_leg_params *p, int n, int o
     }
 }
 
+/* A fresh stage after 50 quiet frames on the left leg (no push): where each case starts. */
+static void settle(bk_one_leg_balancer *b, const bk_one_leg_params *p)
+{
+    bk_one_leg_balancer_reset(b);
+    run(b, p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+}
+
 static void test_params(void **st)
 {
     bk_one_leg_params p;
@@ -89,8 +96,7 @@ static void test_hip_turns_into_a_sideways_fall(void **st)
     (void)st;
     stand_joints();
     bk_one_leg_params_default(&p);
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     for (k = 0; k < 10; ++k) {
         run(&b, &p, 1, 1, 1, BK_STAND_LEFT, -0.02f * (bk_real)(k + 1), 0.0f,
             bk_v3(-1.0f, 0.0f, 0.0f));
@@ -107,8 +113,7 @@ static void test_hip_turns_into_a_sideways_fall(void **st)
     run(&b, &p, 50, 1, 1, BK_STAND_LEFT, -0.2f, 0.0f, bk_v3(-1.0f, 0.0f, 0.0f));
     assert_true(b.hip[0] < 0.5f * peak);
     /* The mirrored fall (to the right, towards the lifted foot) turns the other way. */
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     run(&b, &p, 5, 1, 1, BK_STAND_LEFT, 0.05f, 0.0f, bk_v3(1.0f, 0.0f, 0.0f));
     assert_true(b.err[1] < 0.0f);
     assert_true(b.hip[0] < -0.05f);
@@ -124,8 +129,7 @@ static void test_hip_turns_into_a_forward_fall(void **st)
     stand_joints();
     bk_one_leg_params_default(&p);
     p.hip_pitch_gain = 2.0f;
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     run(&b, &p, 5, 1, 1, BK_STAND_LEFT, 0.0f, 0.05f, bk_v3(0.0f, 1.0f, 0.0f));
     assert_true(b.err[0] > 0.0f);
     assert_true(b.hip[1] < -0.05f);
@@ -143,27 +147,23 @@ static void test_swing_leg_counterweight(void **st)
     stand_joints();
     bk_one_leg_params_default(&p);
     p.swing_gain = 1.0f;
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     run(&b, &p, 5, 1, 1, BK_STAND_LEFT, -0.03f, 0.05f, bk_v3(-0.6f, 1.0f, 0.0f));
     assert_true(fabsf(b.err[0]) >= fabsf(b.err[1]));
     assert_true(b.swing[0] < -0.005f);
     assert_true(b.swing[1] < -0.003f);
     assert_true(fabsf(b.swing[0]) <= p.swing_max_m + 1e-6f);
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     run(&b, &p, 5, 1, 1, BK_STAND_LEFT, 0.0f, 0.05f, bk_v3(0.6f, 1.0f, 0.0f));
     assert_true(b.swing[0] < -0.005f);
     assert_float_equal(b.swing[1], 0.0f, 1e-7f);
     /* mostly sideways, either way: no move */
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     run(&b, &p, 5, 1, 1, BK_STAND_LEFT, -0.05f, 0.01f, bk_v3(-1.0f, 0.3f, 0.0f));
     assert_true(b.err[1] > fabsf(b.err[0]) && b.active);
     assert_float_equal(b.swing[0], 0.0f, 1e-7f);
     assert_float_equal(b.swing[1], 0.0f, 1e-7f);
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     run(&b, &p, 5, 1, 1, BK_STAND_LEFT, 0.05f, 0.01f, bk_v3(1.0f, 0.3f, 0.0f));
     assert_true(-b.err[1] > fabsf(b.err[0]));
     assert_float_equal(b.swing[0], 0.0f, 1e-7f);
@@ -184,8 +184,7 @@ static void test_swing_leg_is_a_pulse(void **st)
     stand_joints();
     bk_one_leg_params_default(&p);
     p.swing_gain = 3.0f;
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     for (k = 0; k < 8; ++k) {
         run(&b, &p, 1, 1, 1, BK_STAND_LEFT, 0.0f, 0.01f * (bk_real)(k + 1), bk_v3(0.0f, 1.0f, 0.0f));
         peak = fminf(peak, b.swing[0]);
@@ -217,8 +216,7 @@ static void test_com_velocity_over_a_flat_sole(void **st)
     stand_joints();
     q0 = g_q[BK_J_L_ANKLE_PITCH];
     bk_one_leg_params_default(&p);
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     assert_float_equal(b.err[0], 0.0f, 1e-4f);
     /* 1 rad/s about the ankle for 4 frames: the ankle pitch closes (the shank leans forward
      * over the foot), the torso pitches forward with it, the gyro reads it; sole in the world
@@ -279,16 +277,14 @@ static void test_motion_own_lean_is_no_push(void **st)
     stand_joints();
     bk_one_leg_params_default(&p);
     p.swing_gain = 3.0f;
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     lean_frames(&b, &p, 1, &was_active);
     assert_false(was_active);
     assert_true(fabsf(b.com_rate[0]) < 0.01f);
     assert_true(fabsf(b.err[0]) <= p.deadband_m);
     assert_float_equal(b.swing[0], 0.0f, 1e-7f);
     /* the same lean without the reference: a push, the swing leg moves against it */
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     lean_frames(&b, &p, 0, &was_active);
     assert_true(was_active);
     assert_true(b.com_rate[0] > 0.05f);
@@ -315,8 +311,7 @@ static void test_no_swing_pulse_while_the_motion_moves(void **st)
     stand_joints();
     bk_one_leg_params_default(&p);
     p.swing_gain = 3.0f;
-    bk_one_leg_balancer_reset(&b);
-    run(&b, &p, 50, 1, 1, BK_STAND_LEFT, 0.0f, 0.0f, bk_v3(0.0f, 0.0f, 0.0f));
+    settle(&b, &p);
     for (k = 0; k < 5; ++k) {
         off[0] -= 0.0003f; /* 15 mm/s backwards, the stance going out */
         bk_one_leg_balancer_motion_com(&b, off);

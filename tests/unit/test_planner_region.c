@@ -453,6 +453,25 @@ static void test_side_kick_region(void **state)
                      BK_PLAN_REFUSED);
 }
 
+/* An outward toe family (kick_diag, kick_wide: bk_test_kicks index fam) at direction th (right
+ * foot; th < 0): the planner picks it for either foot, its region's centre lies in front of the
+ * hip (x >= 0.05 m, issue 19) and at least ahead_m further ahead than the turned kick_forward's,
+ * and the left foot's region is the mirror image. *r: the right foot's region. */
+static void outward_toe_region(int fam, double th, float ahead_m, bk_kick_plan_info *r)
+{
+    const bk_motion *mr = &g_k.m[fam][BK_FOOT_RIGHT], *ml = &g_k.m[fam][BK_FOOT_LEFT];
+    bk_kick_plan_info f;
+    assert_ptr_equal(chosen(BK_FOOT_RIGHT, th), mr);
+    assert_ptr_equal(chosen(BK_FOOT_LEFT, -th), ml);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, mr, (bk_real)th, 0.0f, r), 0);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_k.m[0][BK_FOOT_RIGHT], (bk_real)th, 0.0f, &f), 0);
+    assert_true(r->kick_position.x >= 0.05f);
+    assert_true(r->kick_position.x > f.kick_position.x + ahead_m); /* further ahead than the toe kick */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, ml, (bk_real)-th, 0.0f, &f), 0);
+    assert_true(fabs((double)(f.kick_position.x - r->kick_position.x)) < 1e-4 &&
+                fabs((double)(f.kick_position.y + r->kick_position.y)) < 1e-4); /* mirrored */
+}
+
 /* The outward diagonal toe kick (kick_diag.json, issue 19): the planner picks it for the right
  * foot 42.5-64 deg outward (the left mirrored); turned toes-out 45 deg its region's centre
  * lies in front of the hip, 5.5 cm further ahead than kick_forward's (x 0.123 against 0.068 m;
@@ -462,9 +481,8 @@ static void test_side_kick_region(void **state)
  * and a ball just beyond each edge is refused with that edge's reason (check_direction). */
 static void test_diag_kick_region(void **state)
 {
-    const bk_motion *dr = &g_k.m[5][BK_FOOT_RIGHT], *dl = &g_k.m[5][BK_FOOT_LEFT];
-    const bk_motion *fr = &g_k.m[0][BK_FOOT_RIGHT];
-    bk_kick_plan_info r, f;
+    const bk_motion *dr = &g_k.m[5][BK_FOOT_RIGHT];
+    bk_kick_plan_info r;
     static const int dirs[] = {43, 45, 52, 60, 64};
     float mx[4] = {0.0f, 0.0f, 0.0f, 0.0f}; /* the largest back, forward, inward, outward */
     size_t i, j;
@@ -475,19 +493,10 @@ static void test_diag_kick_region(void **state)
         for (j = 0; j < 4; ++j)
             mx[j] = (float)dr->region_box_m[i][j] > mx[j] ? (float)dr->region_box_m[i][j] : mx[j];
     for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
-        const double th = -dirs[i] * DEG;
-        assert_ptr_equal(chosen(BK_FOOT_RIGHT, th), dr);
-        assert_ptr_equal(chosen(BK_FOOT_LEFT, -th), dl);
-        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, dr, (bk_real)th, 0.0f, &r), 0);
-        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, fr, (bk_real)th, 0.0f, &f), 0);
-        assert_true(r.kick_position.x >= 0.05f);
-        assert_true(r.kick_position.x > f.kick_position.x + 0.04f); /* further ahead than the toe kick */
+        outward_toe_region(5, -dirs[i] * DEG, 0.04f, &r); /* 4 cm ahead of kick_forward's */
         assert_true(r.back_m <= mx[0] + 1e-6f && r.forward_m <= mx[1] + 1e-6f);
         assert_true(r.left_m <= mx[2] + 1e-6f && r.right_m <= mx[3] + 1e-6f);
         assert_true(r.back_m + r.forward_m >= 0.05f - 1e-6f); /* the SIL boxes: 50 mm deep along the kick line */
-        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, dl, (bk_real)-th, 0.0f, &f), 0);
-        assert_true(fabs((double)(f.kick_position.x - r.kick_position.x)) < 1e-4 &&
-                    fabs((double)(f.kick_position.y + r.kick_position.y)) < 1e-4); /* mirrored */
     }
     failures = 0;
     check_direction(BK_FOOT_RIGHT, -45, 1);
@@ -504,28 +513,18 @@ static void test_diag_kick_region(void **state)
  * edge's reason (check_direction). */
 static void test_wide_kick_region(void **state)
 {
-    const bk_motion *wr = &g_k.m[6][BK_FOOT_RIGHT], *wl = &g_k.m[6][BK_FOOT_LEFT];
-    const bk_motion *fr = &g_k.m[0][BK_FOOT_RIGHT];
-    bk_kick_plan_info r, f;
+    const bk_motion *wr = &g_k.m[6][BK_FOOT_RIGHT];
+    bk_kick_plan_info r;
     static const double dirs[] = {64.2, 67, 70, 75, 78.9};
     size_t i;
     (void)state;
     assert_string_equal(wr->name, "kick_wide");
     assert_true(wr->region_num_boxes >= 2); /* the file carries its SIL boxes */
     for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
-        const double th = -dirs[i] * DEG;
-        assert_ptr_equal(chosen(BK_FOOT_RIGHT, th), wr);
-        assert_ptr_equal(chosen(BK_FOOT_LEFT, -th), wl);
-        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, wr, (bk_real)th, 0.0f, &r), 0);
-        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, fr, (bk_real)th, 0.0f, &f), 0);
-        assert_true(r.kick_position.x >= 0.05f);
-        assert_true(r.kick_position.x > f.kick_position.x + 0.09f); /* further ahead than the toe kick */
+        outward_toe_region(6, -dirs[i] * DEG, 0.09f, &r); /* 9 cm ahead of kick_forward's */
         assert_true(r.back_m <= 0.02f + 1e-6f && r.forward_m <= 0.01f + 1e-6f);
         assert_true(r.left_m <= 0.02f + 1e-6f && r.right_m <= 0.02f + 1e-6f);
         assert_true(r.back_m + r.forward_m > 0.015f); /* a box, not a point */
-        assert_int_equal(bk_kick_region(&bk_robot_nao_v5, wl, (bk_real)-th, 0.0f, &f), 0);
-        assert_true(fabs((double)(f.kick_position.x - r.kick_position.x)) < 1e-4 &&
-                    fabs((double)(f.kick_position.y + r.kick_position.y)) < 1e-4); /* mirrored */
     }
     failures = 0;
     check_direction(BK_FOOT_RIGHT, -75, 1);
