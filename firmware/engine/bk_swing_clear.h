@@ -99,8 +99,9 @@ void bk_swing_clear_reset(bk_swing_clear *c);
 bk_real bk_swing_clear_target(bk_real gap_m);
 
 /* One frame on the sole targets (robot frame; stand: enum bk_stand_case; rm: the sole outline;
- * hold (bk_swing_clear_holds): 2 in full; 1 (the landing): the wanted shift fades out from BK_SWING_CLEAR_LANDING_M + BK_SWING_CLEAR_FLOOR_BAND_M above
- * the floor down, so the foot sets down where the motion puts it (held down to 10 mm, the shifted landing made the COM
+ * hold (bk_swing_clear_holds): 2 in full; 1 (the landing): the wanted shift fades out from
+ * BK_SWING_CLEAR_LANDING_M + BK_SWING_CLEAR_FLOOR_BAND_M above the floor down, so the foot sets
+ * down where the motion puts it (held down to 10 mm, the shifted landing made the COM
  * balancer's standing-hip step 0.0103 rad at -90 deg against 0.0097 without the rule,
  * test_engine_continuity.c's bound 0.01; 20 and 12 mm: the same; 30 mm: 0.0099; none in the
  * landing: 0.0099 and kick_diag 5.4 mm deep instead of 4.2).
