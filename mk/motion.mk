@@ -44,9 +44,15 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball $$pb --direction $$pd > $$b.planned.csv; \
 	  $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --foot $$other --ball $$pm --direction $$(awk -v d=$$pd 'BEGIN { print -d }') > $$b.planned-mirror.csv; \
 	  : "and at the edges of the band the planner serves it for (bk_kick_choose_motion_foot; the yaw the feet turn by, and so their rate, grows towards one end), the ball at the region's centre, both feet"; \
-	  edges=""; case $$(basename $$f .json) in kick_long) edges="-29.9 16.4" ;; kick_forward) edges="-30.1 -42.4" ;; \
-	    kick_inside) edges="49.9" ;; kick_cross) edges="90" ;; kick_side) edges="-79.1 -90" ;; \
-	    kick_diag) edges="-42.6" ;; kick_wide) edges="-64.1 -78.9" ;; esac; \
+	  edges=""; case $$(basename $$f .json) in \
+	    kick_long) edges="-29.9 16.4" ;; \
+	    kick_forward) edges="-30.1 -42.4" ;; \
+	    kick_inside) edges="49.9" ;; \
+	    kick_cross) edges="90" ;; \
+	    kick_side) edges="-79.1 -90" ;; \
+	    kick_diag) edges="-42.6" ;; \
+	    kick_wide) edges="-64.1 -78.9" ;; \
+	  esac; \
 	  for e in $$edges; do \
 	    set -- $$($(MOTION_TOOL) region $$f --direction $$e); \
 	    $(MOTION_TOOL) sample $$f --dt 0.001 --velocity --ball $$2,$$3,-0.1925 --direction $$e > $$b.edge$$e.csv; \
