@@ -47,7 +47,7 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	  edges=""; case $$(basename $$f .json) in \
 	    kick_long) edges="-29.9 16.4" ;; \
 	    kick_forward) edges="-30.1 -42.4" ;; \
-	    kick_inside) edges="49.9" ;; \
+	    kick_inside) edges="16.6 49.9" ;; \
 	    kick_cross) edges="90" ;; \
 	    kick_side) edges="-79.1 -90" ;; \
 	    kick_diag) edges="-42.6" ;; \
