@@ -29,9 +29,8 @@ import sil_run  # noqa: E402
 ROOT = sil_run.ROOT
 MOTION_TOOL = os.path.join(ROOT, "build", "bin", "bezkick-motion")
 CONFIG = {
-    # "kick": the firmware's motion choice (bezkickd: kick_long within 30 deg of straight
-    # ahead unless inward, kick_inside inward 16.5-50 deg, kick_cross inward beyond,
-    # kick_forward outward beyond 30 deg); the region comes from the chosen motion's file.
+    # "kick": the firmware's motion choice (bezkickd's bk_kick_choose_motion_foot, asked of
+    # bezkick-motion: motion_for); the region comes from the chosen motion's file.
     "motion": "kick",
     "targets_deg": list(range(-90, 91, 15)),
     "feet": ["right", "left"],
@@ -56,42 +55,37 @@ OUTSIDE = [("behind", (-0.10, -0.05)), ("beside the foot", (0.05, -0.14)), ("too
            ("too far sideways", (0.17, -0.12))]
 
 
-LONG_MAX_DEG = 30.0  # bk_kick_planner.h BK_KICK_LONG_MAX_DIRECTION_RAD
-INSIDE_MIN_DEG = 16.5  # bk_kick_planner.h BK_KICK_INSIDE_MIN_DIRECTION_RAD
-CROSS_MIN_DEG = 50.0  # bk_kick_planner.h BK_KICK_CROSS_MIN_DIRECTION_RAD
-SIDE_MIN_DEG = math.degrees(1.3788)  # bk_kick_planner.h BK_KICK_SIDE_MIN_DIRECTION_RAD (79)
-DIAG_MIN_DEG = math.degrees(0.7418)  # bk_kick_planner.h BK_KICK_DIAG_MIN_DIRECTION_RAD (42.5)
-DIAG_MAX_DEG = math.degrees(1.1171)  # bk_kick_planner.h BK_KICK_DIAG_MAX_DIRECTION_RAD (64)
-
-
-def motion_for(motion, target_deg, foot=None):
-    """The motion file a request runs: "kick" lets the firmware choose (as
-    bk_kick_choose_motion_foot: inward, i.e. to the left for the right foot and to the right
-    for the left foot, kick_inside beyond 16.5 deg and kick_cross beyond 50 deg; outward
-    beyond 79 deg kick_side, beyond 42.5 up to 64 deg kick_diag, beyond 64 up to 79 deg kick_wide; otherwise kick_long within 30 deg of straight ahead and
-    kick_forward beyond)."""
+def motion_for(motion, target_deg, foot=None, tool=MOTION_TOOL, motions_dir=None):
+    """The motion file a request runs. "kick" lets the firmware choose; the choice is asked of
+    the planner itself (`bezkick-motion region --motion kick` prints the motion
+    bk_kick_choose_motion_foot picks, as bezkickd does), so it cannot drift from the firmware's
+    band edges. foot None: the right foot (the tool's default)."""
     if motion != "kick":
         return motion
-    inward = target_deg if foot == "right" else -target_deg if foot == "left" else 0.0
-    if inward > CROSS_MIN_DEG:
-        return "kick_cross"
-    if inward > INSIDE_MIN_DEG:
-        return "kick_inside"
-    if foot in ("right", "left") and inward < -SIDE_MIN_DEG:
-        return "kick_side"
-    if foot in ("right", "left") and -DIAG_MAX_DEG <= inward < -DIAG_MIN_DEG:
-        return "kick_diag"
-    if foot in ("right", "left") and inward < -DIAG_MAX_DEG:
-        return "kick_wide"
-    return "kick_long" if abs(target_deg) <= LONG_MAX_DEG + 1e-9 else "kick_forward"
+    argv = [tool, "region", "--motion", "kick", "--direction", "%.9f" % target_deg,
+            "--motions", motions_dir or os.path.join(ROOT, "motions")]
+    if foot == "left":
+        argv += ["--foot", "left"]
+    try:
+        p = subprocess.run(argv, capture_output=True, text=True)
+    except OSError as e:
+        raise RuntimeError("cannot run %s (make all builds it): %s" % (tool, e))
+    words = (p.stdout + p.stderr).split()
+    if "motion" in words[:-1]:
+        return words[words.index("motion") + 1]
+    raise RuntimeError("%s names no motion for %.1f deg (%s foot): %s"
+                       % (" ".join(argv[:4]), target_deg, foot or "right", (p.stderr or p.stdout).strip()))
 
 
 def region(motion, foot, target_deg, tool=MOTION_TOOL, motions_dir=None):
     """The planner's region for one direction: dict(kick_position, stand_yaw, back, forward,
     side) or None when the direction is refused (then 'reason' says why). motions_dir: the
     motion files to read (default the project's motions/)."""
-    path = os.path.join(motions_dir or os.path.join(ROOT, "motions"), motion_for(motion, target_deg, foot) + ".json")
-    argv = [tool, "region", path, "--direction", "%.9f" % target_deg]
+    mdir = motions_dir or os.path.join(ROOT, "motions")
+    if motion == "kick":  # the planner's own choice of motion, which it prints
+        argv = [tool, "region", "--motion", "kick", "--motions", mdir, "--direction", "%.9f" % target_deg]
+    else:
+        argv = [tool, "region", os.path.join(mdir, motion + ".json"), "--direction", "%.9f" % target_deg]
     if foot == "left":
         argv += ["--foot", "left"]
     p = subprocess.run(argv, capture_output=True, text=True)
@@ -105,7 +99,7 @@ def region(motion, foot, target_deg, tool=MOTION_TOOL, motions_dir=None):
             "forward": float(vals["forward"]), "side": side,
             # the box's sides across the kick line (bezkick-motion region: left of it, right)
             "left": float(vals.get("left", side)), "right": float(vals.get("right", side)),
-            "motion": vals.get("motion", motion_for(motion, target_deg, foot))}
+            "motion": vals.get("motion", motion)}
 
 
 # Where nao_sim can put a ball (sim_host/nao_sim.cpp: at least 1 mm clear of both feet at the

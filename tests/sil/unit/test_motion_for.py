@@ -1,10 +1,10 @@
-"""tools/exp_direction.motion_for ("kick": the file the firmware runs) names the motion the
-planner picks (bezkick-motion region --motion kick, i.e. bk_kick_choose_motion_foot) for
-directions -90..+90 deg (3 deg steps and both sides of every band edge) and both feet; experiments count their
-trials per motion by it."""
+"""tools/exp_direction.motion_for ("kick": the file the firmware runs) asks the planner
+(bezkick-motion region --motion kick, i.e. bk_kick_choose_motion_foot) instead of keeping a copy
+of its band edges: the families it names exist, mirror between the feet, follow the bands the
+docs name at directions far from any edge, and a missing tool is a clear error; experiments
+count their trials per motion by it."""
 
 import os
-import subprocess
 import sys
 import unittest
 
@@ -16,30 +16,39 @@ import exp_direction  # noqa: E402
 TOOL = os.path.join(ROOT, "build", "bin", "bezkick-motion")
 
 
-def planner_pick(foot, deg):
-    out = subprocess.run([TOOL, "region", "--motion", "kick", "--foot", foot, "--direction", "%.3f" % deg,
-                          "--motions", os.path.join(ROOT, "motions")], capture_output=True, text=True, cwd=ROOT)
-    words = (out.stdout + out.stderr).split()
-    return words[words.index("motion") + 1] if "motion" in words else None
-
-
 @unittest.skipUnless(os.access(TOOL, os.X_OK), "build/bin/bezkick-motion not built")
 class MotionForTest(unittest.TestCase):
-    def test_every_direction_both_feet(self):
-        edges = [16.5, 30.0, 42.5, 50.0, 64.0, 79.0]
-        dirs = list(range(-90, 91, 3)) + [s * (e + d) for e in edges for s in (-1, 1) for d in (-0.1, 0.1)]
-        for foot in ("right", "left"):
-            for deg in dirs:
-                want = planner_pick(foot, deg)
-                if want is None:
-                    continue  # a refused direction prints no motion
-                self.assertEqual(exp_direction.motion_for("kick", deg, foot), want, "%s foot %s deg" % (foot, deg))
+    def test_every_direction_names_a_motion_file_and_mirrors(self):
+        for deg in range(-90, 91, 3):
+            right = exp_direction.motion_for("kick", deg, "right")
+            self.assertTrue(os.path.isfile(os.path.join(ROOT, "motions", right + ".json")), "%s deg: %s" % (deg, right))
+            # the left foot kicks the mirror image: same family at the mirrored direction
+            self.assertEqual(exp_direction.motion_for("kick", -deg, "left"), right, "%s deg" % deg)
 
-    def test_outward_bands(self):
-        self.assertEqual(exp_direction.motion_for("kick", -70, "right"), "kick_wide")
-        self.assertEqual(exp_direction.motion_for("kick", 70, "left"), "kick_wide")
-        self.assertEqual(exp_direction.motion_for("kick", -50, "right"), "kick_diag")
-        self.assertEqual(exp_direction.motion_for("kick", -85, "right"), "kick_side")
+    def test_bands_far_from_their_edges(self):
+        self.assertEqual(exp_direction.motion_for("kick", 0, "right"), "kick_long")
+        self.assertEqual(exp_direction.motion_for("kick", 0, None), "kick_long")
+        self.assertEqual(exp_direction.motion_for("kick", 70, "right"), "kick_cross")  # inward
+        self.assertEqual(exp_direction.motion_for("kick", -70, "left"), "kick_cross")
+        self.assertEqual(exp_direction.motion_for("kick", -90, "right"), "kick_side")  # outward side
+        self.assertEqual(exp_direction.motion_for("kick", 90, "left"), "kick_side")
+        # outward, inward kicks are never chosen (and the other way round)
+        for deg in range(-90, -20, 5):
+            self.assertNotIn(exp_direction.motion_for("kick", deg, "right"), ("kick_inside", "kick_cross"), deg)
+        for deg in range(20, 91, 5):
+            self.assertIn(exp_direction.motion_for("kick", deg, "right"), ("kick_inside", "kick_cross"), deg)
+
+    def test_named_motion_passes_through(self):
+        self.assertEqual(exp_direction.motion_for("kick_forward", -60, "right"), "kick_forward")
+
+    def test_region_of_the_choice_names_it(self):
+        r = exp_direction.region("kick", "right", 70)
+        self.assertFalse(r["refused"])
+        self.assertEqual(r["motion"], "kick_cross")
+
+    def test_missing_tool_is_a_clear_error(self):
+        with self.assertRaisesRegex(RuntimeError, "cannot run"):
+            exp_direction.motion_for("kick", 0, "right", tool=os.path.join(ROOT, "build", "no-such-tool"))
 
 
 if __name__ == "__main__":
