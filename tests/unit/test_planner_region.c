@@ -341,9 +341,11 @@ static void test_straight_band_centre_takes_a_2cm_error(void **state)
  * forward, 3 inward, 35 outward to 25 deg, 40 / 15 / 8 / 45 at 30 deg, 30 / 15 / 10 / 35 at 40
  * and 25 / 15 / 10 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
  * balls 40 mm outward at 45 deg went 16-29 deg off, 50 mm at 30 deg 13-20 deg), kick_cross 25 /
- * 20 / 10 / 50 at 50 deg, 30 / 20 / 10 / 100 at 60 and 75, 30 / 20 / 8 / 90 at 90 (forward
- * 22 mm or more the run-on sags onto the standing toe, bezkick-motion feet; 100 mm out at 90
- * deg went 15-18 deg off). kick_inside's box is the file's; kick_cross's outward edge is, and its
+ * 20 / 10 / 50 at 50 deg, 30 / 30 / 10 / 100 at 60 and 75, 30 / 20 / 8 / 90 at 90 (forward
+ * 32 mm or more at 60-75 deg, 22 at 50 and 90, the run-on sags onto the standing toe,
+ * bezkick-motion feet; 100 mm out at 90 deg went 15-18 deg off); at 60-75 deg the box is at
+ * least the issue's 60 cm^2 (SIL, 1 cm noise: every accepted kick within, docs/tuning.md
+ * "kick_cross: the run-on shortened, the forward edge 30 mm"). kick_inside's box is the file's; kick_cross's outward edge is, and its
  * inward side (to 7.5 mm at most) or its back edge (by 2.5 mm at most beyond 54 deg) is shrunk
  * where a ball at the back-inward corner would lie on a stand-pose foot;
  * never below 14 (kick_inside) or 19 cm^2 (kick_cross, 51 deg). The centre lies in the
@@ -404,6 +406,8 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
             }
             assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >=
                         (deg <= 50 ? 14e-4 : 19e-4) - 1e-9);
+            if (deg >= 60 && deg <= 75)
+                assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >= 60e-4 - 1e-9);
             assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
             y = s * (double)r.kick_position.y;
             assert_true(y >= -0.17);
