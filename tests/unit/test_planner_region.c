@@ -225,14 +225,14 @@ static void test_motion_file_region(void **state)
      * image is -15. */
     expect_box(lr, 15, 0.020, 0.060, 0.045, 0.030);
     expect_box(ll, -15, 0.020, 0.060, 0.030, 0.045);
-    /* -15 deg right foot (outward): 50 mm forward, 55 inward, 45 outward; its back edge 9 mm
+    /* -15 deg right foot (outward): 55 mm forward, 55 inward, 45 outward; its back edge 9 mm
      * (the shrink: 1 mm nearer, the box's corner would touch the stand pose's toe). */
-    expect_box(lr, -15, 0.009, 0.050, 0.055, 0.045);
-    expect_box(ll, 15, 0.009, 0.050, 0.045, 0.055);
-    /* Halfway between 0 and -15: the extents interpolated (forward 50, inward 52.5, outward
+    expect_box(lr, -15, 0.009, 0.055, 0.055, 0.045);
+    expect_box(ll, 15, 0.009, 0.055, 0.045, 0.055);
+    /* Halfway between 0 and -15: the extents interpolated (forward 52.5, inward 52.5, outward
      * 47.5 mm; the back 15 mm shrunk to 9 by the stand pose's toe); halfway to +15: forward 55,
      * inward 47.5, outward 40. */
-    expect_box(lr, -7.5, 0.009, 0.050, 0.0525, 0.0475);
+    expect_box(lr, -7.5, 0.009, 0.0525, 0.0525, 0.0475);
     expect_box(lr, 7.5, 0.020, 0.055, 0.0475, 0.040);
     /* -30 deg: the file's 22 mm inward is what the contact pose allows (1 mm more and it
      * touches the standing sole: the shrink would take it back). */
