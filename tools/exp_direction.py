@@ -31,7 +31,8 @@ MOTION_TOOL = os.path.join(ROOT, "build", "bin", "bezkick-motion")
 CONFIG = {
     # "kick": the firmware's motion choice (bezkickd: kick_long within 30 deg of straight
     # ahead unless inward, kick_inside inward 16.5-50 deg, kick_cross inward beyond,
-    # kick_forward outward beyond 30 deg); the region comes from the chosen motion's file.
+    # kick_diag outward 30-64 deg, kick_wide 64-79, kick_side beyond); the region comes from
+    # the chosen motion's file.
     "motion": "kick",
     "targets_deg": list(range(-90, 91, 15)),
     "feet": ["right", "left"],
@@ -60,7 +61,7 @@ LONG_MAX_DEG = 30.0  # bk_kick_planner.h BK_KICK_LONG_MAX_DIRECTION_RAD
 INSIDE_MIN_DEG = 16.5  # bk_kick_planner.h BK_KICK_INSIDE_MIN_DIRECTION_RAD
 CROSS_MIN_DEG = 50.0  # bk_kick_planner.h BK_KICK_CROSS_MIN_DIRECTION_RAD
 SIDE_MIN_DEG = math.degrees(1.3788)  # bk_kick_planner.h BK_KICK_SIDE_MIN_DIRECTION_RAD (79)
-DIAG_MIN_DEG = math.degrees(0.7418)  # bk_kick_planner.h BK_KICK_DIAG_MIN_DIRECTION_RAD (42.5)
+DIAG_MIN_DEG = LONG_MAX_DEG  # bk_kick_planner.h BK_KICK_DIAG_MIN_DIRECTION_RAD (30, kick_long's edge)
 DIAG_MAX_DEG = math.degrees(1.1171)  # bk_kick_planner.h BK_KICK_DIAG_MAX_DIRECTION_RAD (64)
 
 
@@ -68,8 +69,8 @@ def motion_for(motion, target_deg, foot=None):
     """The motion file a request runs: "kick" lets the firmware choose (as
     bk_kick_choose_motion_foot: inward, i.e. to the left for the right foot and to the right
     for the left foot, kick_inside beyond 16.5 deg and kick_cross beyond 50 deg; outward
-    beyond 79 deg kick_side, beyond 42.5 up to 64 deg kick_diag, beyond 64 up to 79 deg kick_wide; otherwise kick_long within 30 deg of straight ahead and
-    kick_forward beyond)."""
+    beyond 79 deg kick_side, beyond 30 up to 64 deg kick_diag, beyond 64 up to 79 deg kick_wide; otherwise kick_long within 30 deg of straight ahead and
+    kick_forward beyond: no foot given)."""
     if motion != "kick":
         return motion
     inward = target_deg if foot == "right" else -target_deg if foot == "left" else 0.0

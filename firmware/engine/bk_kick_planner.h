@@ -223,7 +223,7 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * also at 43, 52, 60 and 64; the forward-outward corner is missed); at 40 deg the ball
  * 5 mm inward of the centre fell, beyond 64 the centre leaves x >= 0.05 (docs/tuning.md
  * "kick_diag's wind-up raised"). */
-#define BK_KICK_DIAG_MIN_DIRECTION_RAD BK_R(0.7418) /* 42.5 deg */
+#define BK_KICK_DIAG_MIN_DIRECTION_RAD BK_R(0.5236) /* 30 deg */
 #define BK_KICK_DIAG_MAX_DIRECTION_RAD BK_R(1.1171) /* 64 deg (64.005) */
 /* Outward beyond BK_KICK_DIAG_MAX_DIRECTION_RAD up to BK_KICK_SIDE_MIN_DIRECTION_RAD the wide
  * toe kick (kick_wide.json): kick_diag's swing and ball 2 cm further ahead and 6.8 cm further

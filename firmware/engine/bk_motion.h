@@ -24,7 +24,7 @@
 #define BK_MOTION_MAX_POS_M BK_R(1.0)
 #define BK_MOTION_MAX_ANGLE_RAD BK_PI
 
-#define BK_MAX_REGION_BOXES 5
+#define BK_MAX_REGION_BOXES 6
 
 typedef struct {
     char name[BK_NAME_LEN];

@@ -232,9 +232,9 @@ case("balance_one_leg_gains_array.json", mutate(setp(("balance", "one_leg_gains"
 BOX = {"inward_turn_deg": 0, "back_m": 0.01, "forward_m": 0.04, "inward_m": 0.05, "outward_m": 0.05}
 BOX15 = dict(BOX, inward_turn_deg=15)
 case("region_boxes_one.json", mutate(setp(("region",), {"boxes": [BOX]})),
-     "region.boxes: needs 2 to 5 boxes, not 1")
-case("region_boxes_six.json", mutate(setp(("region",), {"boxes": [dict(BOX, inward_turn_deg=t) for t in range(6)]})),
-     "region.boxes: needs 2 to 5 boxes, not 6")
+     "region.boxes: needs 2 to 6 boxes, not 1")
+case("region_boxes_seven.json", mutate(setp(("region",), {"boxes": [dict(BOX, inward_turn_deg=t) for t in range(7)]})),
+     "region.boxes: needs 2 to 6 boxes, not 7")
 case("region_boxes_number.json", mutate(setp(("region",), {"boxes": 3})),
      "region.boxes: must be an array, not a number")
 case("region_boxes_and_scalars.json", mutate(setp(("region",), {"boxes": [BOX, BOX15], "back_m": 0.01})),

@@ -435,12 +435,17 @@ static void test_motion_choice_by_foot(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(78 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_WIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
-    /* Outward 42.5-64 deg the diagonal toe kick (kick_diag), 64-79 deg the wide toe kick
-     * (kick_wide), either foot mirrored; 30-42.5 deg the turned toe kick. */
+    /* Outward 30-64 deg the diagonal toe kick (kick_diag; 30-42.5 deg was the turned
+     * kick_forward's until its fall in the offset sweep at 37), 64-79 deg the wide toe kick
+     * (kick_wide), either foot mirrored; at 30 deg itself still kick_long. */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-43 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-52 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-42 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-42 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-37 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-30.1 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-30 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(37 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-60 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-63.9 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-64.2 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
