@@ -222,7 +222,10 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * kicks 0.1-2.2 m within 5.3 deg over its box at 45 deg without a fall (its 0.2 s variant
  * also at 43, 52, 60 and 64; the forward-outward corner is missed); at 40 deg the ball
  * 5 mm inward of the centre fell, beyond 64 the centre leaves x >= 0.05 (docs/tuning.md
- * "kick_diag's wind-up raised"). */
+ * "kick_diag's wind-up raised"). From 30 deg (kick_long's edge) since session 7: the turned
+ * kick_forward there fell at one of 8 offsets at 37 deg and sent the ball 6 deg off, kick_diag
+ * with its boxes at 30 and 40 deg kicked 0.9-1.8 m within 10 deg, 0 falls at 31-40 deg
+ * (docs/tuning.md "The band 30-42.5 deg outward"). */
 #define BK_KICK_DIAG_MIN_DIRECTION_RAD BK_R(0.5236) /* 30 deg */
 #define BK_KICK_DIAG_MAX_DIRECTION_RAD BK_R(1.1171) /* 64 deg (64.005) */
 /* Outward beyond BK_KICK_DIAG_MAX_DIRECTION_RAD up to BK_KICK_SIDE_MIN_DIRECTION_RAD the wide

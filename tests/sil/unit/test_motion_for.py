@@ -39,6 +39,10 @@ class MotionForTest(unittest.TestCase):
         self.assertEqual(exp_direction.motion_for("kick", -70, "right"), "kick_wide")
         self.assertEqual(exp_direction.motion_for("kick", 70, "left"), "kick_wide")
         self.assertEqual(exp_direction.motion_for("kick", -50, "right"), "kick_diag")
+        # 30-42.5 deg outward: kick_diag since session 7 (the turned kick_forward fell at 37)
+        self.assertEqual(exp_direction.motion_for("kick", -37, "right"), "kick_diag")
+        self.assertEqual(exp_direction.motion_for("kick", 30.1, "left"), "kick_diag")
+        self.assertEqual(exp_direction.motion_for("kick", -30, "right"), "kick_long")
         self.assertEqual(exp_direction.motion_for("kick", -85, "right"), "kick_side")
 
 
