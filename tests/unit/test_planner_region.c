@@ -504,6 +504,35 @@ static void test_diag_kick_region(void **state)
     assert_int_equal(failures, 0);
 }
 
+/* kick_diag's band from 30 deg outward (session 7; it was the turned kick_forward's up to 42.5
+ * deg, which fell in the offset sweep at 37 deg and sent the ball 6 deg off): the planner picks
+ * kick_diag from just beyond kick_long's 30 deg, for either foot mirrored; its region's centre
+ * lies in front of the hip, 4 cm and more ahead of kick_forward's, inside the approach box
+ * (y > -0.17 m) up to 37 deg; the box is the file's SIL-measured one at 30 and 40 deg (20 mm back,
+ * 30 forward, 30 inward, 40 outward: docs/tuning.md "The band 30-42.5 deg outward"), its corners
+ * accepted, a ball just beyond each edge refused with that edge's reason. */
+static void test_diag_band_from_30(void **state)
+{
+    const bk_motion *dr = &g_k.m[5][BK_FOOT_RIGHT], *dl = &g_k.m[5][BK_FOOT_LEFT];
+    static const double dirs[] = {30.1, 31, 33, 35, 37, 39, 40};
+    bk_kick_plan_info r;
+    size_t i;
+    (void)state;
+    assert_ptr_equal(chosen(BK_FOOT_RIGHT, -30 * DEG), &g_k.m[1][BK_FOOT_RIGHT]); /* 30 itself: kick_long */
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
+        outward_toe_region(5, -dirs[i] * DEG, 0.04f, &r);
+        if (dirs[i] <= 37)
+            assert_true(r.kick_position.y > -0.17f && r.kick_position.x > 0.10f);
+        expect_box(dr, -dirs[i], 0.020, 0.030, 0.030, 0.040);
+        expect_box(dl, dirs[i], 0.020, 0.030, 0.040, 0.030);
+    }
+    failures = 0;
+    check_direction(BK_FOOT_RIGHT, -37, 1);
+    check_direction(BK_FOOT_LEFT, 37, 1);
+    check_direction(BK_FOOT_RIGHT, -31, 1);
+    assert_int_equal(failures, 0);
+}
+
 /* The wide outward toe kick (kick_wide.json, issue 19): the planner picks it for the right
  * foot 64-79 deg outward (the left mirrored), where it served the turned kick_forward before,
  * whose region's centre lies behind the hip there (x -0.045 m at 75 deg). kick_wide's centre
@@ -538,6 +567,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_direction_box_is_the_accepted_region),
         cmocka_unit_test(test_motion_file_region),
+        cmocka_unit_test(test_diag_band_from_30),
         cmocka_unit_test(test_straight_band_centre_takes_a_2cm_error),
         cmocka_unit_test(test_side_kick_region),
         cmocka_unit_test(test_diag_kick_region),
