@@ -50,7 +50,7 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	    kick_inside) edges="49.9" ;; \
 	    kick_cross) edges="90" ;; \
 	    kick_side) edges="-79.1 -90" ;; \
-	    kick_diag) edges="-42.6" ;; \
+	    kick_diag) edges="-42.6 -63.9" ;; \
 	    kick_wide) edges="-64.1 -78.9" ;; \
 	  esac; \
 	  for e in $$edges; do \
