@@ -474,9 +474,9 @@ static void outward_toe_region(int fam, double th, float ahead_m, bk_kick_plan_i
 
 /* The outward diagonal toe kick (kick_diag.json, issue 19): the planner picks it for the right
  * foot 42.5-64 deg outward (the left mirrored); turned toes-out 45 deg its region's centre
- * lies in front of the hip, 5.5 cm further ahead than kick_forward's (x 0.123 against 0.068 m;
- * at 64 deg 0.050 against -0.002: x >= 0.05 m, the goal, which kick_forward's centre misses
- * beyond 52.5 deg), its box is the
+ * lies in front of the hip, 7 cm further ahead than kick_forward's (x 0.140 against 0.068 m;
+ * at 64 deg 0.074 against -0.002: x >= 0.05 m, the goal, which kick_forward's centre misses
+ * beyond 52.5 deg), and at 45 deg inside the approach box (y -0.168 m >= -0.17), its box is the
  * file's SIL-measured per-direction blocks (only ever shrunk by the geometry rules), the corners are accepted
  * and a ball just beyond each edge is refused with that edge's reason (check_direction). */
 static void test_diag_kick_region(void **state)
@@ -496,8 +496,10 @@ static void test_diag_kick_region(void **state)
         outward_toe_region(5, -dirs[i] * DEG, 0.04f, &r); /* 4 cm ahead of kick_forward's */
         assert_true(r.back_m <= mx[0] + 1e-6f && r.forward_m <= mx[1] + 1e-6f);
         assert_true(r.left_m <= mx[2] + 1e-6f && r.right_m <= mx[3] + 1e-6f);
-        assert_true(r.back_m + r.forward_m >= 0.05f - 1e-6f); /* the SIL boxes: 50 mm deep along the kick line */
+        assert_true(r.back_m + r.forward_m >= 0.04f - 1e-6f); /* the SIL boxes: 40-60 mm deep along the kick line */
     }
+    outward_toe_region(5, -45 * DEG, 0.04f, &r);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.y >= -0.17f); /* inside the approach box */
     failures = 0;
     check_direction(BK_FOOT_RIGHT, -45, 1);
     check_direction(BK_FOOT_LEFT, 45, 1);
