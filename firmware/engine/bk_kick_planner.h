@@ -122,7 +122,9 @@ enum bk_plan_refusal {
  * -10..+20 mm along and -60..+30 mm across the centre kicked within 4 deg, 0.3-1.2 m, no
  * fall); at 12-14 deg (76-78 deg) the far half of the box was missed and at 20 deg (70 deg)
  * the robot fell (docs/tuning.md "Outward side kick"). */
+#ifndef BK_PLAN_OUTSIDE_MAX_SHIFT_M /* a probe build may widen it (docs/tuning.md) */
 #define BK_PLAN_OUTSIDE_MAX_SHIFT_M BK_R(0.030)
+#endif
 
 typedef struct {
     int refusal;             /* enum bk_plan_refusal */
@@ -212,7 +214,9 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
  * the standing toe would have to move outward by more than BK_PLAN_OUTSIDE_MAX_SHIFT_M
  * (refused: STANDING_FOOT), and in SIL it missed the far half of the box at 76-78 deg and
  * fell at 70 (docs/tuning.md "Outward side kick"). */
+#ifndef BK_KICK_SIDE_MIN_DIRECTION_RAD /* a probe build may move it (docs/tuning.md) */
 #define BK_KICK_SIDE_MIN_DIRECTION_RAD BK_R(1.3788) /* 79 deg */
+#endif
 /* Outward from BK_KICK_DIAG_MIN_DIRECTION_RAD up to BK_KICK_DIAG_MAX_DIRECTION_RAD the diagonal
  * toe kick (kick_diag.json): kick_forward's toe kick with its swing 3 cm nearer the hip's line,
  * its wind-up 1 cm nearer and 2 cm higher (the turned heel passes over the standing heel) and
