@@ -49,9 +49,9 @@ check-motion: $(MOTION_TOOL) | $(DEPS_STAMP)
 	    kick_forward) edges="-30.1 -42.4" ;; \
 	    kick_inside) edges="49.9" ;; \
 	    kick_cross) edges="90" ;; \
-	    kick_side) edges="-79.1 -90" ;; \
+	    kick_side) edges="-74.6 -90" ;; \
 	    kick_diag) edges="-42.6" ;; \
-	    kick_wide) edges="-64.1 -78.9" ;; \
+	    kick_wide) edges="-64.1 -74.4" ;; \
 	  esac; \
 	  for e in $$edges; do \
 	    set -- $$($(MOTION_TOOL) region $$f --direction $$e); \

@@ -59,7 +59,7 @@ OUTSIDE = [("behind", (-0.10, -0.05)), ("beside the foot", (0.05, -0.14)), ("too
 LONG_MAX_DEG = 30.0  # bk_kick_planner.h BK_KICK_LONG_MAX_DIRECTION_RAD
 INSIDE_MIN_DEG = 16.5  # bk_kick_planner.h BK_KICK_INSIDE_MIN_DIRECTION_RAD
 CROSS_MIN_DEG = 50.0  # bk_kick_planner.h BK_KICK_CROSS_MIN_DIRECTION_RAD
-SIDE_MIN_DEG = math.degrees(1.3788)  # bk_kick_planner.h BK_KICK_SIDE_MIN_DIRECTION_RAD (79)
+SIDE_MIN_DEG = math.degrees(1.3003)  # bk_kick_planner.h BK_KICK_SIDE_MIN_DIRECTION_RAD (74.5)
 DIAG_MIN_DEG = math.degrees(0.7418)  # bk_kick_planner.h BK_KICK_DIAG_MIN_DIRECTION_RAD (42.5)
 DIAG_MAX_DEG = math.degrees(1.1171)  # bk_kick_planner.h BK_KICK_DIAG_MAX_DIRECTION_RAD (64)
 
@@ -68,7 +68,7 @@ def motion_for(motion, target_deg, foot=None):
     """The motion file a request runs: "kick" lets the firmware choose (as
     bk_kick_choose_motion_foot: inward, i.e. to the left for the right foot and to the right
     for the left foot, kick_inside beyond 16.5 deg and kick_cross beyond 50 deg; outward
-    beyond 79 deg kick_side, beyond 42.5 up to 64 deg kick_diag, beyond 64 up to 79 deg kick_wide; otherwise kick_long within 30 deg of straight ahead and
+    beyond 74.5 deg kick_side, beyond 42.5 up to 64 deg kick_diag, beyond 64 up to 74.5 deg kick_wide; otherwise kick_long within 30 deg of straight ahead and
     kick_forward beyond)."""
     if motion != "kick":
         return motion

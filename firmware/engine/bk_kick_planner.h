@@ -118,12 +118,13 @@ enum bk_plan_refusal {
 #define BK_PLAN_SIDE_MAX_SHIFT_M BK_R(0.035)
 #endif
 /* The outside-of-foot kick (kick_side.json) moves ball, wind-up and contact outward together:
- * 30 mm lets it turn toes-in to 10 deg (outward 80 deg; SIL, right foot, no noise: balls
- * -10..+20 mm along and -60..+30 mm across the centre kicked within 4 deg, 0.3-1.2 m, no
- * fall); at 12-14 deg (76-78 deg) the far half of the box was missed and at 20 deg (70 deg)
- * the robot fell (docs/tuning.md "Outward side kick"). */
+ * 40 mm lets it turn toes-in to 15.5 deg (outward 74.5 deg, BK_KICK_SIDE_MIN_DIRECTION_RAD);
+ * at 73 deg it needs more and is refused. SIL, right foot, no noise (issue 19, h19w): at 74,
+ * 75, 76 and 78 deg balls -20..+0 mm along and -80..+40 mm across the centre kicked within
+ * 10.5 deg, 0.1-0.9 m, no fall; at 72 and 73 deg the centre row fell (docs/tuning.md
+ * "kick_side down to 74.5 deg"). 30 mm (79 deg) before. */
 #ifndef BK_PLAN_OUTSIDE_MAX_SHIFT_M /* a probe build may widen it (docs/tuning.md) */
-#define BK_PLAN_OUTSIDE_MAX_SHIFT_M BK_R(0.030)
+#define BK_PLAN_OUTSIDE_MAX_SHIFT_M BK_R(0.040)
 #endif
 
 typedef struct {
@@ -209,13 +210,14 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
 /* Outward (away from the standing foot: - for the right foot, + for the left) beyond
  * BK_KICK_SIDE_MIN_DIRECTION_RAD the outside-of-foot side kick (kick_side.json): the toe kick
  * turned that far out meets the ball behind the hip (its region's centre at (-0.10, -0.21) m
- * for 90 deg), the side kick in front of it ((0.155, -0.146) at 90 deg, (0.184, -0.135) at
- * 79). Only near sideways: turned toes-in more than 11 deg (outward 79 deg) its wind-up beside
- * the standing toe would have to move outward by more than BK_PLAN_OUTSIDE_MAX_SHIFT_M
- * (refused: STANDING_FOOT), and in SIL it missed the far half of the box at 76-78 deg and
- * fell at 70 (docs/tuning.md "Outward side kick"). */
+ * for 90 deg), the side kick in front of it and inside the approach box ((0.155, -0.146) at
+ * 90 deg, (0.193, -0.133) at 75; kick_wide's (0.070, -0.229) at 75 lies outside it). Turned
+ * toes-in up to 15.5 deg (outward 74.5 deg) its wind-up beside the standing toe moves outward
+ * within BK_PLAN_OUTSIDE_MAX_SHIFT_M; in SIL (no noise) it kicked within 10.5 deg at 74-78
+ * deg without a fall and fell at 72-73 with the ball at the centre (docs/tuning.md "kick_side
+ * down to 74.5 deg"; 79 deg before, where an older tree fell at 75 with 80 mm allowed). */
 #ifndef BK_KICK_SIDE_MIN_DIRECTION_RAD /* a probe build may move it (docs/tuning.md) */
-#define BK_KICK_SIDE_MIN_DIRECTION_RAD BK_R(1.3788) /* 79 deg */
+#define BK_KICK_SIDE_MIN_DIRECTION_RAD BK_R(1.3003) /* 74.5 deg */
 #endif
 /* Outward from BK_KICK_DIAG_MIN_DIRECTION_RAD up to BK_KICK_DIAG_MAX_DIRECTION_RAD the diagonal
  * toe kick (kick_diag.json): kick_forward's toe kick with its swing 3 cm nearer the hip's line,
@@ -231,11 +233,12 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
 #define BK_KICK_DIAG_MAX_DIRECTION_RAD BK_R(1.1171) /* 64 deg (64.005) */
 /* Outward beyond BK_KICK_DIAG_MAX_DIRECTION_RAD up to BK_KICK_SIDE_MIN_DIRECTION_RAD the wide
  * toe kick (kick_wide.json): kick_diag's swing and ball 2 cm further ahead and 6.8 cm further
- * inward, so that turned 64-79 deg toes-out its region's centre stays in front of the hip
+ * inward, so that turned 64-74.5 deg toes-out its region's centre stays in front of the hip
  * ((0.115, -0.207) m at 64 deg, (0.069, -0.229) at 75, (0.052, -0.234) at 78.9; kick_diag
  * (0.004, -0.242) and kick_forward (-0.045, -0.219) at 75, the latter served 64-79 before). SIL
  * probe (no noise): within 15 deg and no fall over its boxes; outward of the centre it missed
- * or fell (docs/tuning.md "Outward wide toe kick"). */
+ * or fell (docs/tuning.md "Outward wide toe kick"). kick_side serves 74.5-79 deg since it meets
+ * the ball inside the approach box there (docs/tuning.md "kick_side down to 74.5 deg"). */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
 /* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross",
  * "kick_side", "kick_diag", "kick_wide"). */

@@ -426,16 +426,18 @@ static void test_motion_choice_by_foot(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(70 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 2.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_CROSS);
-    /* Outward beyond 79 deg (near sideways, away from the standing foot): the outside-of-foot
-     * side kick. */
+    /* Outward beyond 74.5 deg (away from the standing foot): the outside-of-foot side kick. */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-74.6 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-74.4 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 1.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(78 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(75 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(74 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_WIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
-    /* Outward 42.5-64 deg the diagonal toe kick (kick_diag), 64-79 deg the wide toe kick
+    /* Outward 42.5-64 deg the diagonal toe kick (kick_diag), 64-74.5 deg the wide toe kick
      * (kick_wide), either foot mirrored; 30-42.5 deg the turned toe kick. */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-43 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
@@ -444,8 +446,8 @@ static void test_motion_choice_by_foot(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-60 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-63.9 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-64.2 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-75 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78.9 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-72 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-75 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(75 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_DIAG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_INSIDE);

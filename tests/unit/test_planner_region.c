@@ -425,16 +425,16 @@ static void test_side_kick_region(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-75 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-74.4 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_SIDE), "kick_side");
-    assert_true(sr->region_forward_m > 0.0f); /* the file carries its SIL box */
+    assert_true(sr->region_num_boxes >= 2); /* the file carries its SIL boxes */
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-90 * DEG), 0.0f, &r), 0);
     assert_true(r.kick_position.x >= 0.10f && r.kick_position.x <= 0.25f);
     assert_true(r.kick_position.y >= -0.17f && r.kick_position.y <= 0.07f);
     /* the measured box: back/forward along the kick line (-y), left/right across it */
-    assert_true(fabs((double)r.back_m - (double)sr->region_back_m) < 1e-6 ||
-                r.back_m < sr->region_back_m); /* only ever shrunk by the geometry rules */
+    assert_true(r.back_m <= sr->region_box_m[1][0] + 1e-6f); /* the -90 deg box, only ever shrunk */
     assert_true((r.back_m + r.forward_m) * (r.left_m + r.right_m) >= 0.0060f); /* >= 60 cm^2 */
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sl, (bk_real)(90 * DEG), 0.0f, &r), 0);
     assert_true(r.kick_position.x >= 0.10f && r.kick_position.y <= 0.17f && r.kick_position.y >= -0.07f);
@@ -442,11 +442,23 @@ static void test_side_kick_region(void **state)
     check_direction(BK_FOOT_RIGHT, -90, 1);
     check_direction(BK_FOOT_LEFT, 90, 1);
     assert_int_equal(failures, 0);
-    /* Toes-in 11 deg (outward 79 deg) it still clears the standing foot within its 30 mm
-     * outward move; 12 deg needs more: refused as the standing foot blocking the sweep. */
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-79 * DEG), 0.0f, &r), 0);
+    /* Toes-in 15.5 deg (outward 74.5 deg) it still clears the standing foot within its 40 mm
+     * outward move, its centre in the approach box, its SIL box at 75 deg 2 cm along by 12 cm
+     * across (>= 24 cm^2); 17 deg (73 deg, where SIL fell) needs more: refused as the standing
+     * foot blocking the sweep. */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-74.6 * DEG), 0.0f, &r), 0);
     assert_true(r.kick_position.x >= 0.10f && r.kick_position.y >= -0.17f);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-78 * DEG), 0.0f, &r), BK_PLAN_REFUSED);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-75 * DEG), 0.0f, &r), 0);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.x <= 0.25f && r.kick_position.y >= -0.17f);
+    assert_true((r.back_m + r.forward_m) * (r.left_m + r.right_m) >= 0.0024f);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sl, (bk_real)(75 * DEG), 0.0f, &r), 0);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.y <= 0.17f);
+    failures = 0;
+    check_direction(BK_FOOT_RIGHT, -75, 1);
+    check_direction(BK_FOOT_LEFT, 75, 1);
+    check_direction(BK_FOOT_RIGHT, -80, 1);
+    assert_int_equal(failures, 0);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-73 * DEG), 0.0f, &r), BK_PLAN_REFUSED);
     assert_int_equal(r.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
     /* The inside-of-foot kick keeps its 15 mm limit (kick_inside refused from about 65 deg). */
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_k.m[2][BK_FOOT_RIGHT], (bk_real)(70 * DEG), 0.0f, &r),
@@ -505,7 +517,7 @@ static void test_diag_kick_region(void **state)
 }
 
 /* The wide outward toe kick (kick_wide.json, issue 19): the planner picks it for the right
- * foot 64-79 deg outward (the left mirrored), where it served the turned kick_forward before,
+ * foot 64-74.5 deg outward (the left mirrored; kick_side beyond), where it served the turned kick_forward before,
  * whose region's centre lies behind the hip there (x -0.045 m at 75 deg). kick_wide's centre
  * lies in front of it (x >= 0.05 m, the goal) and 9 cm further ahead than kick_forward's;
  * its box is the file's SIL-probed per-direction blocks (only ever shrunk by the geometry
@@ -515,7 +527,7 @@ static void test_wide_kick_region(void **state)
 {
     const bk_motion *wr = &g_k.m[6][BK_FOOT_RIGHT];
     bk_kick_plan_info r;
-    static const double dirs[] = {64.2, 67, 70, 75, 78.9};
+    static const double dirs[] = {64.2, 67, 70, 72, 74.4};
     size_t i;
     (void)state;
     assert_string_equal(wr->name, "kick_wide");
@@ -527,8 +539,8 @@ static void test_wide_kick_region(void **state)
         assert_true(r.back_m + r.forward_m > 0.015f); /* a box, not a point */
     }
     failures = 0;
-    check_direction(BK_FOOT_RIGHT, -75, 1);
-    check_direction(BK_FOOT_LEFT, 75, 1);
+    check_direction(BK_FOOT_RIGHT, -72, 1);
+    check_direction(BK_FOOT_LEFT, 72, 1);
     check_direction(BK_FOOT_RIGHT, -70, 1);
     assert_int_equal(failures, 0);
 }
