@@ -17,7 +17,7 @@
 
 /* Request motion name that lets the kick planner choose from the target direction
  * (bk_kick_choose_motion_foot: inward, across the body, kick_inside beyond 16.5 deg and
- * kick_cross beyond 50 deg; outward beyond 79 deg kick_side, 42.5-64 deg kick_diag, 64-79 deg
+ * kick_cross beyond 50 deg; outward beyond 74.5 deg kick_side, 42.5-64 deg kick_diag, 64-74.5 deg
  * kick_wide; else
  * kick_long within 30 deg of straight ahead, kick_forward beyond). */
 #define BK_RT_AUTO_MOTION "kick"
