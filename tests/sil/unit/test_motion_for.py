@@ -26,7 +26,7 @@ def planner_pick(foot, deg):
 @unittest.skipUnless(os.access(TOOL, os.X_OK), "build/bin/bezkick-motion not built")
 class MotionForTest(unittest.TestCase):
     def test_every_direction_both_feet(self):
-        edges = [16.5, 30.0, 42.5, 50.0, 64.0, 79.0]
+        edges = [16.5, 30.0, 42.5, 50.0, 64.0, 74.5]
         dirs = list(range(-90, 91, 3)) + [s * (e + d) for e in edges for s in (-1, 1) for d in (-0.1, 0.1)]
         for foot in ("right", "left"):
             for deg in dirs:
@@ -40,6 +40,9 @@ class MotionForTest(unittest.TestCase):
         self.assertEqual(exp_direction.motion_for("kick", 70, "left"), "kick_wide")
         self.assertEqual(exp_direction.motion_for("kick", -50, "right"), "kick_diag")
         self.assertEqual(exp_direction.motion_for("kick", -85, "right"), "kick_side")
+        self.assertEqual(exp_direction.motion_for("kick", -75, "right"), "kick_side")
+        self.assertEqual(exp_direction.motion_for("kick", 75, "left"), "kick_side")
+        self.assertEqual(exp_direction.motion_for("kick", -74, "right"), "kick_wide")
 
 
 if __name__ == "__main__":
