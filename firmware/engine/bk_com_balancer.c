@@ -282,6 +282,22 @@ static int bk_com_stance_lasts(const bk_trajectory *tr, bk_real t_s, int stand, 
     return bk_com_locate(tr, t_s + lead, &phase, &u) == stand;
 }
 
+/* Motion time at which the trajectory's last one-leg stand case ends, s (the motion's end
+ * when it has none). */
+static bk_real bk_com_last_one_leg_end_s(const bk_trajectory *tr)
+{
+    bk_real start = BK_R(0.0), end = BK_R(0.0);
+    int i, found = 0;
+    for (i = 0; i < tr->num_phases && i < BK_MAX_PHASES; ++i) {
+        start += tr->duration_s[i];
+        if (tr->stand[i] != BK_STAND_BOTH) {
+            end = start;
+            found = 1;
+        }
+    }
+    return found ? end : start;
+}
+
 /* v moved towards target by at most step. */
 static bk_real bk_com_towards(bk_real v, bk_real target, bk_real step)
 {
@@ -346,6 +362,17 @@ void bk_com_balancer_stage(bk_com_balancer *b, const bk_balance_params *p,
         b->applied[i] = bk_com_towards(b->applied[i], bk_mul(want[i], b->fade), slew);
     tilt_out[0] = b->applied[0];
     tilt_out[1] = b->applied[1];
-    if (b->applied[0] != BK_R(0.0) || b->applied[1] != BK_R(0.0))
-        bk_com_balancer_apply_tilt_shares(b->applied, b->leg_share, rm->hip_offset_y, soles);
+    /* The capture-point mode winds its tilt out over the BK_COM_END_S before its last one-leg
+     * case ends (.h, "End"): the output is the applied tilt times an ease s(u) = 3u^2 - 2u^3
+     * of the time left until then, u = left / BK_COM_END_S, so it leaves 1 and reaches 0 at
+     * rest whatever the PID does. */
+    if (p->one_leg == 1 && tr != NULL && bk_is_sane(t_s)) {
+        bk_real u = bk_clamp(bk_div(bk_com_last_one_leg_end_s(tr) - t_s - dt_s, BK_COM_END_S),
+                             BK_R(0.0), BK_R(1.0));
+        bk_real k = bk_mul(bk_mul(u, u), BK_R(3.0) - bk_mul(BK_R(2.0), u));
+        tilt_out[0] = bk_mul(tilt_out[0], k);
+        tilt_out[1] = bk_mul(tilt_out[1], k);
+    }
+    if (tilt_out[0] != BK_R(0.0) || tilt_out[1] != BK_R(0.0))
+        bk_com_balancer_apply_tilt_shares(tilt_out, b->leg_share, rm->hip_offset_y, soles);
 }

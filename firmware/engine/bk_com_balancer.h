@@ -57,7 +57,23 @@
  * the PID's tilt) as well as in the target: left to the PID's integral (ki 0.2) the lean was
  * still there when the motion ended, and the stand move turned the body back over 20 frames
  * (stand_left: 0.18 rad/s of pitch against 0.09 without the stance, docs/results.md's
- * "frames to compensate" 102 -> 248). */
+ * "frames to compensate" 102 -> 248).
+ *
+ * End (the capture-point mode only; the paper's mode "pid" is left as the paper has it): the
+ * tilt the stage outputs winds out over the BK_COM_END_S before the motion's last one-leg case
+ * ends (an ease from 1 to 0 of the time left; 0 from then on to the motion's end), so the other
+ * foot lands on an unleaned leg and the stand move after the motion (bk_stand.h) starts from the
+ * motion's own pose. Why: in double support the PID holds the COM over the foot centres (20 mm
+ * ahead of the sole points; the stand pose puts it ~8 mm ahead), and in one leg over the foot
+ * centre plus the stance: stand_left ended with 0.046 rad of pitch and 0.027 of roll held (the
+ * soles 10 mm back, 6 mm aside). The stand move turned that back in its shortest time, 0.4 s,
+ * at up to 0.22 rad/s, and rocked the robot at 0.08-0.11 rad/s of pitch (SIL, the paper's
+ * pendulum, all 10 seeds; seed 4006 crossed the 0.1 rad/s band 17 frames after the end:
+ * "frames to compensate" 238 instead of ~90). Wound out over the motion's last 0.6 s instead
+ * (with the other foot down) the touchdown's own rocking took the gyro over the band in that
+ * phase (seed 4006: 203 frames; over 0.4 s 205; 0.8 s: two other seeds 198-199); wound out
+ * over 0.8 s before the foot lands, every seed stays inside it (90.1 frames, the largest late
+ * |gyro| 0.095 rad/s; 0.5 s: 187-195, the faster lean back rocked it on one leg). */
 #ifndef BK_COM_BALANCER_H
 #define BK_COM_BALANCER_H
 
@@ -94,6 +110,9 @@
  * ramp time (the applied offset at BK_COM_STANCE_RATE_M_S) before the end, so the ramp is done
  * before the preview blends the target towards the next support (com_preview_frames). */
 #define BK_COM_STANCE_LEAD_S BK_R(0.3)
+/* The capture-point mode's tilt winds out over this long before its last one-leg case ends
+ * (header, "End"; stand_left: its lower_foot, 0.5 s, and the end of its hold). */
+#define BK_COM_END_S BK_R(0.8)
 
 /* The preview window of the last frame (bk_com_balancer_desired_cached): the n support centres
  * at t + dt .. t + n dt, a ring starting at head. */

@@ -246,6 +246,75 @@ static void test_stance_leads_the_landing(void **st)
     assert_true(max_step <= BK_COM_STANCE_RATE_M_S * dt + 1e-6f);
 }
 
+/* The capture-point mode's end (bk_com_balancer.h, "End"): the applied tilt winds out over the
+ * BK_COM_END_S before the last one-leg case ends, never growing on the way, within the slew,
+ * and is 0 from that case's last frame on (the stand move after the motion starts from the
+ * motion's own pose); the paper's mode keeps its tilt to the end. */
+static void end_run(const bk_balance_params *p, const bk_trajectory *tr, bk_real t_one_leg_end,
+                    bk_real t_end, bk_real *before_s, bk_real *after, bk_real *max_step,
+                    int *grew)
+{
+    bk_com_balancer b;
+    bk_real q[BK_NUM_JOINTS] = {0};
+    const bk_real dt = 0.02f;
+    int i, frames = (int)(t_end / dt + 0.5f);
+    bk_real prev = 0.0f;
+    *before_s = *after = *max_step = 0.0f;
+    *grew = 0;
+    bk_com_balancer_reset(&b);
+    for (i = 0; i < frames; ++i) {
+        bk_pose soles[2];
+        bk_real tilt[2], t = dt * (bk_real)i, now;
+        int stand = t + 1e-4f < t_one_leg_end ? BK_STAND_LEFT : BK_STAND_BOTH;
+        soles[0].pos = bk_v3(0.0f, 0.05f, -0.215f);
+        soles[1].pos = bk_v3(0.0f, -0.05f, stand == BK_STAND_LEFT ? -0.195f : -0.215f);
+        soles[0].rot = soles[1].rot = bk_m3_identity();
+        bk_com_balancer_stage(&b, p, rm, tr, t, stand, BK_FOOT_LEFT, 1, 0, q, dt, soles, tilt);
+        now = fabsf(tilt[0]) + fabsf(tilt[1]);
+        if (i > 0)
+            *max_step = fmaxf(*max_step, fabsf(now - prev));
+        if (t + 1e-4f < t_one_leg_end - BK_COM_END_S)
+            *before_s = now; /* the last frame before the wind-out */
+        else if (t + 1e-4f < t_one_leg_end - dt)
+            *grew |= now > prev + 1e-7f;
+        else
+            *after = fmaxf(*after, now);
+        prev = now;
+    }
+}
+
+static void test_end_winds_the_tilt_out(void **st)
+{
+    bk_trajectory tr;
+    bk_balance_params p;
+    bk_real before, after, max_step;
+    int grew, i;
+    (void)st;
+    bk_balance_params_default(&p);
+    p.one_leg = 1;
+    hold_trajectory(&tr, BK_STAND_LEFT, bk_v3(0.0f, 0.05f, -0.215f), bk_v3(0.0f, -0.05f, -0.195f));
+    tr.num_phases = 2;
+    tr.duration_s[0] = 2.5f;
+    tr.duration_s[1] = 0.6f;
+    tr.stand[1] = BK_STAND_BOTH;
+    for (i = 0; i < BK_NUM_LIMBS; ++i) {
+        tr.p2[1][i] = tr.p2[0][i];
+        tr.p3[1][i] = tr.p3[0][i];
+    }
+    tr.p2[1][BK_LIMB_RIGHT_FOOT_POS] = tr.p3[1][BK_LIMB_RIGHT_FOOT_POS] = bk_v3(0.0f, -0.05f, -0.215f);
+    end_run(&p, &tr, 2.5f, 3.1f, &before, &after, &max_step, &grew);
+    assert_true(before > 0.01f); /* the PID leans the leg before the wind-out */
+    assert_false(grew);
+    assert_float_equal(after, 0.0f, 0.0f);
+    /* the slew's step plus the ease's steepest (1.5 / BK_COM_END_S per s) of the tilt */
+    assert_true(max_step <= 2.0f * BK_COM_SLEW_RAD_S * 0.02f + 1.5f / BK_COM_END_S * 0.02f * 1.1f * before);
+    /* the paper's mode: the tilt stays to the motion's end */
+    p.one_leg = 0;
+    end_run(&p, &tr, 2.5f, 3.1f, &before, &after, &max_step, &grew);
+    assert_true(before > 0.01f);
+    assert_true(after > 0.01f);
+}
+
 static void test_eq9_and_tilt_geometry(void **st)
 {
     bk_real bal[2] = {0.01f, -0.02f}, tilt[2];
@@ -388,6 +457,7 @@ int main(void)
         cmocka_unit_test(test_stage_measured_com_follows_the_model),
         cmocka_unit_test(test_stance_offset),
         cmocka_unit_test(test_stance_leads_the_landing),
+        cmocka_unit_test(test_end_winds_the_tilt_out),
         cmocka_unit_test(test_eq9_and_tilt_geometry),
         cmocka_unit_test(test_update_bad_input),
         cmocka_unit_test(test_closed_loop_drives_error_to_zero),
