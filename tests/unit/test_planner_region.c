@@ -225,14 +225,14 @@ static void test_motion_file_region(void **state)
      * image is -15. */
     expect_box(lr, 15, 0.020, 0.060, 0.045, 0.030);
     expect_box(ll, -15, 0.020, 0.060, 0.030, 0.045);
-    /* -15 deg right foot (outward): 50 mm forward, 55 inward, 45 outward; its back edge 9 mm
+    /* -15 deg right foot (outward): 55 mm forward, 55 inward, 45 outward; its back edge 9 mm
      * (the shrink: 1 mm nearer, the box's corner would touch the stand pose's toe). */
-    expect_box(lr, -15, 0.009, 0.050, 0.055, 0.045);
-    expect_box(ll, 15, 0.009, 0.050, 0.045, 0.055);
-    /* Halfway between 0 and -15: the extents interpolated (forward 50, inward 52.5, outward
+    expect_box(lr, -15, 0.009, 0.055, 0.055, 0.045);
+    expect_box(ll, 15, 0.009, 0.055, 0.045, 0.055);
+    /* Halfway between 0 and -15: the extents interpolated (forward 52.5, inward 52.5, outward
      * 47.5 mm; the back 15 mm shrunk to 9 by the stand pose's toe); halfway to +15: forward 55,
      * inward 47.5, outward 40. */
-    expect_box(lr, -7.5, 0.009, 0.050, 0.0525, 0.0475);
+    expect_box(lr, -7.5, 0.009, 0.0525, 0.0525, 0.0475);
     expect_box(lr, 7.5, 0.020, 0.055, 0.0475, 0.040);
     /* -30 deg: the file's 22 mm inward is what the contact pose allows (1 mm more and it
      * touches the standing sole: the shrink would take it back). */
@@ -338,12 +338,14 @@ static void test_straight_band_centre_takes_a_2cm_error(void **state)
 /* The inward band (issue 19): for every inward direction 17..90 deg of either foot the planner
  * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block
  * (docs/tuning.md "Inward kicks: the boxes widened to the probe"): kick_inside 25 mm back, 15
- * forward, 3 inward, 35 outward to 25 deg, 40 / 15 / 8 / 45 at 30 deg, 30 / 15 / 10 / 35 at 40
- * and 25 / 15 / 10 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
+ * forward, 3 inward, 35 outward to 25 deg, 35 / 15 / 16 / 45 at 30 deg, 30 / 15 / 16 / 35 at 40
+ * and 25 / 15 / 16 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
  * balls 40 mm outward at 45 deg went 16-29 deg off, 50 mm at 30 deg 13-20 deg), kick_cross 25 /
- * 20 / 10 / 50 at 50 deg, 30 / 20 / 10 / 100 at 60 and 75, 30 / 20 / 8 / 90 at 90 (forward
- * 22 mm or more the run-on sags onto the standing toe, bezkick-motion feet; 100 mm out at 90
- * deg went 15-18 deg off). kick_inside's box is the file's; kick_cross's outward edge is, and its
+ * 20 / 10 / 50 at 50 deg, 30 / 30 / 10 / 100 at 60 and 75, 30 / 20 / 8 / 90 at 90 (forward
+ * 32 mm or more at 60-75 deg, 22 at 50 and 90, the run-on sags onto the standing toe,
+ * bezkick-motion feet; 100 mm out at 90 deg went 15-18 deg off); at 60-75 deg the box is at
+ * least the issue's 60 cm^2 (SIL, 1 cm noise: every accepted kick within, docs/tuning.md
+ * "kick_cross: the run-on shortened, the forward edge 30 mm"). kick_inside's box is the file's; kick_cross's outward edge is, and its
  * inward side (to 7.5 mm at most) or its back edge (by 2.5 mm at most beyond 54 deg) is shrunk
  * where a ball at the back-inward corner would lie on a stand-pose foot;
  * never below 14 (kick_inside) or 19 cm^2 (kick_cross, 51 deg). The centre lies in the
@@ -404,6 +406,8 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
             }
             assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >=
                         (deg <= 50 ? 14e-4 : 19e-4) - 1e-9);
+            if (deg >= 60 && deg <= 75)
+                assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >= 60e-4 - 1e-9);
             assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
             y = s * (double)r.kick_position.y;
             assert_true(y >= -0.17);
@@ -425,16 +429,16 @@ static void test_side_kick_region(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-75 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-74.4 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_SIDE), "kick_side");
-    assert_true(sr->region_forward_m > 0.0f); /* the file carries its SIL box */
+    assert_true(sr->region_num_boxes >= 2); /* the file carries its SIL boxes */
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-90 * DEG), 0.0f, &r), 0);
     assert_true(r.kick_position.x >= 0.10f && r.kick_position.x <= 0.25f);
     assert_true(r.kick_position.y >= -0.17f && r.kick_position.y <= 0.07f);
     /* the measured box: back/forward along the kick line (-y), left/right across it */
-    assert_true(fabs((double)r.back_m - (double)sr->region_back_m) < 1e-6 ||
-                r.back_m < sr->region_back_m); /* only ever shrunk by the geometry rules */
+    assert_true(r.back_m <= sr->region_box_m[1][0] + 1e-6f); /* the -90 deg box, only ever shrunk */
     assert_true((r.back_m + r.forward_m) * (r.left_m + r.right_m) >= 0.0060f); /* >= 60 cm^2 */
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sl, (bk_real)(90 * DEG), 0.0f, &r), 0);
     assert_true(r.kick_position.x >= 0.10f && r.kick_position.y <= 0.17f && r.kick_position.y >= -0.07f);
@@ -442,11 +446,23 @@ static void test_side_kick_region(void **state)
     check_direction(BK_FOOT_RIGHT, -90, 1);
     check_direction(BK_FOOT_LEFT, 90, 1);
     assert_int_equal(failures, 0);
-    /* Toes-in 11 deg (outward 79 deg) it still clears the standing foot within its 30 mm
-     * outward move; 12 deg needs more: refused as the standing foot blocking the sweep. */
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-79 * DEG), 0.0f, &r), 0);
+    /* Toes-in 15.5 deg (outward 74.5 deg) it still clears the standing foot within its 40 mm
+     * outward move, its centre in the approach box, its SIL box at 75 deg 2 cm along by 12 cm
+     * across (>= 24 cm^2); 17 deg (73 deg, where SIL fell) needs more: refused as the standing
+     * foot blocking the sweep. */
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-74.6 * DEG), 0.0f, &r), 0);
     assert_true(r.kick_position.x >= 0.10f && r.kick_position.y >= -0.17f);
-    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-78 * DEG), 0.0f, &r), BK_PLAN_REFUSED);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-75 * DEG), 0.0f, &r), 0);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.x <= 0.25f && r.kick_position.y >= -0.17f);
+    assert_true((r.back_m + r.forward_m) * (r.left_m + r.right_m) >= 0.0024f);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sl, (bk_real)(75 * DEG), 0.0f, &r), 0);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.y <= 0.17f);
+    failures = 0;
+    check_direction(BK_FOOT_RIGHT, -75, 1);
+    check_direction(BK_FOOT_LEFT, 75, 1);
+    check_direction(BK_FOOT_RIGHT, -80, 1);
+    assert_int_equal(failures, 0);
+    assert_int_equal(bk_kick_region(&bk_robot_nao_v5, sr, (bk_real)(-73 * DEG), 0.0f, &r), BK_PLAN_REFUSED);
     assert_int_equal(r.refusal, BK_PLAN_REFUSE_STANDING_FOOT);
     /* The inside-of-foot kick keeps its 15 mm limit (kick_inside refused from about 65 deg). */
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_k.m[2][BK_FOOT_RIGHT], (bk_real)(70 * DEG), 0.0f, &r),
@@ -474,9 +490,9 @@ static void outward_toe_region(int fam, double th, float ahead_m, bk_kick_plan_i
 
 /* The outward diagonal toe kick (kick_diag.json, issue 19): the planner picks it for the right
  * foot 42.5-64 deg outward (the left mirrored); turned toes-out 45 deg its region's centre
- * lies in front of the hip, 5.5 cm further ahead than kick_forward's (x 0.123 against 0.068 m;
- * at 64 deg 0.050 against -0.002: x >= 0.05 m, the goal, which kick_forward's centre misses
- * beyond 52.5 deg), its box is the
+ * lies in front of the hip, 7 cm further ahead than kick_forward's (x 0.140 against 0.068 m;
+ * at 64 deg 0.074 against -0.002: x >= 0.05 m, the goal, which kick_forward's centre misses
+ * beyond 52.5 deg), and at 45 deg inside the approach box (y -0.168 m >= -0.17), its box is the
  * file's SIL-measured per-direction blocks (only ever shrunk by the geometry rules), the corners are accepted
  * and a ball just beyond each edge is refused with that edge's reason (check_direction). */
 static void test_diag_kick_region(void **state)
@@ -496,16 +512,47 @@ static void test_diag_kick_region(void **state)
         outward_toe_region(5, -dirs[i] * DEG, 0.04f, &r); /* 4 cm ahead of kick_forward's */
         assert_true(r.back_m <= mx[0] + 1e-6f && r.forward_m <= mx[1] + 1e-6f);
         assert_true(r.left_m <= mx[2] + 1e-6f && r.right_m <= mx[3] + 1e-6f);
-        assert_true(r.back_m + r.forward_m >= 0.05f - 1e-6f); /* the SIL boxes: 50 mm deep along the kick line */
+        assert_true(r.back_m + r.forward_m >= 0.04f - 1e-6f); /* the SIL boxes: 40-60 mm deep along the kick line */
     }
+    outward_toe_region(5, -45 * DEG, 0.04f, &r);
+    assert_true(r.kick_position.x >= 0.10f && r.kick_position.y >= -0.17f); /* inside the approach box */
     failures = 0;
     check_direction(BK_FOOT_RIGHT, -45, 1);
     check_direction(BK_FOOT_LEFT, 45, 1);
     assert_int_equal(failures, 0);
 }
 
+/* kick_diag's band from 30 deg outward (session 7; it was the turned kick_forward's up to 42.5
+ * deg, which fell in the offset sweep at 37 deg and sent the ball 6 deg off): the planner picks
+ * kick_diag from just beyond kick_long's 30 deg, for either foot mirrored; its region's centre
+ * lies in front of the hip, 4 cm and more ahead of kick_forward's, inside the approach box
+ * (y > -0.17 m) up to 37 deg; the box is the file's SIL-measured one at 30 and 40 deg (20 mm back,
+ * 30 forward, 30 inward, 40 outward: docs/tuning.md "The band 30-42.5 deg outward"), its corners
+ * accepted, a ball just beyond each edge refused with that edge's reason. */
+static void test_diag_band_from_30(void **state)
+{
+    const bk_motion *dr = &g_k.m[5][BK_FOOT_RIGHT], *dl = &g_k.m[5][BK_FOOT_LEFT];
+    static const double dirs[] = {30.1, 31, 33, 35, 37, 39, 40};
+    bk_kick_plan_info r;
+    size_t i;
+    (void)state;
+    assert_ptr_equal(chosen(BK_FOOT_RIGHT, -30 * DEG), &g_k.m[1][BK_FOOT_RIGHT]); /* 30 itself: kick_long */
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; ++i) {
+        outward_toe_region(5, -dirs[i] * DEG, 0.04f, &r);
+        if (dirs[i] <= 37)
+            assert_true(r.kick_position.y > -0.17f && r.kick_position.x > 0.10f);
+        expect_box(dr, -dirs[i], 0.020, 0.030, 0.030, 0.040);
+        expect_box(dl, dirs[i], 0.020, 0.030, 0.040, 0.030);
+    }
+    failures = 0;
+    check_direction(BK_FOOT_RIGHT, -37, 1);
+    check_direction(BK_FOOT_LEFT, 37, 1);
+    check_direction(BK_FOOT_RIGHT, -31, 1);
+    assert_int_equal(failures, 0);
+}
+
 /* The wide outward toe kick (kick_wide.json, issue 19): the planner picks it for the right
- * foot 64-79 deg outward (the left mirrored), where it served the turned kick_forward before,
+ * foot 64-74.5 deg outward (the left mirrored; kick_side beyond), where it served the turned kick_forward before,
  * whose region's centre lies behind the hip there (x -0.045 m at 75 deg). kick_wide's centre
  * lies in front of it (x >= 0.05 m, the goal) and 9 cm further ahead than kick_forward's;
  * its box is the file's SIL-probed per-direction blocks (only ever shrunk by the geometry
@@ -515,7 +562,7 @@ static void test_wide_kick_region(void **state)
 {
     const bk_motion *wr = &g_k.m[6][BK_FOOT_RIGHT];
     bk_kick_plan_info r;
-    static const double dirs[] = {64.2, 67, 70, 75, 78.9};
+    static const double dirs[] = {64.2, 67, 70, 72, 74.4};
     size_t i;
     (void)state;
     assert_string_equal(wr->name, "kick_wide");
@@ -527,8 +574,8 @@ static void test_wide_kick_region(void **state)
         assert_true(r.back_m + r.forward_m > 0.015f); /* a box, not a point */
     }
     failures = 0;
-    check_direction(BK_FOOT_RIGHT, -75, 1);
-    check_direction(BK_FOOT_LEFT, 75, 1);
+    check_direction(BK_FOOT_RIGHT, -72, 1);
+    check_direction(BK_FOOT_LEFT, 72, 1);
     check_direction(BK_FOOT_RIGHT, -70, 1);
     assert_int_equal(failures, 0);
 }
@@ -538,6 +585,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_direction_box_is_the_accepted_region),
         cmocka_unit_test(test_motion_file_region),
+        cmocka_unit_test(test_diag_band_from_30),
         cmocka_unit_test(test_straight_band_centre_takes_a_2cm_error),
         cmocka_unit_test(test_side_kick_region),
         cmocka_unit_test(test_diag_kick_region),
