@@ -527,7 +527,8 @@ static void test_diag_kick_region(void **state)
  * kick_diag from just beyond kick_long's 30 deg, for either foot mirrored; its region's centre
  * lies in front of the hip, 4 cm and more ahead of kick_forward's, inside the approach box
  * (y > -0.17 m) up to 37 deg; the box is the file's SIL-measured one at 30 and 40 deg (20 mm back,
- * 30 forward, 30 inward, 40 outward: docs/tuning.md "The band 30-42.5 deg outward"), its corners
+ * 30 forward, 15 inward, 70 outward, re-measured after kick_diag's centre moved 2.5 cm inward:
+ * docs/tuning.md "The band 30-42.5 deg outward"), its corners
  * accepted, a ball just beyond each edge refused with that edge's reason. */
 static void test_diag_band_from_30(void **state)
 {
@@ -541,8 +542,8 @@ static void test_diag_band_from_30(void **state)
         outward_toe_region(5, -dirs[i] * DEG, 0.04f, &r);
         if (dirs[i] <= 37)
             assert_true(r.kick_position.y > -0.17f && r.kick_position.x > 0.10f);
-        expect_box(dr, -dirs[i], 0.020, 0.030, 0.030, 0.040);
-        expect_box(dl, dirs[i], 0.020, 0.030, 0.040, 0.030);
+        expect_box(dr, -dirs[i], 0.020, 0.030, 0.015, 0.070);
+        expect_box(dl, dirs[i], 0.020, 0.030, 0.070, 0.015);
     }
     failures = 0;
     check_direction(BK_FOOT_RIGHT, -37, 1);
