@@ -45,6 +45,7 @@ Run by `make experiments` (tools/experiments.py calls run()); writes DIR/balance
 DIR/balance.json and DIR/balance_mass.png. Trials run niced (they are many)."""
 
 import argparse
+import functools
 import json
 import math
 import os
@@ -332,23 +333,18 @@ def com_in_sole(q, foot="left"):
     that foot) from one joint vector (LoLA order), by tests/oracle/fk_oracle.py (the URDF read
     independently of the engine; the engine's bk_com_eq7_in_sole agrees within 0.01 mm, make
     check-kinematics-oracle)."""
-    u = getattr(com_in_sole, "_urdf", None)
-    if u is None:
-        u = com_in_sole._urdf = fk_oracle.Urdf(URDF)
-    qd = {fk_oracle.LOLA[i]: float(q[i]) for i in range(25)}
-    qd["RHipYawPitch"] = qd["LHipYawPitch"]
-    cache = {}
-    msum, c = 0.0, np.zeros(3)
-    for link, (m, com) in u.inertial.items():
-        if m < fk_oracle.MIN_LINK_MASS:
-            continue
-        r, p = u.frame(link, qd, cache)
-        c += m * (p + r @ com)
-        msum += m
-    r, p = u.frame(u.by_name["LAnkleRoll" if foot == "left" else "RAnkleRoll"]["child"], qd, cache)
-    sole = p + r @ np.array([0.0, 0.0, -fk_oracle.FOOT_HEIGHT])
-    v = r.T @ (c / msum - sole)
+    u = _urdf()
+    qd, cache = fk_oracle.joint_angles(q), {}
+    com, _ = fk_oracle.whole_body_com(u, qd, cache)
+    r, sole = fk_oracle.sole_frame(u, "L" if foot == "left" else "R", qd, cache)
+    v = r.T @ (com - sole)
     return float(v[0]), float(v[1]) if foot == "left" else -float(v[1])
+
+
+@functools.lru_cache(maxsize=1)
+def _urdf():
+    """The V5 URDF, parsed once."""
+    return fk_oracle.Urdf(URDF)
 
 
 def stance_variant(work, name, lift_z, balance=None):

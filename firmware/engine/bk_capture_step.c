@@ -162,7 +162,8 @@ int bk_capture_params_valid(const bk_capture_params *p)
            (p->step_outward == 0 || p->step_outward == 1) &&
            (p->growing_only == 0 || p->growing_only == 1) && bk_in(p->rebound_margin_m, BK_R(0.0), BK_R(0.2)) &&
            p->rebound_frames >= 1 && p->rebound_frames <= 50 &&
-           p->rebound_hold_frames >= 0 && p->rebound_hold_frames <= 50 && bk_in(p->quiet_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->first_m, BK_R(0.001), BK_R(0.1)) &&
+           p->rebound_hold_frames >= 0 && p->rebound_hold_frames <= 50 &&
+           bk_in(p->quiet_m, BK_R(0.0), BK_R(0.1)) && bk_in(p->first_m, BK_R(0.001), BK_R(0.1)) &&
            p->quiet_frames >= 1 && p->quiet_frames <= 1000 &&
            bk_in(p->back_s, BK_R(0.05), BK_R(5.0)) && bk_in(p->return_s, BK_R(0.05), BK_R(5.0)) &&
            bk_in(p->return_lift_m, BK_R(0.0), BK_R(0.1));

@@ -111,20 +111,21 @@ class Urdf:
         return res
 
 
-def oracle(u, qvec):
-    q = {LOLA[i]: qvec[i] for i in range(25)}
+def joint_angles(qvec):
+    """Joint name -> angle from a LoLA-order vector of 25."""
+    q = {LOLA[i]: float(qvec[i]) for i in range(25)}
     q["RHipYawPitch"] = q["LHipYawPitch"]  # the URDF's mimic does this too; explicit for clarity
-    cache = {}
-    # Robot frame origin: midpoint of the two HipYawPitch joint origins.
-    origin = 0.5 * (u.by_name["LHipYawPitch"]["xyz"] + u.by_name["RHipYawPitch"]["xyz"])
-    out = []
-    for ankle in (u.by_name["LAnkleRoll"]["child"], u.by_name["RAnkleRoll"]["child"]):
-        r, p = u.frame(ankle, q, cache)
-        out.append(p + r @ np.array([0, 0, -FOOT_HEIGHT]) - origin)
-    for hand in ("LHand", "RHand"):
-        j = u.by_name[hand]
-        r, p = u.frame(j["parent"], q, cache)
-        out.append(p + r @ np.array([j["xyz"][0], 0, 0]) - origin)
+    return q
+
+
+def sole_frame(u, side, q, cache):
+    """(R, p) of the sole point of side "L" or "R" in the torso frame (R: the ankle link's)."""
+    r, p = u.frame(u.by_name[side + "AnkleRoll"]["child"], q, cache)
+    return r, p + r @ np.array([0, 0, -FOOT_HEIGHT])
+
+
+def whole_body_com(u, q, cache):
+    """(COM in the torso frame, total mass) over the links of at least MIN_LINK_MASS (eq. 7)."""
     msum, c = 0.0, np.zeros(3)
     for link, (m, com) in u.inertial.items():
         if m < MIN_LINK_MASS:
@@ -132,7 +133,21 @@ def oracle(u, qvec):
         r, p = u.frame(link, q, cache)
         c += m * (p + r @ com)
         msum += m
-    out.append(c / msum - origin)
+    return c / msum, msum
+
+
+def oracle(u, qvec):
+    q = joint_angles(qvec)
+    cache = {}
+    # Robot frame origin: midpoint of the two HipYawPitch joint origins.
+    origin = 0.5 * (u.by_name["LHipYawPitch"]["xyz"] + u.by_name["RHipYawPitch"]["xyz"])
+    out = [sole_frame(u, side, q, cache)[1] - origin for side in ("L", "R")]
+    for hand in ("LHand", "RHand"):
+        j = u.by_name[hand]
+        r, p = u.frame(j["parent"], q, cache)
+        out.append(p + r @ np.array([j["xyz"][0], 0, 0]) - origin)
+    com, msum = whole_body_com(u, q, cache)
+    out.append(com - origin)
     return np.concatenate(out), msum
 
 
