@@ -333,6 +333,19 @@ static int gated_frames(bk_capture_step *c, const bk_capture_params *p, bk_vec3 
     return stepped;
 }
 
+/* A fresh trigger, 10 quiet frames, then fwd_frames of a forward push (the capture point beyond
+ * the toe on the paper's PIDs: no step). */
+static void quiet_then_forward(bk_capture_step *c, const bk_capture_params *p, int fwd_frames)
+{
+    const bk_vec3 quiet = bk_v3(0.0f, 0.0f, 0.0f), fwd = bk_v3(-0.1f, 2.0f, 0.0f);
+    int k;
+    bk_capture_step_init(c);
+    for (k = 0; k < 10; ++k)
+        assert_int_equal(check(c, p, BK_STAND_LEFT, 1, 1, quiet), 0);
+    for (k = 0; k < fwd_frames; ++k)
+        assert_int_equal(check(c, p, BK_STAND_LEFT, 1, 1, fwd), 0);
+}
+
 /* On the paper's PIDs (not gated: kick_long) the rebound rule holds too: pushed forward first
  * (the capture point beyond the toe, no step), a rebound 42 mm beyond the heel - within
  * rebound_margin_m, not growing - makes no step where the plain rule stepped on its 2nd frame
@@ -344,17 +357,12 @@ static void test_rebound_on_the_pids(void **st)
 {
     bk_capture_params p;
     bk_capture_step c;
-    bk_vec3 quiet = bk_v3(0.0f, 0.0f, 0.0f), fwd = bk_v3(-0.1f, 2.0f, 0.0f);
     bk_vec3 back_hard = bk_v3(0.0f, -2.6f, 0.0f), right = bk_v3(1.5f, 0.0f, 0.0f);
     int k;
     (void)st;
     bk_capture_params_default(&p);
     assert_int_equal(p.rebound_hold_frames, 8);
-    bk_capture_step_init(&c);
-    for (k = 0; k < 10; ++k)
-        assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, quiet), 0);
-    for (k = 0; k < 5; ++k)
-        assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, fwd), 0);
+    quiet_then_forward(&c, &p, 5);
     assert_true(c.has_first && c.first_dir.x > 0.9f && c.first_dir.y > 0.0f);
     assert_int_equal(c.gated, 0);
     for (k = 0; k < p.rebound_hold_frames; ++k)
@@ -365,28 +373,18 @@ static void test_rebound_on_the_pids(void **st)
     /* rebound_hold_frames 0: never by that rule */
     p.rebound_hold_frames = 0;
     assert_true(bk_capture_params_valid(&p));
-    bk_capture_step_init(&c);
-    for (k = 0; k < 10; ++k)
-        (void)check(&c, &p, BK_STAND_LEFT, 1, 1, quiet);
-    for (k = 0; k < 5; ++k)
-        (void)check(&c, &p, BK_STAND_LEFT, 1, 1, fwd);
+    quiet_then_forward(&c, &p, 5);
     for (k = 0; k < 30; ++k)
         assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, back_hard), 0);
     p.rebound_hold_frames = 51;
     assert_false(bk_capture_params_valid(&p));
     bk_capture_params_default(&p);
     /* a push from the front: the same capture point is the push's own side */
-    bk_capture_step_init(&c);
-    for (k = 0; k < 10; ++k)
-        (void)check(&c, &p, BK_STAND_LEFT, 1, 1, quiet);
+    quiet_then_forward(&c, &p, 0);
     assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, back_hard), 0);
     assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, back_hard), 1);
     /* sideways after the forward first direction: no rebound */
-    bk_capture_step_init(&c);
-    for (k = 0; k < 10; ++k)
-        (void)check(&c, &p, BK_STAND_LEFT, 1, 1, quiet);
-    for (k = 0; k < 5; ++k)
-        (void)check(&c, &p, BK_STAND_LEFT, 1, 1, fwd);
+    quiet_then_forward(&c, &p, 5);
     assert_int_equal(check(&c, &p, BK_STAND_LEFT, 1, 1, right), 0);
     assert_true(c.excess_m > p.margin_m);
     assert_int_equal(c.rebound_over, 0);

@@ -489,7 +489,7 @@ static void outward_toe_region(int fam, double th, float ahead_m, bk_kick_plan_i
 }
 
 /* The outward diagonal toe kick (kick_diag.json, issue 19): the planner picks it for the right
- * foot 42.5-64 deg outward (the left mirrored); turned toes-out 45 deg its region's centre
+ * foot 30-64 deg outward (the left mirrored; 30-42.5: test_diag_band_from_30); turned toes-out 45 deg its region's centre
  * lies in front of the hip, 7 cm further ahead than kick_forward's (x 0.140 against 0.068 m;
  * at 64 deg 0.074 against -0.002: x >= 0.05 m, the goal, which kick_forward's centre misses
  * beyond 52.5 deg), and at 45 deg inside the approach box (y -0.168 m >= -0.17), its box is the
