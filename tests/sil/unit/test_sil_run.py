@@ -56,6 +56,14 @@ FAKE_FW = textwrap.dedent("""\
     """)
 
 
+# How long the fake firmware and sim may take to start: a wait, not a bound (it ends as soon as
+# they run). In one clean-clone CI run on a quiet machine the fakes came up only after the 20 s
+# this was before: the runner's Ctrl-C test saw only the runner itself, and at its tearDown a
+# second process had come up. Not traced; the likely wait is making the private network
+# namespace (tools/netns-run.sh, unshare -n) while the kernel still tears down earlier ones.
+START_WAIT_S = 90
+
+
 def _procs_with(marker):
     """PIDs whose command line mentions marker (our temp dir), excluding zombies."""
     found = []
@@ -220,7 +228,7 @@ class SilRunTest(unittest.TestCase):
         # ignored, and Python then never raises KeyboardInterrupt
         p = subprocess.Popen([sys.executable, "-c", script],
                              preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-        deadline = time.monotonic() + 20
+        deadline = time.monotonic() + START_WAIT_S
         while time.monotonic() < deadline and len(_procs_with(self.dir)) < 2:
             time.sleep(0.05)
         self.assertGreaterEqual(len(_procs_with(self.dir)), 2, "fake processes did not start")
@@ -237,7 +245,7 @@ class SilRunTest(unittest.TestCase):
             sil_run.run_batch(specs, %r, sim_bin=%r, firmware_cmd=[%r], settle_s=0.05)
             """) % (os.path.join(ROOT, "tools"), os.path.join(self.dir, "out"), self.sim, self.fw)
         p = subprocess.Popen([sys.executable, "-c", script])
-        deadline = time.monotonic() + 20
+        deadline = time.monotonic() + START_WAIT_S
         while time.monotonic() < deadline and len(_procs_with(self.dir)) < 2:
             time.sleep(0.05)
         p.kill()
