@@ -433,6 +433,18 @@ static int bridge_alive(peer *p)
     return waitpid(p->pid, NULL, WNOHANG) == 0;
 }
 
+/* Cycles first..end-1 with the default sensors, each answered by the bridge; the last answer
+ * in *out. Returns end, the next cycle. */
+static int peer_default_cycles(peer *p, int first, int end, command *out)
+{
+    sensors s;
+    for (int k = first; k < end; ++k) {
+        sensors_default(&s, k);
+        assert_int_equal(peer_cycle(p, &s, out), 1);
+    }
+    return end;
+}
+
 static cJSON *peer_reap(peer *p);
 
 /* Stop the bridge (SIGTERM; the peer sends no more packets, so the bridge's exit ramp ends at
@@ -665,10 +677,7 @@ static void test_malformed(void **state)
     peer_start(&p, NULL);
     sensors s;
     command c, prev;
-    for (int k = 0; k < 20; ++k) {
-        sensors_default(&s, k);
-        assert_int_equal(peer_cycle(&p, &s, &c), 1);
-    }
+    peer_default_cycles(&p, 0, 20, &c);
     prev = c;
     const int frames_before = p.nframes;
     int malformed = 0;
@@ -824,10 +833,7 @@ static void test_disconnect_reconnect(void **state)
     peer_start(&p, NULL);
     sensors s;
     command c;
-    for (int k = 0; k < 30; ++k) {
-        sensors_default(&s, k);
-        assert_int_equal(peer_cycle(&p, &s, &c), 1);
-    }
+    peer_default_cycles(&p, 0, 30, &c);
     close(p.fd);
     p.fd = -1;
     msgpack_unpacker_destroy(&p.unp);
@@ -863,10 +869,7 @@ static void test_stalled_socket(void **state)
     peer_start(&p, NULL);
     sensors s;
     command c;
-    for (int k = 0; k < 20; ++k) {
-        sensors_default(&s, k);
-        assert_int_equal(peer_cycle(&p, &s, &c), 1);
-    }
+    peer_default_cycles(&p, 0, 20, &c);
     const int frames = p.nframes;
     for (int i = 0; i < 30; ++i)
         pump(&p, 10);
@@ -894,17 +897,10 @@ static void test_silence_policy(void **state)
     peer_start(&p, "--answer-wait-ms", "50", "--after-hold", "freeze", NULL);
     sensors s;
     command c, prev;
-    int k = 0;
-    for (; k < 40; ++k) {
-        sensors_default(&s, k);
-        assert_int_equal(peer_cycle(&p, &s, &c), 1);
-    }
+    int k = peer_default_cycles(&p, 0, 40, &c);
     /* Firmware moves a joint, then falls silent. */
     p.fw_pos[2] = 0.05f;
-    for (int i = 0; i < 3; ++i, ++k) {
-        sensors_default(&s, k);
-        assert_int_equal(peer_cycle(&p, &s, &c), 1);
-    }
+    k = peer_default_cycles(&p, k, k + 3, &c);
     p.answer = 0;
     prev = c;
     const command held = c;
@@ -1015,11 +1011,7 @@ static void test_interpolate(void **state)
     peer_start(&p, "--between", "interpolate", "--firmware-rate", "41.6667", NULL);
     sensors s;
     command c;
-    int k = 0;
-    for (; k < 20; ++k) {
-        sensors_default(&s, k);
-        assert_int_equal(peer_cycle(&p, &s, &c), 1);
-    }
+    int k = peer_default_cycles(&p, 0, 20, &c);
     /* Every second cycle a frame (24 ms); the firmware steps joint 0 by 0.02 rad a frame. */
     float seen[40];
     for (int i = 0; i < 40; ++i, ++k) {
@@ -1108,11 +1100,7 @@ static void test_exit_ramp(void **state)
     peer_start(&p, NULL);
     sensors s;
     command c, prev;
-    int k = 0;
-    for (; k < 30; ++k) {
-        sensors_default(&s, k);
-        assert_int_equal(peer_cycle(&p, &s, &c), 1);
-    }
+    int k = peer_default_cycles(&p, 0, 30, &c);
     prev = c;
     kill(p.pid, SIGTERM);
     int cycles = 0;
@@ -1462,10 +1450,7 @@ static void test_calibration(void **state)
     fprintf(f, "offset LShoulderPitch 0.5\n");
     fclose(f);
     peer_start(&p, "--robot-dir", dir, NULL);
-    for (int k = 0; k < 5; ++k) {
-        sensors_default(&s, k);
-        assert_int_equal(peer_cycle(&p, &s, &c), 1);
-    }
+    peer_default_cycles(&p, 0, 5, &c);
     assert_float_equal(p.frames[p.nframes - 1].joint_position[2], 0.0, 1e-6);
     j = peer_stop(&p);
     assert_true(log_has(&p, "not used: line 1: offset LShoulderPitch wants a number in [-0.2, 0.2], got '0.5'"));
@@ -1473,10 +1458,7 @@ static void test_calibration(void **state)
     /* None for this robot: said, not fatal. */
     unlink(path);
     peer_start(&p, "--robot-dir", dir, NULL);
-    for (int k = 0; k < 5; ++k) {
-        sensors_default(&s, k);
-        assert_int_equal(peer_cycle(&p, &s, &c), 1);
-    }
+    peer_default_cycles(&p, 0, 5, &c);
     j = peer_stop(&p);
     assert_true(log_has(&p, "no calibration for body P0000073A03S83I00011"));
     cleanup(&p, j);
