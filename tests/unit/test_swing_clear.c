@@ -153,14 +153,15 @@ static void test_apart_feet_are_untouched_and_bad_input(void **state)
  * the rule the same but kick_long 2.2 / 1.8: the rule acts after the contact only,
  * BK_SWING_CLEAR_BEFORE_CONTACT; kick_forward no longer serves these 16 directions; kick_side
  * at 75 deg since it serves 74.5-90, h19w: 0.3 off in the lift, clear on; 2.6 / 2.1 before its
- * wind-up's P2 moved 5 mm out and 1.5 cm up). */
+ * wind-up's P2 moved 5 mm out and 1.5 cm up; clear, off and on, since its lift went 1 cm higher,
+ * h27w). */
 static void test_region_kicks_touch_less(void **state)
 {
     static const struct {
         const char *name;
         double off_mm, on_mm;
     } bound[] = {{"kick_forward", 8.85, 19.05}, {"kick_wide", 40.95, 54.35}, {"kick_diag", 7.85, 17.25},
-                 {"kick_long", 1.15, 0.35}, {"kick_side", 0.35, 0.05}};
+                 {"kick_long", 1.15, 0.35}, {"kick_side", 0.0, 0.0}};
     static bk_test_kicks k;
     double worst[BK_TEST_KICKS][2];
     char err[256];
@@ -188,6 +189,47 @@ static void test_region_kicks_touch_less(void **state)
             }
 }
 
+/* kick_side at the near end of its band, where its turn toes-in (15.5 deg at 74.5 deg) brings the
+ * lifting sole nearest the standing foot: every 0.05 deg of 74.55-75 deg outward, every 0.25 up to
+ * 76 (the region kicks above and check-feet sample 75 and every 5 deg), the ball at the region's centre
+ * and its four corners, both feet, balancers off and on: the feet never touch (h27w: with the lift
+ * 4.5 cm up they touched by up to 1.0 mm at 74.55 deg, with 5.3 cm by up to 0.3 mm; 5.5 cm: the
+ * closest gap 0.05 mm, the wind-up at 74.55 deg, where the planner's outward move is at its 40 mm). */
+static void test_side_kick_band_edge_clear(void **state)
+{
+    static const double at[5][2] = {{0, 0}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
+    static bk_test_kicks k;
+    double worst = -1.0, worst_deg = 0.0;
+    char err[256];
+    int i, c, foot, bal, runs = 0, worst_phase = -1, worst_bal = 0;
+    (void)state;
+    if (bk_test_kicks_load(&k, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    for (i = 0; i <= 13; ++i) /* 74.55 .. 75 every 0.05 deg, then 75.25 .. 76 every 0.25 */
+        for (foot = 0; foot < 2; ++foot)
+            for (c = 0; c < 5; ++c)
+                for (bal = 0; bal < 2; ++bal) {
+                    const double deg = i < 10 ? 74.55 + 0.05 * i : 75.0 + 0.25 * (i - 9);
+                    const double th = (foot == BK_FOOT_RIGHT ? -deg : deg) * PI / 180.0;
+                    const int fam = bk_test_kicks_choice(foot, th);
+                    bk_test_feet_result res;
+                    assert_true(fam >= 0);
+                    assert_string_equal(bk_test_kick_names[fam], "kick_side");
+                    bk_test_feet_run(&k.m[fam][k.authored_foot[fam]], foot, th, at[c][0], at[c][1], bal, &res);
+                    assert_int_equal(res.refusal, 0);
+                    runs++;
+                    if (res.touch > worst) {
+                        worst = res.touch;
+                        worst_deg = deg;
+                        worst_phase = res.overlap_phase;
+                        worst_bal = bal;
+                    }
+                }
+    printf("  kick_side 74.55-76 deg, %d runs: closest gap %.2f mm (at %.2f deg, phase %d, balancers %s)\n", runs,
+           -1000 * worst, worst_deg, worst_phase, worst_bal ? "on" : "off");
+    assert_true(worst < 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -196,6 +238,7 @@ int main(void)
         cmocka_unit_test(test_contact_phase_wants_nothing),
         cmocka_unit_test(test_apart_feet_are_untouched_and_bad_input),
         cmocka_unit_test(test_region_kicks_touch_less),
+        cmocka_unit_test(test_side_kick_band_edge_clear),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
