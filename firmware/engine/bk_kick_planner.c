@@ -76,6 +76,7 @@
  *    -45 deg kick fall in SIL): the motion file fails `bezkick-motion feet` instead. */
 #include "bk_kick_planner.h"
 #include "bk_kick_follow.h"
+#include "bk_kick_contact_clear.h"
 #include "bk_bezier.h"
 
 #include <stddef.h>
@@ -1150,6 +1151,26 @@ static int plan_region(const bk_plan_ctx *c, bk_real direction_rad, bk_real swin
     return BK_PLAN_OK;
 }
 
+/* Step 9a's view of the planner (bk_kick_contact_clear.h): a moved contact target's foot yaw
+ * made exact (step 8), for the turn rot and stand yaw s of the plan. Not clamped to the lean
+ * limit of step 6 again: at kick_long's +15 deg forward-outward corner the contact already
+ * lies on it and the clamp took the whole move back (the foot kept touching, 0.1 mm); the
+ * whole-motion check that decides the move runs the engine's IK, which meets a target a few mm
+ * beyond the flat-foot lean with the sole rolled by a fraction of a degree, and its floor. */
+typedef struct {
+    const bk_plan_ctx *c;
+    bk_real rot, s;
+} bk_plan_contact_ctx;
+
+static void contact_pose(const void *ctx, bk_vec3 *t, bk_real *yaw_rad)
+{
+    const bk_plan_contact_ctx *cc = (const bk_plan_contact_ctx *)ctx;
+    const bk_plan_ctx *c = cc->c;
+    const bk_real yaw = c->m->phases[c->contact].p3[c->krot].z + cc->rot + cc->s;
+    const bk_real z = yaw + yaw_residual(c, c->contact, *t, cc->rot, cc->s);
+    *yaw_rad = bk_fabs(z - yaw) < BK_R(0.5) ? z : yaw; /* as step 8 */
+}
+
 static int bk_kick_region_inside(const bk_plan_region_state *r, bk_real ou, bk_real ov)
 {
     return ou >= -r->ext[0] - BK_PLAN_REGION_EPS_M && ou <= r->ext[1] + BK_PLAN_REGION_EPS_M &&
@@ -1256,7 +1277,20 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
         /* Step 9: the whole motion as the engine commands it (bk_swing_clearance.h); flagged,
          * not refused (docs/engine.md "Safety" 3 says why). */
         bk_swing_clearance sc;
+        bk_real cleared = BK_R(0.0);
+        /* Step 9a (bk_kick_contact_clear.h): a toe kick moves its contact target a few mm
+         * outward where the commanded strike comes within a gap of the standing foot
+         * (kick_long's region corners: up to 1.5 mm into it). */
+        const bk_plan_contact_ctx cc = {&c, r.rot, r.s};
+#ifdef BK_KICK_CONTACT_CLEAR_OFF
+        (void)cc;
+        (void)cleared;
         if (bk_swing_clearance_check_motion(rm, m, out, n, &sc) != 0)
+#else
+        if (!side_face(&c) ? bk_kick_contact_clear(rm, m, out, n, c.contact, c.kpos, c.krot, c.out_sign,
+                                                   contact_pose, &cc, &cleared, &sc) != 0
+                           : bk_swing_clearance_check_motion(rm, m, out, n, &sc) != 0)
+#endif
             return BK_PLAN_BAD_INPUT; /* the points did not apply: cannot happen for ours */
         inf.feet_gap_m = sc.gap_m;
         inf.swing_floor_m = sc.floor_m;

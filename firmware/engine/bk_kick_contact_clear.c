@@ -1,0 +1,60 @@
+/* bk_kick_contact_clear.c - the strike kept off the standing foot (bk_kick_contact_clear.h). */
+#include "bk_kick_contact_clear.h"
+
+#include <stddef.h>
+
+static bk_dynamic_point *find_point(bk_dynamic_point *pts, int n, int phase, int limb)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (pts[i].phase == phase && pts[i].limb == limb)
+            return &pts[i];
+    return NULL;
+}
+
+int bk_kick_contact_clear(const bk_robot_model *rm, const bk_motion *m, bk_dynamic_point *pts, int n,
+                          int contact, int pos_limb, int rot_limb, bk_real out_sign,
+                          bk_kick_contact_pose_fn pose, const void *ctx, bk_real *moved_m,
+                          bk_swing_clearance *out)
+{
+    bk_dynamic_point *p, *r;
+    bk_vec3 start, start_rot;
+    bk_real moved = BK_R(0.0);
+    int floor_ok;
+    if (moved_m != NULL)
+        *moved_m = BK_R(0.0);
+    if (rm == NULL || m == NULL || pts == NULL || out == NULL || moved_m == NULL || pose == NULL || n < 0 ||
+        contact < 0 || contact >= m->num_phases || contact >= BK_MAX_PHASES ||
+        !(out_sign == BK_R(1.0) || out_sign == BK_R(-1.0)))
+        return -1;
+    if (bk_swing_clearance_check_motion(rm, m, pts, n, out) != 0)
+        return -1;
+    p = find_point(pts, n, contact, pos_limb);
+    r = find_point(pts, n, contact, rot_limb);
+    if (p == NULL || r == NULL || !(out->phase_gap_m[contact] < BK_CONTACT_CLEAR_GAP_M))
+        return 0; /* no contact target to move, or clear already */
+    start = p->target;
+    start_rot = r->target;
+    floor_ok = out->floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M;
+    while (out->phase_gap_m[contact] < BK_CONTACT_CLEAR_GAP_M && moved < BK_CONTACT_CLEAR_MAX_M) {
+        bk_vec3 t = start;
+        bk_real yaw = start_rot.z;
+        moved = bk_min(BK_CONTACT_CLEAR_MAX_M, moved + BK_CONTACT_CLEAR_STEP_M);
+        t.y += bk_mul(out_sign, moved);
+        pose(ctx, &t, &yaw);
+        p->target = t;
+        r->target.z = yaw;
+        if (bk_swing_clearance_check_motion(rm, m, pts, n, out) != 0)
+            break; /* points that applied before apply moved: cannot happen; reverted below */
+    }
+    if (!(out->phase_gap_m[contact] >= BK_CONTACT_CLEAR_GAP_M) || out->frames <= 0 ||
+        (floor_ok && !(out->floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M))) {
+        /* not cleared within the bound: the kick as planned (its touch is its motion's), or one
+         * that would dig into the floor */
+        p->target = start;
+        r->target = start_rot;
+        return bk_swing_clearance_check_motion(rm, m, pts, n, out) != 0 ? -1 : 0;
+    }
+    *moved_m = bk_fabs(bk_mul(out_sign, p->target.y - start.y));
+    return 0;
+}
