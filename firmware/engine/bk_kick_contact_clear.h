@@ -13,7 +13,9 @@
  * balancers off, the one definition of "the feet touch") looks at the contact phase; while its
  * gap there is below BK_CONTACT_CLEAR_GAP_M the contact target moves away from the standing
  * foot along the torso's y (the kicking foot's outward side) in BK_CONTACT_CLEAR_STEP_M steps,
- * at most BK_CONTACT_CLEAR_MAX_M. A kick the rule cannot clear within that keeps its points
+ * at most BK_CONTACT_CLEAR_MAX_M; a gap further below than that bound can close (a translated
+ * outline's gap changes by at most the move; the engine's commanded sole moved 0.7 mm per mm
+ * at kick_long's corners) is not tried. A kick the rule cannot clear within that keeps its points
  * unchanged (its touch lies elsewhere or deeper, for its motion file to fix; bezkick-motion
  * feet says so), and so does one whose move puts the swing sole below the floor plane (by more
  * than BK_SWING_CLEARANCE_FLOOR_TOL_M) where it was not. Only the contact target moves: the wind-up, the ball's box and the retraction's

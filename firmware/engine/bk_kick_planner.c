@@ -73,7 +73,12 @@
  *    swing sole goes below the floor plane SWING_FLOOR (info.swing_floor_m). Not refused (126
  *    of the 160 region kicks of d873ad0's motions would be: the region's box would not be
  *    what is accepted) and not moved (every path move tried, bk_swing_clearance_fix, made the
- *    -45 deg kick fall in SIL): the motion file fails `bezkick-motion feet` instead. */
+ *    -45 deg kick fall in SIL): the motion file fails `bezkick-motion feet` instead.
+ * 9a. Strike (bk_kick_contact_clear.h). One move is made, a toe kick's in kick_long's band (the
+ *    directions bk_kick_choose_motion_foot gives kick_long), its contact target by a few
+ *    mm outward where that check finds the contact phase within 2 mm of the standing foot (the
+ *    engine's clipped strike runs off the curve step 6's path rule looks at: kick_long's region
+ *    corners touched by up to 1.5 mm); a kick it cannot clear so keeps its points. */
 #include "bk_kick_planner.h"
 #include "bk_kick_follow.h"
 #include "bk_kick_contact_clear.h"
@@ -1278,18 +1283,23 @@ int bk_kick_plan_distance(const bk_robot_model *rm, const bk_motion *m, bk_vec3 
          * not refused (docs/engine.md "Safety" 3 says why). */
         bk_swing_clearance sc;
         bk_real cleared = BK_R(0.0);
-        /* Step 9a (bk_kick_contact_clear.h): a toe kick moves its contact target a few mm
-         * outward where the commanded strike comes within a gap of the standing foot
-         * (kick_long's region corners: up to 1.5 mm into it). */
+        /* Step 9a (bk_kick_contact_clear.h): a toe kick in kick_long's band moves its contact
+         * target a few mm outward where the commanded strike comes within a gap of the
+         * standing foot (kick_long's region corners: up to 1.5 mm into it). Only there: it is
+         * measured in SIL for that band; elsewhere it would move 79 of kick_diag's and
+         * kick_wide's kicks (1 deg steps, centre and corners), not measured. */
         const bk_plan_contact_ctx cc = {&c, r.rot, r.s};
 #ifdef BK_KICK_CONTACT_CLEAR_OFF
         (void)cc;
         (void)cleared;
+        (void)contact_pose;
         if (bk_swing_clearance_check_motion(rm, m, out, n, &sc) != 0)
 #else
-        if (!side_face(&c) ? bk_kick_contact_clear(rm, m, out, n, c.contact, c.kpos, c.krot, c.out_sign,
-                                                   contact_pose, &cc, &cleared, &sc) != 0
-                           : bk_swing_clearance_check_motion(rm, m, out, n, &sc) != 0)
+        const int long_band =
+            !side_face(&c) && bk_kick_choose_motion_foot(direction_rad, distance_m, c.kf) == BK_KICK_CHOICE_LONG;
+        if (long_band ? bk_kick_contact_clear(rm, m, out, n, c.contact, c.kpos, c.krot, c.out_sign,
+                                              contact_pose, &cc, &cleared, &sc) != 0
+                      : bk_swing_clearance_check_motion(rm, m, out, n, &sc) != 0)
 #endif
             return BK_PLAN_BAD_INPUT; /* the points did not apply: cannot happen for ours */
         inf.feet_gap_m = sc.gap_m;
