@@ -153,14 +153,16 @@ static void test_apart_feet_are_untouched_and_bad_input(void **state)
  * the rule the same but kick_long 2.2 / 1.8: the rule acts after the contact only,
  * BK_SWING_CLEAR_BEFORE_CONTACT; kick_forward no longer serves these 16 directions; kick_side
  * at 75 deg since it serves 74.5-90, h19w: 0.3 off in the lift, clear on; 2.6 / 2.1 before its
- * wind-up's P2 moved 5 mm out and 1.5 cm up). */
+ * wind-up's P2 moved 5 mm out and 1.5 cm up). kick_long since the planner's step 9a
+ * (bk_kick_contact_clear.h, h27l): clear balancers off (2.0 mm apart; 1.5 mm deep with this rule
+ * compiled out, 1.1 with step 9a compiled out), 0.3 on. */
 static void test_region_kicks_touch_less(void **state)
 {
     static const struct {
         const char *name;
         double off_mm, on_mm;
     } bound[] = {{"kick_forward", 8.85, 19.05}, {"kick_wide", 40.95, 54.35}, {"kick_diag", 7.85, 17.25},
-                 {"kick_long", 1.15, 0.35}, {"kick_side", 0.35, 0.05}};
+                 {"kick_long", 0.0, 0.35}, {"kick_side", 0.35, 0.05}};
     static bk_test_kicks k;
     double worst[BK_TEST_KICKS][2];
     char err[256];
