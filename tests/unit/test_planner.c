@@ -527,9 +527,15 @@ static void test_inside_kick_strikes_with_the_inner_side(void **state)
         assert_true(fabs((double)(linfo.kick_position.x - info.kick_position.x)) < 1e-4);
         assert_true(fabs((double)(linfo.kick_position.y + info.kick_position.y)) < 1e-4);
         for (k = 0; k < n; ++k) {
+            /* Positions mirror as (x, -y, z), rotations (roll, pitch, yaw) as (-x, y, -z): the
+             * wind-up's roll lean tilts the left sole's outer edge up too. */
+            const int rot = p[k].limb == BK_LIMB_RIGHT_FOOT_ROT || p[k].limb == BK_LIMB_LEFT_FOOT_ROT;
+            const double sx = rot ? -1.0 : 1.0;
             assert_int_equal(q[k].phase, p[k].phase);
-            assert_true(fabs((double)(q[k].target.x - p[k].target.x)) < 1e-4);
-            assert_true(fabs((double)(q[k].target.y + p[k].target.y)) < 1e-4);
+            assert_int_equal(q[k].limb, p[k].limb ^ 1); /* left and right swap (bk_limb.h's order) */
+            assert_true(fabs((double)q[k].target.x - sx * (double)p[k].target.x) < 1e-4);
+            assert_true(fabs((double)q[k].target.y + sx * (double)p[k].target.y) < 1e-4);
+            assert_true(fabs((double)q[k].target.z - sx * (double)p[k].target.z) < 1e-4);
         }
         /* The region around it: too far ahead and too far sideways (toward the toe; toward the
          * heel the ball would touch the stand pose's feet first) are refused. */
