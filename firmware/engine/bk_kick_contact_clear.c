@@ -31,16 +31,17 @@ int bk_kick_contact_clear(const bk_robot_model *rm, const bk_motion *m, bk_dynam
         return -1;
     p = find_point(pts, n, contact, pos_limb);
     r = find_point(pts, n, contact, rot_limb);
-    if (p == NULL || r == NULL || !(out->phase_gap_m[contact] < BK_CONTACT_CLEAR_GAP_M))
-        return 0; /* no contact target to move, or clear already */
+    if (p == NULL || r == NULL || !(out->phase_gap_m[contact] < BK_CONTACT_CLEAR_WANT_M))
+        return 0; /* no contact target to move, or clear by the wanted gap already */
     if (!(out->phase_gap_m[contact] + BK_CONTACT_CLEAR_MAX_M >= BK_CONTACT_CLEAR_GAP_M))
         return 0; /* deeper than any move within the bound clears: not tried (no cost) */
     start = p->target;
     start_rot = r->target;
     floor_ok = out->floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M;
     /* A gap grows by at most the move (the outline moves by it), so the loop ends as soon as
-     * what is left of the bound cannot close what is missing. */
-    while (out->phase_gap_m[contact] < BK_CONTACT_CLEAR_GAP_M &&
+     * what is left of the bound cannot close what is missing of the gap it must have; beyond
+     * that it goes on toward the gap it wants while the bound lasts. */
+    while (out->phase_gap_m[contact] < BK_CONTACT_CLEAR_WANT_M && moved < BK_CONTACT_CLEAR_MAX_M &&
            out->phase_gap_m[contact] + (BK_CONTACT_CLEAR_MAX_M - moved) >= BK_CONTACT_CLEAR_GAP_M) {
         bk_vec3 t = start;
         bk_real yaw = start_rot.z;

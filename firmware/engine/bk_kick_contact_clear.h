@@ -11,9 +11,10 @@
  *
  * What: the whole-motion check (bk_swing_clearance_check_motion: the engine's stages with the
  * balancers off, the one definition of "the feet touch") looks at the contact phase; while its
- * gap there is below BK_CONTACT_CLEAR_GAP_M the contact target moves away from the standing
+ * gap there is below BK_CONTACT_CLEAR_WANT_M the contact target moves away from the standing
  * foot along the torso's y (the kicking foot's outward side) in BK_CONTACT_CLEAR_STEP_M steps,
- * at most BK_CONTACT_CLEAR_MAX_M; a gap further below than that bound can close (a translated
+ * at most BK_CONTACT_CLEAR_MAX_M, and the move is kept when the gap reaches at least
+ * BK_CONTACT_CLEAR_GAP_M; a gap further below than that bound can close (a translated
  * outline's gap changes by at most the move; the engine's commanded sole moved 0.7 mm per mm
  * at kick_long's corners) is not tried. A kick the rule cannot clear within that keeps its points
  * unchanged (its touch lies elsewhere or deeper, for its motion file to fix; bezkick-motion
@@ -28,10 +29,16 @@
 
 #include "bk_swing_clearance.h"
 
-/* The gap the contact phase keeps to the standing foot in the balancers-off check, m: covers
- * what the balancers' corrections take from it (make report-feet, balancers on). */
+/* The gap the contact phase must keep to the standing foot in the balancers-off check (a move
+ * that does not reach it is not kept), and the gap the rule moves on toward within its bound,
+ * m: the balancers' corrections take up to 4.5 mm from it (make report-feet, balancers on:
+ * kick_long at -30 deg, the forward-inward corner, 4.2 mm in the check, 0.3 mm deep with them;
+ * 5 mm clears it). */
 #ifndef BK_CONTACT_CLEAR_GAP_M
 #define BK_CONTACT_CLEAR_GAP_M BK_R(0.002)
+#endif
+#ifndef BK_CONTACT_CLEAR_WANT_M
+#define BK_CONTACT_CLEAR_WANT_M BK_R(0.005)
 #endif
 #define BK_CONTACT_CLEAR_STEP_M BK_R(0.001)
 /* The most the contact target moves, m: a few mm, a small part of the toe's width across the

@@ -4,7 +4,8 @@
  * check (the engine's commanded soles, balancers off) finds the feet apart; on main a4fc1dd,
  * without the rule, the -10 deg back-left corner touched by 1.5 mm and +15 / +16 deg by 0.1 /
  * 1.1 mm. The rule itself: it moves only the contact target (outward) and its yaw, clears the
- * contact phase by its gap, and leaves a kick it cannot clear, and every bad call, as it was. */
+ * contact phase by at least its gap, leaves a kick clear by the wanted gap, one it cannot
+ * clear, and every bad call as it was. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -157,10 +158,12 @@ static void test_rule_moves_the_contact_outward_until_clear(void **state)
         assert_int_equal(bk_swing_clearance_check_motion(&bk_robot_nao_v5, m, q, n, &again), 0);
         assert_float_equal(again.gap_m, sc.gap_m, 0.0);
     }
-    /* a kick already clear is left alone */
+    /* a kick clear by the wanted gap is left alone (the contact 8 mm outward of the plan's) */
     memcpy(q, p, sizeof p);
-    q[ipos].target.y -= 0.004f;
+    q[ipos].target.y -= 0.012f;
     memcpy(p, q, sizeof q);
+    assert_int_equal(bk_swing_clearance_check_motion(&bk_robot_nao_v5, m, p, n, &sc), 0);
+    assert_true(sc.phase_gap_m[contact] >= BK_CONTACT_CLEAR_WANT_M);
     assert_int_equal(bk_kick_contact_clear(&bk_robot_nao_v5, m, q, n, contact, BK_LIMB_RIGHT_FOOT_POS,
                                            BK_LIMB_RIGHT_FOOT_ROT, -1.0f, keep_pose, NULL, &moved, &sc),
                      0);

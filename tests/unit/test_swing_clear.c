@@ -156,14 +156,15 @@ static void test_apart_feet_are_untouched_and_bad_input(void **state)
  * wind-up's P2 moved 5 mm out and 1.5 cm up; clear, off and on, since its lift went 1 cm higher,
  * h27w). kick_long since the planner's step 9a
  * (bk_kick_contact_clear.h, h27l): clear balancers off (2.0 mm apart; 1.5 mm deep with this rule
- * compiled out, 1.1 with step 9a compiled out), 0.3 on. */
+ * compiled out, 1.1 with step 9a compiled out); balancers on 0.2 mm apart since step 9a moves on
+ * toward 5 mm (0.3 mm deep at the +-30 deg forward-inward corner with 2 mm). */
 static void test_region_kicks_touch_less(void **state)
 {
     static const struct {
         const char *name;
         double off_mm, on_mm;
     } bound[] = {{"kick_forward", 8.85, 19.05}, {"kick_wide", 40.95, 54.35}, {"kick_diag", 7.85, 17.25},
-                 {"kick_long", 0.0, 0.35}, {"kick_side", 0.0, 0.0}};
+                 {"kick_long", 0.0, 0.0}, {"kick_side", 0.0, 0.0}};
     static bk_test_kicks k;
     double worst[BK_TEST_KICKS][2];
     char err[256];
