@@ -339,7 +339,7 @@ static void test_straight_band_centre_takes_a_2cm_error(void **state)
  * picks kick_inside (to 50 deg) or kick_cross, and its box is that file's SIL-measured block
  * (docs/tuning.md "Inward kicks: the boxes widened to the probe"): kick_inside 25 mm back, 15
  * forward, 3 inward, 35 outward to 25 deg, 45 / 15 / 16 / 45 at 30 deg, 40 / 15 / 16 / 35 at 40,
- * 30 / 20 / 16 / 30 at 45 (the three h19i session 8: the rolled wind-up) and 25 / 15 / 16 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
+ * 30 / 20 / 19 / 35 at 45 (the three h19i session 8: the rolled wind-up) and 25 / 15 / 16 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
  * balls 40 mm outward at 45 deg went 16-29 deg off, 50 mm at 30 deg 13-20 deg), kick_cross 25 /
  * 20 / 10 / 50 at 50 deg, 30 / 30 / 10 / 100 at 60 and 75, 30 / 20 / 8 / 90 at 90 (forward
  * 32 mm or more at 60-75 deg, 22 at 50 and 90, the run-on sags onto the standing toe,
