@@ -341,11 +341,12 @@ static void test_straight_band_centre_takes_a_2cm_error(void **state)
  * forward, 3 inward, 35 outward to 25 deg, 45 / 15 / 16 / 45 at 30 deg, 40 / 15 / 16 / 35 at 40,
  * 30 / 20 / 19 / 35 at 45 (the three h19i session 8: the rolled wind-up) and 25 / 15 / 16 / 25 at 50 (the run-on rule moves the kick 25-30 mm out there; in the SIL probe
  * balls 40 mm outward at 45 deg went 16-29 deg off, 50 mm at 30 deg 13-20 deg), kick_cross 25 /
- * 20 / 10 / 50 at 50 deg, 30 / 30 / 10 / 100 at 60 and 75, 30 / 20 / 8 / 90 at 90 (forward
- * 32 mm or more at 60-75 deg, 22 at 50 and 90, the run-on sags onto the standing toe,
- * bezkick-motion feet; 100 mm out at 90 deg went 15-18 deg off); at 60-75 deg the box is at
- * least the issue's 60 cm^2 (SIL, 1 cm noise: every accepted kick within, docs/tuning.md
- * "kick_cross: the run-on shortened, the forward edge 30 mm"). kick_inside's box is the file's; kick_cross's outward edge is, and its
+ * 20 / 10 / 50 at 50 deg, 30 / 30 / 10 / 100 at 60 and 75, 35 / 28 / 8 / 90 at 90 (forward
+ * 32 mm or more at 60-75 deg, 22 at 50 and 30 at 90, the run-on sags onto the standing toe,
+ * bezkick-motion feet; 100 mm out at 90 deg went 15-21 deg off, 40 mm back 5-53); at 60-90 deg
+ * the box is at least the issue's 60 cm^2 (SIL, 1 cm noise: every accepted kick within,
+ * docs/tuning.md "kick_cross: the run-on shortened, the forward edge 30 mm", "kick_cross: the
+ * 90 deg box to the probe"). kick_inside's box is the file's; kick_cross's outward edge is, and its
  * inward side (to 7.5 mm at most) or its back edge (by 2.5 mm at most beyond 54 deg) is shrunk
  * where a ball at the back-inward corner would lie on a stand-pose foot;
  * never below 14 (kick_inside) or 19 cm^2 (kick_cross, 51 deg). The centre lies in the
@@ -406,7 +407,7 @@ static void test_inward_regions_are_the_measured_blocks(void **state)
             }
             assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >=
                         (deg <= 50 ? 14e-4 : 19e-4) - 1e-9);
-            if (deg >= 60 && deg <= 75)
+            if (deg >= 60)
                 assert_true(((double)r.back_m + (double)r.forward_m) * (in + out) >= 60e-4 - 1e-9);
             assert_true((double)r.kick_position.x >= 0.10 && (double)r.kick_position.x <= 0.25);
             y = s * (double)r.kick_position.y;
