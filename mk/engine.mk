@@ -5,6 +5,8 @@
 #                        frame, sizeof(bk_engine), and one line per build (host, nao-v6,
 #                        nao-v5, nao-v6 stand, fixed): mean instructions per frame (callgrind,
 #                        baseline subtracted)
+#   make bench-plan      cost of a kick request in its frame (bk_engine_start: the plan), per
+#                        family, and the slowest case's instructions on the Nao builds
 #   make bench-engine-dump  every command of the bench's runs, hex floats (bit-identity)
 #   make check-bench-engine  (in make check) the bench's kick starts and runs, untimed
 #   make report-feet     swing sole against the standing sole and the floor, every frame, over
@@ -97,8 +99,31 @@ check-feet: $(FEET_REPORT) $(BIN)/bezkick-motion $(FEET_KNOWN)
 	  { echo "check-feet: region kicks beyond the feet rule ($(FEET_KNOWN); bezkick-motion feet --motion kick lists them)" >&2; exit 1; }
 	@$(FEET_REPORT) --check | grep -E "check-feet|worst"
 
+# make bench-plan: what a kick request costs the 50 Hz frame it arrives in (bezkickd plans in
+# bk_engine_start, also for every mid-kick update; bench/bench_plan.c): per family the median
+# and max host time of one start over -90..+90 deg x the region's centre and corners, then the
+# slowest case's instructions (callgrind, the same case without the start subtracted) on the
+# host and the Nao builds, with the Nao glibc dispatch of bench-engine.
+BENCH_PLAN_SRC := bench/bench_plan.c tests/unit/support/bk_test_kicks.c
+$(BUILD)/bench/bench_plan_%: $(BENCH_PLAN_SRC) $(ENGINE_HDR) $(BUILD)/%/libbezkick_loader.a $(BUILD)/%/libbezkick.a | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Wshadow -Werror -D_POSIX_C_SOURCE=200809L $(CFLAGS_$*) \
+		-I$(ENGINE_DIR) -I$(LOADER_DIR) -Itests/unit/support $(BENCH_PLAN_SRC) \
+		$(BUILD)/$*/libbezkick_loader.a $(BUILD)/$*/libbezkick.a $(LDFLAGS_$*) -lcjson -lm -o $@
+bench-plan: $(BUILD)/bench/bench_plan_host $(BUILD)/bench/bench_plan_nao-v6 $(BUILD)/bench/bench_plan_nao-v5
+	@$(BUILD)/bench/bench_plan_host --time | tee $(BUILD)/bench/plan.txt
+	@set -e; d=$(BUILD)/bench; set -- $$(awk '/^worst:/ { print $$2, $$3 }' $$d/plan.txt); \
+	  for v in host nao-v6 nao-v5; do \
+	    tun="$(NAO_GLIBC_TUNABLES)"; test $$v != host || tun=""; b=$$d/bench_plan_$$v; \
+	    env GLIBC_TUNABLES="$$tun" valgrind --tool=callgrind --callgrind-out-file=$$d/cg.plan.$$v.out $$b --case $$1 $$2 >/dev/null 2>$$d/cg.plan.$$v.log; \
+	    env GLIBC_TUNABLES="$$tun" valgrind --tool=callgrind --callgrind-out-file=$$d/cg.planbase.$$v.out $$b --case $$1 $$2 --baseline >/dev/null 2>$$d/cg.planbase.$$v.log; \
+	    ie=$$(grep -m1 '^summary:' $$d/cg.plan.$$v.out | awk '{print $$2}'); \
+	    ib=$$(grep -m1 '^summary:' $$d/cg.planbase.$$v.out | awk '{print $$2}'); \
+	    echo "bench-plan: $$v: instructions of the slowest start ($$($$b --case $$1 $$2) at $$1 deg, ball $$2; callgrind) $$((ie - ib))"; \
+	  done
+
 ALL_TARGETS += $(BENCH_ENGINE)
-BENCH_TARGETS += bench-engine
+BENCH_TARGETS += bench-engine bench-plan
 CHECK_TARGETS += check-bench-engine check-feet
 CHECK_BUILD += $(BENCH_ENGINE) $(FEET_REPORT)
-.PHONY: golden-engine bench-engine bench-engine-dump check-bench-engine report-feet check-feet
+.PHONY: golden-engine bench-engine bench-plan bench-engine-dump check-bench-engine report-feet check-feet

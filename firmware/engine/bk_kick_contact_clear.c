@@ -19,6 +19,7 @@ int bk_kick_contact_clear(const bk_robot_model *rm, const bk_motion *m, bk_dynam
 {
     bk_dynamic_point *p, *r;
     bk_vec3 start, start_rot;
+    bk_swing_clearance first; /* the check of the kick as planned, for a revert */
     bk_real moved = BK_R(0.0);
     int floor_ok;
     if (moved_m != NULL)
@@ -37,15 +38,23 @@ int bk_kick_contact_clear(const bk_robot_model *rm, const bk_motion *m, bk_dynam
         return 0; /* deeper than any move within the bound clears: not tried (no cost) */
     start = p->target;
     start_rot = r->target;
+    first = *out;
     floor_ok = out->floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M;
     /* A gap grows by at most the move (the outline moves by it), so the loop ends as soon as
      * what is left of the bound cannot close what is missing of the gap it must have; beyond
-     * that it goes on toward the gap it wants while the bound lasts. */
+     * that it goes on toward the gap it wants while the bound lasts. The same bound skips the
+     * steps whose gap cannot reach the wanted one yet (each check is a whole motion: about
+     * 4 M instructions, bench/bench_plan.c); the step it stops at is the one every step in
+     * turn would reach. */
     while (out->phase_gap_m[contact] < BK_CONTACT_CLEAR_WANT_M && moved < BK_CONTACT_CLEAR_MAX_M &&
            out->phase_gap_m[contact] + (BK_CONTACT_CLEAR_MAX_M - moved) >= BK_CONTACT_CLEAR_GAP_M) {
         bk_vec3 t = start;
         bk_real yaw = start_rot.z;
+        const bk_real at = moved, gap = out->phase_gap_m[contact];
         moved = bk_min(BK_CONTACT_CLEAR_MAX_M, moved + BK_CONTACT_CLEAR_STEP_M);
+        while (moved < BK_CONTACT_CLEAR_MAX_M &&
+               gap + (moved - at) + BK_CONTACT_CLEAR_SKIP_TOL_M < BK_CONTACT_CLEAR_WANT_M)
+            moved = bk_min(BK_CONTACT_CLEAR_MAX_M, moved + BK_CONTACT_CLEAR_STEP_M);
         t.y += bk_mul(out_sign, moved);
         pose(ctx, &t, &yaw);
         p->target = t;
@@ -59,7 +68,8 @@ int bk_kick_contact_clear(const bk_robot_model *rm, const bk_motion *m, bk_dynam
          * that would dig into the floor */
         p->target = start;
         r->target = start_rot;
-        return bk_swing_clearance_check_motion(rm, m, pts, n, out) != 0 ? -1 : 0;
+        *out = first;
+        return 0;
     }
     *moved_m = bk_fabs(bk_mul(out_sign, p->target.y - start.y));
     return 0;

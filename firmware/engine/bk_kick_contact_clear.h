@@ -45,6 +45,9 @@
  * ball (more would change where the toe meets the ball: the region's boxes were measured in
  * SIL without it). */
 #define BK_CONTACT_CLEAR_MAX_M BK_R(0.006)
+/* Rounding allowance of the step skip (bk_kick_contact_clear.c): a step is skipped only when
+ * even a gap grown by the whole move stays this far short of the wanted one. */
+#define BK_CONTACT_CLEAR_SKIP_TOL_M BK_R(0.0001)
 
 /* The planner's own rule for a moved contact target: `pose` sets *yaw_rad to the kicking
  * sole's yaw target that makes the IK meet the foot's yaw exactly at *t (step 8 of

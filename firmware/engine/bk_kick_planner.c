@@ -167,10 +167,15 @@ typedef struct {
                               foot's frame (0 toe, pi heel, +-pi/2 a side) */
 } bk_plan_ctx;
 
+/* v turned about z by the angle whose cosine and sine are c and s. */
+static bk_vec3 rot_cs(bk_real c, bk_real s, bk_vec3 v)
+{
+    return bk_v3(bk_mul(c, v.x) - bk_mul(s, v.y), bk_mul(s, v.x) + bk_mul(c, v.y), v.z);
+}
+
 static bk_vec3 rotz(bk_real a, bk_vec3 v)
 {
-    const bk_real c = bk_cos(a), s = bk_sin(a);
-    return bk_v3(bk_mul(c, v.x) - bk_mul(s, v.y), bk_mul(s, v.x) + bk_mul(c, v.y), v.z);
+    return rot_cs(bk_cos(a), bk_sin(a), v);
 }
 
 static bk_vec3 flat(bk_vec3 v) { return bk_v3(v.x, v.y, BK_R(0.0)); }
@@ -194,16 +199,16 @@ static bk_vec3 to_ref(const bk_plan_ctx *c, int k, bk_real s_k, bk_vec3 p)
 
 /* Separating-axis test of two sole outlines (rectangles about their sole points, yawed),
  * each grown by half the clearance; 1 when they overlap. */
-static void outline_corners(const bk_robot_model *rm, int foot, bk_vec3 p, bk_real yaw, bk_real grow,
-                            bk_vec3 out[4])
+static void outline_corners(const bk_robot_model *rm, int foot, bk_vec3 p, bk_real cy, bk_real sy,
+                            bk_real grow, bk_vec3 out[4])
 {
     const bk_real left = (foot == BK_FOOT_LEFT ? rm->sole_outer : rm->sole_inner) + grow;
     const bk_real right = (foot == BK_FOOT_LEFT ? rm->sole_inner : rm->sole_outer) + grow;
     const bk_real fr = rm->sole_front + grow, bk = rm->sole_back + grow;
-    out[0] = bk_v3_add(flat(p), rotz(yaw, bk_v3(fr, left, BK_R(0.0))));
-    out[1] = bk_v3_add(flat(p), rotz(yaw, bk_v3(fr, -right, BK_R(0.0))));
-    out[2] = bk_v3_add(flat(p), rotz(yaw, bk_v3(-bk, -right, BK_R(0.0))));
-    out[3] = bk_v3_add(flat(p), rotz(yaw, bk_v3(-bk, left, BK_R(0.0))));
+    out[0] = bk_v3_add(flat(p), rot_cs(cy, sy, bk_v3(fr, left, BK_R(0.0))));
+    out[1] = bk_v3_add(flat(p), rot_cs(cy, sy, bk_v3(fr, -right, BK_R(0.0))));
+    out[2] = bk_v3_add(flat(p), rot_cs(cy, sy, bk_v3(-bk, -right, BK_R(0.0))));
+    out[3] = bk_v3_add(flat(p), rot_cs(cy, sy, bk_v3(-bk, left, BK_R(0.0))));
 }
 
 static int separated_on(const bk_vec3 a[4], const bk_vec3 b[4], bk_vec3 axis)
@@ -224,14 +229,16 @@ static int separated_on(const bk_vec3 a[4], const bk_vec3 b[4], bk_vec3 axis)
 static int soles_overlap(const bk_robot_model *rm, int fa, bk_vec3 pa, bk_real ya, int fb,
                          bk_vec3 pb, bk_real yb, bk_real clearance)
 {
+    /* Each yaw's cosine and sine once (the planner's hottest call: step 6's path samples). */
+    const bk_real ca = bk_cos(ya), sa = bk_sin(ya), cb = bk_cos(yb), sb = bk_sin(yb);
     bk_vec3 a[4], b[4];
     const bk_real g = bk_mul(clearance, BK_R(0.5));
-    outline_corners(rm, fa, pa, ya, g, a);
-    outline_corners(rm, fb, pb, yb, g, b);
-    return !(separated_on(a, b, bk_v3(bk_cos(ya), bk_sin(ya), BK_R(0.0))) ||
-             separated_on(a, b, bk_v3(-bk_sin(ya), bk_cos(ya), BK_R(0.0))) ||
-             separated_on(a, b, bk_v3(bk_cos(yb), bk_sin(yb), BK_R(0.0))) ||
-             separated_on(a, b, bk_v3(-bk_sin(yb), bk_cos(yb), BK_R(0.0))));
+    outline_corners(rm, fa, pa, ca, sa, g, a);
+    outline_corners(rm, fb, pb, cb, sb, g, b);
+    return !(separated_on(a, b, bk_v3(ca, sa, BK_R(0.0))) ||
+             separated_on(a, b, bk_v3(-sa, ca, BK_R(0.0))) ||
+             separated_on(a, b, bk_v3(cb, sb, BK_R(0.0))) ||
+             separated_on(a, b, bk_v3(-sb, cb, BK_R(0.0))));
 }
 
 /* Step 6 for one kf target t of phase k with the leg yawed by yaw; returns how far t moved (m).
