@@ -198,47 +198,91 @@ static bk_vec3 to_ref(const bk_plan_ctx *c, int k, bk_real s_k, bk_vec3 p)
 }
 
 /* Separating-axis test of two sole outlines (rectangles about their sole points, yawed),
- * each grown by half the clearance; 1 when they overlap. */
-static void outline_corners(const bk_robot_model *rm, int foot, bk_vec3 p, bk_real cy, bk_real sy,
-                            bk_real grow, bk_vec3 out[4])
+ * each grown by half the clearance; 1 when they overlap. The corners about the sole point,
+ * turned by the yaw whose cosine and sine are cy and sy: */
+static void outline_offsets(const bk_robot_model *rm, int foot, bk_real cy, bk_real sy, bk_real grow,
+                            bk_vec3 out[4])
 {
     const bk_real left = (foot == BK_FOOT_LEFT ? rm->sole_outer : rm->sole_inner) + grow;
     const bk_real right = (foot == BK_FOOT_LEFT ? rm->sole_inner : rm->sole_outer) + grow;
     const bk_real fr = rm->sole_front + grow, bk = rm->sole_back + grow;
-    out[0] = bk_v3_add(flat(p), rot_cs(cy, sy, bk_v3(fr, left, BK_R(0.0))));
-    out[1] = bk_v3_add(flat(p), rot_cs(cy, sy, bk_v3(fr, -right, BK_R(0.0))));
-    out[2] = bk_v3_add(flat(p), rot_cs(cy, sy, bk_v3(-bk, -right, BK_R(0.0))));
-    out[3] = bk_v3_add(flat(p), rot_cs(cy, sy, bk_v3(-bk, left, BK_R(0.0))));
+    out[0] = rot_cs(cy, sy, bk_v3(fr, left, BK_R(0.0)));
+    out[1] = rot_cs(cy, sy, bk_v3(fr, -right, BK_R(0.0)));
+    out[2] = rot_cs(cy, sy, bk_v3(-bk, -right, BK_R(0.0)));
+    out[3] = rot_cs(cy, sy, bk_v3(-bk, left, BK_R(0.0)));
 }
 
-static int separated_on(const bk_vec3 a[4], const bk_vec3 b[4], bk_vec3 axis)
+static void outline_at(bk_vec3 p, const bk_vec3 off[4], bk_vec3 out[4])
 {
-    bk_real amin = BK_R(1000.0), amax = BK_R(-1000.0), bmin = BK_R(1000.0), bmax = BK_R(-1000.0);
+    int i;
+    for (i = 0; i < 4; ++i)
+        out[i] = bk_v3_add(flat(p), off[i]);
+}
+
+/* The outline's extent along axis (the projections' smallest and largest). */
+static void project_on(const bk_vec3 a[4], bk_vec3 axis, bk_real *lo, bk_real *hi)
+{
+    bk_real amin = BK_R(1000.0), amax = BK_R(-1000.0);
     int i;
     for (i = 0; i < 4; ++i) {
         const bk_real pa = bk_mul(a[i].x, axis.x) + bk_mul(a[i].y, axis.y);
-        const bk_real pb = bk_mul(b[i].x, axis.x) + bk_mul(b[i].y, axis.y);
         amin = bk_min(amin, pa);
         amax = bk_max(amax, pa);
-        bmin = bk_min(bmin, pb);
-        bmax = bk_max(bmax, pb);
     }
-    return amax < bmin || bmax < amin;
+    *lo = amin;
+    *hi = amax;
+}
+
+/* One pair of soles as the separating-axis test sees it: the swing outline's corner offsets
+ * (its yaw), the four axes and the standing outline's extent along each. A loop that only
+ * moves the swing sole (step 6's contact moves) builds it once: the same arithmetic as
+ * before, so the same answers. */
+typedef struct {
+    bk_vec3 off_a[4]; /* swing corners about its sole point */
+    bk_vec3 axis[4];
+    bk_real b_lo[4], b_hi[4]; /* the standing outline along axis[i] */
+} sole_pair;
+
+static void sole_pair_init(sole_pair *sp, const bk_robot_model *rm, int fa, bk_real ya, int fb,
+                           bk_vec3 pb, bk_real yb, bk_real clearance)
+{
+    /* Each yaw's cosine and sine once (the planner's hottest test: step 6's path samples). */
+    const bk_real ca = bk_cos(ya), sa = bk_sin(ya), cb = bk_cos(yb), sb = bk_sin(yb);
+    const bk_real g = bk_mul(clearance, BK_R(0.5));
+    bk_vec3 off_b[4], b[4];
+    int i;
+    outline_offsets(rm, fa, ca, sa, g, sp->off_a);
+    outline_offsets(rm, fb, cb, sb, g, off_b);
+    outline_at(pb, off_b, b);
+    sp->axis[0] = bk_v3(ca, sa, BK_R(0.0));
+    sp->axis[1] = bk_v3(-sa, ca, BK_R(0.0));
+    sp->axis[2] = bk_v3(cb, sb, BK_R(0.0));
+    sp->axis[3] = bk_v3(-sb, cb, BK_R(0.0));
+    for (i = 0; i < 4; ++i)
+        project_on(b, sp->axis[i], &sp->b_lo[i], &sp->b_hi[i]);
+}
+
+/* 1 when the swing sole at pa overlaps the standing outline: separated along no axis. */
+static int sole_pair_overlap(const sole_pair *sp, bk_vec3 pa)
+{
+    bk_vec3 a[4];
+    int i;
+    outline_at(pa, sp->off_a, a);
+    for (i = 0; i < 4; ++i) {
+        bk_real lo, hi;
+        project_on(a, sp->axis[i], &lo, &hi);
+        if (hi < sp->b_lo[i] || sp->b_hi[i] < lo)
+            return 0;
+    }
+    return 1;
 }
 
 static int soles_overlap(const bk_robot_model *rm, int fa, bk_vec3 pa, bk_real ya, int fb,
                          bk_vec3 pb, bk_real yb, bk_real clearance)
 {
-    /* Each yaw's cosine and sine once (the planner's hottest call: step 6's path samples). */
-    const bk_real ca = bk_cos(ya), sa = bk_sin(ya), cb = bk_cos(yb), sb = bk_sin(yb);
-    bk_vec3 a[4], b[4];
-    const bk_real g = bk_mul(clearance, BK_R(0.5));
-    outline_corners(rm, fa, pa, ca, sa, g, a);
-    outline_corners(rm, fb, pb, cb, sb, g, b);
-    return !(separated_on(a, b, bk_v3(ca, sa, BK_R(0.0))) ||
-             separated_on(a, b, bk_v3(-sa, ca, BK_R(0.0))) ||
-             separated_on(a, b, bk_v3(cb, sb, BK_R(0.0))) ||
-             separated_on(a, b, bk_v3(-sb, cb, BK_R(0.0))));
+    sole_pair sp;
+    sole_pair_init(&sp, rm, fa, ya, fb, pb, yb, clearance);
+    return sole_pair_overlap(&sp, pa);
 }
 
 /* Step 6 for one kf target t of phase k with the leg yawed by yaw; returns how far t moved (m).
@@ -442,6 +486,22 @@ static int touches_standing_foot(const bk_plan_ctx *c, int k, bk_vec3 t, bk_real
                          clearance);
 }
 
+/* touches_standing_foot for many t of one phase, yaw, stand yaw and clearance: the pair once
+ * (touches_standing_foot_pair), then each t (touches_standing_foot_at). */
+static void touches_standing_foot_pair(const bk_plan_ctx *c, int k, bk_real yaw, bk_real s,
+                                       bk_real clearance, sole_pair *sp)
+{
+    const bk_phase *ph = &c->m->phases[k];
+    sole_pair_init(sp, c->rm, c->kf, yaw, c->sf, ph->p3[c->spos], ph->p3[c->srot].z + s, clearance);
+}
+
+static int touches_standing_foot_at(const bk_plan_ctx *c, int k, const sole_pair *sp, bk_vec3 t)
+{
+    if (t.z - c->m->phases[k].p3[c->spos].z >= BK_PLAN_PASS_OVER_M)
+        return 0;
+    return sole_pair_overlap(sp, t);
+}
+
 /* Step 7b: a wind-up t (phase k, foot yaw yaw) that the ball offset brought inward (towards
  * the standing foot, by up to inward_m along the torso's y) and within the foot clearance of
  * the standing sole moves back outward, at most by that offset, until it clears; returns the
@@ -473,23 +533,45 @@ static bk_real clear_standing_foot(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_r
  * from the wind-up phase's P2 by equation 6), sampled BK_PLAN_CONTACT_PATH_STEPS - 1 times
  * between its ends; the yaw between the end yaws linearly. 1 when a sample comes within
  * BK_PLAN_CONTACT_PATH_CLEARANCE_M of the standing sole. */
-static int contact_path_touches(const bk_plan_ctx *c, const bk_vec3 *tw, bk_real yw, bk_vec3 t,
-                                bk_real yaw, bk_real dir, bk_real s)
+typedef struct {
+    bk_vec3 p0, p1, d2; /* the curve's P0, P1 and P2 - P3 (the contact target moves P3 and P2) */
+    sole_pair at[BK_PLAN_CONTACT_PATH_STEPS]; /* [i], i >= 1: sample i's soles (its yaw) */
+} contact_path;
+
+/* The parts of the path that the contact target's moves leave as they are; 0 when there is
+ * no path to check (no wind-up given, or the contact is the first phase). */
+static int contact_path_init(const bk_plan_ctx *c, const bk_vec3 *tw, bk_real yw, bk_real yaw,
+                             bk_real dir, bk_real s, contact_path *cp)
 {
-    const bk_phase *pw = &c->m->phases[c->contact - 1], *pc = &c->m->phases[c->contact];
-    bk_vec3 p[4];
+    const bk_phase *pw, *pc;
     int i;
     if (tw == NULL || c->contact < 1)
         return 0;
-    p[0] = *tw;
-    p[1] = bk_bezier_eq6_p1(bk_v3_add(*tw, rotz(dir, bk_v3_sub(pw->p2[c->kpos], pw->p3[c->kpos]))), *tw,
-                            pw->duration_s, pc->duration_s);
-    p[2] = bk_v3_add(t, rotz(dir, bk_v3_sub(pc->p2[c->kpos], pc->p3[c->kpos])));
+    pw = &c->m->phases[c->contact - 1];
+    pc = &c->m->phases[c->contact];
+    cp->p0 = *tw;
+    cp->p1 = bk_bezier_eq6_p1(bk_v3_add(*tw, rotz(dir, bk_v3_sub(pw->p2[c->kpos], pw->p3[c->kpos]))), *tw,
+                              pw->duration_s, pc->duration_s);
+    cp->d2 = rotz(dir, bk_v3_sub(pc->p2[c->kpos], pc->p3[c->kpos]));
+    for (i = 1; i < BK_PLAN_CONTACT_PATH_STEPS; ++i) {
+        const bk_real f = bk_div(bk_from_int(i), bk_from_int(BK_PLAN_CONTACT_PATH_STEPS));
+        touches_standing_foot_pair(c, c->contact, yw + bk_mul(f, yaw - yw), s,
+                                   BK_PLAN_CONTACT_PATH_CLEARANCE_M, &cp->at[i]);
+    }
+    return 1;
+}
+
+static int contact_path_touches(const bk_plan_ctx *c, const contact_path *cp, bk_vec3 t)
+{
+    bk_vec3 p[4];
+    int i;
+    p[0] = cp->p0;
+    p[1] = cp->p1;
+    p[2] = bk_v3_add(t, cp->d2);
     p[3] = t;
     for (i = 1; i < BK_PLAN_CONTACT_PATH_STEPS; ++i) {
         const bk_real f = bk_div(bk_from_int(i), bk_from_int(BK_PLAN_CONTACT_PATH_STEPS));
-        if (touches_standing_foot(c, c->contact, bk_bezier_eq1_value(p, f), yw + bk_mul(f, yaw - yw), s,
-                                  BK_PLAN_CONTACT_PATH_CLEARANCE_M))
+        if (touches_standing_foot_at(c, c->contact, &cp->at[i], bk_bezier_eq1_value(p, f)))
             return 1;
     }
     return 0;
@@ -507,11 +589,16 @@ static bk_real clear_standing_foot_contact(const bk_plan_ctx *c, bk_vec3 *t, bk_
 {
     const bk_real inward = bk_max(BK_R(0.0), -bk_mul(c->out_sign, rotz(s, o).y));
     bk_real moved = BK_R(0.0);
+    sole_pair sp; /* the yaws stay: only t moves, so the soles' parts are computed once */
+    contact_path cp;
+    int path;
     if (side_face(c))
         return moved;
+    touches_standing_foot_pair(c, c->contact, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M, &sp);
+    path = contact_path_init(c, tw, yw, yaw, dir, s, &cp);
     while (moved < inward &&
-           (touches_standing_foot(c, c->contact, *t, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M) ||
-            contact_path_touches(c, tw, yw, *t, yaw, dir, s))) {
+           (touches_standing_foot_at(c, c->contact, &sp, *t) ||
+            (path && contact_path_touches(c, &cp, *t)))) {
         const bk_real step = bk_min(BK_PLAN_CONTACT_STEP_M, inward - moved);
         t->y += bk_mul(c->out_sign, step);
         moved += step;
