@@ -8,7 +8,7 @@
 #   make bench-plan      cost of a kick request in its frame (bk_engine_start: the plan), per
 #                        family, and the slowest case's instructions on the Nao builds
 #   make bench-engine-dump  every command of the bench's runs, hex floats (bit-identity)
-#   make check-bench-engine  (in make check) the bench's kick starts and runs, untimed
+#   make check-bench-engine  (in make check) the bench's kick starts and runs, and two bench-plan cases plan, untimed
 #   make report-feet     swing sole against the standing sole and the floor, every frame, over
 #                        directions x region corners x balancing (bench/feet_clearance.c)
 #   make check-feet      the same, failing when a swing sole digs into the floor or a family touches
@@ -70,8 +70,10 @@ bench-engine-dump: $(BENCH_ENGINE) $(BUILD)/bench/bench_engine_nao-v6 $(BUILD)/b
 
 # make check runs the bench's kick once, untimed (it broke unseen when the planner's region
 # moved and its ball was refused): the figures stay in make bench.
-check-bench-engine: $(BENCH_ENGINE)
+check-bench-engine: $(BENCH_ENGINE) $(BUILD)/bench/bench_plan_host
 	@out=$$($(BENCH_ENGINE) --count 1) && echo "check-bench-engine: the bench kick runs ($$out)"
+	@a=$$($(BUILD)/bench/bench_plan_host --case -8 4) && b=$$($(BUILD)/bench/bench_plan_host --case 90 0) && \
+	  echo "check-bench-engine: bench-plan's cases plan ($$a at -8 deg forward-left, $$b at 90 deg)"
 
 FEET_REPORT := $(BUILD)/bench/feet_clearance
 $(FEET_REPORT): bench/feet_clearance.c $(UNIT_HELPERS) $(ENGINE_HDR) $(BUILD)/host/libbezkick_loader.a $(BUILD)/host/libbezkick.a | $(DEPS_STAMP)
@@ -125,5 +127,5 @@ bench-plan: $(BUILD)/bench/bench_plan_host $(BUILD)/bench/bench_plan_nao-v6 $(BU
 ALL_TARGETS += $(BENCH_ENGINE)
 BENCH_TARGETS += bench-engine bench-plan
 CHECK_TARGETS += check-bench-engine check-feet
-CHECK_BUILD += $(BENCH_ENGINE) $(FEET_REPORT)
+CHECK_BUILD += $(BENCH_ENGINE) $(BUILD)/bench/bench_plan_host $(FEET_REPORT)
 .PHONY: golden-engine bench-engine bench-plan bench-engine-dump check-bench-engine report-feet check-feet
