@@ -396,6 +396,16 @@ static bk_real yaw_residual(const bk_plan_ctx *c, int k, bk_vec3 t, bk_real thet
     return rep.yaw_residual_rad;
 }
 
+/* Step 8: the kicking sole's yaw target for phase k that makes the IK meet the foot's yaw
+ * theta + s exactly at t; the plain yaw where the IK has no solution there (the residual is
+ * left to the engine's IK). */
+static bk_real exact_yaw(const bk_plan_ctx *c, int k, bk_vec3 t, bk_real theta, bk_real s)
+{
+    const bk_real yaw = c->m->phases[k].p3[c->krot].z + theta + s;
+    const bk_real z = yaw + yaw_residual(c, k, t, theta, s);
+    return bk_fabs(z - yaw) < BK_R(0.5) ? z : yaw;
+}
+
 /* 1 for a side kick: the striking face is the foot's inner or outer side (face near
  * +-pi/2), not the toe or the heel. */
 static int side_face(const bk_plan_ctx *c)
@@ -994,9 +1004,7 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
         ++n;
         /* Step 8: yaws, the kicking one made exact for this pose. */
         rk = ph->p3[c->krot];
-        rk.z = yaw + yaw_residual(c, k, t, rot, s);
-        if (!(bk_fabs(rk.z - yaw) < BK_R(0.5)))
-            rk.z = yaw; /* no IK solution here: leave the residual to the engine's IK */
+        rk.z = exact_yaw(c, k, t, rot, s);
         rs = ph->p3[c->srot];
         rs.z += s;
         out[n].phase = k;
@@ -1264,10 +1272,7 @@ typedef struct {
 static void contact_pose(const void *ctx, bk_vec3 *t, bk_real *yaw_rad)
 {
     const bk_plan_contact_ctx *cc = (const bk_plan_contact_ctx *)ctx;
-    const bk_plan_ctx *c = cc->c;
-    const bk_real yaw = c->m->phases[c->contact].p3[c->krot].z + cc->rot + cc->s;
-    const bk_real z = yaw + yaw_residual(c, c->contact, *t, cc->rot, cc->s);
-    *yaw_rad = bk_fabs(z - yaw) < BK_R(0.5) ? z : yaw; /* as step 8 */
+    *yaw_rad = exact_yaw(cc->c, cc->c->contact, *t, cc->rot, cc->s);
 }
 
 static int bk_kick_region_inside(const bk_plan_region_state *r, bk_real ou, bk_real ov)
