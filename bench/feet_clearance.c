@@ -66,9 +66,10 @@ static int setup(void **state)
 
 /* check-feet's verdict over the per-family worsts of report_swing_foot_clearance (balancers
  * off [0] / on [1], m). The rule over every region kick: no swing sole below the floor plane
- * (balancers off and on: the safety stage holds it, bk_swing_step_floor.h); no touch
- * (balancers off: the motion as planned; the balancers' share is reported, not bounded here)
- * but in the families of tests/data/feet_known_touching.txt, and there no deeper than listed. */
+ * (balancers off and on: the safety stage holds it, bk_swing_step_floor.h); no touch, balancers
+ * off and on (issue 27 item 2: "with the balancers' corrections included"), but in the families
+ * of tests/data/feet_known_touching.txt, and there no deeper than listed with the balancers off
+ * (the motion as planned; their balancers-on depth is reported, not bounded). */
 static void check_feet_rule(const double fam_touch[BK_TEST_KICKS][2],
                             const double fam_floor[BK_TEST_KICKS][2])
 {
@@ -86,11 +87,16 @@ static void check_feet_rule(const double fam_touch[BK_TEST_KICKS][2],
                    1000 * known);
             beyond++;
         }
+        if (known == 0.0 && fam_touch[i][1] > BK_TEST_TOUCH_ROUND_M) {
+            printf("  check-feet: %s: feet touch by %.1f mm with the balancers on (not a known-touching family)\n",
+                   bk_test_kick_names[i], 1000 * fam_touch[i][1]);
+            beyond++;
+        }
     }
     if (beyond > 0)
         fail_msg("%d kick families beyond the feet rule (tests/data/feet_known_touching.txt)", beyond);
-    printf("  check-feet: no swing sole below the floor plane; touches only in the known families, "
-           "no deeper than listed (tests/data/feet_known_touching.txt)\n");
+    printf("  check-feet: no swing sole below the floor plane; touches (balancers off or on) only in "
+           "the known families, no deeper than listed (tests/data/feet_known_touching.txt)\n");
 }
 
 static void report_swing_foot_clearance(void **state)
@@ -100,7 +106,7 @@ static void report_swing_foot_clearance(void **state)
     double fam_touch[BK_TEST_KICKS][2], fam_floor[BK_TEST_KICKS][2], fam_check[BK_TEST_KICKS];
     int fam_runs[BK_TEST_KICKS][2], fam_bad[BK_TEST_KICKS][2];
     double worst_touch = -1, worst_floor = -1, worst_check = -1, worst_diff = 0;
-    int bad = 0, i;
+    int bad = 0, runs = 0, i;
     (void)state;
     for (i = 0; i < BK_TEST_KICKS; ++i) {
         fam_touch[i][0] = fam_touch[i][1] = fam_floor[i][0] = fam_floor[i][1] = -1;
@@ -112,8 +118,11 @@ static void report_swing_foot_clearance(void **state)
         bk_test_feet_result res;
         int fam, bal;
         bk_test_feet_region_kick(i, &rk);
+        if (rk.family < 0)
+            continue; /* the other foot kicks this direction (its own runs cover it) */
         fam = rk.family;
         bal = rk.balance;
+        runs++;
         bk_test_feet_run_kick(&g_k, &rk, &res);
         fam_runs[fam][bal]++;
         if (res.touch > 0.0 || res.floor_depth > BK_TEST_FLOOR_TOL_M) {
@@ -148,7 +157,7 @@ static void report_swing_foot_clearance(void **state)
                    1000 * fam_floor[i][1], fam_bad[i][1], 1000 * fam_check[i]);
     printf("  worst: touch %.1f mm (negative: the closest gap), swing sole %.1f mm below the "
            "standing sole's plane; %d of %d runs beyond the bounds\n",
-           1000 * worst_touch, 1000 * worst_floor, bad, BK_TEST_FEET_REGION_KICKS);
+           1000 * worst_touch, 1000 * worst_floor, bad, runs);
     printf("  the planner's whole-motion check (bk_swing_clearance) of the same kicks: worst touch "
            "%.1f mm; balancers off it differs from the engine by up to %.2f mm\n",
            1000 * worst_check, 1000 * worst_diff);

@@ -59,7 +59,8 @@ def motion_for(motion, target_deg, foot=None, tool=MOTION_TOOL, motions_dir=None
     """The motion file a request runs. "kick" lets the firmware choose; the choice is asked of
     the planner itself (`bezkick-motion region --motion kick` prints the motion
     bk_kick_choose_motion_foot picks, as bezkickd does), so it cannot drift from the firmware's
-    band edges. foot None: the right foot (the tool's default)."""
+    band edges. foot None: the right foot (the tool's default). None when the planner gives the
+    direction to the other foot (outward 30-74.5 deg: the tool refuses it naming that foot)."""
     if motion != "kick":
         return motion
     argv = [tool, "region", "--motion", "kick", "--direction", "%.9f" % target_deg,
@@ -71,6 +72,8 @@ def motion_for(motion, target_deg, foot=None, tool=MOTION_TOOL, motions_dir=None
     except OSError as e:
         raise RuntimeError("cannot run %s (make all builds it): %s" % (tool, e))
     words = (p.stdout + p.stderr).split()
+    if p.returncode != 0 and "foot kicks it" in p.stderr:
+        return None
     if "motion" in words[:-1]:
         return words[words.index("motion") + 1]
     raise RuntimeError("%s names no motion for %.1f deg (%s foot): %s"

@@ -12,8 +12,9 @@
            noise: --ball-offset, --ball-noise 0), per foot and direction (every table
            direction, both feet; --targets / --feet narrow it): accepted, falls, deviation
   update   the same 2 cm offsets, corrected by updates of the request every 5 frames while the
-           kick runs (--ball-updates 5, fresh perception without the offset), right foot at
-           -45, 0 and +45 deg: within 10 deg
+           kick runs (--ball-updates 5, fresh perception without the offset), at -45, 0 and +45
+           deg with the foot the planner kicks it with (right, but the left at -45: the right
+           foot's outward 30-74.5 deg go to the other foot): within 10 deg
 
     tools/exp_region.py [--only table|offset|update] [--trials N] [--feet right,left]
                         [--targets -90,-45,0] [--out DIR] [--work DIR] [--jobs N]
@@ -44,6 +45,8 @@ OFFSET_M = 0.02
 # true-vs-perceived offsets per direction"); the update case at three of them.
 OFFSET_TARGETS = list(range(-90, 91, 15))
 UPDATE_TARGETS = [-45, 0, 45]
+# The foot each update direction is kicked with: the right foot where the planner gives it one
+# (exp_direction.motion_for names a motion), else the left (bk_kick_choose_motion_foot).
 UPDATE_FRAMES = 5
 GOAL_AREA_CM2 = 60.0
 # The motion files the planner's box and the firmware read (--motions; None: motions/).
@@ -318,7 +321,11 @@ def run(only, trials, out_dir, work, kw, feet=None, targets=None):
     if only in (None, "offset"):
         res["offset"] = run_offsets(offset_targets, work, kw, feet=offset_feet)
     if only in (None, "update"):
-        res["update"] = run_offsets(UPDATE_TARGETS, work, kw, updates=True)
+        res["update"] = []
+        for tgt in UPDATE_TARGETS:
+            foot = "right" if exp_direction.motion_for("kick", tgt, "right",
+                                                       motions_dir=MOTIONS_DIR) is not None else "left"
+            res["update"] += run_offsets([tgt], work, kw, updates=True, feet=(foot,))
     os.makedirs(out_dir, exist_ok=True)
     with open(res_path, "w") as f:
         json.dump(res, f, indent=1, sort_keys=True)

@@ -72,7 +72,8 @@ static const char usage_text[] =
     "          of left and right); exit 1 when the direction is refused. Takes\n"
     "          --direction, --foot and --robot as sample does, and:\n"
     "  --motion NAME   DIR/NAME.json instead of FILE; kick = the motion the planner picks for\n"
-    "                  the direction and foot (as bezkickd)\n"
+    "                  the direction and foot (as bezkickd; outward 30-74.5 deg the other\n"
+    "                  foot's: refused, naming it)\n"
     "  --motions DIR   motion directory for --motion (default motions)\n"
     "  --distance M    requested ball distance (kick power; 0 = full, the default)\n"
     "feet      the planner's whole-motion feet check (docs/engine.md \"Safety\" 3) over every\n"
@@ -81,7 +82,8 @@ static const char usage_text[] =
     "          per kick whose swing foot touches the standing foot or leg, or whose\n"
     "          commanded swing sole goes below the floor plane, then a summary; exit 1 when\n"
     "          there is one (or no direction has a region). --motion kick: per direction\n"
-    "          the motion the planner picks (as bezkickd). --motions, --robot as region.\n"
+    "          the motion the planner picks (as bezkickd; a direction the other foot\n"
+    "          kicks is skipped). --motions, --robot as region.\n"
     "--version print the version.\n"
     "\n"
     "exit codes: 0 ok, 1 invalid motion, refused ball or direction, write error, 2 usage\n";
@@ -481,9 +483,19 @@ static int cmd_region(int argc, char **argv)
         return usage_error("region: unknown robot model (nao_v5, nao_v4, nao_v33)");
     if (motion != NULL) {
         /* "kick": the motion the planner picks for this direction and foot (bezkickd's). */
-        if (strcmp(motion, "kick") == 0)
-            motion = bk_kick_choice_name(bk_kick_choose_motion_foot(
-                (bk_real)dir, (bk_real)dist, foot >= 0 ? foot : BK_FOOT_RIGHT));
+        if (strcmp(motion, "kick") == 0) {
+            const int kf = foot >= 0 ? foot : BK_FOOT_RIGHT, other = kf == BK_FOOT_RIGHT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
+            motion = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)dir, (bk_real)dist, kf));
+            if (motion == NULL) {
+                /* no file of this foot: say which foot's kick serves it (docs/engine.md "Which motion") */
+                fprintf(stderr, "direction %.1f deg refused: the %s foot kicks it (%s); the %s foot's "
+                        "outward toe kicks beyond 30 deg touch the standing foot\n",
+                        dir * 180.0 / 3.14159265358979323846, other == BK_FOOT_LEFT ? "left" : "right",
+                        bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)dir, (bk_real)dist, other)),
+                        kf == BK_FOOT_RIGHT ? "right" : "left");
+                return 1;
+            }
+        }
         if (strchr(motion, '/') != NULL || strlen(motion) > 64)
             return usage_error("region: --motion takes a motion name (e.g. kick_long, or kick)");
         snprintf(path, sizeof path, "%s/%s.json", dir_path, motion);
@@ -586,6 +598,8 @@ static int cmd_feet(int argc, char **argv)
                 const char *name = strcmp(motion, "kick") == 0
                                        ? bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)th, BK_R(0.0), kf))
                                        : motion;
+                if (name == NULL)
+                    continue; /* the other foot kicks this direction: its own pass checks it */
                 snprintf(path, sizeof path, "%s/%s.json", dir_path, name);
                 load = path;
             }

@@ -772,10 +772,8 @@ int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int ki
         return BK_KICK_CHOICE_INSIDE;
     if (th < -BK_KICK_SIDE_MIN_DIRECTION_RAD)
         return BK_KICK_CHOICE_SIDE; /* outward band: the outside-of-foot kick */
-    if (th < -BK_KICK_DIAG_MIN_DIRECTION_RAD && th >= -BK_KICK_DIAG_MAX_DIRECTION_RAD)
-        return BK_KICK_CHOICE_DIAG; /* outward diagonal: the toe kick reaching further ahead */
-    if (th < -BK_KICK_DIAG_MAX_DIRECTION_RAD)
-        return BK_KICK_CHOICE_WIDE; /* wide outward: the toe kick meeting the ball further in */
+    if (th < -BK_KICK_DIAG_MIN_DIRECTION_RAD)
+        return BK_KICK_CHOICE_OTHER_FOOT; /* outward toe kicks touch the standing foot (header) */
     return choice;
 }
 
@@ -788,6 +786,7 @@ const char *bk_kick_choice_name(int choice)
     case BK_KICK_CHOICE_SIDE: return "kick_side";
     case BK_KICK_CHOICE_DIAG: return "kick_diag";
     case BK_KICK_CHOICE_WIDE: return "kick_wide";
+    case BK_KICK_CHOICE_OTHER_FOOT: return NULL;
     default: return "kick_forward";
     }
 }

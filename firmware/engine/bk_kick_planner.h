@@ -188,7 +188,9 @@ enum bk_kick_choice {
     BK_KICK_CHOICE_CROSS = 3,
     BK_KICK_CHOICE_SIDE = 4,
     BK_KICK_CHOICE_DIAG = 5,
-    BK_KICK_CHOICE_WIDE = 6
+    BK_KICK_CHOICE_WIDE = 6,
+    BK_KICK_CHOICE_OTHER_FOOT = 7 /* this foot has no clean kick there: the other foot's
+                                     inward kick serves the direction (bk_kick_choose_motion_foot) */
 };
 #define BK_KICK_LONG_MAX_DIRECTION_RAD BK_R(0.5236) /* 30 deg */
 int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
@@ -219,32 +221,27 @@ int bk_kick_choose_motion(bk_real direction_rad, bk_real distance_m);
 #ifndef BK_KICK_SIDE_MIN_DIRECTION_RAD /* a probe build may move it (docs/tuning.md) */
 #define BK_KICK_SIDE_MIN_DIRECTION_RAD BK_R(1.3003) /* 74.5 deg */
 #endif
-/* Outward from BK_KICK_DIAG_MIN_DIRECTION_RAD up to BK_KICK_DIAG_MAX_DIRECTION_RAD the diagonal
- * toe kick (kick_diag.json): kick_forward's toe kick with its swing 3 cm nearer the hip's line,
- * its wind-up 1 cm nearer and 2 cm higher (the turned heel passes over the standing heel) and
- * its ball 4 cm further ahead, so that turned toes-out its region's centre lies in front of the
- * hip ((0.123, -0.186) m at 45 deg, (0.068, -0.222) at 60, (0.050, -0.232) at 64: x >= 0.05 m;
- * kick_forward's (0.068, -0.187), (0.013, -0.212), (-0.002, -0.215)). In SIL (no noise) it
- * kicks 0.1-2.2 m within 5.3 deg over its box at 45 deg without a fall (its 0.2 s variant
- * also at 43, 52, 60 and 64; the forward-outward corner is missed); at 40 deg the ball
- * 5 mm inward of the centre fell, beyond 64 the centre leaves x >= 0.05 (docs/tuning.md
- * "kick_diag's wind-up raised"). From 30 deg (kick_long's edge) since session 7: the turned
- * kick_forward there fell at one of 8 offsets at 37 deg and sent the ball 6 deg off, kick_diag
- * with its boxes at 30 and 40 deg kicked 0.9-1.8 m within 10 deg, 0 falls at 31-40 deg
- * (docs/tuning.md "The band 30-42.5 deg outward"). */
+/* Outward from BK_KICK_DIAG_MIN_DIRECTION_RAD up to BK_KICK_SIDE_MIN_DIRECTION_RAD (30-74.5
+ * deg: - for the right foot, + for the left) the kicking foot gets no motion:
+ * BK_KICK_CHOICE_OTHER_FOOT, the other foot's inward kick serves the direction (kick_inside to
+ * 50 deg, kick_cross beyond). Why (issue 27 item 2): the toe kicks authored for that band,
+ * kick_diag (30-64 deg) and kick_wide (64-74.5), turn the kicking foot about 1 rad toes-out
+ * against the standing foot's 17-39 deg, so the heels meet in the lift and the swing passes the
+ * standing ankle: the whole-motion check (bk_swing_clearance.h) finds every kick of their
+ * regions touching, kick_diag 3.4-5.9 mm (16.3 with the balancers on), kick_wide 18-39 mm, and
+ * nao_sim's foot boxes collide in every SIL kick of both (2.6-2.9 mm); some 30 variants of both
+ * files and of kick_side further in did not clear them without falls (docs/tuning.md "kick_diag:
+ * the feet with the balancers off and on", "Issue 27 item 2 at 64-90 deg outward"). The other
+ * foot's kicks there are clear of the standing foot and their boxes are larger from 55 deg on
+ * (kick_cross 44.6-65.4 cm^2 at 55-74 deg against kick_diag's 28 and kick_wide's 3.8-7.9;
+ * kick_inside 27-37 at 30-45 against kick_diag's 42): docs/engine.md "Which motion". The two
+ * files stay loadable by name (the planner flags their kicks BK_PLAN_FEET_TOUCH). */
 #define BK_KICK_DIAG_MIN_DIRECTION_RAD BK_R(0.5236) /* 30 deg */
+/* The band's files, requested by name: kick_diag up to 64 deg, kick_wide beyond. */
 #define BK_KICK_DIAG_MAX_DIRECTION_RAD BK_R(1.1171) /* 64 deg (64.005) */
-/* Outward beyond BK_KICK_DIAG_MAX_DIRECTION_RAD up to BK_KICK_SIDE_MIN_DIRECTION_RAD the wide
- * toe kick (kick_wide.json): kick_diag's swing and ball 2 cm further ahead and 6.8 cm further
- * inward, so that turned 64-74.5 deg toes-out its region's centre stays in front of the hip
- * ((0.115, -0.207) m at 64 deg, (0.069, -0.229) at 75, (0.052, -0.234) at 78.9; kick_diag
- * (0.004, -0.242) and kick_forward (-0.045, -0.219) at 75, the latter served 64-79 before). SIL
- * probe (no noise): within 15 deg and no fall over its boxes; outward of the centre it missed
- * or fell (docs/tuning.md "Outward wide toe kick"). kick_side serves 74.5-79 deg since it meets
- * the ball inside the approach box there (docs/tuning.md "kick_side down to 74.5 deg"). */
 int bk_kick_choose_motion_foot(bk_real direction_rad, bk_real distance_m, int kicking_foot);
 /* The motion file name of a choice ("kick_long", "kick_forward", "kick_inside", "kick_cross",
- * "kick_side", "kick_diag", "kick_wide"). */
+ * "kick_side", "kick_diag", "kick_wide"); NULL for BK_KICK_CHOICE_OTHER_FOOT (no motion). */
 const char *bk_kick_choice_name(int choice);
 
 /* Human-readable reason for a refusal ("ball behind the robot", ...); "ok" for BK_PLAN_OK. */

@@ -196,6 +196,8 @@ void bk_rt_fill_status(const bk_rt *rt, int64_t sequence, bezkick_engine_status_
             st->kick_position[0] = bk_real_to_float(pi->kick_position.x);
             st->kick_position[1] = bk_real_to_float(pi->kick_position.y);
         }
+        if (rt->other_foot_refused)
+            st->plan_refusal = ST(PLAN_OTHER_FOOT);
     }
 }
 
@@ -445,9 +447,12 @@ void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
         return; /* addressed to another instance: not ours to answer (that one does) */
     rt->last_request_id = m->request_id;
     rc = bk_rt_request_convert(m, &rt->sets[rt->active], &req, err, sizeof err);
+    rt->other_foot_refused = rc == ST(REQUEST_OUT_OF_REGION); /* the only conversion refusal so */
     if (rc != 0) {
         refuse(rt, m->request_id, rc,
-               rc == ST(REQUEST_UNKNOWN_MOTION) ? ST(REASON_UNKNOWN_MOTION) : ST(REASON_INVALID_FIELD),
+               rc == ST(REQUEST_UNKNOWN_MOTION)   ? ST(REASON_UNKNOWN_MOTION)
+               : rc == ST(REQUEST_OUT_OF_REGION) ? ST(REASON_OUT_OF_REGION)
+                                                  : ST(REASON_INVALID_FIELD),
                err);
     } else if (rt->passive) {
         snprintf(err, sizeof err, "request %lld: firmware instance %016llx commands this robot",

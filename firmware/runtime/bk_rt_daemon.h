@@ -102,6 +102,8 @@ typedef struct {
     char last_error[BK_RT_ERR_LEN];
     char reason[BK_RT_REASON_LEN]; /* the whole text of last_error */
     int reason_code;        /* REASON_* */
+    int other_foot_refused; /* the last request was motion "kick" for a direction the other foot
+                               kicks (no plan made): status plan_refusal PLAN_OTHER_FOOT */
 
     /* Robot side (issue 22). */
     int64_t robot_session;  /* of the stream followed, 0 when not given */

@@ -81,6 +81,18 @@ int bk_rt_request_convert(const bezkick_kick_request_t *in, const bk_motion_set 
         /* The planner chooses the motion from the target (docs/engine.md "Which motion"). */
         const int choice = bk_kick_choose_motion_foot(in->target_direction, in->target_distance,
                                                       in->kicking_foot);
+        if (choice == BK_KICK_CHOICE_OTHER_FOOT) {
+            const int other = in->kicking_foot == BK_FOOT_RIGHT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
+            snprintf(err, errlen,
+                     "request %lld: target_direction %.1f deg: the %s foot kicks it (%s); the %s "
+                     "foot's outward toe kicks beyond 30 deg touch the standing foot",
+                     (long long)in->request_id, (double)in->target_direction * 57.29577951308232,
+                     other == BK_FOOT_LEFT ? "left" : "right",
+                     bk_kick_choice_name(bk_kick_choose_motion_foot(in->target_direction,
+                                                                    in->target_distance, other)),
+                     in->kicking_foot == BK_FOOT_RIGHT ? "right" : "left");
+            return BEZKICK_ENGINE_STATUS_T_REQUEST_OUT_OF_REGION;
+        }
         snprintf(name, sizeof name, "%s", bk_kick_choice_name(choice));
     }
     mf = bk_motion_set_find(set, name);

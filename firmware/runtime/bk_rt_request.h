@@ -17,8 +17,8 @@
 
 /* Request motion name that lets the kick planner choose from the target direction
  * (bk_kick_choose_motion_foot: inward, across the body, kick_inside beyond 16.5 deg and
- * kick_cross beyond 50 deg; outward beyond 74.5 deg kick_side, 30-64 deg kick_diag, 64-74.5 deg
- * kick_wide; else
+ * kick_cross beyond 50 deg; outward beyond 74.5 deg kick_side; outward 30-74.5 deg no motion
+ * of this foot: refused REQUEST_OUT_OF_REGION, the reason naming the other foot's kick; else
  * kick_long within 30 deg of straight ahead, kick_forward beyond: no foot given). */
 #define BK_RT_AUTO_MOTION "kick"
 
@@ -27,7 +27,8 @@
 #define BK_RT_POINT_MAX_M 1.0f
 
 /* Returns REQUEST_STARTED-style codes: 0 ok (out filled), or
- * BEZKICK_ENGINE_STATUS_T_REQUEST_INVALID / _UNKNOWN_MOTION with a reason in err. */
+ * BEZKICK_ENGINE_STATUS_T_REQUEST_INVALID / _UNKNOWN_MOTION / _OUT_OF_REGION (motion "kick"
+ * for a direction this foot does not kick) with a reason in err. */
 int bk_rt_request_convert(const bezkick_kick_request_t *in, const bk_motion_set *set,
                           bk_kick_request *out, char *err, size_t errlen);
 

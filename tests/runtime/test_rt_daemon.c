@@ -3,7 +3,8 @@
  * recognised after the run of three and its engine reset, a stall of the same robot side is
  * not a restart; a new robot_session while stale restarts at once and never takes a live
  * stream; a NaN request is refused under its own id with REASON_NON_FINITE; the sensor age
- * flags a frame 30 ms older than the stream's and not a fresh one (issue 22). Runs from the
+ * flags a frame 30 ms older than the stream's and not a fresh one (issue 22); motion "kick" for
+ * a direction the other foot kicks is refused naming that foot (issue 27). Runs from the
  * repository root (it loads motions/). */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
@@ -164,6 +165,45 @@ static void test_nan_request_named(void **state)
     assert_true(status(rt).last_request_id == 779);
 }
 
+/* A request for motion "kick" (the planner's choice) with the right foot at -60 deg, a direction
+ * the planner gives to the other foot (bk_kick_choose_motion_foot: the right foot's outward toe
+ * kicks touch the standing foot, issue 27 item 2): refused as out of region, the reason naming
+ * the foot and motion that kick it, nothing started; the same ball and direction with the left
+ * foot plans and starts kick_cross. */
+static void test_auto_kick_names_the_other_foot(void **state)
+{
+    fixture *f = *state;
+    bk_rt *rt = f->rt;
+    bezkick_kick_request_t q;
+    bezkick_engine_status_t st;
+    frame(rt, 1, 20000, 0);
+    memset(&q, 0, sizeof q);
+    q.request_id = 41;
+    memcpy(q.motion, "kick", 4);
+    q.kicking_foot = 1;
+    q.ball_position[0] = 0.1697f; /* the left foot's kick_cross region centre at -60 deg */
+    q.ball_position[1] = -0.0009f;
+    q.ball_position[2] = -0.1925f;
+    q.target_direction = -1.0472f;
+    q.use_ball = 1;
+    bk_rt_on_kick_request(rt, &q);
+    st = status(rt);
+    assert_true(st.last_request_id == 41);
+    assert_int_equal(st.last_request_result, ST(REQUEST_OUT_OF_REGION));
+    assert_int_equal(st.reason_code, ST(REASON_OUT_OF_REGION));
+    assert_non_null(strstr((const char *)st.reason, "the left foot kicks it (kick_cross)"));
+    assert_int_equal(st.plan_refusal, ST(PLAN_OTHER_FOOT));
+    assert_int_equal(st.state, ST(STATE_STAND));
+    q.request_id = 42;
+    q.kicking_foot = 0;
+    bk_rt_on_kick_request(rt, &q);
+    st = status(rt);
+    assert_true(st.last_request_id == 42);
+    assert_int_equal(st.last_request_result, ST(REQUEST_STARTED));
+    assert_string_equal((const char *)st.motion, "kick_cross");
+    assert_int_equal(st.plan_refusal, ST(PLAN_OK));
+}
+
 static void test_sensor_age(void **state)
 {
     fixture *f = *state;
@@ -191,6 +231,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_restart_by_sequence, setup, teardown),
         cmocka_unit_test_setup_teardown(test_restart_by_session, setup, teardown),
         cmocka_unit_test_setup_teardown(test_nan_request_named, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_auto_kick_names_the_other_foot, setup, teardown),
         cmocka_unit_test_setup_teardown(test_sensor_age, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

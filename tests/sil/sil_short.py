@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The short SIL test in make check (target check-sil): the real bezkickd against the real
-nao_sim in a private network namespace, one straight kick, one turned kick (right foot, -45 deg,
-ball at the planner's kick position for that direction), one inward kick (right foot, +45 deg,
+nao_sim in a private network namespace, one straight kick, one turned kick (left foot, -45 deg:
+the direction the planner gives to the left foot's kick_inside since the right foot's outward toe
+kicks touched the standing foot, issue 27; ball at the planner's kick position for that direction), one inward kick (right foot, +45 deg,
 across the body: the firmware chooses kick_inside; ball perceived without noise) and one pendulum trial with balancing.
 
 Asserts (tools/sil_stats.check_kick / check_pendulum, unit-tested to fail on each violation):
@@ -37,15 +38,13 @@ def main():
     specs = [{"name": "kick", "scenario": "kick", "motion": experiments.CONFIG["motion"],
               "foot": "right", "ball": ball, "target_angle_deg": 0.0, "balance": True,
               "seed": SEED, "timeout": 120.0},
-             # Without perception noise too: at -45 deg the planner picks kick_diag, whose box
-             # reached only 5 mm back of its centre when this trial was written (its SIL boxes
-             # now 30 mm: docs/tuning.md "kick_diag's boxes per direction"; the region table's
-             # 1 cm noise still refuses 1-5 of 10 balls there); this trial checks the motion
-             # choice and the kick itself, not the noise.
+             # Without perception noise too: at -45 deg the planner gives the kick to the left
+             # foot (kick_inside; the right foot's request is refused naming it); this trial
+             # checks the motion choice, the left foot and the kick itself, not the noise.
              {"name": "kick_turned", "scenario": "kick", "motion": experiments.CONFIG["motion"],
-              "foot": "right", "target_angle_deg": TURNED_DEG, "balance": True, "seed": SEED,
+              "foot": "left", "target_angle_deg": TURNED_DEG, "balance": True, "seed": SEED,
               "timeout": 120.0, "sim_args": ["--no-noise"],
-              "ball": tuple(exp_direction.region(experiments.CONFIG["motion"], "right",
+              "ball": tuple(exp_direction.region(experiments.CONFIG["motion"], "left",
                                                  TURNED_DEG)["kick_position"])},
              # Without perception noise: with noise about 1 in 4 balls leaves the inward
              # kick's region (25 mm back, 15 mm forward) and is refused with its reason

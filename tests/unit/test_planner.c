@@ -413,7 +413,7 @@ static void test_other_robot_models_plan(void **state)
 static void test_motion_choice_by_foot(void **state)
 {
     (void)state;
-    /* Inward beyond 16.5 deg (across the body): the inside kick; outward: the turned toe kick. */
+    /* Inward beyond 16.5 deg (across the body): the inside kick. */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(20 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(16 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(17 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_INSIDE);
@@ -431,34 +431,33 @@ static void test_motion_choice_by_foot(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-78 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-74.6 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-74.4 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-74.4 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 1.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(75 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(74 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(74 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_OTHER_FOOT);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-90 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, 7), BK_KICK_CHOICE_TURN); /* no foot */
-    /* Outward 30-64 deg the diagonal toe kick (kick_diag; 30-42.5 deg was the turned
-     * kick_forward's until its fall in the offset sweep at 37), 64-74.5 deg the wide toe kick
-     * (kick_wide), beyond the outside-of-foot kick (kick_side), either foot mirrored; at 30 deg
-     * itself still kick_long. */
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-43 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-52 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-42 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-37 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-30.1 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
+    /* Outward 30-74.5 deg no motion of this foot (kick_diag and kick_wide touched the standing
+     * foot, issue 27 item 2): the other foot's inward kick serves it; beyond the
+     * outside-of-foot kick (kick_side), either foot mirrored; at 30 deg itself still kick_long. */
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-43 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-52 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-42 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-37 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-30.1 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-30 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(37 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-60 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-63.9 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-64.2 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-72 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(37 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-60 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-63.9 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-64.2 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-72 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-75 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(75 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_DIAG);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_OTHER_FOOT);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-45 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_INSIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(60 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_DIAG);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(70 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(60 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(70 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_OTHER_FOOT);
     /* Near straight ahead the long kick for either foot and either side. */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(29 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_LONG);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(0.0), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_LONG);
@@ -468,6 +467,15 @@ static void test_motion_choice_by_foot(void **state)
                      BK_KICK_CHOICE_INSIDE); /* wrapped */
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)NAN, 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_TURN);
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_INSIDE), "kick_inside");
+    assert_null(bk_kick_choice_name(BK_KICK_CHOICE_OTHER_FOOT)); /* no motion: the other foot's */
+    {
+        /* Every degree a foot does not kick, the other foot does (no direction left unserved). */
+        int deg, foot;
+        for (foot = 0; foot < 2; ++foot)
+            for (deg = -90; deg <= 90; ++deg)
+                if (bk_kick_choose_motion_foot((bk_real)(deg * DEG), 0.0f, foot) == BK_KICK_CHOICE_OTHER_FOOT)
+                    assert_non_null(bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)(deg * DEG), 0.0f, 1 - foot)));
+    }
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_CROSS), "kick_cross");
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_LONG), "kick_long");
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_TURN), "kick_forward");

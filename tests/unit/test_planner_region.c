@@ -102,10 +102,9 @@ static void expect_refused(const bk_motion *m, const bk_kick_plan_info *r, doubl
                (f & BK_PLAN_REFUSED) ? bk_kick_plan_refusal_text(info.refusal) : "accepted");
 }
 
-static void check_direction(int foot, int deg, int grid)
+static void check_direction_motion(const bk_motion *m, int foot, int deg, int grid)
 {
     const double th = deg * DEG, out = 0.001;
-    const bk_motion *m = chosen(foot, th);
     bk_kick_plan_info r, info;
     double a, b;
     int i, f;
@@ -149,6 +148,23 @@ static void check_direction(int foot, int deg, int grid)
                 for (b = eb[0]; b <= eb[1] + 1e-9; b += (eb[1] - eb[0]) / 8)
                     expect_accepted(m, &r, th, a, b, "inside", foot, deg);
     }
+}
+
+/* The motion the planner picks for foot at deg; where it picks none (BK_KICK_CHOICE_OTHER_FOOT,
+ * outward 30-74.5 deg) the other foot's pick must have a region there instead. */
+static void check_direction(int foot, int deg, int grid)
+{
+    const double th = deg * DEG;
+    if (bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot) == BK_KICK_CHOICE_OTHER_FOOT) {
+        const int other = foot == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
+        bk_kick_plan_info r;
+        const int i = bk_test_kicks_choice(other, th);
+        if ((i < 0 || bk_kick_region(&bk_robot_nao_v5, &g_k.m[i][other], (bk_real)th, 0.0f, &r) != 0) &&
+            failures++ < 20)
+            printf("  %s foot %+d deg: neither foot has a region\n", foot == BK_FOOT_LEFT ? "left" : "right", deg);
+        return;
+    }
+    check_direction_motion(chosen(foot, th), foot, deg, grid);
 }
 
 static void test_every_direction_box_is_the_accepted_region(void **state)
@@ -431,7 +447,7 @@ static void test_side_kick_region(void **state)
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-80 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-75 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_SIDE);
-    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-74.4 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_WIDE);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)(-74.4 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
     assert_int_equal(bk_kick_choose_motion_foot((bk_real)(90 * DEG), 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_CROSS);
     assert_string_equal(bk_kick_choice_name(BK_KICK_CHOICE_SIDE), "kick_side");
     assert_true(sr->region_num_boxes >= 2); /* the file carries its SIL boxes */
@@ -471,15 +487,17 @@ static void test_side_kick_region(void **state)
 }
 
 /* An outward toe family (kick_diag, kick_wide: bk_test_kicks index fam) at direction th (right
- * foot; th < 0): the planner picks it for either foot, its region's centre lies in front of the
- * hip (x >= 0.05 m, issue 19) and at least ahead_m further ahead than the turned kick_forward's,
- * and the left foot's region is the mirror image. *r: the right foot's region. */
+ * foot; th < 0), requested by name: the planner picks no motion of this foot there (the other
+ * foot's inward kick serves the band, bk_kick_choose_motion_foot: these families touch the
+ * standing foot), the file's region's centre lies in front of the hip (x >= 0.05 m, issue 19)
+ * and at least ahead_m further ahead than the turned kick_forward's, and the left foot's region
+ * is the mirror image. *r: the right foot's region. */
 static void outward_toe_region(int fam, double th, float ahead_m, bk_kick_plan_info *r)
 {
     const bk_motion *mr = &g_k.m[fam][BK_FOOT_RIGHT], *ml = &g_k.m[fam][BK_FOOT_LEFT];
     bk_kick_plan_info f;
-    assert_ptr_equal(chosen(BK_FOOT_RIGHT, th), mr);
-    assert_ptr_equal(chosen(BK_FOOT_LEFT, -th), ml);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)th, 0.0f, BK_FOOT_RIGHT), BK_KICK_CHOICE_OTHER_FOOT);
+    assert_int_equal(bk_kick_choose_motion_foot((bk_real)-th, 0.0f, BK_FOOT_LEFT), BK_KICK_CHOICE_OTHER_FOOT);
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, mr, (bk_real)th, 0.0f, r), 0);
     assert_int_equal(bk_kick_region(&bk_robot_nao_v5, &g_k.m[0][BK_FOOT_RIGHT], (bk_real)th, 0.0f, &f), 0);
     assert_true(r->kick_position.x >= 0.05f);
@@ -489,8 +507,9 @@ static void outward_toe_region(int fam, double th, float ahead_m, bk_kick_plan_i
                 fabs((double)(f.kick_position.y + r->kick_position.y)) < 1e-4); /* mirrored */
 }
 
-/* The outward diagonal toe kick (kick_diag.json, issue 19): the planner picks it for the right
- * foot 30-64 deg outward (the left mirrored; 30-42.5: test_diag_band_from_30); turned toes-out 45 deg its region's centre
+/* The outward diagonal toe kick (kick_diag.json, issue 19), by name: its band is 30-64 deg
+ * outward (the left mirrored; 30-42.5: test_diag_band_from_30), which the planner now gives to
+ * the other foot (issue 27 item 2: it touches the standing foot); turned toes-out 45 deg its region's centre
  * lies in front of the hip, 7 cm further ahead than kick_forward's (x 0.140 against 0.068 m;
  * at 64 deg 0.074 against -0.002: x >= 0.05 m, the goal, which kick_forward's centre misses
  * beyond 52.5 deg), and at 45 deg inside the approach box (y -0.168 m >= -0.17), its box is the
@@ -518,14 +537,15 @@ static void test_diag_kick_region(void **state)
     outward_toe_region(5, -45 * DEG, 0.04f, &r);
     assert_true(r.kick_position.x >= 0.10f && r.kick_position.y >= -0.17f); /* inside the approach box */
     failures = 0;
-    check_direction(BK_FOOT_RIGHT, -45, 1);
-    check_direction(BK_FOOT_LEFT, 45, 1);
+    check_direction_motion(dr, BK_FOOT_RIGHT, -45, 1);
+    check_direction_motion(&g_k.m[5][BK_FOOT_LEFT], BK_FOOT_LEFT, 45, 1);
     assert_int_equal(failures, 0);
 }
 
 /* kick_diag's band from 30 deg outward (session 7; it was the turned kick_forward's up to 42.5
- * deg, which fell in the offset sweep at 37 deg and sent the ball 6 deg off): the planner picks
- * kick_diag from just beyond kick_long's 30 deg, for either foot mirrored; its region's centre
+ * deg, which fell in the offset sweep at 37 deg and sent the ball 6 deg off): kick_diag by name
+ * from just beyond kick_long's 30 deg (the planner's pick up to 30 deg, the other foot's
+ * beyond), for either foot mirrored; its region's centre
  * lies in front of the hip, 4 cm and more ahead of kick_forward's, inside the approach box
  * (y > -0.17 m) up to 37 deg; the box is the file's SIL-measured one at 30 and 40 deg (20 mm back,
  * 30 forward, 15 inward, 70 outward, re-measured after kick_diag's centre moved 2.5 cm inward:
@@ -547,14 +567,15 @@ static void test_diag_band_from_30(void **state)
         expect_box(dl, dirs[i], 0.020, 0.030, 0.070, 0.015);
     }
     failures = 0;
-    check_direction(BK_FOOT_RIGHT, -37, 1);
-    check_direction(BK_FOOT_LEFT, 37, 1);
-    check_direction(BK_FOOT_RIGHT, -31, 1);
+    check_direction_motion(dr, BK_FOOT_RIGHT, -37, 1);
+    check_direction_motion(dl, BK_FOOT_LEFT, 37, 1);
+    check_direction_motion(dr, BK_FOOT_RIGHT, -31, 1);
     assert_int_equal(failures, 0);
 }
 
-/* The wide outward toe kick (kick_wide.json, issue 19): the planner picks it for the right
- * foot 64-74.5 deg outward (the left mirrored; kick_side beyond), where it served the turned kick_forward before,
+/* The wide outward toe kick (kick_wide.json, issue 19), by name: its band is 64-74.5 deg outward
+ * (the left mirrored; kick_side beyond; the planner now gives it to the other foot's kick_cross,
+ * issue 27 item 2), where the turned kick_forward served before,
  * whose region's centre lies behind the hip there (x -0.045 m at 75 deg). kick_wide's centre
  * lies in front of it (x >= 0.05 m, the goal) and 9 cm further ahead than kick_forward's;
  * its box is the file's SIL-probed per-direction blocks (only ever shrunk by the geometry
@@ -576,9 +597,9 @@ static void test_wide_kick_region(void **state)
         assert_true(r.back_m + r.forward_m > 0.015f); /* a box, not a point */
     }
     failures = 0;
-    check_direction(BK_FOOT_RIGHT, -72, 1);
-    check_direction(BK_FOOT_LEFT, 72, 1);
-    check_direction(BK_FOOT_RIGHT, -70, 1);
+    check_direction_motion(wr, BK_FOOT_RIGHT, -72, 1);
+    check_direction_motion(&g_k.m[6][BK_FOOT_LEFT], BK_FOOT_LEFT, 72, 1);
+    check_direction_motion(wr, BK_FOOT_RIGHT, -70, 1);
     assert_int_equal(failures, 0);
 }
 

@@ -148,8 +148,9 @@ static void test_apart_feet_are_untouched_and_bad_input(void **state)
 }
 
 /* The region kicks in the engine (bench/feet_clearance.c's runs): per family the deepest touch,
- * balancers off and on, within what the rule reaches (measured on h27 after merging main 37241e3:
- * balancers off kick_wide 40.9, kick_diag 7.8, kick_long 1.1 mm; on 54.3, 17.2, 0.3; without
+ * balancers off and on, within what the rule reaches (kick_diag and kick_wide, 7.8 / 17.2 and
+ * 40.9 / 54.3 mm, are no longer the planner's: the other foot kicks their band, issue 27 item 2;
+ * measured on h27 after merging main 37241e3: balancers off kick_long 1.1 mm, on 0.3; without
  * the rule the same but kick_long 2.2 / 1.8: the rule acts after the contact only,
  * BK_SWING_CLEAR_BEFORE_CONTACT; kick_forward no longer serves these 16 directions; kick_side
  * at 75 deg since it serves 74.5-90, h19w: 0.3 off in the lift, clear on; 2.6 / 2.1 before its
@@ -163,8 +164,7 @@ static void test_region_kicks_touch_less(void **state)
     static const struct {
         const char *name;
         double off_mm, on_mm;
-    } bound[] = {{"kick_forward", 8.85, 19.05}, {"kick_wide", 40.95, 54.35}, {"kick_diag", 7.85, 17.25},
-                 {"kick_long", 0.0, 0.0}, {"kick_side", 0.0, 0.0}};
+    } bound[] = {{"kick_forward", 8.85, 19.05}, {"kick_long", 0.0, 0.0}, {"kick_side", 0.0, 0.0}};
     static bk_test_kicks k;
     double worst[BK_TEST_KICKS][2];
     char err[256];
@@ -178,6 +178,8 @@ static void test_region_kicks_touch_less(void **state)
         bk_test_feet_kick rk;
         bk_test_feet_result res;
         bk_test_feet_region_kick(i, &rk);
+        if (rk.family < 0)
+            continue; /* the other foot kicks this direction */
         bk_test_feet_run_kick(&k, &rk, &res);
         if (res.refusal == 0 && res.touch > worst[rk.family][rk.balance])
             worst[rk.family][rk.balance] = res.touch;

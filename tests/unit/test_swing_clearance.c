@@ -6,8 +6,10 @@
  * 0.1 mm (on d873ad0 it did not: kick_cross +75 deg, 43.5 mm of overlap in the engine, none in
  * the check); and bk_swing_clearance_fix, the path rule the planner does not call
  * (docs/engine.md "Safety" 3), clears many of the touching kicks without moving the contact or
- * sweeping the ball. That no region kick touches is make check-feet (it fails while the kick
- * families do). */
+ * sweeping the ball. Where the planner gives a direction to the other foot (outward 30-74.5
+ * deg) the file that served it before, kick_diag or kick_wide, is checked by name (kick_index):
+ * its kicks touch, so the flags are tested on touching kicks too. That no kick the planner
+ * picks touches is make check-feet. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -37,12 +39,20 @@ static int setup(void **state)
     return 0;
 }
 
-static const bk_motion *chosen(int foot, double th)
+/* The kick checked at foot and th: the planner's pick, or where the other foot kicks that
+ * direction (BK_KICK_CHOICE_OTHER_FOOT, outward 30-74.5 deg) the file that served it before,
+ * requested by name (kick_diag up to 64 deg, kick_wide beyond): its kicks touch, so the flags
+ * and the check are compared on touching kicks too. Index into g_k.m. */
+static int kick_index(int foot, double th)
 {
-    const int i = bk_test_kicks_choice(foot, th);
+    int i = bk_test_kicks_choice(foot, th);
+    if (i < 0 && bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot) == BK_KICK_CHOICE_OTHER_FOOT)
+        i = fabs(th) <= (double)BK_KICK_DIAG_MAX_DIRECTION_RAD ? 5 : 6;
+    if (i == 5 || i == 6)
+        assert_string_equal(bk_test_kick_names[i], i == 5 ? "kick_diag" : "kick_wide");
     if (i < 0)
         fail_msg("no motion for foot %d at %.4f rad", foot, th);
-    return &g_k.m[i][foot];
+    return i;
 }
 
 static void check_points(const bk_motion *m, const bk_dynamic_point *p, int n, bk_swing_clearance *sc)
@@ -86,7 +96,7 @@ static void test_planner_flags_every_kick_that_touches_the_standing_foot(void **
         for (d = 0; d < NUM_DIRS; ++d)
             for (c = 0; c < 5; ++c) {
                 const double th = (foot == BK_FOOT_RIGHT ? g_dirs[d] : -g_dirs[d]) * PI / 180.0;
-                const bk_motion *m = chosen(foot, th);
+                const bk_motion *m = &g_k.m[kick_index(foot, th)][foot];
                 bk_kick_plan_info reg, inf;
                 bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS];
                 bk_swing_clearance sc;
@@ -126,9 +136,8 @@ static void test_check_agrees_with_the_engine(void **state)
         for (d = 0; d < NUM_DIRS; ++d)
             for (c = 0; c < 5; ++c) {
                 const double th = (foot == BK_FOOT_RIGHT ? g_dirs[d] : -g_dirs[d]) * PI / 180.0;
-                const int i = bk_test_kicks_choice(foot, th);
+                const int i = kick_index(foot, th);
                 bk_test_feet_result res;
-                assert_true(i >= 0);
                 bk_test_feet_run(&g_k.m[i][g_k.authored_foot[i]], foot, th, at[c][0], at[c][1], 0, &res);
                 if (res.refusal != 0)
                     continue; /* refused by the rule: nothing ran */
@@ -203,9 +212,10 @@ static void test_fix_moves_the_path_off_the_standing_foot(void **state)
         for (d = 0; d < NUM_DIRS; ++d)
             for (c = 0; c < 5; ++c) {
                 const double th = (foot == BK_FOOT_RIGHT ? g_dirs[d] : -g_dirs[d]) * PI / 180.0;
-                fix_one(chosen(foot, th), th, c, &touching, &cleared, &worst_left);
+                fix_one(&g_k.m[kick_index(foot, th)][foot], th, c, &touching, &cleared, &worst_left);
             }
-    printf("  the planner's kicks: %d touching: %d cleared by moving the path, %d left (up to %.1f mm)\n",
+    printf("  the region kicks (kick_diag by name where the other foot kicks): %d touching: %d cleared by "
+           "moving the path, %d left (up to %.1f mm)\n",
            touching, cleared, touching - cleared, -1000.0 * worst_left);
     if (bk_motion_load_file("tests/data/feet_touch_kick_inside.json", &fx[BK_FOOT_RIGHT], err, sizeof err) != 0)
         fail_msg("%s", err);

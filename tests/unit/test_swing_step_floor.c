@@ -191,6 +191,8 @@ static void test_engine_swing_sole_never_below_the_floor_over_the_regions(void *
         bk_test_feet_kick rk;
         bk_test_feet_result res;
         bk_test_feet_region_kick(i, &rk);
+        if (rk.family < 0)
+            continue; /* the other foot kicks this direction */
         bk_test_feet_run_kick(&g_k, &rk, &res);
         if (res.refusal != 0)
             continue;
@@ -206,7 +208,7 @@ static void test_engine_swing_sole_never_below_the_floor_over_the_regions(void *
     }
     printf("  %d kicks: the commanded swing sole at most %.2f mm below the plane (< 0: its lowest height)\n", runs,
            1000 * worst);
-    assert_true(runs >= 300);
+    assert_true(runs >= 270); /* 320 region kicks, 40 of them the other foot's (bk_kick_choose_motion_foot) */
 }
 
 int main(void)

@@ -21,9 +21,12 @@ class MotionForTest(unittest.TestCase):
     def test_every_direction_names_a_motion_file_and_mirrors(self):
         for deg in range(-90, 91, 3):
             right = exp_direction.motion_for("kick", deg, "right")
-            self.assertTrue(os.path.isfile(os.path.join(ROOT, "motions", right + ".json")), "%s deg: %s" % (deg, right))
             # the left foot kicks the mirror image: same family at the mirrored direction
             self.assertEqual(exp_direction.motion_for("kick", -deg, "left"), right, "%s deg" % deg)
+            if right is None:  # the other foot's direction: the left foot has a file for it
+                self.assertTrue(-75 < deg < -30, deg)
+                right = exp_direction.motion_for("kick", deg, "left")
+            self.assertTrue(os.path.isfile(os.path.join(ROOT, "motions", right + ".json")), "%s deg: %s" % (deg, right))
 
     def test_bands_far_from_their_edges(self):
         self.assertEqual(exp_direction.motion_for("kick", 0, "right"), "kick_long")
@@ -32,6 +35,13 @@ class MotionForTest(unittest.TestCase):
         self.assertEqual(exp_direction.motion_for("kick", -70, "left"), "kick_cross")
         self.assertEqual(exp_direction.motion_for("kick", -90, "right"), "kick_side")  # outward side
         self.assertEqual(exp_direction.motion_for("kick", 90, "left"), "kick_side")
+        # outward 30-74.5 deg the other foot kicks (its inward kicks); the region says so
+        self.assertIsNone(exp_direction.motion_for("kick", -45, "right"))
+        self.assertEqual(exp_direction.motion_for("kick", -45, "left"), "kick_inside")
+        self.assertEqual(exp_direction.motion_for("kick", -70, "left"), "kick_cross")
+        r = exp_direction.region("kick", "right", -60)
+        self.assertTrue(r["refused"])
+        self.assertIn("the left foot kicks it (kick_cross)", r["reason"])
         # outward, inward kicks are never chosen (and the other way round)
         for deg in range(-90, -20, 5):
             self.assertNotIn(exp_direction.motion_for("kick", deg, "right"), ("kick_inside", "kick_cross"), deg)

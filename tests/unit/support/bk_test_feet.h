@@ -35,7 +35,8 @@ void bk_test_feet_run(const bk_motion *m, int foot, double th_rad, double da, do
 #define BK_TEST_FEET_REGION_KICKS (2 * 16 * 5 * 2)
 
 typedef struct {
-    int foot, family, balance; /* family: the planner's choice (bk_test_kicks_choice; -1 none) */
+    int foot, family, balance; /* family: the planner's choice (bk_test_kicks_choice; -1 none:
+                                  the other foot kicks that direction, skip it) */
     double th_rad, da, db;     /* direction; the ball's place in the box as bk_test_feet_run's */
 } bk_test_feet_kick;
 

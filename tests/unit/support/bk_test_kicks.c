@@ -35,6 +35,8 @@ int bk_test_kicks_choice(int foot, double direction_rad)
 {
     const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)direction_rad, 0.0f, foot));
     int i;
+    if (name == NULL)
+        return -1; /* BK_KICK_CHOICE_OTHER_FOOT: the other foot kicks this direction */
     for (i = 0; i < BK_TEST_KICKS; ++i)
         if (strcmp(name, bk_test_kick_names[i]) == 0)
             return i;
