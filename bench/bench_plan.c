@@ -12,6 +12,11 @@
  *                                 corners back-right, back-left, forward-right, forward-left)
  *   bench_plan --case DEG BALL --baseline   the same without bk_engine_start (callgrind's
  *                                 baseline: loading the motions and the engine's init)
+ *   bench_plan --dump             every output of the planner as raw hex (bk_kick_region's info
+ *                                 and bk_kick_plan_distance's points, flags and info for every
+ *                                 degree, both feet, distance 0 and 2.5 m, the centre, the
+ *                                 corners and two balls outside): compared before and after a
+ *                                 change meant to be byte-identical (make bench-plan-dump)
  * Run from the project's root (it reads motions/). */
 #include <math.h>
 #include <stdio.h>
@@ -36,30 +41,35 @@ static double now_us(void)
     return 1e6 * (double)t.tv_sec + 1e-3 * (double)t.tv_nsec;
 }
 
+/* The ball of case (deg, ball, fraction of the box) for foot's motion m and the region reg. */
+static bk_vec3 case_ball(const bk_motion *m, const bk_kick_plan_info *reg, double th, int ball, double frac)
+{
+    static const double along[5] = {0, -1, -1, 1, 1}, across[5] = {0, -1, 1, -1, 1};
+    const double da = frac * along[ball] * bk_real_to_float(along[ball] > 0 ? reg->forward_m : reg->back_m);
+    const double db = frac * across[ball] * bk_real_to_float(across[ball] > 0 ? reg->left_m : reg->right_m);
+    return bk_v3(bk_real_from_float(bk_real_to_float(reg->kick_position.x) + (float)(da * cos(th) - db * sin(th))),
+                 bk_real_from_float(bk_real_to_float(reg->kick_position.y) + (float)(da * sin(th) + db * cos(th))),
+                 m->nominal_ball.z);
+}
+
 /* The request of case (deg, ball) in *r; 0, or -1 when the planner picks no motion or the
  * region is refused for that direction (no ball can be kicked so: nothing to plan). */
 static int make_request(int deg, int ball, bk_kick_request *r, int *family)
 {
-    static const double along[5] = {0, -1, -1, 1, 1}, across[5] = {0, -1, 1, -1, 1};
     const double th = deg * PI / 180.0;
     const int i = bk_test_kicks_choice(BK_FOOT_RIGHT, th);
     bk_kick_plan_info reg;
-    double da, db;
     const bk_motion *m;
     if (i < 0)
         return -1;
     m = &g_k.m[i][BK_FOOT_RIGHT];
     if (bk_kick_region(&bk_robot_nao_v5, m, bk_real_from_float((float)th), bk_real_from_float(0.0f), &reg) != 0)
         return -1;
-    da = CORNER_FRACTION * along[ball] * bk_real_to_float(along[ball] > 0 ? reg.forward_m : reg.back_m);
-    db = CORNER_FRACTION * across[ball] * bk_real_to_float(across[ball] > 0 ? reg.left_m : reg.right_m);
     memset(r, 0, sizeof *r);
     r->motion = m;
     r->kicking_foot = BK_FOOT_RIGHT;
     r->use_ball = 1;
-    r->ball = bk_v3(bk_real_from_float(bk_real_to_float(reg.kick_position.x) + (float)(da * cos(th) - db * sin(th))),
-                    bk_real_from_float(bk_real_to_float(reg.kick_position.y) + (float)(da * sin(th) + db * cos(th))),
-                    m->nominal_ball.z);
+    r->ball = case_ball(m, &reg, th, ball, CORNER_FRACTION);
     r->direction_rad = bk_real_from_float((float)th);
     r->com_balance = 1;
     r->gyro_balance = 1;
@@ -123,12 +133,101 @@ static void time_all(void)
     printf("worst: %d %d (%.0f us)\n", worst_deg, worst_ball, worst);
 }
 
+/* One bk_real's bytes as hex (float or Q16.16: the same bits are the same value). */
+static void hex_real(bk_real v)
+{
+    unsigned char b[sizeof v];
+    size_t i;
+    memcpy(b, &v, sizeof v);
+    putchar(' ');
+    for (i = 0; i < sizeof v; ++i)
+        printf("%02x", b[i]);
+}
+
+static void hex_v3(bk_vec3 v)
+{
+    hex_real(v.x);
+    hex_real(v.y);
+    hex_real(v.z);
+}
+
+static void hex_info(const bk_kick_plan_info *f)
+{
+    printf(" refusal %d", f->refusal);
+    hex_real(f->stand_yaw_rad);
+    hex_real(f->foot_yaw_rad);
+    hex_v3(f->kick_position);
+    hex_real(f->centre_shift_m);
+    hex_real(f->along_m);
+    hex_real(f->side_m);
+    hex_real(f->back_m);
+    hex_real(f->forward_m);
+    hex_real(f->left_m);
+    hex_real(f->right_m);
+    hex_real(f->swing_fraction);
+    hex_real(f->contact_reach_m);
+    hex_real(f->swing_clamp_m);
+    hex_real(f->feet_gap_m);
+    hex_real(f->swing_floor_m);
+}
+
+static void dump_all(void)
+{
+    static const double fracs[7] = {CORNER_FRACTION, CORNER_FRACTION, CORNER_FRACTION, CORNER_FRACTION,
+                                    CORNER_FRACTION, 1.3, 1.3};
+    static const int balls[7] = {0, 1, 2, 3, 4, 2, 3};
+    static const double dists[2] = {0.0, 2.5};
+    int deg, foot, di, b, j;
+    for (foot = 0; foot < 2; ++foot)
+        for (deg = -90; deg <= 90; ++deg)
+            for (di = 0; di < 2; ++di) {
+                const double th = deg * PI / 180.0;
+                const int i = bk_test_kicks_choice(foot, th);
+                const bk_motion *m;
+                bk_kick_plan_info reg;
+                int rc;
+                if (i < 0) {
+                    printf("foot %d deg %d dist %.1f: no motion\n", foot, deg, dists[di]);
+                    continue;
+                }
+                m = &g_k.m[i][foot];
+                rc = bk_kick_region(&bk_robot_nao_v5, m, bk_real_from_float((float)th),
+                                    bk_real_from_float((float)dists[di]), &reg);
+                printf("foot %d deg %d dist %.1f %s region %d", foot, deg, dists[di], bk_test_kick_names[i], rc);
+                hex_info(&reg);
+                putchar('\n');
+                if (rc != 0)
+                    continue;
+                for (b = 0; b < 7; ++b) {
+                    bk_dynamic_point pts[BK_MAX_DYNAMIC_POINTS];
+                    bk_kick_plan_info inf;
+                    int n = 0;
+                    const bk_vec3 ball = case_ball(m, &reg, th, balls[b], fracs[b]);
+                    rc = bk_kick_plan_distance(&bk_robot_nao_v5, m, ball, bk_real_from_float((float)th),
+                                               bk_real_from_float((float)dists[di]), pts, &n, &inf);
+                    printf("  ball %d rc %d n %d", b, rc, n);
+                    hex_info(&inf);
+                    putchar('\n');
+                    for (j = 0; j < n; ++j) {
+                        printf("   %d %d", pts[j].phase, pts[j].limb);
+                        hex_v3(pts[j].target);
+                        hex_real(pts[j].direction_rad);
+                        putchar('\n');
+                    }
+                }
+            }
+}
+
 int main(int argc, char **argv)
 {
     char err[256];
     if (bk_test_kicks_load(&g_k, err, sizeof err) != 0) {
         fprintf(stderr, "bench_plan: %s (run from the project's root)\n", err);
         return 2;
+    }
+    if (argc == 2 && strcmp(argv[1], "--dump") == 0) {
+        dump_all();
+        return 0;
     }
     if (argc == 2 && strcmp(argv[1], "--time") == 0) {
         time_all();
@@ -146,6 +245,6 @@ int main(int argc, char **argv)
         printf("%s\n", bk_test_kick_names[fam]);
         return 0;
     }
-    fprintf(stderr, "usage: bench_plan --time | --case DEG BALL [--baseline]\n");
+    fprintf(stderr, "usage: bench_plan --time | --dump | --case DEG BALL [--baseline]\n");
     return 2;
 }

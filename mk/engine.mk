@@ -8,6 +8,7 @@
 #   make bench-plan      cost of a kick request in its frame (bk_engine_start: the plan), per
 #                        family, and the slowest case's instructions on the Nao builds
 #   make bench-engine-dump  every command of the bench's runs, hex floats (bit-identity)
+#   make bench-plan-dump    every output of the planner over its regions, raw hex (bit-identity)
 #   make check-bench-engine  (in make check) the bench's kick starts and runs, and two bench-plan cases plan, untimed
 #   make report-feet     swing sole against the standing sole and the floor, every frame, over
 #                        directions x region corners x balancing (bench/feet_clearance.c)
@@ -112,6 +113,20 @@ $(BUILD)/bench/bench_plan_%: $(BENCH_PLAN_SRC) $(ENGINE_HDR) $(BUILD)/%/libbezki
 	$(CC) -std=c99 -Wall -Wextra -Wshadow -Werror -D_POSIX_C_SOURCE=200809L $(CFLAGS_$*) \
 		-I$(ENGINE_DIR) -I$(LOADER_DIR) -Itests/unit/support $(BENCH_PLAN_SRC) \
 		$(BUILD)/$*/libbezkick_loader.a $(BUILD)/$*/libbezkick.a $(LDFLAGS_$*) -lcjson -lm -o $@
+# The planner on the fixed engine (Q16.16), for bench-plan-dump.
+BENCH_PLAN_FIXED := $(BUILD)/fixed/bench/bench_plan
+$(BENCH_PLAN_FIXED): $(BENCH_PLAN_SRC) $(ENGINE_HDR) $(BUILD)/fixed/libbezkick_loader.a $(BUILD)/fixed/libbezkick.a | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Wshadow -Werror -D_POSIX_C_SOURCE=200809L $(CFLAGS_fixed) \
+		-I$(ENGINE_DIR) -I$(LOADER_DIR) -Itests/unit/support $(BENCH_PLAN_SRC) \
+		$(BUILD)/fixed/libbezkick_loader.a $(BUILD)/fixed/libbezkick.a $(FIXED_LIBS) -lcjson -lm -o $@
+# Every output of the planner (bench_plan --dump: the region and the points of every degree,
+# both feet, two distances, seven balls) on the host, V5 (32-bit) and fixed builds, raw hex,
+# compared with the commit before a change meant to be byte-identical:
+#   make bench-plan-dump > before.txt ... (change) ... make bench-plan-dump | diff before.txt -
+bench-plan-dump: $(BUILD)/bench/bench_plan_host $(BUILD)/bench/bench_plan_nao-v5 $(BENCH_PLAN_FIXED)
+	@for b in $(BUILD)/bench/bench_plan_host $(BUILD)/bench/bench_plan_nao-v5 $(BENCH_PLAN_FIXED); do \
+	  $$b --dump | sed "s|^|$$(basename $$(dirname $$(dirname $$b)))/$$(basename $$b) |"; done
 bench-plan: $(BUILD)/bench/bench_plan_host $(BUILD)/bench/bench_plan_nao-v6 $(BUILD)/bench/bench_plan_nao-v5
 	@$(BUILD)/bench/bench_plan_host --time | tee $(BUILD)/bench/plan.txt
 	@set -e; d=$(BUILD)/bench; set -- $$(awk '/^worst:/ { print $$2, $$3 }' $$d/plan.txt); \
@@ -128,4 +143,4 @@ ALL_TARGETS += $(BENCH_ENGINE)
 BENCH_TARGETS += bench-engine bench-plan
 CHECK_TARGETS += check-bench-engine check-feet
 CHECK_BUILD += $(BENCH_ENGINE) $(BUILD)/bench/bench_plan_host $(FEET_REPORT)
-.PHONY: golden-engine bench-engine bench-plan bench-engine-dump check-bench-engine report-feet check-feet
+.PHONY: golden-engine bench-engine bench-plan bench-plan-dump bench-engine-dump check-bench-engine report-feet check-feet
