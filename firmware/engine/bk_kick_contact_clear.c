@@ -3,6 +3,8 @@
 
 #include <stddef.h>
 
+#include "bk_swing_clearance_run.h"
+
 static bk_dynamic_point *find_point(bk_dynamic_point *pts, int n, int phase, int limb)
 {
     int i;
@@ -10,6 +12,24 @@ static bk_dynamic_point *find_point(bk_dynamic_point *pts, int n, int phase, int
         if (pts[i].phase == phase && pts[i].limb == limb)
             return &pts[i];
     return NULL;
+}
+
+/* The whole-motion check of the points (bk_swing_clearance_check_motion) into *out; from the
+ * saved run *at (stopped where the contact phase's points apply: only they moved) when
+ * have_at, else from the start. 0 or -1 as that check. */
+static int check(const bk_robot_model *rm, const bk_motion *m, const bk_dynamic_point *pts, int n,
+                 const bk_swing_clearance_run *at, int have_at, bk_swing_clearance_run *r,
+                 bk_swing_clearance *out)
+{
+    int rc = 0;
+    if (have_at)
+        *r = *at;
+    else
+        rc = bk_swing_clearance_run_motion(r, rm, m, pts, n);
+    if (rc == 0)
+        rc = bk_swing_clearance_run_until(r, pts, n, -1);
+    *out = r->out;
+    return rc == 0 ? 0 : -1;
 }
 
 int bk_kick_contact_clear(const bk_robot_model *rm, const bk_motion *m, bk_dynamic_point *pts, int n,
@@ -20,15 +40,27 @@ int bk_kick_contact_clear(const bk_robot_model *rm, const bk_motion *m, bk_dynam
     bk_dynamic_point *p, *r;
     bk_vec3 start, start_rot;
     bk_swing_clearance first; /* the check of the kick as planned, for a revert */
+    /* That check's run stopped where the contact phase starts: each moved target's check goes
+     * on from a copy of it (the frames before do not change: bk_swing_clearance_run.h). */
+    bk_swing_clearance_run run, at_contact;
     bk_real moved = BK_R(0.0);
-    int floor_ok;
+    int floor_ok, have_at, rc;
     if (moved_m != NULL)
         *moved_m = BK_R(0.0);
     if (rm == NULL || m == NULL || pts == NULL || out == NULL || moved_m == NULL || pose == NULL || n < 0 ||
         contact < 0 || contact >= m->num_phases || contact >= BK_MAX_PHASES ||
         !(out_sign == BK_R(1.0) || out_sign == BK_R(-1.0)))
         return -1;
-    if (bk_swing_clearance_check_motion(rm, m, pts, n, out) != 0)
+    rc = bk_swing_clearance_run_motion(&run, rm, m, pts, n);
+    if (rc == 0)
+        rc = bk_swing_clearance_run_until(&run, pts, n, contact >= 1 ? contact : -1);
+    have_at = rc == 1;
+    if (have_at) {
+        at_contact = run;
+        rc = bk_swing_clearance_run_until(&run, pts, n, -1);
+    }
+    *out = run.out;
+    if (rc != 0)
         return -1;
     p = find_point(pts, n, contact, pos_limb);
     r = find_point(pts, n, contact, rot_limb);
@@ -59,7 +91,7 @@ int bk_kick_contact_clear(const bk_robot_model *rm, const bk_motion *m, bk_dynam
         pose(ctx, &t, &yaw);
         p->target = t;
         r->target.z = yaw;
-        if (bk_swing_clearance_check_motion(rm, m, pts, n, out) != 0)
+        if (check(rm, m, pts, n, &at_contact, have_at, &run, out) != 0)
             break; /* points that applied before apply moved: cannot happen; reverted below */
     }
     if (!(out->phase_gap_m[contact] >= BK_CONTACT_CLEAR_GAP_M) || out->frames <= 0 ||

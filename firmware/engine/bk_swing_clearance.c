@@ -4,9 +4,7 @@
 
 #include <stddef.h>
 
-#include "bk_output_safety.h"
-#include "bk_swing_clear.h"
-#include "bk_swing_floor.h"
+#include "bk_swing_clearance_run.h"
 
 /* Signed gap of two rectangles projected on the x-y plane (corners in order): the largest
  * separation along an edge normal of either (< 0: the smallest overlap depth over those
@@ -107,176 +105,22 @@ void bk_swing_clearance_pose(const bk_robot_model *rm, int swing_foot, const bk_
     out->gap_m = bk_min(out->foot_m, out->leg_m);
 }
 
-static void result_reset(bk_swing_clearance *out)
-{
-    int k;
-    out->gap_m = out->floor_m = BK_R(1.0);
-    out->gap_height_m = BK_R(0.0);
-    out->gap_outline_m = BK_R(1.0);
-    out->gap_phase = out->floor_phase = -1;
-    out->frames = 0;
-    out->ball_gap_m = BK_R(1.0);
-    for (k = 0; k < BK_MAX_PHASES; ++k)
-        out->phase_gap_m[k] = out->phase_floor_m[k] = BK_R(1.0);
-    for (k = 0; k < BK_MAX_PHASES; ++k)
-        out->phase_gap_at[k] = BK_R(1.0);
-}
-
-/* Distance from the point b (robot frame) to foot f's sole outline at pose w, in the sole's
- * plane, m (0 inside). */
-static bk_real outline_distance(const bk_robot_model *rm, int f, const bk_pose *w, bk_vec3 b)
-{
-    const bk_real left = f == BK_FOOT_LEFT ? rm->sole_outer : rm->sole_inner;
-    const bk_real right = f == BK_FOOT_LEFT ? rm->sole_inner : rm->sole_outer;
-    const bk_vec3 l = bk_m3_tmul_v3(&w->rot, bk_v3_sub(b, w->pos));
-    const bk_real ex = l.x > rm->sole_front ? l.x - rm->sole_front
-                     : l.x < -rm->sole_back ? -rm->sole_back - l.x : BK_R(0.0);
-    const bk_real ey = l.y > left ? l.y - left : l.y < -right ? -right - l.y : BK_R(0.0);
-    return bk_sqrt(bk_mul(ex, ex) + bk_mul(ey, ey));
-}
-
-/* One frame of the engine's stages between the curves and the command, balancers off
- * (bk_engine_step): the feet rule's shift (bk_swing_clear.h) and the floor rule's fading lift
- * on the sole targets, the leg IK (standing foot the HipYawPitch master), the safety stage
- * (rule 2 slows the clock: *scale), then forward kinematics of the command. */
-static void command_soles(const bk_robot_model *rm, bk_swing_clear *cl, bk_swing_floor *fl,
-                          bk_output_safety *saf, int first, int stand, int hold, bk_real to_contact_s,
-                          int support, bk_real dt_s, bk_pose soles[2], bk_real q[BK_NUM_JOINTS],
-                          bk_real *scale)
-{
-    static const uint32_t all = (1u << BK_NUM_JOINTS) - 1u;
-    bk_real meas[BK_NUM_JOINTS], stiff[BK_NUM_JOINTS], clearance = BK_R(0.0);
-    bk_ik_report rep;
-    int j;
-    const int swing = stand == BK_STAND_LEFT ? BK_FOOT_RIGHT : stand == BK_STAND_RIGHT ? BK_FOOT_LEFT : -1;
-#ifndef BK_SWING_CLEAR_OFF /* as the engine (bk_engine.c) */
-    (void)bk_swing_clear_apply(cl, rm, stand, hold, to_contact_s, dt_s, soles);
-#else
-    (void)cl;
-    (void)hold;
-    (void)to_contact_s;
-#endif
-    (void)bk_swing_floor_apply(fl, stand, dt_s, soles, &clearance);
-    for (j = 0; j < BK_NUM_JOINTS; ++j) {
-        meas[j] = q[j]; /* servos that follow their command (the ideal robot) */
-        stiff[j] = BK_R(1.0);
-    }
-    (void)bk_leg_ik(rm, &soles[BK_FOOT_LEFT], &soles[BK_FOOT_RIGHT], support, q, &rep);
-    if (first) /* the robot stands in the start pose */
-        for (j = 0; j < BK_NUM_JOINTS; ++j)
-            meas[j] = q[j];
-    *scale = BK_R(1.0);
-    (void)bk_output_safety_apply(saf, rm, dt_s, meas, all, swing, clearance, q, stiff, scale);
-    (void)bk_fk_soles(rm, q, soles);
-}
-
-static void soles_at(const bk_trajectory *tr, int k, bk_real t, bk_pose soles[2])
-{
-    bk_vec3 limbs[BK_NUM_LIMBS];
-    (void)bk_trajectory_sample_phase(tr, k, t, limbs, NULL);
-    soles[BK_FOOT_LEFT].pos = limbs[BK_LIMB_LEFT_FOOT_POS];
-    soles[BK_FOOT_LEFT].rot = bk_m3_from_rpy(limbs[BK_LIMB_LEFT_FOOT_ROT]);
-    soles[BK_FOOT_RIGHT].pos = limbs[BK_LIMB_RIGHT_FOOT_POS];
-    soles[BK_FOOT_RIGHT].rot = bk_m3_from_rpy(limbs[BK_LIMB_RIGHT_FOOT_ROT]);
-}
-
-/* The check; ball_s (may be NULL): the ball centre in the standing sole's frame (it stands on
- * the ground, so it is fixed there), its gap to the swing sole's outline measured in the
- * one-leg frames of the phases before ball_until. The frames are the engine's: the clock
- * advances dt_s a frame (slowed by the safety stage's factor), a phase's overshoot carries
- * into the next, whose points apply when it starts (bk_engine_advance); the first frame is
- * dt_s into phase 0, the last the motion's end. */
+/* The check in one run (bk_swing_clearance_run.h); ball_s (may be NULL): the ball centre in
+ * the standing sole's frame (it stands on the ground, so it is fixed there), its gap to the
+ * swing sole's outline measured in the one-leg frames of the phases before ball_until. */
 static int check_run(const bk_robot_model *rm, const bk_trajectory *tr, const bk_dynamic_point *pts,
                      int n, int kicking_foot, bk_real dt_s, bk_real tilt_rad, const bk_vec3 *ball_s,
                      int ball_until, bk_swing_clearance *out)
 {
-    bk_trajectory run;
-    bk_swing_floor fl;
-    bk_swing_clear cl;
-    bk_output_safety saf;
-    const int sf = kicking_foot == BK_FOOT_LEFT ? BK_FOOT_RIGHT : BK_FOOT_LEFT;
-    bk_real q[BK_NUM_JOINTS], t = BK_R(0.0), scale = BK_R(1.0);
-    bk_pose soles[2];
-    int k = 0, i, j, frames, done = 0;
+    bk_swing_clearance_run r;
+    int rc;
     if (out == NULL)
         return -1;
-    result_reset(out);
-    if (rm == NULL || tr == NULL || (pts == NULL && n > 0) || n < 0 ||
-        (kicking_foot != BK_FOOT_LEFT && kicking_foot != BK_FOOT_RIGHT) || !(dt_s > BK_R(1e-3)) ||
-        !(dt_s < BK_R(1.0)) || !(tilt_rad >= BK_R(0.0) && tilt_rad < BK_R(1.0)) ||
-        tr->num_phases < 1 || tr->num_phases > BK_MAX_PHASES)
-        return -1;
-    run = *tr;
-    for (i = 0; i < n; ++i)
-        if (pts[i].phase < 0 || pts[i].phase >= run.num_phases)
-            return -1;
-    for (i = 0; i < n; ++i)
-        if (pts[i].phase == 0 && bk_trajectory_apply_dynamic_point(&run, &pts[i]) != 0) {
-            result_reset(out);
-            return -1;
-        }
-    /* The start: the joints of the pose the motion starts from, held (the safety stage's
-     * "previous command"). */
-    for (j = 0; j < BK_NUM_JOINTS; ++j)
-        q[j] = BK_R(0.0);
-    bk_swing_floor_reset(&fl);
-    bk_swing_clear_reset(&cl);
-    bk_output_safety_init(&saf);
-    soles_at(&run, 0, BK_R(0.0), soles);
-    command_soles(rm, &cl, &fl, &saf, 1, BK_STAND_BOTH, 2, BK_R(0.0), sf, dt_s, soles, q, &scale);
-    /* frames bounded: a clock slowed to a crawl (the safety factor is > 0) still ends */
-    for (frames = 0; !done && frames < BK_SWING_CLEARANCE_MAX_FRAMES; ++frames) {
-        bk_swing_clearance_sample g;
-        int one_leg;
-        /* bk_engine_advance */
-        t += dt_s;
-        while (t >= run.duration_s[k] - BK_PHASE_TIE_S) {
-            if (k + 1 >= run.num_phases) {
-                t = run.duration_s[k];
-                done = 1;
-                break;
-            }
-            t = bk_max(t - run.duration_s[k], BK_R(0.0));
-            ++k;
-            for (i = 0; i < n; ++i)
-                if (pts[i].phase == k && bk_trajectory_apply_dynamic_point(&run, &pts[i]) != 0) {
-                    result_reset(out);
-                    return -1;
-                }
-        }
-        one_leg = run.stand[k] != BK_STAND_BOTH;
-        soles_at(&run, k, t, soles);
-        command_soles(rm, &cl, &fl, &saf, 0, run.stand[k], bk_swing_clear_holds(&run, kicking_foot, k),
-                      bk_swing_clear_to_contact(&run, kicking_foot, k, t), sf, dt_s, soles, q, &scale);
-        if (scale < BK_R(1.0))
-            t = bk_max(BK_R(0.0), t - bk_mul(dt_s, BK_R(1.0) - scale));
-        bk_swing_clearance_pose(rm, kicking_foot, &soles[kicking_foot], &soles[sf],
-                                one_leg ? tilt_rad : BK_R(0.0), &g);
-        out->frames++;
-        if (ball_s != NULL && one_leg && k < ball_until) {
-            const bk_vec3 b = bk_v3_add(soles[sf].pos, bk_m3_mul_v3(&soles[sf].rot, *ball_s));
-            const bk_real bg = outline_distance(rm, kicking_foot, &soles[kicking_foot], b);
-            out->ball_gap_m = bk_min(out->ball_gap_m, bg);
-        }
-        if (one_leg && g.low_m < out->phase_floor_m[k])
-            out->phase_floor_m[k] = g.low_m;
-        if (one_leg && g.low_m < out->floor_m) {
-            out->floor_m = g.low_m;
-            out->floor_phase = k;
-        }
-        if (g.gap_m < out->phase_gap_m[k]) {
-            const bk_real d = run.duration_s[k];
-            out->phase_gap_m[k] = g.gap_m;
-            out->phase_gap_at[k] = d > BK_R(0.0) ? bk_clamp(bk_div(t, d), BK_R(0.0), BK_R(1.0)) : BK_R(1.0);
-        }
-        if (g.gap_m < out->gap_m) {
-            out->gap_m = g.gap_m;
-            out->gap_height_m = g.low_m;
-            out->gap_outline_m = g.outline_m;
-            out->gap_phase = k;
-        }
-    }
-    return 0;
+    rc = bk_swing_clearance_run_start(&r, rm, tr, pts, n, kicking_foot, dt_s, tilt_rad, ball_s, ball_until);
+    if (rc == 0)
+        rc = bk_swing_clearance_run_until(&r, pts, n, -1);
+    *out = r.out;
+    return rc == 0 ? 0 : -1;
 }
 
 int bk_swing_clearance_check(const bk_robot_model *rm, const bk_trajectory *tr,
@@ -311,7 +155,7 @@ int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dyna
         *moved_m = BK_R(0.0);
     if (out == NULL)
         return -1;
-    result_reset(out);
+    bk_swing_clearance_reset(out);
     if (rm == NULL || m == NULL || pts == NULL || n < 0 || !bk_motion_valid(m) ||
         !(min_gap_m > BK_R(-0.1) && min_gap_m < BK_R(0.1)))
         return -1;
@@ -434,18 +278,13 @@ int bk_swing_clearance_fix(const bk_robot_model *rm, const bk_motion *m, bk_dyna
 int bk_swing_clearance_check_motion(const bk_robot_model *rm, const bk_motion *m,
                                     const bk_dynamic_point *pts, int n, bk_swing_clearance *out)
 {
-    bk_trajectory tr;
-    bk_vec3 start[BK_NUM_LIMBS];
-    int k;
+    bk_swing_clearance_run r;
+    int rc;
     if (out == NULL)
         return -1;
-    result_reset(out);
-    if (rm == NULL || m == NULL || !bk_motion_valid(m))
-        return -1;
-    for (k = 0; k < BK_NUM_LIMBS; ++k)
-        start[k] = m->phases[m->num_phases - 1].p3[k];
-    if (bk_trajectory_init(&tr, m, start) != 0)
-        return -1;
-    return bk_swing_clearance_check(rm, &tr, pts, n, m->kicking_foot, BK_SWING_CLEARANCE_DT_S,
-                                    BK_R(0.0), out);
+    rc = bk_swing_clearance_run_motion(&r, rm, m, pts, n);
+    if (rc == 0)
+        rc = bk_swing_clearance_run_until(&r, pts, n, -1);
+    *out = r.out;
+    return rc == 0 ? 0 : -1;
 }
