@@ -289,7 +289,8 @@ static int soles_overlap(const bk_robot_model *rm, int fa, bk_vec3 pa, bk_real y
  * A sole authored rolled with its outer edge up (roll r toward the leg's outward lean:
  * kick_side's follow-through) needs r less ankle roll, so the outward lean may be r larger
  * (bk_kick_roll_lean.c); every other motion authors roll 0 and keeps the flat-foot limit. */
-static bk_real clamp_reach(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real yaw)
+static bk_real clamp_reach_cs(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real cny, bk_real sny, bk_real cy,
+                              bk_real sy)
 {
     const bk_robot_model *rm = c->rm;
     const bk_real reach = rm->thigh_length + rm->tibia_length - BK_PLAN_KNEE_MARGIN_M;
@@ -298,7 +299,7 @@ static bk_real clamp_reach(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real yaw)
     const bk_real rh = rh2 > BK_R(0.0) ? bk_sqrt(rh2) : BK_R(0.0);
     const bk_vec3 before = *t;
     /* In the leg's yawed frame about the hip: a forward, b across. */
-    bk_vec3 l = rotz(-yaw, flat(bk_v3_sub(*t, c->hip)));
+    bk_vec3 l = rot_cs(cny, sny, flat(bk_v3_sub(*t, c->hip)));
     const bk_real b_max = bk_min(bk_mul(BK_PLAN_TAN_MAX_LEG_ROLL, bk_fabs(az)), rh);
     const bk_real b_out = bk_min(bk_mul(bk_kick_roll_lean_tan(BK_PLAN_TAN_MAX_LEG_ROLL, c->out_sign,
                                                               c->m->phases[k].p3[c->krot].x),
@@ -307,22 +308,36 @@ static bk_real clamp_reach(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real yaw)
     l.y = c->out_sign > BK_R(0.0) ? bk_clamp(l.y, -b_max, b_out) : bk_clamp(l.y, -b_out, b_max);
     a_max = bk_sqrt(bk_max(BK_R(0.0), bk_mul(rh, rh) - bk_mul(l.y, l.y)));
     l.x = bk_clamp(l.x, -a_max, a_max);
-    l = bk_v3_add(c->hip, rotz(yaw, l));
+    l = bk_v3_add(c->hip, rot_cs(cy, sy, l));
     t->x = l.x;
     t->y = l.y;
     return bk_v3_norm(bk_v3_sub(*t, before));
 }
 
-/* Distance from point b (x, y) to the outline of foot f with sole point p and yaw, m (0 inside). */
-static bk_real outline_distance(const bk_robot_model *rm, int f, bk_vec3 p, bk_real yaw, bk_vec3 b)
+/* The cosines and sines of -yaw and yaw given: a loop over many targets of one yaw (the box's
+ * samples, ball_fits) turns them once, the same values. */
+static bk_real clamp_reach(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real yaw)
+{
+    return clamp_reach_cs(c, k, t, bk_cos(-yaw), bk_sin(-yaw), bk_cos(yaw), bk_sin(yaw));
+}
+
+/* Distance from point b (x, y) to the outline of foot f with sole point p and yaw, m (0 inside);
+ * cny, sny: the cosine and sine of -yaw. */
+static bk_real outline_distance_cs(const bk_robot_model *rm, int f, bk_vec3 p, bk_real cny, bk_real sny,
+                                   bk_vec3 b)
 {
     const bk_real left = f == BK_FOOT_LEFT ? rm->sole_outer : rm->sole_inner;
     const bk_real right = f == BK_FOOT_LEFT ? rm->sole_inner : rm->sole_outer;
-    const bk_vec3 l = rotz(-yaw, flat(bk_v3_sub(b, p)));
+    const bk_vec3 l = rot_cs(cny, sny, flat(bk_v3_sub(b, p)));
     const bk_real ex = l.x > rm->sole_front ? l.x - rm->sole_front
                      : l.x < -rm->sole_back ? -rm->sole_back - l.x : BK_R(0.0);
     const bk_real ey = l.y > left ? l.y - left : l.y < -right ? -right - l.y : BK_R(0.0);
     return bk_sqrt(bk_mul(ex, ex) + bk_mul(ey, ey));
+}
+
+static bk_real outline_distance(const bk_robot_model *rm, int f, bk_vec3 p, bk_real yaw, bk_vec3 b)
+{
+    return outline_distance_cs(rm, f, p, bk_cos(-yaw), bk_sin(-yaw), b);
 }
 
 /* How close the ball b (reference frame) comes to either foot of the reference (stand) pose,
@@ -332,6 +347,16 @@ static bk_real stand_gap(const bk_plan_ctx *c, bk_vec3 b)
     const bk_phase *ref = &c->m->phases[c->m->num_phases - 1];
     const bk_real dk = outline_distance(c->rm, c->kf, ref->p3[c->kpos], ref->p3[c->krot].z, b);
     const bk_real ds = outline_distance(c->rm, c->sf, ref->p3[c->spos], ref->p3[c->srot].z, b);
+    return bk_min(dk, ds) - BK_PLAN_BALL_RADIUS_M;
+}
+
+/* stand_gap with the cosines and sines of the stand pose's feet's -yaw given (kicking ck, sk;
+ * standing cs, ss). */
+static bk_real stand_gap_cs(const bk_plan_ctx *c, bk_real ck, bk_real sk, bk_real cs, bk_real ss, bk_vec3 b)
+{
+    const bk_phase *ref = &c->m->phases[c->m->num_phases - 1];
+    const bk_real dk = outline_distance_cs(c->rm, c->kf, ref->p3[c->kpos], ck, sk, b);
+    const bk_real ds = outline_distance_cs(c->rm, c->sf, ref->p3[c->spos], cs, ss, b);
     return bk_min(dk, ds) - BK_PLAN_BALL_RADIUS_M;
 }
 
@@ -594,26 +619,31 @@ static int contact_path_touches(const bk_plan_ctx *c, const contact_path *cp, bk
  * SIL (kick_long at -15 deg, balls 30-50 mm inward) the turned foot's heel passed within 1.4-1.6
  * mm of the standing sole half-way through the kick, the swing leg lagged its commands (blocked)
  * and the robot fell without touching the ball; at 6.1 mm it kicked (4.5 m, 0.6 deg off). */
-static bk_real clear_standing_foot_contact(const bk_plan_ctx *c, bk_vec3 *t, bk_real yaw, bk_real s,
-                                           bk_vec3 o, const bk_vec3 *tw, bk_real yw, bk_real dir)
+/* The moves of clear_standing_foot_contact for the ball's inward offset inward (m), the contact
+ * pose's soles sp and the path cp (NULL: none). */
+static bk_real contact_moves(const bk_plan_ctx *c, bk_vec3 *t, bk_real inward, const sole_pair *sp,
+                             const contact_path *cp)
 {
-    const bk_real inward = bk_max(BK_R(0.0), -bk_mul(c->out_sign, rotz(s, o).y));
     bk_real moved = BK_R(0.0);
-    sole_pair sp; /* the yaws stay: only t moves, so the soles' parts are computed once */
-    contact_path cp;
-    int path;
-    if (side_face(c))
-        return moved;
-    touches_standing_foot_pair(c, c->contact, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M, &sp);
-    path = contact_path_init(c, tw, yw, yaw, dir, s, &cp);
     while (moved < inward &&
-           (touches_standing_foot_at(c, c->contact, &sp, *t) ||
-            (path && contact_path_touches(c, &cp, *t)))) {
+           (touches_standing_foot_at(c, c->contact, sp, *t) || (cp != NULL && contact_path_touches(c, cp, *t)))) {
         const bk_real step = bk_min(BK_PLAN_CONTACT_STEP_M, inward - moved);
         t->y += bk_mul(c->out_sign, step);
         moved += step;
     }
     return moved;
+}
+
+static bk_real clear_standing_foot_contact(const bk_plan_ctx *c, bk_vec3 *t, bk_real yaw, bk_real s,
+                                           bk_vec3 o, const bk_vec3 *tw, bk_real yw, bk_real dir)
+{
+    const bk_real inward = bk_max(BK_R(0.0), -bk_mul(c->out_sign, rotz(s, o).y));
+    sole_pair sp; /* the yaws stay: only t moves, so the soles' parts are computed once */
+    contact_path cp;
+    if (side_face(c))
+        return BK_R(0.0);
+    touches_standing_foot_pair(c, c->contact, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M, &sp);
+    return contact_moves(c, t, inward, &sp, contact_path_init(c, tw, yw, yaw, dir, s, &cp) ? &cp : NULL);
 }
 
 /* 1 for an inside-of-foot kick (the face toward the standing foot: kick_inside, kick_cross). */
@@ -1025,34 +1055,78 @@ static int plan_points(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real
  * no foot of the stand pose, and the contact pose the kick moves to for it (reach clamp
  * included) keeps clear of the standing sole. Cheap (no IK): the region's edges are tested
  * with it densely. */
-static int ball_fits(const bk_plan_ctx *c, bk_real rot, bk_real s, bk_real shift, bk_vec3 centre,
-                     bk_vec3 p)
+/* What ball_fits computes the same for every ball of one region (the plan's turn rot, stand
+ * yaw s, shift and centre): the contact's turned target and yaw, the cosines and sines of the
+ * turns, and the two sole pairs of the contact pose. Built once per box (fit_init), so each
+ * sample costs its own arithmetic only: the same operations on the same values as before, the
+ * same answers. */
+typedef struct {
+    const bk_plan_ctx *c;
+    bk_real rot;
+    bk_vec3 centre;
+    bk_real ct, st;           /* cos, sin of the kick direction theta (box_point) */
+    bk_vec3 t0;               /* turned_target of the contact */
+    int follow;               /* follows_ball */
+    bk_real cs, ss;           /* cos, sin of s */
+    bk_real cy, sy, cny, sny; /* cos, sin of rot + s and of -(rot + s) */
+    bk_real ck, sk, cst, sst; /* cos, sin of -yaw of the stand pose's kicking / standing sole */
+    sole_pair clear_sp;       /* the contact pose against the standing sole, contact clearance */
+    sole_pair touch_sp;       /* the same, no clearance */
+} fit_ctx;
+
+static void fit_init(fit_ctx *f, const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real s, bk_real shift,
+                     bk_vec3 centre)
 {
-    const bk_vec3 o = flat(bk_v3_sub(p, centre));
-    const bk_real yaw = c->m->phases[c->contact].p3[c->krot].z + rot + s;
-    const bk_vec3 oc = follows_ball(c, rot) ? bk_kick_follow_contact(o, rot + c->face) : o;
-    bk_vec3 t = bk_v3_add(turned_target(c, c->contact, rot, s, shift), rotz(s, oc));
-    if (stand_gap(c, p) < BK_R(0.0))
-        return 0;
-    (void)clamp_reach(c, c->contact, &t, rot + s);
-    if (follows_ball(c, rot))
-        (void)clear_standing_foot_contact(c, &t, yaw, s, o, NULL, BK_R(0.0), BK_R(0.0));
-    return !touches_standing_foot(c, c->contact, t, yaw, s, BK_R(0.0));
+    const bk_phase *ref = &c->m->phases[c->m->num_phases - 1];
+    const bk_real yaw = c->m->phases[c->contact].p3[c->krot].z + rot + s, dir = rot + s;
+    f->c = c;
+    f->rot = rot;
+    f->centre = centre;
+    f->ct = bk_cos(theta);
+    f->st = bk_sin(theta);
+    f->t0 = turned_target(c, c->contact, rot, s, shift);
+    f->follow = follows_ball(c, rot);
+    f->cs = bk_cos(s);
+    f->ss = bk_sin(s);
+    f->cy = bk_cos(dir);
+    f->sy = bk_sin(dir);
+    f->cny = bk_cos(-dir);
+    f->sny = bk_sin(-dir);
+    f->ck = bk_cos(-ref->p3[c->krot].z);
+    f->sk = bk_sin(-ref->p3[c->krot].z);
+    f->cst = bk_cos(-ref->p3[c->srot].z);
+    f->sst = bk_sin(-ref->p3[c->srot].z);
+    touches_standing_foot_pair(c, c->contact, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M, &f->clear_sp);
+    touches_standing_foot_pair(c, c->contact, yaw, s, BK_R(0.0), &f->touch_sp);
 }
 
-/* The point of the box at (a along u, b along v) from the centre. */
-static bk_vec3 box_point(bk_vec3 centre, bk_real theta, bk_real a, bk_real b)
+static int ball_fits(const fit_ctx *f, bk_vec3 p)
 {
-    bk_vec3 p = centre;
-    p.x += bk_mul(a, bk_cos(theta)) - bk_mul(b, bk_sin(theta));
-    p.y += bk_mul(a, bk_sin(theta)) + bk_mul(b, bk_cos(theta));
+    const bk_plan_ctx *c = f->c;
+    const bk_vec3 o = flat(bk_v3_sub(p, f->centre));
+    const bk_vec3 oc = f->follow ? bk_kick_follow_contact(o, f->rot + c->face) : o;
+    bk_vec3 t = bk_v3_add(f->t0, rot_cs(f->cs, f->ss, oc));
+    if (stand_gap_cs(c, f->ck, f->sk, f->cst, f->sst, p) < BK_R(0.0))
+        return 0;
+    (void)clamp_reach_cs(c, c->contact, &t, f->cny, f->sny, f->cy, f->sy);
+    if (f->follow) /* clear_standing_foot_contact without a path (a toe kick: not a side face) */
+        (void)contact_moves(c, &t, bk_max(BK_R(0.0), -bk_mul(c->out_sign, rot_cs(f->cs, f->ss, o).y)),
+                            &f->clear_sp, NULL);
+    return !touches_standing_foot_at(c, c->contact, &f->touch_sp, t);
+}
+
+/* The point of the box at (a along u, b along v) from the centre (u at the direction theta). */
+static bk_vec3 box_point(const fit_ctx *f, bk_real a, bk_real b)
+{
+    bk_vec3 p = f->centre;
+    p.x += bk_mul(a, f->ct) - bk_mul(b, f->st);
+    p.y += bk_mul(a, f->st) + bk_mul(b, f->ct);
     return p;
 }
 
 /* Failing samples of ball_fits along one edge of the box (e = 0 back, 1 forward, 2 left,
  * 3 right), corners included, every BK_PLAN_REGION_SAMPLE_M. */
-static int edge_failures(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real s, bk_real shift,
-                         bk_vec3 centre, const bk_real ext[4], int e)
+static int edge_failures(const fit_ctx *f, const bk_real ext[4], int e)
 {
     const bk_real a0 = -ext[0], a1 = ext[1], b0 = -ext[3], b1 = ext[2];
     const int along = e >= 2; /* left / right edges run along u */
@@ -1065,8 +1139,7 @@ static int edge_failures(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_re
             x = hi;
             last = 1;
         }
-        if (!ball_fits(c, rot, s, shift, centre,
-                       along ? box_point(centre, theta, x, fixed) : box_point(centre, theta, fixed, x)))
+        if (!ball_fits(f, along ? box_point(f, x, fixed) : box_point(f, fixed, x)))
             fails++;
         x += BK_PLAN_REGION_SAMPLE_M;
     }
@@ -1075,14 +1148,13 @@ static int edge_failures(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_re
 
 /* The first failing sample of a grid over the box's inside (every BK_PLAN_REGION_SAMPLE_M);
  * 1 and its offsets in *a, *b when there is one. */
-static int inside_failure(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real s, bk_real shift,
-                          bk_vec3 centre, const bk_real ext[4], bk_real *fa, bk_real *fb)
+static int inside_failure(const fit_ctx *f, const bk_real ext[4], bk_real *fa, bk_real *fb)
 {
     bk_real a;
     for (a = -ext[0] + BK_PLAN_REGION_SAMPLE_M; a < ext[1]; a += BK_PLAN_REGION_SAMPLE_M) {
         bk_real b;
         for (b = -ext[3] + BK_PLAN_REGION_SAMPLE_M; b < ext[2]; b += BK_PLAN_REGION_SAMPLE_M)
-            if (!ball_fits(c, rot, s, shift, centre, box_point(centre, theta, a, b))) {
+            if (!ball_fits(f, box_point(f, a, b))) {
                 *fa = a;
                 *fb = b;
                 return 1;
@@ -1099,13 +1171,15 @@ static int inside_failure(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_r
 static int shrink_box(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real s, bk_real shift,
                       bk_vec3 centre, bk_real ext[4])
 {
+    fit_ctx fc;
     int iter;
+    fit_init(&fc, c, theta, rot, s, shift, centre);
     for (iter = 0; iter < BK_PLAN_REGION_MAX_SHRINKS; ++iter) {
         int e, best = -1, most = 0, best_in = -1, most_in = 0;
         /* side edges first on a tie: the obstacles (the standing foot) lie beside the kick */
         static const int order[4] = {2, 3, 0, 1};
         for (e = 0; e < 4; ++e) {
-            const int f = edge_failures(c, theta, rot, s, shift, centre, ext, order[e]);
+            const int f = edge_failures(&fc, ext, order[e]);
             if (f > most) {
                 most = f;
                 best = order[e];
@@ -1122,7 +1196,7 @@ static int shrink_box(const bk_plan_ctx *c, bk_real theta, bk_real rot, bk_real 
             best = best_in;
         if (best < 0) {
             bk_real a, b;
-            if (!inside_failure(c, theta, rot, s, shift, centre, ext, &a, &b))
+            if (!inside_failure(&fc, ext, &a, &b))
                 return 0;
             {
                 const bk_real d[4] = {a + ext[0], ext[1] - a, ext[2] - b, b + ext[3]};
