@@ -12,6 +12,10 @@
  *                                 corners back-right, back-left, forward-right, forward-left)
  *   bench_plan --case DEG BALL --baseline   the same without bk_engine_start (callgrind's
  *                                 baseline: loading the motions and the engine's init)
+ *   bench_plan --all              one start of every case, untimed, one line "DEG BALL family"
+ *                                 each (make bench-plan counts each start's instructions under
+ *                                 callgrind: the slowest case and the medians do not depend on
+ *                                 the machine's load)
  *   bench_plan --dump             every output of the planner as raw hex (bk_kick_region's info
  *                                 and bk_kick_plan_distance's points, flags and info for every
  *                                 degree, both feet, distance 0 and 2.5 m, the centre, the
@@ -225,6 +229,20 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_plan: %s (run from the project's root)\n", err);
         return 2;
     }
+    if (argc == 2 && strcmp(argv[1], "--all") == 0) {
+        int deg, ball;
+        for (deg = -90; deg <= 90; ++deg)
+            for (ball = 0; ball < 5; ++ball) {
+                bk_kick_request r;
+                int fam;
+                if (make_request(deg, ball, &r, &fam) != 0)
+                    continue;
+                printf("%d %d %s\n", deg, ball, bk_test_kick_names[fam]);
+                fflush(stdout);
+                start_once(&r, 1, 0);
+            }
+        return 0;
+    }
     if (argc == 2 && strcmp(argv[1], "--dump") == 0) {
         dump_all();
         return 0;
@@ -245,6 +263,6 @@ int main(int argc, char **argv)
         printf("%s\n", bk_test_kick_names[fam]);
         return 0;
     }
-    fprintf(stderr, "usage: bench_plan --time | --dump | --case DEG BALL [--baseline]\n");
+    fprintf(stderr, "usage: bench_plan --time | --all | --dump | --case DEG BALL [--baseline]\n");
     return 2;
 }

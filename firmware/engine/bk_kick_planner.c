@@ -277,6 +277,25 @@ static int sole_pair_overlap(const sole_pair *sp, bk_vec3 pa)
     return 1;
 }
 
+/* sole_pair_overlap (the same tests, the same answer) that also gives, when they overlap, how
+ * deep: the smallest of the overlaps along the four axes (> 0), m. */
+static int sole_pair_overlap_depth(const sole_pair *sp, bk_vec3 pa, bk_real *depth)
+{
+    bk_vec3 a[4];
+    bk_real d = BK_R(1000.0);
+    int i;
+    outline_at(pa, sp->off_a, a);
+    for (i = 0; i < 4; ++i) {
+        bk_real lo, hi;
+        project_on(a, sp->axis[i], &lo, &hi);
+        if (hi < sp->b_lo[i] || sp->b_hi[i] < lo)
+            return 0;
+        d = bk_min(d, bk_min(hi - sp->b_lo[i], sp->b_hi[i] - lo));
+    }
+    *depth = d;
+    return 1;
+}
+
 static int soles_overlap(const bk_robot_model *rm, int fa, bk_vec3 pa, bk_real ya, int fb,
                          bk_vec3 pb, bk_real yb, bk_real clearance)
 {
@@ -620,16 +639,33 @@ static int contact_path_touches(const bk_plan_ctx *c, const contact_path *cp, bk
  * mm of the standing sole half-way through the kick, the swing leg lagged its commands (blocked)
  * and the robot fell without touching the ball; at 6.1 mm it kicked (4.5 m, 0.6 deg off). */
 /* The moves of clear_standing_foot_contact for the ball's inward offset inward (m), the contact
- * pose's soles sp and the path cp (NULL: none). */
+ * pose's soles sp and the path cp (NULL: none): while the soles overlap (or the path touches),
+ * 1 mm outward. Cost (the box's samples run it, make bench-plan): a pose found overlapping by a
+ * depth d still overlaps after moves of less than d - BK_PLAN_OVERLAP_SURE_M in all (a
+ * translation by x shifts every projection on a unit axis by at most x), so those steps are
+ * taken without the test; the step where the test answers again, and so every move, is the one
+ * the test at every step gives. The margin covers what rounding can move a projection: float
+ * below 1e-7 m here, Q16.16 (two products of 1 LSB each, at the pose and again at the moved
+ * one) about 6e-5 m. */
+#define BK_PLAN_OVERLAP_SURE_M BK_R(0.0002)
 static bk_real contact_moves(const bk_plan_ctx *c, bk_vec3 *t, bk_real inward, const sole_pair *sp,
                              const contact_path *cp)
 {
-    bk_real moved = BK_R(0.0);
-    while (moved < inward &&
-           (touches_standing_foot_at(c, c->contact, sp, *t) || (cp != NULL && contact_path_touches(c, cp, *t)))) {
-        const bk_real step = bk_min(BK_PLAN_CONTACT_STEP_M, inward - moved);
-        t->y += bk_mul(c->out_sign, step);
-        moved += step;
+    bk_real moved = BK_R(0.0), sure_until = BK_R(-1.0); /* moves below this overlap for sure */
+    const int low = t->z - c->m->phases[c->contact].p3[c->spos].z < BK_PLAN_PASS_OVER_M; /* z stays */
+    while (moved < inward) {
+        if (!(moved < sure_until)) {
+            bk_real depth;
+            if (low && sole_pair_overlap_depth(sp, *t, &depth))
+                sure_until = moved + depth - BK_PLAN_OVERLAP_SURE_M;
+            else if (!(cp != NULL && contact_path_touches(c, cp, *t)))
+                break;
+        }
+        {
+            const bk_real step = bk_min(BK_PLAN_CONTACT_STEP_M, inward - moved);
+            t->y += bk_mul(c->out_sign, step);
+            moved += step;
+        }
     }
     return moved;
 }
