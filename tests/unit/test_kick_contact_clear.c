@@ -5,7 +5,10 @@
  * without the rule, the -10 deg back-left corner touched by 1.5 mm and +15 / +16 deg by 0.1 /
  * 1.1 mm. The rule itself: it moves only the contact target (outward) and its yaw, clears the
  * contact phase by at least its gap, leaves a kick clear by the wanted gap, one it cannot
- * clear, and every bad call as it was. */
+ * clear, and every bad call as it was. Its shared runs (a check that stops after the contact
+ * phase, re-checks from the run stopped where it starts: bk_kick_contact_clear.c) give, bit
+ * for bit, what the rule with a whole check per move gives (whole_checks below, the rule as it
+ * was before them). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -193,6 +196,110 @@ static void test_rule_leaves_what_it_cannot_clear(void **state)
     assert_float_equal(sc.gap_m, plain.gap_m, 0.0);
 }
 
+/* The rule with a whole bk_swing_clearance_check_motion per move (before the shared runs of
+ * bk_kick_contact_clear.c): the reference its results must equal bit for bit. */
+static int whole_checks(const bk_motion *m, bk_dynamic_point *pts, int n, int contact, int ipos, int irot,
+                        bk_real out_sign, bk_kick_contact_pose_fn pose, bk_real *moved_m, bk_swing_clearance *out)
+{
+    const bk_robot_model *rm = &bk_robot_nao_v5;
+    bk_dynamic_point *p = &pts[ipos], *r = &pts[irot];
+    bk_vec3 start, start_rot;
+    bk_swing_clearance first;
+    bk_real moved = 0.0f;
+    int floor_ok;
+    *moved_m = 0.0f;
+    if (bk_swing_clearance_check_motion(rm, m, pts, n, out) != 0)
+        return -1;
+    if (!(out->phase_gap_m[contact] < BK_CONTACT_CLEAR_WANT_M) ||
+        !(out->phase_gap_m[contact] + BK_CONTACT_CLEAR_MAX_M >= BK_CONTACT_CLEAR_GAP_M))
+        return 0;
+    start = p->target;
+    start_rot = r->target;
+    first = *out;
+    floor_ok = out->floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M;
+    while (out->phase_gap_m[contact] < BK_CONTACT_CLEAR_WANT_M && moved < BK_CONTACT_CLEAR_MAX_M &&
+           out->phase_gap_m[contact] + (BK_CONTACT_CLEAR_MAX_M - moved) >= BK_CONTACT_CLEAR_GAP_M) {
+        bk_vec3 t = start;
+        bk_real yaw = start_rot.z;
+        const bk_real at = moved, gap = out->phase_gap_m[contact];
+        moved = bk_min(BK_CONTACT_CLEAR_MAX_M, moved + BK_CONTACT_CLEAR_STEP_M);
+        while (moved < BK_CONTACT_CLEAR_MAX_M &&
+               gap + (moved - at) + BK_CONTACT_CLEAR_SKIP_TOL_M < BK_CONTACT_CLEAR_WANT_M)
+            moved = bk_min(BK_CONTACT_CLEAR_MAX_M, moved + BK_CONTACT_CLEAR_STEP_M);
+        t.y += bk_mul(out_sign, moved);
+        pose(NULL, &t, &yaw);
+        p->target = t;
+        r->target.z = yaw;
+        if (bk_swing_clearance_check_motion(rm, m, pts, n, out) != 0)
+            break;
+    }
+    if (!(out->phase_gap_m[contact] >= BK_CONTACT_CLEAR_GAP_M) || out->frames <= 0 ||
+        (floor_ok && !(out->floor_m >= -BK_SWING_CLEARANCE_FLOOR_TOL_M))) {
+        p->target = start;
+        r->target = start_rot;
+        *out = first;
+        return 0;
+    }
+    *moved_m = bk_fabs(bk_mul(out_sign, p->target.y - start.y));
+    return 0;
+}
+
+/* A pose function that turns the yaw with the target (as the planner's step 8 does). */
+static void turn_pose(const void *ctx, bk_vec3 *t, bk_real *yaw_rad)
+{
+    (void)ctx;
+    *yaw_rad += 0.5f * t->y;
+}
+
+static void test_shared_runs_equal_whole_checks(void **state)
+{
+    static const double corners[3][2] = {{0, 0}, {-1, 1}, {1, -1}};
+    static const float inward_m[4] = {0.0f, 0.002f, 0.004f, 0.012f};
+    const bk_motion *m = &g_k.m[g_long][BK_FOOT_RIGHT];
+    int deg, c, o, k, cases = 0, moves = 0, reverts = 0;
+    (void)state;
+    for (deg = -30; deg <= 16; deg += 4)
+        for (c = 0; c < 3; ++c)
+            for (o = 0; o < 4; ++o) {
+                const double th = deg * PI / 180.0;
+                bk_dynamic_point p[BK_MAX_DYNAMIC_POINTS], q[BK_MAX_DYNAMIC_POINTS];
+                bk_swing_clearance a, b;
+                bk_kick_plan_info inf;
+                bk_real ma = -1.0f, mb = -1.0f;
+                bk_vec3 ball;
+                int n = 0, i, ipos = -1, irot = -1, contact = -1, ra, rb;
+                assert_int_equal(region_ball(m, th, corners[c][0], corners[c][1], &ball), 0);
+                assert_int_equal(bk_kick_plan(&bk_robot_nao_v5, m, ball, (bk_real)th, p, &n, &inf) &
+                                     (BK_PLAN_REFUSED | BK_PLAN_BAD_INPUT), 0);
+                for (k = 0; k < m->num_phases; ++k)
+                    if ((m->phases[k].dynamic_limbs >> BK_LIMB_RIGHT_FOOT_POS) & 1)
+                        contact = k;
+                for (i = 0; i < n; ++i) {
+                    if (p[i].phase == contact && p[i].limb == BK_LIMB_RIGHT_FOOT_POS)
+                        ipos = i;
+                    if (p[i].phase == contact && p[i].limb == BK_LIMB_RIGHT_FOOT_ROT)
+                        irot = i;
+                }
+                assert_true(ipos >= 0 && irot >= 0);
+                p[ipos].target.y += inward_m[o]; /* toward the standing foot: moves and reverts */
+                memcpy(q, p, sizeof p);
+                memset(&a, 0x55, sizeof a);
+                memset(&b, 0x55, sizeof b);
+                ra = whole_checks(m, p, n, contact, ipos, irot, -1.0f, turn_pose, &ma, &a);
+                rb = bk_kick_contact_clear(&bk_robot_nao_v5, m, q, n, contact, BK_LIMB_RIGHT_FOOT_POS,
+                                           BK_LIMB_RIGHT_FOOT_ROT, -1.0f, turn_pose, NULL, &mb, &b);
+                assert_int_equal(ra, rb);
+                assert_memory_equal(&a, &b, sizeof a);
+                assert_memory_equal(p, q, (size_t)n * sizeof p[0]);
+                assert_memory_equal(&ma, &mb, sizeof ma);
+                ++cases;
+                moves += ma > 0.0f;
+                reverts += ma == 0.0f && a.phase_gap_m[contact] < BK_CONTACT_CLEAR_WANT_M;
+            }
+    fprintf(stderr, "  %d kicks: %d moved, %d left as planned below the wanted gap\n", cases, moves, reverts);
+    assert_true(moves > 0 && reverts > 0); /* both ends of the rule were compared */
+}
+
 static void test_bad_calls_change_nothing(void **state)
 {
     const bk_motion *m = &g_k.m[g_long][BK_FOOT_RIGHT];
@@ -232,6 +339,7 @@ int main(void)
         cmocka_unit_test(test_kick_long_band_keeps_the_feet_apart),
         cmocka_unit_test(test_rule_moves_the_contact_outward_until_clear),
         cmocka_unit_test(test_rule_leaves_what_it_cannot_clear),
+        cmocka_unit_test(test_shared_runs_equal_whole_checks),
         cmocka_unit_test(test_bad_calls_change_nothing),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
