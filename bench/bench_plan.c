@@ -12,7 +12,7 @@
  *                                 corners back-right, back-left, forward-right, forward-left)
  *   bench_plan --case DEG BALL --baseline   the same without bk_engine_start (callgrind's
  *                                 baseline: loading the motions and the engine's init)
- *   bench_plan --all              one start of every case, untimed, one line "DEG BALL family"
+ *   bench_plan --all              one start of every case, untimed, one line "DEG BALL family index"
  *                                 each (make bench-plan counts each start's instructions under
  *                                 callgrind: the slowest case and the medians do not depend on
  *                                 the machine's load)
@@ -237,7 +237,7 @@ int main(int argc, char **argv)
                 int fam;
                 if (make_request(deg, ball, &r, &fam) != 0)
                     continue;
-                printf("%d %d %s\n", deg, ball, bk_test_kick_names[fam]);
+                printf("%d %d %s %d\n", deg, ball, bk_test_kick_names[fam], fam);
                 fflush(stdout);
                 start_once(&r, 1, 0);
             }

@@ -104,9 +104,11 @@ check-feet: $(FEET_REPORT) $(BIN)/bezkick-motion $(FEET_KNOWN)
 
 # make bench-plan: what a kick request costs the 50 Hz frame it arrives in (bezkickd plans in
 # bk_engine_start, also for every mid-kick update; bench/bench_plan.c): per family the median
-# and max host time of one start over -90..+90 deg x the region's centre and corners, then the
-# slowest case's instructions (callgrind, the same case without the start subtracted) on the
-# host and the Nao builds, with the Nao glibc dispatch of bench-engine.
+# and max host time of one start over -90..+90 deg x the region's centre and corners; then the
+# instructions of every one of those starts under callgrind (tools/bench_plan_scan.py: per
+# family median and max, and the slowest case by count, which the machine's load does not
+# move), and that case's instructions on the host and the Nao builds (the same case without the
+# start subtracted), with the Nao glibc dispatch of bench-engine. About a minute.
 BENCH_PLAN_SRC := bench/bench_plan.c tests/unit/support/bk_test_kicks.c
 $(BUILD)/bench/bench_plan_%: $(BENCH_PLAN_SRC) $(ENGINE_HDR) $(BUILD)/%/libbezkick_loader.a $(BUILD)/%/libbezkick.a | $(DEPS_STAMP)
 	@mkdir -p $(@D)
@@ -128,7 +130,11 @@ bench-plan-dump: $(BUILD)/bench/bench_plan_host $(BUILD)/bench/bench_plan_nao-v5
 	@for b in $(BUILD)/bench/bench_plan_host $(BUILD)/bench/bench_plan_nao-v5 $(BENCH_PLAN_FIXED); do \
 	  $$b --dump | sed "s|^|$$(basename $$(dirname $$(dirname $$b)))/$$(basename $$b) |"; done
 bench-plan: $(BUILD)/bench/bench_plan_host $(BUILD)/bench/bench_plan_nao-v6 $(BUILD)/bench/bench_plan_nao-v5
-	@$(BUILD)/bench/bench_plan_host --time | tee $(BUILD)/bench/plan.txt
+	@$(BUILD)/bench/bench_plan_host --time | grep -v '^worst:'
+	@set -e; d=$(BUILD)/bench/plan-scan; rm -rf $$d; mkdir -p $$d; \
+	  valgrind --tool=callgrind --dump-before=bk_engine_start --dump-after=bk_engine_start \
+	    --callgrind-out-file=$$d/cg.out $(BUILD)/bench/bench_plan_host --all >$$d/cases.txt 2>$$d/cg.log; \
+	  $(PYTHON) tools/bench_plan_scan.py $$d | tee $(BUILD)/bench/plan.txt | grep -v '^worst:'
 	@set -e; d=$(BUILD)/bench; set -- $$(awk '/^worst:/ { print $$2, $$3 }' $$d/plan.txt); \
 	  for v in host nao-v6 nao-v5; do \
 	    tun="$(NAO_GLIBC_TUNABLES)"; test $$v != host || tun=""; b=$$d/bench_plan_$$v; \
