@@ -61,5 +61,8 @@ bk_vec3 bk_kick_follow_windup_reach(bk_vec3 o, bk_real theta_rad, bk_real lost_m
  * the line and beyond the centre in full, a part nearer than the centre times
  * BK_FOLLOW_CONTACT_BACK_GAIN. z = 0. */
 bk_vec3 bk_kick_follow_contact(bk_vec3 o, bk_real theta_rad);
+/* The same with the line's cosine and sine given (bk_cos / bk_sin of theta_rad: the same
+ * result; the planner's box samples turn them once per region). */
+bk_vec3 bk_kick_follow_contact_cs(bk_vec3 o, bk_real cos_theta, bk_real sin_theta);
 
 #endif /* BK_KICK_FOLLOW_H */

@@ -308,28 +308,50 @@ static int soles_overlap(const bk_robot_model *rm, int fa, bk_vec3 pa, bk_real y
  * A sole authored rolled with its outer edge up (roll r toward the leg's outward lean:
  * kick_side's follow-through) needs r less ankle roll, so the outward lean may be r larger
  * (bk_kick_roll_lean.c); every other motion authors roll 0 and keeps the flat-foot limit. */
-static bk_real clamp_reach_cs(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real cny, bk_real sny, bk_real cy,
-                              bk_real sy)
+/* The limits of step 6 for a target at height z in phase k (they depend on nothing else):
+ * the reach on the ground rh and the sideways leans (inward b_max, outward b_out), m. */
+typedef struct {
+    bk_real rh, b_max, b_out;
+} reach_limits;
+
+static reach_limits reach_limits_at(const bk_plan_ctx *c, int k, bk_real z)
 {
     const bk_robot_model *rm = c->rm;
     const bk_real reach = rm->thigh_length + rm->tibia_length - BK_PLAN_KNEE_MARGIN_M;
-    const bk_real az = t->z + rm->foot_height;
+    const bk_real az = z + rm->foot_height;
     const bk_real rh2 = bk_mul(reach, reach) - bk_mul(az, az);
-    const bk_real rh = rh2 > BK_R(0.0) ? bk_sqrt(rh2) : BK_R(0.0);
-    const bk_vec3 before = *t;
+    reach_limits lim;
+    lim.rh = rh2 > BK_R(0.0) ? bk_sqrt(rh2) : BK_R(0.0);
+    lim.b_max = bk_min(bk_mul(BK_PLAN_TAN_MAX_LEG_ROLL, bk_fabs(az)), lim.rh);
+    lim.b_out = bk_min(bk_mul(bk_kick_roll_lean_tan(BK_PLAN_TAN_MAX_LEG_ROLL, c->out_sign,
+                                                    c->m->phases[k].p3[c->krot].x),
+                              bk_fabs(az)),
+                       lim.rh);
+    return lim;
+}
+
+/* The clamp of step 6 within lim, in the leg's frame turned by the yaw whose cosine and sine
+ * are cy, sy (cny, sny: of minus it). */
+static void clamp_within(const bk_plan_ctx *c, bk_vec3 *t, const reach_limits *lim, bk_real cny, bk_real sny,
+                         bk_real cy, bk_real sy)
+{
     /* In the leg's yawed frame about the hip: a forward, b across. */
     bk_vec3 l = rot_cs(cny, sny, flat(bk_v3_sub(*t, c->hip)));
-    const bk_real b_max = bk_min(bk_mul(BK_PLAN_TAN_MAX_LEG_ROLL, bk_fabs(az)), rh);
-    const bk_real b_out = bk_min(bk_mul(bk_kick_roll_lean_tan(BK_PLAN_TAN_MAX_LEG_ROLL, c->out_sign,
-                                                              c->m->phases[k].p3[c->krot].x),
-                                        bk_fabs(az)), rh);
     bk_real a_max;
-    l.y = c->out_sign > BK_R(0.0) ? bk_clamp(l.y, -b_max, b_out) : bk_clamp(l.y, -b_out, b_max);
-    a_max = bk_sqrt(bk_max(BK_R(0.0), bk_mul(rh, rh) - bk_mul(l.y, l.y)));
+    l.y = c->out_sign > BK_R(0.0) ? bk_clamp(l.y, -lim->b_max, lim->b_out) : bk_clamp(l.y, -lim->b_out, lim->b_max);
+    a_max = bk_sqrt(bk_max(BK_R(0.0), bk_mul(lim->rh, lim->rh) - bk_mul(l.y, l.y)));
     l.x = bk_clamp(l.x, -a_max, a_max);
     l = bk_v3_add(c->hip, rot_cs(cy, sy, l));
     t->x = l.x;
     t->y = l.y;
+}
+
+static bk_real clamp_reach_cs(const bk_plan_ctx *c, int k, bk_vec3 *t, bk_real cny, bk_real sny, bk_real cy,
+                              bk_real sy)
+{
+    const reach_limits lim = reach_limits_at(c, k, t->z);
+    const bk_vec3 before = *t;
+    clamp_within(c, t, &lim, cny, sny, cy, sy);
     return bk_v3_norm(bk_v3_sub(*t, before));
 }
 
@@ -1106,6 +1128,9 @@ typedef struct {
     bk_real cs, ss;           /* cos, sin of s */
     bk_real cy, sy, cny, sny; /* cos, sin of rot + s and of -(rot + s) */
     bk_real ck, sk, cst, sst; /* cos, sin of -yaw of the stand pose's kicking / standing sole */
+    bk_real cf, sf;           /* cos, sin of rot + face (bk_kick_follow_contact's line) */
+    reach_limits lim;         /* step 6 at the contact target's height (every sample's: only its
+                                 x and y follow the ball) */
     sole_pair clear_sp;       /* the contact pose against the standing sole, contact clearance */
     sole_pair touch_sp;       /* the same, no clearance */
 } fit_ctx;
@@ -1132,6 +1157,10 @@ static void fit_init(fit_ctx *f, const bk_plan_ctx *c, bk_real theta, bk_real ro
     f->sk = bk_sin(-ref->p3[c->krot].z);
     f->cst = bk_cos(-ref->p3[c->srot].z);
     f->sst = bk_sin(-ref->p3[c->srot].z);
+    f->cf = bk_cos(rot + c->face);
+    f->sf = bk_sin(rot + c->face);
+    /* a sample's target is t0 + a horizontal offset (z 0): its height is t0.z + 0 */
+    f->lim = reach_limits_at(c, c->contact, f->t0.z + BK_R(0.0));
     touches_standing_foot_pair(c, c->contact, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M, &f->clear_sp);
     touches_standing_foot_pair(c, c->contact, yaw, s, BK_R(0.0), &f->touch_sp);
 }
@@ -1140,11 +1169,11 @@ static int ball_fits(const fit_ctx *f, bk_vec3 p)
 {
     const bk_plan_ctx *c = f->c;
     const bk_vec3 o = flat(bk_v3_sub(p, f->centre));
-    const bk_vec3 oc = f->follow ? bk_kick_follow_contact(o, f->rot + c->face) : o;
+    const bk_vec3 oc = f->follow ? bk_kick_follow_contact_cs(o, f->cf, f->sf) : o;
     bk_vec3 t = bk_v3_add(f->t0, rot_cs(f->cs, f->ss, oc));
     if (stand_gap_cs(c, f->ck, f->sk, f->cst, f->sst, p) < BK_R(0.0))
         return 0;
-    (void)clamp_reach_cs(c, c->contact, &t, f->cny, f->sny, f->cy, f->sy);
+    clamp_within(c, &t, &f->lim, f->cny, f->sny, f->cy, f->sy); /* clamp_reach, its move unused */
     if (f->follow) /* clear_standing_foot_contact without a path (a toe kick: not a side face) */
         (void)contact_moves(c, &t, bk_max(BK_R(0.0), -bk_mul(c->out_sign, rot_cs(f->cs, f->ss, o).y)),
                             &f->clear_sp, NULL);
