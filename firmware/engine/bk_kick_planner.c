@@ -670,8 +670,10 @@ static int contact_path_touches(const bk_plan_ctx *c, const contact_path *cp, bk
  * below 1e-7 m here, Q16.16 (two products of 1 LSB each, at the pose and again at the moved
  * one) about 6e-5 m. */
 #define BK_PLAN_OVERLAP_SURE_M BK_R(0.0002)
+/* *apart (may be NULL): 1 when the loop ended on a test that found the soles apart (not on the
+ * offset's bound). */
 static bk_real contact_moves(const bk_plan_ctx *c, bk_vec3 *t, bk_real inward, const sole_pair *sp,
-                             const contact_path *cp)
+                             const contact_path *cp, int *apart)
 {
     bk_real moved = BK_R(0.0), sure_until = BK_R(-1.0); /* moves below this overlap for sure */
     const int low = t->z - c->m->phases[c->contact].p3[c->spos].z < BK_PLAN_PASS_OVER_M; /* z stays */
@@ -680,8 +682,11 @@ static bk_real contact_moves(const bk_plan_ctx *c, bk_vec3 *t, bk_real inward, c
             bk_real depth;
             if (low && sole_pair_overlap_depth(sp, *t, &depth))
                 sure_until = moved + depth - BK_PLAN_OVERLAP_SURE_M;
-            else if (!(cp != NULL && contact_path_touches(c, cp, *t)))
+            else if (!(cp != NULL && contact_path_touches(c, cp, *t))) {
+                if (apart != NULL)
+                    *apart = 1;
                 break;
+            }
         }
         {
             const bk_real step = bk_min(BK_PLAN_CONTACT_STEP_M, inward - moved);
@@ -701,7 +706,7 @@ static bk_real clear_standing_foot_contact(const bk_plan_ctx *c, bk_vec3 *t, bk_
     if (side_face(c))
         return BK_R(0.0);
     touches_standing_foot_pair(c, c->contact, yaw, s, BK_PLAN_CONTACT_CLEARANCE_M, &sp);
-    return contact_moves(c, t, inward, &sp, contact_path_init(c, tw, yw, yaw, dir, s, &cp) ? &cp : NULL);
+    return contact_moves(c, t, inward, &sp, contact_path_init(c, tw, yw, yaw, dir, s, &cp) ? &cp : NULL, NULL);
 }
 
 /* 1 for an inside-of-foot kick (the face toward the standing foot: kick_inside, kick_cross). */
@@ -1174,9 +1179,16 @@ static int ball_fits(const fit_ctx *f, bk_vec3 p)
     if (stand_gap_cs(c, f->ck, f->sk, f->cst, f->sst, p) < BK_R(0.0))
         return 0;
     clamp_within(c, &t, &f->lim, f->cny, f->sny, f->cy, f->sy); /* clamp_reach, its move unused */
-    if (f->follow) /* clear_standing_foot_contact without a path (a toe kick: not a side face) */
+    if (f->follow) { /* clear_standing_foot_contact without a path (a toe kick: not a side face) */
+        int apart = 0;
         (void)contact_moves(c, &t, bk_max(BK_R(0.0), -bk_mul(c->out_sign, rot_cs(f->cs, f->ss, o).y)),
-                            &f->clear_sp, NULL);
+                            &f->clear_sp, NULL, &apart);
+        /* Found apart with the contact clearance (each outline grown by half of it), or high
+         * enough to pass over: then the outlines themselves are apart along the same axis by
+         * that clearance more (3 mm, far beyond rounding), and so the test below says so. */
+        if (apart)
+            return 1;
+    }
     return !touches_standing_foot_at(c, c->contact, &f->touch_sp, t);
 }
 
