@@ -126,6 +126,13 @@ out=$("$m" feet tests/data/feet_touch_kick_inside.json --foot right --step 15); 
 grep -q "feet touch by" <<< "$out" || bad "feet on a touching motion: no kick listed"
 echo "$out" | tail -n 1 | grep -qE "^feet: [1-9][0-9]* kicks over [1-9][0-9]* direction regions: [1-9][0-9]* with the feet touching" ||
     bad "feet: summary line: $(echo "$out" | tail -n 1)"
+# region --motion kick where the planner gives the direction to the other foot (outward 30-74.5
+# deg): exit 1, the reason naming that foot's motion; the other foot has the region.
+out=$("$m" region --motion kick --foot right --direction -60 2>&1 >/dev/null); rc=$?
+[ $rc -eq 1 ] || bad "region --motion kick right -60: exit $rc (expected 1: the left foot's)"
+grep -q "the left foot kicks it (kick_cross)" <<< "$out" || bad "region --motion kick right -60: reason '$out'"
+"$m" region --motion kick --foot left --direction -60 | grep -q "motion kick_cross" ||
+    bad "region --motion kick left -60: not kick_cross"
 refused "bezkick-motion feet without a motion" "give a FILE" "$m" feet
 refused "bezkick-motion feet --step 0" "--step" "$m" feet tests/data/feet_touch_kick_inside.json --step 0
 
