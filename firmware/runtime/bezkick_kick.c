@@ -63,7 +63,8 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: bezkick-kick [options]\n"
             "  --motion NAME        motion to run (default kick_forward)\n"
-            "  --foot left|right    kicking foot (default right)\n"
+            "  --foot left|right|either  kicking foot (default right; either: the firmware picks\n"
+            "                       the foot whose region holds the ball, docs/runtime.md)\n"
             "  --ball X,Y[,Z]       ball centre in the robot frame, m (Z default -0.1925: the centre\n"
             "                       of a 32.5 mm-radius ball on the ground at the stand height);\n"
             "                       without it the motion runs as authored\n"
@@ -252,7 +253,8 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--foot") == 0) {
             if (strcmp(v, "left") == 0) q.kicking_foot = BEZKICK_KICK_REQUEST_T_FOOT_LEFT;
             else if (strcmp(v, "right") == 0) q.kicking_foot = BEZKICK_KICK_REQUEST_T_FOOT_RIGHT;
-            else { fprintf(stderr, "bezkick-kick: --foot left|right\n"); return KICK_USAGE; }
+            else if (strcmp(v, "either") == 0) q.kicking_foot = BEZKICK_KICK_REQUEST_T_FOOT_EITHER;
+            else { fprintf(stderr, "bezkick-kick: --foot left|right|either\n"); return KICK_USAGE; }
         } else if (strcmp(a, "--ball") == 0) {
             double b[3] = {0.0, 0.0, -0.1925};
             int n = 0;
@@ -388,9 +390,10 @@ int main(int argc, char **argv)
                 for (k = 0; k < 32 && st->motion[k]; ++k)
                     picked[k] = (char)st->motion[k];
                 picked[k] = '\0';
-                printf("request %lld: %s '%s', motion %s (firmware instance %016llx)\n", id,
+                printf("request %lld: %s '%s', motion %s, %s foot (firmware instance %016llx)\n", id,
                        st->request_state == ST(REQ_UPDATED) ? "accepted, updating the running motion" : "accepted",
-                       motion, picked, (unsigned long long)w.instance);
+                       motion, picked, st->kicking_foot == ST(FOOT_LEFT) ? "left" : "right",
+                       (unsigned long long)w.instance);
             }
         }
         /* Someone else updated the motion we asked for: its end is ours. */

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "bk_rt_arith.h"
+#include "bk_rt_foot.h"
 #include "bk_rt_log.h"
 #include "bk_rt_request.h"
 
@@ -438,14 +439,37 @@ static int running(const bk_rt *rt)
             rt->request_state == ST(REQ_RUNNING));
 }
 
+static void bk_rt_on_kick_request_foot(bk_rt *rt, const bezkick_kick_request_t *m);
+
 void bk_rt_on_kick_request(bk_rt *rt, const bezkick_kick_request_t *m)
+{
+    char err[256];
+    if (m->firmware_instance != 0 && m->firmware_instance != rt->instance_id)
+        return; /* addressed to another instance: not ours to answer (that one does) */
+    rt->last_request_id = m->request_id;
+    if (m->kicking_foot == BK_RT_FOOT_EITHER) {
+        /* The planner's foot (bk_rt_foot.h); a running kick keeps its own. */
+        bezkick_kick_request_t q = *m;
+        q.kicking_foot = (int8_t)(running(rt) ? rt->kicking_foot
+                                              : bk_rt_choose_foot(rt->rm, &rt->sets[rt->active], m, err, sizeof err));
+        if (q.kicking_foot < 0) {
+            rt->other_foot_refused = 0;
+            refuse(rt, m->request_id, ST(REQUEST_OUT_OF_REGION), ST(REASON_OUT_OF_REGION), err);
+            publish_status(rt, rt->last_seq);
+            return;
+        }
+        bk_rt_on_kick_request_foot(rt, &q);
+        return;
+    }
+    bk_rt_on_kick_request_foot(rt, m);
+}
+
+/* A request with its foot given (0 or 1; anything else is refused by the conversion). */
+static void bk_rt_on_kick_request_foot(bk_rt *rt, const bezkick_kick_request_t *m)
 {
     bk_kick_request req;
     char err[256];
     int rc;
-    if (m->firmware_instance != 0 && m->firmware_instance != rt->instance_id)
-        return; /* addressed to another instance: not ours to answer (that one does) */
-    rt->last_request_id = m->request_id;
     rc = bk_rt_request_convert(m, &rt->sets[rt->active], &req, err, sizeof err);
     rt->other_foot_refused = rc == ST(REQUEST_OUT_OF_REGION); /* the only conversion refusal so */
     if (rc != 0) {

@@ -44,7 +44,7 @@ int bk_rt_request_convert(const bezkick_kick_request_t *in, const bk_motion_set 
         return INVALID;
     }
     if (in->kicking_foot != 0 && in->kicking_foot != 1) {
-        snprintf(err, errlen, "request %lld: kicking_foot %d: must be 0 (left) or 1 (right)",
+        snprintf(err, errlen, "request %lld: kicking_foot %d: must be 0 (left), 1 (right) or 2 (either)",
                  (long long)in->request_id, in->kicking_foot);
         return INVALID;
     }
@@ -79,7 +79,9 @@ int bk_rt_request_convert(const bezkick_kick_request_t *in, const bk_motion_set 
     }
     if (strcmp(name, BK_RT_AUTO_MOTION) == 0) {
         /* The planner chooses the motion from the target (docs/engine.md "Which motion"). */
-        const int choice = bk_kick_choose_motion_foot(in->target_direction, in->target_distance,
+        /* bk_real_from_float: in the Q16.16 build (bezkickd-fixed) a float is no bk_real */
+        const int choice = bk_kick_choose_motion_foot(bk_real_from_float(in->target_direction),
+                                                      bk_real_from_float(in->target_distance),
                                                       in->kicking_foot);
         if (choice == BK_KICK_CHOICE_OTHER_FOOT) {
             const int other = in->kicking_foot == BK_FOOT_RIGHT ? BK_FOOT_LEFT : BK_FOOT_RIGHT;
@@ -88,8 +90,8 @@ int bk_rt_request_convert(const bezkick_kick_request_t *in, const bk_motion_set 
                      "foot's outward toe kicks beyond 30 deg touch the standing foot",
                      (long long)in->request_id, (double)in->target_direction * 57.29577951308232,
                      other == BK_FOOT_LEFT ? "left" : "right",
-                     bk_kick_choice_name(bk_kick_choose_motion_foot(in->target_direction,
-                                                                    in->target_distance, other)),
+                     bk_kick_choice_name(bk_kick_choose_motion_foot(bk_real_from_float(in->target_direction),
+                                                                    bk_real_from_float(in->target_distance), other)),
                      in->kicking_foot == BK_FOOT_RIGHT ? "right" : "left");
             return BEZKICK_ENGINE_STATUS_T_REQUEST_OUT_OF_REGION;
         }

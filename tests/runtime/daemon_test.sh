@@ -373,7 +373,7 @@ cli)
     rc=0; "$D" --motions "$work/bad" 2>/dev/null || rc=$?
     [ "$rc" -eq 3 ] || { echo "bezkickd with a broken motion dir: exit $rc, expected 3"; exit 1; }
     start_daemon "$D"
-    "$ROBOT" --frames 400 --period-ms 2 --no-offline & rp=$!; pids+=("$rp")
+    "$ROBOT" --frames 800 --period-ms 2 --no-offline & rp=$!; pids+=("$rp")
     sleep 0.2
     rc=0; "$K" --motion nope --timeout 5 > "$work/refused.txt" || rc=$?
     [ "$rc" -eq 3 ] || { echo "unknown motion: exit $rc, expected 3"; cat "$work/refused.txt"; exit 1; }
@@ -384,6 +384,12 @@ cli)
     # Issue 23: the lifecycle names phases and flags (read from motions/), not raw numbers.
     grep -q "motion kick_forward  phase strike_out" "$work/kick.txt" || { echo "bezkick-kick: no phase names"; exit 1; }
     if grep -qE "phase [0-9]|flags 0x" "$work/kick.txt"; then echo "bezkick-kick: a raw phase number or flag word"; exit 1; fi
+    # --foot either at -60 deg, a direction only the left foot kicks: the left foot's kick_cross
+    # (bk_rt_foot.h), over the real bus
+    "$K" --motion kick --foot either --ball 0.1697,-0.0009 --direction -60 --timeout 10 > "$work/either.txt" ||
+        { echo "bezkick-kick --foot either: exit $?"; cat "$work/either.txt"; exit 1; }
+    grep -q "motion kick_cross, left foot" "$work/either.txt" && grep -q 'kick done' "$work/either.txt" ||
+        { echo "bezkick-kick --foot either at -60 deg: not the left foot's kick_cross, done"; cat "$work/either.txt"; exit 1; }
     wait "$rp"
     stop_daemon
     ;;

@@ -4,7 +4,8 @@
  * not a restart; a new robot_session while stale restarts at once and never takes a live
  * stream; a NaN request is refused under its own id with REASON_NON_FINITE; the sensor age
  * flags a frame 30 ms older than the stream's and not a fresh one (issue 22); motion "kick" for
- * a direction the other foot kicks is refused naming that foot (issue 27). Runs from the
+ * a direction the other foot kicks is refused naming that foot (issue 27), and kicking_foot
+ * FOOT_EITHER takes the foot whose region holds the ball. Runs from the
  * repository root (it loads motions/). */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
@@ -204,6 +205,75 @@ static void test_auto_kick_names_the_other_foot(void **state)
     assert_int_equal(st.plan_refusal, ST(PLAN_OK));
 }
 
+/* kicking_foot FOOT_EITHER (bk_rt_foot.h): the foot whose region holds the ball. */
+static bezkick_engine_status_t either_request(bk_rt *rt, int64_t id, float x, float y, float dir_rad)
+{
+    bezkick_kick_request_t q;
+    memset(&q, 0, sizeof q);
+    q.request_id = id;
+    memcpy(q.motion, "kick", 4);
+    q.kicking_foot = BEZKICK_KICK_REQUEST_T_FOOT_EITHER;
+    q.firmware_instance = rt->instance_id; /* addressed to us: it may update its own kick */
+    q.ball_position[0] = x;
+    q.ball_position[1] = y;
+    q.ball_position[2] = -0.1925f;
+    q.target_direction = dir_rad;
+    q.use_ball = 1;
+    bk_rt_on_kick_request(rt, &q);
+    return status(rt);
+}
+
+/* Straight ahead with the ball 3 cm right of the centre line: the right foot (its box holds it,
+ * the left's does not); at -60 deg, a direction only the left foot kicks: the left foot's
+ * kick_cross. */
+static void test_either_foot_takes_the_region_that_holds_the_ball(void **state)
+{
+    fixture *f = *state;
+    bezkick_engine_status_t st;
+    frame(f->rt, 1, 20000, 0);
+    st = either_request(f->rt, 51, 0.172f, -0.03f, 0.0f);
+    assert_int_equal(st.last_request_result, ST(REQUEST_STARTED));
+    assert_int_equal(st.kicking_foot, ST(FOOT_RIGHT));
+    assert_string_equal((const char *)st.motion, "kick_long");
+    /* an update of the running kick keeps its foot: a ball the left foot's box holds is out of
+     * the right foot's region (not "busy", which another foot's request would be) */
+    st = either_request(f->rt, 51, 0.172f, 0.03f, 0.0f);
+    assert_int_equal(st.last_request_result, ST(REQUEST_OUT_OF_REGION));
+    assert_int_equal(st.kicking_foot, ST(FOOT_RIGHT));
+    st = either_request(f->rt, 51, 0.175f, -0.035f, 0.0f);
+    assert_int_equal(st.last_request_result, ST(REQUEST_UPDATED));
+    assert_int_equal(st.kicking_foot, ST(FOOT_RIGHT));
+}
+
+static void test_either_foot_left_where_only_the_left_kicks(void **state)
+{
+    fixture *f = *state;
+    bezkick_engine_status_t st;
+    frame(f->rt, 1, 20000, 0);
+    st = either_request(f->rt, 52, 0.1697f, -0.0009f, -1.0472f);
+    assert_int_equal(st.last_request_result, ST(REQUEST_STARTED));
+    assert_int_equal(st.kicking_foot, ST(FOOT_LEFT));
+    assert_string_equal((const char *)st.motion, "kick_cross");
+}
+
+/* A ball in neither box: refused as out of region, both feet's reasons in words, nothing runs. */
+static void test_either_foot_neither_region(void **state)
+{
+    fixture *f = *state;
+    bezkick_engine_status_t st;
+    frame(f->rt, 1, 20000, 0);
+    st = either_request(f->rt, 53, 0.40f, 0.30f, 0.0f);
+    assert_int_equal(st.last_request_result, ST(REQUEST_OUT_OF_REGION));
+    assert_int_equal(st.reason_code, ST(REASON_OUT_OF_REGION));
+    assert_non_null(strstr((const char *)st.reason, "in neither foot's region"));
+    assert_non_null(strstr((const char *)st.reason, "right foot: kick_long: the ball 300 mm beyond its box; "
+                                                    "left foot: kick_long: the ball 200 mm beyond its box"));
+    assert_int_equal(st.state, ST(STATE_STAND));
+    /* -60 deg, the ball far off: the right foot's reason is that the left one kicks it */
+    st = either_request(f->rt, 54, 0.40f, 0.30f, -1.0472f);
+    assert_non_null(strstr((const char *)st.reason, "right foot: the left foot kicks -60.0 deg"));
+}
+
 static void test_sensor_age(void **state)
 {
     fixture *f = *state;
@@ -232,6 +302,9 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_restart_by_session, setup, teardown),
         cmocka_unit_test_setup_teardown(test_nan_request_named, setup, teardown),
         cmocka_unit_test_setup_teardown(test_auto_kick_names_the_other_foot, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_either_foot_takes_the_region_that_holds_the_ball, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_either_foot_left_where_only_the_left_kicks, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_either_foot_neither_region, setup, teardown),
         cmocka_unit_test_setup_teardown(test_sensor_age, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
