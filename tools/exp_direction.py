@@ -302,6 +302,15 @@ def analyze_fast(rs):
             "deviation_mean_deg": float(np.mean(devs)) if devs else None}
 
 
+def other_foot_serves(cell, cells):
+    """True when cell's foot is refused because the planner gives its direction to the other
+    foot, and the other foot's cell at that direction has a region."""
+    if not cell["region"]["refused"] or "foot kicks it" not in cell["region"].get("reason", ""):
+        return False
+    return any(not x["region"]["refused"] for x in cells
+               if x["foot"] != cell["foot"] and x["target_deg"] == cell["target_deg"])
+
+
 def goals(cells, outside):
     """The issue's direction goals over the accepted requests."""
     def pooled(sel, w):
@@ -317,8 +326,17 @@ def goals(cells, outside):
         g[foot] = {"within10_small": p10, "accepted_small": n10,
                    "within15_large": p15, "accepted_large": n15,
                    "falls": sum(c["falls"] for c in cells if c["foot"] == foot),
+                   # refused for this foot because the planner gives the direction to the other
+                   # foot (outward 30-74.5 deg, issue 27: `region` says "the left foot kicks it")
+                   # and that foot's cell has a region: the direction is served, by that foot
+                   "other_foot_directions": [c["target_deg"] for c in cells
+                                             if c["foot"] == foot and other_foot_serves(c, cells)],
                    "refused_directions": [c["target_deg"] for c in cells
-                                          if c["foot"] == foot and c["region"]["refused"]]}
+                                          if c["foot"] == foot and c["region"]["refused"]
+                                          and not other_foot_serves(c, cells)]}
+    g["unserved_directions"] = sorted({c["target_deg"] for c in cells if c["region"]["refused"]
+                                       and all(x["region"]["refused"] for x in cells
+                                               if x["target_deg"] == c["target_deg"])})
     pairs = []
     for c in cells:
         if c["foot"] != "right" or c["mean_signed_deviation_deg"] is None:
@@ -374,6 +392,11 @@ def markdown_section(d):
     L.append("| directions refused (deg) | %s | %s | none |" % (
         ", ".join("%+d" % t for t in g["right"]["refused_directions"]) or "none",
         ", ".join("%+d" % t for t in g["left"]["refused_directions"]) or "none"))
+    L.append("| directions the other foot kicks (deg; issue 27: outward 30-74.5 deg) | %s | %s | - |" % (
+        ", ".join("%+d" % t for t in g["right"].get("other_foot_directions", [])) or "none",
+        ", ".join("%+d" % t for t in g["left"].get("other_foot_directions", [])) or "none"))
+    L.append("| directions neither foot kicks (deg) | %s | | none |" % (
+        ", ".join("%+d" % t for t in g.get("unserved_directions", [])) or "none"))
     L.append("| mirrored cells, mean difference of the mean deviation | %s | | <= 2 deg |" % (
         "-" if g["mirror_mean_difference_deg"] is None else "%.1f deg" % g["mirror_mean_difference_deg"]))
     L.append("| balls outside the region refused with a reason | %d of %d | | 100 %% |"

@@ -349,9 +349,15 @@ def comparison(res):
             row("direction.goals.%s.falls" % foot, "direction sweep, %s foot: falls" % foot, "-",
                 "%d" % g[foot]["falls"], "0", g[foot]["falls"] == 0)
             refd = g[foot]["refused_directions"]
+            other = g[foot].get("other_foot_directions", [])
             row("direction.goals.%s.refused_directions" % foot,
-                "direction sweep, %s foot: directions refused (deg)" % foot, "-",
-                ", ".join("%+d" % t for t in refd) or "none", "none", not refd)
+                "direction sweep, %s foot: directions refused (deg; but those the other foot kicks)" % foot, "-",
+                (", ".join("%+d" % t for t in refd) or "none") +
+                ("; the other foot's: %s" % ", ".join("%+d" % t for t in other) if other else ""),
+                "none", not refd)
+        unserved = g.get("unserved_directions", [])
+        row("direction.goals.unserved_directions", "direction sweep: directions neither foot kicks (deg)", "-",
+            ", ".join("%+d" % t for t in unserved) or "none", "none", not unserved)
         row("direction.goals.outside_refused", "balls outside the region refused with a reason", "-",
             "%d/%d" % (g["outside_refused"], g["outside_total"]), "100 %",
             g["outside_refused"] == g["outside_total"])
