@@ -9,7 +9,8 @@
  * nothing earlier reads them. So a run stopped just before the contact phase's points apply
  * (bk_swing_clearance_run_until), copied (the state is one plain struct), and finished with the
  * moved points gives the same frames, bit for bit, as a run from the start: kick_long's contact
- * starts 70 frames in. Pure, no heap: the caller owns the struct (about 4 KB). */
+ * starts 70 frames in. Pure, no heap: the caller owns the struct (4.7 KB on x86-64; step 9a keeps
+ * three on its stack). */
 #ifndef BK_SWING_CLEARANCE_RUN_H
 #define BK_SWING_CLEARANCE_RUN_H
 
