@@ -1,10 +1,12 @@
 /* fuzz_request.c - kick-request validation (bk_rt_request_convert) on arbitrary field values,
- * the bus's finite check first as bezkickd does: a refusal has a message and a result code;
+ * the bus's finite check first as bezkickd does, and for kicking_foot FOOT_EITHER the foot
+ * choice before it (bk_rt_choose_foot): a refusal has a message and a result code;
  * an accepted request starts the engine, whose next frames keep every output promise. */
 #include "fuzz_common.h"
 
 #include "bk_bus.h"
 #include "bk_motion_loader.h"
+#include "bk_rt_foot.h"
 #include "bk_rt_request.h"
 #include "bk_bus_fields.h"
 
@@ -31,6 +33,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!bk_bus_kick_request_t_finite(&m))
         return 0; /* the bus drops it before validation */
     err[0] = '\0';
+    if (m.kicking_foot == BK_RT_FOOT_EITHER) {
+        const int foot = bk_rt_choose_foot(rm, &set, &m, err, sizeof err);
+        FUZZ_CHECK(foot == -1 || foot == BK_FOOT_LEFT || foot == BK_FOOT_RIGHT, "foot choice %d", foot);
+        if (foot < 0) {
+            FUZZ_CHECK(err[0] != '\0', "foot choice refused without a message");
+            return 0;
+        }
+        m.kicking_foot = (int8_t)foot;
+    }
     rc = bk_rt_request_convert(&m, &set, &req, err, sizeof err);
     if (rc != 0) {
         FUZZ_CHECK(rc < 0 && err[0] != '\0', "refusal %d without a message", rc);

@@ -146,6 +146,17 @@ int main(int argc, char **argv)
     q.point_target[0][2] = -0.2f;
     put(&q, sizeof q);
     rc |= save(dir, "point");
+    /* the planner's motion and foot (kicking_foot FOOT_EITHER) at -60 deg, a direction only the
+     * left foot kicks, the ball at that foot's region centre */
+    request(&q);
+    memset(q.motion, 0, sizeof q.motion);
+    memcpy(q.motion, "kick", 4);
+    q.kicking_foot = 2;
+    q.ball_position[0] = 0.1697f;
+    q.ball_position[1] = -0.0009f;
+    q.target_direction = -1.0472f;
+    put(&q, sizeof q);
+    rc |= save(dir, "either");
     /* engine: a request record, then perfect-sensor steps */
     snprintf(dir, sizeof dir, "%s/engine", argv[1]);
     {
