@@ -7,7 +7,7 @@ aborted, refused) until it ends. Needs the `lcm` Python module (PyPI `lcm`, e.g.
 the Python types lcm-gen makes of lcmtypes/ (`make lcm-python` writes them to
 build/gen/lcm-py; --types points there).
 
-  kick_client.py [--motion kick_forward] [--foot right] [--ball X,Y[,Z]] [--direction DEG]
+  kick_client.py [--motion kick_forward] [--foot right|left|either] [--ball X,Y[,Z]] [--direction DEG]
                  [--lcm-url URL] [--timeout S] [--types DIR]
 Exit: 0 done, 2 usage, 3 refused, 4 timeout, 5 aborted (as bezkick-kick).
 """
@@ -26,7 +26,8 @@ def main():
     ap = bk_version.parser(description=__doc__.split("\n")[0],
                            exit_codes='0 done, 2 usage, 3 refused, 4 timeout, 5 aborted (as bezkick-kick)')
     ap.add_argument("--motion", default="kick_forward", help="motion name (default %(default)s)")
-    ap.add_argument("--foot", choices=["left", "right"], default="right", help="kicking foot")
+    ap.add_argument("--foot", choices=["left", "right", "either"], default="right",
+                    help="kicking foot (either: the firmware picks the foot whose region holds the ball)")
     ap.add_argument("--ball", help="X,Y ball centre in the robot frame, m (Z: -0.1925 m, the centre "
                     "of a 32.5 mm-radius ball on the ground); without it the motion runs as authored")
     ap.add_argument("--direction", type=float, default=0.0, help="target direction, degrees, 0 straight, +90 left")
@@ -73,7 +74,8 @@ def main():
     q = kick_request_t()
     q.request_id = int(time.time() * 1000) % 1000000000
     q.motion = list(a.motion.encode()[:31].ljust(32, b"\0"))
-    q.kicking_foot = kick_request_t.FOOT_LEFT if a.foot == "left" else kick_request_t.FOOT_RIGHT
+    q.kicking_foot = {"left": kick_request_t.FOOT_LEFT, "right": kick_request_t.FOOT_RIGHT,
+                      "either": kick_request_t.FOOT_EITHER}[a.foot]
     q.use_ball = ball is not None
     q.ball_position = ball or [0.0, 0.0, 0.0]
     q.target_direction = math.radians(a.direction)
@@ -101,7 +103,7 @@ def main():
             accepted = True
             picked = bytes(b & 0xff for b in m.motion).split(b"\0")[0].decode(errors="replace")
             print(f"request {q.request_id}: accepted by firmware instance {m.instance_id:016x}, "
-                  f"motion {picked}")
+                  f"motion {picked}, {'left' if m.kicking_foot == 0 else 'right'} foot")
         if m.request_id != q.request_id:
             continue
         if (m.request_state, m.phase) != last:
