@@ -35,7 +35,8 @@ const char kUsage[] =
     "usage: nao_sim --scenario stand|kick|pendulum [options]\n"
     "  --motion NAME            motion to request (kick: kick_forward; pendulum: stand_left,\n"
     "                           which the firmware mirrors when --foot left is lifted)\n"
-    "  --foot left|right        kicking foot / foot lifted for the pendulum (default right)\n"
+    "  --foot left|right        kicking foot / foot lifted for the pendulum (default right;\n"
+    "                           --scenario kick also either: the firmware picks the foot)\n"
     "  --ball X,Y[,Z]           ball centre in the robot frame, m (default 0.17,-/+0.05: the\n"
     "                           planner's straight kick position); the ball lies on the floor,\n"
     "                           so Z, when given, must be the floor's -0.1925 (+/- 0.01)\n"
@@ -203,8 +204,10 @@ int main(int argc, char **argv)
                 sc.foot = 0;
             else if (std::strcmp(v, "right") == 0)
                 sc.foot = 1;
+            else if (std::strcmp(v, "either") == 0)
+                sc.foot = 2;  // kick only (checked below): the firmware picks the foot
             else
-                return fail(std::string("--foot wants left or right, got '") + v + "'");
+                return fail(std::string("--foot wants left, right or either, got '") + v + "'");
         } else if (a == "--ball") {
             // X,Y[,Z] like every other program; the simulated ball lies on the floor, so a Z
             // is only accepted where the floor puts it (the centre of a 32.5 mm ball at the
@@ -419,6 +422,8 @@ int main(int argc, char **argv)
         s.gyro_noise_rad_s = s.gyro_bias_rad_s = s.accel_noise_m_s2 = s.angle_noise_rad = s.fsr_noise_kg = 0;
         params.perception.ball_noise_m = params.perception.ball_noise_per_m = 0;
     }
+    if (sc.foot == 2 && sc.scenario != "kick")
+        return fail("--foot either is for --scenario kick (the pendulum and stand lift a given foot)");
     sc.transport = lola ? "lola" : bus.transport;
     bus.realtime = sc.realtime;
     if (lola)

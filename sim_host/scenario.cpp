@@ -239,7 +239,7 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
     if (kick) {
         // Robot frame at reset: hip midpoint above the origin, axes = world axes.
         const double bx = c.ball_given ? c.ball_x : 0.17;  // the kick planner's straight kick position (docs/engine.md)
-        const double by = c.ball_given ? c.ball_y : (c.foot == 1 ? -0.05 : 0.05);
+        const double by = c.ball_given ? c.ball_y : (c.foot == 0 ? 0.05 : -0.05);  // either: the right's
         const Eigen::Vector3d hip = w.hip_mid_pos();
         w.place_ball(hip.x() + bx, hip.y() + by);
         o.has_ball = true;
@@ -401,6 +401,8 @@ bool run_scenario(SimWorld &w, FirmwareLink &link, const ScenarioConfig &c, FILE
                 o.request_result = st.last_request_result;
                 req_instance = st.instance_id;
                 o.request_state = st.last_request_result < 0 ? "refused" : "accepted";
+                if (st.last_request_result > 0)
+                    o.kicked_with = st.kicking_foot;  // the foot it runs with (--foot either: its pick)
                 if (kick && st.last_request_result < 0)
                     refusal_time = t;
                 if (st.last_request_result < 0)
@@ -587,6 +589,7 @@ std::string outcome_json(const Outcome &o)
     key("request_result", std::to_string(o.request_result));
     key("request_error", o.request_error.empty() ? "null" : str(o.request_error));
     key("request_state", o.request_state.empty() ? "null" : str(o.request_state));
+    key("kicked_with", o.kicked_with == 0 ? str("left") : o.kicked_with == 1 ? str("right") : "null");
     key("exit_code", std::to_string(o.exit_code));
     key("two_instance_frames", std::to_string(o.two_instance_frames));
     key("firmware_instances", std::to_string(o.firmware_instances));

@@ -30,12 +30,13 @@ struct FirmwareStatus {
     int64_t accepted_id = -1;      // request_id: the last accepted request
     int request_state = 0;         // REQ_* of accepted_id
     int abort_reason = 0;          // ABORT_*
+    int kicking_foot = -1;         // FOOT_* of the running (or last) motion
 };
 
 struct KickRequest {
     int64_t request_id = 0;
     std::string motion;
-    int kicking_foot = 1;          // 0 left, 1 right
+    int kicking_foot = 1;          // 0 left, 1 right, 2 either (the firmware picks)
     double ball[3] = {0, 0, 0};    // robot frame, m
     double target_direction = 0;   // rad
     double target_distance = 0;    // m, 0 = full power
@@ -83,7 +84,8 @@ public:
 struct ScenarioConfig {
     std::string scenario = "stand";  // stand | kick | pendulum
     std::string motion;              // default per scenario (docs/sim.md)
-    int foot = 1;                    // kicking foot (kick) / lifted foot (pendulum): 0 L, 1 R
+    int foot = 1;                    // kicking foot (kick) / lifted foot (pendulum): 0 L, 1 R;
+                                     // 2 (kick only): either, the firmware picks
     bool ball_given = false;
     double ball_x = 0, ball_y = 0;   // robot frame, m
     double target_deg = 0;
@@ -122,6 +124,7 @@ struct Outcome {
     double ball_last_update[2] = {0, 0};  // the last update's perceived ball
     int request_result = 0;          // the firmware's answer; -4 (ABORTED) when it was abandoned
     std::string request_state;       // this run's request: done, aborted, refused, running, unanswered
+    int kicked_with = -1;            // the foot the firmware ran the request with (0 L, 1 R; -1 none)
     int64_t two_instance_frames = 0; // frames answered by two firmware instances
     // frames (sampled at each frame's start) with a left-leg geom in contact with a right-leg
     // one, and the deepest such contact, m

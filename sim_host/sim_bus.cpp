@@ -55,6 +55,7 @@ void cb_status(void *ctx, const bezkick_engine_status_t *m)
     s.accepted_id = m->request_id;
     s.request_state = m->request_state;
     s.abort_reason = m->abort_reason;
+    s.kicking_foot = m->kicking_foot;
     static_cast<BusLink *>(ctx)->on_status(s);
 }
 

@@ -11,12 +11,17 @@
   offset   true ball at the region's centre, perceived 2 cm off in 8 directions (no other
            noise: --ball-offset, --ball-noise 0), per foot and direction (every table
            direction, both feet; --targets / --feet narrow it): accepted, falls, deviation
+  either   kicking_foot FOOT_EITHER (the firmware picks the foot whose box holds the ball,
+           docs/runtime.md "Either foot"), per table direction: the union of both feet's boxes on
+           a 1 cm grid over both feet's approach box (x 0.10-0.25 m, y -0.17..+0.17 m), then N
+           balls drawn uniformly over that union kicked in SIL with 1 cm sd perception noise:
+           accepted, within tolerance, distance, falls, which foot kicked
   update   the same 2 cm offsets, corrected by updates of the request every 5 frames while the
            kick runs (--ball-updates 5, fresh perception without the offset), at -45, 0 and +45
            deg with the foot the planner kicks it with (right, but the left at -45: the right
            foot's outward 30-74.5 deg go to the other foot): within 10 deg
 
-    tools/exp_region.py [--only table|offset|update] [--trials N] [--feet right,left]
+    tools/exp_region.py [--only table|offset|update|either] [--trials N] [--feet right,left]
                         [--targets -90,-45,0] [--out DIR] [--work DIR] [--jobs N]
 
 Run by `make experiments ONLY=region` (tools/experiments.py calls run()); writes
@@ -103,6 +108,34 @@ def draw_ball(reg, target_deg, foot, rng):
     return (round(x, 6), round(y, 6))
 
 
+APPROACH_Y_EITHER = (APPROACH_Y_RIGHT[0], -APPROACH_Y_RIGHT[0])  # both feet's approach boxes
+
+
+def _in_either(regs, target_deg, x, y):
+    return any(r is not None and box_contains(r, target_deg, x, y) for r in regs)
+
+
+def either_grid_area(regs, target_deg):
+    """cm^2: 1 cm grid points of both feet's approach box inside either foot's box."""
+    n = 0
+    for ix in range(int(round(APPROACH_X[0] * 100)), int(round(APPROACH_X[1] * 100)) + 1):
+        for iy in range(int(round(APPROACH_Y_EITHER[0] * 100)), int(round(APPROACH_Y_EITHER[1] * 100)) + 1):
+            n += _in_either(regs, target_deg, ix / 100.0, iy / 100.0)
+    return n
+
+
+def draw_either_ball(regs, target_deg, rng):
+    """A ball uniform over the union of the feet's boxes inside both feet's approach box (where
+    a walk that aims for either foot's box leaves it), clear of the stand-pose feet; None when
+    the union holds no such point."""
+    for _ in range(5000):
+        x = APPROACH_X[0] + (APPROACH_X[1] - APPROACH_X[0]) * rng.uniform()
+        y = APPROACH_Y_EITHER[0] + (APPROACH_Y_EITHER[1] - APPROACH_Y_EITHER[0]) * rng.uniform()
+        if _in_either(regs, target_deg, x, y) and exp_direction.clear_of_feet(x, y):
+            return (round(x, 6), round(y, 6))
+    return None
+
+
 def _deviation(o):
     d = o.get("ball_direction_deg")
     if d is None:
@@ -168,6 +201,34 @@ def run_table(trials, feet, targets, work, kw):
                              "fell": bool((rs[n]["outcome"] or {}).get("fell")),
                              "deviation_deg": _deviation(rs[n]["outcome"]) if rs[n]["outcome"] else None}
                             for n in names]
+    return rows
+
+
+def run_either(trials, targets, work, kw):
+    rows, specs = [], []
+    for tgt in targets:
+        regs = []
+        for foot in FEET:
+            reg = exp_direction.region("kick", foot, tgt, motions_dir=MOTIONS_DIR)
+            regs.append(None if reg["refused"] else reg)
+        row = {"target_deg": tgt, "area_cm2": either_grid_area(regs, tgt), "names": []}
+        rng = np.random.RandomState(9500 + tgt + 90)
+        for k in range(trials):
+            b = draw_either_ball(regs, tgt, rng)
+            if b is None:
+                break
+            name = "eit_%+03d_%02d" % (tgt, k)
+            row["names"].append(name)
+            specs.append(_spec(name, "either", tgt, b, 95000 + 10 * (tgt + 90) + k,
+                               ["--ball-noise", "%g" % NOISE_SD_M]))
+        rows.append(row)
+    rs = {r["name"]: r for r in sil_run.run_batch(specs, os.path.join(work, "either"), **kw)}
+    for row in rows:
+        names = row.pop("names")
+        row["sil"] = _summ([rs[n] for n in names], row["target_deg"])
+        feet = [(rs[n]["outcome"] or {}).get("kicked_with") for n in names]
+        row["sil"]["right_foot"] = feet.count("right")
+        row["sil"]["left_foot"] = feet.count("left")
     return rows
 
 
@@ -269,6 +330,24 @@ def markdown(res):
                 s.get("falls"), s.get("legs_touched", "-"), s.get("legs_depth_max_mm", 0.0)))
         out.append("")
         out += either_foot_table(res["table"])
+    if "either" in res:
+        n = res.get("trials_per_either_cell")
+        out += ["## Either foot in SIL", "",
+                "kicking_foot FOOT_EITHER: the firmware picks the foot whose box holds the ball (docs/runtime.md",
+                "\"Either foot\"). Area: 1 cm grid points of both feet's approach box (x 0.10-0.25 m, y -0.17..+0.17 m)",
+                "inside either foot's box. SIL: %s balls per direction drawn uniformly over that union, perception" % n,
+                "noise %g cm sd; accepted = not refused (the noise moves some balls out); within as in the table." % (NOISE_SD_M * 100), "",
+                "| target deg | area on grid cm^2 | accepted | within | right / left foot | distance m | falls | legs touched (deepest mm) |",
+                "|---|---|---|---|---|---|---|---|"]
+        met = 0
+        for r in res["either"]:
+            s = r["sil"]
+            met += r["area_cm2"] >= GOAL_AREA_CM2
+            out.append("| %+d | %d | %s/%s | %s/%s | %s / %s | %s +/- %s | %s | %s (%.1f) |" % (
+                r["target_deg"], r["area_cm2"], s["accepted"], s["trials"], s["within"], s["accepted"],
+                s["right_foot"], s["left_foot"], _f(s.get("distance_mean_m")), _f(s.get("distance_sd_m")),
+                s["falls"], s["legs_touched"], s["legs_depth_max_mm"]))
+        out += ["", "Area >= %g cm^2 in %d of %d directions." % (GOAL_AREA_CM2, met, len(res["either"])), ""]
     for key, title, note in (("offset", "Offset sweep", "true ball at the region's centre, perceived %g cm off in 8 directions (0, 45, .. 315 deg), no other noise" % (OFFSET_M * 100)),
                              ("update", "Online updates", "as the offset sweep, with the request re-sent every %d frames while the kick runs (fresh perception, no offset)" % UPDATE_FRAMES)):
         if key not in res:
@@ -350,6 +429,9 @@ def run(only, trials, out_dir, work, kw, feet=None, targets=None):
         res["trials_per_cell"] = trials
     if only in (None, "offset"):
         res["offset"] = run_offsets(offset_targets, work, kw, feet=offset_feet)
+    if only in (None, "either"):
+        res["either"] = run_either(trials, targets, work, kw)
+        res["trials_per_either_cell"] = trials
     if only in (None, "update"):
         res["update"] = []
         for tgt in UPDATE_TARGETS:
@@ -428,7 +510,7 @@ def main(argv=None):
     import bk_version
     ap = bk_version.parser(description=__doc__.split("\n\n")[0],
                            exit_codes="0 done, 2 usage or a trial could not run")
-    ap.add_argument("--only", choices=["table", "offset", "update"])
+    ap.add_argument("--only", choices=["table", "offset", "update", "either"])
     ap.add_argument("--trials", type=int, help="SIL balls per table cell (default 10)")
     ap.add_argument("--feet", help="comma-separated feet (default right,left; the probe: right)")
     ap.add_argument("--targets", help="comma-separated target directions, deg (default -90..90 step 15)")

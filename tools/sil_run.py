@@ -2,7 +2,7 @@
 """Run SIL trials: bezkickd (the firmware) and nao_sim (the simulated Nao) inside a private
 network namespace, so all LCM / DDS traffic stays on loopback (tools/netns-run.sh).
 
-    tools/sil_run.py [--scenario kick|pendulum|stand] [--motion NAME] [--foot left|right]
+    tools/sil_run.py [--scenario kick|pendulum|stand] [--motion NAME] [--foot left|right|either]
                      [--ball X,Y[,Z]] [--direction DEG] [--balance on|off] [--seed N]
                      [--duration S] [--transport lcm|dds] [--out DIR]
 
@@ -430,7 +430,8 @@ def main(argv=None):
     ap.add_argument("--inner", help=argparse.SUPPRESS)
     ap.add_argument("--scenario", default="kick", choices=["kick", "pendulum", "stand"])
     ap.add_argument("--motion", default="kick_forward")
-    ap.add_argument("--foot", default="right", choices=["left", "right"])
+    ap.add_argument("--foot", default="right", choices=["left", "right", "either"],
+                    help="kicking foot (kick: either lets the firmware pick; default %(default)s)")
     ap.add_argument("--ball", metavar="X,Y[,Z]", help="ball centre in the robot frame, m (Z, if "
                     "given, must be the floor's -0.1925: nao_sim's ball lies on the floor)")
     ap.add_argument("--direction", type=float, default=0.0, metavar="DEG",
