@@ -12,6 +12,8 @@ import glob
 import os
 import sys
 
+import bk_version
+
 
 def starts(d):
     """The instructions of each start, in the order of the run."""
@@ -32,14 +34,21 @@ def starts(d):
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    d = sys.argv[1]
-    with open(os.path.join(d, 'cases.txt')) as fh:
-        cases = [line.split() for line in fh if line.strip()]
+    ap = bk_version.parser(description=__doc__.split("\n")[0], epilog=__doc__.split("\n", 1)[1].strip(),
+                           exit_codes="0 printed, 1 the dumps do not match the cases, 2 usage")
+    ap.add_argument("dir", help="the scan's directory (cases.txt and cg.out.N)")
+    d = ap.parse_args().dir
+    try:
+        with open(os.path.join(d, 'cases.txt')) as fh:
+            cases = [line.split() for line in fh if line.strip()]
+    except OSError as e:
+        print('bench_plan_scan: %s' % e, file=sys.stderr)
+        return 1
     counts = starts(d)
-    if len(counts) != len(cases) or not cases:
-        sys.exit('bench_plan_scan: %d starts counted for %d cases in %s' % (len(counts), len(cases), d))
+    if len(counts) != len(cases) or not cases or any(len(c) != 4 for c in cases):
+        print('bench_plan_scan: %d starts counted for %d cases in %s' % (len(counts), len(cases), d),
+              file=sys.stderr)
+        return 1
     fam, order = {}, {}
     for (deg, ball, name, index), n in zip(cases, counts):
         fam.setdefault(name, []).append((n, int(deg), int(ball)))
@@ -52,7 +61,8 @@ def main():
               % (name, len(xs), xs[len(xs) // 2] / 1e6, top[0] / 1e6, top[1], top[2]))
     n, deg, ball = max((n, int(c[0]), int(c[1])) for n, c in zip(counts, cases))
     print('worst: %d %d %d' % (deg, ball, n))
+    return 0
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())
