@@ -653,13 +653,6 @@ static int contact_path_touches(const bk_plan_ctx *c, const contact_path *cp, bk
     return 0;
 }
 
-/* tw / yw: the wind-up the kick phase starts from (its target and yaw, the same frame), or
- * NULL: then the contact pose alone (the box's samples, ball_fits: the path rule only ever
- * moves the contact further from the standing foot). The kick phase's path, sampled on the
- * straight line from the wind-up to the contact, keeps BK_PLAN_CONTACT_PATH_CLEARANCE_M: in
- * SIL (kick_long at -15 deg, balls 30-50 mm inward) the turned foot's heel passed within 1.4-1.6
- * mm of the standing sole half-way through the kick, the swing leg lagged its commands (blocked)
- * and the robot fell without touching the ball; at 6.1 mm it kicked (4.5 m, 0.6 deg off). */
 /* The moves of clear_standing_foot_contact for the ball's inward offset inward (m), the contact
  * pose's soles sp and the path cp (NULL: none): while the soles overlap (or the path touches),
  * 1 mm outward. Cost (the box's samples run it, make bench-plan): a pose found overlapping by a
@@ -697,6 +690,13 @@ static bk_real contact_moves(const bk_plan_ctx *c, bk_vec3 *t, bk_real inward, c
     return moved;
 }
 
+/* tw / yw: the wind-up the kick phase starts from (its target and yaw, the same frame), or
+ * NULL: then the contact pose alone (the box's samples, ball_fits: the path rule only ever
+ * moves the contact further from the standing foot). The kick phase's path, sampled on the
+ * straight line from the wind-up to the contact, keeps BK_PLAN_CONTACT_PATH_CLEARANCE_M: in
+ * SIL (kick_long at -15 deg, balls 30-50 mm inward) the turned foot's heel passed within 1.4-1.6
+ * mm of the standing sole half-way through the kick, the swing leg lagged its commands (blocked)
+ * and the robot fell without touching the ball; at 6.1 mm it kicked (4.5 m, 0.6 deg off). */
 static bk_real clear_standing_foot_contact(const bk_plan_ctx *c, bk_vec3 *t, bk_real yaw, bk_real s,
                                            bk_vec3 o, const bk_vec3 *tw, bk_real yw, bk_real dir)
 {
