@@ -131,6 +131,18 @@ $(BUILD)/fixed/bin/bezkickd: $(BUILD)/fixed/runtime/bezkickd.o $(BUILD)/fixed/li
 $(BIN)/bezkickd-fixed: $(BUILD)/fixed/bin/bezkickd | $(BIN)
 	cp $< $@.tmp && mv -f $@.tmp $@
 ALL_TARGETS += $(BIN)/bezkickd-fixed
+# The request conversion and the either-foot choice in this build (a float is no bk_real).
+$(BUILD)/fixed/tests/test_rt_request_fixed: tests/fixed/test_rt_request_fixed.c $(BUILD)/fixed/libbezkick_runtime.a \
+	  $(BUILD)/fixed/libbezkick_loader.a $(BUILD)/fixed/libbezkick.a $$(BUS_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(RT_WARN) $(CFLAGS_fixed) $(RT_INC) $< $(BUILD)/fixed/libbezkick_runtime.a $(BUILD)/fixed/libbezkick_loader.a \
+	  $(BUILD)/fixed/libbezkick.a $(BUS_LIB) $(BUS_LIBS) $(FIXED_LIBS) -lcjson -lcmocka -lm -o $@
+check-fixed-runtime: $(BUILD)/fixed/tests/test_rt_request_fixed
+	$<
+ALL_TARGETS += $(BUILD)/fixed/tests/test_rt_request_fixed
+CHECK_TARGETS += check-fixed-runtime
+CHECK_BUILD += $(BUILD)/fixed/tests/test_rt_request_fixed
+.PHONY: check-fixed-runtime
 
 # ---------------------------------------------------------------------------- SIL
 # The same straight kicks against bezkickd and bezkickd-fixed (tools/fixed_sil.py): the fixed
