@@ -118,9 +118,12 @@ CHECK_BUILD += $(FIXED_UNIT) $(FIXED_PROBES)
 # mk/runtime.mk is read after this file: its variables in prerequisites wait for the second
 # expansion ($$).
 .SECONDEXPANSION:
+# -Wfloat-conversion (an error with RT_WARN's -Werror): a float where the engine takes a bk_real
+# is an integer conversion in this build (fix16_t), which silently truncated the request's
+# direction to whole radians once (docs/engine.md "Fixed point (Q16.16)", check-fixed-runtime).
 $(BUILD)/fixed/runtime/%.o: $$(RT_DIR)/%.c $$(RT_HDR) $$(BUS_HDR) $(ENGINE_HDR) $(wildcard $(LOADER_DIR)/*.h) | $$(BUS_GEN)
 	@mkdir -p $(@D)
-	$(CC) $(RT_WARN) $(CFLAGS_fixed) $(RT_INC) -c $< -o $@
+	$(CC) $(RT_WARN) -Wfloat-conversion $(CFLAGS_fixed) $(RT_INC) -c $< -o $@
 $(BUILD)/fixed/libbezkick_runtime.a: $$(patsubst $$(RT_DIR)/%.c,$(BUILD)/fixed/runtime/%.o,$$(RT_LIB_SRC))
 	@rm -f $@
 	$(AR) rcs $@ $^
