@@ -118,9 +118,12 @@ CHECK_BUILD += $(FIXED_UNIT) $(FIXED_PROBES)
 # mk/runtime.mk is read after this file: its variables in prerequisites wait for the second
 # expansion ($$).
 .SECONDEXPANSION:
+# -Wfloat-conversion (an error with RT_WARN's -Werror): a float where the engine takes a bk_real
+# is an integer conversion in this build (fix16_t), which silently truncated the request's
+# direction to whole radians once (docs/engine.md "Fixed point (Q16.16)", check-fixed-runtime).
 $(BUILD)/fixed/runtime/%.o: $$(RT_DIR)/%.c $$(RT_HDR) $$(BUS_HDR) $(ENGINE_HDR) $(wildcard $(LOADER_DIR)/*.h) | $$(BUS_GEN)
 	@mkdir -p $(@D)
-	$(CC) $(RT_WARN) $(CFLAGS_fixed) $(RT_INC) -c $< -o $@
+	$(CC) $(RT_WARN) -Wfloat-conversion $(CFLAGS_fixed) $(RT_INC) -c $< -o $@
 $(BUILD)/fixed/libbezkick_runtime.a: $$(patsubst $$(RT_DIR)/%.c,$(BUILD)/fixed/runtime/%.o,$$(RT_LIB_SRC))
 	@rm -f $@
 	$(AR) rcs $@ $^
@@ -131,6 +134,18 @@ $(BUILD)/fixed/bin/bezkickd: $(BUILD)/fixed/runtime/bezkickd.o $(BUILD)/fixed/li
 $(BIN)/bezkickd-fixed: $(BUILD)/fixed/bin/bezkickd | $(BIN)
 	cp $< $@.tmp && mv -f $@.tmp $@
 ALL_TARGETS += $(BIN)/bezkickd-fixed
+# The request conversion and the either-foot choice in this build (a float is no bk_real).
+$(BUILD)/fixed/tests/test_rt_request_fixed: tests/fixed/test_rt_request_fixed.c $(BUILD)/fixed/libbezkick_runtime.a \
+	  $(BUILD)/fixed/libbezkick_loader.a $(BUILD)/fixed/libbezkick.a $$(BUS_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(RT_WARN) $(CFLAGS_fixed) $(RT_INC) $< $(BUILD)/fixed/libbezkick_runtime.a $(BUILD)/fixed/libbezkick_loader.a \
+	  $(BUILD)/fixed/libbezkick.a $(BUS_LIB) $(BUS_LIBS) $(FIXED_LIBS) -lcjson -lcmocka -lm -o $@
+check-fixed-runtime: $(BUILD)/fixed/tests/test_rt_request_fixed
+	$<
+ALL_TARGETS += $(BUILD)/fixed/tests/test_rt_request_fixed
+CHECK_TARGETS += check-fixed-runtime
+CHECK_BUILD += $(BUILD)/fixed/tests/test_rt_request_fixed
+.PHONY: check-fixed-runtime
 
 # ---------------------------------------------------------------------------- SIL
 # The same straight kicks against bezkickd and bezkickd-fixed (tools/fixed_sil.py): the fixed
