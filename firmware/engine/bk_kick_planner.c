@@ -262,23 +262,8 @@ static void sole_pair_init(sole_pair *sp, const bk_robot_model *rm, int fa, bk_r
         project_on(b, sp->axis[i], &sp->b_lo[i], &sp->b_hi[i]);
 }
 
-/* 1 when the swing sole at pa overlaps the standing outline: separated along no axis. */
-static int sole_pair_overlap(const sole_pair *sp, bk_vec3 pa)
-{
-    bk_vec3 a[4];
-    int i;
-    outline_at(pa, sp->off_a, a);
-    for (i = 0; i < 4; ++i) {
-        bk_real lo, hi;
-        project_on(a, sp->axis[i], &lo, &hi);
-        if (hi < sp->b_lo[i] || sp->b_hi[i] < lo)
-            return 0;
-    }
-    return 1;
-}
-
-/* sole_pair_overlap (the same tests, the same answer) that also gives, when they overlap, how
- * deep: the smallest of the overlaps along the four axes (> 0), m. */
+/* 1 when the swing sole at pa overlaps the standing outline (separated along no axis), and
+ * then how deep: the smallest of the overlaps along the four axes (> 0), m. */
 static int sole_pair_overlap_depth(const sole_pair *sp, bk_vec3 pa, bk_real *depth)
 {
     bk_vec3 a[4];
@@ -294,6 +279,13 @@ static int sole_pair_overlap_depth(const sole_pair *sp, bk_vec3 pa, bk_real *dep
     }
     *depth = d;
     return 1;
+}
+
+/* 1 when the swing sole at pa overlaps the standing outline. */
+static int sole_pair_overlap(const sole_pair *sp, bk_vec3 pa)
+{
+    bk_real depth;
+    return sole_pair_overlap_depth(sp, pa, &depth);
 }
 
 static int soles_overlap(const bk_robot_model *rm, int fa, bk_vec3 pa, bk_real ya, int fb,
