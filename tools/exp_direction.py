@@ -55,6 +55,11 @@ OUTSIDE = [("behind", (-0.10, -0.05)), ("beside the foot", (0.05, -0.14)), ("too
            ("too far sideways", (0.17, -0.12))]
 
 
+# What `bezkick-motion region --motion kick` (and bezkickd) says when the planner gives the
+# direction to the other foot ("... refused: the left foot kicks it (kick_cross); ...").
+OTHER_FOOT_MARK = "foot kicks it"
+
+
 def motion_for(motion, target_deg, foot=None, tool=MOTION_TOOL, motions_dir=None):
     """The motion file a request runs. "kick" lets the firmware choose; the choice is asked of
     the planner itself (`bezkick-motion region --motion kick` prints the motion
@@ -72,7 +77,7 @@ def motion_for(motion, target_deg, foot=None, tool=MOTION_TOOL, motions_dir=None
     except OSError as e:
         raise RuntimeError("cannot run %s (make all builds it): %s" % (tool, e))
     words = (p.stdout + p.stderr).split()
-    if p.returncode != 0 and "foot kicks it" in p.stderr:
+    if p.returncode != 0 and OTHER_FOOT_MARK in p.stderr:
         return None
     if "motion" in words[:-1]:
         return words[words.index("motion") + 1]
@@ -305,7 +310,7 @@ def analyze_fast(rs):
 def other_foot_serves(cell, cells):
     """True when cell's foot is refused because the planner gives its direction to the other
     foot, and the other foot's cell at that direction has a region."""
-    if not cell["region"]["refused"] or "foot kicks it" not in cell["region"].get("reason", ""):
+    if not cell["region"]["refused"] or OTHER_FOOT_MARK not in cell["region"].get("reason", ""):
         return False
     return any(not x["region"]["refused"] for x in cells
                if x["foot"] != cell["foot"] and x["target_deg"] == cell["target_deg"])

@@ -236,22 +236,22 @@ def _offsets():
     return [(OFFSET_M * math.cos(math.radians(a)), OFFSET_M * math.sin(math.radians(a))) for a in range(0, 360, 45)]
 
 
-def run_offsets(targets, work, kw, updates=False, feet=("right",)):
+def run_offsets(cells, work, kw, updates=False):
+    """cells: (foot, target deg) pairs, in the order of the table's rows."""
     rows, specs = [], []
-    for foot in feet:
-        for tgt in targets:
-            reg = exp_direction.region("kick", foot, tgt, motions_dir=MOTIONS_DIR)
-            if reg["refused"]:
-                continue
-            names = []
-            for k, (dx, dy) in enumerate(_offsets()):
-                name = "%s_%s_%+03d_%d" % ("upd" if updates else "off", foot, tgt, k)
-                args = ["--ball-noise", "0", "--ball-offset", "%.4f,%.4f" % (dx, dy)]
-                if updates:
-                    args += ["--ball-updates", str(UPDATE_FRAMES)]
-                specs.append(_spec(name, foot, tgt, tuple(reg["kick_position"]), 7 + k, args))
-                names.append((name, dx, dy))
-            rows.append({"foot": foot, "target_deg": tgt, "names": names})
+    for foot, tgt in cells:
+        reg = exp_direction.region("kick", foot, tgt, motions_dir=MOTIONS_DIR)
+        if reg["refused"]:
+            continue
+        names = []
+        for k, (dx, dy) in enumerate(_offsets()):
+            name = "%s_%s_%+03d_%d" % ("upd" if updates else "off", foot, tgt, k)
+            args = ["--ball-noise", "0", "--ball-offset", "%.4f,%.4f" % (dx, dy)]
+            if updates:
+                args += ["--ball-updates", str(UPDATE_FRAMES)]
+            specs.append(_spec(name, foot, tgt, tuple(reg["kick_position"]), 7 + k, args))
+            names.append((name, dx, dy))
+        rows.append({"foot": foot, "target_deg": tgt, "names": names})
     rs = {r["name"]: r for r in sil_run.run_batch(specs, os.path.join(work, "update" if updates else "offset"), **kw)}
     for row in rows:
         names = row.pop("names")
@@ -428,16 +428,13 @@ def run(only, trials, out_dir, work, kw, feet=None, targets=None):
         res["table"] = run_table(trials, feet, targets, work, kw)
         res["trials_per_cell"] = trials
     if only in (None, "offset"):
-        res["offset"] = run_offsets(offset_targets, work, kw, feet=offset_feet)
+        res["offset"] = run_offsets([(f, t) for f in offset_feet for t in offset_targets], work, kw)
     if only in (None, "either"):
         res["either"] = run_either(trials, targets, work, kw)
         res["trials_per_either_cell"] = trials
     if only in (None, "update"):
-        res["update"] = []
-        for tgt in UPDATE_TARGETS:
-            foot = "right" if exp_direction.motion_for("kick", tgt, "right",
-                                                       motions_dir=MOTIONS_DIR) is not None else "left"
-            res["update"] += run_offsets([tgt], work, kw, updates=True, feet=(foot,))
+        res["update"] = run_offsets([("right" if exp_direction.motion_for("kick", t, "right", motions_dir=MOTIONS_DIR)
+                                      is not None else "left", t) for t in UPDATE_TARGETS], work, kw, updates=True)
     os.makedirs(out_dir, exist_ok=True)
     with open(res_path, "w") as f:
         json.dump(res, f, indent=1, sort_keys=True)

@@ -47,9 +47,7 @@ static int kick_index(int foot, double th)
 {
     int i = bk_test_kicks_choice(foot, th);
     if (i < 0 && bk_kick_choose_motion_foot((bk_real)th, 0.0f, foot) == BK_KICK_CHOICE_OTHER_FOOT)
-        i = fabs(th) <= (double)BK_KICK_DIAG_MAX_DIRECTION_RAD ? 5 : 6;
-    if (i == 5 || i == 6)
-        assert_string_equal(bk_test_kick_names[i], i == 5 ? "kick_diag" : "kick_wide");
+        i = bk_test_kicks_index(fabs(th) <= (double)BK_KICK_DIAG_MAX_DIRECTION_RAD ? "kick_diag" : "kick_wide");
     if (i < 0)
         fail_msg("no motion for foot %d at %.4f rad", foot, th);
     return i;

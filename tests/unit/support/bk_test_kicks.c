@@ -31,14 +31,19 @@ int bk_test_kicks_load(bk_test_kicks *k, char *err, size_t err_size)
     return 0;
 }
 
-int bk_test_kicks_choice(int foot, double direction_rad)
+int bk_test_kicks_index(const char *name)
 {
-    const char *name = bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)direction_rad, 0.0f, foot));
     int i;
     if (name == NULL)
-        return -1; /* BK_KICK_CHOICE_OTHER_FOOT: the other foot kicks this direction */
+        return -1;
     for (i = 0; i < BK_TEST_KICKS; ++i)
         if (strcmp(name, bk_test_kick_names[i]) == 0)
             return i;
     return -1;
+}
+
+int bk_test_kicks_choice(int foot, double direction_rad)
+{
+    /* NULL (BK_KICK_CHOICE_OTHER_FOOT: the other foot kicks this direction) is -1 too */
+    return bk_test_kicks_index(bk_kick_choice_name(bk_kick_choose_motion_foot((bk_real)direction_rad, 0.0f, foot)));
 }

@@ -21,6 +21,9 @@ typedef struct {
  * loader's message in err. */
 int bk_test_kicks_load(bk_test_kicks *k, char *err, size_t err_size);
 
+/* Index of the motion file name in bk_test_kick_names, -1 if it is none of them. */
+int bk_test_kicks_index(const char *name);
+
 /* Index of the motion the planner picks for foot and direction_rad, -1 if it names none. */
 int bk_test_kicks_choice(int foot, double direction_rad);
 
